@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.16)
+project(coralsph VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(CORALSPH_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(CORALSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CORALSPH_TESTS "Build the test suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+
+add_library(coralsph_core
+  src/kernel.cpp
+  src/particles.cpp
+  src/neighbours.cpp
+  src/physics.cpp
+  src/integrator.cpp
+  src/boundaries.cpp
+  src/config.cpp
+  src/io.cpp
+  src/solver.cpp
+  src/progress.cpp
+  src/run.cpp
+)
+target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(coralsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} yaml-cpp)
+target_compile_options(coralsph_core PUBLIC -Wall -Wextra)
+if(CORALSPH_NATIVE)
+  target_compile_options(coralsph_core PUBLIC -march=native)
+endif()
+if(CORALSPH_SANITIZE)
+  target_compile_options(coralsph_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(coralsph_core PUBLIC -fsanitize=address,undefined)
+endif()
+
+add_executable(coralsph src/main.cpp)
+target_link_libraries(coralsph PRIVATE coralsph_core)
+
+add_executable(coralsph_bench bench/bench.cpp)
+target_link_libraries(coralsph_bench PRIVATE coralsph_core)
+
+if(CORALSPH_TESTS)
+  enable_testing()
+  find_package(Catch2 REQUIRED)
+  include(Catch)
+  add_executable(coralsph_tests
+    tests/main.cpp
+    tests/test_kernel.cpp
+    tests/test_neighbours.cpp
+    tests/test_physics.cpp
+    tests/test_config.cpp
+    tests/test_io.cpp
+    tests/test_validation.cpp
+  )
+  target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
+  target_compile_definitions(coralsph_tests PRIVATE
+    CORALSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  catch_discover_tests(coralsph_tests)
+  add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
+endif()

@@ -1,0 +1,15 @@
+#pragma once
+// Geometry builder: fills the case's regions (fluid blocks, walls of N layers,
+// moving walls) on the lattice of spacing dx. Walls are dynamic boundary
+// particles (Crespo et al. 2007). The wall's face lies half a spacing beyond
+// its first layer of particles, and half a spacing before the first fluid layer.
+#include "coralsph/config.hpp"
+#include "coralsph/neighbours.hpp"
+#include "coralsph/particles.hpp"
+
+namespace coralsph {
+
+ParticleSet build_particles(const CaseConfig& config);
+Domain make_domain(const CaseConfig& config);
+
+}  // namespace coralsph

@@ -1,0 +1,105 @@
+#pragma once
+// The case file: one schema (every key, its unit, default and range), the
+// validated CaseConfig it produces, and the --set overrides. The validator,
+// `coralsph check`, `coralsph keys` and the README's reference all come from
+// case_schema().
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coralsph/vec.hpp"
+
+namespace coralsph {
+
+// A refused case: the message names the file (and line), the key and what was expected.
+struct CaseError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class KeyType { number, integer, boolean, string, vec2, bool2, list, choice };
+
+struct KeySpec {
+  const char* path;         // dotted; list items as "geometry.fluid[].min"
+  KeyType type;
+  const char* unit;         // "" when dimensionless
+  const char* default_text; // nullptr: required; "" : optional without default
+  double min;               // allowed range for numbers (inclusive unless min_open)
+  double max;
+  bool min_open;
+  const char* description;
+  const char* choices;      // for KeyType::choice, "a|b|c"
+};
+
+const std::vector<KeySpec>& case_schema();
+// The schema as a Markdown table (for the README and `coralsph keys`).
+std::string schema_markdown();
+
+enum class WallSide { below, above, left, right };
+
+struct FluidBlock {
+  Vec min = Vec::Zero(), max = Vec::Zero();  // m
+  Vec velocity = Vec::Zero();                // initial velocity, m/s
+  Vec velocity_gradient = Vec::Zero();       // d(u_x)/dy and d(u_y)/dx of a linear initial profile, 1/s
+};
+
+struct WallRegion {
+  WallSide side = WallSide::below;
+  Vec from = Vec::Zero(), to = Vec::Zero();  // the wall's face, m (axis-aligned)
+  int layers = 3;
+  Vec velocity = Vec::Zero();                // prescribed, m/s; non-zero makes a moving wall
+  bool extend_ends = false;                  // extend by layers*dx past both ends (closed corners)
+};
+
+struct CaseConfig {
+  std::string source_path;  // the case file
+  std::string case_text;    // the full case after overrides (YAML)
+  std::string name;
+
+  double spacing = 0.0;          // dx, m
+  double smoothing_ratio = 1.3;  // h / dx
+  double smoothing_length() const { return smoothing_ratio * spacing; }
+
+  Vec domain_min = Vec::Zero(), domain_max = Vec::Zero();  // m
+  std::array<bool, kDimension> periodic{};
+
+  std::vector<FluidBlock> fluid_blocks;
+  std::vector<WallRegion> walls;
+
+  double density = 1000.0;          // rho0, kg/m^3
+  double viscosity = 0.0;           // mu, Pa s
+  Vec body_force = Vec::Zero();     // m/s^2
+  double reference_speed = 0.0;     // expected maximum speed, m/s
+  double sound_speed = 0.0;         // c, m/s (resolved from the factor if not given)
+
+  int euler_every = 50;
+  double smoothing_coefficient = 0.05;  // epsilon of Eq. 5
+  int smoothing_period = 20;            // steps
+  double shifting_coefficient = 2.0;    // A of Eq. 9
+
+  bool wall_repulsion = false;
+  double wall_repulsion_strength = 0.0;  // D, m^2/s^2
+  double wall_repulsion_cutoff = 0.0;    // r0, m
+
+  double end_time = 0.0;   // s
+  double fixed_dt = 0.0;   // s, 0 = from the limits
+  double dt_floor = 0.0;   // s, a time step below this stops the run
+
+  double output_every = 0.0;     // s of simulated time
+  double progress_every = 2.0;   // s of wall time
+};
+
+struct Override {
+  std::string path;   // dotted, list indices as numbers: geometry.fluid.0.max
+  std::string value;  // YAML text
+};
+
+// Parses "KEY=VALUE" from the command line.
+Override parse_override(const std::string& text);
+
+// Reads, applies overrides and validates. Throws CaseError.
+CaseConfig load_case(const std::string& path, const std::vector<Override>& overrides = {});
+CaseConfig parse_case(const std::string& yaml_text, const std::string& source_name,
+                      const std::vector<Override>& overrides = {});
+
+}  // namespace coralsph

@@ -1,0 +1,92 @@
+#pragma once
+// The WCSPH equations of the paper, Section 2.1: continuity (Eq. 3), momentum
+// with Morris viscosity (Eq. 4), Tait equation of state (Eq. 6-7), density
+// smoothing (Eq. 5), Skillen-Lind shifting (Eq. 8-10), wall repulsion (Eq. 18)
+// and the time-step limits. Functions take arrays and fill arrays.
+#include <vector>
+
+#include "coralsph/kernel.hpp"
+#include "coralsph/neighbours.hpp"
+#include "coralsph/particles.hpp"
+
+namespace coralsph {
+
+struct FluidProperties {
+  double reference_density = 1000.0;  // rho0, kg/m^3
+  double dynamic_viscosity = 1e-3;    // mu, Pa s
+  double sound_speed = 1.0;           // c, m/s
+  Vec body_force = Vec::Zero();       // F, m/s^2 (force per unit mass)
+  bool renormalise_viscous_operator = true;
+  double kinematic_viscosity() const { return dynamic_viscosity / reference_density; }
+  // Eq. 7 with gamma = 7.
+  double tait_pressure_constant() const { return reference_density * sound_speed * sound_speed / 7.0; }
+};
+
+// Lennard-Jones repulsion from boundary (wall and coral) particles on fluid
+// particles, Eq. 18 with exponents p1 = 12, p2 = 6, acting only for r < r0.
+struct WallRepulsion {
+  bool enabled = false;
+  double strength = 0.0;  // D, m^2/s^2 (paper: 120 dx g)
+  double cutoff = 0.0;    // r0, m (default dx)
+};
+
+// Per-particle rates from one pass over the neighbours.
+struct InteractionRates {
+  std::vector<double> density_rate;         // d rho / dt, kg/m^3/s (Eq. 3)
+  std::vector<Vec> acceleration;            // dv/dt, m/s^2 (Eq. 4 + Eq. 18); zero for boundaries
+  std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
+  double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
+  void resize(std::size_t n);
+};
+
+// Tait equation of state, Eq. 6 (gamma = 7, no std::pow).
+inline double tait_pressure(double density, double reference_density, double pressure_constant) {
+  const double x = density / reference_density;
+  const double x2 = x * x;
+  const double x4 = x2 * x2;
+  return pressure_constant * (x4 * x2 * x - 1.0);
+}
+
+void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
+
+// One fused gather pass: continuity for all particles, momentum and the shifting
+// gradient for fluid particles. Results do not depend on the thread count.
+// viscous_velocity is the velocity field the Morris term acts on: the base level
+// of the coming update (v^{n-1} for a Verlet step, v^n for an Euler step), so
+// that the viscous part is a stable forward step rather than a leapfrog step,
+// which is unstable for diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
+void compute_interactions(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity,
+                          const CellGrid& grid, const WendlandKernel& kernel, const FluidProperties& fluid,
+                          const WallRepulsion& repulsion, InteractionRates& rates);
+
+// The velocity field that the Morris viscous term sees: fluid particles carry
+// level[i] (v^n or v^{n-1}); a boundary particle carries the no-slip ghost
+// velocity 2 v_wall - v~, with v~ the kernel (Shepard) average of level over its
+// fluid neighbours (Adami, Hu & Adams 2012). Plain zero-velocity dynamic
+// boundaries put the effective wall about 0.7 dx too far out (docs/numerics.md).
+void viscous_velocity_field(const ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
+                            const WendlandKernel& kernel, bool ghost_no_slip, std::vector<Vec>& out);
+
+// Density smoothing, Eq. 5 (Ozbulut et al. 2014), for fluid particles over all
+// neighbours. The same correction is applied to the Verlet previous density so
+// that the next Verlet step does not undo it. scratch holds the new densities.
+void smooth_density(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
+                    double coefficient, std::vector<double>& scratch);
+
+// Skillen-Lind shifting, Eq. 8-9: dr = -A h |v| dt grad C, fluid particles only.
+void apply_shifting(ParticleSet& particles, const std::vector<Vec>& concentration_gradient,
+                    double shifting_coefficient, double smoothing_length, double dt);
+
+struct TimeStepLimits {
+  double acoustic;  // 0.25 h / (c + |v|max), CFL
+  double viscous;   // 0.125 h^2 / nu
+  double force;     // 0.25 sqrt(h / |f|max)
+  double min() const;
+};
+TimeStepLimits time_step_limits(double smoothing_length, double sound_speed, double max_speed,
+                                double kinematic_viscosity, double max_acceleration);
+
+// Max |v| over fluid and moving particles, m/s.
+double max_speed(const ParticleSet& particles);
+
+}  // namespace coralsph

@@ -1,0 +1,32 @@
+#pragma once
+// The progress line: one line that updates in place on a terminal, plain
+// periodic lines otherwise (logs, CI).
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace coralsph {
+
+struct ProgressLine {
+  std::FILE* stream = stderr;
+  bool terminal = false;
+  bool quiet = false;
+  double interval = 2.0;       // s of wall time between updates
+  double last_print = -1e300;  // wall time of the last update
+  double start_wall = 0.0;
+  std::uint64_t start_step = 0;
+  double start_time = 0.0;
+};
+
+ProgressLine make_progress_line(bool quiet, double interval, double start_wall, std::uint64_t start_step,
+                                double start_time);
+
+// Prints when the interval has passed (or force). extra is appended (growth step, live ratio...).
+void report_progress(ProgressLine& line, double wall, double time, double end_time, std::uint64_t step,
+                     const std::string& extra, bool force);
+// Ends an in-place line so that the next message starts on a fresh line.
+void finish_progress(ProgressLine& line);
+
+std::string format_duration(double seconds);
+
+}  // namespace coralsph

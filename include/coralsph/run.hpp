@@ -1,0 +1,32 @@
+#pragma once
+// A whole run: validated case -> output directory -> solver loop with
+// snapshots, progress and log. main.cpp only parses the command line and calls this.
+#include <string>
+#include <vector>
+
+#include "coralsph/config.hpp"
+
+namespace coralsph {
+
+// Exit codes (README "Exit codes").
+enum ExitCode : int {
+  exit_ok = 0,
+  exit_simulation_failed = 1,  // NaN/Inf, particle left the domain, time step collapsed
+  exit_bad_input = 2,          // case file, --set or command line refused
+  exit_output_error = 3,       // output directory not writable, write failed
+};
+
+struct RunOptions {
+  std::string case_path;
+  std::vector<Override> overrides;
+  std::string output_dir;  // empty: out/<name>/
+  int threads = 0;         // 0: OpenMP's default
+  bool quiet = false;
+};
+
+int run_case(const RunOptions& options);
+
+// `coralsph check`: validates and prints particle counts, h, c and dt.
+int check_case(const RunOptions& options);
+
+}  // namespace coralsph

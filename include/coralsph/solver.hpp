@@ -1,0 +1,78 @@
+#pragma once
+// The solver loop: one time step is neighbour grid -> density smoothing ->
+// equation of state -> interactions -> time step -> integration -> shifting.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coralsph/config.hpp"
+#include "coralsph/kernel.hpp"
+#include "coralsph/neighbours.hpp"
+#include "coralsph/particles.hpp"
+#include "coralsph/physics.hpp"
+
+namespace coralsph {
+
+// Wall-clock seconds spent in each phase (for the benchmark and the log).
+struct PhaseTimes {
+  double neighbour_grid = 0, interactions = 0, integration = 0, shifting = 0, smoothing = 0, output = 0;
+  double total() const { return neighbour_grid + interactions + integration + shifting + smoothing + output; }
+};
+
+struct SolverSettings {
+  WendlandKernel kernel;
+  FluidProperties fluid;
+  WallRepulsion repulsion;
+  Domain domain;
+  int euler_every = 50;
+  double smoothing_coefficient = 0.0;
+  int smoothing_period = 1;
+  double shifting_coefficient = 0.0;
+  bool ghost_no_slip = true;
+  double fixed_dt = 0.0;
+  double dt_floor = 0.0;
+};
+
+struct SolverState {
+  SolverSettings settings;
+  ParticleSet particles;
+  double time = 0.0;          // s
+  std::uint64_t step = 0;     // steps taken
+  double last_dt = 0.0;       // s
+  // Working storage, reused every step (no allocation in the time loop).
+  CellGrid grid;
+  ParticleSet scratch;
+  InteractionRates rates;
+  std::vector<double> smoothing_scratch;
+  std::vector<Vec> viscous_velocity;
+  PhaseTimes times;
+};
+
+// A failed step: what went wrong, where and when.
+struct StepFailure {
+  bool failed = false;
+  std::string message;
+};
+
+SolverSettings make_solver_settings(const CaseConfig& config);
+SolverState make_solver(const CaseConfig& config);
+SolverState make_solver(const SolverSettings& settings, ParticleSet particles);
+
+// The time step the three limits allow now (or the fixed one).
+double next_time_step(const SolverState& state);
+
+// One time step of at most max_dt seconds.
+StepFailure advance_step(SolverState& state, double max_dt);
+
+// Steps until time t (the last step is shortened to land on t exactly).
+StepFailure advance_to(SolverState& state, double t);
+
+// NaN/Inf in any field, or a particle outside the domain on a non-periodic axis.
+StepFailure check_particles(const ParticleSet& particles, const Domain& domain, double time);
+
+// Sum over fluid particles of m |v|^2 / 2, J (per unit depth), in a fixed
+// summation order so that it does not depend on the thread count.
+double fluid_kinetic_energy(const ParticleSet& particles);
+double total_mass(const ParticleSet& particles);
+
+}  // namespace coralsph

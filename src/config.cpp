@@ -1,0 +1,589 @@
+#include "coralsph/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace coralsph {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+const std::vector<KeySpec>& case_schema() {
+  using K = KeyType;
+  static const std::vector<KeySpec> schema = {
+      {"name", K::string, "", nullptr, 0, 0, false, "Case name; the default output directory is out/<name>/", nullptr},
+      {"particles", K::list, "", nullptr, 0, 0, false, "Particle lattice", nullptr},
+      {"particles.spacing", K::number, "m", nullptr, 0, kInf, true, "Initial particle spacing dx", nullptr},
+      {"particles.smoothing_ratio", K::number, "", "1.3", 1.0, 2.5, false, "Smoothing length h / dx", nullptr},
+      {"domain", K::list, "", nullptr, 0, 0, false, "Bounding box of the simulation", nullptr},
+      {"domain.min", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower-left corner", nullptr},
+      {"domain.max", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper-right corner", nullptr},
+      {"domain.periodic", K::bool2, "", "[false, false]", 0, 0, false,
+       "Periodic along x and y; a periodic length must hold at least 3 cells of 2h", nullptr},
+      {"geometry", K::list, "", nullptr, 0, 0, false, "Regions filled on the lattice of spacing dx", nullptr},
+      {"geometry.fluid", K::list, "", nullptr, 0, 0, false, "List of fluid blocks (at least one)", nullptr},
+      {"geometry.fluid[].min", K::vec2, "m", nullptr, -kInf, kInf, false, "Block lower-left corner", nullptr},
+      {"geometry.fluid[].max", K::vec2, "m", nullptr, -kInf, kInf, false, "Block upper-right corner", nullptr},
+      {"geometry.fluid[].velocity", K::vec2, "m/s", "[0, 0]", -kInf, kInf, false,
+       "Initial velocity at the block's lower-left corner", nullptr},
+      {"geometry.fluid[].velocity_gradient", K::vec2, "1/s", "[0, 0]", -kInf, kInf, false,
+       "Linear initial profile: u_x += g[0] (y - min_y), u_y += g[1] (x - min_x)", nullptr},
+      {"geometry.walls", K::list, "", "[]", 0, 0, false, "List of walls of dynamic boundary particles", nullptr},
+      {"geometry.walls[].side", K::choice, "", nullptr, 0, 0, false,
+       "Side of the face on which the layers lie", "below|above|left|right"},
+      {"geometry.walls[].from", K::vec2, "m", nullptr, -kInf, kInf, false, "Start of the wall's face", nullptr},
+      {"geometry.walls[].to", K::vec2, "m", nullptr, -kInf, kInf, false,
+       "End of the wall's face (same y as from for below/above, same x for left/right)", nullptr},
+      {"geometry.walls[].layers", K::integer, "", "3", 1, 12, false, "Layers of boundary particles", nullptr},
+      {"geometry.walls[].velocity", K::vec2, "m/s", "[0, 0]", -kInf, kInf, false,
+       "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
+      {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
+       "Extend the wall by layers*dx past both ends, to close corners", nullptr},
+      {"fluid", K::list, "", nullptr, 0, 0, false, "Fluid properties", nullptr},
+      {"fluid.density", K::number, "kg/m^3", "1000", 0, kInf, true, "Reference density rho0", nullptr},
+      {"fluid.viscosity", K::number, "Pa s", nullptr, 0, kInf, false, "Dynamic viscosity mu (Morris, Eq. 4)",
+       nullptr},
+      {"fluid.body_force", K::vec2, "m/s^2", "[0, 0]", -kInf, kInf, false, "Body force per unit mass F (Eq. 4)",
+       nullptr},
+      {"fluid.reference_speed", K::number, "m/s", nullptr, 0, kInf, true,
+       "Expected maximum flow speed (sets c and is checked against it)", nullptr},
+      {"fluid.sound_speed", K::number, "m/s", "", 0, kInf, true,
+       "Speed of sound c; at least 10 x reference_speed (give this or sound_speed_factor)", nullptr},
+      {"fluid.sound_speed_factor", K::number, "", "100", 10, kInf, false, "c = factor x reference_speed", nullptr},
+      {"numerics", K::list, "", "{}", 0, 0, false, "Solver settings", nullptr},
+      {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
+       nullptr},
+      {"numerics.density_smoothing", K::list, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
+      {"numerics.density_smoothing.coefficient", K::number, "", "0.05", 0, 0.5, false,
+       "epsilon of Eq. 5 (0 disables)", nullptr},
+      {"numerics.density_smoothing.period", K::integer, "steps", "20", 1, 1e9, false, "Apply every N steps",
+       nullptr},
+      {"numerics.shifting", K::list, "", "{}", 0, 0, false, "Skillen-Lind particle shifting, Eq. 8-10", nullptr},
+      {"numerics.shifting.coefficient", K::number, "", "2", 0, 100, false, "A in D = A h |v| dt (0 disables)",
+       nullptr},
+      {"numerics.wall_repulsion", K::list, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
+      {"numerics.wall_repulsion.enabled", K::boolean, "", "false", 0, 0, false, "Repel fluid from boundary particles",
+       nullptr},
+      {"numerics.wall_repulsion.strength", K::number, "m^2/s^2", "", 0, kInf, false,
+       "D of Eq. 18 (default 120 dx g)", nullptr},
+      {"numerics.wall_repulsion.gravity", K::number, "m/s^2", "9.81", 0, kInf, true, "g in the default D = 120 dx g",
+       nullptr},
+      {"numerics.wall_repulsion.cutoff_ratio", K::number, "", "1", 0, 3, true, "r0 / dx", nullptr},
+      {"time", K::list, "", nullptr, 0, 0, false, "Time integration", nullptr},
+      {"time.end", K::number, "s", nullptr, 0, kInf, true, "Simulated end time", nullptr},
+      {"time.fixed_dt", K::number, "s", "", 0, kInf, true, "Fixed time step instead of the three limits", nullptr},
+      {"time.dt_floor", K::number, "s", "", 0, kInf, true,
+       "A time step below this stops the run (default 1e-6 of the first step)", nullptr},
+      {"output", K::list, "", nullptr, 0, 0, false, "Output", nullptr},
+      {"output.every", K::number, "s", nullptr, 0, kInf, true, "Snapshot interval in simulated time", nullptr},
+      {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
+  };
+  return schema;
+}
+
+std::string schema_markdown() {
+  std::ostringstream out;
+  out << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+  auto type_name = [](KeyType t) {
+    switch (t) {
+      case KeyType::number: return "number";
+      case KeyType::integer: return "integer";
+      case KeyType::boolean: return "bool";
+      case KeyType::string: return "string";
+      case KeyType::vec2: return "[x, y]";
+      case KeyType::bool2: return "[bool, bool]";
+      case KeyType::list: return "section";
+      case KeyType::choice: return "choice";
+    }
+    return "";
+  };
+  auto num = [](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  for (const KeySpec& k : case_schema()) {
+    std::string allowed;
+    if (k.type == KeyType::number || k.type == KeyType::integer) {
+      if (!(std::isinf(k.min) && std::isinf(k.max)))
+        allowed = (k.min_open ? "(" : "[") + num(k.min) + ", " + num(k.max) + (std::isinf(k.max) ? ")" : "]");
+    } else if (k.type == KeyType::choice) {
+      allowed = k.choices;
+    }
+    std::string def = k.default_text == nullptr ? "required" : (k.default_text[0] ? k.default_text : "-");
+    out << "| `" << k.path << "` | " << type_name(k.type) << " | " << k.unit << " | " << def << " | " << allowed
+        << " | " << k.description << " |\n";
+  }
+  return out.str();
+}
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError("--set " + text + ": expected KEY=VALUE, for example time.end=0.2");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+namespace {
+
+const KeySpec* find_spec(const std::string& path) {
+  for (const KeySpec& k : case_schema())
+    if (path == k.path) return &k;
+  return nullptr;
+}
+
+bool is_index(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+// Walks the case and reads typed, range-checked values; every error names the
+// file, the line and the key.
+class CaseReader {
+ public:
+  CaseReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    std::ostringstream s;
+    s << file_;
+    if (node && node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
+    s << ": " << key << ": " << what;
+    throw CaseError(s.str());
+  }
+  [[noreturn]] void fail_at(int line, const std::string& key, const std::string& what) const {
+    std::ostringstream s;
+    s << file_;
+    if (line >= 0) s << ":" << line + 1;
+    s << ": " << key << ": " << what;
+    throw CaseError(s.str());
+  }
+
+  // Refuses keys that the schema does not know (typos must not be ignored).
+  void check_known_keys(const YAML::Node& node, const std::string& spec_path, const std::string& shown_path) const {
+    if (!node.IsMap()) return;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      const std::string spec = spec_path.empty() ? key : spec_path + "." + key;
+      const std::string shown = shown_path.empty() ? key : shown_path + "." + key;
+      const KeySpec* k = find_spec(spec);
+      if (k == nullptr) fail(kv.first, shown, "unknown key" + suggestion(spec));
+      if (k->type == KeyType::list) {
+        if (kv.second.IsSequence()) {
+          for (std::size_t i = 0; i < kv.second.size(); ++i)
+            check_known_keys(kv.second[i], spec + "[]", shown + "." + std::to_string(i));
+        } else {
+          check_known_keys(kv.second, spec, shown);
+        }
+      }
+    }
+  }
+
+  std::string suggestion(const std::string& spec) const {
+    const auto dot = spec.rfind('.');
+    const std::string parent = dot == std::string::npos ? "" : spec.substr(0, dot);
+    std::string known;
+    for (const KeySpec& k : case_schema()) {
+      std::string p = k.path;
+      const auto d = p.rfind('.');
+      const std::string kp = d == std::string::npos ? "" : p.substr(0, d);
+      if (kp == parent) known += (known.empty() ? "" : ", ") + p.substr(d == std::string::npos ? 0 : d + 1);
+    }
+    return known.empty() ? "" : " (expected one of: " + known + ")";
+  }
+
+  // The node for key under parent, or an undefined node.
+  static YAML::Node child(const YAML::Node& parent, const std::string& key) {
+    if (!parent || !parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    for (const auto& kv : parent)
+      if (kv.first.Scalar() == key) return kv.second;
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+
+  // The node for a key with its default applied; undefined when optional and absent.
+  YAML::Node value_node(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+                        const std::string& shown, const KeySpec& spec) const {
+    YAML::Node n = child(parent, key);
+    if (n && !n.IsNull()) return n;
+    if (spec.default_text == nullptr) fail(parent, shown, "missing required key (" + std::string(spec.description) + ")");
+    if (spec.default_text[0] == 0) return YAML::Node(YAML::NodeType::Undefined);
+    return YAML::Load(spec.default_text);
+    (void)spec_path;
+  }
+
+  const KeySpec& spec(const std::string& spec_path) const {
+    const KeySpec* k = find_spec(spec_path);
+    if (k == nullptr) throw std::logic_error("key not in schema: " + spec_path);
+    return *k;
+  }
+
+  static std::string show(const YAML::Node& n) {
+    if (n.IsScalar()) return "'" + n.Scalar() + "'";
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return e.c_str();
+  }
+
+  std::string range_text(const KeySpec& k) const {
+    std::ostringstream s;
+    const bool has_min = !std::isinf(k.min), has_max = !std::isinf(k.max);
+    if (has_min && has_max) s << "in " << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
+    else if (has_min) s << (k.min_open ? "> " : ">= ") << k.min;
+    else if (has_max) s << "<= " << k.max;
+    if (k.unit[0]) s << " (" << k.unit << ")";
+    return s.str();
+  }
+
+  double to_number(const YAML::Node& n, const std::string& shown, const KeySpec& k) const {
+    if (!n.IsScalar()) fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
+    double v;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
+    }
+    if (std::isnan(v)) fail(n, shown, "expected a number " + range_text(k) + ", got NaN");
+    const bool low = k.min_open ? !(v > k.min) : !(v >= k.min);
+    if (low || v > k.max) fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
+    return v;
+  }
+
+  // Optional numbers return NaN when absent.
+  double number(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+                const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    if (!n) return std::numeric_limits<double>::quiet_NaN();
+    return to_number(n, shown, k);
+  }
+
+  int integer(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+              const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    const double v = to_number(n, shown, k);
+    if (v != std::floor(v)) fail(n, shown, "expected an integer " + range_text(k) + ", got " + show(n));
+    return static_cast<int>(v);
+  }
+
+  bool boolean(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+               const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    return to_bool(n, shown);
+  }
+
+  bool to_bool(const YAML::Node& n, const std::string& shown) const {
+    if (n.IsScalar()) {
+      const std::string s = n.Scalar();
+      if (s == "true" || s == "True" || s == "yes") return true;
+      if (s == "false" || s == "False" || s == "no") return false;
+    }
+    fail(n, shown, "expected true or false, got " + show(n));
+  }
+
+  std::string string(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+                     const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    if (!n.IsScalar() || n.Scalar().empty()) fail(n, shown, "expected a non-empty string, got " + show(n));
+    if (k.type == KeyType::choice) {
+      const std::string choices = k.choices;
+      std::stringstream ss(choices);
+      std::string c;
+      while (std::getline(ss, c, '|'))
+        if (c == n.Scalar()) return c;
+      fail(n, shown, "expected one of " + choices + ", got " + show(n));
+    }
+    return n.Scalar();
+  }
+
+  Vec vec2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+           const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    if (!n.IsSequence() || n.size() != 2)
+      fail(n, shown, std::string("expected a pair [x, y]") + (k.unit[0] ? std::string(" in ") + k.unit : "") +
+                         ", got " + show(n));
+    Vec v;
+    for (int d = 0; d < 2; ++d) {
+      v[d] = to_number(n[d], shown, k);
+      if (std::isinf(v[d])) fail(n, shown, "expected finite numbers, got " + show(n));
+    }
+    return v;
+  }
+
+  std::array<bool, 2> bool2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+                            const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    if (!n.IsSequence() || n.size() != 2) fail(n, shown, "expected a pair [true|false, true|false], got " + show(n));
+    return {to_bool(n[0], shown), to_bool(n[1], shown)};
+  }
+
+  // A section (map) that must be a map when present.
+  YAML::Node section(const YAML::Node& parent, const std::string& key, const std::string& shown) const {
+    const KeySpec& k = spec(shown);
+    YAML::Node n = child(parent, key);
+    if (!n || n.IsNull()) {
+      if (k.default_text == nullptr) fail(parent, shown, "missing required section (" + std::string(k.description) + ")");
+      return YAML::Node(YAML::NodeType::Map);
+    }
+    if (!n.IsMap()) fail(n, shown, "expected a section of keys, got " + show(n));
+    return n;
+  }
+
+  YAML::Node sequence(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+                      const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = child(parent, key);
+    if (!n || n.IsNull()) {
+      if (k.default_text == nullptr) fail(parent, shown, "missing required list (" + std::string(k.description) + ")");
+      return YAML::Node(YAML::NodeType::Sequence);
+    }
+    if (!n.IsSequence()) fail(n, shown, "expected a list, got " + show(n));
+    for (std::size_t i = 0; i < n.size(); ++i)
+      if (!n[i].IsMap()) fail(n[i], shown + "." + std::to_string(i), "expected a section of keys, got " + show(n[i]));
+    return n;
+  }
+
+ private:
+  std::string file_;
+};
+
+void apply_override(YAML::Node& root, const Override& o, const std::string& file) {
+  std::vector<std::string> parts;
+  std::stringstream ss(o.path);
+  std::string part;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  std::string spec_path;
+  for (const std::string& p : parts) {
+    if (is_index(p)) spec_path += "[]";
+    else spec_path += (spec_path.empty() ? "" : ".") + p;
+  }
+  if (parts.empty() || find_spec(spec_path) == nullptr)
+    throw CaseError(file + ": --set " + o.path + ": unknown key (see `coralsph keys` for the case keys)");
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    throw CaseError(file + ": --set " + o.path + ": value '" + o.value + "' is not valid YAML: " + e.msg);
+  }
+  // Navigate, creating maps on the way; yaml-cpp nodes are handles, so assignments stick.
+  YAML::Node node = root;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const bool last = i + 1 == parts.size();
+    if (is_index(parts[i])) {
+      const std::size_t idx = std::stoul(parts[i]);
+      if (!node.IsSequence() || idx >= node.size())
+        throw CaseError(file + ": --set " + o.path + ": list index " + parts[i] + " does not exist");
+      if (last) node[idx] = value;
+      else node.reset(node[idx]);
+    } else {
+      if (node.IsNull() || !node.IsDefined()) node = YAML::Node(YAML::NodeType::Map);
+      if (!node.IsMap()) throw CaseError(file + ": --set " + o.path + ": " + parts[i] + " is not inside a section");
+      if (last) node[parts[i]] = value;
+      else {
+        if (!node[parts[i]] || node[parts[i]].IsNull()) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        YAML::Node next = node[parts[i]];
+        node.reset(next);
+      }
+    }
+  }
+}
+
+bool inside(const Vec& p, const Vec& lo, const Vec& hi) {
+  const double tol = 1e-12 * std::max(1.0, (hi - lo).norm());
+  return p[0] >= lo[0] - tol && p[1] >= lo[1] - tol && p[0] <= hi[0] + tol && p[1] <= hi[1] + tol;
+}
+
+std::string pair(const Vec& v) {
+  std::ostringstream s;
+  s << "[" << v[0] << ", " << v[1] << "]";
+  return s.str();
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& file, const std::vector<Override>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw CaseError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                    ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw CaseError(file + ": malformed YAML: " + e.msg);
+  }
+  if (!root || root.IsNull()) throw CaseError(file + ": the case file is empty (expected a YAML map of case keys)");
+  if (!root.IsMap()) throw CaseError(file + ": expected a YAML map of case keys at the top level");
+  for (const Override& o : overrides) apply_override(root, o, file);
+
+  CaseReader r(file);
+  r.check_known_keys(root, "", "");
+
+  CaseConfig c;
+  c.source_path = file;
+  {
+    YAML::Emitter e;
+    e << root;
+    c.case_text = std::string(e.c_str()) + "\n";
+  }
+  c.name = r.string(root, "name", "name", "name");
+  if (c.name.find('/') != std::string::npos || c.name == "." || c.name == "..")
+    r.fail(CaseReader::child(root, "name"), "name", "expected a name without '/', got '" + c.name + "'");
+
+  const YAML::Node particles = r.section(root, "particles", "particles");
+  c.spacing = r.number(particles, "spacing", "particles.spacing", "particles.spacing");
+  c.smoothing_ratio = r.number(particles, "smoothing_ratio", "particles.smoothing_ratio", "particles.smoothing_ratio");
+
+  const YAML::Node domain = r.section(root, "domain", "domain");
+  c.domain_min = r.vec2(domain, "min", "domain.min", "domain.min");
+  c.domain_max = r.vec2(domain, "max", "domain.max", "domain.max");
+  c.periodic = r.bool2(domain, "periodic", "domain.periodic", "domain.periodic");
+  if (!(c.domain_max[0] > c.domain_min[0] && c.domain_max[1] > c.domain_min[1]))
+    r.fail(CaseReader::child(domain, "max"), "domain.max",
+           "expected a corner above and to the right of domain.min " + pair(c.domain_min) + ", got " +
+               pair(c.domain_max));
+  const double h = c.smoothing_length();
+  for (int d = 0; d < 2; ++d) {
+    const double len = c.domain_max[d] - c.domain_min[d];
+    if (c.periodic[d] && len < 3.0 * 2.0 * h * (1.0 - 1e-9))
+      r.fail(CaseReader::child(domain, "periodic"), "domain.periodic",
+             std::string("a periodic length along ") + (d == 0 ? "x" : "y") +
+                 " must be at least 3 kernel supports (6h = " + std::to_string(6 * h) + " m), got " +
+                 std::to_string(len) + " m");
+    if (len / c.spacing > 1e5)
+      r.fail(CaseReader::child(particles, "spacing"), "particles.spacing",
+             "more than 1e5 particles along one axis of the domain; expected a coarser spacing");
+  }
+
+  const YAML::Node geometry = r.section(root, "geometry", "geometry");
+  const YAML::Node fluid_list = r.sequence(geometry, "fluid", "geometry.fluid", "geometry.fluid");
+  if (fluid_list.size() == 0) r.fail(geometry, "geometry.fluid", "expected at least one fluid block");
+  for (std::size_t i = 0; i < fluid_list.size(); ++i) {
+    const std::string base = "geometry.fluid." + std::to_string(i);
+    const YAML::Node b = fluid_list[i];
+    FluidBlock fb;
+    fb.min = r.vec2(b, "min", "geometry.fluid[].min", base + ".min");
+    fb.max = r.vec2(b, "max", "geometry.fluid[].max", base + ".max");
+    fb.velocity = r.vec2(b, "velocity", "geometry.fluid[].velocity", base + ".velocity");
+    fb.velocity_gradient = r.vec2(b, "velocity_gradient", "geometry.fluid[].velocity_gradient",
+                                  base + ".velocity_gradient");
+    if (!(fb.max[0] > fb.min[0] && fb.max[1] > fb.min[1]))
+      r.fail(CaseReader::child(b, "max"), base + ".max", "expected a corner above and to the right of min");
+    if (!inside(fb.min, c.domain_min, c.domain_max) || !inside(fb.max, c.domain_min, c.domain_max))
+      r.fail(b, base, "the block " + pair(fb.min) + "-" + pair(fb.max) + " is outside the domain " +
+                          pair(c.domain_min) + "-" + pair(c.domain_max));
+    c.fluid_blocks.push_back(fb);
+  }
+  const YAML::Node wall_list = r.sequence(geometry, "walls", "geometry.walls", "geometry.walls");
+  for (std::size_t i = 0; i < wall_list.size(); ++i) {
+    const std::string base = "geometry.walls." + std::to_string(i);
+    const YAML::Node w = wall_list[i];
+    WallRegion wr;
+    const std::string side = r.string(w, "side", "geometry.walls[].side", base + ".side");
+    wr.side = side == "below" ? WallSide::below
+              : side == "above" ? WallSide::above
+              : side == "left" ? WallSide::left
+                               : WallSide::right;
+    wr.from = r.vec2(w, "from", "geometry.walls[].from", base + ".from");
+    wr.to = r.vec2(w, "to", "geometry.walls[].to", base + ".to");
+    wr.layers = r.integer(w, "layers", "geometry.walls[].layers", base + ".layers");
+    wr.velocity = r.vec2(w, "velocity", "geometry.walls[].velocity", base + ".velocity");
+    wr.extend_ends = r.boolean(w, "extend_ends", "geometry.walls[].extend_ends", base + ".extend_ends");
+    const bool horizontal = wr.side == WallSide::below || wr.side == WallSide::above;
+    const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
+    if (wr.from[across] != wr.to[across] || !(wr.to[along] > wr.from[along]))
+      r.fail(CaseReader::child(w, "to"), base + ".to",
+             std::string("a '") + side + "' wall runs along " + (horizontal ? "x" : "y") +
+                 ": expected 'to' with the same " + (horizontal ? "y" : "x") + " as 'from' and a larger " +
+                 (horizontal ? "x" : "y") + ", got from " + pair(wr.from) + " to " + pair(wr.to));
+    // The wall's particles must lie in the domain.
+    const double thick = wr.layers * c.spacing;
+    const double ext = wr.extend_ends ? thick : 0.0;
+    Vec lo = wr.from, hi = wr.to;
+    lo[along] -= ext;
+    hi[along] += ext;
+    if (wr.side == WallSide::below || wr.side == WallSide::left) lo[across] -= thick;
+    else hi[across] += thick;
+    for (int d = 0; d < 2; ++d) {
+      if (c.periodic[d]) continue;
+      if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
+        r.fail(w, base, "the wall's " + std::to_string(wr.layers) + " layers span " + pair(lo) + "-" + pair(hi) +
+                            ", outside the domain " + pair(c.domain_min) + "-" + pair(c.domain_max));
+    }
+    c.walls.push_back(wr);
+  }
+
+  const YAML::Node fluid = r.section(root, "fluid", "fluid");
+  c.density = r.number(fluid, "density", "fluid.density", "fluid.density");
+  c.viscosity = r.number(fluid, "viscosity", "fluid.viscosity", "fluid.viscosity");
+  c.body_force = r.vec2(fluid, "body_force", "fluid.body_force", "fluid.body_force");
+  c.reference_speed = r.number(fluid, "reference_speed", "fluid.reference_speed", "fluid.reference_speed");
+  const double c_given = r.number(fluid, "sound_speed", "fluid.sound_speed", "fluid.sound_speed");
+  const bool factor_given = static_cast<bool>(CaseReader::child(fluid, "sound_speed_factor"));
+  const double factor = r.number(fluid, "sound_speed_factor", "fluid.sound_speed_factor", "fluid.sound_speed_factor");
+  if (!std::isnan(c_given)) {
+    if (factor_given)
+      r.fail(CaseReader::child(fluid, "sound_speed_factor"), "fluid.sound_speed_factor",
+             "give either fluid.sound_speed or fluid.sound_speed_factor, not both");
+    if (c_given < 10.0 * c.reference_speed * (1 - 1e-12))
+      r.fail(CaseReader::child(fluid, "sound_speed"), "fluid.sound_speed",
+             "expected at least 10 x fluid.reference_speed = " + std::to_string(10 * c.reference_speed) +
+                 " m/s (weak compressibility), got " + std::to_string(c_given));
+    c.sound_speed = c_given;
+  } else {
+    c.sound_speed = factor * c.reference_speed;
+  }
+  for (const WallRegion& w : c.walls)
+    if (w.velocity.norm() > c.reference_speed * (1 + 1e-9))
+      r.fail(fluid, "fluid.reference_speed",
+             "a wall moves at " + std::to_string(w.velocity.norm()) +
+                 " m/s, faster than the expected maximum speed; expected reference_speed >= the wall speed");
+
+  const YAML::Node numerics = r.section(root, "numerics", "numerics");
+  c.euler_every = r.integer(numerics, "euler_every", "numerics.euler_every", "numerics.euler_every");
+  const YAML::Node ds = r.section(numerics, "density_smoothing", "numerics.density_smoothing");
+  c.smoothing_coefficient = r.number(ds, "coefficient", "numerics.density_smoothing.coefficient",
+                                     "numerics.density_smoothing.coefficient");
+  c.smoothing_period = r.integer(ds, "period", "numerics.density_smoothing.period", "numerics.density_smoothing.period");
+  const YAML::Node sh = r.section(numerics, "shifting", "numerics.shifting");
+  c.shifting_coefficient = r.number(sh, "coefficient", "numerics.shifting.coefficient", "numerics.shifting.coefficient");
+  const YAML::Node wr = r.section(numerics, "wall_repulsion", "numerics.wall_repulsion");
+  c.wall_repulsion = r.boolean(wr, "enabled", "numerics.wall_repulsion.enabled", "numerics.wall_repulsion.enabled");
+  const double g = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");
+  const double strength = r.number(wr, "strength", "numerics.wall_repulsion.strength", "numerics.wall_repulsion.strength");
+  c.wall_repulsion_strength = std::isnan(strength) ? 120.0 * c.spacing * g : strength;  // paper, after Eq. 18
+  c.wall_repulsion_cutoff = c.spacing * r.number(wr, "cutoff_ratio", "numerics.wall_repulsion.cutoff_ratio",
+                                                 "numerics.wall_repulsion.cutoff_ratio");
+
+  const YAML::Node time = r.section(root, "time", "time");
+  c.end_time = r.number(time, "end", "time.end", "time.end");
+  const double fixed = r.number(time, "fixed_dt", "time.fixed_dt", "time.fixed_dt");
+  c.fixed_dt = std::isnan(fixed) ? 0.0 : fixed;
+  const double floor_dt = r.number(time, "dt_floor", "time.dt_floor", "time.dt_floor");
+  c.dt_floor = std::isnan(floor_dt) ? 0.0 : floor_dt;
+
+  const YAML::Node output = r.section(root, "output", "output");
+  c.output_every = r.number(output, "every", "output.every", "output.every");
+  c.progress_every = r.number(output, "progress_every", "output.progress_every", "output.progress_every");
+  return c;
+}
+
+CaseConfig load_case(const std::string& path, const std::vector<Override>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path + ": cannot open the case file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw CaseError(path + ": cannot read the case file");
+  return parse_case(s.str(), path, overrides);
+}
+
+}  // namespace coralsph

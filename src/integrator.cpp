@@ -1,0 +1,25 @@
+#include "coralsph/integrator.hpp"
+
+namespace coralsph {
+
+void integrate_step(ParticleSet& p, const InteractionRates& rates, double dt, bool euler_step) {
+  const std::size_t n = p.size();
+  const double half_dt2 = 0.5 * dt * dt;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho = p.density[i];
+    const double rho_base = euler_step ? rho : p.density_previous[i];
+    const double rho_dt = euler_step ? dt : 2.0 * dt;
+    p.density_previous[i] = rho;
+    p.density[i] = rho_base + rho_dt * rates.density_rate[i];
+    const Vec v = p.velocity[i];
+    const Vec v_base = euler_step ? v : p.velocity_previous[i];
+    p.velocity_previous[i] = v;
+    if (!is_fluid(p.kind[i])) continue;
+    const Vec& a = rates.acceleration[i];
+    p.position[i] += dt * v + half_dt2 * a;
+    p.velocity[i] = v_base + (euler_step ? dt : 2.0 * dt) * a;
+  }
+}
+
+}  // namespace coralsph

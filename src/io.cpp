@@ -1,0 +1,269 @@
+#include "coralsph/io.hpp"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace coralsph {
+
+namespace {
+
+struct H5Silence {
+  H5Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+
+void check(herr_t status, const std::string& what, const std::string& path) {
+  if (status < 0) throw IoError(path + ": HDF5 error while " + what);
+}
+
+class File {
+ public:
+  File(hid_t id, const std::string& path) : id_(id) {
+    if (id < 0) throw IoError(path + ": cannot open or create the HDF5 file");
+  }
+  ~File() { H5Fclose(id_); }
+  hid_t id() const { return id_; }
+
+ private:
+  hid_t id_;
+};
+
+template <class T>
+hid_t h5_type();
+template <>
+hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <>
+hid_t h5_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <>
+hid_t h5_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+
+template <class T>
+void write_dataset(hid_t file, const std::string& name, const std::vector<T>& data, hsize_t cols,
+                   const std::string& path) {
+  hsize_t dims[2] = {data.size() / cols, cols};
+  const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  const hid_t set = H5Dcreate2(file, name.c_str(), h5_type<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t st = set < 0 ? -1 : H5Dwrite(set, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  if (set >= 0) H5Dclose(set);
+  H5Sclose(space);
+  check(st, "writing dataset " + name, path);
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t file, const std::string& name, std::size_t expect_rows, hsize_t cols,
+                            const std::string& path) {
+  const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (set < 0) throw IoError(path + ": snapshot has no dataset '" + name + "'");
+  const hid_t space = H5Dget_space(set);
+  hsize_t dims[2] = {0, 1};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  const hsize_t got_cols = rank == 2 ? dims[1] : 1;
+  if (rank < 1 || got_cols != cols || (expect_rows && dims[0] != expect_rows)) {
+    H5Dclose(set);
+    throw IoError(path + ": dataset '" + name + "' has the wrong shape");
+  }
+  std::vector<T> data(dims[0] * cols);
+  const herr_t st = H5Dread(set, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  H5Dclose(set);
+  check(st, "reading dataset " + name, path);
+  return data;
+}
+
+template <class T>
+void write_attribute(hid_t file, const std::string& name, T value, const std::string& path) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(file, name.c_str(), h5_type<T>(), space, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t st = attr < 0 ? -1 : H5Awrite(attr, h5_type<T>(), &value);
+  if (attr >= 0) H5Aclose(attr);
+  H5Sclose(space);
+  check(st, "writing attribute " + name, path);
+}
+
+void write_string_attribute(hid_t file, const std::string& name, const std::string& value, const std::string& path) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t st = attr < 0 ? -1 : H5Awrite(attr, type, value.c_str());
+  if (attr >= 0) H5Aclose(attr);
+  H5Sclose(space);
+  H5Tclose(type);
+  check(st, "writing attribute " + name, path);
+}
+
+template <class T>
+T read_attribute(hid_t file, const std::string& name, const std::string& path) {
+  const hid_t attr = H5Aopen(file, name.c_str(), H5P_DEFAULT);
+  if (attr < 0) throw IoError(path + ": snapshot has no attribute '" + name + "'");
+  T value{};
+  const herr_t st = H5Aread(attr, h5_type<T>(), &value);
+  H5Aclose(attr);
+  check(st, "reading attribute " + name, path);
+  return value;
+}
+
+std::string read_string_attribute(hid_t file, const std::string& name, const std::string& path) {
+  const hid_t attr = H5Aopen(file, name.c_str(), H5P_DEFAULT);
+  if (attr < 0) throw IoError(path + ": snapshot has no attribute '" + name + "'");
+  const hid_t ftype = H5Aget_type(attr);
+  const std::size_t size = H5Tget_size(ftype);
+  H5Tclose(ftype);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, size);
+  std::string value(size, '\0');
+  const herr_t st = H5Aread(attr, type, value.data());
+  H5Tclose(type);
+  H5Aclose(attr);
+  check(st, "reading attribute " + name, path);
+  value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+  return value;
+}
+
+std::vector<double> flatten(const std::vector<Vec>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<double> out(v.size() * kDimension);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (int d = 0; d < kDimension; ++d) out[k * kDimension + d] = v[order[k]][d];
+  return out;
+}
+template <class T>
+std::vector<T> ordered(const std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  return out;
+}
+std::vector<Vec> unflatten(const std::vector<double>& v) {
+  std::vector<Vec> out(v.size() / kDimension);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    for (int d = 0; d < kDimension; ++d) out[k][d] = v[k * kDimension + d];
+  return out;
+}
+
+}  // namespace
+
+void write_snapshot(const std::string& path, const ParticleSet& p, const SnapshotInfo& info) {
+  static H5Silence silence;
+  const std::string tmp = path + ".tmp";
+  const std::vector<std::uint32_t> order = index_by_id(p);
+  for (std::uint32_t k : order)
+    if (k >= p.size()) throw IoError(path + ": particle ids are not 0..N-1");
+  std::vector<std::uint8_t> kind(p.size());
+  for (std::size_t k = 0; k < order.size(); ++k) kind[k] = static_cast<std::uint8_t>(p.kind[order[k]]);
+  try {
+    File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp);
+    const hid_t id = f.id();
+    write_dataset(id, "position", flatten(p.position, order), kDimension, tmp);
+    write_dataset(id, "velocity", flatten(p.velocity, order), kDimension, tmp);
+    write_dataset(id, "density", ordered(p.density, order), 1, tmp);
+    write_dataset(id, "pressure", ordered(p.pressure, order), 1, tmp);
+    write_dataset(id, "mass", ordered(p.mass, order), 1, tmp);
+    write_dataset(id, "kind", kind, 1, tmp);
+    write_dataset(id, "id", ordered(p.id, order), 1, tmp);
+    write_dataset(id, "energetic_reserves", ordered(p.energetic_reserves, order), 1, tmp);
+    write_dataset(id, "mean_speed", ordered(p.mean_speed, order), 1, tmp);
+    // Restart state: the Verlet scheme's previous step and the averaging window.
+    write_dataset(id, "velocity_previous", flatten(p.velocity_previous, order), kDimension, tmp);
+    write_dataset(id, "density_previous", ordered(p.density_previous, order), 1, tmp);
+    write_dataset(id, "speed_sum", ordered(p.speed_sum, order), 1, tmp);
+    write_attribute(id, "time", info.time, tmp);
+    write_attribute<std::uint64_t>(id, "step", info.step, tmp);
+    write_attribute<std::uint64_t>(id, "growth_step", info.growth_step, tmp);
+    write_attribute(id, "spacing", info.spacing, tmp);
+    write_attribute(id, "smoothing_length", info.smoothing_length, tmp);
+    write_attribute(id, "last_dt", info.last_dt, tmp);
+    write_string_attribute(id, "phase", info.phase, tmp);
+    write_string_attribute(id, "case_yaml", info.case_yaml, tmp);
+    write_string_attribute(id, "version", info.version, tmp);
+    if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(tmp + ": cannot flush (disk full?)");
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw IoError(path + ": cannot rename the finished snapshot into place");
+  }
+}
+
+ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
+  static H5Silence silence;
+  File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
+  const hid_t id = f.id();
+  ParticleSet p;
+  p.position = unflatten(read_dataset<double>(id, "position", 0, kDimension, path));
+  const std::size_t n = p.position.size();
+  p.velocity = unflatten(read_dataset<double>(id, "velocity", n, kDimension, path));
+  p.density = read_dataset<double>(id, "density", n, 1, path);
+  p.pressure = read_dataset<double>(id, "pressure", n, 1, path);
+  p.mass = read_dataset<double>(id, "mass", n, 1, path);
+  const auto kind = read_dataset<std::uint8_t>(id, "kind", n, 1, path);
+  p.kind.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kind[i] > 4) throw IoError(path + ": dataset 'kind' holds an unknown kind");
+    p.kind[i] = static_cast<Kind>(kind[i]);
+  }
+  p.id = read_dataset<std::uint64_t>(id, "id", n, 1, path);
+  p.energetic_reserves = read_dataset<double>(id, "energetic_reserves", n, 1, path);
+  p.mean_speed = read_dataset<double>(id, "mean_speed", n, 1, path);
+  p.velocity_previous = unflatten(read_dataset<double>(id, "velocity_previous", n, kDimension, path));
+  p.density_previous = read_dataset<double>(id, "density_previous", n, 1, path);
+  p.speed_sum = read_dataset<double>(id, "speed_sum", n, 1, path);
+  info.time = read_attribute<double>(id, "time", path);
+  info.step = read_attribute<std::uint64_t>(id, "step", path);
+  info.growth_step = read_attribute<std::uint64_t>(id, "growth_step", path);
+  info.spacing = read_attribute<double>(id, "spacing", path);
+  info.smoothing_length = read_attribute<double>(id, "smoothing_length", path);
+  info.last_dt = read_attribute<double>(id, "last_dt", path);
+  info.phase = read_string_attribute(id, "phase", path);
+  info.case_yaml = read_string_attribute(id, "case_yaml", path);
+  info.version = read_string_attribute(id, "version", path);
+  return p;
+}
+
+void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw IoError(tmp + ": cannot write the XDMF index");
+    out << std::setprecision(17);
+    out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+        << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const XdmfEntry& e : entries) {
+      const std::string n = std::to_string(e.particles);
+      auto item = [&](const std::string& name, const std::string& dims, const char* type, int prec) {
+        return "     <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
+               std::to_string(prec) + "\" Format=\"HDF\">" + e.file + ":/" + name + "</DataItem>\n";
+      };
+      out << "   <Grid Name=\"t\" GridType=\"Uniform\">\n    <Time Value=\"" << e.time << "\"/>\n"
+          << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+          << "    <Geometry GeometryType=\"XY\">\n" << item("position", n + " 2", "Float", 8) << "    </Geometry>\n";
+      const char* scalars[] = {"density", "pressure", "mass", "energetic_reserves", "mean_speed"};
+      out << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
+          << item("velocity", n + " 2", "Float", 8) << "    </Attribute>\n";
+      for (const char* s : scalars)
+        out << "    <Attribute Name=\"" << s << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+            << item(s, n, "Float", 8) << "    </Attribute>\n";
+      out << "    <Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+          << item("kind", n, "UChar", 1) << "    </Attribute>\n";
+      out << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+          << item("id", n, "UInt", 8) << "    </Attribute>\n";
+      out << "   </Grid>\n";
+    }
+    out << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    out.flush();
+    if (!out) throw IoError(tmp + ": failed writing the XDMF index (disk full?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw IoError(path + ": cannot rename the XDMF index into place");
+}
+
+std::string snapshot_name(std::size_t index) {
+  std::ostringstream s;
+  s << "snapshots/snapshot_" << std::setw(6) << std::setfill('0') << index << ".h5";
+  return s.str();
+}
+
+}  // namespace coralsph

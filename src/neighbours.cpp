@@ -1,0 +1,78 @@
+#include "coralsph/neighbours.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace coralsph {
+
+CellGrid make_cell_grid(const Domain& domain, double support_radius) {
+  CellGrid g;
+  g.origin = domain.min;
+  g.periodic = domain.periodic;
+  const Vec len = domain.length();
+  for (int d = 0; d < kDimension; ++d) {
+    int n = static_cast<int>(std::floor(len[d] / support_radius));
+    n = std::max(n, 1);
+    g.cells[d] = n;
+    g.cell_size[d] = len[d] / n;  // >= support radius
+    g.period[d] = domain.periodic[d] ? len[d] : 0.0;
+  }
+  g.cell_start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
+  return g;
+}
+
+void sort_by_cell(const std::vector<Vec>& position, CellGrid& g) {
+  const std::size_t n = position.size();
+  const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
+  g.cell_of.resize(n);
+  g.order.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec rel = (position[i] - g.origin).cwiseQuotient(g.cell_size);
+    int cx = static_cast<int>(rel[0]);
+    int cy = static_cast<int>(rel[1]);
+    cx = std::clamp(cx, 0, g.cells[0] - 1);
+    cy = std::clamp(cy, 0, g.cells[1] - 1);
+    g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(cx, cy));
+  }
+  std::fill(g.cell_start.begin(), g.cell_start.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) ++g.cell_start[g.cell_of[i] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) g.cell_start[c + 1] += g.cell_start[c];
+  // Stable scatter: cell_start[c] is used as a cursor, then restored.
+  std::vector<std::uint32_t>& cursor = g.cell_of;  // reuse: overwritten below after use
+  std::vector<std::uint32_t> next(g.cell_start.begin(), g.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) g.order[next[cursor[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+std::vector<std::vector<std::uint32_t>> brute_force_neighbours(const std::vector<Vec>& position,
+                                                               const Domain& domain, double support) {
+  const std::size_t n = position.size();
+  const Vec len = domain.length();
+  std::vector<std::vector<std::uint32_t>> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      Vec d = position[i] - position[j];
+      for (int a = 0; a < kDimension; ++a)
+        if (domain.periodic[a]) d[a] -= len[a] * std::round(d[a] / len[a]);
+      if (d.squaredNorm() < support * support) out[i].push_back(static_cast<std::uint32_t>(j));
+    }
+  }
+  return out;
+}
+
+void wrap_periodic(std::vector<Vec>& position, const Domain& domain) {
+  const Vec len = domain.length();
+  const std::size_t n = position.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < kDimension; ++a) {
+      if (!domain.periodic[a]) continue;
+      double& x = position[i][a];
+      if (x < domain.min[a]) x += len[a];
+      else if (x >= domain.max[a]) x -= len[a];
+    }
+  }
+}
+
+}  // namespace coralsph

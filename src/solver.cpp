@@ -1,0 +1,177 @@
+#include "coralsph/solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "coralsph/boundaries.hpp"
+#include "coralsph/integrator.hpp"
+
+namespace coralsph {
+
+SolverSettings make_solver_settings(const CaseConfig& c) {
+  SolverSettings s;
+  s.kernel = make_wendland_kernel(c.smoothing_length());
+  s.fluid.reference_density = c.density;
+  s.fluid.dynamic_viscosity = c.viscosity;
+  s.fluid.sound_speed = c.sound_speed;
+  s.fluid.body_force = c.body_force;
+  s.repulsion.enabled = c.wall_repulsion;
+  s.repulsion.strength = c.wall_repulsion_strength;
+  s.repulsion.cutoff = c.wall_repulsion_cutoff;
+  s.domain = make_domain(c);
+  s.euler_every = c.euler_every;
+  s.smoothing_coefficient = c.smoothing_coefficient;
+  s.smoothing_period = c.smoothing_period;
+  s.shifting_coefficient = c.shifting_coefficient;
+  s.fixed_dt = c.fixed_dt;
+  s.dt_floor = c.dt_floor;
+  return s;
+}
+
+SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
+  SolverState s;
+  s.settings = settings;
+  s.particles = std::move(particles);
+  s.grid = make_cell_grid(settings.domain, settings.kernel.support_radius());
+  if (s.settings.dt_floor <= 0.0) {
+    // Default floor: a millionth of the time step the case starts with.
+    const TimeStepLimits l = time_step_limits(settings.kernel.smoothing_length, settings.fluid.sound_speed,
+                                              max_speed(s.particles), settings.fluid.kinematic_viscosity(),
+                                              settings.fluid.body_force.norm());
+    s.settings.dt_floor = 1e-6 * (settings.fixed_dt > 0 ? settings.fixed_dt : l.min());
+  }
+  update_pressure(s.particles, s.settings.fluid);
+  return s;
+}
+
+SolverState make_solver(const CaseConfig& config) {
+  return make_solver(make_solver_settings(config), build_particles(config));
+}
+
+double next_time_step(const SolverState& s) {
+  if (s.settings.fixed_dt > 0.0) return s.settings.fixed_dt;
+  const TimeStepLimits l =
+      time_step_limits(s.settings.kernel.smoothing_length, s.settings.fluid.sound_speed, max_speed(s.particles),
+                       s.settings.fluid.kinematic_viscosity(), s.rates.max_acceleration);
+  return l.min();
+}
+
+StepFailure advance_step(SolverState& s, double max_dt) {
+  const SolverSettings& cfg = s.settings;
+  ParticleSet& p = s.particles;
+  double t0 = omp_get_wtime();
+
+  // Neighbour grid: wrap, counting sort by cell, reorder every field.
+  wrap_periodic(p.position, cfg.domain);
+  sort_by_cell(p.position, s.grid);
+  permute(p, s.grid.order, s.scratch);
+  double t1 = omp_get_wtime();
+  s.times.neighbour_grid += t1 - t0;
+
+  if (cfg.smoothing_coefficient > 0.0 && s.step % cfg.smoothing_period == 0) {
+    smooth_density(p, s.grid, cfg.kernel, cfg.smoothing_coefficient, s.smoothing_scratch);
+    double t2 = omp_get_wtime();
+    s.times.smoothing += t2 - t1;
+    t1 = t2;
+  }
+
+  // The first step has no previous state, and every euler_every-th step is an Euler step.
+  const bool euler = s.step == 0 || (s.step + 1) % cfg.euler_every == 0;
+  update_pressure(p, cfg.fluid);  // Eq. 6
+  viscous_velocity_field(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.ghost_no_slip,
+                         s.viscous_velocity);
+  compute_interactions(p, s.viscous_velocity, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, s.rates);
+  double t2 = omp_get_wtime();
+  s.times.interactions += t2 - t1;
+
+  double dt = next_time_step(s);
+  if (dt < cfg.dt_floor && dt < max_dt) {
+    std::ostringstream m;
+    m << "time step collapsed to " << dt << " s (floor " << cfg.dt_floor << " s) at t = " << s.time << " s";
+    return {true, m.str()};
+  }
+  dt = std::min(dt, max_dt);
+  integrate_step(p, s.rates, dt, euler);
+  double t3 = omp_get_wtime();
+  s.times.integration += t3 - t2;
+
+  if (cfg.shifting_coefficient > 0.0)
+    apply_shifting(p, s.rates.concentration_gradient, cfg.shifting_coefficient, cfg.kernel.smoothing_length, dt);
+  s.times.shifting += omp_get_wtime() - t3;
+
+  s.time += dt;
+  s.last_dt = dt;
+  ++s.step;
+  return check_particles(p, cfg.domain, s.time);
+}
+
+StepFailure advance_to(SolverState& s, double t) {
+  while (s.time < t * (1.0 - 1e-12)) {
+    const StepFailure f = advance_step(s, t - s.time);
+    if (f.failed) return f;
+  }
+  return {};
+}
+
+StepFailure check_particles(const ParticleSet& p, const Domain& domain, double time) {
+  const std::size_t n = p.size();
+  std::size_t first_bad = n;
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (std::size_t i = 0; i < n; ++i) {
+    bool ok = std::isfinite(p.position[i][0]) && std::isfinite(p.position[i][1]) &&
+              std::isfinite(p.velocity[i][0]) && std::isfinite(p.velocity[i][1]) && std::isfinite(p.density[i]) &&
+              p.density[i] > 0.0;
+    for (int a = 0; a < kDimension && ok; ++a)
+      if (!domain.periodic[a]) ok = p.position[i][a] >= domain.min[a] && p.position[i][a] <= domain.max[a];
+    if (!ok) first_bad = std::min(first_bad, i);
+  }
+  if (first_bad == n) return {};
+  const std::size_t i = first_bad;
+  std::ostringstream m;
+  m.precision(6);
+  m << "particle id " << p.id[i] << " ";
+  if (!std::isfinite(p.density[i]) || p.density[i] <= 0.0) m << "has density " << p.density[i] << " kg/m^3";
+  else if (!p.velocity[i].allFinite()) m << "has velocity (" << p.velocity[i][0] << ", " << p.velocity[i][1] << ") m/s";
+  else if (!p.position[i].allFinite()) m << "has position (" << p.position[i][0] << ", " << p.position[i][1] << ")";
+  else
+    m << "left the domain at (" << p.position[i][0] << ", " << p.position[i][1] << ") m, domain ("
+      << domain.min[0] << ", " << domain.min[1] << ")-(" << domain.max[0] << ", " << domain.max[1] << ")";
+  m << " at t = " << time << " s";
+  return {true, m.str()};
+}
+
+namespace {
+// Fixed-order blocked sum: the same result for any thread count.
+template <class F>
+double deterministic_sum(std::size_t n, F&& term) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(blocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double s = 0.0;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) s += term(i);
+    partial[b] = s;
+  }
+  double total = 0.0;
+  for (double s : partial) total += s;
+  return total;
+}
+}  // namespace
+
+double fluid_kinetic_energy(const ParticleSet& p) {
+  return deterministic_sum(p.size(), [&](std::size_t i) {
+    return is_fluid(p.kind[i]) ? 0.5 * p.mass[i] * p.velocity[i].squaredNorm() : 0.0;
+  });
+}
+
+double total_mass(const ParticleSet& p) {
+  return deterministic_sum(p.size(), [&](std::size_t i) { return p.mass[i]; });
+}
+
+}  // namespace coralsph
