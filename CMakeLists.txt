@@ -30,6 +30,7 @@ add_library(coralsph_core
   src/solver.cpp
   src/progress.cpp
   src/run.cpp
+  src/growth.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
@@ -61,10 +62,12 @@ if(CORALSPH_TESTS)
     tests/test_config.cpp
     tests/test_io.cpp
     tests/test_validation.cpp
+    tests/test_growth.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
     CORALSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   catch_discover_tests(coralsph_tests)
+  add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
 endif()

@@ -1,0 +1,22 @@
+#pragma once
+// Shared helpers for the tests: small particle sets and sorted grids.
+#include <string>
+
+#include "coralsph/neighbours.hpp"
+#include "coralsph/particles.hpp"
+
+namespace coralsph_test {
+
+inline std::string source_path(const std::string& relative) { return std::string(CORALSPH_SOURCE_DIR) + "/" + relative; }
+
+// Sorts the particles by cell and returns the grid that goes with them.
+inline coralsph::CellGrid sorted_grid(coralsph::ParticleSet& p, const coralsph::Domain& d, double support) {
+  coralsph::CellGrid g = coralsph::make_cell_grid(d, support);
+  coralsph::wrap_periodic(p.position, d);
+  coralsph::sort_by_cell(p.position, g);
+  coralsph::ParticleSet scratch;
+  coralsph::permute(p, g.order, scratch);
+  return g;
+}
+
+}  // namespace coralsph_test

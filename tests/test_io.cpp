@@ -1,0 +1,84 @@
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "coralsph/io.hpp"
+#include "coralsph/solver.hpp"
+#include "test_helpers.hpp"
+
+using namespace coralsph;
+namespace fs = std::filesystem;
+
+TEST_CASE("HDF5 snapshot round trip keeps every field bitwise", "[io]") {
+  SolverState s = make_solver(load_case(coralsph_test::source_path("cases/couette.yaml")));
+  for (int i = 0; i < 30; ++i) REQUIRE_FALSE(advance_step(s, 1.0).failed);  // particles are reordered by now
+  s.particles.energetic_reserves[3] = std::numeric_limits<double>::infinity();
+  const fs::path dir = fs::temp_directory_path() / "coralsph_test_io";
+  fs::create_directories(dir);
+  const std::string path = (dir / "snap.h5").string();
+  SnapshotInfo info;
+  info.time = s.time;
+  info.step = s.step;
+  info.growth_step = 7;
+  info.spacing = 5e-5;
+  info.smoothing_length = 6.5e-5;
+  info.last_dt = s.last_dt;
+  info.case_yaml = "name: couette\n";
+  info.version = "test";
+  write_snapshot(path, s.particles, info);
+  CHECK_FALSE(fs::exists(path + ".tmp"));
+  SnapshotInfo back;
+  const ParticleSet p = read_snapshot(path, back);
+  CHECK(back.time == info.time);
+  CHECK(back.step == info.step);
+  CHECK(back.growth_step == 7);
+  CHECK(back.case_yaml == info.case_yaml);
+  CHECK(back.phase == "flow");
+  const auto idx = index_by_id(s.particles);
+  REQUIRE(p.size() == s.particles.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::size_t i = idx[k];
+    REQUIRE(p.id[k] == k);  // written in id order
+    REQUIRE(p.position[k] == s.particles.position[i]);
+    REQUIRE(p.velocity[k] == s.particles.velocity[i]);
+    REQUIRE(p.density[k] == s.particles.density[i]);
+    REQUIRE(p.pressure[k] == s.particles.pressure[i]);
+    REQUIRE(p.kind[k] == s.particles.kind[i]);
+    REQUIRE(p.velocity_previous[k] == s.particles.velocity_previous[i]);
+    REQUIRE(p.density_previous[k] == s.particles.density_previous[i]);
+    REQUIRE(p.energetic_reserves[k] == s.particles.energetic_reserves[i]);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("A failed snapshot write leaves the previous file intact", "[io]") {
+  const fs::path dir = fs::temp_directory_path() / "coralsph_test_io2";
+  fs::create_directories(dir);
+  ParticleSet p;
+  p.push_back(Vec(0, 0), Vec(1, 2), 1000, 1, Kind::fluid);
+  SnapshotInfo info;
+  const std::string good = (dir / "a.h5").string();
+  write_snapshot(good, p, info);
+  // A target inside a missing directory cannot be written: IoError, nothing left behind.
+  CHECK_THROWS_AS(write_snapshot((dir / "missing" / "b.h5").string(), p, info), IoError);
+  SnapshotInfo back;
+  CHECK(read_snapshot(good, back).velocity[0] == Vec(1, 2));
+  // Reading something that is not a snapshot is a clean error.
+  std::ofstream((dir / "junk.h5").string()) << "not hdf5";
+  CHECK_THROWS_AS(read_snapshot((dir / "junk.h5").string(), back), IoError);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("XDMF index lists every snapshot", "[io]") {
+  const fs::path dir = fs::temp_directory_path() / "coralsph_test_xdmf";
+  fs::create_directories(dir);
+  const std::string path = (dir / "run.xdmf").string();
+  write_xdmf(path, {{snapshot_name(0), 0.0, 10}, {snapshot_name(1), 0.5, 10}});
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  CHECK(s.str().find("snapshots/snapshot_000001.h5:/position") != std::string::npos);
+  CHECK(s.str().find("<Time Value=\"0.5\"/>") != std::string::npos);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,65 @@
+// Regression against the analytical series solutions (paper Eq. 15 and 16,
+// Morris et al. 1997) from the early transient to the steady state.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "coralsph/config.hpp"
+#include "coralsph/solver.hpp"
+#include "test_helpers.hpp"
+
+using namespace coralsph;
+
+namespace {
+constexpr double kL = 1e-3, kNu = 1e-6, kF = 1e-4, kV0 = 1.25e-5;
+
+double poiseuille_exact(double y, double t) {  // Eq. 15
+  double u = kF / (2 * kNu) * y * (kL - y);
+  for (int n = 0; n < 200; ++n) {
+    const double k = 2 * n + 1;
+    u -= 4 * kF * kL * kL / (kNu * M_PI * M_PI * M_PI * k * k * k) * std::sin(M_PI * y * k / kL) *
+         std::exp(-k * k * M_PI * M_PI * kNu * t / (kL * kL));
+  }
+  return u;
+}
+double couette_exact(double y, double t) {  // Eq. 16
+  double u = kV0 * y / kL;
+  for (int n = 1; n < 2000; ++n)
+    u += 2 * kV0 / (n * M_PI) * (n % 2 ? -1.0 : 1.0) * std::sin(n * M_PI * y / kL) *
+         std::exp(-kNu * n * n * M_PI * M_PI * t / (kL * kL));
+  return u;
+}
+
+// Max over fluid particles of |u - u_exact(y, t)| / steady maximum speed.
+template <class Exact>
+double profile_error(const ParticleSet& p, double t, double steady_max, Exact exact) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i]))
+      worst = std::max(worst, std::abs(p.velocity[i][0] - exact(p.position[i][1], t)) / steady_max);
+  return worst;
+}
+
+template <class Exact>
+void check_against_series(const std::string& case_file, double steady_max, double limit, Exact exact) {
+  SolverState s = make_solver(load_case(coralsph_test::source_path(case_file)));
+  // Morris's times: early transient to steady state.
+  for (double t : {0.0225, 0.045, 0.1125, 0.225, 0.45, 1.0}) {
+    REQUIRE_FALSE(advance_to(s, t).failed);
+    const double e = profile_error(s.particles, s.time, steady_max, exact);
+    INFO(case_file << " t = " << t << " s: error " << 100 * e << " %");
+    CHECK(e < limit);
+    // The transverse velocity of a unidirectional flow stays negligible.
+    double vy = 0.0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) vy = std::max(vy, std::abs(s.particles.velocity[i][1]));
+    CHECK(vy < 1e-3 * steady_max);
+  }
+}
+}  // namespace
+
+TEST_CASE("Poiseuille flow at 20 particles across matches Eq. 15 within the paper's 2.7 %", "[validation]") {
+  check_against_series("cases/poiseuille.yaml", kF * kL * kL / (8 * kNu), 0.027, poiseuille_exact);
+}
+
+TEST_CASE("Couette flow at 20 particles across matches Eq. 16 within the paper's 2.2 %", "[validation]") {
+  check_against_series("cases/couette.yaml", kV0, 0.022, couette_exact);
+}
