@@ -1,0 +1,194 @@
+#pragma once
+// The Goldilocks growth and death model of cold-water coral (Lophelia pertusa):
+// paper Sections 2.2-2.3, Algorithm 1 lines 6-23, Eq. 11-13; DESIGN section 4.
+//
+// Plain structs and free functions on the particle set. Nothing here reads a
+// case file, prints or writes files; invalid arguments throw std::invalid_argument.
+//
+// One growth step (apply_growth_step) follows Algorithm 1 in its order:
+//   1. growth (lines 7-13): every fluid particle b whose window-averaged speed
+//      lies in the optimal band and that is within the cut-off of a particle
+//      that was live coral at the start of the step becomes live coral with
+//      reserves ER0 and zero velocity;
+//   2. reserves (lines 15-23, Eq. 11-13): every particle that was live coral at
+//      the start of the step updates its energetic reserves from the mean
+//      window-averaged speed of its fluid neighbours; ER <= 0 -> dead coral.
+// Decisions made from the start-of-step state, then applied, so that the result
+// depends neither on the particle order nor on the thread count:
+//   - "live coral" in both parts means live at the start of the step. Coral
+//     grown in part 1 is not reserve-updated in its own step (DESIGN 4).
+//   - Coral that dies in part 2 of a step did seed growth in part 1 of that
+//     step: growth precedes the death update in Algorithm 1 (lines 7-13 before
+//     15-23), so the particle was alive when the colony grew. From the next step
+//     on it is dead and never grows anything again.
+//   - The "local steady-state fluid velocity" of part 2 (Algorithm 1 line 17) is
+//     taken over the particles that were fluid at the start of the step, i.e.
+//     over the flow the coral experienced during the averaging window, including
+//     fluid particles that part 1 has just converted. Otherwise a growing tip
+//     whose optimal neighbours just turned to coral would be charged for the
+//     sub-optimal remainder of the flow it never saw.
+//   - A coral particle without a fluid neighbour (buried) is sub-optimal (DESIGN 4).
+//   - Death at ER <= 0 (Eq. 12, DESIGN 4; Algorithm 1 line 19 writes ER < 0, the
+//     equation and the design page are followed). ER0 = +infinity never dies
+//     (inf - 1 = inf, inf + theta = inf).
+//   - "Within the cut-off" is |r_ab| < neighbour_radius_ratio * dx, strict, as
+//     in the neighbour search; periodic axes are honoured through the grid.
+//   - The band is inclusive: min <= mean_speed <= max. A NaN speed is outside.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "coralsph/neighbours.hpp"
+#include "coralsph/particles.hpp"
+#include "coralsph/vec.hpp"
+
+namespace coralsph {
+
+struct GrowthRules {
+  // Goldilocks zone of the window-averaged flow speed, [min, max] in m/s
+  // (paper Section 3.4: 2-6 cm/s).
+  std::pair<double, double> optimal_speed_band{0.02, 0.06};
+  // Cut-off of the growth and reserve neighbourhoods in units of the initial
+  // particle spacing dx (paper Section 2.2 and Algorithm 1 line 8: 1.5 r).
+  double neighbour_radius_ratio = 1.5;
+  // Reserve gain per growth step in optimal conditions, Eq. 13, in [0, 1]
+  // units of energy.
+  double theta = 0.5;
+  // Initial energetic reserves ER0 of new coral, units of energy (one unit
+  // keeps a coral particle alive for one sub-optimal growth step); may be
+  // +infinity (paper Table 6, case A: no death).
+  double initial_reserves = std::numeric_limits<double>::infinity();
+};
+
+// Throws std::invalid_argument unless 0 <= min <= max (finite), ratio > 0
+// (finite), theta in [0, 1] and ER0 > 0 (infinity allowed).
+void check_growth_rules(const GrowthRules& rules);
+
+// True when speed (m/s) lies in the inclusive optimal band.
+bool in_optimal_band(double speed, const GrowthRules& rules);
+
+// ---------------------------------------------------------------------------
+// Time-averaged speed per fluid particle over the window between two growth
+// steps (Algorithm 1 line 9: "average velocity ... between the previous growth
+// step (n-1) and the current growth step (n)"), Lagrangian: each particle
+// averages its own speed.
+
+// Length of the current averaging window, s.
+struct SpeedWindow {
+  double duration = 0.0;
+};
+
+// speed_sum += |v| dt for every fluid particle (m); dt in s.
+void accumulate_speed(ParticleSet& particles, double dt);
+// The same, and window.duration += dt.
+void accumulate_speed(ParticleSet& particles, SpeedWindow& window, double dt);
+
+// mean_speed = speed_sum / window_duration (m/s) for every fluid particle;
+// other kinds keep their mean_speed (a coral particle keeps the speed it had
+// when it was fluid). speed_sum is reset to 0 for every particle. Throws if
+// window_duration <= 0.
+void finish_speed_average(ParticleSet& particles, double window_duration);
+// The same with window.duration, which is then reset to 0 for the next window.
+void finish_speed_average(ParticleSet& particles, SpeedWindow& window);
+
+// ---------------------------------------------------------------------------
+// One growth step.
+
+// Counts after the step; newly_* count what this step changed.
+struct GrowthStepResult {
+  std::size_t newly_grown = 0;  // fluid -> live coral in this step
+  std::size_t newly_dead = 0;   // live -> dead coral in this step
+  std::size_t live = 0;         // live coral after the step
+  std::size_t dead = 0;         // dead coral after the step
+  std::size_t coral = 0;        // live + dead after the step
+};
+
+// Algorithm 1 lines 7-23 with the decisions documented at the top of this file.
+// The particles must be in the order that sort_by_cell produced for grid, and
+// the grid's cells must be at least neighbour_radius_ratio * spacing wide (the
+// solver's grid of cell size 2h qualifies for h >= 0.75 dx). mean_speed must
+// hold the window averages (finish_speed_average). spacing is dx, m.
+// Particle count, order, ids and positions do not change.
+GrowthStepResult apply_growth_step(ParticleSet& particles, const CellGrid& grid, double spacing,
+                                   const GrowthRules& rules);
+
+// ---------------------------------------------------------------------------
+// Colony metrics after a growth step (DESIGN 4; paper Tables 6-8).
+
+struct ColonyMetrics {
+  std::size_t coral = 0;  // live + dead coral particles
+  std::size_t live = 0;
+  std::size_t dead = 0;
+  // live / coral; NaN when there is no coral (0/0).
+  double live_ratio = 0.0;
+  // Mean energetic reserves of live coral, units of energy; NaN when no coral
+  // is live; +infinity when a live particle has infinite reserves.
+  double mean_reserves_live = 0.0;
+  // The paper's "relative average energetic reserves" (Section 3.5, Table 7):
+  // mean_reserves_live / ER0. NaN when no coral is live. For ER0 = +infinity it
+  // is 1.0 when every live particle has infinite reserves (the only state the
+  // model can reach from ER0 = inf: reserves stay at ER0), otherwise the plain
+  // quotient (0 for finite reserves, NaN for a mix of finite and infinite).
+  double relative_reserves = 0.0;
+  // Extent of the coral particles (live and dead), m: max - min of the
+  // particle centres plus one spacing, in y (height, from the lowest coral
+  // particle, the seed on the seabed) and in x (width). 0 when there is no
+  // coral. Taken in unwrapped coordinates: a colony straddling a periodic
+  // x boundary reports the distance between its extreme centres.
+  double colony_height = 0.0;
+  double colony_width = 0.0;
+};
+
+ColonyMetrics colony_metrics(const ParticleSet& particles, double initial_reserves, double spacing);
+
+// ---------------------------------------------------------------------------
+// Seeding (paper Section 2.3: "colony grown from a single seed point on the
+// seabed", DESIGN 4).
+
+// Index of the wall particle (Kind::wall) nearest to point (Euclidean, ties to
+// the smaller id, so independent of the particle order); throws if there is none.
+std::size_t nearest_wall_particle(const ParticleSet& particles, const Vec& point);
+
+// Turns the wall particle nearest to seed_point into live coral with reserves
+// initial_reserves and zero velocity; returns its index. Throws if there is no
+// wall particle.
+std::size_t place_seed(ParticleSet& particles, const Vec& seed_point, double initial_reserves);
+
+// True when the wall particle nearest to seed_point lies within the growth
+// cut-off (neighbour_radius_ratio * spacing) of seed_point and has at least one
+// fluid particle within the cut-off, i.e. the seed would sit on the exposed
+// seabed surface and could grow. O(N); for validating a case before the run.
+// Ignores periodicity.
+bool seed_on_seabed(const ParticleSet& particles, const Vec& seed_point, double spacing,
+                    double neighbour_radius_ratio);
+
+// ---------------------------------------------------------------------------
+// Steady-state detector (paper Section 2.3: growth is instigated once the flow
+// is in steady state; DESIGN 4). Fed one value per check, e.g. the mean fluid
+// speed (m/s); steady when the relative change between consecutive checks,
+// |value - last| / |last|, stays below tolerance for required_checks
+// consecutive checks (so required_checks + 1 values at the least). The minimum
+// and maximum number of steps per growth step are the caller's job.
+struct SteadyStateDetector {
+  double tolerance = 1e-3;  // relative change, dimensionless
+  int required_checks = 3;  // consecutive small changes needed
+  // State.
+  bool has_last = false;
+  double last_value = 0.0;
+  int consecutive = 0;  // consecutive small changes so far
+};
+
+// Relative change between two consecutive values: |value - last| / |last|;
+// 0 when both are 0, +infinity when only last is 0, NaN if either is NaN.
+double relative_change(double last, double value);
+
+// Feeds one check; returns true while the flow is steady. A change at or above
+// the tolerance (or a NaN) restarts the count.
+bool update(SteadyStateDetector& detector, double mean_fluid_speed);
+
+// Forgets the history (after a growth step the boundary changed); keeps the
+// tolerance and required_checks.
+void reset(SteadyStateDetector& detector);
+
+}  // namespace coralsph

@@ -1,0 +1,290 @@
+#include "coralsph/growth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace coralsph {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Cut-off radius squared, m^2.
+double cutoff_squared(double spacing, const GrowthRules& rules) {
+  const double radius = rules.neighbour_radius_ratio * spacing;
+  return radius * radius;
+}
+
+void check_grid(const ParticleSet& particles, const CellGrid& grid, double spacing, const GrowthRules& rules) {
+  if (!(spacing > 0.0) || !std::isfinite(spacing))
+    throw std::invalid_argument("growth: the particle spacing must be positive and finite, got " +
+                                std::to_string(spacing));
+  if (grid.cell_start.empty() || grid.cell_start.back() != particles.size())
+    throw std::invalid_argument("growth: the cell grid does not match the particle set (sort_by_cell + permute first)");
+  const double radius = rules.neighbour_radius_ratio * spacing;
+  for (int d = 0; d < kDimension; ++d) {
+    if (grid.cell_size[d] < radius)
+      throw std::invalid_argument("growth: the cut-off " + std::to_string(radius) +
+                                  " m exceeds the neighbour grid's cell size " + std::to_string(grid.cell_size[d]) +
+                                  " m");
+  }
+}
+
+// Growth decision for fluid particle b (Algorithm 1 lines 7-10, gathered from
+// b's side): b's averaged speed is in the band and some particle that was live
+// coral at the start of the step lies within the cut-off.
+bool grows(const ParticleSet& particles, const std::vector<Kind>& start_kind, const CellGrid& grid,
+           std::size_t b, double radius2, const GrowthRules& rules) {
+  if (start_kind[b] != Kind::fluid || !in_optimal_band(particles.mean_speed[b], rules)) return false;
+  bool next_to_live_coral = false;
+  for_each_neighbour(grid, particles.position, b, radius2, [&](std::uint32_t a, const Vec&, double) {
+    if (start_kind[a] == Kind::live_coral) next_to_live_coral = true;
+  });
+  return next_to_live_coral;
+}
+
+// Local steady-state fluid speed around coral particle a (Algorithm 1 line 17),
+// m/s: the mean of mean_speed over the particles that were fluid at the start
+// of the step within the cut-off; NaN when there are none (buried). Summed in
+// id order so that the value, and so the band test, does not depend on the
+// particle order. neighbours is scratch storage.
+double local_fluid_speed(const ParticleSet& particles, const std::vector<Kind>& start_kind, const CellGrid& grid,
+                         std::size_t a, double radius2,
+                         std::vector<std::pair<std::uint64_t, double>>& neighbours) {
+  neighbours.clear();
+  for_each_neighbour(grid, particles.position, a, radius2, [&](std::uint32_t b, const Vec&, double) {
+    if (start_kind[b] == Kind::fluid) neighbours.emplace_back(particles.id[b], particles.mean_speed[b]);
+  });
+  if (neighbours.empty()) return kNaN;
+  std::sort(neighbours.begin(), neighbours.end());
+  double sum = 0.0;
+  for (const auto& n : neighbours) sum += n.second;
+  return sum / static_cast<double>(neighbours.size());
+}
+
+// Eq. 11 (sub-optimal, ER - 1) and Eq. 13 (optimal, ER + theta).
+double updated_reserves(double reserves, bool optimal, const GrowthRules& rules) {
+  return optimal ? reserves + rules.theta : reserves - 1.0;
+}
+
+// Eq. 12: coral death at ER <= 0.
+bool dies(double reserves) { return reserves <= 0.0; }
+
+double squared_distance(const Vec& a, const Vec& b) { return (a - b).squaredNorm(); }
+
+}  // namespace
+
+void check_growth_rules(const GrowthRules& r) {
+  const double lo = r.optimal_speed_band.first;
+  const double hi = r.optimal_speed_band.second;
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo >= 0.0) || !(lo <= hi))
+    throw std::invalid_argument("growth: optimal_speed_band must be [min, max] m/s with 0 <= min <= max, got [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (!(r.neighbour_radius_ratio > 0.0) || !std::isfinite(r.neighbour_radius_ratio))
+    throw std::invalid_argument("growth: neighbour_radius_ratio must be positive and finite, got " +
+                                std::to_string(r.neighbour_radius_ratio));
+  if (!(r.theta >= 0.0 && r.theta <= 1.0))
+    throw std::invalid_argument("growth: theta must lie in [0, 1], got " + std::to_string(r.theta));
+  if (!(r.initial_reserves > 0.0))
+    throw std::invalid_argument("growth: initial_reserves must be positive (or infinity), got " +
+                                std::to_string(r.initial_reserves));
+}
+
+bool in_optimal_band(double speed, const GrowthRules& rules) {
+  return speed >= rules.optimal_speed_band.first && speed <= rules.optimal_speed_band.second;
+}
+
+// ---------------------------------------------------------------------------
+
+void accumulate_speed(ParticleSet& p, double dt) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (is_fluid(p.kind[i])) p.speed_sum[i] += p.velocity[i].norm() * dt;
+  }
+}
+
+void accumulate_speed(ParticleSet& p, SpeedWindow& window, double dt) {
+  accumulate_speed(p, dt);
+  window.duration += dt;
+}
+
+void finish_speed_average(ParticleSet& p, double window_duration) {
+  if (!(window_duration > 0.0))
+    throw std::invalid_argument("growth: the speed-averaging window must be longer than 0 s, got " +
+                                std::to_string(window_duration));
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (is_fluid(p.kind[i])) p.mean_speed[i] = p.speed_sum[i] / window_duration;
+    p.speed_sum[i] = 0.0;
+  }
+}
+
+void finish_speed_average(ParticleSet& p, SpeedWindow& window) {
+  finish_speed_average(p, window.duration);
+  window.duration = 0.0;
+}
+
+// ---------------------------------------------------------------------------
+
+GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double spacing, const GrowthRules& rules) {
+  check_growth_rules(rules);
+  check_grid(p, grid, spacing, rules);
+  const std::size_t n = p.size();
+  const double radius2 = cutoff_squared(spacing, rules);
+  const std::vector<Kind> start_kind = p.kind;
+
+  // Decisions from the start-of-step state only.
+  std::vector<std::uint8_t> becomes_coral(n, 0);
+  std::vector<double> new_reserves(p.energetic_reserves);
+#pragma omp parallel
+  {
+    std::vector<std::pair<std::uint64_t, double>> neighbours;
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (start_kind[i] == Kind::fluid) {
+        becomes_coral[i] = grows(p, start_kind, grid, i, radius2, rules) ? 1 : 0;
+      } else if (start_kind[i] == Kind::live_coral) {
+        // NaN (buried) is outside the band: sub-optimal.
+        const double speed = local_fluid_speed(p, start_kind, grid, i, radius2, neighbours);
+        new_reserves[i] = updated_reserves(p.energetic_reserves[i], in_optimal_band(speed, rules), rules);
+      }
+    }
+  }
+
+  // Apply: growth (Algorithm 1 lines 7-13), then reserves and death (15-23).
+  GrowthStepResult result;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (becomes_coral[i]) {
+      p.kind[i] = Kind::live_coral;
+      p.energetic_reserves[i] = rules.initial_reserves;
+      p.velocity[i] = Vec::Zero();
+      p.velocity_previous[i] = Vec::Zero();
+      p.speed_sum[i] = 0.0;
+      ++result.newly_grown;
+    } else if (start_kind[i] == Kind::live_coral) {
+      p.energetic_reserves[i] = new_reserves[i];
+      if (dies(new_reserves[i])) {
+        p.kind[i] = Kind::dead_coral;
+        ++result.newly_dead;
+      }
+    }
+    if (p.kind[i] == Kind::live_coral) ++result.live;
+    if (p.kind[i] == Kind::dead_coral) ++result.dead;
+  }
+  result.coral = result.live + result.dead;
+  return result;
+}
+
+// ---------------------------------------------------------------------------
+
+ColonyMetrics colony_metrics(const ParticleSet& p, double initial_reserves, double spacing) {
+  ColonyMetrics m;
+  double reserves_sum = 0.0;
+  bool all_live_infinite = true;
+  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity());
+  Vec hi = Vec::Constant(-std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_coral(p.kind[i])) continue;
+    ++m.coral;
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+    if (p.kind[i] == Kind::live_coral) {
+      ++m.live;
+      reserves_sum += p.energetic_reserves[i];
+      if (!std::isinf(p.energetic_reserves[i]) || p.energetic_reserves[i] < 0.0) all_live_infinite = false;
+    } else {
+      ++m.dead;
+    }
+  }
+  m.live_ratio = m.coral > 0 ? static_cast<double>(m.live) / static_cast<double>(m.coral) : kNaN;
+  if (m.live > 0) {
+    m.mean_reserves_live = reserves_sum / static_cast<double>(m.live);
+    const bool infinite_er0 = std::isinf(initial_reserves) && initial_reserves > 0.0;
+    m.relative_reserves =
+        (infinite_er0 && all_live_infinite) ? 1.0 : m.mean_reserves_live / initial_reserves;
+  } else {
+    m.mean_reserves_live = kNaN;
+    m.relative_reserves = kNaN;
+  }
+  if (m.coral > 0) {
+    m.colony_width = hi[0] - lo[0] + spacing;
+    m.colony_height = hi[1] - lo[1] + spacing;
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+
+std::size_t nearest_wall_particle(const ParticleSet& p, const Vec& point) {
+  std::size_t best = p.size();
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::wall) continue;
+    const double d2 = squared_distance(p.position[i], point);
+    if (best == p.size() || d2 < best_d2 || (d2 == best_d2 && p.id[i] < p.id[best])) {
+      best = i;
+      best_d2 = d2;
+    }
+  }
+  if (best == p.size()) throw std::invalid_argument("growth: no wall particle to place the coral seed on");
+  return best;
+}
+
+std::size_t place_seed(ParticleSet& p, const Vec& seed_point, double initial_reserves) {
+  const std::size_t s = nearest_wall_particle(p, seed_point);
+  p.kind[s] = Kind::live_coral;
+  p.energetic_reserves[s] = initial_reserves;
+  p.velocity[s] = Vec::Zero();
+  p.velocity_previous[s] = Vec::Zero();
+  p.speed_sum[s] = 0.0;
+  return s;
+}
+
+bool seed_on_seabed(const ParticleSet& p, const Vec& seed_point, double spacing, double neighbour_radius_ratio) {
+  bool any_wall = false;
+  for (std::size_t i = 0; i < p.size() && !any_wall; ++i) any_wall = p.kind[i] == Kind::wall;
+  if (!any_wall) return false;
+  const double radius = neighbour_radius_ratio * spacing;
+  const double radius2 = radius * radius;
+  const std::size_t s = nearest_wall_particle(p, seed_point);
+  if (!(squared_distance(p.position[s], seed_point) < radius2)) return false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (is_fluid(p.kind[i]) && squared_distance(p.position[i], p.position[s]) < radius2) return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------
+
+double relative_change(double last, double value) {
+  if (std::isnan(last) || std::isnan(value)) return kNaN;
+  const double change = std::abs(value - last);
+  if (last == 0.0) return change == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return change / std::abs(last);
+}
+
+bool update(SteadyStateDetector& d, double mean_fluid_speed) {
+  if (d.has_last) {
+    const double change = relative_change(d.last_value, mean_fluid_speed);
+    d.consecutive = change < d.tolerance ? d.consecutive + 1 : 0;
+  } else {
+    d.consecutive = 0;
+  }
+  d.has_last = true;
+  d.last_value = mean_fluid_speed;
+  return d.consecutive >= d.required_checks;
+}
+
+void reset(SteadyStateDetector& d) {
+  d.has_last = false;
+  d.last_value = 0.0;
+  d.consecutive = 0;
+}
+
+}  // namespace coralsph
