@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
-option(CORALSPH_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(CORALSPH_NATIVE "Tune for the build machine (-march=native); OFF for a portable binary" ON)
 option(CORALSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORALSPH_TESTS "Build the test suite" ON)
 
@@ -35,7 +35,8 @@ add_library(coralsph_core
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coralsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} yaml-cpp)
-target_compile_options(coralsph_core PUBLIC -Wall -Wextra)
+# No errno from sqrt: lets the pair loops vectorise (we never read errno).
+target_compile_options(coralsph_core PUBLIC -Wall -Wextra -fno-math-errno)
 if(CORALSPH_NATIVE)
   target_compile_options(coralsph_core PUBLIC -march=native)
 endif()

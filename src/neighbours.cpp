@@ -26,22 +26,19 @@ void sort_by_cell(const std::vector<Vec>& position, CellGrid& g) {
   const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
   g.cell_of.resize(n);
   g.order.resize(n);
+  g.cursor.resize(ncell);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec rel = (position[i] - g.origin).cwiseQuotient(g.cell_size);
-    int cx = static_cast<int>(rel[0]);
-    int cy = static_cast<int>(rel[1]);
-    cx = std::clamp(cx, 0, g.cells[0] - 1);
-    cy = std::clamp(cy, 0, g.cells[1] - 1);
+    int cx, cy;
+    cell_of_point(g, position[i][0], position[i][1], cx, cy);
     g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(cx, cy));
   }
+  // Counting sort, stable: the order within a cell is the previous order.
   std::fill(g.cell_start.begin(), g.cell_start.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) ++g.cell_start[g.cell_of[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) g.cell_start[c + 1] += g.cell_start[c];
-  // Stable scatter: cell_start[c] is used as a cursor, then restored.
-  std::vector<std::uint32_t>& cursor = g.cell_of;  // reuse: overwritten below after use
-  std::vector<std::uint32_t> next(g.cell_start.begin(), g.cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) g.order[next[cursor[i]]++] = static_cast<std::uint32_t>(i);
+  std::copy(g.cell_start.begin(), g.cell_start.end() - 1, g.cursor.begin());
+  for (std::size_t i = 0; i < n; ++i) g.order[g.cursor[g.cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 std::vector<std::vector<std::uint32_t>> brute_force_neighbours(const std::vector<Vec>& position,

@@ -22,79 +22,138 @@ void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b);
 }
 
-void compute_interactions(const ParticleSet& p, const std::vector<Vec>& viscous_velocity, const CellGrid& grid,
-                          const WendlandKernel& kernel, const FluidProperties& fluid, const WallRepulsion& repulsion,
-                          InteractionRates& rates) {
+namespace {
+// F(r) of grad_i W_ij = r_ij F for the Wendland C2 kernel, for r < 2h. (A
+// branch-free, vectorised variant over all candidates measured twice as slow.)
+inline double kernel_gradient_factor(double r2, double half_inv_h, double grad_factor) {
+  const double t = 1.0 - std::sqrt(r2) * half_inv_h;
+  return grad_factor * t * t * t;
+}
+}  // namespace
+
+void PairFields::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &vx, &vy, &wx, &wy, &mass, &volume, &p_over_rho2}) v->resize(n);
+  boundary.resize(n);
+}
+
+void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velocity, PairFields& f) {
   const std::size_t n = p.size();
+  f.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    f.x[i] = p.position[i][0];
+    f.y[i] = p.position[i][1];
+    f.vx[i] = p.velocity[i][0];
+    f.vy[i] = p.velocity[i][1];
+    f.wx[i] = viscous_velocity[i][0];
+    f.wy[i] = viscous_velocity[i][1];
+    const double inv_rho = 1.0 / p.density[i];
+    f.mass[i] = p.mass[i];
+    f.volume[i] = p.mass[i] * inv_rho;
+    f.p_over_rho2[i] = p.pressure[i] * inv_rho * inv_rho;
+    f.boundary[i] = is_fluid(p.kind[i]) ? 0 : 1;
+  }
+}
+
+void compute_interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
+                          const FluidProperties& fluid, const WallRepulsion& repulsion, InteractionRates& rates) {
+  const std::size_t n = f.x.size();
   rates.resize(n);
   const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double inv_h = 1.0 / kernel.smoothing_length;
+  const double half_inv_h = 0.5 / kernel.smoothing_length;
   const double grad_factor = kernel.grad_factor;
-  const double mu = fluid.dynamic_viscosity;
+  const double two_mu = 2.0 * fluid.dynamic_viscosity;
   const double eta2 = 0.01 * kernel.smoothing_length * kernel.smoothing_length;  // Morris's eta^2 = 0.01 h^2
-  const double r0 = repulsion.cutoff;
-  const double r02 = r0 * r0;
-  const double lj_strength = repulsion.enabled ? repulsion.strength : 0.0;
-  const Vec body_force = fluid.body_force;
+  const double r02 = repulsion.cutoff * repulsion.cutoff;
+  const bool repel = repulsion.enabled && repulsion.strength > 0.0;
+  const double lj_strength = repulsion.strength;
   const bool renormalise = fluid.renormalise_viscous_operator;
+  const double fx = fluid.body_force[0], fy = fluid.body_force[1];
+  const double* x = f.x.data();
+  const double* y = f.y.data();
+  const double* vx = f.vx.data();
+  const double* vy = f.vy.data();
+  const double* wx = f.wx.data();
+  const double* wy = f.wy.data();
+  const double* mass = f.mass.data();
+  const double* volume = f.volume.data();
+  const double* p_rho2 = f.p_over_rho2.data();
+  const std::uint8_t* boundary = f.boundary.data();
   double max_acc2 = 0.0;
 
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : max_acc2)
+#pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec vi = p.velocity[i];
-    const double rhoi = p.density[i];
+    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
+    int cx, cy;
+    cell_of_point(grid, xi, yi, cx, cy);
     double drho = 0.0;
-    if (!is_fluid(p.kind[i])) {
+    if (boundary[i]) {
       // Dynamic boundary particles: continuity only (Crespo et al. 2007).
-      for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
-        const double r = std::sqrt(r2);
-        const double t = 1.0 - 0.5 * r * inv_h;
-        const double fw = grad_factor * t * t * t;
-        drho += p.mass[j] * fw * (vi - p.velocity[j]).dot(rij);  // Eq. 3
+      for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+        const double bx = xi - sx, by = yi - sy;
+        for (std::uint32_t j = b; j < e; ++j) {
+          const double dx = bx - x[j], dy = by - y[j];
+          const double r2 = dx * dx + dy * dy;
+          if (r2 >= support2) continue;  // the self pair adds nothing: every term carries r_ij
+          const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
+          drho += mass[j] * fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
+        }
       });
       rates.density_rate[i] = drho;
       rates.acceleration[i].setZero();
       rates.concentration_gradient[i].setZero();
       continue;
     }
-    const double pi_term = p.pressure[i] / (rhoi * rhoi);
-    const Vec wi = viscous_velocity[i];
-    Vec acc = Vec::Zero();
-    Vec viscous = Vec::Zero();
-    Vec grad_c = Vec::Zero();
+    const double pri = p_rho2[i], wxi = wx[i], wyi = wy[i];
+    double ax = 0.0, ay = 0.0;      // pressure and wall repulsion
+    double vsx = 0.0, vsy = 0.0;    // Morris viscous sum (times 2 mu / rho_i below)
+    double gcx = 0.0, gcy = 0.0;    // grad C, Eq. 10
     double laplacian_moment = 0.0;  // sum V_j fw r^4/(r^2+eta^2); -D for an exact operator
-    for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
-      const double r = std::sqrt(r2);
-      const double t = 1.0 - 0.5 * r * inv_h;
-      const double fw = grad_factor * t * t * t;  // grad W = r_ij fw
-      const double mj = p.mass[j];
-      const double rhoj = p.density[j];
-      const Vec vij = vi - p.velocity[j];
-      drho += mj * fw * vij.dot(rij);  // Eq. 3
-      // Eq. 4: symmetric pressure term and Morris viscosity, r_ij . grad W = r^2 fw.
-      const double pressure_term = -mj * (pi_term + p.pressure[j] / (rhoj * rhoj)) * fw;
-      const double morris = fw * r2 / (r2 + eta2);
-      acc += pressure_term * rij;
-      viscous += (mj * 2.0 * mu * morris / (rhoi * rhoj)) * (wi - viscous_velocity[j]);
-      const double vj_fw = mj / rhoj * fw;
-      grad_c += vj_fw * rij;  // Eq. 10
-      laplacian_moment += vj_fw * r2 * r2 / (r2 + eta2);
-      if (r2 < r02 && !is_fluid(p.kind[j])) {
+    for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+      const double bx = xi - sx, by = yi - sy;
+      for (std::uint32_t j = b; j < e; ++j) {
+        const double dx = bx - x[j], dy = by - y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= support2) continue;  // the self pair adds nothing: every term carries r_ij
+        const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
+        const double m_fw = mass[j] * fw;
+        drho += m_fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
+        const double pressure_term = -(pri + p_rho2[j]) * m_fw;    // Eq. 4, symmetric pressure
+        ax += pressure_term * dx;
+        ay += pressure_term * dy;
+        const double v_fw = volume[j] * fw;
+        gcx += v_fw * dx;  // Eq. 10
+        gcy += v_fw * dy;
+        const double morris = v_fw * r2 / (r2 + eta2);  // (m_j/rho_j) r_ij.grad W / (r^2 + eta^2)
+        vsx += morris * (wxi - wx[j]);
+        vsy += morris * (wyi - wy[j]);
+        laplacian_moment += morris * r2;
+      }
+      if (!repel) return;
+      for (std::uint32_t j = b; j < e; ++j) {
+        if (!boundary[j]) continue;
+        const double dx = bx - x[j], dy = by - y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= r02) continue;
         // Eq. 18 with p1 = 12, p2 = 6 and dx = r0: D[(r0/r)^12 - (r0/r)^6] r_ij / r^2.
         const double s2 = r02 / r2;
         const double s6 = s2 * s2 * s2;
-        acc += (lj_strength * (s6 * s6 - s6) / r2) * rij;
+        const double lj = lj_strength * (s6 * s6 - s6) / r2;
+        ax += lj * dx;
+        ay += lj * dy;
       }
     });
     // Renormalised Morris operator: scaled so that it is exact for quadratic
     // velocity fields on the local particle arrangement (on the initial lattice
     // at h = 1.3 dx the plain sum is 3.7 % low; docs/numerics.md).
-    if (renormalise && laplacian_moment < 0.0) viscous *= -static_cast<double>(kDimension) / laplacian_moment;
-    acc += viscous + body_force;
+    double viscous_scale = two_mu * volume[i] / mass[i];  // 2 mu / rho_i
+    if (renormalise && laplacian_moment < 0.0) viscous_scale *= -static_cast<double>(kDimension) / laplacian_moment;
+    ax += viscous_scale * vsx + fx;
+    ay += viscous_scale * vsy + fy;
     rates.density_rate[i] = drho;
-    rates.acceleration[i] = acc;
-    rates.concentration_gradient[i] = grad_c;
-    max_acc2 = std::max(max_acc2, acc.squaredNorm());
+    rates.acceleration[i] = Vec(ax, ay);
+    rates.concentration_gradient[i] = Vec(gcx, gcy);
+    max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
   }
   rates.max_acceleration = std::sqrt(max_acc2);
 }

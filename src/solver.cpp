@@ -84,7 +84,8 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   update_pressure(p, cfg.fluid);  // Eq. 6
   viscous_velocity_field(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.ghost_no_slip,
                          s.viscous_velocity);
-  compute_interactions(p, s.viscous_velocity, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, s.rates);
+  pack_pair_fields(p, s.viscous_velocity, s.pair_fields);
+  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, s.rates);
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;
 

@@ -13,6 +13,16 @@
 
 using namespace coralsph;
 
+namespace {
+// Rates for a sorted particle set, with the viscous term acting on v^n.
+void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel& k, const FluidProperties& f,
+                   InteractionRates& rates) {
+  PairFields fields;
+  pack_pair_fields(p, p.velocity, fields);
+  compute_interactions(fields, g, k, f, WallRepulsion{}, rates);
+}
+}  // namespace
+
 TEST_CASE("Tait equation of state, Eq. 6-7", "[physics]") {
   FluidProperties f;
   f.reference_density = 1000.0;
@@ -67,7 +77,7 @@ TEST_CASE("Pressure forces and continuity conserve momentum and mass", "[physics
   CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
   update_pressure(p, f);
   InteractionRates rates;
-  compute_interactions(p, p.velocity, g, k, f, WallRepulsion{}, rates);
+  compute_rates(p, g, k, f, rates);
   Vec momentum_rate = Vec::Zero();
   double mass_rate = 0.0, scale = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -99,7 +109,7 @@ TEST_CASE("Continuity (Eq. 3) gives -rho div v for a uniform expansion", "[physi
   FluidProperties f;
   CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
   InteractionRates rates;
-  compute_interactions(p, p.velocity, g, k, f, WallRepulsion{}, rates);
+  compute_rates(p, g, k, f, rates);
   int checked = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec r = p.position[i];
@@ -132,7 +142,7 @@ TEST_CASE("The renormalised Morris operator is exact for a quadratic velocity fi
   CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
   update_pressure(p, f);
   InteractionRates rates;
-  compute_interactions(p, p.velocity, g, k, f, WallRepulsion{}, rates);
+  compute_rates(p, g, k, f, rates);
   const double nu = 1e-6;
   int checked = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -144,7 +154,7 @@ TEST_CASE("The renormalised Morris operator is exact for a quadratic velocity fi
   CHECK(checked > 500);
   // Without the renormalisation the plain lattice sum is a few per cent low.
   f.renormalise_viscous_operator = false;
-  compute_interactions(p, p.velocity, g, k, f, WallRepulsion{}, rates);
+  compute_rates(p, g, k, f, rates);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::abs(p.position[i][1] - 0.5 * n * dx) < 0.5 * dx) CHECK(rates.acceleration[i][0] / nu < 0.98);
 }

@@ -26,6 +26,7 @@ struct CellGrid {
   std::vector<std::uint32_t> cell_start;  // particles of cell c: [cell_start[c], cell_start[c+1])
   std::vector<std::uint32_t> cell_of;     // scratch: cell index per particle (before reordering)
   std::vector<std::uint32_t> order;       // scratch: the reordering permutation
+  std::vector<std::uint32_t> cursor;      // scratch: per-cell write position
 
   int cell_index(int cx, int cy) const { return cy * cells[0] + cx; }
 };
@@ -38,6 +39,48 @@ CellGrid make_cell_grid(const Domain& domain, double support_radius);
 // grid.order (new index -> old index) and grid.cell_start for the reordered set.
 void sort_by_cell(const std::vector<Vec>& position, CellGrid& grid);
 
+// The cell of a point, clamped into the grid.
+inline void cell_of_point(const CellGrid& grid, double x, double y, int& cx, int& cy) {
+  cx = static_cast<int>((x - grid.origin[0]) / grid.cell_size[0]);
+  cy = static_cast<int>((y - grid.origin[1]) / grid.cell_size[1]);
+  cx = cx < 0 ? 0 : (cx >= grid.cells[0] ? grid.cells[0] - 1 : cx);
+  cy = cy < 0 ? 0 : (cy >= grid.cells[1] ? grid.cells[1] - 1 : cy);
+}
+
+// Calls f(begin, end, shift_x, shift_y) for the contiguous index ranges that
+// hold the 3x3 block of cells around cell (cx, cy). The three cells of a row
+// are adjacent in memory after sort_by_cell, so an interior row is one range.
+// The image of a particle j in a range sits at r_j + shift.
+template <class F>
+inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f) {
+  const int nx = grid.cells[0], ny_cells = grid.cells[1];
+  for (int oy = -1; oy <= 1; ++oy) {
+    int ny = cy + oy;
+    double shift_y = 0.0;
+    if (ny < 0 || ny >= ny_cells) {
+      if (!grid.periodic[1]) continue;
+      shift_y = ny < 0 ? -grid.period[1] : grid.period[1];
+      ny = ny < 0 ? ny + ny_cells : ny - ny_cells;
+    }
+    if (cx >= 1 && cx + 1 < nx) {
+      f(grid.cell_start[grid.cell_index(cx - 1, ny)], grid.cell_start[grid.cell_index(cx + 1, ny) + 1], 0.0,
+        shift_y);
+      continue;
+    }
+    for (int ox = -1; ox <= 1; ++ox) {
+      int x = cx + ox;
+      double shift_x = 0.0;
+      if (x < 0 || x >= nx) {
+        if (!grid.periodic[0]) continue;
+        shift_x = x < 0 ? -grid.period[0] : grid.period[0];
+        x = x < 0 ? x + nx : x - nx;
+      }
+      const int c = grid.cell_index(x, ny);
+      f(grid.cell_start[c], grid.cell_start[c + 1], shift_x, shift_y);
+    }
+  }
+}
+
 // Calls f(j, r_ij, r2) for every particle j != i with |r_ij| < support, where
 // r_ij = r_i - r_j taken across periodic boundaries. Positions must be in the
 // order that sort_by_cell produced.
@@ -45,40 +88,17 @@ template <class F>
 inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& position, std::size_t i,
                                double support2, F&& f) {
   const Vec ri = position[i];
-  const Vec rel = (ri - grid.origin).cwiseQuotient(grid.cell_size);
-  int cx = static_cast<int>(rel[0]);
-  int cy = static_cast<int>(rel[1]);
-  cx = cx < 0 ? 0 : (cx >= grid.cells[0] ? grid.cells[0] - 1 : cx);
-  cy = cy < 0 ? 0 : (cy >= grid.cells[1] ? grid.cells[1] - 1 : cy);
-  for (int oy = -1; oy <= 1; ++oy) {
-    int ny = cy + oy;
-    double shift_y = 0.0;
-    if (ny < 0 || ny >= grid.cells[1]) {
-      if (!grid.periodic[1]) continue;
-      shift_y = ny < 0 ? -grid.period[1] : grid.period[1];
-      ny = ny < 0 ? ny + grid.cells[1] : ny - grid.cells[1];
+  int cx, cy;
+  cell_of_point(grid, ri[0], ri[1], cx, cy);
+  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t begin, std::uint32_t end, double sx, double sy) {
+    const double bx = ri[0] - sx, by = ri[1] - sy;
+    for (std::uint32_t j = begin; j < end; ++j) {
+      const double dx = bx - position[j][0];
+      const double dy = by - position[j][1];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 < support2 && j != i) f(j, Vec(dx, dy), r2);
     }
-    for (int ox = -1; ox <= 1; ++ox) {
-      int nx = cx + ox;
-      double shift_x = 0.0;
-      if (nx < 0 || nx >= grid.cells[0]) {
-        if (!grid.periodic[0]) continue;
-        shift_x = nx < 0 ? -grid.period[0] : grid.period[0];
-        nx = nx < 0 ? nx + grid.cells[0] : nx - grid.cells[0];
-      }
-      const int c = grid.cell_index(nx, ny);
-      const std::uint32_t end = grid.cell_start[c + 1];
-      // The image of j sits at r_j + shift, so r_ij = r_i - shift - r_j.
-      const double bx = ri[0] - shift_x;
-      const double by = ri[1] - shift_y;
-      for (std::uint32_t j = grid.cell_start[c]; j < end; ++j) {
-        const double dx = bx - position[j][0];
-        const double dy = by - position[j][1];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 < support2 && j != i) f(j, Vec(dx, dy), r2);
-      }
-    }
-  }
+  });
 }
 
 // Reference O(N^2) search for tests: all j != i within the support, across periodic axes.

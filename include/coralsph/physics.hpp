@@ -49,15 +49,30 @@ inline double tait_pressure(double density, double reference_density, double pre
 
 void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 
+// The hot per-particle fields of the pair loop, packed contiguously in cell
+// order (structure of arrays) with the per-particle quotients precomputed, so
+// that the pair loop does one division per pair.
+struct PairFields {
+  std::vector<double> x, y;          // position, m
+  std::vector<double> vx, vy;        // velocity, m/s (continuity)
+  std::vector<double> wx, wy;        // velocity seen by the viscous term, m/s
+  std::vector<double> mass;          // kg
+  std::vector<double> volume;        // m / rho, m^2
+  std::vector<double> p_over_rho2;   // p / rho^2
+  std::vector<std::uint8_t> boundary;  // 1 for walls and coral
+  void resize(std::size_t n);
+};
+
+void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity, PairFields& out);
+
 // One fused gather pass: continuity for all particles, momentum and the shifting
 // gradient for fluid particles. Results do not depend on the thread count.
-// viscous_velocity is the velocity field the Morris term acts on: the base level
-// of the coming update (v^{n-1} for a Verlet step, v^n for an Euler step), so
-// that the viscous part is a stable forward step rather than a leapfrog step,
-// which is unstable for diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
-void compute_interactions(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity,
-                          const CellGrid& grid, const WendlandKernel& kernel, const FluidProperties& fluid,
-                          const WallRepulsion& repulsion, InteractionRates& rates);
+// The viscous term acts on fields.wx/wy: the base level of the coming update
+// (v^{n-1} for a Verlet step, v^n for an Euler step), so that the viscous part
+// is a stable forward step rather than a leapfrog step, which is unstable for
+// diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
+void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
+                          const FluidProperties& fluid, const WallRepulsion& repulsion, InteractionRates& rates);
 
 // The velocity field that the Morris viscous term sees: fluid particles carry
 // level[i] (v^n or v^{n-1}); a boundary particle carries the no-slip ghost

@@ -45,6 +45,7 @@ struct SolverState {
   InteractionRates rates;
   std::vector<double> smoothing_scratch;
   std::vector<Vec> viscous_velocity;
+  PairFields pair_fields;
   PhaseTimes times;
 };
 
