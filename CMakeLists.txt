@@ -31,6 +31,7 @@ add_library(coralsph_core
   src/progress.cpp
   src/run.cpp
   src/growth.cpp
+  src/growth_loop.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")

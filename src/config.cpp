@@ -81,6 +81,33 @@ const std::vector<KeySpec>& case_schema() {
       {"time.fixed_dt", K::number, "s", "", 0, kInf, true, "Fixed time step instead of the three limits", nullptr},
       {"time.dt_floor", K::number, "s", "", 0, kInf, true,
        "A time step below this stops the run (default 1e-6 of the first step)", nullptr},
+      {"growth", K::list, "", "{}", 0, 0, false, "The Goldilocks growth and death model (Section 2.2-2.3)", nullptr},
+      {"growth.enabled", K::boolean, "", "false", 0, 0, false, "Grow a colony; the run ends after growth.steps", nullptr},
+      {"growth.steps", K::integer, "", "0", 0, 1e7, false, "Growth steps to run", nullptr},
+      {"growth.theta", K::number, "", "0.5", 0, 1, false, "Reserve gain in the optimal band, Eq. 13", nullptr},
+      {"growth.initial_reserves", K::number, "", ".inf", 0, kInf, true,
+       "ER0 of new coral (.inf: no death, case A)", nullptr, true},
+      {"growth.optimal_speed_band", K::vec2, "m/s", "[0.02, 0.06]", 0, kInf, false,
+       "Goldilocks band [min, max] of the window-averaged speed", nullptr},
+      {"growth.neighbour_radius_ratio", K::number, "", "1.5", 0, 1.99, true,
+       "Growth and reserve cut-off / dx (Algorithm 1: 1.5)", nullptr},
+      {"growth.seed_points", K::vec2_list, "m", "[]", -kInf, kInf, false,
+       "Seed points on the seabed face, e.g. [[2.0, 0.0]]", nullptr},
+      {"growth.seed_height", K::number, "m", "0", 0, kInf, false,
+       "Fluid up to this height above a seed point starts as live coral", nullptr},
+      {"growth.steady_state", K::list, "", "{}", 0, 0, false, "When the flow counts as steady", nullptr},
+      {"growth.steady_state.check_every", K::integer, "steps", "50", 1, 1e9, false,
+       "Steps between checks of the mean fluid speed", nullptr},
+      {"growth.steady_state.tolerance", K::number, "", "1e-3", 0, 1, true,
+       "Relative change of the mean fluid speed between checks", nullptr},
+      {"growth.steady_state.required_checks", K::integer, "", "3", 1, 1e6, false,
+       "Consecutive checks below the tolerance", nullptr},
+      {"growth.steady_state.min_steps", K::integer, "steps", "200", 0, 1e9, false,
+       "Least steps of a flow phase before averaging", nullptr},
+      {"growth.steady_state.max_steps", K::integer, "steps", "20000", 1, 1e9, false,
+       "Most steps of a flow phase; then averaging starts anyway (reported as forced)", nullptr},
+      {"growth.averaging_steps", K::integer, "steps", "200", 1, 1e9, false,
+       "Steps of the per-particle speed average before a growth step", nullptr},
       {"output", K::list, "", nullptr, 0, 0, false, "Output", nullptr},
       {"output.every", K::number, "s", nullptr, 0, kInf, true, "Snapshot interval in simulated time", nullptr},
       {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
@@ -101,6 +128,7 @@ std::string schema_markdown() {
       case KeyType::bool2: return "[bool, bool]";
       case KeyType::list: return "section";
       case KeyType::choice: return "choice";
+      case KeyType::vec2_list: return "list of [x, y]";
     }
     return "";
   };
@@ -249,6 +277,7 @@ class CaseReader {
       fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
     }
     if (std::isnan(v)) fail(n, shown, "expected a number " + range_text(k) + ", got NaN");
+    if (std::isinf(v) && !k.allow_infinity) fail(n, shown, "expected a finite number " + range_text(k) + ", got " + show(n));
     const bool low = k.min_open ? !(v > k.min) : !(v >= k.min);
     if (low || v > k.max) fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
     return v;
@@ -317,6 +346,21 @@ class CaseReader {
       if (std::isinf(v[d])) fail(n, shown, "expected finite numbers, got " + show(n));
     }
     return v;
+  }
+
+  std::vector<Vec> vec2_list(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
+                             const std::string& shown) const {
+    const KeySpec& k = spec(spec_path);
+    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    if (!n.IsSequence()) fail(n, shown, "expected a list of pairs [[x, y], ...] in " + std::string(k.unit) + ", got " + show(n));
+    std::vector<Vec> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node e = n[i];
+      const std::string s = shown + "." + std::to_string(i);
+      if (!e.IsSequence() || e.size() != 2) fail(e, s, "expected a pair [x, y], got " + show(e));
+      out.push_back(Vec(to_number(e[0], s, k), to_number(e[1], s, k)));
+    }
+    return out;
   }
 
   std::array<bool, 2> bool2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
@@ -558,9 +602,9 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   c.shifting_coefficient = r.number(sh, "coefficient", "numerics.shifting.coefficient", "numerics.shifting.coefficient");
   const YAML::Node wr = r.section(numerics, "wall_repulsion", "numerics.wall_repulsion");
   c.wall_repulsion = r.boolean(wr, "enabled", "numerics.wall_repulsion.enabled", "numerics.wall_repulsion.enabled");
-  const double g = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");
+  const double gravity = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");
   const double strength = r.number(wr, "strength", "numerics.wall_repulsion.strength", "numerics.wall_repulsion.strength");
-  c.wall_repulsion_strength = std::isnan(strength) ? 120.0 * c.spacing * g : strength;  // paper, after Eq. 18
+  c.wall_repulsion_strength = std::isnan(strength) ? 120.0 * c.spacing * gravity : strength;  // paper, after Eq. 18
   c.wall_repulsion_cutoff = c.spacing * r.number(wr, "cutoff_ratio", "numerics.wall_repulsion.cutoff_ratio",
                                                  "numerics.wall_repulsion.cutoff_ratio");
 
@@ -570,6 +614,45 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   c.fixed_dt = std::isnan(fixed) ? 0.0 : fixed;
   const double floor_dt = r.number(time, "dt_floor", "time.dt_floor", "time.dt_floor");
   c.dt_floor = std::isnan(floor_dt) ? 0.0 : floor_dt;
+
+  const YAML::Node growth = r.section(root, "growth", "growth");
+  GrowthConfig& g = c.growth;
+  g.enabled = r.boolean(growth, "enabled", "growth.enabled", "growth.enabled");
+  g.steps = r.integer(growth, "steps", "growth.steps", "growth.steps");
+  g.theta = r.number(growth, "theta", "growth.theta", "growth.theta");
+  g.initial_reserves = r.number(growth, "initial_reserves", "growth.initial_reserves", "growth.initial_reserves");
+  const Vec band = r.vec2(growth, "optimal_speed_band", "growth.optimal_speed_band", "growth.optimal_speed_band");
+  g.band_min = band[0];
+  g.band_max = band[1];
+  if (!(band[1] > band[0]))
+    r.fail(CaseReader::child(growth, "optimal_speed_band"), "growth.optimal_speed_band",
+           "expected [min, max] with max > min in m/s, got " + pair(band));
+  g.neighbour_radius_ratio = r.number(growth, "neighbour_radius_ratio", "growth.neighbour_radius_ratio",
+                                      "growth.neighbour_radius_ratio");
+  if (g.neighbour_radius_ratio * c.spacing > 2.0 * h)
+    r.fail(CaseReader::child(growth, "neighbour_radius_ratio"), "growth.neighbour_radius_ratio",
+           "the growth cut-off must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
+  g.seed_points = r.vec2_list(growth, "seed_points", "growth.seed_points", "growth.seed_points");
+  g.seed_height = r.number(growth, "seed_height", "growth.seed_height", "growth.seed_height");
+  for (std::size_t i = 0; i < g.seed_points.size(); ++i)
+    if (!inside(g.seed_points[i], c.domain_min, c.domain_max))
+      r.fail(CaseReader::child(growth, "seed_points"), "growth.seed_points." + std::to_string(i),
+             "the seed point " + pair(g.seed_points[i]) + " is outside the domain " + pair(c.domain_min) + "-" +
+                 pair(c.domain_max));
+  if (g.enabled && g.seed_points.empty())
+    r.fail(growth, "growth.seed_points", "growth is enabled: expected at least one seed point on the seabed");
+  if (g.enabled && g.steps < 1) r.fail(growth, "growth.steps", "growth is enabled: expected at least 1 growth step");
+  const YAML::Node steady = r.section(growth, "steady_state", "growth.steady_state");
+  g.check_every = r.integer(steady, "check_every", "growth.steady_state.check_every", "growth.steady_state.check_every");
+  g.tolerance = r.number(steady, "tolerance", "growth.steady_state.tolerance", "growth.steady_state.tolerance");
+  g.required_checks = r.integer(steady, "required_checks", "growth.steady_state.required_checks",
+                                "growth.steady_state.required_checks");
+  g.min_steps = r.integer(steady, "min_steps", "growth.steady_state.min_steps", "growth.steady_state.min_steps");
+  g.max_steps = r.integer(steady, "max_steps", "growth.steady_state.max_steps", "growth.steady_state.max_steps");
+  if (g.max_steps < g.min_steps)
+    r.fail(CaseReader::child(steady, "max_steps"), "growth.steady_state.max_steps",
+           "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
+  g.averaging_steps = r.integer(growth, "averaging_steps", "growth.averaging_steps", "growth.averaging_steps");
 
   const YAML::Node output = r.section(root, "output", "output");
   c.output_every = r.number(output, "every", "output.every", "output.every");

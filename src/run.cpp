@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "coralsph/boundaries.hpp"
+#include "coralsph/growth_loop.hpp"
 #include "coralsph/io.hpp"
 #include "coralsph/progress.hpp"
 #include "coralsph/solver.hpp"
@@ -75,7 +76,9 @@ int check_case(const RunOptions& o) {
   try {
     set_threads(o.threads);
     const CaseConfig c = load_case(o.case_path, o.overrides);
-    const SolverState s = make_solver(c);
+    ParticleSet particles = build_particles(c);
+    if (c.growth.enabled) place_colony_seeds(particles, c);
+    const SolverState s = make_solver(make_solver_settings(c), std::move(particles));
     const Counts n = count_kinds(s.particles);
     const SolverSettings& st = s.settings;
     const TimeStepLimits l = time_step_limits(st.kernel.smoothing_length, st.fluid.sound_speed,
@@ -92,6 +95,10 @@ int check_case(const RunOptions& o) {
     std::printf("  time step dt   %.6g s%s (acoustic %.3g, viscous %.3g, force %.3g)\n", dt,
                 c.fixed_dt > 0 ? " fixed" : "", l.acoustic, l.viscous, l.force);
     std::printf("  end time       %.6g s, about %.0f steps\n", c.end_time, std::ceil(c.end_time / dt));
+    if (c.growth.enabled)
+      std::printf("  growth         %d steps, theta %.3g, ER0 %.6g, band [%.4g, %.4g] m/s, %zu seed point(s)\n",
+                  c.growth.steps, c.growth.theta, c.growth.initial_reserves, c.growth.band_min, c.growth.band_max,
+                  c.growth.seed_points.size());
     return exit_ok;
   } catch (const CaseError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -119,7 +126,27 @@ int run_case(const RunOptions& o) {
     return exit_output_error;
   }
 
-  SolverState s = make_solver(config);
+  ParticleSet initial = build_particles(config);
+  try {
+    if (config.growth.enabled) place_colony_seeds(initial, config);
+  } catch (const CaseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return exit_bad_input;
+  }
+  SolverState s = make_solver(make_solver_settings(config), std::move(initial));
+  const GrowthConfig& growth = config.growth;
+  GrowthLoopState loop = make_growth_loop(growth);
+  std::ofstream growth_csv;
+  if (growth.enabled) {
+    growth_csv.open((fs::path(dir) / "growth.csv").string());
+    growth_csv << "growth_step,time,coral,live,dead,live_ratio,mean_reserves_live,relative_reserves,colony_height,"
+                  "colony_width,flow_steps,forced\n";
+    growth_csv.flush();
+    if (!growth_csv) {
+      std::fprintf(stderr, "error: %s/growth.csv: cannot write\n", dir.c_str());
+      return exit_output_error;
+    }
+  }
   const Counts n = count_kinds(s.particles);
   log.line("coralsph " CORALSPH_VERSION " run of " + o.case_path + " into " + dir);
   log.line("threads: " + std::to_string(omp_get_max_threads()));
@@ -137,6 +164,7 @@ int run_case(const RunOptions& o) {
     SnapshotInfo info;
     info.time = s.time;
     info.step = s.step;
+    info.growth_step = loop.growth_step;
     info.spacing = config.spacing;
     info.smoothing_length = config.smoothing_length();
     info.last_dt = s.last_dt;
@@ -153,10 +181,27 @@ int run_case(const RunOptions& o) {
   ProgressLine progress = make_progress_line(o.quiet, config.progress_every, wall0, s.step, s.time);
   int code = exit_ok;
   std::string ending = "finished at t = ";
+  auto progress_extra = [&]() {
+    if (!growth.enabled) return std::string();
+    char buf[160];
+    const ColonyMetrics m = colony_metrics(s.particles, growth.initial_reserves, config.spacing);
+    std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s %llu steps",
+                  static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0,
+                  loop.averaging ? "averaging" : "settling", static_cast<unsigned long long>(loop.phase_steps));
+    return std::string(buf);
+  };
   try {
     write_output();
     double next_output = config.output_every;
-    while (s.time < config.end_time * (1 - 1e-12)) {
+    while (!(growth.enabled && loop.growth_step >= static_cast<std::uint64_t>(growth.steps))) {
+      if (s.time >= config.end_time * (1 - 1e-12)) {
+        if (growth.enabled) {
+          ending = "reached time.end before the last growth step, at t = ";
+          log.line("time.end reached after " + std::to_string(loop.growth_step) + " of " +
+                   std::to_string(growth.steps) + " growth steps");
+        }
+        break;
+      }
       const double target = std::min(next_output, config.end_time);
       const StepFailure f = advance_step(s, target - s.time);
       if (f.failed) {
@@ -167,11 +212,30 @@ int run_case(const RunOptions& o) {
         code = exit_simulation_failed;
         break;
       }
+      if (growth.enabled) {
+        const GrowthEvent ev = after_flow_step(s, loop, growth, config.spacing);
+        if (ev.growth_step_done) {
+          const ColonyMetrics& m = ev.metrics;
+          growth_csv << loop.growth_step << "," << s.time << "," << m.coral << "," << m.live << "," << m.dead << ","
+                     << m.live_ratio << "," << m.mean_reserves_live << "," << m.relative_reserves << ","
+                     << m.colony_height << "," << m.colony_width << "," << ev.flow_steps << ","
+                     << (ev.forced ? 1 : 0) << "\n";
+          growth_csv.flush();
+          if (!growth_csv) throw IoError(dir + "/growth.csv: write failed (disk full?)");
+          std::ostringstream line;
+          line << "growth step " << loop.growth_step << " at t = " << s.time << " s after " << ev.flow_steps
+               << " flow steps" << (ev.forced ? " (FORCED: no steady state within max_steps)" : " (steady)")
+               << ": +" << ev.result.newly_grown << " grown, +" << ev.result.newly_dead << " died, live "
+               << m.live << ", dead " << m.dead;
+          log.line(line.str());
+          write_output();
+        }
+      }
       if (s.time >= target * (1 - 1e-12)) {
-        write_output();
+        if (!(growth.enabled && series.size() && series.back().time == s.time)) write_output();
         if (target == next_output) next_output += config.output_every;
       }
-      report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, "", false);
+      report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), false);
     }
   } catch (const IoError& e) {
     finish_progress(progress);
@@ -179,7 +243,7 @@ int run_case(const RunOptions& o) {
     log.line("FAILED writing output: " + std::string(e.what()));
     return exit_output_error;
   }
-  report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, "", true);
+  report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), true);
   finish_progress(progress);
   const double wall = omp_get_wtime() - wall0;
   std::ostringstream end;

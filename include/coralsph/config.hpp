@@ -17,7 +17,7 @@ struct CaseError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class KeyType { number, integer, boolean, string, vec2, bool2, list, choice };
+enum class KeyType { number, integer, boolean, string, vec2, bool2, list, choice, vec2_list };
 
 struct KeySpec {
   const char* path;         // dotted; list items as "geometry.fluid[].min"
@@ -29,6 +29,7 @@ struct KeySpec {
   bool min_open;
   const char* description;
   const char* choices;      // for KeyType::choice, "a|b|c"
+  bool allow_infinity = false;  // YAML .inf accepted (ER0 of case A)
 };
 
 const std::vector<KeySpec>& case_schema();
@@ -49,6 +50,25 @@ struct WallRegion {
   int layers = 3;
   Vec velocity = Vec::Zero();                // prescribed, m/s; non-zero makes a moving wall
   bool extend_ends = false;                  // extend by layers*dx past both ends (closed corners)
+};
+
+// The growth model's settings (DESIGN 4, paper Sections 2.2-2.3).
+struct GrowthConfig {
+  bool enabled = false;
+  int steps = 0;                          // growth steps to run
+  double theta = 0.5;                     // Eq. 13
+  double initial_reserves = 0.0;          // ER0, may be +inf
+  double band_min = 0.02, band_max = 0.06;  // optimal speed band, m/s
+  double neighbour_radius_ratio = 1.5;    // cut-off / dx
+  std::vector<Vec> seed_points;           // m, on the seabed face
+  double seed_height = 0.0;               // m of live coral above each seed point
+  // Steady state: relative change of the mean fluid speed between checks.
+  int check_every = 50;                   // steps
+  double tolerance = 1e-3;
+  int required_checks = 3;
+  int min_steps = 200;                    // per flow phase, before averaging
+  int max_steps = 20000;                  // per flow phase: then averaging is forced
+  int averaging_steps = 200;              // steps of the per-particle speed average
 };
 
 struct CaseConfig {
@@ -84,6 +104,8 @@ struct CaseConfig {
   double end_time = 0.0;   // s
   double fixed_dt = 0.0;   // s, 0 = from the limits
   double dt_floor = 0.0;   // s, a time step below this stops the run
+
+  GrowthConfig growth;
 
   double output_every = 0.0;     // s of simulated time
   double progress_every = 2.0;   // s of wall time
