@@ -1,1 +1,592 @@
-int main(){}
+// coralsph_bench: the throughput benchmark (issue 3).
+//
+// A periodic shear-flow box: fluid between a bottom wall at rest and a top wall
+// moving at 1 m/s (three layers of dynamic boundary particles each), periodic
+// in x, started from the steady linear Couette profile. Every part of the
+// solver is on: continuity, Tait pressure, Morris viscosity with ghost no-slip
+// walls, density smoothing (default period), shifting, Verlet with an Euler
+// step every 50. The case is a YAML string given to parse_case, so it is
+// exactly what `coralsph run` would run.
+//
+// For each size and each thread count: build the state, take the warm-up
+// steps, then time --reps blocks of N steps and report the median block.
+//
+//   coralsph_bench [--sizes 10000,40000,160000,640000] [--threads 1,2]
+//                  [--steps N] [--warmup N] [--reps R] [--csv FILE] [--json FILE]
+//   coralsph_bench --smoke     (ctest: ~2000 particles, a few steps, exit 0 if sane)
+#include <omp.h>
+#include <sys/resource.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "coralsph/config.hpp"
+#include "coralsph/neighbours.hpp"
+#include "coralsph/solver.hpp"
+
+using namespace coralsph;
+
+namespace {
+
+constexpr double kLidSpeed = 1.0;       // m/s, top wall
+constexpr double kHeight = 1.0;         // m, fluid layer between the wall faces
+constexpr double kAspect = 1.0;         // box width / height
+constexpr int kWallLayers = 3;
+constexpr double kTargetSeconds = 1.5;  // aim of one timed block when --steps is not given
+
+struct Options {
+  std::vector<long> sizes{10000, 40000, 160000, 640000};
+  std::vector<int> threads;  // empty: the OpenMP default
+  long steps = 0;            // 0: chosen so that a block lasts ~kTargetSeconds
+  long warmup = 20;
+  int reps = 3;
+  std::string csv, json;
+  bool smoke = false;
+  bool sizes_given = false, steps_given = false, warmup_given = false, reps_given = false;
+};
+
+struct Result {
+  long requested = 0;
+  std::size_t particles = 0;
+  int rows = 0;  // fluid rows across the gap (dx = H / rows)
+  int threads = 0;
+  long steps = 0;
+  int reps = 0;
+  double median_seconds = 0;          // one block of `steps` steps
+  double particle_steps_per_s = 0;    // median
+  double pairs_per_s = 0;             // median
+  double neighbours_per_particle = 0;
+  double peak_bytes_per_particle = 0;     // VmHWM increase over the build + run
+  double resident_bytes_per_particle = 0; // VmRSS increase, state fully allocated
+  double dt = 0;                          // last time step, s
+  PhaseTimes phases;                      // summed over the timed blocks
+  double timed_seconds = 0;               // sum of the timed blocks
+  double load_average = -1;               // 1-minute load average after the run
+};
+
+[[noreturn]] void usage_error(const std::string& message) {
+  std::fprintf(stderr, "coralsph_bench: %s\n(try --help)\n", message.c_str());
+  std::exit(2);
+}
+
+void print_usage() {
+  std::printf(
+      "usage: coralsph_bench [options]\n"
+      "  --sizes LIST    total particle counts (fluid + wall), default 10000,40000,160000,640000\n"
+      "  --threads LIST  thread counts, each size runs at each, default: OpenMP default (%d)\n"
+      "  --steps N       timed steps per repetition (default: ~%.1f s per repetition,\n"
+      "                  a multiple of the density smoothing period)\n"
+      "  --warmup N      untimed steps before the first repetition (default 20)\n"
+      "  --reps R        repetitions, the median is reported (default 3)\n"
+      "  --csv FILE      write the results as CSV\n"
+      "  --json FILE     write the results as JSON\n"
+      "  --smoke         tiny run for ctest (~2000 particles, 10 steps, 1 rep, 1 thread);\n"
+      "                  exit 0 when it ran and the throughput is positive and finite\n"
+      "  --help          this text\n"
+      "exit status: 0 ok, 1 a step failed or a result is not sane, 2 bad options\n",
+      omp_get_max_threads(), kTargetSeconds);
+}
+
+long parse_integer(const std::string& text, const std::string& option, long min, long max) {
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end == text.c_str() || *end != '\0' || errno == ERANGE)
+    usage_error(option + ": '" + text + "' is not an integer");
+  if (v < min || v > max)
+    usage_error(option + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return v;
+}
+
+std::vector<long> parse_list(const std::string& text, const std::string& option, long min, long max) {
+  std::vector<long> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    out.push_back(parse_integer(item, option, min, max));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+Options parse_options(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i], value;
+    bool has_value = false;
+    const std::size_t eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      has_value = true;
+    }
+    auto next = [&]() -> std::string {
+      if (has_value) return value;
+      if (i + 1 >= argc) usage_error(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      print_usage();
+      std::exit(0);
+    } else if (arg == "--smoke") {
+      o.smoke = true;
+    } else if (arg == "--sizes") {
+      o.sizes = parse_list(next(), arg, 500, 100000000);
+      o.sizes_given = true;
+    } else if (arg == "--threads") {
+      std::vector<long> t = parse_list(next(), arg, 1, 4096);
+      o.threads.assign(t.begin(), t.end());
+    } else if (arg == "--steps") {
+      o.steps = parse_integer(next(), arg, 1, 100000000);
+      o.steps_given = true;
+    } else if (arg == "--warmup") {
+      o.warmup = parse_integer(next(), arg, 0, 100000000);
+      o.warmup_given = true;
+    } else if (arg == "--reps") {
+      o.reps = static_cast<int>(parse_integer(next(), arg, 1, 1000));
+      o.reps_given = true;
+    } else if (arg == "--csv") {
+      o.csv = next();
+    } else if (arg == "--json") {
+      o.json = next();
+    } else {
+      usage_error("unknown option '" + std::string(argv[i]) + "'");
+    }
+    if (has_value && (arg == "--smoke" || arg == "--help")) usage_error(arg + " takes no value");
+  }
+  if (o.smoke) {
+    if (!o.sizes_given) o.sizes = {2000};
+    if (!o.steps_given) o.steps = 10;
+    if (!o.warmup_given) o.warmup = 3;
+    if (!o.reps_given) o.reps = 1;
+    // One thread: under ctest -j the cores are shared, and a team of threads
+    // waiting at barriers for a descheduled member can take seconds.
+    if (o.threads.empty()) o.threads.push_back(1);
+  }
+  if (o.threads.empty()) o.threads.push_back(omp_get_max_threads());
+  return o;
+}
+
+// --- the case ---------------------------------------------------------------
+
+// Particles of a box with `rows` fluid rows: rows x columns fluid plus the two walls.
+std::size_t particle_count(int rows) {
+  const long columns = std::lround(kAspect * rows);
+  return static_cast<std::size_t>(columns) * (rows + 2 * kWallLayers);
+}
+
+// The number of fluid rows whose total particle count is nearest the target.
+int rows_for(long target) {
+  int rows = 8;  // a periodic axis needs at least three cells of 2h
+  while (particle_count(rows + 1) <= static_cast<std::size_t>(target)) ++rows;
+  const long below = target - static_cast<long>(particle_count(rows));
+  const long above = static_cast<long>(particle_count(rows + 1)) - target;
+  return above < below ? rows + 1 : rows;
+}
+
+std::string shear_box_yaml(int rows) {
+  const double dx = kHeight / rows;
+  const double width = kAspect * kHeight;
+  const double margin = (kWallLayers + 1) * dx;
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "name: bench_shear_%d\n"
+                "particles:\n"
+                "  spacing: %.17g\n"
+                "  smoothing_ratio: 1.3\n"
+                "domain:\n"
+                "  min: [0.0, %.17g]\n"
+                "  max: [%.17g, %.17g]\n"
+                "  periodic: [true, false]\n"
+                "geometry:\n"
+                "  fluid:\n"
+                "    - {min: [0.0, 0.0], max: [%.17g, %.17g], velocity_gradient: [%.17g, 0.0]}\n"
+                "  walls:\n"
+                "    - {side: below, from: [0.0, 0.0], to: [%.17g, 0.0], layers: %d}\n"
+                "    - {side: above, from: [0.0, %.17g], to: [%.17g, %.17g], layers: %d, velocity: [%.17g, 0.0]}\n"
+                "fluid:\n"
+                "  density: 1000.0\n"
+                "  viscosity: 1.0          # Pa s: nu = 1e-3 m^2/s, viscous dt limit >= 9x the acoustic one\n"
+                "  reference_speed: %.17g\n"
+                "  sound_speed_factor: 10  # c = 10 m/s: the time step is acoustic-limited\n"
+                "time:\n"
+                "  end: 1000.0\n"
+                "output:\n"
+                "  every: 1000.0\n",
+                rows, dx, -margin, width, kHeight + margin, width, kHeight, kLidSpeed / kHeight, width,
+                kWallLayers, kHeight, width, kHeight, kWallLayers, kLidSpeed, kLidSpeed);
+  return buf;
+}
+
+// --- memory -------------------------------------------------------------------
+
+// A field of /proc/self/status in bytes ("VmRSS", "VmHWM"), or -1.
+long long proc_status_bytes(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::size_t len = std::strlen(field);
+  while (std::getline(in, line)) {
+    if (line.compare(0, len, field) == 0 && line.size() > len && line[len] == ':') {
+      return std::atoll(line.c_str() + len + 1) * 1024LL;
+    }
+  }
+  return -1;
+}
+
+// Resets VmHWM to the current RSS (Linux >= 4.0). False where that is refused.
+bool reset_peak_rss() {
+  std::FILE* f = std::fopen("/proc/self/clear_refs", "w");
+  if (f == nullptr) return false;
+  const bool ok = std::fputs("5", f) >= 0;
+  return std::fclose(f) == 0 && ok;
+}
+
+long long max_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<long long>(u.ru_maxrss) * 1024LL;
+}
+
+// Hand freed memory back so that the next size's RSS increase is its own.
+void release_free_memory() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
+
+// The one-minute load average, or -1: the machine is shared, say how busy it was.
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double load = -1;
+  if (!(in >> load)) return -1;
+  return load;
+}
+
+// --- measurement --------------------------------------------------------------
+
+// Directed neighbour pairs (i, j), j != i, |r_ij| < 2h, on a copy of the positions.
+std::uint64_t count_pairs(const SolverState& s) {
+  std::vector<Vec> position = s.particles.position;
+  wrap_periodic(position, s.settings.domain);
+  CellGrid grid = make_cell_grid(s.settings.domain, s.settings.kernel.support_radius());
+  sort_by_cell(position, grid);
+  std::vector<Vec> sorted(position.size());
+  for (std::size_t i = 0; i < position.size(); ++i) sorted[i] = position[grid.order[i]];
+  const double support2 = s.settings.kernel.support_radius() * s.settings.kernel.support_radius();
+  std::uint64_t pairs = 0;
+  const std::size_t n = sorted.size();
+#pragma omp parallel for schedule(dynamic, 1024) reduction(+ : pairs)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t k = 0;
+    for_each_neighbour(grid, sorted, i, support2, [&](std::uint32_t, const Vec&, double) { ++k; });
+    pairs += k;
+  }
+  return pairs;
+}
+
+PhaseTimes difference(const PhaseTimes& a, const PhaseTimes& b) {
+  PhaseTimes d;
+  d.neighbour_grid = a.neighbour_grid - b.neighbour_grid;
+  d.interactions = a.interactions - b.interactions;
+  d.integration = a.integration - b.integration;
+  d.shifting = a.shifting - b.shifting;
+  d.smoothing = a.smoothing - b.smoothing;
+  d.output = a.output - b.output;
+  return d;
+}
+
+void accumulate(PhaseTimes& sum, const PhaseTimes& d) {
+  sum.neighbour_grid += d.neighbour_grid;
+  sum.interactions += d.interactions;
+  sum.integration += d.integration;
+  sum.shifting += d.shifting;
+  sum.smoothing += d.smoothing;
+  sum.output += d.output;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Takes `steps` steps; false (with the message printed) when one fails.
+bool take_steps(SolverState& s, long steps, const char* what) {
+  for (long k = 0; k < steps; ++k) {
+    const StepFailure f = advance_step(s, 1e30);
+    if (f.failed) {
+      std::fprintf(stderr, "coralsph_bench: step %llu (%s) failed: %s\n", static_cast<unsigned long long>(s.step),
+                   what, f.message.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+// Steps per timed block: ~kTargetSeconds, rounded up to whole smoothing periods
+// so that every block holds the same mix of steps.
+long block_steps(double seconds_per_step, int smoothing_period) {
+  long n = static_cast<long>(std::ceil(kTargetSeconds / std::max(seconds_per_step, 1e-9)));
+  const long period = std::max(1, smoothing_period);
+  n = std::max<long>(n, period);
+  n = (n + period - 1) / period * period;
+  return std::min<long>(n, 1000000);
+}
+
+bool run_one(const Options& o, long requested, int threads, Result& r) {
+  omp_set_num_threads(threads);
+  r.requested = requested;
+  r.threads = threads;
+  r.rows = rows_for(requested);
+  const CaseConfig config = parse_case(shear_box_yaml(r.rows), "bench_shear");
+
+  release_free_memory();
+  const long long rss0 = proc_status_bytes("VmRSS");
+  const bool hwm_reset = reset_peak_rss();
+  const long long maxrss0 = max_rss_bytes();
+
+  SolverState s = make_solver(config);
+  r.particles = s.particles.size();
+
+  // Warm-up: the first step allocates the scratch storage; the later ones time a step.
+  const long warm_first = std::min<long>(o.warmup, 2);
+  if (!take_steps(s, warm_first, "warm-up")) return false;
+  const double w0 = omp_get_wtime();
+  if (!take_steps(s, o.warmup - warm_first, "warm-up")) return false;
+  const double warm_seconds = omp_get_wtime() - w0;
+  const long warm_timed = o.warmup - warm_first;
+
+  r.steps = o.steps;
+  if (r.steps <= 0) {
+    double per_step = warm_timed > 0 ? warm_seconds / warm_timed : 0.0;
+    if (per_step <= 0.0) {
+      const double t0 = omp_get_wtime();
+      if (!take_steps(s, 1, "calibration")) return false;
+      per_step = omp_get_wtime() - t0;
+    }
+    r.steps = block_steps(per_step, config.smoothing_period);
+  }
+
+  // Memory now, before the pair counts allocate: after the warm-up the state
+  // and its working storage are fully allocated (the time loop allocates nothing).
+  const long long rss1 = proc_status_bytes("VmRSS");
+  const long long hwm1 = proc_status_bytes("VmHWM");
+  const double n = static_cast<double>(r.particles);
+  r.resident_bytes_per_particle = rss0 >= 0 && rss1 >= 0 ? (rss1 - rss0) / n : NAN;
+  if (hwm_reset && hwm1 >= 0 && rss0 >= 0) r.peak_bytes_per_particle = (hwm1 - rss0) / n;
+  else r.peak_bytes_per_particle = (max_rss_bytes() - maxrss0) / n;  // only grows: honest for rising sizes
+
+  // The sheared rows slide past each other, so the neighbour count drifts by
+  // some per cent over a run: count it before and after every block.
+  std::vector<double> seconds, pair_rates;
+  double pairs_sum = 0;
+  std::uint64_t pairs_before = count_pairs(s);
+  r.reps = o.reps;
+  for (int rep = 0; rep < o.reps; ++rep) {
+    const PhaseTimes before = s.times;
+    const double t0 = omp_get_wtime();
+    if (!take_steps(s, r.steps, "timed")) return false;
+    const double t = omp_get_wtime() - t0;
+    seconds.push_back(t);
+    r.timed_seconds += t;
+    accumulate(r.phases, difference(s.times, before));
+    const std::uint64_t pairs_after = count_pairs(s);
+    const double pairs = 0.5 * (static_cast<double>(pairs_before) + static_cast<double>(pairs_after));
+    pair_rates.push_back(pairs * r.steps / t);
+    pairs_sum += pairs;
+    pairs_before = pairs_after;
+  }
+
+  r.neighbours_per_particle = pairs_sum / o.reps / n;
+  r.median_seconds = median(seconds);
+  r.particle_steps_per_s = n * r.steps / r.median_seconds;
+  r.pairs_per_s = median(pair_rates);
+  r.load_average = load_average();
+  r.dt = s.last_dt;
+  return true;
+}
+
+// --- reporting ----------------------------------------------------------------
+
+double share(double part, double total) { return total > 0 ? 100.0 * part / total : 0.0; }
+
+double other_seconds(const Result& r) { return std::max(0.0, r.timed_seconds - r.phases.total()); }
+
+void print_header() {
+  std::printf("%9s %3s %6s %9s %12s %12s %6s %8s %8s | %5s %5s %5s %5s %5s %5s %5s %5s\n", "particles", "thr", "steps",
+              "s/block", "part-step/s", "pairs/s", "nbrs", "peakB/p", "rssB/p", "grid%", "intr%", "intg%", "shft%",
+              "smth%", "out%", "oth%", "load");
+}
+
+void print_row(const Result& r) {
+  const double T = r.timed_seconds;
+  std::printf("%9zu %3d %6ld %9.3f %12.4g %12.4g %6.2f %8.0f %8.0f | %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f %5.2f\n",
+              r.particles, r.threads, r.steps, r.median_seconds, r.particle_steps_per_s, r.pairs_per_s,
+              r.neighbours_per_particle, r.peak_bytes_per_particle, r.resident_bytes_per_particle,
+              share(r.phases.neighbour_grid, T), share(r.phases.interactions, T), share(r.phases.integration, T),
+              share(r.phases.shifting, T), share(r.phases.smoothing, T), share(r.phases.output, T),
+              share(other_seconds(r), T), r.load_average);
+  std::fflush(stdout);
+}
+
+// Speed-up and efficiency of every thread count against one thread, per size.
+void print_scaling(const std::vector<Result>& results) {
+  bool header = false;
+  for (const Result& base : results) {
+    if (base.threads != 1) continue;
+    for (const Result& r : results) {
+      if (r.requested != base.requested || r.threads <= 1) continue;
+      if (!header) {
+        std::printf("\nparallel scaling (median particle-steps/s against 1 thread)\n");
+        std::printf("%9s %3s %9s %10s\n", "particles", "thr", "speed-up", "efficiency");
+        header = true;
+      }
+      const double speedup = r.particle_steps_per_s / base.particle_steps_per_s;
+      std::printf("%9zu %3d %9.2f %9.0f%%\n", r.particles, r.threads, speedup, 100.0 * speedup / r.threads);
+    }
+  }
+}
+
+bool write_csv(const std::string& path, const std::vector<Result>& results) {
+  std::ofstream out(path);
+  if (!out) return false;
+  out << "requested,particles,fluid_rows,threads,steps,reps,median_block_s,particle_steps_per_s,pairs_per_s,"
+         "neighbours_per_particle,peak_bytes_per_particle,resident_bytes_per_particle,dt_s,"
+         "share_neighbour_grid,share_interactions,share_integration,share_shifting,share_smoothing,"
+         "share_output,share_other,load_average\n";
+  out.precision(8);
+  for (const Result& r : results) {
+    const double T = r.timed_seconds;
+    out << r.requested << ',' << r.particles << ',' << r.rows << ',' << r.threads << ',' << r.steps << ','
+        << r.reps << ',' << r.median_seconds << ',' << r.particle_steps_per_s << ',' << r.pairs_per_s << ','
+        << r.neighbours_per_particle << ',' << r.peak_bytes_per_particle << ',' << r.resident_bytes_per_particle
+        << ',' << r.dt << ',' << share(r.phases.neighbour_grid, T) / 100 << ','
+        << share(r.phases.interactions, T) / 100 << ',' << share(r.phases.integration, T) / 100 << ','
+        << share(r.phases.shifting, T) / 100 << ',' << share(r.phases.smoothing, T) / 100 << ','
+        << share(r.phases.output, T) / 100 << ',' << share(other_seconds(r), T) / 100 << ','
+        << r.load_average << '\n';
+  }
+  return static_cast<bool>(out);
+}
+
+// A number as JSON (NaN and Inf become null).
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+bool write_json(const std::string& path, const std::vector<Result>& results) {
+  std::ofstream out(path);
+  if (!out) return false;
+  char date[64];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  out << "{\n  \"benchmark\": \"coralsph periodic shear box\",\n  \"version\": \"" CORALSPH_VERSION "\",\n"
+      << "  \"date\": \"" << date << "\",\n  \"hardware_threads\": " << omp_get_num_procs() << ",\n"
+      << "  \"results\": [\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const Result& r = results[k];
+    const double T = r.timed_seconds;
+    out << "    {\"requested\": " << r.requested << ", \"particles\": " << r.particles
+        << ", \"fluid_rows\": " << r.rows << ", \"threads\": " << r.threads << ", \"steps\": " << r.steps
+        << ", \"reps\": " << r.reps << ", \"median_block_s\": " << json_number(r.median_seconds)
+        << ", \"particle_steps_per_s\": " << json_number(r.particle_steps_per_s)
+        << ", \"pairs_per_s\": " << json_number(r.pairs_per_s)
+        << ", \"neighbours_per_particle\": " << json_number(r.neighbours_per_particle)
+        << ", \"peak_bytes_per_particle\": " << json_number(r.peak_bytes_per_particle)
+        << ", \"resident_bytes_per_particle\": " << json_number(r.resident_bytes_per_particle)
+        << ", \"dt_s\": " << json_number(r.dt) << ", \"phase_share\": {"
+        << "\"neighbour_grid\": " << json_number(share(r.phases.neighbour_grid, T) / 100)
+        << ", \"interactions\": " << json_number(share(r.phases.interactions, T) / 100)
+        << ", \"integration\": " << json_number(share(r.phases.integration, T) / 100)
+        << ", \"shifting\": " << json_number(share(r.phases.shifting, T) / 100)
+        << ", \"smoothing\": " << json_number(share(r.phases.smoothing, T) / 100)
+        << ", \"output\": " << json_number(share(r.phases.output, T) / 100)
+        << ", \"other\": " << json_number(share(other_seconds(r), T) / 100) << "}"
+        << ", \"load_average\": " << json_number(r.load_average) << "}"
+        << (k + 1 < results.size() ? "," : "") << "\n";
+  }
+  out << "  ]\n}\n";
+  return static_cast<bool>(out);
+}
+
+bool sane(const Result& r) {
+  return std::isfinite(r.particle_steps_per_s) && r.particle_steps_per_s > 0 && std::isfinite(r.pairs_per_s) &&
+         r.pairs_per_s > 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // Large arrays straight from mmap, so that a freed state goes back to the
+  // system and the next size's RSS increase is its own.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
+  const Options o = parse_options(argc, argv);
+  std::printf("coralsph_bench %s: periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
+              "%d hardware threads\n",
+              CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs());
+  std::printf("warm-up %ld steps, %d repetition(s), %s steps per repetition; medians\n\n", o.warmup, o.reps,
+              o.steps > 0 ? std::to_string(o.steps).c_str() : "auto");
+  print_header();
+
+  std::vector<Result> results;
+  int code = 0;
+  const double start = omp_get_wtime();
+  for (long size : o.sizes) {
+    for (int threads : o.threads) {
+      Result r;
+      bool ok = false;
+      try {
+        ok = run_one(o, size, threads, r);
+      } catch (const CaseError& e) {
+        std::fprintf(stderr, "coralsph_bench: the benchmark case was refused: %s\n", e.what());
+        return 1;
+      }
+      if (!ok) return 1;
+      print_row(r);
+      if (!sane(r)) {
+        std::fprintf(stderr, "coralsph_bench: throughput is not positive and finite for %zu particles\n",
+                     r.particles);
+        code = 1;
+      }
+      results.push_back(r);
+    }
+  }
+  print_scaling(results);
+  std::printf("\nparticle-steps/s and pairs/s: median block; pairs = directed neighbour pairs within 2h.\n"
+              "peakB/p: VmHWM increase over build + run; rssB/p: VmRSS increase with the state allocated.\n"
+              "phase shares from state.times over all timed blocks; oth%% = wall time outside the timed phases.\n"
+              "load: 1-minute load average after the row (the machine may be shared; %d hardware threads).\n",
+              omp_get_num_procs());
+
+  if (!o.csv.empty() && !write_csv(o.csv, results)) {
+    std::fprintf(stderr, "coralsph_bench: cannot write %s\n", o.csv.c_str());
+    code = 1;
+  }
+  if (!o.json.empty() && !write_json(o.json, results)) {
+    std::fprintf(stderr, "coralsph_bench: cannot write %s\n", o.json.c_str());
+    code = 1;
+  }
+  if (o.smoke) std::printf("smoke: %s in %.2f s\n", code == 0 ? "ok" : "FAILED", omp_get_wtime() - start);
+  return code;
+}
