@@ -65,11 +65,15 @@ if(CORALSPH_TESTS)
     tests/test_io.cpp
     tests/test_validation.cpp
     tests/test_growth.cpp
+    tests/test_growth_run.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
     CORALSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  catch_discover_tests(coralsph_tests)
+  # One OpenMP thread per test: ctest -j2 runs two at once on two cores, and
+  # oversubscribed OpenMP barriers are slow. The thread-count test sets its own.
+  catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_errors bench_smoke PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()

@@ -35,29 +35,35 @@ void ParticleSet::push_back(const Vec& r, const Vec& v, double rho, double m, Ki
 }
 
 namespace {
+// One work-shared loop without a barrier; called inside a parallel region.
 template <class T>
-void gather(std::vector<T>& field, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+void gather_nowait(const std::vector<T>& field, const std::vector<std::uint32_t>& order, std::vector<T>& out) {
   const std::size_t n = order.size();
-  scratch.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) scratch[i] = field[order[i]];
-  field.swap(scratch);
+#pragma omp for schedule(static) nowait
+  for (std::size_t i = 0; i < n; ++i) out[i] = field[order[i]];
 }
 }  // namespace
 
 void permute(ParticleSet& p, const std::vector<std::uint32_t>& order, ParticleSet& s) {
-  gather(p.position, order, s.position);
-  gather(p.velocity, order, s.velocity);
-  gather(p.density, order, s.density);
-  gather(p.pressure, order, s.pressure);
-  gather(p.mass, order, s.mass);
-  gather(p.kind, order, s.kind);
-  gather(p.id, order, s.id);
-  gather(p.energetic_reserves, order, s.energetic_reserves);
-  gather(p.mean_speed, order, s.mean_speed);
-  gather(p.speed_sum, order, s.speed_sum);
-  gather(p.velocity_previous, order, s.velocity_previous);
-  gather(p.density_previous, order, s.density_previous);
+  // One parallel region for all fields: a region per field costs a barrier
+  // each, which is slow when the cores are shared with other processes.
+  s.resize(order.size());
+#pragma omp parallel
+  {
+    gather_nowait(p.position, order, s.position);
+    gather_nowait(p.velocity, order, s.velocity);
+    gather_nowait(p.density, order, s.density);
+    gather_nowait(p.pressure, order, s.pressure);
+    gather_nowait(p.mass, order, s.mass);
+    gather_nowait(p.kind, order, s.kind);
+    gather_nowait(p.id, order, s.id);
+    gather_nowait(p.energetic_reserves, order, s.energetic_reserves);
+    gather_nowait(p.mean_speed, order, s.mean_speed);
+    gather_nowait(p.speed_sum, order, s.speed_sum);
+    gather_nowait(p.velocity_previous, order, s.velocity_previous);
+    gather_nowait(p.density_previous, order, s.density_previous);
+  }
+  std::swap(p, s);
 }
 
 std::vector<std::uint32_t> index_by_id(const ParticleSet& p) {

@@ -1,0 +1,66 @@
+# Coral case A of the paper's Table 6: top boundary of three layers moving at
+# 0.5 m/s, seabed of fixed wall particles, dx = 0.025 m, about 80 000
+# particles, optimal band 2-6 cm/s, theta = 0.5, initial reserves ER0 = inf,
+# 120 growth steps. The paper reports 100 % live coral at step 120 (no coral
+# can die). Cases B (ER0 = 1.1) and C (ER0 = 3.1) differ only in ER0; the
+# comments of coral_B.yaml explain every choice the paper leaves open.
+#
+# What the paper does not give, and what is chosen here:
+# - Domain: a 16 m x 3 m channel, periodic in x (flow left to right), seabed
+#   face at y = 0, moving top face at y = 3 m: 640 x 120 fluid particles plus
+#   3 x 640 seabed and 3 x 640 top-layer particles = 80 640 particles.
+# - Flow: laminar Couette flow under the moving top, so the undisturbed speed
+#   rises linearly with height, u = y / 6 1/s, and is inside the optimal band
+#   between 0.12 m and 0.36 m above the seabed.
+# - Viscosity: an eddy viscosity nu = 0.05 m^2/s (mu = 51.25 Pa s for
+#   rho = 1025 kg/m^3) instead of the molecular 1e-6 m^2/s: the flow around a
+#   grown colony then re-settles within some hundred time steps (a diffusion
+#   time of (0.2 m)^2 / nu = 0.8 s), so 120 growth steps are affordable, and
+#   the viscous time-step limit (2.6 ms) stays above the acoustic one (1.5 ms).
+#   Re = U H / nu = 30.
+# - Initial flow: the steady linear profile, so no start-up phase is needed.
+# - Speed of sound: 10 x the top speed, c = 5 m/s (Mach 0.1), the least the
+#   paper allows.
+# - Steady state: the mean fluid speed changes by less than 1e-4 (relative)
+#   between checks 25 steps apart, twice in a row, after at least 100 steps;
+#   then each fluid particle averages its own speed over 100 steps.
+# - Seed: one column of coral 0.3 m high at x = 4 m; a single seabed particle
+#   sits in fluid of u(dx/2) = 2 mm/s, far below the band, and would never grow.
+name: coral_A
+particles:
+  spacing: 0.025           # m (paper)
+  smoothing_ratio: 1.3     # h = 1.3 dx
+domain:
+  min: [0.0, -0.2]         # m
+  max: [16.0, 3.2]
+  periodic: [true, false]
+geometry:
+  fluid:
+    - {min: [0.0, 0.0], max: [16.0, 3.0], velocity_gradient: [0.16666666666666666, 0.0]}   # u = y/6
+  walls:
+    - {side: below, from: [0.0, 0.0], to: [16.0, 0.0], layers: 3}                        # seabed
+    - {side: above, from: [0.0, 3.0], to: [16.0, 3.0], layers: 3, velocity: [0.5, 0.0]}  # top layer
+fluid:
+  density: 1025.0          # kg/m^3, sea water
+  viscosity: 51.25         # Pa s: eddy viscosity nu = 0.05 m^2/s
+  reference_speed: 0.5     # m/s, the top layer
+  sound_speed_factor: 10   # c = 5 m/s
+time:
+  end: 10000.0             # s, a cap; the run ends after growth.steps
+output:
+  every: 500.0             # s; a snapshot also follows every growth step
+growth:
+  enabled: true
+  steps: 120
+  theta: 0.5
+  initial_reserves: .inf  # no death
+  optimal_speed_band: [0.02, 0.06]   # m/s
+  seed_points: [[4.0, 0.0]]
+  seed_height: 0.3         # m
+  averaging_steps: 100
+  steady_state:
+    check_every: 25
+    tolerance: 1.0e-4
+    required_checks: 2
+    min_steps: 100
+    max_steps: 3000
