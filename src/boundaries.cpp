@@ -1,6 +1,7 @@
 #include "coralsph/boundaries.hpp"
 
 #include <cmath>
+#include <random>
 
 namespace coralsph {
 
@@ -23,13 +24,18 @@ Domain make_domain(const CaseConfig& c) {
 ParticleSet build_particles(const CaseConfig& c) {
   ParticleSet p;
   const double dx = c.spacing;
+  // Seeded jitter of the fluid lattice (ensembles): the same seed gives the same
+  // run on any machine (mt19937 is specified; the mapping to [-1, 1) is ours).
+  std::mt19937 rng(c.seed);
+  auto jitter = [&]() { return c.jitter * dx * (2.0 * (rng() / 4294967296.0) - 1.0); };
   const double mass = c.density * std::pow(dx, kDimension);
   for (const FluidBlock& b : c.fluid_blocks) {
     const int nx = lattice_count(b.min[0], b.max[0], dx);
     const int ny = lattice_count(b.min[1], b.max[1], dx);
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
-        const Vec r(b.min[0] + (i + 0.5) * dx, b.min[1] + (j + 0.5) * dx);
+        Vec r(b.min[0] + (i + 0.5) * dx, b.min[1] + (j + 0.5) * dx);
+        if (c.jitter > 0.0) r += Vec(jitter(), jitter());
         Vec v = b.velocity;
         v[0] += b.velocity_gradient[0] * (r[1] - b.min[1]);
         v[1] += b.velocity_gradient[1] * (r[0] - b.min[0]);

@@ -22,6 +22,9 @@ const std::vector<KeySpec>& case_schema() {
       {"particles", K::list, "", nullptr, 0, 0, false, "Particle lattice", nullptr},
       {"particles.spacing", K::number, "m", nullptr, 0, kInf, true, "Initial particle spacing dx", nullptr},
       {"particles.smoothing_ratio", K::number, "", "1.3", 1.0, 2.5, false, "Smoothing length h / dx", nullptr},
+      {"particles.jitter", K::number, "", "0", 0, 0.25, false,
+       "Random displacement of the initial fluid positions, fraction of dx (ensembles)", nullptr},
+      {"particles.seed", K::integer, "", "0", 0, 4294967295.0, false, "Seed of the jitter's random numbers", nullptr},
       {"domain", K::list, "", nullptr, 0, 0, false, "Bounding box of the simulation", nullptr},
       {"domain.min", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower-left corner", nullptr},
       {"domain.max", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper-right corner", nullptr},
@@ -486,6 +489,8 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   const YAML::Node particles = r.section(root, "particles", "particles");
   c.spacing = r.number(particles, "spacing", "particles.spacing", "particles.spacing");
   c.smoothing_ratio = r.number(particles, "smoothing_ratio", "particles.smoothing_ratio", "particles.smoothing_ratio");
+  c.jitter = r.number(particles, "jitter", "particles.jitter", "particles.jitter");
+  c.seed = static_cast<std::uint32_t>(r.number(particles, "seed", "particles.seed", "particles.seed"));
 
   const YAML::Node domain = r.section(root, "domain", "domain");
   c.domain_min = r.vec2(domain, "min", "domain.min", "domain.min");

@@ -4,6 +4,7 @@
 // `coralsph check`, `coralsph keys` and the README's reference all come from
 // case_schema().
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -78,6 +79,8 @@ struct CaseConfig {
 
   double spacing = 0.0;          // dx, m
   double smoothing_ratio = 1.3;  // h / dx
+  double jitter = 0.0;           // initial fluid displacement, fraction of dx
+  std::uint32_t seed = 0;        // of the jitter
   double smoothing_length() const { return smoothing_ratio * spacing; }
 
   Vec domain_min = Vec::Zero(), domain_max = Vec::Zero();  // m
