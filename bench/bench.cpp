@@ -8,8 +8,8 @@
 // step every 50. The case is a YAML string given to parse_case, so it is
 // exactly what `coralsph run` would run.
 //
-// For each size and each thread count: build the state, take the warm-up
-// steps, then time --reps blocks of N steps and report the median block.
+// For each size: build the state, take the warm-up steps, then time --reps
+// blocks of N steps at each thread count (interleaved) and report the median.
 //
 //   coralsph_bench [--sizes 10000,40000,160000,640000] [--threads 1,2]
 //                  [--steps N] [--warmup N] [--reps R] [--csv FILE] [--json FILE]
@@ -284,7 +284,7 @@ std::uint64_t count_pairs(const SolverState& s) {
   std::vector<Vec> position = s.particles.position;
   wrap_periodic(position, s.settings.domain);
   CellGrid grid = make_cell_grid(s.settings.domain, s.settings.kernel.support_radius());
-  sort_by_cell(position, grid);
+  sort_by_cell(position, s.particles.id, grid);
   std::vector<Vec> sorted(position.size());
   for (std::size_t i = 0; i < position.size(); ++i) sorted[i] = position[grid.order[i]];
   const double support2 = s.settings.kernel.support_radius() * s.settings.kernel.support_radius();
@@ -348,12 +348,22 @@ long block_steps(double seconds_per_step, int smoothing_period) {
   return std::min<long>(n, 1000000);
 }
 
-bool run_one(const Options& o, long requested, int threads, Result& r) {
-  omp_set_num_threads(threads);
-  r.requested = requested;
-  r.threads = threads;
-  r.rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(r.rows), "bench_shear");
+// Seconds per step at the current thread count, over a few untimed steps.
+bool seconds_per_step(SolverState& s, double& seconds) {
+  constexpr long kCalibrationSteps = 3;
+  const double t0 = omp_get_wtime();
+  if (!take_steps(s, kCalibrationSteps, "calibration")) return false;
+  seconds = (omp_get_wtime() - t0) / kCalibrationSteps;
+  return true;
+}
+
+// One size at every thread count, on one state. The repetitions interleave the
+// thread counts (rep 1 at 1, 2 threads, rep 2 at 1, 2 threads, ...) so that a
+// change in the machine's load hits all of them alike and the speed-up stays fair.
+bool run_size(const Options& o, long requested, std::vector<Result>& out) {
+  const int rows = rows_for(requested);
+  const CaseConfig config = parse_case(shear_box_yaml(rows), "bench_shear");
+  omp_set_num_threads(o.threads.front());
 
   release_free_memory();
   const long long rss0 = proc_status_bytes("VmRSS");
@@ -361,63 +371,72 @@ bool run_one(const Options& o, long requested, int threads, Result& r) {
   const long long maxrss0 = max_rss_bytes();
 
   SolverState s = make_solver(config);
-  r.particles = s.particles.size();
-
-  // Warm-up: the first step allocates the scratch storage; the later ones time a step.
-  const long warm_first = std::min<long>(o.warmup, 2);
-  if (!take_steps(s, warm_first, "warm-up")) return false;
-  const double w0 = omp_get_wtime();
-  if (!take_steps(s, o.warmup - warm_first, "warm-up")) return false;
-  const double warm_seconds = omp_get_wtime() - w0;
-  const long warm_timed = o.warmup - warm_first;
-
-  r.steps = o.steps;
-  if (r.steps <= 0) {
-    double per_step = warm_timed > 0 ? warm_seconds / warm_timed : 0.0;
-    if (per_step <= 0.0) {
-      const double t0 = omp_get_wtime();
-      if (!take_steps(s, 1, "calibration")) return false;
-      per_step = omp_get_wtime() - t0;
-    }
-    r.steps = block_steps(per_step, config.smoothing_period);
-  }
+  const double n = static_cast<double>(s.particles.size());
+  if (!take_steps(s, o.warmup, "warm-up")) return false;
 
   // Memory now, before the pair counts allocate: after the warm-up the state
   // and its working storage are fully allocated (the time loop allocates nothing).
   const long long rss1 = proc_status_bytes("VmRSS");
   const long long hwm1 = proc_status_bytes("VmHWM");
-  const double n = static_cast<double>(r.particles);
-  r.resident_bytes_per_particle = rss0 >= 0 && rss1 >= 0 ? (rss1 - rss0) / n : NAN;
-  if (hwm_reset && hwm1 >= 0 && rss0 >= 0) r.peak_bytes_per_particle = (hwm1 - rss0) / n;
-  else r.peak_bytes_per_particle = (max_rss_bytes() - maxrss0) / n;  // only grows: honest for rising sizes
+  const double resident = rss0 >= 0 && rss1 >= 0 ? (rss1 - rss0) / n : NAN;
+  const double peak = hwm_reset && hwm1 >= 0 && rss0 >= 0
+                          ? (hwm1 - rss0) / n
+                          : (max_rss_bytes() - maxrss0) / n;  // ru_maxrss only grows: honest for rising sizes
+
+  const std::size_t first = out.size();
+  for (int threads : o.threads) {
+    Result r;
+    r.requested = requested;
+    r.particles = s.particles.size();
+    r.rows = rows;
+    r.threads = threads;
+    r.reps = o.reps;
+    r.steps = o.steps;
+    r.resident_bytes_per_particle = resident;
+    r.peak_bytes_per_particle = peak;
+    if (r.steps <= 0) {
+      omp_set_num_threads(threads);
+      double per_step = 0;
+      if (!seconds_per_step(s, per_step)) return false;
+      r.steps = block_steps(per_step, config.smoothing_period);
+    }
+    out.push_back(r);
+  }
 
   // The sheared rows slide past each other, so the neighbour count drifts by
   // some per cent over a run: count it before and after every block.
-  std::vector<double> seconds, pair_rates;
-  double pairs_sum = 0;
+  const std::size_t count = o.threads.size();
+  std::vector<std::vector<double>> seconds(count), pair_rates(count);
+  std::vector<double> pairs_sum(count, 0.0);
   std::uint64_t pairs_before = count_pairs(s);
-  r.reps = o.reps;
   for (int rep = 0; rep < o.reps; ++rep) {
-    const PhaseTimes before = s.times;
-    const double t0 = omp_get_wtime();
-    if (!take_steps(s, r.steps, "timed")) return false;
-    const double t = omp_get_wtime() - t0;
-    seconds.push_back(t);
-    r.timed_seconds += t;
-    accumulate(r.phases, difference(s.times, before));
-    const std::uint64_t pairs_after = count_pairs(s);
-    const double pairs = 0.5 * (static_cast<double>(pairs_before) + static_cast<double>(pairs_after));
-    pair_rates.push_back(pairs * r.steps / t);
-    pairs_sum += pairs;
-    pairs_before = pairs_after;
+    for (std::size_t k = 0; k < count; ++k) {
+      Result& r = out[first + k];
+      omp_set_num_threads(r.threads);
+      const PhaseTimes before = s.times;
+      const double t0 = omp_get_wtime();
+      if (!take_steps(s, r.steps, "timed")) return false;
+      const double t = omp_get_wtime() - t0;
+      seconds[k].push_back(t);
+      r.timed_seconds += t;
+      accumulate(r.phases, difference(s.times, before));
+      const std::uint64_t pairs_after = count_pairs(s);
+      const double pairs = 0.5 * (static_cast<double>(pairs_before) + static_cast<double>(pairs_after));
+      pair_rates[k].push_back(pairs * r.steps / t);
+      pairs_sum[k] += pairs;
+      pairs_before = pairs_after;
+    }
   }
 
-  r.neighbours_per_particle = pairs_sum / o.reps / n;
-  r.median_seconds = median(seconds);
-  r.particle_steps_per_s = n * r.steps / r.median_seconds;
-  r.pairs_per_s = median(pair_rates);
-  r.load_average = load_average();
-  r.dt = s.last_dt;
+  for (std::size_t k = 0; k < count; ++k) {
+    Result& r = out[first + k];
+    r.neighbours_per_particle = pairs_sum[k] / o.reps / n;
+    r.median_seconds = median(seconds[k]);
+    r.particle_steps_per_s = n * r.steps / r.median_seconds;
+    r.pairs_per_s = median(pair_rates[k]);
+    r.load_average = load_average();
+    r.dt = s.last_dt;
+  }
   return true;
 }
 
@@ -553,23 +572,22 @@ int main(int argc, char** argv) {
   int code = 0;
   const double start = omp_get_wtime();
   for (long size : o.sizes) {
-    for (int threads : o.threads) {
-      Result r;
-      bool ok = false;
-      try {
-        ok = run_one(o, size, threads, r);
-      } catch (const CaseError& e) {
-        std::fprintf(stderr, "coralsph_bench: the benchmark case was refused: %s\n", e.what());
-        return 1;
-      }
-      if (!ok) return 1;
-      print_row(r);
-      if (!sane(r)) {
+    const std::size_t first = results.size();
+    bool ok = false;
+    try {
+      ok = run_size(o, size, results);
+    } catch (const CaseError& e) {
+      std::fprintf(stderr, "coralsph_bench: the benchmark case was refused: %s\n", e.what());
+      return 1;
+    }
+    if (!ok) return 1;
+    for (std::size_t k = first; k < results.size(); ++k) {
+      print_row(results[k]);
+      if (!sane(results[k])) {
         std::fprintf(stderr, "coralsph_bench: throughput is not positive and finite for %zu particles\n",
-                     r.particles);
+                     results[k].particles);
         code = 1;
       }
-      results.push_back(r);
     }
   }
   print_scaling(results);

@@ -178,6 +178,16 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     write_string_attribute(id, "phase", info.phase, tmp);
     write_string_attribute(id, "case_yaml", info.case_yaml, tmp);
     write_string_attribute(id, "version", info.version, tmp);
+    std::vector<double> values;
+    std::string names;
+    for (const auto& [name, value] : info.restart_state) {
+      names += (names.empty() ? "" : ",") + name;
+      values.push_back(value);
+    }
+    if (!values.empty()) {
+      write_dataset(id, "restart_state", values, 1, tmp);
+      write_string_attribute(id, "restart_state_names", names, tmp);
+    }
     if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(tmp + ": cannot flush (disk full?)");
   } catch (...) {
     std::remove(tmp.c_str());
@@ -221,7 +231,22 @@ ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
   info.phase = read_string_attribute(id, "phase", path);
   info.case_yaml = read_string_attribute(id, "case_yaml", path);
   info.version = read_string_attribute(id, "version", path);
+  info.restart_state.clear();
+  if (H5Aexists(id, "restart_state_names") > 0) {
+    const std::string names = read_string_attribute(id, "restart_state_names", path);
+    const std::vector<double> values = read_dataset<double>(id, "restart_state", 0, 1, path);
+    std::stringstream ss(names);
+    std::size_t k = 0;
+    for (std::string name; std::getline(ss, name, ',') && k < values.size(); ++k)
+      info.restart_state.emplace_back(name, values[k]);
+  }
   return p;
+}
+
+double read_snapshot_time(const std::string& path) {
+  static H5Silence silence;
+  File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
+  return read_attribute<double>(f.id(), "time", path);
 }
 
 void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) {
@@ -258,6 +283,12 @@ void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) 
     if (!out) throw IoError(tmp + ": failed writing the XDMF index (disk full?)");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw IoError(path + ": cannot rename the XDMF index into place");
+}
+
+double SnapshotInfo::state(const std::string& name) const {
+  for (const auto& [n, v] : restart_state)
+    if (n == name) return v;
+  throw IoError("snapshot has no restart state '" + name + "' (written by an older coralsph?)");
 }
 
 std::string snapshot_name(std::size_t index) {

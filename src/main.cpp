@@ -11,6 +11,7 @@ namespace {
 
 const char* kUsage =
     "usage: coralsph CASE.yaml [--output DIR] [--set KEY=VALUE ...] [--threads N] [--quiet]\n"
+    "                [--restart SNAPSHOT.h5|latest] [--overwrite]\n"
     "       coralsph check CASE.yaml [--set KEY=VALUE ...]\n"
     "       coralsph keys            print every case key with its unit, default and range\n"
     "       coralsph --help | --version\n"
@@ -18,7 +19,9 @@ const char* kUsage =
     "Runs a weakly compressible SPH case (Wendland kernel, Verlet/Euler, density\n"
     "smoothing, Skillen-Lind shifting, dynamic boundaries) and writes HDF5 snapshots,\n"
     "an XDMF index and run.log into DIR (default out/<case name>/).\n"
-    "Exit codes: 0 success, 1 simulation failed, 2 bad input, 3 output error.\n";
+    "Exit codes: 0 success, 1 simulation failed (NaN, particle left the domain,\n"
+    "time step collapsed), 2 bad input, 3 output error (directory not writable or\n"
+    "already holding a run), 4 interrupted by SIGINT/SIGTERM (resumable).\n";
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "error: %s\n\n%s", message.c_str(), kUsage);
@@ -67,6 +70,8 @@ int main(int argc, char** argv) {
           throw coralsph::CaseError("--threads: expected an integer in [1, 1024], got '" + v + "'");
         o.threads = static_cast<int>(n);
       } else if (a == "--quiet" || a == "-q") o.quiet = true;
+      else if (a == "--restart") o.restart = value("--restart");
+      else if (a == "--overwrite") o.overwrite = true;
       else if (a == "--help" || a == "-h") {
         std::printf("%s", kUsage);
         return 0;

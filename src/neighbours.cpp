@@ -21,7 +21,7 @@ CellGrid make_cell_grid(const Domain& domain, double support_radius) {
   return g;
 }
 
-void sort_by_cell(const std::vector<Vec>& position, CellGrid& g) {
+void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& g) {
   const std::size_t n = position.size();
   const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
   g.cell_of.resize(n);
@@ -39,6 +39,22 @@ void sort_by_cell(const std::vector<Vec>& position, CellGrid& g) {
   for (std::size_t c = 0; c < ncell; ++c) g.cell_start[c + 1] += g.cell_start[c];
   std::copy(g.cell_start.begin(), g.cell_start.end() - 1, g.cursor.begin());
   for (std::size_t i = 0; i < n; ++i) g.order[g.cursor[g.cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  // Within a cell, order by id: the order is then a function of the positions
+  // alone (not of the history), so a restarted run sums in the same order.
+  // Insertion sort: cells are small and nearly sorted from the previous step.
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < ncell; ++c) {
+    std::uint32_t* o = g.order.data();
+    for (std::uint32_t k = g.cell_start[c] + 1; k < g.cell_start[c + 1]; ++k) {
+      const std::uint32_t v = o[k];
+      std::uint32_t m = k;
+      while (m > g.cell_start[c] && id[o[m - 1]] > id[v]) {
+        o[m] = o[m - 1];
+        --m;
+      }
+      o[m] = v;
+    }
+  }
 }
 
 std::vector<std::vector<std::uint32_t>> brute_force_neighbours(const std::vector<Vec>& position,

@@ -1,10 +1,12 @@
 #include "coralsph/run.hpp"
 
 #include <omp.h>
-#include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -25,6 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Set by SIGINT/SIGTERM; the run loop finishes its step, writes a snapshot and stops.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
+
 std::string now_text() {
   std::time_t t = std::time(nullptr);
   char buf[64];
@@ -42,6 +48,32 @@ void prepare_output_dir(const std::string& dir) {
   if (f == nullptr || std::fputs("ok", f) < 0 || std::fclose(f) != 0)
     throw IoError(dir + ": the output directory is not writable: " + std::strerror(errno));
   std::remove(probe.c_str());
+}
+
+std::vector<fs::path> snapshot_files(const std::string& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "snapshots", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+bool holds_a_run(const std::string& dir) {
+  return fs::exists(fs::path(dir) / "run.log") || !snapshot_files(dir).empty();
+}
+
+void clear_run(const std::string& dir) {
+  std::error_code ec;
+  for (const fs::path& f : snapshot_files(dir)) fs::remove(f, ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    const std::string name = e.path().filename().string();
+    if (ext == ".xdmf" || name == "growth.csv" || name == "run.log") fs::remove(e.path(), ec);
+  }
+  fs::remove(fs::path(dir) / "snapshots" / "diagnostic_failure.h5", ec);
 }
 
 struct RunLog {
@@ -70,7 +102,114 @@ void set_threads(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
 }
 
+// "path = value" lines of a YAML tree, sorted.
+void flatten(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) flatten(kv.second, path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar(), out);
+  } else if (n.IsSequence()) {
+    bool scalars = true;
+    for (const auto& e : n) scalars = scalars && e.IsScalar();
+    if (scalars) {
+      std::string v;
+      for (const auto& e : n) v += (v.empty() ? "" : ", ") + e.Scalar();
+      out.push_back(path + " = [" + v + "]");
+    } else {
+      for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], path + "." + std::to_string(i), out);
+    }
+  } else {
+    out.push_back(path + " = " + (n.IsScalar() ? n.Scalar() : std::string("~")));
+  }
+}
+
+bool restart_may_change(const std::string& line) {
+  return line.rfind("output.", 0) == 0 || line.rfind("time.end =", 0) == 0 || line.rfind("growth.steps =", 0) == 0;
+}
+
+// The restart-relevant run-loop state, stored in every snapshot.
+struct LoopClock {
+  double next_output = 0.0;  // s
+};
+
+SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const GrowthLoopState& loop,
+                           const LoopClock& clock, std::size_t index, const std::string& phase) {
+  SnapshotInfo info;
+  info.time = s.time;
+  info.step = s.step;
+  info.growth_step = loop.growth_step;
+  info.phase = phase;
+  info.spacing = c.spacing;
+  info.smoothing_length = c.smoothing_length();
+  info.last_dt = s.last_dt;
+  info.case_yaml = c.case_text;
+  info.version = CORALSPH_VERSION;
+  info.restart_state = {
+      {"snapshot_index", static_cast<double>(index)},
+      {"next_output", clock.next_output},
+      {"dt_floor", s.settings.dt_floor},
+      {"growth_averaging", loop.averaging ? 1.0 : 0.0},
+      {"growth_forced", loop.forced ? 1.0 : 0.0},
+      {"growth_phase_steps", static_cast<double>(loop.phase_steps)},
+      {"growth_averaging_done", static_cast<double>(loop.averaging_done)},
+      {"window_duration", loop.window.duration},
+      {"detector_has_last", loop.detector.has_last ? 1.0 : 0.0},
+      {"detector_last_value", loop.detector.last_value},
+      {"detector_consecutive", static_cast<double>(loop.detector.consecutive)},
+  };
+  return info;
+}
+
+void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& clock) {
+  loop.growth_step = info.growth_step;
+  loop.averaging = info.state("growth_averaging") != 0.0;
+  loop.forced = info.state("growth_forced") != 0.0;
+  loop.phase_steps = static_cast<std::uint64_t>(info.state("growth_phase_steps"));
+  loop.averaging_done = static_cast<std::uint64_t>(info.state("growth_averaging_done"));
+  loop.window.duration = info.state("window_duration");
+  loop.detector.has_last = info.state("detector_has_last") != 0.0;
+  loop.detector.last_value = info.state("detector_last_value");
+  loop.detector.consecutive = static_cast<int>(info.state("detector_consecutive"));
+  clock.next_output = info.state("next_output");
+}
+
+// Keeps the rows of growth.csv up to growth step `last` (a restart from an
+// earlier snapshot must not leave rows of a future that is run again).
+void truncate_growth_csv(const std::string& path, std::uint64_t last) {
+  std::ifstream in(path);
+  if (!in) return;
+  std::string header, line, kept;
+  std::getline(in, header);
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (std::stoull(line.substr(0, line.find(','))) <= last) kept += line + "\n";
+  }
+  in.close();
+  std::ofstream out(path, std::ios::trunc);
+  out << header << "\n" << kept;
+}
+
+const char* kGrowthHeader =
+    "growth_step,time,coral,live,dead,live_ratio,mean_reserves_live,relative_reserves,colony_height,colony_width,"
+    "flow_steps,forced";
+
 }  // namespace
+
+std::string restart_incompatibility(const std::string& snapshot_yaml, const std::string& case_yaml) {
+  std::vector<std::string> a, b;
+  flatten(YAML::Load(snapshot_yaml), "", a);
+  flatten(YAML::Load(case_yaml), "", b);
+  a.erase(std::remove_if(a.begin(), a.end(), restart_may_change), a.end());
+  b.erase(std::remove_if(b.begin(), b.end(), restart_may_change), b.end());
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  std::vector<std::string> only_a, only_b;
+  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
+  std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(only_b));
+  if (only_a.empty() && only_b.empty()) return "";
+  if (!only_b.empty() && !only_a.empty())
+    return "the case has '" + only_b.front() + "' where the snapshot's case has '" + only_a.front() + "'";
+  if (!only_b.empty()) return "the case has '" + only_b.front() + "', which the snapshot's case does not";
+  return "the snapshot's case has '" + only_a.front() + "', which the case does not";
+}
 
 int check_case(const RunOptions& o) {
   try {
@@ -116,8 +255,14 @@ int run_case(const RunOptions& o) {
   }
   set_threads(o.threads);
   const std::string dir = o.output_dir.empty() ? (fs::path("out") / config.name).string() : o.output_dir;
+  const bool restarting = !o.restart.empty();
   RunLog log;
   try {
+    if (!restarting && holds_a_run(dir)) {
+      if (!o.overwrite)
+        throw IoError(dir + " already holds a run: continue it with --restart latest, or replace it with --overwrite");
+      clear_run(dir);
+    }
     prepare_output_dir(dir);
     log.out.open((fs::path(dir) / "run.log").string(), std::ios::app);
     if (!log.out) throw IoError(dir + "/run.log: cannot open the log");
@@ -126,61 +271,100 @@ int run_case(const RunOptions& o) {
     return exit_output_error;
   }
 
-  ParticleSet initial = build_particles(config);
-  try {
-    if (config.growth.enabled) place_colony_seeds(initial, config);
-  } catch (const CaseError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return exit_bad_input;
-  }
-  SolverState s = make_solver(make_solver_settings(config), std::move(initial));
+  // The initial state: a new particle set, or a snapshot.
   const GrowthConfig& growth = config.growth;
   GrowthLoopState loop = make_growth_loop(growth);
+  LoopClock clock;
+  clock.next_output = config.output_every;
+  std::vector<XdmfEntry> series;
+  SolverState s;
+  try {
+    if (restarting) {
+      std::string path = o.restart;
+      if (path == "latest") {
+        const auto files = snapshot_files(dir);
+        if (files.empty()) throw CaseError("--restart latest: " + dir + "/snapshots holds no snapshot");
+        path = files.back().string();
+      }
+      SnapshotInfo info;
+      ParticleSet particles;
+      try {
+        particles = read_snapshot(path, info);
+        const std::string why = restart_incompatibility(info.case_yaml, config.case_text);
+        if (!why.empty())
+          throw CaseError("--restart " + path + ": cannot continue this snapshot with " + o.case_path + ": " + why +
+                          " (only output.*, time.end and growth.steps may change)");
+        restore_loop(info, loop, clock);
+      } catch (const IoError& e) {
+        throw CaseError(std::string("--restart: ") + e.what());
+      }
+      SolverSettings settings = make_solver_settings(config);
+      settings.dt_floor = info.state("dt_floor");
+      s = make_solver(settings, std::move(particles));
+      s.time = info.time;
+      s.step = info.step;
+      s.last_dt = info.last_dt;
+      const std::size_t index = static_cast<std::size_t>(info.state("snapshot_index"));
+      for (const fs::path& f : snapshot_files(dir)) {
+        if (series.size() > index) break;
+        const std::string rel = "snapshots/" + f.filename().string();
+        if (rel != snapshot_name(series.size())) break;
+        series.push_back({rel, read_snapshot_time(f.string()), s.particles.size()});
+      }
+      if (series.size() != index + 1)
+        throw CaseError("--restart " + path + ": " + dir + "/snapshots does not hold the snapshots before it");
+      if (growth.enabled) truncate_growth_csv((fs::path(dir) / "growth.csv").string(), loop.growth_step);
+      log.line("restart from " + path + " at t = " + std::to_string(s.time) + " s, step " + std::to_string(s.step));
+    } else {
+      ParticleSet initial = build_particles(config);
+      if (growth.enabled) place_colony_seeds(initial, config);
+      s = make_solver(make_solver_settings(config), std::move(initial));
+    }
+  } catch (const CaseError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    log.line("REFUSED: " + std::string(e.what()));
+    return exit_bad_input;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return exit_output_error;
+  }
+
   std::ofstream growth_csv;
   if (growth.enabled) {
-    growth_csv.open((fs::path(dir) / "growth.csv").string());
-    growth_csv << "growth_step,time,coral,live,dead,live_ratio,mean_reserves_live,relative_reserves,colony_height,"
-                  "colony_width,flow_steps,forced\n";
+    const std::string path = (fs::path(dir) / "growth.csv").string();
+    const bool append = restarting && fs::exists(path);
+    growth_csv.open(path, append ? std::ios::app : std::ios::trunc);
+    if (!append) growth_csv << kGrowthHeader << "\n";
     growth_csv.flush();
     if (!growth_csv) {
-      std::fprintf(stderr, "error: %s/growth.csv: cannot write\n", dir.c_str());
+      std::fprintf(stderr, "error: %s: cannot write\n", path.c_str());
       return exit_output_error;
     }
   }
+
   const Counts n = count_kinds(s.particles);
-  log.line("coralsph " CORALSPH_VERSION " run of " + o.case_path + " into " + dir);
+  log.line(std::string("coralsph " CORALSPH_VERSION " ") + (restarting ? "restarted" : "run") + " of " +
+           o.case_path + " into " + dir);
   log.line("threads: " + std::to_string(omp_get_max_threads()));
   log.line("particles: " + std::to_string(s.particles.size()) + " (fluid " + std::to_string(n.fluid) + ", wall " +
-           std::to_string(n.wall) + ", moving wall " + std::to_string(n.moving) + ")");
+           std::to_string(n.wall) + ", moving wall " + std::to_string(n.moving) + ", coral " +
+           std::to_string(n.coral) + ")");
   log.line("case after overrides:\n" + config.case_text);
   if (!o.quiet)
-    std::fprintf(stderr, "coralsph %s: %s, %zu particles, %d threads, output %s\n", CORALSPH_VERSION,
-                 config.name.c_str(), s.particles.size(), omp_get_max_threads(), dir.c_str());
+    std::fprintf(stderr, "coralsph %s: %s, %zu particles, %d threads, output %s%s\n", CORALSPH_VERSION,
+                 config.name.c_str(), s.particles.size(), omp_get_max_threads(), dir.c_str(),
+                 restarting ? " (restart)" : "");
 
-  std::vector<XdmfEntry> series;
   const std::string xdmf = (fs::path(dir) / (config.name + ".xdmf")).string();
   auto write_output = [&]() {
     const double t0 = omp_get_wtime();
-    SnapshotInfo info;
-    info.time = s.time;
-    info.step = s.step;
-    info.growth_step = loop.growth_step;
-    info.spacing = config.spacing;
-    info.smoothing_length = config.smoothing_length();
-    info.last_dt = s.last_dt;
-    info.case_yaml = config.case_text;
-    info.version = CORALSPH_VERSION;
     const std::string name = snapshot_name(series.size());
-    write_snapshot((fs::path(dir) / name).string(), s.particles, info);
+    write_snapshot((fs::path(dir) / name).string(), s.particles,
+                   snapshot_info(config, s, loop, clock, series.size(), "flow"));
     series.push_back({name, s.time, s.particles.size()});
     write_xdmf(xdmf, series);
     s.times.output += omp_get_wtime() - t0;
   };
-
-  const double wall0 = omp_get_wtime();
-  ProgressLine progress = make_progress_line(o.quiet, config.progress_every, wall0, s.step, s.time);
-  int code = exit_ok;
-  std::string ending = "finished at t = ";
   auto progress_extra = [&]() {
     if (!growth.enabled) return std::string();
     char buf[160];
@@ -190,9 +374,17 @@ int run_case(const RunOptions& o) {
                   loop.averaging ? "averaging" : "settling", static_cast<unsigned long long>(loop.phase_steps));
     return std::string(buf);
   };
+
+  stop_signal = 0;
+  auto previous_int = std::signal(SIGINT, on_stop_signal);
+  auto previous_term = std::signal(SIGTERM, on_stop_signal);
+  const double wall0 = omp_get_wtime();
+  const std::uint64_t step0 = s.step;
+  ProgressLine progress = make_progress_line(o.quiet, config.progress_every, wall0, s.step, s.time);
+  int code = exit_ok;
+  std::string ending = "finished at t = ";
   try {
-    write_output();
-    double next_output = config.output_every;
+    if (!restarting) write_output();
     while (!(growth.enabled && loop.growth_step >= static_cast<std::uint64_t>(growth.steps))) {
       if (s.time >= config.end_time * (1 - 1e-12)) {
         if (growth.enabled) {
@@ -202,16 +394,26 @@ int run_case(const RunOptions& o) {
         }
         break;
       }
-      const double target = std::min(next_output, config.end_time);
+      const double target = std::min(clock.next_output, config.end_time);
       const StepFailure f = advance_step(s, target - s.time);
       if (f.failed) {
         finish_progress(progress);
-        std::fprintf(stderr, "error: simulation stopped: %s\n", f.message.c_str());
-        log.line("FAILED: " + f.message);
+        // The last good snapshot stays as it is; the failed state goes to a diagnostic file.
+        const std::string diag = (fs::path(dir) / "snapshots" / "diagnostic_failure.h5").string();
+        try {
+          write_snapshot(diag, s.particles, snapshot_info(config, s, loop, clock, series.size(), "diagnostic"));
+        } catch (const IoError&) {
+        }
+        std::fprintf(stderr,
+                     "error: simulation stopped: %s\n  last good snapshot: %s/%s (t = %g s)\n"
+                     "  diagnostic snapshot of the failed state: %s\n",
+                     f.message.c_str(), dir.c_str(), series.back().file.c_str(), series.back().time, diag.c_str());
+        log.line("FAILED: " + f.message + "; last good snapshot " + series.back().file + ", diagnostic " + diag);
         ending = "stopped by failure at t = ";
         code = exit_simulation_failed;
         break;
       }
+      bool written = false;
       if (growth.enabled) {
         const GrowthEvent ev = after_flow_step(s, loop, growth, config.spacing);
         if (ev.growth_step_done) {
@@ -229,26 +431,45 @@ int run_case(const RunOptions& o) {
                << m.live << ", dead " << m.dead;
           log.line(line.str());
           write_output();
+          written = true;
         }
       }
       if (s.time >= target * (1 - 1e-12)) {
-        if (!(growth.enabled && series.size() && series.back().time == s.time)) write_output();
-        if (target == next_output) next_output += config.output_every;
+        if (target == clock.next_output) clock.next_output += config.output_every;
+        if (!written) write_output();
+        written = true;
+      }
+      if (stop_signal != 0) {
+        if (!written) write_output();
+        finish_progress(progress);
+        const std::string how = "coralsph " + o.case_path + " --output " + dir + " --restart latest";
+        std::fprintf(stderr, "interrupted by signal %d at t = %g s: wrote %s/%s\n  resume with: %s\n",
+                     static_cast<int>(stop_signal), s.time, dir.c_str(), series.back().file.c_str(), how.c_str());
+        log.line("INTERRUPTED by signal " + std::to_string(stop_signal) + "; resume with: " + how);
+        ending = "interrupted at t = ";
+        code = exit_interrupted;
+        break;
       }
       report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), false);
     }
+    if (code == exit_ok && (series.empty() || series.back().time != s.time)) write_output();
   } catch (const IoError& e) {
     finish_progress(progress);
     std::fprintf(stderr, "error: %s\n", e.what());
-    log.line("FAILED writing output: " + std::string(e.what()));
+    log.line("FAILED writing output: " + std::string(e.what()) + " (earlier snapshots are intact)");
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
     return exit_output_error;
   }
-  report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), true);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  if (code != exit_interrupted)
+    report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), true);
   finish_progress(progress);
   const double wall = omp_get_wtime() - wall0;
   std::ostringstream end;
   end << ending << s.time << " s after " << s.step << " steps in " << wall << " s wall ("
-      << (wall > 0 ? s.step * s.particles.size() / wall : 0.0) << " particle-steps/s); phases: grid "
+      << (wall > 0 ? (s.step - step0) * s.particles.size() / wall : 0.0) << " particle-steps/s); phases: grid "
       << s.times.neighbour_grid << " s, interactions " << s.times.interactions << " s, integration "
       << s.times.integration << " s, shifting " << s.times.shifting << " s, smoothing " << s.times.smoothing
       << " s, output " << s.times.output << " s";

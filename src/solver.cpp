@@ -67,7 +67,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
 
   // Neighbour grid: wrap, counting sort by cell, reorder every field.
   wrap_periodic(p.position, cfg.domain);
-  sort_by_cell(p.position, s.grid);
+  sort_by_cell(p.position, p.id, s.grid);
   permute(p, s.grid.order, s.scratch);
   double t1 = omp_get_wtime();
   s.times.neighbour_grid += t1 - t0;

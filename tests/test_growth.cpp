@@ -46,7 +46,7 @@ std::size_t add(ParticleSet& p, double ix, double iy, Kind kind, double mean_spe
 CellGrid sorted_grid(ParticleSet& p, const Domain& d = box()) {
   CellGrid g = make_cell_grid(d, 2.0 * 1.3 * kDx);
   wrap_periodic(p.position, d);
-  sort_by_cell(p.position, g);
+  sort_by_cell(p.position, p.id, g);
   ParticleSet scratch;
   permute(p, g.order, scratch);
   return g;
@@ -319,7 +319,7 @@ TEST_CASE("apply_growth_step refuses a grid that does not fit", "[growth]") {
   add(p, 0, 0, Kind::live_coral, 0.0, 1.0);
   add(p, 1, 0, Kind::fluid, 0.04);
   CellGrid small = make_cell_grid(box(), 1.0 * kDx);  // cells narrower than 1.5 dx
-  sort_by_cell(p.position, small);
+  sort_by_cell(p.position, p.id, small);
   ParticleSet scratch;
   permute(p, small.order, scratch);
   CHECK_THROWS_AS(apply_growth_step(p, small, kDx, rules_with(0.5, 1.0)), std::invalid_argument);

@@ -13,7 +13,7 @@ inline std::string source_path(const std::string& relative) { return std::string
 inline coralsph::CellGrid sorted_grid(coralsph::ParticleSet& p, const coralsph::Domain& d, double support) {
   coralsph::CellGrid g = coralsph::make_cell_grid(d, support);
   coralsph::wrap_periodic(p.position, d);
-  coralsph::sort_by_cell(p.position, g);
+  coralsph::sort_by_cell(p.position, p.id, g);
   coralsph::ParticleSet scratch;
   coralsph::permute(p, g.order, scratch);
   return g;

@@ -25,6 +25,11 @@ struct SnapshotInfo {
   double last_dt = 0.0;          // s, the step before this snapshot (restart)
   std::string case_yaml;
   std::string version;
+  // Named numbers the run loop needs to continue exactly (growth window,
+  // steady-state detector, output schedule); stored as the dataset
+  // restart_state with the attribute restart_state_names.
+  std::vector<std::pair<std::string, double>> restart_state;
+  double state(const std::string& name) const;  // throws IoError when absent
 };
 
 // Writes the particles in id order. Throws IoError on any failure; the
@@ -33,6 +38,9 @@ void write_snapshot(const std::string& path, const ParticleSet& particles, const
 
 // Reads a snapshot written by write_snapshot (particles in id order).
 ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info);
+
+// The time attribute alone, s (for rebuilding the XDMF index on a restart).
+double read_snapshot_time(const std::string& path);
 
 struct XdmfEntry {
   std::string file;  // relative to the XDMF file

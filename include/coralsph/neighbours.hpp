@@ -35,9 +35,9 @@ struct CellGrid {
 // at least three cells so that the 3x3 block never visits one cell twice.
 CellGrid make_cell_grid(const Domain& domain, double support_radius);
 
-// Counting sort of the particles by cell (stable, so deterministic). Fills
-// grid.order (new index -> old index) and grid.cell_start for the reordered set.
-void sort_by_cell(const std::vector<Vec>& position, CellGrid& grid);
+// Sorts the particles by cell, and by id within a cell. Fills grid.order
+// (new index -> old index) and grid.cell_start for the reordered set.
+void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& grid);
 
 // The cell of a point, clamped into the grid.
 inline void cell_of_point(const CellGrid& grid, double x, double y, int& cx, int& cy) {

@@ -13,7 +13,8 @@ enum ExitCode : int {
   exit_ok = 0,
   exit_simulation_failed = 1,  // NaN/Inf, particle left the domain, time step collapsed
   exit_bad_input = 2,          // case file, --set or command line refused
-  exit_output_error = 3,       // output directory not writable, write failed
+  exit_output_error = 3,       // output directory not writable or taken, write failed
+  exit_interrupted = 4,        // SIGINT/SIGTERM: a resumable snapshot was written
 };
 
 struct RunOptions {
@@ -22,7 +23,14 @@ struct RunOptions {
   std::string output_dir;  // empty: out/<name>/
   int threads = 0;         // 0: OpenMP's default
   bool quiet = false;
+  std::string restart;     // snapshot to continue from, or "latest"; empty: a new run
+  bool overwrite = false;  // replace an earlier run's output in the directory
 };
+
+// Why a restart may not continue from a snapshot: the first case key that
+// differs in a way that breaks continuity (output.*, time.end and growth.steps
+// may change), or "" when the cases are compatible.
+std::string restart_incompatibility(const std::string& snapshot_case_yaml, const std::string& case_yaml);
 
 int run_case(const RunOptions& options);
 

@@ -1,0 +1,145 @@
+// Restart, interruption and failure handling: a run stopped and resumed gives
+// the same numbers as one that ran straight through (bitwise, same threads).
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "coralsph/io.hpp"
+#include "coralsph/run.hpp"
+#include "test_helpers.hpp"
+
+using namespace coralsph;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("coralsph_test_restart_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+int run(const std::string& case_file, const fs::path& dir, std::vector<Override> overrides,
+        const std::string& restart = "") {
+  RunOptions o;
+  o.case_path = coralsph_test::source_path(case_file);
+  o.output_dir = dir.string();
+  o.overrides = std::move(overrides);
+  o.quiet = true;
+  o.restart = restart;
+  return run_case(o);
+}
+
+std::string last_snapshot(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+    if (e.path().filename().string().rfind("snapshot_", 0) == 0) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE_FALSE(files.empty());
+  return files.back().string();
+}
+
+void require_identical(const std::string& a, const std::string& b) {
+  SnapshotInfo ia, ib;
+  const ParticleSet pa = read_snapshot(a, ia), pb = read_snapshot(b, ib);
+  REQUIRE(ia.time == ib.time);
+  REQUIRE(ia.step == ib.step);
+  REQUIRE(ia.growth_step == ib.growth_step);
+  REQUIRE(pa.size() == pb.size());
+  for (std::size_t k = 0; k < pa.size(); ++k) {
+    REQUIRE(pa.position[k] == pb.position[k]);
+    REQUIRE(pa.velocity[k] == pb.velocity[k]);
+    REQUIRE(pa.density[k] == pb.density[k]);
+    REQUIRE(pa.kind[k] == pb.kind[k]);
+    REQUIRE(pa.energetic_reserves[k] == pb.energetic_reserves[k]);
+    REQUIRE(pa.mean_speed[k] == pb.mean_speed[k]);
+    REQUIRE(pa.velocity_previous[k] == pb.velocity_previous[k]);
+  }
+}
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+TEST_CASE("A channel run stopped and restarted equals the straight run bitwise", "[restart]") {
+  const fs::path straight = fresh_dir("couette_straight"), split = fresh_dir("couette_split");
+  REQUIRE(run("cases/couette.yaml", straight, {{"time.end", "0.09"}}) == exit_ok);
+  REQUIRE(run("cases/couette.yaml", split, {{"time.end", "0.045"}}) == exit_ok);
+  REQUIRE(run("cases/couette.yaml", split, {{"time.end", "0.09"}}, "latest") == exit_ok);
+  require_identical(last_snapshot(straight), last_snapshot(split));
+  CHECK(text_of(straight / "couette.xdmf") == text_of(split / "couette.xdmf"));
+  fs::remove_all(straight);
+  fs::remove_all(split);
+}
+
+TEST_CASE("A growth run restarted in the middle of a flow phase equals the straight run", "[restart][growth]") {
+  const fs::path straight = fresh_dir("growth_straight"), split = fresh_dir("growth_split");
+  REQUIRE(run("tests/data/coral_tiny.yaml", straight, {}) == exit_ok);
+  // t = 1.0 s is an output time and lies inside the third flow phase.
+  REQUIRE(run("tests/data/coral_tiny.yaml", split, {{"time.end", "1.0"}}) == exit_ok);
+  SnapshotInfo mid;
+  read_snapshot(last_snapshot(split), mid);
+  REQUIRE(mid.growth_step == 2);
+  REQUIRE(mid.state("growth_phase_steps") > 0);
+  REQUIRE(run("tests/data/coral_tiny.yaml", split, {}, "latest") == exit_ok);
+  require_identical(last_snapshot(straight), last_snapshot(split));
+  CHECK(text_of(straight / "growth.csv") == text_of(split / "growth.csv"));
+  fs::remove_all(straight);
+  fs::remove_all(split);
+}
+
+TEST_CASE("SIGTERM writes a resumable snapshot and exits with code 4", "[restart][signal]") {
+  const fs::path straight = fresh_dir("signal_straight"), split = fresh_dir("signal_split");
+  const std::vector<Override> longer = {{"time.end", "0.5"}};
+  REQUIRE(run("cases/couette.yaml", straight, longer) == exit_ok);
+  std::thread killer([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    std::raise(SIGTERM);
+  });
+  const int code = run("cases/couette.yaml", split, longer);
+  killer.join();
+  REQUIRE(code == exit_interrupted);
+  SnapshotInfo info;
+  const std::string at = last_snapshot(split);
+  read_snapshot(at, info);
+  CHECK(info.time > 0.0);
+  CHECK(info.time < 0.5);
+  REQUIRE(run("cases/couette.yaml", split, longer, "latest") == exit_ok);
+  require_identical(last_snapshot(straight), last_snapshot(split));
+  fs::remove_all(straight);
+  fs::remove_all(split);
+}
+
+TEST_CASE("A restart with a case that breaks continuity is refused", "[restart]") {
+  const fs::path dir = fresh_dir("refuse");
+  REQUIRE(run("cases/couette.yaml", dir, {{"time.end", "0.0225"}}) == exit_ok);
+  CHECK(run("cases/couette.yaml", dir, {{"fluid.viscosity", "2e-3"}}, "latest") == exit_bad_input);
+  CHECK(run("cases/couette.yaml", dir, {}, (dir / "snapshots" / "missing.h5").string()) == exit_bad_input);
+  // Output-only changes are allowed.
+  CHECK(run("cases/couette.yaml", dir, {{"time.end", "0.045"}, {"output.every", "0.01"}}, "latest") == exit_ok);
+  // A new run never overwrites an old one unless asked.
+  CHECK(run("cases/couette.yaml", dir, {{"time.end", "0.0225"}}) == exit_output_error);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("A diverging case stops with a message and keeps a valid last snapshot", "[restart][failure]") {
+  const fs::path dir = fresh_dir("diverge");
+  // A time step 100 times the viscous limit makes the explicit scheme blow up.
+  const int code = run("cases/couette.yaml", dir, {{"time.fixed_dt", "0.05"}, {"time.end", "20"}, {"output.every", "0.5"}});
+  CHECK(code == exit_simulation_failed);
+  SnapshotInfo info, diag;
+  const ParticleSet good = read_snapshot(last_snapshot(dir), info);
+  for (std::size_t k = 0; k < good.size(); ++k) REQUIRE(std::isfinite(good.density[k]));
+  read_snapshot((dir / "snapshots" / "diagnostic_failure.h5").string(), diag);
+  CHECK(diag.phase == "diagnostic");
+  CHECK(diag.time > info.time);
+  CHECK(text_of(dir / "run.log").find("FAILED: particle id") != std::string::npos);
+  fs::remove_all(dir);
+}
