@@ -21,9 +21,11 @@
 # - Initial flow: the steady linear profile, so no start-up phase is needed.
 # - Speed of sound: 10 x the top speed, c = 5 m/s (Mach 0.1), the least the
 #   paper allows.
-# - Steady state: the mean fluid speed changes by less than 1e-4 (relative)
-#   between checks 25 steps apart, twice in a row, after at least 100 steps;
-#   then each fluid particle averages its own speed over 100 steps.
+# - Steady state: the mean speed of the fluid around the colony (its bounding
+#   box grown by 0.5 m) changes by less than 2e-3 (relative) between checks 50
+#   steps apart, three times in a row, after at least 200 steps (at most 3000);
+#   then each fluid particle averages its own speed over 100 steps. Tighter
+#   tolerances sit below the particle noise of the local mean (about 1e-3).
 # - Seed: one column of coral 0.3 m high at x = 4 m; a single seabed particle
 #   sits in fluid of u(dx/2) = 2 mm/s, far below the band, and would never grow.
 name: coral_A
@@ -59,8 +61,8 @@ growth:
   seed_height: 0.3         # m
   averaging_steps: 100
   steady_state:
-    check_every: 25
-    tolerance: 1.0e-4
-    required_checks: 2
-    min_steps: 100
+    check_every: 50
+    tolerance: 2.0e-3
+    required_checks: 3
+    min_steps: 200
     max_steps: 3000

@@ -44,8 +44,8 @@ growth:
   seed_height: 0.15        # m
   averaging_steps: 100
   steady_state:
-    check_every: 25
-    tolerance: 1.0e-4
-    required_checks: 2
-    min_steps: 100
+    check_every: 50
+    tolerance: 2.0e-3
+    required_checks: 3
+    min_steps: 200
     max_steps: 3000

@@ -103,6 +103,8 @@ const std::vector<KeySpec>& case_schema() {
        "Steps between checks of the mean fluid speed", nullptr},
       {"growth.steady_state.tolerance", K::number, "", "1e-3", 0, 1, true,
        "Relative change of the mean fluid speed between checks", nullptr},
+      {"growth.steady_state.margin", K::number, "m", "0.5", 0, kInf, false,
+       "Steadiness is measured on the fluid within this distance of the colony's bounding box", nullptr},
       {"growth.steady_state.required_checks", K::integer, "", "3", 1, 1e6, false,
        "Consecutive checks below the tolerance", nullptr},
       {"growth.steady_state.min_steps", K::integer, "steps", "200", 0, 1e9, false,
@@ -650,6 +652,7 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   const YAML::Node steady = r.section(growth, "steady_state", "growth.steady_state");
   g.check_every = r.integer(steady, "check_every", "growth.steady_state.check_every", "growth.steady_state.check_every");
   g.tolerance = r.number(steady, "tolerance", "growth.steady_state.tolerance", "growth.steady_state.tolerance");
+  g.steady_margin = r.number(steady, "margin", "growth.steady_state.margin", "growth.steady_state.margin");
   g.required_checks = r.integer(steady, "required_checks", "growth.steady_state.required_checks",
                                 "growth.steady_state.required_checks");
   g.min_steps = r.integer(steady, "min_steps", "growth.steady_state.min_steps", "growth.steady_state.min_steps");

@@ -1,6 +1,7 @@
 #include "coralsph/growth_loop.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace coralsph {
@@ -50,7 +51,7 @@ void place_colony_seeds(ParticleSet& p, const CaseConfig& c) {
   }
 }
 
-double mean_fluid_speed(const ParticleSet& p) {
+double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
   // Blocked sums in array order: independent of the thread count.
   constexpr std::size_t kBlock = 4096;
   const std::size_t n = p.size();
@@ -60,7 +61,8 @@ double mean_fluid_speed(const ParticleSet& p) {
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i)
-      if (is_fluid(p.kind[i])) {
+      if (is_fluid(p.kind[i]) && p.position[i][0] >= lo[0] && p.position[i][0] <= hi[0] &&
+          p.position[i][1] >= lo[1] && p.position[i][1] <= hi[1]) {
         sum[b] += p.velocity[i].norm();
         count[b] += 1.0;
       }
@@ -73,12 +75,26 @@ double mean_fluid_speed(const ParticleSet& p) {
   return c > 0 ? s / c : 0.0;
 }
 
+double colony_flow_speed(const ParticleSet& p, double margin) {
+  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_coral(p.kind[i])) {
+      lo = lo.cwiseMin(p.position[i]);
+      hi = hi.cwiseMax(p.position[i]);
+    }
+  if (!(lo[0] <= hi[0])) {  // no coral: the whole flow
+    lo = Vec::Constant(-std::numeric_limits<double>::infinity());
+    hi = -lo;
+  }
+  return mean_fluid_speed(p, lo - Vec::Constant(margin), hi + Vec::Constant(margin));
+}
+
 GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthConfig& c, double spacing) {
   GrowthEvent event;
   ++loop.phase_steps;
   if (!loop.averaging) {
     if (loop.phase_steps % static_cast<std::uint64_t>(c.check_every) == 0) {
-      const bool steady = update(loop.detector, mean_fluid_speed(state.particles));
+      const bool steady = update(loop.detector, colony_flow_speed(state.particles, c.steady_margin));
       if (steady && loop.phase_steps >= static_cast<std::uint64_t>(c.min_steps)) loop.averaging = true;
     }
     if (!loop.averaging && loop.phase_steps >= static_cast<std::uint64_t>(c.max_steps)) {

@@ -66,6 +66,7 @@ struct GrowthConfig {
   // Steady state: relative change of the mean fluid speed between checks.
   int check_every = 50;                   // steps
   double tolerance = 1e-3;
+  double steady_margin = 0.5;             // m around the colony where steadiness is measured
   int required_checks = 3;
   int min_steps = 200;                    // per flow phase, before averaging
   int max_steps = 20000;                  // per flow phase: then averaging is forced

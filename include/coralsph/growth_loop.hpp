@@ -39,8 +39,15 @@ GrowthLoopState make_growth_loop(const GrowthConfig& config);
 // when a seed point is not on the exposed seabed.
 void place_colony_seeds(ParticleSet& particles, const CaseConfig& config);
 
-// Mean |v| over fluid particles, m/s, in a fixed summation order.
-double mean_fluid_speed(const ParticleSet& particles);
+// Mean |v| over the fluid particles inside the box [lo, hi], m/s, in a fixed
+// summation order (independent of the thread count).
+double mean_fluid_speed(const ParticleSet& particles, const Vec& lo, const Vec& hi);
+
+// The steady-state measure: the mean fluid speed around the colony (its
+// bounding box grown by margin, m), or over all fluid when there is no coral.
+// A global mean would dilute the colony's wake in a large domain and call the
+// flow steady while it is still adjusting to the last growth step.
+double colony_flow_speed(const ParticleSet& particles, double margin);
 
 // Call after every flow time step: feeds the steady-state detector, the speed
 // average and, when the window is complete, applies one growth step.
