@@ -181,23 +181,26 @@ bool is_index(const std::string& s) {
 // file, the line and the key.
 class CaseReader {
  public:
-  CaseReader(std::string file) : file_(std::move(file)) {}
+  CaseReader(std::string file, std::vector<std::string> overridden)
+      : file_(std::move(file)), overridden_(std::move(overridden)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
     std::ostringstream s;
     s << file_;
-    if (node && node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
-    s << ": " << key << ": " << what;
-    throw CaseError(s.str());
-  }
-  [[noreturn]] void fail_at(int line, const std::string& key, const std::string& what) const {
-    std::ostringstream s;
-    s << file_;
-    if (line >= 0) s << ":" << line + 1;
-    s << ": " << key << ": " << what;
+    if (from_override(key)) s << ": " << key << " (from --set): " << what;
+    else {
+      if (node && node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
+      s << ": " << key << ": " << what;
+    }
     throw CaseError(s.str());
   }
 
+  // True when key (or a section or list above it) was set on the command line.
+  bool from_override(const std::string& key) const {
+    for (const std::string& o : overridden_)
+      if (key == o || key.rfind(o + ".", 0) == 0) return true;
+    return false;
+  }
   // Refuses keys that the schema does not know (typos must not be ignored).
   void check_known_keys(const YAML::Node& node, const std::string& spec_path, const std::string& shown_path) const {
     if (!node.IsMap()) return;
@@ -404,6 +407,7 @@ class CaseReader {
 
  private:
   std::string file_;
+  std::vector<std::string> overridden_;
 };
 
 void apply_override(YAML::Node& root, const Override& o, const std::string& file) {
@@ -474,7 +478,9 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   if (!root.IsMap()) throw CaseError(file + ": expected a YAML map of case keys at the top level");
   for (const Override& o : overrides) apply_override(root, o, file);
 
-  CaseReader r(file);
+  std::vector<std::string> overridden;
+  for (const Override& o : overrides) overridden.push_back(o.path);
+  CaseReader r(file, overridden);
   r.check_known_keys(root, "", "");
 
   CaseConfig c;
