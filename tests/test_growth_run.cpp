@@ -1,6 +1,7 @@
 // Integration test of the growth cycle on the tests-sized case: the whole run
 // through the command-line entry point, then checks across its snapshots.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -109,7 +110,7 @@ TEST_CASE("A growth run keeps particles, fixes coral, only kills live coral and 
     }
     previous = p;
   }
-  CHECK(checked_step.size() == 6);
+  CHECK(std::count_if(checked_step.begin(), checked_step.end(), [](const auto& kv) { return kv.second; }) == 6);
   CHECK(grown_total > 0);           // the colony did grow
   CHECK(rows.back().at("dead") > 0);  // and ER0 = 1.1 coral died
   fs::remove_all(dir);

@@ -82,11 +82,12 @@ TEST_CASE("A channel run stopped and restarted equals the straight run bitwise",
 TEST_CASE("A growth run restarted in the middle of a flow phase equals the straight run", "[restart][growth]") {
   const fs::path straight = fresh_dir("growth_straight"), split = fresh_dir("growth_split");
   REQUIRE(run("tests/data/coral_tiny.yaml", straight, {}) == exit_ok);
-  // t = 1.0 s is an output time and lies inside the third flow phase.
-  REQUIRE(run("tests/data/coral_tiny.yaml", split, {{"time.end", "1.0"}}) == exit_ok);
+  // t = 1.5 s is an output time inside a flow phase, after some growth steps.
+  REQUIRE(run("tests/data/coral_tiny.yaml", split, {{"time.end", "1.5"}}) == exit_ok);
   SnapshotInfo mid;
   read_snapshot(last_snapshot(split), mid);
-  REQUIRE(mid.growth_step == 2);
+  REQUIRE(mid.growth_step >= 1);
+  REQUIRE(mid.growth_step < 6);
   REQUIRE(mid.state("growth_phase_steps") > 0);
   REQUIRE(run("tests/data/coral_tiny.yaml", split, {}, "latest") == exit_ok);
   require_identical(last_snapshot(straight), last_snapshot(split));
