@@ -22,6 +22,7 @@ struct CellGrid {
   Vec cell_size = Vec::Ones();
   std::array<int, kDimension> cells{};
   std::array<bool, kDimension> periodic{};
+  int reach = 1;                          // cells visited on each side: cell_size * reach >= support
   Vec period = Vec::Zero();               // domain length along each periodic axis
   std::vector<std::uint32_t> cell_start;  // particles of cell c: [cell_start[c], cell_start[c+1])
   std::vector<std::uint32_t> cell_of;     // scratch: cell index per particle (before reordering)
@@ -31,9 +32,12 @@ struct CellGrid {
   int cell_index(int cx, int cy) const { return cy * cells[0] + cx; }
 };
 
-// Sets up the grid geometry for a domain and a support radius. Periodic axes need
-// at least three cells so that the 3x3 block never visits one cell twice.
-CellGrid make_cell_grid(const Domain& domain, double support_radius);
+// Sets up the grid geometry for a domain and a support radius, with cells of
+// at least support/reach (reach cells on each side cover the support). Half
+// the support (reach 2, a 5x5 block of cells) tests 30 % fewer candidate pairs
+// than the classic 3x3 block of cells of the support. Periodic axes need at
+// least 2 reach + 1 cells so that the block never visits one cell twice.
+CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach = 2);
 
 // Sorts the particles by cell, and by id within a cell. Fills grid.order
 // (new index -> old index) and grid.cell_start for the reordered set.
@@ -48,13 +52,13 @@ inline void cell_of_point(const CellGrid& grid, double x, double y, int& cx, int
 }
 
 // Calls f(begin, end, shift_x, shift_y) for the contiguous index ranges that
-// hold the 3x3 block of cells around cell (cx, cy). The three cells of a row
-// are adjacent in memory after sort_by_cell, so an interior row is one range.
+// hold the block of (2 reach + 1)^2 cells around cell (cx, cy). The cells of a
+// row are adjacent in memory after sort_by_cell, so an interior row is one range.
 // The image of a particle j in a range sits at r_j + shift.
 template <class F>
 inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f) {
-  const int nx = grid.cells[0], ny_cells = grid.cells[1];
-  for (int oy = -1; oy <= 1; ++oy) {
+  const int nx = grid.cells[0], ny_cells = grid.cells[1], reach = grid.reach;
+  for (int oy = -reach; oy <= reach; ++oy) {
     int ny = cy + oy;
     double shift_y = 0.0;
     if (ny < 0 || ny >= ny_cells) {
@@ -62,12 +66,12 @@ inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f
       shift_y = ny < 0 ? -grid.period[1] : grid.period[1];
       ny = ny < 0 ? ny + ny_cells : ny - ny_cells;
     }
-    if (cx >= 1 && cx + 1 < nx) {
-      f(grid.cell_start[grid.cell_index(cx - 1, ny)], grid.cell_start[grid.cell_index(cx + 1, ny) + 1], 0.0,
+    if (cx >= reach && cx + reach < nx) {
+      f(grid.cell_start[grid.cell_index(cx - reach, ny)], grid.cell_start[grid.cell_index(cx + reach, ny) + 1], 0.0,
         shift_y);
       continue;
     }
-    for (int ox = -1; ox <= 1; ++ox) {
+    for (int ox = -reach; ox <= reach; ++ox) {
       int x = cx + ox;
       double shift_x = 0.0;
       if (x < 0 || x >= nx) {
