@@ -71,6 +71,8 @@ const std::vector<KeySpec>& case_schema() {
       {"numerics.shifting", K::list, "", "{}", 0, 0, false, "Skillen-Lind particle shifting, Eq. 8-10", nullptr},
       {"numerics.shifting.coefficient", K::number, "", "2", 0, 100, false, "A in D = A h |v| dt (0 disables)",
        nullptr},
+      {"numerics.viscous_renormalisation", K::boolean, "", "true", 0, 0, false,
+       "Scale the Morris operator to be exact for quadratic fields (docs/numerics.md)", nullptr},
       {"numerics.wall_repulsion", K::list, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
       {"numerics.wall_repulsion.enabled", K::boolean, "", "false", 0, 0, false, "Repel fluid from boundary particles",
        nullptr},
@@ -613,6 +615,8 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   c.smoothing_period = r.integer(ds, "period", "numerics.density_smoothing.period", "numerics.density_smoothing.period");
   const YAML::Node sh = r.section(numerics, "shifting", "numerics.shifting");
   c.shifting_coefficient = r.number(sh, "coefficient", "numerics.shifting.coefficient", "numerics.shifting.coefficient");
+  c.viscous_renormalisation = r.boolean(numerics, "viscous_renormalisation", "numerics.viscous_renormalisation",
+                                        "numerics.viscous_renormalisation");
   const YAML::Node wr = r.section(numerics, "wall_repulsion", "numerics.wall_repulsion");
   c.wall_repulsion = r.boolean(wr, "enabled", "numerics.wall_repulsion.enabled", "numerics.wall_repulsion.enabled");
   const double gravity = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");

@@ -10,6 +10,7 @@ void InteractionRates::resize(std::size_t n) {
   density_rate.resize(n);
   acceleration.resize(n);
   concentration_gradient.resize(n);
+
 }
 
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
@@ -43,15 +44,21 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
   for (std::size_t i = 0; i < n; ++i) {
     f.x[i] = p.position[i][0];
     f.y[i] = p.position[i][1];
-    f.vx[i] = p.velocity[i][0];
-    f.vy[i] = p.velocity[i][1];
+    // Continuity sees how particles really move: boundary particles keep their
+    // positions, so their kinematic velocity is zero even on a moving wall
+    // (a belt: its surface slides but does not move). The prescribed wall
+    // velocity acts through the viscous term (viscous_velocity). Otherwise the
+    // ends of a cavity lid pump density without bound into their end particles.
+    const bool fluid = is_fluid(p.kind[i]);
+    f.vx[i] = fluid ? p.velocity[i][0] : 0.0;
+    f.vy[i] = fluid ? p.velocity[i][1] : 0.0;
     f.wx[i] = viscous_velocity[i][0];
     f.wy[i] = viscous_velocity[i][1];
     const double inv_rho = 1.0 / p.density[i];
     f.mass[i] = p.mass[i];
     f.volume[i] = p.mass[i] * inv_rho;
     f.p_over_rho2[i] = p.pressure[i] * inv_rho * inv_rho;
-    f.boundary[i] = is_fluid(p.kind[i]) ? 0 : 1;
+    f.boundary[i] = fluid ? 0 : 1;
   }
 }
 
@@ -88,13 +95,15 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
     cell_of_point(grid, xi, yi, cx, cy);
     double drho = 0.0;
     if (boundary[i]) {
-      // Dynamic boundary particles: continuity only (Crespo et al. 2007).
+      // Dynamic boundary particles: continuity only (Crespo et al. 2007), summed
+      // over fluid neighbours as in DualSPHysics: boundary-boundary pairs would
+      // let a moving lid shear the density of the fixed wall beneath its ends.
       for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
         const double bx = xi - sx, by = yi - sy;
         for (std::uint32_t j = b; j < e; ++j) {
           const double dx = bx - x[j], dy = by - y[j];
           const double r2 = dx * dx + dy * dy;
-          if (r2 >= support2) continue;  // the self pair adds nothing: every term carries r_ij
+          if (r2 >= support2 || boundary[j]) continue;  // the self pair is a boundary pair too
           const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
           drho += mass[j] * fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
         }

@@ -19,6 +19,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.fluid.dynamic_viscosity = c.viscosity;
   s.fluid.sound_speed = c.sound_speed;
   s.fluid.body_force = c.body_force;
+  s.fluid.renormalise_viscous_operator = c.viscous_renormalisation;
   s.repulsion.enabled = c.wall_repulsion;
   s.repulsion.strength = c.wall_repulsion_strength;
   s.repulsion.cutoff = c.wall_repulsion_cutoff;

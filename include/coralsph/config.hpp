@@ -100,6 +100,7 @@ struct CaseConfig {
   double smoothing_coefficient = 0.05;  // epsilon of Eq. 5
   int smoothing_period = 20;            // steps
   double shifting_coefficient = 2.0;    // A of Eq. 9
+  bool viscous_renormalisation = true;
 
   bool wall_repulsion = false;
   double wall_repulsion_strength = 0.0;  // D, m^2/s^2

@@ -89,6 +89,8 @@ void smooth_density(ParticleSet& particles, const CellGrid& grid, const Wendland
                     double coefficient, std::vector<double>& scratch);
 
 // Skillen-Lind shifting, Eq. 8-9: dr = -A h |v| dt grad C, fluid particles only.
+// (Taylor corrections of the shifted particle's velocity and density were
+// tried and did not change the cavity results; docs/numerics.md.)
 void apply_shifting(ParticleSet& particles, const std::vector<Vec>& concentration_gradient,
                     double shifting_coefficient, double smoothing_length, double dt);
 

@@ -1,0 +1,38 @@
+# Lid-driven cavity at Re = 1000, the paper's Table 5 (Section 3.3): a 1 m
+# square, lid at 1 m/s, rho = 1000, h = 1.3 dx, three layers of dynamic
+# boundary particles on every wall, Re = U L / nu with nu = 0.001 m^2/s.
+# Resolution 100 x 100 (dx = 0.01 m); the paper needed 220 x 220 to match
+# Ghia et al. (1982): `--set particles.spacing=0.004545` for that.
+# Speed of sound 10 m/s (Mach 0.1) instead of the paper's 100 m/s, which
+# would make the run ten times longer (the acoustic time-step limit); use
+# `--set fluid.sound_speed=100` for the paper's value.
+name: cavity_re1000
+particles:
+  spacing: 0.01            # m, 100 particles across (the paper: 220)
+  smoothing_ratio: 1.3
+domain:
+  min: [-0.1, -0.1]        # m
+  max: [1.1, 1.1]
+geometry:
+  fluid:
+    - {min: [0.0, 0.0], max: [1.0, 1.0]}
+  walls:
+    - {side: below, from: [0.0, 0.0], to: [1.0, 0.0], layers: 3, extend_ends: true}
+    - {side: left, from: [0.0, 0.0], to: [0.0, 1.0], layers: 3}
+    - {side: right, from: [1.0, 0.0], to: [1.0, 1.0], layers: 3}
+    - {side: above, from: [0.0, 1.0], to: [1.0, 1.0], layers: 3, extend_ends: true, velocity: [1.0, 0.0]}
+numerics:
+  # No particle shifting: with the paper's A = 2 the Re = 100 vortex came out
+  # 30 % weak (max deviation from Ghia 0.18 of the lid speed, 0.03 without;
+  # docs/numerics.md). The cavity's particles stay well ordered without it.
+  shifting:
+    coefficient: 0
+fluid:
+  density: 1000.0          # kg/m^3
+  viscosity: 1.0           # Pa s: nu = 0.001 m^2/s, Re = 1000
+  reference_speed: 1.0     # m/s, the lid
+  sound_speed: 10.0        # m/s (Mach 0.1)
+time:
+  end: 60.0                # s; Re = 1000 needs about 50 lid passes to settle
+output:
+  every: 5.0
