@@ -52,27 +52,13 @@ void place_colony_seeds(ParticleSet& p, const CaseConfig& c) {
 }
 
 double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
-  // Blocked sums in array order: independent of the thread count.
-  constexpr std::size_t kBlock = 4096;
-  const std::size_t n = p.size();
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  std::vector<double> sum(blocks, 0.0), count(blocks, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i)
-      if (is_fluid(p.kind[i]) && p.position[i][0] >= lo[0] && p.position[i][0] <= hi[0] &&
-          p.position[i][1] >= lo[1] && p.position[i][1] <= hi[1]) {
-        sum[b] += p.velocity[i].norm();
-        count[b] += 1.0;
-      }
-  }
-  double s = 0.0, c = 0.0;
-  for (std::size_t b = 0; b < blocks; ++b) {
-    s += sum[b];
-    c += count[b];
-  }
-  return c > 0 ? s / c : 0.0;
+  auto counted = [&](std::size_t i) {
+    const Vec& r = p.position[i];
+    return is_fluid(p.kind[i]) && r[0] >= lo[0] && r[0] <= hi[0] && r[1] >= lo[1] && r[1] <= hi[1];
+  };
+  const double sum = deterministic_sum(p.size(), [&](std::size_t i) { return counted(i) ? p.velocity[i].norm() : 0.0; });
+  const double count = deterministic_sum(p.size(), [&](std::size_t i) { return counted(i) ? 1.0 : 0.0; });
+  return count > 0 ? sum / count : 0.0;
 }
 
 double colony_flow_speed(const ParticleSet& p, double margin) {

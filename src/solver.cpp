@@ -146,26 +146,6 @@ StepFailure check_particles(const ParticleSet& p, const Domain& domain, double t
   return {true, m.str()};
 }
 
-namespace {
-// Fixed-order blocked sum: the same result for any thread count.
-template <class F>
-double deterministic_sum(std::size_t n, F&& term) {
-  constexpr std::size_t kBlock = 4096;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  std::vector<double> partial(blocks, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    double s = 0.0;
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) s += term(i);
-    partial[b] = s;
-  }
-  double total = 0.0;
-  for (double s : partial) total += s;
-  return total;
-}
-}  // namespace
-
 double fluid_kinetic_energy(const ParticleSet& p) {
   return deterministic_sum(p.size(), [&](std::size_t i) {
     return is_fluid(p.kind[i]) ? 0.5 * p.mass[i] * p.velocity[i].squaredNorm() : 0.0;

@@ -1,6 +1,7 @@
 #pragma once
 // The solver loop: one time step is neighbour grid -> density smoothing ->
 // equation of state -> interactions -> time step -> integration -> shifting.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -70,6 +71,25 @@ StepFailure advance_to(SolverState& state, double t);
 
 // NaN/Inf in any field, or a particle outside the domain on a non-periodic axis.
 StepFailure check_particles(const ParticleSet& particles, const Domain& domain, double time);
+
+// sum_i term(i) for i < n in a fixed blocked order: the same result for any
+// thread count (an OpenMP reduction's order depends on it).
+template <class F>
+double deterministic_sum(std::size_t n, F&& term) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(blocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double s = 0.0;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) s += term(i);
+    partial[b] = s;
+  }
+  double total = 0.0;
+  for (double s : partial) total += s;
+  return total;
+}
 
 // Sum over fluid particles of m |v|^2 / 2, J (per unit depth), in a fixed
 // summation order so that it does not depend on the thread count.
