@@ -77,5 +77,12 @@ if(CORALSPH_TESTS)
   catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_errors bench_smoke PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # The scripts' tests use the Python from $PYTHON (Debian's has numpy, h5py, matplotlib).
+  set(CORALSPH_PYTHON "$ENV{PYTHON}")
+  if(NOT CORALSPH_PYTHON)
+    set(CORALSPH_PYTHON python3)
+  endif()
+  add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_errors bench_smoke sweep_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
