@@ -83,9 +83,12 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   // The first step has no previous state, and every euler_every-th step is an Euler step.
   const bool euler = s.step == 0 || (s.step + 1) % cfg.euler_every == 0;
   update_pressure(p, cfg.fluid);  // Eq. 6
+  // The reorder's scratch set is idle until the next step: its velocity array
+  // holds the viscous velocity field (saves 16 bytes per particle).
+  std::vector<Vec>& viscous_velocity = s.scratch.velocity;
   viscous_velocity_field(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.ghost_no_slip,
-                         s.viscous_velocity);
-  pack_pair_fields(p, s.viscous_velocity, s.pair_fields);
+                         viscous_velocity);
+  pack_pair_fields(p, viscous_velocity, s.pair_fields);
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, s.rates);
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;

@@ -98,20 +98,26 @@ TEST_CASE("A growth run restarted in the middle of a flow phase equals the strai
 
 TEST_CASE("SIGTERM writes a resumable snapshot and exits with code 4", "[restart][signal]") {
   const fs::path straight = fresh_dir("signal_straight"), split = fresh_dir("signal_split");
-  const std::vector<Override> longer = {{"time.end", "0.5"}};
+  const std::vector<Override> longer = {{"time.end", "5.0"}};
   REQUIRE(run("cases/couette.yaml", straight, longer) == exit_ok);
-  std::thread killer([] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  // A late signal (after run_case has restored the handlers) is ignored
+  // instead of ending the test process.
+  const auto previous = std::signal(SIGTERM, SIG_IGN);
+  std::thread killer([&] {
+    // Signal once the run is under way: its third snapshot (t = 0.045 s) exists.
+    const fs::path third = split / "snapshots" / "snapshot_000002.h5";
+    for (int k = 0; k < 20000 && !fs::exists(third); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     std::raise(SIGTERM);
   });
   const int code = run("cases/couette.yaml", split, longer);
   killer.join();
+  std::signal(SIGTERM, previous);
   REQUIRE(code == exit_interrupted);
   SnapshotInfo info;
   const std::string at = last_snapshot(split);
   read_snapshot(at, info);
   CHECK(info.time > 0.0);
-  CHECK(info.time < 0.5);
+  CHECK(info.time < 5.0);
   REQUIRE(run("cases/couette.yaml", split, longer, "latest") == exit_ok);
   require_identical(last_snapshot(straight), last_snapshot(split));
   fs::remove_all(straight);

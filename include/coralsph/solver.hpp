@@ -45,7 +45,6 @@ struct SolverState {
   ParticleSet scratch;
   InteractionRates rates;
   std::vector<double> smoothing_scratch;
-  std::vector<Vec> viscous_velocity;
   PairFields pair_fields;
   PhaseTimes times;
 };
