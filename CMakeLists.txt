@@ -68,6 +68,7 @@ if(CORALSPH_TESTS)
     tests/test_growth_run.cpp
     tests/test_restart.cpp
     tests/test_cavity.cpp
+    tests/test_mutation.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
