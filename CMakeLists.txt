@@ -42,7 +42,7 @@ if(CORALSPH_NATIVE)
   target_compile_options(coralsph_core PUBLIC -march=native)
 endif()
 if(CORALSPH_SANITIZE)
-  target_compile_options(coralsph_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_compile_options(coralsph_core PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(coralsph_core PUBLIC -fsanitize=address,undefined)
 endif()
 
