@@ -19,26 +19,26 @@ const std::vector<KeySpec>& case_schema() {
   using K = KeyType;
   static const std::vector<KeySpec> schema = {
       {"name", K::string, "", nullptr, 0, 0, false, "Case name; the default output directory is out/<name>/", nullptr},
-      {"particles", K::list, "", nullptr, 0, 0, false, "Particle lattice", nullptr},
+      {"particles", K::section, "", nullptr, 0, 0, false, "Particle lattice", nullptr},
       {"particles.spacing", K::number, "m", nullptr, 0, kInf, true, "Initial particle spacing dx", nullptr},
       {"particles.smoothing_ratio", K::number, "", "1.3", 1.0, 2.5, false, "Smoothing length h / dx", nullptr},
       {"particles.jitter", K::number, "", "0", 0, 0.25, false,
        "Random displacement of the initial fluid positions, fraction of dx (ensembles)", nullptr},
       {"particles.seed", K::integer, "", "0", 0, 4294967295.0, false, "Seed of the jitter's random numbers", nullptr},
-      {"domain", K::list, "", nullptr, 0, 0, false, "Bounding box of the simulation", nullptr},
+      {"domain", K::section, "", nullptr, 0, 0, false, "Bounding box of the simulation", nullptr},
       {"domain.min", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower-left corner", nullptr},
       {"domain.max", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper-right corner", nullptr},
       {"domain.periodic", K::bool2, "", "[false, false]", 0, 0, false,
        "Periodic along x and y; a periodic length must hold at least 3 cells of 2h", nullptr},
-      {"geometry", K::list, "", nullptr, 0, 0, false, "Regions filled on the lattice of spacing dx", nullptr},
-      {"geometry.fluid", K::list, "", nullptr, 0, 0, false, "List of fluid blocks (at least one)", nullptr},
+      {"geometry", K::section, "", nullptr, 0, 0, false, "Regions filled on the lattice of spacing dx", nullptr},
+      {"geometry.fluid", K::section, "", nullptr, 0, 0, false, "List of fluid blocks (at least one)", nullptr},
       {"geometry.fluid[].min", K::vec2, "m", nullptr, -kInf, kInf, false, "Block lower-left corner", nullptr},
       {"geometry.fluid[].max", K::vec2, "m", nullptr, -kInf, kInf, false, "Block upper-right corner", nullptr},
       {"geometry.fluid[].velocity", K::vec2, "m/s", "[0, 0]", -kInf, kInf, false,
        "Initial velocity at the block's lower-left corner", nullptr},
       {"geometry.fluid[].velocity_gradient", K::vec2, "1/s", "[0, 0]", -kInf, kInf, false,
        "Linear initial profile: u_x += g[0] (y - min_y), u_y += g[1] (x - min_x)", nullptr},
-      {"geometry.walls", K::list, "", "[]", 0, 0, false, "List of walls of dynamic boundary particles", nullptr},
+      {"geometry.walls", K::section, "", "[]", 0, 0, false, "List of walls of dynamic boundary particles", nullptr},
       {"geometry.walls[].side", K::choice, "", nullptr, 0, 0, false,
        "Side of the face on which the layers lie", "below|above|left|right"},
       {"geometry.walls[].from", K::vec2, "m", nullptr, -kInf, kInf, false, "Start of the wall's face", nullptr},
@@ -49,7 +49,7 @@ const std::vector<KeySpec>& case_schema() {
        "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
       {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
        "Extend the wall by layers*dx past both ends, to close corners", nullptr},
-      {"fluid", K::list, "", nullptr, 0, 0, false, "Fluid properties", nullptr},
+      {"fluid", K::section, "", nullptr, 0, 0, false, "Fluid properties", nullptr},
       {"fluid.density", K::number, "kg/m^3", "1000", 0, kInf, true, "Reference density rho0", nullptr},
       {"fluid.viscosity", K::number, "Pa s", nullptr, 0, kInf, false, "Dynamic viscosity mu (Morris, Eq. 4)",
        nullptr},
@@ -60,20 +60,20 @@ const std::vector<KeySpec>& case_schema() {
       {"fluid.sound_speed", K::number, "m/s", "", 0, kInf, true,
        "Speed of sound c; at least 10 x reference_speed (give this or sound_speed_factor)", nullptr},
       {"fluid.sound_speed_factor", K::number, "", "100", 10, kInf, false, "c = factor x reference_speed", nullptr},
-      {"numerics", K::list, "", "{}", 0, 0, false, "Solver settings", nullptr},
+      {"numerics", K::section, "", "{}", 0, 0, false, "Solver settings", nullptr},
       {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
        nullptr},
-      {"numerics.density_smoothing", K::list, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
+      {"numerics.density_smoothing", K::section, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
       {"numerics.density_smoothing.coefficient", K::number, "", "0.05", 0, 0.5, false,
        "epsilon of Eq. 5 (0 disables)", nullptr},
       {"numerics.density_smoothing.period", K::integer, "steps", "20", 1, 1e9, false, "Apply every N steps",
        nullptr},
-      {"numerics.shifting", K::list, "", "{}", 0, 0, false, "Skillen-Lind particle shifting, Eq. 8-10", nullptr},
+      {"numerics.shifting", K::section, "", "{}", 0, 0, false, "Skillen-Lind particle shifting, Eq. 8-10", nullptr},
       {"numerics.shifting.coefficient", K::number, "", "2", 0, 100, false, "A in D = A h |v| dt (0 disables)",
        nullptr},
       {"numerics.viscous_renormalisation", K::boolean, "", "true", 0, 0, false,
        "Scale the Morris operator to be exact for quadratic fields (docs/numerics.md)", nullptr},
-      {"numerics.wall_repulsion", K::list, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
+      {"numerics.wall_repulsion", K::section, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
       {"numerics.wall_repulsion.enabled", K::boolean, "", "false", 0, 0, false, "Repel fluid from boundary particles",
        nullptr},
       {"numerics.wall_repulsion.strength", K::number, "m^2/s^2", "", 0, kInf, false,
@@ -81,12 +81,12 @@ const std::vector<KeySpec>& case_schema() {
       {"numerics.wall_repulsion.gravity", K::number, "m/s^2", "9.81", 0, kInf, true, "g in the default D = 120 dx g",
        nullptr},
       {"numerics.wall_repulsion.cutoff_ratio", K::number, "", "1", 0, 3, true, "r0 / dx", nullptr},
-      {"time", K::list, "", nullptr, 0, 0, false, "Time integration", nullptr},
+      {"time", K::section, "", nullptr, 0, 0, false, "Time integration", nullptr},
       {"time.end", K::number, "s", nullptr, 0, kInf, true, "Simulated end time", nullptr},
       {"time.fixed_dt", K::number, "s", "", 0, kInf, true, "Fixed time step instead of the three limits", nullptr},
       {"time.dt_floor", K::number, "s", "", 0, kInf, true,
        "A time step below this stops the run (default 1e-6 of the first step)", nullptr},
-      {"growth", K::list, "", "{}", 0, 0, false, "The Goldilocks growth and death model (Section 2.2-2.3)", nullptr},
+      {"growth", K::section, "", "{}", 0, 0, false, "The Goldilocks growth and death model (Section 2.2-2.3)", nullptr},
       {"growth.enabled", K::boolean, "", "false", 0, 0, false, "Grow a colony; the run ends after growth.steps", nullptr},
       {"growth.steps", K::integer, "", "0", 0, 1e7, false, "Growth steps to run", nullptr},
       {"growth.theta", K::number, "", "0.5", 0, 1, false, "Reserve gain in the optimal band, Eq. 13", nullptr},
@@ -100,7 +100,7 @@ const std::vector<KeySpec>& case_schema() {
        "Seed points on the seabed face, e.g. [[2.0, 0.0]]", nullptr},
       {"growth.seed_height", K::number, "m", "0", 0, kInf, false,
        "Fluid up to this height above a seed point starts as live coral", nullptr},
-      {"growth.steady_state", K::list, "", "{}", 0, 0, false, "When the flow counts as steady", nullptr},
+      {"growth.steady_state", K::section, "", "{}", 0, 0, false, "When the flow counts as steady", nullptr},
       {"growth.steady_state.check_every", K::integer, "steps", "50", 1, 1e9, false,
        "Steps between checks of the mean fluid speed", nullptr},
       {"growth.steady_state.tolerance", K::number, "", "1e-3", 0, 1, true,
@@ -115,7 +115,7 @@ const std::vector<KeySpec>& case_schema() {
        "Most steps of a flow phase; then averaging starts anyway (reported as forced)", nullptr},
       {"growth.averaging_steps", K::integer, "steps", "200", 1, 1e9, false,
        "Steps of the per-particle speed average before a growth step", nullptr},
-      {"output", K::list, "", nullptr, 0, 0, false, "Output", nullptr},
+      {"output", K::section, "", nullptr, 0, 0, false, "Output", nullptr},
       {"output.every", K::number, "s", nullptr, 0, kInf, true, "Snapshot interval in simulated time", nullptr},
       {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
   };
@@ -133,7 +133,7 @@ std::string schema_markdown() {
       case KeyType::string: return "string";
       case KeyType::vec2: return "[x, y]";
       case KeyType::bool2: return "[bool, bool]";
-      case KeyType::list: return "section";
+      case KeyType::section: return "section";
       case KeyType::choice: return "choice";
       case KeyType::vec2_list: return "list of [x, y]";
     }
@@ -212,7 +212,7 @@ class CaseReader {
       const std::string shown = shown_path.empty() ? key : shown_path + "." + key;
       const KeySpec* k = find_spec(spec);
       if (k == nullptr) fail(kv.first, shown, "unknown key" + suggestion(spec));
-      if (k->type == KeyType::list) {
+      if (k->type == KeyType::section) {
         if (kv.second.IsSequence()) {
           for (std::size_t i = 0; i < kv.second.size(); ++i)
             check_known_keys(kv.second[i], spec + "[]", shown + "." + std::to_string(i));
@@ -245,14 +245,13 @@ class CaseReader {
   }
 
   // The node for a key with its default applied; undefined when optional and absent.
-  YAML::Node value_node(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-                        const std::string& shown, const KeySpec& spec) const {
+  YAML::Node value_node(const YAML::Node& parent, const std::string& key, const std::string& shown,
+                        const KeySpec& spec) const {
     YAML::Node n = child(parent, key);
     if (n && !n.IsNull()) return n;
     if (spec.default_text == nullptr) fail(parent, shown, "missing required key (" + std::string(spec.description) + ")");
     if (spec.default_text[0] == 0) return YAML::Node(YAML::NodeType::Undefined);
     return YAML::Load(spec.default_text);
-    (void)spec_path;
   }
 
   const KeySpec& spec(const std::string& spec_path) const {
@@ -297,7 +296,7 @@ class CaseReader {
   double number(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
                 const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     if (!n) return std::numeric_limits<double>::quiet_NaN();
     return to_number(n, shown, k);
   }
@@ -305,7 +304,7 @@ class CaseReader {
   int integer(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
               const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     const double v = to_number(n, shown, k);
     if (v != std::floor(v)) fail(n, shown, "expected an integer " + range_text(k) + ", got " + show(n));
     return static_cast<int>(v);
@@ -314,7 +313,7 @@ class CaseReader {
   bool boolean(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
                const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     return to_bool(n, shown);
   }
 
@@ -330,7 +329,7 @@ class CaseReader {
   std::string string(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
                      const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     if (!n.IsScalar() || n.Scalar().empty()) fail(n, shown, "expected a non-empty string, got " + show(n));
     if (k.type == KeyType::choice) {
       const std::string choices = k.choices;
@@ -346,7 +345,7 @@ class CaseReader {
   Vec vec2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
            const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     if (!n.IsSequence() || n.size() != 2)
       fail(n, shown, std::string("expected a pair [x, y]") + (k.unit[0] ? std::string(" in ") + k.unit : "") +
                          ", got " + show(n));
@@ -361,7 +360,7 @@ class CaseReader {
   std::vector<Vec> vec2_list(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
                              const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     if (!n.IsSequence()) fail(n, shown, "expected a list of pairs [[x, y], ...] in " + std::string(k.unit) + ", got " + show(n));
     std::vector<Vec> out;
     for (std::size_t i = 0; i < n.size(); ++i) {
@@ -376,7 +375,7 @@ class CaseReader {
   std::array<bool, 2> bool2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
                             const std::string& shown) const {
     const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, spec_path, shown, k);
+    YAML::Node n = value_node(parent, key, shown, k);
     if (!n.IsSequence() || n.size() != 2) fail(n, shown, "expected a pair [true|false, true|false], got " + show(n));
     return {to_bool(n[0], shown), to_bool(n[1], shown)};
   }

@@ -29,8 +29,7 @@ std::string format_duration(double s) {
 
 void report_progress(ProgressLine& p, double wall, double time, double end_time, std::uint64_t step,
                      const std::string& extra, bool force) {
-  if (p.quiet) return;
-  if (!force && wall - p.last_print < p.interval) return;
+  if (p.quiet || !(force || progress_due(p, wall))) return;
   p.last_print = wall;
   const double elapsed = wall - p.start_wall;
   const double rate = elapsed > 0 ? (step - p.start_step) / elapsed : 0.0;

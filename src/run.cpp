@@ -450,7 +450,10 @@ int run_case(const RunOptions& o) {
         code = exit_interrupted;
         break;
       }
-      report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), false);
+      // The colony metrics behind the progress line are an O(N) pass: only when printing.
+      const double wall = omp_get_wtime();
+      if (progress_due(progress, wall))
+        report_progress(progress, wall, s.time, config.end_time, s.step, progress_extra(), false);
     }
     if (code == exit_ok && (series.empty() || series.back().time != s.time)) write_output();
   } catch (const IoError& e) {

@@ -79,16 +79,14 @@ TEST_CASE("Pressure forces and continuity conserve momentum and mass", "[physics
   InteractionRates rates;
   compute_rates(p, g, k, f, rates);
   Vec momentum_rate = Vec::Zero();
-  double mass_rate = 0.0, scale = 0.0;
+  double scale = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     momentum_rate += p.mass[i] * rates.acceleration[i];
-    mass_rate += p.mass[i] / p.density[i] * rates.density_rate[i];
     scale += p.mass[i] * rates.acceleration[i].norm();
   }
   REQUIRE(scale > 0.0);
   // The symmetric pressure term of Eq. 4 conserves linear momentum pairwise.
   CHECK(momentum_rate.norm() < 1e-12 * scale);
-  (void)mass_rate;
 }
 
 TEST_CASE("Continuity (Eq. 3) gives -rho div v for a uniform expansion", "[physics]") {

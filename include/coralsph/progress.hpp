@@ -21,6 +21,11 @@ struct ProgressLine {
 ProgressLine make_progress_line(bool quiet, double interval, double start_wall, std::uint64_t start_step,
                                 double start_time);
 
+// True when report_progress would print now (lets callers skip building `extra`).
+inline bool progress_due(const ProgressLine& line, double wall) {
+  return !line.quiet && wall - line.last_print >= line.interval;
+}
+
 // Prints when the interval has passed (or force). extra is appended (growth step, live ratio...).
 void report_progress(ProgressLine& line, double wall, double time, double end_time, std::uint64_t step,
                      const std::string& extra, bool force);
