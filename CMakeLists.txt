@@ -85,5 +85,8 @@ if(CORALSPH_TESTS)
   endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_errors bench_smoke sweep_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME cavity_ghia_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_ghia.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_errors bench_smoke sweep_script cavity_ghia_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  set_tests_properties(cavity_ghia_script PROPERTIES SKIP_RETURN_CODE 77)  # a Python without numpy/h5py
 endif()
