@@ -30,6 +30,7 @@ add_library(coralsph_core
   src/solver.cpp
   src/progress.cpp
   src/run.cpp
+  src/collapse.cpp
   src/growth.cpp
   src/growth_loop.cpp
 )
@@ -66,6 +67,7 @@ if(CORALSPH_TESTS)
     tests/test_validation.cpp
     tests/test_growth.cpp
     tests/test_growth_run.cpp
+    tests/test_collapse.cpp
     tests/test_restart.cpp
     tests/test_cavity.cpp
     tests/test_mutation.cpp

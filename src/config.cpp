@@ -115,6 +115,26 @@ const std::vector<KeySpec>& case_schema() {
        "Most steps of a flow phase; then averaging starts anyway (reported as forced)", nullptr},
       {"growth.averaging_steps", K::integer, "steps", "200", 1, 1e9, false,
        "Steps of the per-particle speed average before a growth step", nullptr},
+      {"growth.collapse", K::section, "", "[]", 0, 0, false,
+       "List of gravity break-down steps (Section 3.6; README: the collapse mechanism)", nullptr},
+      {"growth.collapse[].after_step", K::integer, "", nullptr, 1, 1e7, false,
+       "Growth step after which the framework breaks down (before growth.steps)", nullptr},
+      {"growth.collapse[].gravity", K::number, "m/s^2", "9.81", 0, kInf, true,
+       "Gravitational acceleration acting on the coral during the collapse", nullptr},
+      {"growth.collapse[].density_ratio", K::number, "", "2", 1, kInf, true,
+       "Coral framework / water density; rubble falls with g (1 - 1/ratio)", nullptr},
+      {"growth.collapse[].fall_speed", K::number, "m/s", "0.1", 0, kInf, true,
+       "Terminal speed of falling rubble in water (at most fluid.reference_speed)", nullptr},
+      {"growth.collapse[].load_capacity", K::number, "", "100", 0, kInf, true,
+       "Coral particles one dead coral particle can carry before it breaks", nullptr, true},
+      {"growth.collapse[].live_load_capacity", K::number, "", ".inf", 0, kInf, true,
+       "The same for live coral (.inf: live coral never breaks)", nullptr, true},
+      {"growth.collapse[].contact_ratio", K::number, "", "1", 0, 1.5, true,
+       "Contact distance of rubble / dx (at most growth.neighbour_radius_ratio)", nullptr},
+      {"growth.collapse[].max_steps", K::integer, "steps", "50000", 1, 1e9, false,
+       "Most time steps of the collapse; then rubble still falling is fixed where it is", nullptr},
+      {"growth.collapse[].recovery_steps", K::integer, "steps", "0", 0, 1e9, false,
+       "Least flow steps after the collapse before the steady-state test may end that flow phase", nullptr},
       {"output", K::section, "", nullptr, 0, 0, false, "Output", nullptr},
       {"output.every", K::number, "s", nullptr, 0, kInf, true, "Snapshot interval in simulated time", nullptr},
       {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
@@ -670,6 +690,39 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
     r.fail(CaseReader::child(steady, "max_steps"), "growth.steady_state.max_steps",
            "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
   g.averaging_steps = r.integer(growth, "averaging_steps", "growth.averaging_steps", "growth.averaging_steps");
+  const YAML::Node collapse_list = r.sequence(growth, "collapse", "growth.collapse", "growth.collapse");
+  for (std::size_t i = 0; i < collapse_list.size(); ++i) {
+    const std::string base = "growth.collapse." + std::to_string(i);
+    const YAML::Node n = collapse_list[i];
+    CollapseConfig k;
+    k.after_step = r.integer(n, "after_step", "growth.collapse[].after_step", base + ".after_step");
+    k.gravity = r.number(n, "gravity", "growth.collapse[].gravity", base + ".gravity");
+    k.density_ratio = r.number(n, "density_ratio", "growth.collapse[].density_ratio", base + ".density_ratio");
+    k.fall_speed = r.number(n, "fall_speed", "growth.collapse[].fall_speed", base + ".fall_speed");
+    k.load_capacity = r.number(n, "load_capacity", "growth.collapse[].load_capacity", base + ".load_capacity");
+    k.live_load_capacity =
+        r.number(n, "live_load_capacity", "growth.collapse[].live_load_capacity", base + ".live_load_capacity");
+    k.contact_ratio = r.number(n, "contact_ratio", "growth.collapse[].contact_ratio", base + ".contact_ratio");
+    k.max_steps = r.integer(n, "max_steps", "growth.collapse[].max_steps", base + ".max_steps");
+    k.recovery_steps = r.integer(n, "recovery_steps", "growth.collapse[].recovery_steps", base + ".recovery_steps");
+    if (g.enabled && k.after_step >= g.steps)
+      r.fail(CaseReader::child(n, "after_step"), base + ".after_step",
+             "expected a growth step before the last one (growth.steps = " + std::to_string(g.steps) + "), got " +
+                 std::to_string(k.after_step));
+    if (!g.collapses.empty() && k.after_step <= g.collapses.back().after_step)
+      r.fail(CaseReader::child(n, "after_step"), base + ".after_step",
+             "expected the break-down steps in increasing order, got " + std::to_string(k.after_step) + " after " +
+                 std::to_string(g.collapses.back().after_step));
+    if (k.fall_speed > c.reference_speed * (1 + 1e-9))
+      r.fail(CaseReader::child(n, "fall_speed"), base + ".fall_speed",
+             "expected at most fluid.reference_speed = " + std::to_string(c.reference_speed) +
+                 " m/s (the time step and the speed of sound are set for that), got " + std::to_string(k.fall_speed));
+    if (k.contact_ratio > g.neighbour_radius_ratio)
+      r.fail(CaseReader::child(n, "contact_ratio"), base + ".contact_ratio",
+             "expected at most growth.neighbour_radius_ratio = " + std::to_string(g.neighbour_radius_ratio) +
+                 " (the bond length), got " + std::to_string(k.contact_ratio));
+    g.collapses.push_back(k);
+  }
 
   const YAML::Node output = r.section(root, "output", "output");
   c.output_every = r.number(output, "every", "output.every", "output.every");

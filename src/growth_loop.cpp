@@ -1,7 +1,9 @@
 #include "coralsph/growth_loop.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <stdexcept>
 #include <sstream>
 
 namespace coralsph {
@@ -14,6 +16,85 @@ GrowthRules growth_rules(const GrowthConfig& c) {
   r.initial_reserves = c.initial_reserves;
   return r;
 }
+
+CollapseParameters collapse_parameters(const CollapseConfig& c, double neighbour_radius_ratio) {
+  CollapseParameters p;
+  p.gravity = c.gravity;
+  p.density_ratio = c.density_ratio;
+  p.fall_speed = c.fall_speed;
+  p.load_capacity = c.load_capacity;
+  p.live_load_capacity = c.live_load_capacity;
+  p.bond_ratio = neighbour_radius_ratio;
+  p.contact_ratio = c.contact_ratio;
+  return p;
+}
+
+const CollapseConfig* collapse_after(const GrowthConfig& c, std::uint64_t step) {
+  for (const CollapseConfig& k : c.collapses)
+    if (static_cast<std::uint64_t>(k.after_step) == step) return &k;
+  return nullptr;
+}
+
+CollapseContext make_collapse_context(const ParticleSet& p) {
+  CollapseContext c;
+  c.anchored_by_id.assign(p.size(), 0);
+  c.wall_velocity_by_id.assign(p.size(), Vec::Zero());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    c.anchored_by_id[p.id[i]] = p.kind[i] == Kind::wall;
+    if (p.kind[i] == Kind::moving_wall) c.wall_velocity_by_id[p.id[i]] = p.velocity[i];
+  }
+  return c;
+}
+
+namespace {
+
+// Moving walls at rest (during a break-down) or at their prescribed velocity.
+void set_moving_walls(ParticleSet& p, const CollapseContext& ctx, bool moving) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::moving_wall) {
+      p.velocity[i] = moving ? ctx.wall_velocity_by_id.at(p.id[i]) : Vec::Zero();
+      p.velocity_previous[i] = p.velocity[i];
+    }
+}
+
+CollapseEvent start_collapse(SolverState& state, const CollapseConfig& k, const GrowthConfig& c, double spacing,
+                             const CollapseContext& ctx) {
+  ParticleSet& p = state.particles;
+  std::vector<std::uint8_t> anchored(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) anchored[i] = ctx.anchored_by_id.at(p.id[i]);
+  CollapseEvent e;
+  e.started = true;
+  e.release = release_unsupported_framework(p, anchored, state.settings.domain, spacing,
+                                            collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt);
+  set_moving_walls(p, ctx, false);
+  return e;
+}
+
+CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const CollapseConfig& k,
+                            const GrowthConfig& c, double spacing, const CollapseContext& ctx) {
+  CollapseEvent e;
+  ParticleSet& p = state.particles;
+  const SettleStepResult r = settle_step(p, state.settings.domain, spacing,
+                                         collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt);
+  ++loop.collapse_steps;
+  if (r.falling == 0) e.ended = CollapseEnd::settled;
+  else if (loop.collapse_steps >= static_cast<std::uint64_t>(k.max_steps)) {
+    e.ended = CollapseEnd::max_steps;
+    e.fixed_falling = stop_falling(p);
+  }
+  if (e.ended == CollapseEnd::none) return e;
+  e.steps = loop.collapse_steps;
+  set_moving_walls(p, ctx, true);
+  loop.collapsing = false;
+  loop.last_collapse = loop.growth_step;
+  loop.collapse_steps = 0;
+  loop.recovery_steps = static_cast<std::uint64_t>(k.recovery_steps);
+  loop.phase_steps = 0;
+  reset(loop.detector);
+  return e;
+}
+
+}  // namespace
 
 GrowthLoopState make_growth_loop(const GrowthConfig& c) {
   GrowthLoopState s;
@@ -75,15 +156,26 @@ double colony_flow_speed(const ParticleSet& p, double margin) {
   return mean_fluid_speed(p, lo - Vec::Constant(margin), hi + Vec::Constant(margin));
 }
 
-GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthConfig& c, double spacing) {
+GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthConfig& c, double spacing,
+                            const CollapseContext& ctx) {
   GrowthEvent event;
+  if (loop.collapsing) {
+    const CollapseConfig* k = collapse_after(c, loop.growth_step);
+    if (k == nullptr) throw std::logic_error("collapse state without a break-down after this growth step");
+    event.collapse = collapse_step(state, loop, *k, c, spacing, ctx);
+    return event;
+  }
   ++loop.phase_steps;
   if (!loop.averaging) {
+    // After a break-down the flow restarts from a stopped lid: the phase lasts
+    // at least recovery_steps, and at most that plus max_steps.
+    const std::uint64_t min_steps = std::max<std::uint64_t>(c.min_steps, loop.recovery_steps);
+    const std::uint64_t max_steps = loop.recovery_steps + static_cast<std::uint64_t>(c.max_steps);
     if (loop.phase_steps % static_cast<std::uint64_t>(c.check_every) == 0) {
       const bool steady = update(loop.detector, colony_flow_speed(state.particles, c.steady_margin));
-      if (steady && loop.phase_steps >= static_cast<std::uint64_t>(c.min_steps)) loop.averaging = true;
+      if (steady && loop.phase_steps >= min_steps) loop.averaging = true;
     }
-    if (!loop.averaging && loop.phase_steps >= static_cast<std::uint64_t>(c.max_steps)) {
+    if (!loop.averaging && loop.phase_steps >= max_steps) {
       loop.averaging = true;
       loop.forced = true;
     }
@@ -104,8 +196,18 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   loop.forced = false;
   loop.phase_steps = 0;
   loop.averaging_done = 0;
+  loop.recovery_steps = 0;
   reset(loop.detector);
   return event;
+}
+
+CollapseEvent start_due_collapse(SolverState& state, GrowthLoopState& loop, const GrowthConfig& c, double spacing,
+                                 const CollapseContext& ctx) {
+  const CollapseConfig* k = collapse_after(c, loop.growth_step);
+  if (loop.collapsing || k == nullptr || loop.last_collapse == loop.growth_step) return {};
+  loop.collapsing = true;
+  loop.collapse_steps = 0;
+  return start_collapse(state, *k, c, spacing, ctx);
 }
 
 }  // namespace coralsph

@@ -28,17 +28,25 @@ std::string format_duration(double s) {
 }
 
 void report_progress(ProgressLine& p, double wall, double time, double end_time, std::uint64_t step,
-                     const std::string& extra, bool force) {
+                     const std::string& extra, bool force, double fraction_done) {
   if (p.quiet || !(force || progress_due(p, wall))) return;
   p.last_print = wall;
   const double elapsed = wall - p.start_wall;
   const double rate = elapsed > 0 ? (step - p.start_step) / elapsed : 0.0;
-  const double done = time - p.start_time;
-  const double eta = done > 0 ? elapsed * (end_time - time) / done : -1.0;
+  const bool by_fraction = fraction_done >= 0.0;
+  const double fraction = by_fraction ? fraction_done : time / end_time;
+  const double done = by_fraction ? fraction_done - p.start_fraction : time - p.start_time;
+  const double left = by_fraction ? 1.0 - fraction_done : end_time - time;
+  const double eta = done > 0 ? elapsed * left / done : -1.0;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "t = %.6g / %.6g s (%5.1f%%)  step %llu  %.0f steps/s  elapsed %s  ETA %s", time,
-                end_time, 100.0 * time / end_time, static_cast<unsigned long long>(step), rate,
-                format_duration(elapsed).c_str(), format_duration(eta).c_str());
+  if (by_fraction)
+    std::snprintf(buf, sizeof buf, "t = %.6g s (%5.1f%% of the growth steps)  step %llu  %.0f steps/s  elapsed %s  ETA %s",
+                  time, 100.0 * fraction, static_cast<unsigned long long>(step), rate, format_duration(elapsed).c_str(),
+                  format_duration(eta).c_str());
+  else
+    std::snprintf(buf, sizeof buf, "t = %.6g / %.6g s (%5.1f%%)  step %llu  %.0f steps/s  elapsed %s  ETA %s", time,
+                  end_time, 100.0 * fraction, static_cast<unsigned long long>(step), rate,
+                  format_duration(elapsed).c_str(), format_duration(eta).c_str());
   if (p.terminal) std::fprintf(p.stream, "\r\033[K%s%s", buf, extra.c_str());
   else std::fprintf(p.stream, "%s%s\n", buf, extra.c_str());
   std::fflush(p.stream);

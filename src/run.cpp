@@ -122,7 +122,28 @@ void flatten(const YAML::Node& n, const std::string& path, std::vector<std::stri
 }
 
 bool restart_may_change(const std::string& line) {
-  return line.rfind("output.", 0) == 0 || line.rfind("time.end =", 0) == 0 || line.rfind("growth.steps =", 0) == 0;
+  return line.rfind("output.", 0) == 0 || line.rfind("time.end =", 0) == 0 || line.rfind("growth.steps =", 0) == 0 ||
+         line.rfind("name =", 0) == 0;
+}
+
+// Drops the lines of the break-downs that lie ahead of the snapshot (after_step
+// above `past`): those may be added, removed or changed on a restart.
+void drop_future_collapses(const YAML::Node& root, std::uint64_t past, std::vector<std::string>& lines) {
+  const YAML::Node list = root["growth"] ? root["growth"]["collapse"] : YAML::Node();
+  if (!list || !list.IsSequence()) return;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    double after = 0;
+    try {
+      after = list[i]["after_step"].as<double>();
+    } catch (const YAML::Exception&) {
+      continue;
+    }
+    if (after <= static_cast<double>(past)) continue;
+    const std::string prefix = "growth.collapse." + std::to_string(i) + ".";
+    lines.erase(std::remove_if(lines.begin(), lines.end(),
+                               [&](const std::string& l) { return l.rfind(prefix, 0) == 0; }),
+                lines.end());
+  }
 }
 
 // The restart-relevant run-loop state, stored in every snapshot.
@@ -154,6 +175,10 @@ SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const Grow
       {"detector_has_last", loop.detector.has_last ? 1.0 : 0.0},
       {"detector_last_value", loop.detector.last_value},
       {"detector_consecutive", static_cast<double>(loop.detector.consecutive)},
+      {"collapsing", loop.collapsing ? 1.0 : 0.0},
+      {"collapse_steps", static_cast<double>(loop.collapse_steps)},
+      {"recovery_steps", static_cast<double>(loop.recovery_steps)},
+      {"last_collapse", static_cast<double>(loop.last_collapse)},
   };
   return info;
 }
@@ -168,6 +193,16 @@ void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& cl
   loop.detector.has_last = info.state("detector_has_last") != 0.0;
   loop.detector.last_value = info.state("detector_last_value");
   loop.detector.consecutive = static_cast<int>(info.state("detector_consecutive"));
+  // Snapshots of coralsph 0.1 have no break-down state: none was running.
+  auto state_or_zero = [&](const char* name) {
+    for (const auto& [n, v] : info.restart_state)
+      if (n == name) return v;
+    return 0.0;
+  };
+  loop.collapsing = state_or_zero("collapsing") != 0.0;
+  loop.collapse_steps = static_cast<std::uint64_t>(state_or_zero("collapse_steps"));
+  loop.recovery_steps = static_cast<std::uint64_t>(state_or_zero("recovery_steps"));
+  loop.last_collapse = static_cast<std::uint64_t>(state_or_zero("last_collapse"));
   clock.next_output = info.state("next_output");
 }
 
@@ -193,10 +228,14 @@ const char* kGrowthHeader =
 
 }  // namespace
 
-std::string restart_incompatibility(const std::string& snapshot_yaml, const std::string& case_yaml) {
+std::string restart_incompatibility(const std::string& snapshot_yaml, const std::string& case_yaml,
+                                   std::uint64_t past_collapses) {
   std::vector<std::string> a, b;
-  flatten(YAML::Load(snapshot_yaml), "", a);
-  flatten(YAML::Load(case_yaml), "", b);
+  const YAML::Node snapshot_root = YAML::Load(snapshot_yaml), case_root = YAML::Load(case_yaml);
+  flatten(snapshot_root, "", a);
+  flatten(case_root, "", b);
+  drop_future_collapses(snapshot_root, past_collapses, a);
+  drop_future_collapses(case_root, past_collapses, b);
   a.erase(std::remove_if(a.begin(), a.end(), restart_may_change), a.end());
   b.erase(std::remove_if(b.begin(), b.end(), restart_may_change), b.end());
   std::sort(a.begin(), a.end());
@@ -290,11 +329,15 @@ int run_case(const RunOptions& o) {
       ParticleSet particles;
       try {
         particles = read_snapshot(path, info);
-        const std::string why = restart_incompatibility(info.case_yaml, config.case_text);
+        restore_loop(info, loop, clock);
+        // A break-down after the snapshot's growth step that has not started yet may still change.
+        const bool current_started = loop.collapsing || loop.last_collapse == loop.growth_step;
+        const std::uint64_t past = current_started || loop.growth_step == 0 ? loop.growth_step : loop.growth_step - 1;
+        const std::string why = restart_incompatibility(info.case_yaml, config.case_text, past);
         if (!why.empty())
           throw CaseError("--restart " + path + ": cannot continue this snapshot with " + o.case_path + ": " + why +
-                          " (only output.*, time.end and growth.steps may change)");
-        restore_loop(info, loop, clock);
+                          " (only name, output.*, time.end, growth.steps and the growth.collapse steps still ahead "
+                          "may change)");
       } catch (const IoError& e) {
         throw CaseError(std::string("--restart: ") + e.what());
       }
@@ -342,6 +385,9 @@ int run_case(const RunOptions& o) {
     }
   }
 
+  CollapseContext collapse_context;
+  if (growth.enabled && !growth.collapses.empty()) collapse_context = make_collapse_context(build_particles(config));
+
   const Counts n = count_kinds(s.particles);
   log.line(std::string("coralsph " CORALSPH_VERSION " ") + (restarting ? "restarted" : "run") + " of " +
            o.case_path + " into " + dir);
@@ -356,11 +402,13 @@ int run_case(const RunOptions& o) {
                  restarting ? " (restart)" : "");
 
   const std::string xdmf = (fs::path(dir) / (config.name + ".xdmf")).string();
-  auto write_output = [&]() {
+  // phase: "collapse" during a break-down and for the snapshot that ends it, "flow" otherwise.
+  auto write_output = [&](bool ends_collapse = false) {
     const double t0 = omp_get_wtime();
     const std::string name = snapshot_name(series.size());
+    const char* phase = loop.collapsing || ends_collapse ? "collapse" : "flow";
     write_snapshot((fs::path(dir) / name).string(), s.particles,
-                   snapshot_info(config, s, loop, clock, series.size(), "flow"));
+                   snapshot_info(config, s, loop, clock, series.size(), phase));
     series.push_back({name, s.time, s.particles.size()});
     write_xdmf(xdmf, series);
     s.times.output += omp_get_wtime() - t0;
@@ -369,10 +417,18 @@ int run_case(const RunOptions& o) {
     if (!growth.enabled) return std::string();
     char buf[160];
     const ColonyMetrics m = colony_metrics(s.particles, growth.initial_reserves, config.spacing);
-    std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s %llu steps",
-                  static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0,
-                  loop.averaging ? "averaging" : "settling", static_cast<unsigned long long>(loop.phase_steps));
+    if (loop.collapsing)
+      std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase collapse %llu steps, %zu falling",
+                    static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0,
+                    static_cast<unsigned long long>(loop.collapse_steps), count_falling(s.particles));
+    else
+      std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s %llu steps",
+                    static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0,
+                    loop.averaging ? "averaging" : "settling", static_cast<unsigned long long>(loop.phase_steps));
     return std::string(buf);
+  };
+  auto progress_fraction = [&]() {
+    return growth.enabled ? static_cast<double>(loop.growth_step) / growth.steps : -1.0;
   };
 
   stop_signal = 0;
@@ -381,6 +437,7 @@ int run_case(const RunOptions& o) {
   const double wall0 = omp_get_wtime();
   const std::uint64_t step0 = s.step;
   ProgressLine progress = make_progress_line(o.quiet, config.progress_every, wall0, s.step, s.time);
+  if (growth.enabled) progress.start_fraction = progress_fraction();
   int code = exit_ok;
   std::string ending = "finished at t = ";
   try {
@@ -393,6 +450,14 @@ int run_case(const RunOptions& o) {
                    std::to_string(growth.steps) + " growth steps");
         }
         break;
+      }
+      if (growth.enabled) {
+        const CollapseEvent start = start_due_collapse(s, loop, growth, config.spacing, collapse_context);
+        if (start.started)
+          log.line("break-down after growth step " + std::to_string(loop.growth_step) + ": " +
+                   std::to_string(start.release.broken) + " coral particles broke, " +
+                   std::to_string(start.release.released) + " of " + std::to_string(start.release.coral) +
+                   " released to fall; moving walls stopped");
       }
       const double target = std::min(clock.next_output, config.end_time);
       const StepFailure f = advance_step(s, target - s.time);
@@ -415,7 +480,20 @@ int run_case(const RunOptions& o) {
       }
       bool written = false;
       if (growth.enabled) {
-        const GrowthEvent ev = after_flow_step(s, loop, growth, config.spacing);
+        const GrowthEvent ev = after_flow_step(s, loop, growth, config.spacing, collapse_context);
+        if (ev.collapse.ended != CollapseEnd::none) {
+          std::ostringstream line;
+          line << "break-down after growth step " << loop.growth_step << " ended after " << ev.collapse.steps
+               << " steps at t = " << s.time << " s: ";
+          if (ev.collapse.ended == CollapseEnd::settled) line << "settled (all rubble at rest)";
+          else
+            line << "by collapse max_steps, " << ev.collapse.fixed_falling
+                 << " rubble particles still falling were fixed where they were";
+          line << "; moving walls restarted";
+          log.line(line.str());
+          write_output(true);
+          written = true;
+        }
         if (ev.growth_step_done) {
           const ColonyMetrics& m = ev.metrics;
           growth_csv << loop.growth_step << "," << s.time << "," << m.coral << "," << m.live << "," << m.dead << ","
@@ -453,7 +531,7 @@ int run_case(const RunOptions& o) {
       // The colony metrics behind the progress line are an O(N) pass: only when printing.
       const double wall = omp_get_wtime();
       if (progress_due(progress, wall))
-        report_progress(progress, wall, s.time, config.end_time, s.step, progress_extra(), false);
+        report_progress(progress, wall, s.time, config.end_time, s.step, progress_extra(), false, progress_fraction());
     }
     if (code == exit_ok && (series.empty() || series.back().time != s.time)) write_output();
   } catch (const IoError& e) {
@@ -467,7 +545,8 @@ int run_case(const RunOptions& o) {
   std::signal(SIGINT, previous_int);
   std::signal(SIGTERM, previous_term);
   if (code != exit_interrupted)
-    report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), true);
+    report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), true,
+                    progress_fraction());
   finish_progress(progress);
   const double wall = omp_get_wtime() - wall0;
   std::ostringstream end;

@@ -150,3 +150,39 @@ TEST_CASE("A diverging case stops with a message and keeps a valid last snapshot
   CHECK(text_of(dir / "run.log").find("FAILED: particle id") != std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("A run restarted in the middle of a break-down equals the straight run", "[restart][collapse]") {
+  const fs::path straight = fresh_dir("collapse_straight"), split = fresh_dir("collapse_split");
+  REQUIRE(run("tests/data/coral_tiny_collapse.yaml", straight, {}) == exit_ok);
+  REQUIRE(run("tests/data/coral_tiny_collapse.yaml", split, {{"time.end", "2.0"}}) == exit_ok);
+  SnapshotInfo mid;
+  read_snapshot(last_snapshot(split), mid);
+  REQUIRE(mid.phase == "collapse");
+  REQUIRE(mid.state("collapsing") == 1.0);
+  REQUIRE(run("tests/data/coral_tiny_collapse.yaml", split, {}, "latest") == exit_ok);
+  require_identical(last_snapshot(straight), last_snapshot(split));
+  CHECK(text_of(straight / "growth.csv") == text_of(split / "growth.csv"));
+  fs::remove_all(straight);
+  fs::remove_all(split);
+}
+
+TEST_CASE("A break-down may be added on a restart before it is due, not after", "[restart][collapse]") {
+  const fs::path straight = fresh_dir("added_straight"), split = fresh_dir("added_split");
+  REQUIRE(run("tests/data/coral_tiny_collapse.yaml", straight, {}) == exit_ok);
+  // coral_tiny has no break-down; at t = 1.0 s it has done fewer than 3 growth steps.
+  REQUIRE(run("tests/data/coral_tiny.yaml", split, {{"time.end", "1.0"}}) == exit_ok);
+  SnapshotInfo mid;
+  read_snapshot(last_snapshot(split), mid);
+  REQUIRE(mid.growth_step < 3);
+  REQUIRE(run("tests/data/coral_tiny_collapse.yaml", split, {}, "latest") == exit_ok);
+  require_identical(last_snapshot(straight), last_snapshot(split));
+  // After its growth step the break-down is history: it cannot be added any more.
+  const fs::path late = fresh_dir("added_late");
+  REQUIRE(run("tests/data/coral_tiny.yaml", late, {{"time.end", "3.0"}}) == exit_ok);
+  read_snapshot(last_snapshot(late), mid);
+  REQUIRE(mid.growth_step > 3);
+  CHECK(run("tests/data/coral_tiny_collapse.yaml", late, {}, "latest") == exit_bad_input);
+  fs::remove_all(straight);
+  fs::remove_all(split);
+  fs::remove_all(late);
+}

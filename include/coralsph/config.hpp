@@ -53,6 +53,19 @@ struct WallRegion {
   bool extend_ends = false;                  // extend by layers*dx past both ends (closed corners)
 };
 
+// One gravity break-down step (paper Section 3.6; the mechanism in collapse.hpp).
+struct CollapseConfig {
+  int after_step = 0;                 // growth step after which it happens
+  double gravity = 9.81;              // m/s^2
+  double density_ratio = 2.0;         // coral framework / water
+  double fall_speed = 0.1;            // m/s, terminal speed of rubble
+  double load_capacity = 100.0;       // coral particles a dead coral particle carries
+  double live_load_capacity = 0.0;    // the same for live coral, may be +inf
+  double contact_ratio = 1.0;         // contact distance / dx
+  int max_steps = 50000;              // time steps of the collapse at most
+  int recovery_steps = 0;             // least flow steps after it before the steady-state test counts
+};
+
 // The growth model's settings (DESIGN 4, paper Sections 2.2-2.3).
 struct GrowthConfig {
   bool enabled = false;
@@ -71,6 +84,7 @@ struct GrowthConfig {
   int min_steps = 200;                    // per flow phase, before averaging
   int max_steps = 20000;                  // per flow phase: then averaging is forced
   int averaging_steps = 200;              // steps of the per-particle speed average
+  std::vector<CollapseConfig> collapses;  // in increasing after_step
 };
 
 struct CaseConfig {

@@ -3,9 +3,13 @@
 // runs until the flow is steady (between a minimum and a maximum number of
 // steps), then each fluid particle averages its speed over a window, then one
 // growth step converts and updates coral; the next flow phase starts from the
-// flow field as it is.
+// flow field as it is. After a growth step listed in growth.collapse comes a
+// break-down (paper Section 3.6, collapse.hpp): the moving walls stop, the
+// unsupported framework falls and settles, then the walls move again and the
+// next flow phase runs at least recovery_steps before it may count as steady.
 #include <cstdint>
 
+#include "coralsph/collapse.hpp"
 #include "coralsph/config.hpp"
 #include "coralsph/growth.hpp"
 #include "coralsph/solver.hpp"
@@ -20,6 +24,29 @@ struct GrowthLoopState {
   std::uint64_t averaging_done = 0;     // time steps of the current window
   SteadyStateDetector detector;
   SpeedWindow window;
+  bool collapsing = false;              // in a break-down (after growth step growth_step)
+  std::uint64_t collapse_steps = 0;     // time steps of the current break-down
+  std::uint64_t recovery_steps = 0;     // least steps of the current flow phase (after a break-down)
+  std::uint64_t last_collapse = 0;      // growth step after which the last break-down ended (0: none)
+};
+
+// What a break-down needs of the initial particle set, by particle id.
+struct CollapseContext {
+  std::vector<std::uint8_t> anchored_by_id;  // built as a wall particle: coral there is seabed
+  std::vector<Vec> wall_velocity_by_id;      // prescribed velocity of the moving walls, m/s
+};
+// From the particle set as built (before the seeds are placed).
+CollapseContext make_collapse_context(const ParticleSet& initial);
+
+enum class CollapseEnd { none, settled, max_steps };
+
+// What happened in one call of after_flow_step about a break-down.
+struct CollapseEvent {
+  bool started = false;
+  CollapseRelease release;      // when started
+  CollapseEnd ended = CollapseEnd::none;
+  std::uint64_t steps = 0;      // time steps of the break-down, when ended
+  std::size_t fixed_falling = 0;  // rubble still falling when max_steps ended it
 };
 
 struct GrowthEvent {
@@ -28,9 +55,13 @@ struct GrowthEvent {
   std::uint64_t flow_steps = 0;         // time steps of the flow phase that ended
   GrowthStepResult result;
   ColonyMetrics metrics;
+  CollapseEvent collapse;
 };
 
 GrowthRules growth_rules(const GrowthConfig& config);
+CollapseParameters collapse_parameters(const CollapseConfig& config, double neighbour_radius_ratio);
+// The break-down after growth step `step`, or nullptr.
+const CollapseConfig* collapse_after(const GrowthConfig& config, std::uint64_t step);
 GrowthLoopState make_growth_loop(const GrowthConfig& config);
 
 // Places the seed colony: the seabed particle nearest to each seed point, and
@@ -49,8 +80,18 @@ double mean_fluid_speed(const ParticleSet& particles, const Vec& lo, const Vec& 
 // flow steady while it is still adjusting to the last growth step.
 double colony_flow_speed(const ParticleSet& particles, double margin);
 
-// Call after every flow time step: feeds the steady-state detector, the speed
-// average and, when the window is complete, applies one growth step.
-GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthConfig& config, double spacing);
+// Call before every time step: after a growth step listed in growth.collapse
+// (and its snapshot), starts the break-down: releases the unsupported
+// framework and stops the moving walls. Returns started = false otherwise.
+CollapseEvent start_due_collapse(SolverState& state, GrowthLoopState& loop, const GrowthConfig& config,
+                                 double spacing, const CollapseContext& collapse);
+
+// Call after every time step: feeds the steady-state detector, the speed
+// average and, when the window is complete, applies one growth step; while a
+// break-down runs, moves the rubble instead and ends it by the settling test
+// (nothing falls any more) or by max_steps (then the rubble is fixed where it
+// is), and puts the moving walls back to their velocity.
+GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthConfig& config, double spacing,
+                            const CollapseContext& collapse);
 
 }  // namespace coralsph

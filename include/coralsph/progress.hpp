@@ -16,6 +16,7 @@ struct ProgressLine {
   double start_wall = 0.0;
   std::uint64_t start_step = 0;
   double start_time = 0.0;
+  double start_fraction = 0.0;  // of the whole run, when the caller measures it (growth steps)
 };
 
 ProgressLine make_progress_line(bool quiet, double interval, double start_wall, std::uint64_t start_step,
@@ -27,8 +28,11 @@ inline bool progress_due(const ProgressLine& line, double wall) {
 }
 
 // Prints when the interval has passed (or force). extra is appended (growth step, live ratio...).
+// fraction_done in [0, 1], when given, is the part of the run done (growth
+// steps of a growth run, where time.end is only a cap): the percentage and
+// the ETA come from it instead of from time / end_time.
 void report_progress(ProgressLine& line, double wall, double time, double end_time, std::uint64_t step,
-                     const std::string& extra, bool force);
+                     const std::string& extra, bool force, double fraction_done = -1.0);
 // Ends an in-place line so that the next message starts on a fresh line.
 void finish_progress(ProgressLine& line);
 

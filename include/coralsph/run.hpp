@@ -1,6 +1,7 @@
 #pragma once
 // A whole run: validated case -> output directory -> solver loop with
 // snapshots, progress and log. main.cpp only parses the command line and calls this.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,12 @@ struct RunOptions {
 };
 
 // Why a restart may not continue from a snapshot: the first case key that
-// differs in a way that breaks continuity (output.*, time.end and growth.steps
-// may change), or "" when the cases are compatible.
-std::string restart_incompatibility(const std::string& snapshot_case_yaml, const std::string& case_yaml);
+// differs in a way that breaks continuity, or "" when the cases are
+// compatible. name, output.*, time.end and growth.steps may change, and so may
+// the break-downs (growth.collapse items) with after_step above past_collapses,
+// which have not started at the snapshot.
+std::string restart_incompatibility(const std::string& snapshot_case_yaml, const std::string& case_yaml,
+                                    std::uint64_t past_collapses = UINT64_MAX);
 
 int run_case(const RunOptions& options);
 

@@ -1,0 +1,328 @@
+#include "coralsph/collapse.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace coralsph {
+
+namespace {
+
+// Separation a - b with the minimum image on periodic axes.
+Vec separation(const Vec& a, const Vec& b, const Domain& domain) {
+  Vec d = a - b;
+  for (int k = 0; k < kDimension; ++k)
+    if (domain.periodic[k]) {
+      const double length = domain.length()[k];
+      d[k] -= length * std::round(d[k] / length);
+    }
+  return d;
+}
+
+// A hash grid over the solid particles with cells at least `cell` wide,
+// honouring periodic axes (there the cells tile the length exactly); small,
+// rebuilt whenever needed.
+struct SolidGrid {
+  Domain domain;
+  Vec cell_size = Vec::Ones();
+  std::array<long, kDimension> cells{};  // on periodic axes
+  std::unordered_map<long, std::vector<std::size_t>> members;
+
+  long wrap(long c, int axis) const {
+    return domain.periodic[axis] ? ((c % cells[axis]) + cells[axis]) % cells[axis] : c;
+  }
+  long coordinate(double x, int axis) const {
+    return wrap(static_cast<long>(std::floor((x - domain.min[axis]) / cell_size[axis])), axis);
+  }
+  static long key(long cx, long cy) { return cx * 1000003L + cy; }
+
+  // Calls f(j) for every member in the 3 x 3 block of cells around point.
+  template <class F>
+  void for_each_near(const Vec& point, F&& f) const {
+    const long cx = coordinate(point[0], 0), cy = coordinate(point[1], 1);
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = members.find(key(wrap(cx + dx, 0), wrap(cy + dy, 1)));
+        if (it == members.end()) continue;
+        for (std::size_t j : it->second) f(j);
+      }
+  }
+};
+
+bool solid_kind(Kind k) { return k != Kind::fluid; }
+
+SolidGrid make_solid_grid(const ParticleSet& p, const Domain& domain, double cell) {
+  SolidGrid g;
+  g.domain = domain;
+  for (int k = 0; k < kDimension; ++k) {
+    g.cell_size[k] = cell;
+    if (!domain.periodic[k]) continue;
+    g.cells[k] = static_cast<long>(std::floor(domain.length()[k] / cell));
+    // At least 3 cells, so that the 3 x 3 block never visits a cell twice.
+    if (g.cells[k] < 3) throw std::invalid_argument("collapse: a periodic axis is shorter than 3 bond lengths");
+    g.cell_size[k] = domain.length()[k] / g.cells[k];
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (solid_kind(p.kind[i]))
+      g.members[SolidGrid::key(g.coordinate(p.position[i][0], 0), g.coordinate(p.position[i][1], 1))].push_back(i);
+  return g;
+}
+
+// Coral indices in id order.
+std::vector<std::size_t> coral_by_id(const ParticleSet& p) {
+  std::vector<std::size_t> coral;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_coral(p.kind[i])) coral.push_back(i);
+  std::sort(coral.begin(), coral.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  return coral;
+}
+
+// The bonded graph of the coral and which coral is grounded (touches a fixed
+// wall particle or belongs to the seabed). Neighbour lists in id order.
+struct Framework {
+  std::vector<std::size_t> coral;                    // particle indices, id order
+  std::vector<std::vector<std::uint32_t>> bonds;     // positions in `coral`
+  std::vector<std::uint8_t> grounded, anchored;
+};
+
+Framework make_framework(const ParticleSet& p, const std::vector<std::uint8_t>& anchored, const Domain& domain,
+                         double spacing, const CollapseParameters& params) {
+  Framework f;
+  f.coral = coral_by_id(p);
+  const double bond = params.bond_ratio * spacing;
+  const SolidGrid grid = make_solid_grid(p, domain, bond);
+  std::vector<std::uint32_t> slot(p.size(), UINT32_MAX);
+  for (std::size_t a = 0; a < f.coral.size(); ++a) slot[f.coral[a]] = static_cast<std::uint32_t>(a);
+  f.bonds.resize(f.coral.size());
+  f.grounded.assign(f.coral.size(), 0);
+  f.anchored.assign(f.coral.size(), 0);
+  for (std::size_t a = 0; a < f.coral.size(); ++a) {
+    const std::size_t i = f.coral[a];
+    f.anchored[a] = !anchored.empty() && anchored[i];
+    if (f.anchored[a]) f.grounded[a] = 1;
+    grid.for_each_near(p.position[i], [&](std::size_t j) {
+      if (j == i || separation(p.position[i], p.position[j], domain).norm() >= bond) return;
+      if (p.kind[j] == Kind::wall) f.grounded[a] = 1;
+      else if (is_coral(p.kind[j])) f.bonds[a].push_back(slot[j]);
+    });
+    std::sort(f.bonds[a].begin(), f.bonds[a].end());
+  }
+  return f;
+}
+
+// Shortest-path load tree from the grounded coral, skipping broken coral;
+// load[a] = coral whose path runs through a (itself included), 0 if unreached.
+std::vector<double> path_loads(const Framework& f, const std::vector<std::uint8_t>& broken) {
+  const std::size_t n = f.coral.size();
+  std::vector<std::uint32_t> parent(n, UINT32_MAX), order;
+  std::vector<std::uint8_t> reached(n, 0);
+  order.reserve(n);
+  for (std::size_t a = 0; a < n; ++a)
+    if (f.grounded[a] && !broken[a]) {
+      reached[a] = 1;
+      order.push_back(static_cast<std::uint32_t>(a));
+    }
+  for (std::size_t head = 0; head < order.size(); ++head) {
+    const std::uint32_t a = order[head];
+    for (std::uint32_t b : f.bonds[a])
+      if (!reached[b] && !broken[b]) {
+        reached[b] = 1;
+        parent[b] = a;
+        order.push_back(b);
+      }
+  }
+  std::vector<double> load(n, 0.0);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    load[*it] += 1.0;
+    if (parent[*it] != UINT32_MAX) load[parent[*it]] += load[*it];
+  }
+  return load;
+}
+
+double capacity(Kind k, const CollapseParameters& params) {
+  return k == Kind::live_coral ? params.live_load_capacity : params.load_capacity;
+}
+
+}  // namespace
+
+void check_collapse_parameters(const CollapseParameters& c) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(c.gravity)) throw std::invalid_argument("collapse: gravity must be positive and finite");
+  if (!(std::isfinite(c.density_ratio) && c.density_ratio > 1.0))
+    throw std::invalid_argument("collapse: density_ratio must be > 1 (coral sinks)");
+  if (!positive(c.fall_speed)) throw std::invalid_argument("collapse: fall_speed must be positive and finite");
+  if (!(c.load_capacity > 0.0) || !(c.live_load_capacity > 0.0))
+    throw std::invalid_argument("collapse: load capacities must be positive");
+  if (!positive(c.bond_ratio) || !positive(c.contact_ratio) || c.contact_ratio > c.bond_ratio)
+    throw std::invalid_argument("collapse: expected 0 < contact_ratio <= bond_ratio");
+}
+
+std::vector<double> framework_loads(const ParticleSet& p, const std::vector<std::uint8_t>& anchored,
+                                    const Domain& domain, double spacing, const CollapseParameters& params) {
+  check_collapse_parameters(params);
+  const Framework f = make_framework(p, anchored, domain, spacing, params);
+  const std::vector<double> load = path_loads(f, std::vector<std::uint8_t>(f.coral.size(), 0));
+  std::vector<double> out(p.size(), 0.0);
+  for (std::size_t a = 0; a < f.coral.size(); ++a) out[f.coral[a]] = load[a];
+  return out;
+}
+
+CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<std::uint8_t>& anchored,
+                                              const Domain& domain, double spacing,
+                                              const CollapseParameters& params, double dt) {
+  check_collapse_parameters(params);
+  const Framework f = make_framework(p, anchored, domain, spacing, params);
+  const std::size_t n = f.coral.size();
+  std::vector<std::uint8_t> broken(n, 0);
+  CollapseRelease r;
+  r.coral = n;
+  std::vector<double> load = path_loads(f, broken);
+  for (std::size_t iteration = 0; iteration < n; ++iteration) {
+    // The most overloaded-by-load particle breaks first: the base of a trunk before its branches.
+    std::size_t worst = n;
+    for (std::size_t a = 0; a < n; ++a) {
+      if (f.anchored[a] || broken[a] || !(load[a] > capacity(p.kind[f.coral[a]], params))) continue;
+      if (worst == n || load[a] > load[worst]) worst = a;
+    }
+    if (worst == n) break;
+    broken[worst] = 1;
+    ++r.broken;
+    load = path_loads(f, broken);
+  }
+  const double v0 = std::min(params.reduced_gravity() * dt, params.fall_speed);
+  for (std::size_t a = 0; a < n; ++a) {
+    if (f.anchored[a] || (load[a] > 0.0 && !broken[a])) continue;
+    const std::size_t i = f.coral[a];
+    p.velocity[i] = Vec(0.0, -v0);
+    p.velocity_previous[i] = p.velocity[i];
+    ++r.released;
+  }
+  return r;
+}
+
+std::size_t count_falling(const ParticleSet& p) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) n += is_falling(p, i) ? 1 : 0;
+  return n;
+}
+
+std::size_t stop_falling(ParticleSet& p) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_falling(p, i)) {
+      p.velocity[i].setZero();
+      p.velocity_previous[i].setZero();
+      ++n;
+    }
+  return n;
+}
+
+SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacing, const CollapseParameters& params,
+                             double dt) {
+  SettleStepResult result;
+  std::vector<std::size_t> falling;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_falling(p, i)) falling.push_back(i);
+  if (falling.empty()) return result;
+  // Lowest first, so that what lands this step already holds what falls onto it.
+  std::sort(falling.begin(), falling.end(), [&](std::size_t a, std::size_t b) {
+    return p.position[a][1] != p.position[b][1] ? p.position[a][1] < p.position[b][1] : p.id[a] < p.id[b];
+  });
+  const double contact = params.contact_ratio * spacing;
+  // Cells 10 % wider than the contact: the grid holds start-of-step positions,
+  // and nothing moves more than fall_speed dt (checked below) within a step.
+  const SolidGrid grid = make_solid_grid(p, domain, 1.1 * contact);
+  const double g = params.reduced_gravity();
+  if (params.fall_speed * dt > 0.1 * contact)
+    throw std::invalid_argument("collapse: fall_speed * dt exceeds a tenth of the contact distance");
+
+  for (std::size_t i : falling) {
+    const Vec start = p.position[i];
+    Vec v = p.velocity[i] + Vec(0.0, -g * dt);
+    if (v.norm() > params.fall_speed) v *= params.fall_speed / v.norm();
+    Vec r = start + dt * v;
+    // Contacts: never closer to a solid particle than the contact distance,
+    // or than it already was. Radial projection, inelastic (the normal
+    // approach speed is lost), and rubble does not bounce up (v_y <= 0).
+    auto target = [&](std::size_t j) {
+      return std::min(contact, separation(start, p.position[j], domain).norm());
+    };
+    for (int sweep = 0; sweep < 3; ++sweep) {
+      grid.for_each_near(r, [&](std::size_t j) {
+        if (j == i) return;
+        const Vec d = separation(r, p.position[j], domain);
+        const double dist = d.norm(), want = target(j);
+        if (dist >= want) return;
+        const Vec normal = dist > 0.0 ? Vec(d / dist) : Vec(0.0, 1.0);
+        r += (want - dist) * normal;
+        const double vn = v.dot(normal);
+        if (vn < 0.0) v -= vn * normal;
+        v[1] = std::min(v[1], 0.0);
+      });
+    }
+    // Where the projections do not resolve every contact, or would lift it, it stays.
+    bool blocked = r[1] > start[1];
+    grid.for_each_near(r, [&](std::size_t j) {
+      if (j != i && separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10)) blocked = true;
+    });
+    if (blocked) r = start;
+    // Supports: resting solid particles in contact below the centre.
+    bool left = false, right = false;
+    std::size_t contacts = 0, below_contact = SIZE_MAX;
+    grid.for_each_near(r, [&](std::size_t j) {
+      if (j == i || is_falling(p, j)) return;
+      const Vec d = separation(r, p.position[j], domain);
+      if (d.norm() > target(j) * (1.0 + 1e-9)) return;
+      ++contacts;
+      if (d[1] > 0.0) {
+        below_contact = j;
+        if (d[0] > 0.0) left = true;
+        if (d[0] < 0.0) right = true;
+      }
+    });
+    bool rest = left && right;
+    if (!rest && (blocked || v.norm() == 0.0)) {
+      rest = contacts > 0;
+      // Balanced on top of a single particle: tip it over (rotate about it by
+      // 0.02 rad, away from the vertical; by id parity when exactly on top).
+      if (contacts == 1 && below_contact != SIZE_MAX) {
+        const Vec d = separation(r, p.position[below_contact], domain);
+        const double angle = std::atan2(d[0], d[1]);
+        if (std::abs(angle) < 0.01) {
+          const double sign = d[0] != 0.0 ? (d[0] > 0.0 ? 1.0 : -1.0) : (p.id[i] % 2 ? 1.0 : -1.0);
+          const double a = angle + sign * 0.02, radius = d.norm();
+          const Vec tipped = r - d + radius * Vec(std::sin(a), std::cos(a));
+          bool free = tipped[1] <= start[1];
+          grid.for_each_near(tipped, [&](std::size_t j) {
+            if (j != i && j != below_contact && separation(tipped, p.position[j], domain).norm() < target(j)) free = false;
+          });
+          if (free) {
+            r = tipped;
+            v = sign * g * dt * Vec(std::cos(a), -std::sin(a));
+            rest = false;
+          }
+        }
+      }
+      if (contacts == 0) v = Vec(0.0, -g * dt);  // stopped by nothing: fall again
+    }
+    // A domain without a floor wall: rest on its lower edge.
+    if (r[1] < domain.min[1] + 0.5 * contact) {
+      r[1] = std::min(start[1], domain.min[1] + 0.5 * contact);
+      rest = true;
+    }
+    p.position[i] = r;
+    if (rest) {
+      v.setZero();
+      ++result.came_to_rest;
+    } else {
+      ++result.falling;
+    }
+    p.velocity[i] = v;
+    p.velocity_previous[i] = v;
+  }
+  return result;
+}
+
+}  // namespace coralsph
