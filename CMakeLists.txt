@@ -87,6 +87,10 @@ if(CORALSPH_TESTS)
   endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  add_test(NAME gravity_figure_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_gravity_figure.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(gravity_figure_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
   add_test(NAME cavity_ghia_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_ghia.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli_errors bench_smoke sweep_script cavity_ghia_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

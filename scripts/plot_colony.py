@@ -9,16 +9,22 @@ they cover the plane without gaps; coral of the particle's area spacing^2, on
 top), at any zoom or figure size.
 
 "The colony at growth step k" is the first snapshot whose growth_step
-attribute equals k: a snapshot is written right after every growth step, and
-periodic snapshots repeat the growth_step value of the last growth step.
+attribute equals k and whose phase attribute is not "collapse": a snapshot is
+written right after every growth step, and periodic snapshots repeat the
+growth_step value of the last growth step. "Nc" (e.g. 60c) is the colony
+right after the gravity break-down that followed growth step N: the last
+snapshot with phase = "collapse" and growth_step N (written when the rubble
+has settled); its panel title reads "after the break-down (growth step N)".
 
 Usage:
     $PYTHON scripts/plot_colony.py RUN_DIR [--steps 10,20,40] [--output PNG]
         [--streamlines] [--zoom auto|full|x0,x1,y0,y1] [--vmax V|lid|p99]
         [--color-by velocity|mean_speed] [--dpi 150]
 
-    --steps   comma-separated growth steps; 'last' names the run's last one.
-              Default: a quarter, half and all of the run (10,20,40 for 40).
+    --steps   comma-separated growth steps; 'last' names the run's last one,
+              'Nc' the colony after the break-down that followed growth
+              step N (60,60c,last). Default: a quarter, half and all of the
+              run (10,20,40 for 40).
     --zoom    auto (default): the union of the chosen steps' colony bounding
               boxes plus a margin, down to the seabed; full: the whole domain;
               or explicit limits in metres.
@@ -32,11 +38,13 @@ Usage:
               is coral or wall) and draw matplotlib streamlines.
 
 Output: --output, default RUN_DIR/colony.png. Errors (missing directory, no
-snapshots, a growth step the run does not have) give one line on stderr and
-exit status 1.
+snapshots, a growth step the run does not have, 'Nc' without a break-down
+after growth step N) give one line on stderr and exit status 1.
 
-Reusable: load_snapshot, snapshots_by_growth_step, colony_snapshots,
-plot_colony_panel and plot_colony (returns the matplotlib Figure).
+Reusable: load_snapshot, snapshot_table, snapshots_by_growth_step,
+collapse_snapshots_by_growth_step, colony_snapshots, shared_view,
+legend_handles, speed_colorbar, plot_colony_panel and plot_colony (returns
+the matplotlib Figure).
 
 Needs numpy, h5py, matplotlib and scipy (PYTHON=/usr/bin/python3 on Debian).
 """
@@ -48,10 +56,12 @@ import glob
 import os
 import re
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 
 FLUID, WALL, MOVING_WALL, LIVE_CORAL, DEAD_CORAL = 0, 1, 2, 3, 4
+COLLAPSE_PHASE = "collapse"   # snapshot 'phase' attribute during a break-down
 
 KIND_COLOURS = {
     WALL: "#b0b0b0",
@@ -119,64 +129,126 @@ def snapshot_paths(run_dir: str) -> list[str]:
     return paths
 
 
-def snapshots_by_growth_step(run_dir: str) -> dict[int, str]:
-    """Map growth step k -> the first snapshot (by file order) with growth_step == k."""
+def snapshot_table(run_dir: str) -> list[tuple[str, int, str]]:
+    """(path, growth_step, phase) of every snapshot of the run, in file order.
+
+    phase is the snapshot's 'phase' attribute ('flow' or 'collapse'; 'flow'
+    for snapshots written before the attribute existed).
+    """
     import h5py
 
-    index: dict[int, str] = {}
+    table = []
     for path in snapshot_paths(run_dir):
         try:
             with h5py.File(path, "r") as f:
                 k = int(_attr(f.attrs["growth_step"]))
+                phase = str(_attr(f.attrs["phase"])) if "phase" in f.attrs else "flow"
         except (OSError, KeyError) as exc:
             raise ColonyPlotError(f"cannot read growth_step of {path}: {exc}") from exc
-        index.setdefault(k, path)
+        table.append((path, k, phase))
+    return table
+
+
+def snapshots_by_growth_step(run_dir: str, table=None) -> dict[int, str]:
+    """Map growth step k -> the first snapshot (by file order) with growth_step == k
+    that is not a break-down (phase = collapse) snapshot: the one written right
+    after growth step k."""
+    index: dict[int, str] = {}
+    for path, k, phase in table if table is not None else snapshot_table(run_dir):
+        if phase != COLLAPSE_PHASE:
+            index.setdefault(k, path)
     return index
 
 
-def parse_steps(text: str | None, available: list[int]) -> list[int]:
-    """Parse '10,20,last' against the available growth steps (sorted)."""
+def collapse_snapshots_by_growth_step(run_dir: str, table=None) -> dict[int, str]:
+    """Map growth step N -> the colony right after the break-down that followed
+    growth step N: the last snapshot (by file order) with phase = collapse and
+    growth_step == N, the one written when the rubble had settled."""
+    index: dict[int, str] = {}
+    for path, k, phase in table if table is not None else snapshot_table(run_dir):
+        if phase == COLLAPSE_PHASE:
+            index[k] = path
+    return index
+
+
+@dataclass(frozen=True)
+class StepPick:
+    """One --steps item: growth step `step`, or with after_collapse the colony
+    right after the break-down that followed it ('Nc')."""
+    step: int
+    after_collapse: bool = False
+
+    def __str__(self) -> str:
+        return f"{self.step}c" if self.after_collapse else str(self.step)
+
+
+def parse_selection(text: str | None, available: list[int],
+                    collapsed: list[int] = ()) -> list[StepPick]:
+    """Parse '10,20c,last' against the available growth steps (sorted) and the
+    growth steps followed by a break-down (collapsed)."""
     last = max(available)
     if text is None:
         if last <= 0:
-            return [0]
+            return [StepPick(0)]
         picks = sorted({max(1, round(last / 4)), max(1, round(last / 2)), last})
         # Use the nearest available steps (a run may skip none, but be safe).
-        return sorted({min(available, key=lambda a: abs(a - p)) for p in picks})
-    steps = []
+        return [StepPick(k) for k in
+                sorted({min(available, key=lambda a: abs(a - p)) for p in picks})]
+    picks = []
     for item in text.split(","):
         item = item.strip()
         if not item:
             continue
         if item == "last":
-            steps.append(last)
+            picks.append(StepPick(last))
             continue
+        m = re.fullmatch(r"(\d+)\s*[cC]", item)
         try:
-            steps.append(int(item))
+            picks.append(StepPick(int(m.group(1)), True) if m else StepPick(int(item)))
         except ValueError as exc:
-            raise ColonyPlotError(f"--steps: '{item}' is not a growth step number") from exc
-    if not steps:
+            raise ColonyPlotError(
+                f"--steps: '{item}' is not a growth step number (N, Nc or last)") from exc
+    if not picks:
         raise ColonyPlotError("--steps names no growth step")
-    missing = [k for k in steps if k not in available]
+    missing = [p.step for p in picks if not p.after_collapse and p.step not in available]
     if missing:
         rng = f"{min(available)}..{last}"
         raise ColonyPlotError(
             f"growth step(s) {', '.join(map(str, missing))} not in this run "
             f"(it has growth steps {rng})")
-    return steps
+    for p in picks:
+        if p.after_collapse and p.step not in collapsed:
+            had = (f"its break-downs followed growth step(s) {', '.join(map(str, sorted(collapsed)))}"
+                   if collapsed else "it has no phase = collapse snapshot at all")
+            raise ColonyPlotError(
+                f"--steps {p}: the run had no break-down after growth step {p.step} "
+                f"(no phase = collapse snapshot with growth_step {p.step}; {had})")
+    return picks
 
 
-def colony_snapshots(run_dir: str, steps: str | list[int] | None = None) -> list[dict]:
-    """Load 'the colony at growth step k' for each requested k.
+def parse_steps(text: str | None, available: list[int]) -> list[int]:
+    """Parse '10,20,last' (plain growth steps only) against the available ones."""
+    return [p.step for p in parse_selection(text, available)]
 
-    steps: None (default choice), a string as for --steps, or a list of ints.
+
+def colony_snapshots(run_dir: str, steps=None) -> list[dict]:
+    """Load the chosen colonies: for growth step k the first non-collapse
+    snapshot with growth_step == k (written right after growth step k), for
+    'Nc' the last phase = collapse snapshot with growth_step N (the colony
+    right after the break-down that followed growth step N).
+
+    steps: None (default choice), a string as for --steps, or a list of
+    ints, StepPicks or strings ('3c').
     """
-    index = snapshots_by_growth_step(run_dir)
-    available = sorted(index)
+    table = snapshot_table(run_dir)
+    index = snapshots_by_growth_step(run_dir, table)
+    after = collapse_snapshots_by_growth_step(run_dir, table)
+    if not index:
+        raise ColonyPlotError(f"no flow snapshots in {os.path.join(run_dir, 'snapshots')}")
     if isinstance(steps, (list, tuple)):
         steps = ",".join(str(s) for s in steps)
-    chosen = parse_steps(steps, available)
-    return [load_snapshot(index[k]) for k in chosen]
+    chosen = parse_selection(steps, sorted(index), sorted(after))
+    return [load_snapshot(after[p.step] if p.after_collapse else index[p.step]) for p in chosen]
 
 
 def case_settings(case_yaml: str) -> dict:
@@ -501,7 +573,11 @@ def panel_title(snap: dict) -> str:
     live = int((kind == LIVE_CORAL).sum())
     total = live + int((kind == DEAD_CORAL).sum())
     ratio = f"{live / total:.2f}" if total else "n/a"
-    return (f"growth step {int(a['growth_step'])}: live/total = {live}/{total} = {ratio}\n"
+    if a.get("phase") == COLLAPSE_PHASE:
+        what = f"after the break-down (growth step {int(a['growth_step'])})"
+    else:
+        what = f"growth step {int(a['growth_step'])}"
+    return (f"{what}: live/total = {live}/{total} = {ratio}\n"
             f"t = {float(a['time']):.1f} s")
 
 
@@ -554,18 +630,11 @@ def _layout(n: int, aspect: float, panel_width: float, legend_rows: int = 1):
     return (width, height), panels, cb, stacked
 
 
-def plot_colony(run_dir: str, steps=None, streamlines: bool = False, zoom: str = "auto",
-                vmax: str = "lid", color_by: str = "velocity", panel_width: float = 4.2):
-    """The colony figure for a run: one panel per growth step. Returns the Figure.
-
-    steps: None, a --steps string or a list of growth steps; zoom: 'auto',
-    'full' or 'x0,x1,y0,y1'; vmax: a number (m/s), 'lid' or 'p99'.
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
-
-    snaps = colony_snapshots(run_dir, steps)
+def shared_view(snaps: list[dict], zoom: str = "auto"):
+    """One view for several panels: for zoom 'auto' in a periodic case the
+    colonies are kept in one piece (periodic_x_cut), then the extent
+    (x0, x1, y0, y1) from parse_zoom, or the particle cloud's for 'full'.
+    Returns (snaps, extent)."""
     cut = periodic_x_cut(snaps) if zoom == "auto" else None
     snaps = [apply_periodic_cut(s, cut) for s in snaps]
     extent = parse_zoom(zoom, snaps)
@@ -574,15 +643,49 @@ def plot_colony(run_dir: str, steps=None, streamlines: bool = False, zoom: str =
         allpos = np.concatenate([s["position"] for s in snaps])
         lo, hi = allpos.min(axis=0) - dx / 2, allpos.max(axis=0) + dx / 2
         extent = (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
-    v = speed_limit(snaps, vmax, color_by)
-    aspect = (extent[3] - extent[2]) / (extent[1] - extent[0])
-    n = len(snaps)
+    return snaps, extent
+
+
+def legend_handles(snaps: list[dict], extent, streamlines: bool = False) -> list:
+    """Legend entries for the particle kinds present (moving wall only where in view)."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
     kinds_present = set(np.concatenate([np.unique(s["kind"]) for s in snaps]).tolist())
     handles = [Patch(facecolor=KIND_COLOURS[k], label=KIND_LABELS[k])
                for k in (LIVE_CORAL, DEAD_CORAL, WALL, MOVING_WALL)
                if k in kinds_present and (k != MOVING_WALL or _moving_wall_visible(snaps, extent))]
     if streamlines:
         handles.append(Line2D([], [], color="#1a1a1a", lw=0.8, label="streamlines"))
+    return handles
+
+
+def speed_colorbar(fig, mappable, cax, snaps: list[dict], vmax: float,
+                   color_by: str = "velocity"):
+    """The fluid-speed colour bar on cax (extended when a panel exceeds vmax)."""
+    label = ("fluid speed |u| (m/s)" if color_by == "velocity"
+             else "window-averaged fluid speed (m/s)")
+    fastest = max(float(particle_speed(s, color_by)[s["kind"] == FLUID].max(initial=0.0))
+                  for s in snaps)
+    cb = fig.colorbar(mappable, cax=cax, extend="max" if fastest > 1.001 * vmax else "neither")
+    cb.set_label(label)
+    return cb
+
+
+def plot_colony(run_dir: str, steps=None, streamlines: bool = False, zoom: str = "auto",
+                vmax: str = "lid", color_by: str = "velocity", panel_width: float = 4.2):
+    """The colony figure for a run: one panel per growth step. Returns the Figure.
+
+    steps: None, a --steps string or a list of growth steps; zoom: 'auto',
+    'full' or 'x0,x1,y0,y1'; vmax: a number (m/s), 'lid' or 'p99'.
+    """
+    import matplotlib.pyplot as plt
+
+    snaps, extent = shared_view(colony_snapshots(run_dir, steps), zoom)
+    v = speed_limit(snaps, vmax, color_by)
+    aspect = (extent[3] - extent[2]) / (extent[1] - extent[0])
+    n = len(snaps)
+    handles = legend_handles(snaps, extent, streamlines)
     (fw, fh), rects, cb_rect, stacked = _layout(n, aspect, panel_width)
     ncol = max(1, min(len(handles), int(fw / 1.6)))
     rows = -(-len(handles) // ncol)
@@ -608,13 +711,7 @@ def plot_colony(run_dir: str, steps=None, streamlines: bool = False, zoom: str =
             ax.set_xlabel("")
         axes.append(ax)
 
-    label = ("fluid speed |u| (m/s)" if color_by == "velocity"
-             else "window-averaged fluid speed (m/s)")
-    fastest = max(float(particle_speed(s, color_by)[s["kind"] == FLUID].max(initial=0.0))
-                  for s in snaps)
-    cb = fig.colorbar(mappable, cax=fig.add_axes(frac(cb_rect)),
-                      extend="max" if fastest > 1.001 * v else "neither")
-    cb.set_label(label)
+    speed_colorbar(fig, mappable, fig.add_axes(frac(cb_rect)), snaps, v, color_by)
 
     plot_left = rects[0][0] / fw
     plot_right = (rects[-1][0] + rects[-1][2]) / fw
@@ -645,8 +742,9 @@ def main(argv=None) -> int:
         description="Plot a coral colony (fluid speed, live/dead coral, walls) from a coralsph run.")
     parser.add_argument("run_dir", help="the run's output directory (holds snapshots/)")
     parser.add_argument("--steps", default=None,
-                        help="comma-separated growth steps, 'last' allowed (default: a quarter, "
-                             "half and all of the run)")
+                        help="comma-separated growth steps, 'last' and 'Nc' (after the break-down "
+                             "that followed growth step N) allowed (default: a quarter, half and "
+                             "all of the run)")
     parser.add_argument("--output", default=None, help="PNG path (default RUN_DIR/colony.png)")
     parser.add_argument("--streamlines", action="store_true", help="draw fluid streamlines")
     parser.add_argument("--zoom", default="auto",
