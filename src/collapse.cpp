@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -53,7 +54,10 @@ struct SolidGrid {
 
 bool solid_kind(Kind k) { return k != Kind::fluid; }
 
-SolidGrid make_solid_grid(const ParticleSet& p, const Domain& domain, double cell) {
+// The solid particles, and the fluid particles inside [fluid_lo, fluid_hi]
+// (none by default).
+SolidGrid make_solid_grid(const ParticleSet& p, const Domain& domain, double cell,
+                          const Vec& fluid_lo = Vec::Constant(1.0), const Vec& fluid_hi = Vec::Constant(-1.0)) {
   SolidGrid g;
   g.domain = domain;
   for (int k = 0; k < kDimension; ++k) {
@@ -65,7 +69,8 @@ SolidGrid make_solid_grid(const ParticleSet& p, const Domain& domain, double cel
     g.cell_size[k] = domain.length()[k] / g.cells[k];
   }
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (solid_kind(p.kind[i]))
+    if (solid_kind(p.kind[i]) ||
+        ((p.position[i].array() >= fluid_lo.array()).all() && (p.position[i].array() <= fluid_hi.array()).all()))
       g.members[SolidGrid::key(g.coordinate(p.position[i][0], 0), g.coordinate(p.position[i][1], 1))].push_back(i);
   return g;
 }
@@ -231,9 +236,20 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     return p.position[a][1] != p.position[b][1] ? p.position[a][1] < p.position[b][1] : p.id[a] < p.id[b];
   });
   const double contact = params.contact_ratio * spacing;
+  const double fluid_contact = std::min(params.fluid_contact_ratio * spacing, contact);
   // Cells 10 % wider than the contact: the grid holds start-of-step positions,
   // and nothing moves more than fall_speed dt (checked below) within a step.
-  const SolidGrid grid = make_solid_grid(p, domain, 1.1 * contact);
+  // The fluid near the rubble is in it too: rubble does not crush water
+  // against the seabed, it waits until the pressure has pushed the water aside.
+  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i : falling) {
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+  }
+  const Vec reach = Vec::Constant(2.0 * contact);
+  const bool wraps = domain.periodic[0] || domain.periodic[1];  // keep it simple on periodic axes: all fluid
+  const SolidGrid grid = wraps ? make_solid_grid(p, domain, 1.1 * contact, domain.min - reach, domain.max + reach)
+                               : make_solid_grid(p, domain, 1.1 * contact, lo - reach, hi + reach);
   const double g = params.reduced_gravity();
   if (params.fall_speed * dt > 0.1 * contact)
     throw std::invalid_argument("collapse: fall_speed * dt exceeds a tenth of the contact distance");
@@ -247,14 +263,27 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     // or than it already was. Radial projection, inelastic (the normal
     // approach speed is lost), and rubble does not bounce up (v_y <= 0).
     auto target = [&](std::size_t j) {
-      return std::min(contact, separation(start, p.position[j], domain).norm());
+      return std::min(is_fluid(p.kind[j]) ? fluid_contact : contact, separation(start, p.position[j], domain).norm());
+    };
+    // Water in the open is pushed ahead by the rubble's pressure; water that
+    // lies against a resting solid (seabed, standing colony, landed rubble)
+    // would be crushed, so the rubble waits until it has flowed aside.
+    auto obstacle = [&](std::size_t j) {
+      if (j == i) return false;
+      if (!is_fluid(p.kind[j])) return true;
+      bool trapped = false;
+      grid.for_each_near(p.position[j], [&](std::size_t k) {
+        if (!trapped && k != i && !is_fluid(p.kind[k]) && !is_falling(p, k) &&
+            separation(p.position[j], p.position[k], domain).norm() < 1.25 * spacing)
+          trapped = true;
+      });
+      return trapped;
     };
     for (int sweep = 0; sweep < 3; ++sweep) {
       grid.for_each_near(r, [&](std::size_t j) {
-        if (j == i) return;
         const Vec d = separation(r, p.position[j], domain);
         const double dist = d.norm(), want = target(j);
-        if (dist >= want) return;
+        if (dist >= want || !obstacle(j)) return;
         const Vec normal = dist > 0.0 ? Vec(d / dist) : Vec(0.0, 1.0);
         r += (want - dist) * normal;
         const double vn = v.dot(normal);
@@ -262,17 +291,21 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
         v[1] = std::min(v[1], 0.0);
       });
     }
-    // Where the projections do not resolve every contact, or would lift it, it stays.
-    bool blocked = r[1] > start[1];
+    // Where the projections do not resolve every contact, or would lift it, it
+    // stays; held up by water only, it waits without counting as at rest.
+    bool blocked = r[1] > start[1], held_by_fluid = false;
     grid.for_each_near(r, [&](std::size_t j) {
-      if (j != i && separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10)) blocked = true;
+      if (separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10) && obstacle(j)) {
+        blocked = true;
+        held_by_fluid = held_by_fluid || is_fluid(p.kind[j]);
+      }
     });
     if (blocked) r = start;
     // Supports: resting solid particles in contact below the centre.
     bool left = false, right = false;
     std::size_t contacts = 0, below_contact = SIZE_MAX;
     grid.for_each_near(r, [&](std::size_t j) {
-      if (j == i || is_falling(p, j)) return;
+      if (j == i || is_fluid(p.kind[j]) || is_falling(p, j)) return;
       const Vec d = separation(r, p.position[j], domain);
       if (d.norm() > target(j) * (1.0 + 1e-9)) return;
       ++contacts;
@@ -283,7 +316,9 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
       }
     });
     bool rest = left && right;
-    if (!rest && (blocked || v.norm() == 0.0)) {
+    if (!rest && held_by_fluid) {
+      v = Vec(0.0, -g * dt);  // try again next step
+    } else if (!rest && (blocked || v.norm() == 0.0)) {
       rest = contacts > 0;
       // Balanced on top of a single particle: tip it over (rotate about it by
       // 0.02 rad, away from the vertical; by id parity when exactly on top).
@@ -296,7 +331,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
           const Vec tipped = r - d + radius * Vec(std::sin(a), std::cos(a));
           bool free = tipped[1] <= start[1];
           grid.for_each_near(tipped, [&](std::size_t j) {
-            if (j != i && j != below_contact && separation(tipped, p.position[j], domain).norm() < target(j)) free = false;
+            if (j != below_contact && separation(tipped, p.position[j], domain).norm() < target(j) && obstacle(j)) free = false;
           });
           if (free) {
             r = tipped;

@@ -277,6 +277,11 @@ int check_case(const RunOptions& o) {
       std::printf("  growth         %d steps, theta %.3g, ER0 %.6g, band [%.4g, %.4g] m/s, %zu seed point(s)\n",
                   c.growth.steps, c.growth.theta, c.growth.initial_reserves, c.growth.band_min, c.growth.band_max,
                   c.growth.seed_points.size());
+    for (const CollapseConfig& k : c.growth.collapses)
+      std::printf("  break-down     after growth step %d: dead coral carries %.6g particles, live %.6g; rubble "
+                  "falls at %.3g m/s (g %.3g m/s^2, density ratio %.3g); at most %d steps, then %d recovery steps\n",
+                  k.after_step, k.load_capacity, k.live_load_capacity, k.fall_speed, k.gravity, k.density_ratio,
+                  k.max_steps, k.recovery_steps);
     return exit_ok;
   } catch (const CaseError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
