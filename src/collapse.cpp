@@ -240,16 +240,20 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
   // Cells 10 % wider than the contact: the grid holds start-of-step positions,
   // and nothing moves more than fall_speed dt (checked below) within a step.
   // The fluid near the rubble is in it too: rubble does not crush water
-  // against the seabed, it waits until the pressure has pushed the water aside.
+  // against the seabed or the colony.
   Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i : falling) {
     lo = lo.cwiseMin(p.position[i]);
     hi = hi.cwiseMax(p.position[i]);
   }
-  const Vec reach = Vec::Constant(2.0 * contact);
-  const bool wraps = domain.periodic[0] || domain.periodic[1];  // keep it simple on periodic axes: all fluid
-  const SolidGrid grid = wraps ? make_solid_grid(p, domain, 1.1 * contact, domain.min - reach, domain.max + reach)
-                               : make_solid_grid(p, domain, 1.1 * contact, lo - reach, hi + reach);
+  lo -= Vec::Constant(2.0 * contact);
+  hi += Vec::Constant(2.0 * contact);
+  for (int k = 0; k < kDimension; ++k)
+    if (domain.periodic[k] && (lo[k] < domain.min[k] || hi[k] > domain.max[k])) {  // wraps: the whole axis
+      lo[k] = -std::numeric_limits<double>::infinity();
+      hi[k] = std::numeric_limits<double>::infinity();
+    }
+  const SolidGrid grid = make_solid_grid(p, domain, 1.1 * contact, lo, hi);
   const double g = params.reduced_gravity();
   if (params.fall_speed * dt > 0.1 * contact)
     throw std::invalid_argument("collapse: fall_speed * dt exceeds a tenth of the contact distance");
@@ -267,7 +271,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     };
     // Water in the open is pushed ahead by the rubble's pressure; water that
     // lies against a resting solid (seabed, standing colony, landed rubble)
-    // would be crushed, so the rubble waits until it has flowed aside.
+    // would be crushed: it holds the rubble like a solid (pore water).
     auto obstacle = [&](std::size_t j) {
       if (j == i) return false;
       if (!is_fluid(p.kind[j])) return true;
@@ -291,21 +295,17 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
         v[1] = std::min(v[1], 0.0);
       });
     }
-    // Where the projections do not resolve every contact, or would lift it, it
-    // stays; held up by water only, it waits without counting as at rest.
-    bool blocked = r[1] > start[1], held_by_fluid = false;
+    // Where the projections do not resolve every contact, or would lift it, it stays.
+    bool blocked = r[1] > start[1];
     grid.for_each_near(r, [&](std::size_t j) {
-      if (separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10) && obstacle(j)) {
-        blocked = true;
-        held_by_fluid = held_by_fluid || is_fluid(p.kind[j]);
-      }
+      if (separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10) && obstacle(j)) blocked = true;
     });
     if (blocked) r = start;
     // Supports: resting solid particles in contact below the centre.
     bool left = false, right = false;
     std::size_t contacts = 0, below_contact = SIZE_MAX;
     grid.for_each_near(r, [&](std::size_t j) {
-      if (j == i || is_fluid(p.kind[j]) || is_falling(p, j)) return;
+      if (j == i || is_falling(p, j) || !obstacle(j)) return;
       const Vec d = separation(r, p.position[j], domain);
       if (d.norm() > target(j) * (1.0 + 1e-9)) return;
       ++contacts;
@@ -316,9 +316,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
       }
     });
     bool rest = left && right;
-    if (!rest && held_by_fluid) {
-      v = Vec(0.0, -g * dt);  // try again next step
-    } else if (!rest && (blocked || v.norm() == 0.0)) {
+    if (!rest && (blocked || v.norm() == 0.0)) {
       rest = contacts > 0;
       // Balanced on top of a single particle: tip it over (rotate about it by
       // 0.02 rad, away from the vertical; by id parity when exactly on top).

@@ -27,9 +27,10 @@
 //      up to a terminal speed; it never comes closer than the contact distance
 //      (contact_ratio dx) to a wall particle or another coral particle than it
 //      already was (so nothing passes through the seabed or the colony); in
-//      contact it slides and rolls along what it touches; it comes no closer
-//      than 0.75 dx to a fluid particle either (the water must get out of the
-//      way first, pushed by the pressure the approach builds); it comes to rest
+//      contact it slides and rolls along what it touches; water in the open
+//      it pushes aside (through the pressure its approach builds), but water
+//      that lies against a resting solid (within 1.25 dx) it cannot crush:
+//      that holds it like a solid at 0.75 dx (pore water); it comes to rest
 //      when it is held from below on both sides (two contacts below its
 //      centre, one to its left and one to its right) or jammed (contacts and
 //      no speed left). At rest it is fixed again: velocity zero.
@@ -59,9 +60,9 @@ struct CollapseParameters {
   double live_load_capacity = std::numeric_limits<double>::infinity();  // the same for live coral
   double bond_ratio = 1.5;         // bond length / dx (the growth cut-off)
   double contact_ratio = 1.0;      // contact distance / dx between rubble and anything solid
-  // Rubble comes no closer than this (/ dx) to a fluid particle than it already
-  // is: it pushes the water aside through the pressure it builds, and never
-  // traps a fluid particle against the seabed or squeezes it into a wall.
+  // Rubble comes no closer than this (/ dx) to water that lies against a
+  // resting solid than it already is, and rests on it: it never squeezes a
+  // fluid particle into the seabed or the colony.
   double fluid_contact_ratio = 0.75;
   // Reduced gravity of coral in water, m/s^2.
   double reduced_gravity() const { return gravity * (1.0 - 1.0 / density_ratio); }
