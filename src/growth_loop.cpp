@@ -57,16 +57,31 @@ void set_moving_walls(ParticleSet& p, const CollapseContext& ctx, bool moving) {
     }
 }
 
-CollapseEvent start_collapse(SolverState& state, const CollapseConfig& k, const GrowthConfig& c, double spacing,
-                             const CollapseContext& ctx) {
+CollapseRelease release_framework(SolverState& state, const CollapseConfig& k, const GrowthConfig& c, double spacing,
+                                  const CollapseContext& ctx, bool only_broken) {
   ParticleSet& p = state.particles;
   std::vector<std::uint8_t> anchored(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) anchored[i] = ctx.anchored_by_id.at(p.id[i]);
+  return release_unsupported_framework(p, anchored, state.settings.domain, spacing,
+                                       collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt, only_broken);
+}
+
+// Sum of the coral particles' heights, m: what a break-down lowers.
+double coral_height_sum(const ParticleSet& p) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_coral(p.kind[i])) sum += p.position[i][1];
+  return sum;
+}
+
+CollapseEvent start_collapse(SolverState& state, GrowthLoopState& loop, const CollapseConfig& k,
+                             const GrowthConfig& c, double spacing, const CollapseContext& ctx) {
   CollapseEvent e;
   e.started = true;
-  e.release = release_unsupported_framework(p, anchored, state.settings.domain, spacing,
-                                            collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt);
-  set_moving_walls(p, ctx, false);
+  loop.collapse_height_mark = coral_height_sum(state.particles);
+  e.release = release_framework(state, k, c, spacing, ctx, false);
+  loop.collapse_released = e.release.released;
+  set_moving_walls(state.particles, ctx, false);
   return e;
 }
 
@@ -77,8 +92,20 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
   const SettleStepResult r = settle_step(p, state.settings.domain, spacing,
                                          collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt);
   ++loop.collapse_steps;
-  if (r.falling == 0) e.ended = CollapseEnd::settled;
-  else if (loop.collapse_steps >= static_cast<std::uint64_t>(k.max_steps)) {
+  if (r.falling == 0) {
+    // Landed framework may be overloaded again (a canopy on a few broken
+    // branches): it breaks down again, as long as that lowers the colony
+    // (by a tenth of dx per released particle at least; rubble jammed where
+    // it lies would otherwise break and "fall" without moving, for ever).
+    const double heights = coral_height_sum(p);
+    if (loop.collapse_height_mark - heights >= 0.1 * spacing * loop.collapse_released) {
+      e.release = release_framework(state, k, c, spacing, ctx, true);
+      e.released_again = e.release.released > 0;
+      loop.collapse_height_mark = heights;
+      loop.collapse_released = e.release.released;
+    }
+    if (!e.released_again) e.ended = CollapseEnd::settled;
+  } else if (loop.collapse_steps >= static_cast<std::uint64_t>(k.max_steps)) {
     e.ended = CollapseEnd::max_steps;
     e.fixed_falling = stop_falling(p);
   }
@@ -207,7 +234,7 @@ CollapseEvent start_due_collapse(SolverState& state, GrowthLoopState& loop, cons
   if (loop.collapsing || k == nullptr || loop.last_collapse == loop.growth_step) return {};
   loop.collapsing = true;
   loop.collapse_steps = 0;
-  return start_collapse(state, *k, c, spacing, ctx);
+  return start_collapse(state, loop, *k, c, spacing, ctx);
 }
 
 }  // namespace coralsph

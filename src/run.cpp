@@ -179,6 +179,8 @@ SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const Grow
       {"collapse_steps", static_cast<double>(loop.collapse_steps)},
       {"recovery_steps", static_cast<double>(loop.recovery_steps)},
       {"last_collapse", static_cast<double>(loop.last_collapse)},
+      {"collapse_height_mark", loop.collapse_height_mark},
+      {"collapse_released", static_cast<double>(loop.collapse_released)},
   };
   return info;
 }
@@ -203,6 +205,8 @@ void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& cl
   loop.collapse_steps = static_cast<std::uint64_t>(state_or_zero("collapse_steps"));
   loop.recovery_steps = static_cast<std::uint64_t>(state_or_zero("recovery_steps"));
   loop.last_collapse = static_cast<std::uint64_t>(state_or_zero("last_collapse"));
+  loop.collapse_height_mark = state_or_zero("collapse_height_mark");
+  loop.collapse_released = static_cast<std::uint64_t>(state_or_zero("collapse_released"));
   clock.next_output = info.state("next_output");
 }
 
@@ -486,6 +490,10 @@ int run_case(const RunOptions& o) {
       bool written = false;
       if (growth.enabled) {
         const GrowthEvent ev = after_flow_step(s, loop, growth, config.spacing, collapse_context);
+        if (ev.collapse.released_again)
+          log.line("break-down after growth step " + std::to_string(loop.growth_step) + ": the landed framework " +
+                   "broke again at t = " + std::to_string(s.time) + " s: " + std::to_string(ev.collapse.release.broken) +
+                   " coral particles broke, " + std::to_string(ev.collapse.release.released) + " released to fall");
         if (ev.collapse.ended != CollapseEnd::none) {
           std::ostringstream line;
           line << "break-down after growth step " << loop.growth_step << " ended after " << ev.collapse.steps

@@ -34,6 +34,9 @@
 //      when it is held from below on both sides (two contacts below its
 //      centre, one to its left and one to its right) or jammed (contacts and
 //      no speed left). At rest it is fixed again: velocity zero.
+//   5. When all rubble is at rest, steps 1-3 run again on the landed
+//      framework (a canopy that landed on a few broken branches overloads
+//      them): the break-down ends when nothing more breaks or falls.
 // Gravity acts on the coral only: the water's own weight is balanced by its
 // hydrostatic pressure, which in a weakly compressible solver would only
 // compress it.
@@ -88,9 +91,12 @@ struct CollapseRelease {
 // Steps 1-3: marks the released coral as falling (velocity (0, -g' dt)) and
 // returns the counts. anchored[i] (indexed like particles; may be empty)
 // marks coral that is part of the seabed. dt is the flow time step, s.
+// only_broken (step 5): release only what breaks and what loses its load path
+// by that, not coral that had no bonded path before (rubble resting on other
+// rubble or on pore water without a bond).
 CollapseRelease release_unsupported_framework(ParticleSet& particles, const std::vector<std::uint8_t>& anchored,
                                               const Domain& domain, double spacing,
-                                              const CollapseParameters& params, double dt);
+                                              const CollapseParameters& params, double dt, bool only_broken = false);
 
 // True for coral particles that are falling.
 inline bool is_falling(const ParticleSet& p, std::size_t i) {

@@ -28,6 +28,8 @@ struct GrowthLoopState {
   std::uint64_t collapse_steps = 0;     // time steps of the current break-down
   std::uint64_t recovery_steps = 0;     // least steps of the current flow phase (after a break-down)
   std::uint64_t last_collapse = 0;      // growth step after which the last break-down ended (0: none)
+  double collapse_height_mark = 0.0;    // sum of coral heights at the last release, m
+  std::uint64_t collapse_released = 0;  // particles of the last release
 };
 
 // What a break-down needs of the initial particle set, by particle id.
@@ -43,7 +45,8 @@ enum class CollapseEnd { none, settled, max_steps };
 // What happened in one call of after_flow_step about a break-down.
 struct CollapseEvent {
   bool started = false;
-  CollapseRelease release;      // when started
+  bool released_again = false;  // the landed framework broke again
+  CollapseRelease release;      // when started or released again
   CollapseEnd ended = CollapseEnd::none;
   std::uint64_t steps = 0;      // time steps of the break-down, when ended
   std::size_t fixed_falling = 0;  // rubble still falling when max_steps ended it
