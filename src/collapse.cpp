@@ -342,6 +342,11 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
       }
       if (contacts == 0) v = Vec(0.0, -g * dt);  // stopped by nothing: fall again
     }
+    // Creeping in contact (riding on pore water that slowly gives way, or
+    // slowing down on a gentle slope): slower than 5 % of the fall speed and
+    // not speeding up counts as at rest.
+    const double creep = 0.05 * params.fall_speed, speed_before = p.velocity[i].norm();
+    if (!rest && contacts > 0 && speed_before < creep && v.norm() <= speed_before) rest = true;
     // A domain without a floor wall: rest on its lower edge.
     if (r[1] < domain.min[1] + 0.5 * contact) {
       r[1] = std::min(start[1], domain.min[1] + 0.5 * contact);

@@ -32,8 +32,9 @@
 //      that lies against a resting solid (within 1.25 dx) it cannot crush:
 //      that holds it like a solid at 0.75 dx (pore water); it comes to rest
 //      when it is held from below on both sides (two contacts below its
-//      centre, one to its left and one to its right) or jammed (contacts and
-//      no speed left). At rest it is fixed again: velocity zero.
+//      centre, one to its left and one to its right), jammed (contacts and
+//      no speed left) or creeping (in contact, below 5 % of the fall speed and
+//      not speeding up). At rest it is fixed again: velocity zero.
 //   5. When all rubble is at rest, steps 1-3 run again on the landed
 //      framework (a canopy that landed on a few broken branches overloads
 //      them): the break-down ends when nothing more breaks or falls.
