@@ -392,33 +392,8 @@ class TestRealSnapshot(Tmp):
         self.assertLess(abs(res["u"]["points"][8]["ours"]), 0.05)
 
 
-class Counting(unittest.TextTestResult):
-    def __init__(self, *a, **k):
-        super().__init__(*a, **k)
-        self.passed = 0
-
-    def addSuccess(self, test):
-        super().addSuccess(test)
-        self.passed += 1
-
-
-def main() -> int:
-    global REAL_BINARY
-    argv = sys.argv[1:]
-    if "--binary" in argv:
-        i = argv.index("--binary")
-        REAL_BINARY = os.path.abspath(argv[i + 1])
-        del argv[i:i + 2]
-    verbosity = 2 if "-v" in argv else 1
-    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
-    result = unittest.TextTestRunner(verbosity=verbosity, resultclass=Counting, stream=sys.stderr).run(suite)
-    failed = len(result.failures) + len(result.errors) + len(result.unexpectedSuccesses)
-    if result.skipped:
-        print(f"{len(result.skipped)} skipped: " + "; ".join(f"{t.id().split('.')[-1]} ({why})"
-                                                            for t, why in result.skipped))
-    print(f"{result.passed} passed, {failed} failed")
-    return 0 if failed == 0 else 1
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import unittest_main  # noqa: E402
+
+    sys.exit(unittest_main.main(sys.modules[__name__]))

@@ -245,24 +245,13 @@ struct Snapshot {
 };
 
 std::vector<Snapshot> read_run(const fs::path& dir) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir / "snapshots"))
-    if (e.path().filename().string().rfind("snapshot_", 0) == 0) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
   std::vector<Snapshot> out;
-  for (const fs::path& f : files) {
+  for (const fs::path& f : coralsph_test::snapshot_files(dir)) {
     Snapshot s;
     s.particles = read_snapshot(f.string(), s.info);
     out.push_back(std::move(s));
   }
   return out;
-}
-
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 }  // namespace
 
@@ -337,7 +326,7 @@ TEST_CASE("A growth run with a break-down: lid stopped, states kept, nothing bel
     }
   }
   CHECK(run.back().info.growth_step == 6);
-  const std::string log = file_text(dir / "run.log");
+  const std::string log = coralsph_test::file_text(dir / "run.log");
   CHECK(log.find("break-down after growth step 3:") != std::string::npos);
   CHECK(log.find("settled (all rubble at rest)") != std::string::npos);
   // Growth after the break-down: the colony grew on the rubble.
@@ -359,7 +348,7 @@ TEST_CASE("A break-down that hits collapse.max_steps fixes the rubble and says s
   o.quiet = true;
   o.overrides = {{"growth.collapse.0.max_steps", "20"}, {"growth.steps", "4"}};
   REQUIRE(run_case(o) == exit_ok);
-  const std::string log = file_text(dir / "run.log");
+  const std::string log = coralsph_test::file_text(dir / "run.log");
   CHECK(log.find("ended after 20 steps") != std::string::npos);
   CHECK(log.find("by collapse max_steps") != std::string::npos);
   fs::remove_all(dir);

@@ -1,6 +1,11 @@
 #pragma once
 // Shared helpers for the tests: small particle sets and sorted grids.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
@@ -8,6 +13,23 @@
 namespace coralsph_test {
 
 inline std::string source_path(const std::string& relative) { return std::string(CORALSPH_SOURCE_DIR) + "/" + relative; }
+
+// The whole text of a file ("" if it cannot be read).
+inline std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The snapshot files of an output directory, in order.
+inline std::vector<std::filesystem::path> snapshot_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "snapshots"))
+    if (e.path().filename().string().rfind("snapshot_", 0) == 0) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 // Sorts the particles by cell and returns the grid that goes with them.
 inline coralsph::CellGrid sorted_grid(coralsph::ParticleSet& p, const coralsph::Domain& d, double support) {

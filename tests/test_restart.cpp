@@ -34,10 +34,7 @@ int run(const std::string& case_file, const fs::path& dir, std::vector<Override>
 }
 
 std::string last_snapshot(const fs::path& dir) {
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir / "snapshots"))
-    if (e.path().filename().string().rfind("snapshot_", 0) == 0) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = coralsph_test::snapshot_files(dir);
   REQUIRE_FALSE(files.empty());
   return files.back().string();
 }
@@ -60,12 +57,6 @@ void require_identical(const std::string& a, const std::string& b) {
   }
 }
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 TEST_CASE("A channel run stopped and restarted equals the straight run bitwise", "[restart]") {
@@ -74,7 +65,7 @@ TEST_CASE("A channel run stopped and restarted equals the straight run bitwise",
   REQUIRE(run("cases/couette.yaml", split, {{"time.end", "0.045"}}) == exit_ok);
   REQUIRE(run("cases/couette.yaml", split, {{"time.end", "0.09"}}, "latest") == exit_ok);
   require_identical(last_snapshot(straight), last_snapshot(split));
-  CHECK(text_of(straight / "couette.xdmf") == text_of(split / "couette.xdmf"));
+  CHECK(coralsph_test::file_text(straight / "couette.xdmf") == coralsph_test::file_text(split / "couette.xdmf"));
   fs::remove_all(straight);
   fs::remove_all(split);
 }
@@ -91,7 +82,7 @@ TEST_CASE("A growth run restarted in the middle of a flow phase equals the strai
   REQUIRE(mid.state("growth_phase_steps") > 0);
   REQUIRE(run("tests/data/coral_tiny.yaml", split, {}, "latest") == exit_ok);
   require_identical(last_snapshot(straight), last_snapshot(split));
-  CHECK(text_of(straight / "growth.csv") == text_of(split / "growth.csv"));
+  CHECK(coralsph_test::file_text(straight / "growth.csv") == coralsph_test::file_text(split / "growth.csv"));
   fs::remove_all(straight);
   fs::remove_all(split);
 }
@@ -147,7 +138,7 @@ TEST_CASE("A diverging case stops with a message and keeps a valid last snapshot
   read_snapshot((dir / "snapshots" / "diagnostic_failure.h5").string(), diag);
   CHECK(diag.phase == "diagnostic");
   CHECK(diag.time > info.time);
-  CHECK(text_of(dir / "run.log").find("FAILED: particle id") != std::string::npos);
+  CHECK(coralsph_test::file_text(dir / "run.log").find("FAILED: particle id") != std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -161,7 +152,7 @@ TEST_CASE("A run restarted in the middle of a break-down equals the straight run
   REQUIRE(mid.state("collapsing") == 1.0);
   REQUIRE(run("tests/data/coral_tiny_collapse.yaml", split, {}, "latest") == exit_ok);
   require_identical(last_snapshot(straight), last_snapshot(split));
-  CHECK(text_of(straight / "growth.csv") == text_of(split / "growth.csv"));
+  CHECK(coralsph_test::file_text(straight / "growth.csv") == coralsph_test::file_text(split / "growth.csv"));
   fs::remove_all(straight);
   fs::remove_all(split);
 }

@@ -1,0 +1,40 @@
+"""The command line shared by the Python tests (run by ctest):
+
+    $PYTHON tests/test_X.py [--binary PATH_TO_CORALSPH] [-v]
+
+`--binary` sets the test module's REAL_BINARY (tests that run coralsph skip
+without it); prints "N passed, M failed" (and the skipped tests with their
+reasons) and exits 0 only when nothing failed.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import unittest
+
+
+class Counting(unittest.TextTestResult):
+    def __init__(self, *a, **k):
+        super().__init__(*a, **k)
+        self.passed = 0
+
+    def addSuccess(self, test):
+        super().addSuccess(test)
+        self.passed += 1
+
+
+def main(module) -> int:
+    argv = sys.argv[1:]
+    if "--binary" in argv:
+        i = argv.index("--binary")
+        module.REAL_BINARY = os.path.abspath(argv[i + 1])
+        del argv[i:i + 2]
+    verbosity = 2 if "-v" in argv else 1
+    suite = unittest.defaultTestLoader.loadTestsFromModule(module)
+    result = unittest.TextTestRunner(verbosity=verbosity, resultclass=Counting, stream=sys.stderr).run(suite)
+    failed = len(result.failures) + len(result.errors) + len(result.unexpectedSuccesses)
+    if result.skipped:
+        print(f"{len(result.skipped)} skipped: " + "; ".join(f"{t.id().split('.')[-1]} ({why})"
+                                                            for t, why in result.skipped))
+    print(f"{result.passed} passed, {failed} failed")
+    return 0 if failed == 0 else 1
