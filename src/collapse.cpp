@@ -309,7 +309,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     grid.for_each_near(r, [&](std::size_t j) {
       if (j == i || is_falling(p, j) || !obstacle(j)) return;
       const Vec d = separation(r, p.position[j], domain);
-      if (d.norm() > target(j) * (1.0 + 1e-9)) return;
+      if (d.norm() > target(j) * (1.0 + 1e-4)) return;  // touching, within rounding of earlier projections
       ++contacts;
       if (d[1] > 0.0) {
         below_contact = j;
