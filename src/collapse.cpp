@@ -285,7 +285,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
       });
       return trapped;
     };
-    for (int sweep = 0; sweep < 3; ++sweep) {
+    for (int sweep = 0; sweep < 6; ++sweep) {
       grid.for_each_near(r, [&](std::size_t j) {
         const Vec d = separation(r, p.position[j], domain);
         const double dist = d.norm(), want = target(j);
@@ -309,7 +309,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     grid.for_each_near(r, [&](std::size_t j) {
       if (j == i || is_falling(p, j) || !obstacle(j)) return;
       const Vec d = separation(r, p.position[j], domain);
-      if (d.norm() > target(j) * (1.0 + 1e-4)) return;  // touching, within rounding of earlier projections
+      if (d.norm() > target(j) * 1.01) return;  // touching: within 1 % (the projections converge only so far)
       ++contacts;
       if (d[1] > 0.0) {
         below_contact = j;
