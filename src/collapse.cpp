@@ -226,6 +226,129 @@ std::size_t stop_falling(ParticleSet& p) {
   return n;
 }
 
+namespace {
+
+// What one falling particle sees in one settling step: the solid grid (with
+// the water around the rubble), the contact distances, its start position.
+struct RubbleNeighbourhood {
+  const ParticleSet& p;
+  const Domain& domain;
+  const SolidGrid& grid;
+  double spacing, contact, fluid_contact;
+  std::size_t i;
+  Vec start;
+
+  // Never closer than the contact distance, or than it already was.
+  double target(std::size_t j) const {
+    return std::min(is_fluid(p.kind[j]) ? fluid_contact : contact, separation(start, p.position[j], domain).norm());
+  }
+  // Water in the open is pushed ahead by the rubble's pressure; water that
+  // lies against a resting solid (seabed, standing colony, landed rubble)
+  // would be crushed: it holds the rubble like a solid (pore water).
+  bool obstacle(std::size_t j) const {
+    if (j == i) return false;
+    if (!is_fluid(p.kind[j])) return true;
+    bool trapped = false;
+    grid.for_each_near(p.position[j], [&](std::size_t k) {
+      if (!trapped && k != i && !is_fluid(p.kind[k]) && !is_falling(p, k) &&
+          separation(p.position[j], p.position[k], domain).norm() < 1.25 * spacing)
+        trapped = true;
+    });
+    return trapped;
+  }
+  // True when r comes closer to an obstacle than allowed.
+  bool overlaps(const Vec& r, std::size_t ignore = SIZE_MAX) const {
+    bool found = false;
+    grid.for_each_near(r, [&](std::size_t j) {
+      if (!found && j != ignore && separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10) &&
+          obstacle(j))
+        found = true;
+    });
+    return found;
+  }
+};
+
+// Moves r out of the obstacles (radial projections, six sweeps) and takes
+// the approach speed out of v: inelastic, and rubble does not bounce up.
+void resolve_contacts(const RubbleNeighbourhood& n, Vec& r, Vec& v) {
+  for (int sweep = 0; sweep < 6; ++sweep) {
+    n.grid.for_each_near(r, [&](std::size_t j) {
+      const Vec d = separation(r, n.p.position[j], n.domain);
+      const double dist = d.norm(), want = n.target(j);
+      if (dist >= want || !n.obstacle(j)) return;
+      const Vec normal = dist > 0.0 ? Vec(d / dist) : Vec(0.0, 1.0);
+      r += (want - dist) * normal;
+      const double vn = v.dot(normal);
+      if (vn < 0.0) v -= vn * normal;
+      v[1] = std::min(v[1], 0.0);
+    });
+  }
+}
+
+// Resting obstacles touching r (within 1 %: the projections converge only so
+// far), and whether some hold it from below on its left and on its right.
+struct Supports {
+  std::size_t contacts = 0;
+  std::size_t below = SIZE_MAX;  // a contact below the centre
+  bool left = false, right = false;
+};
+Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
+  Supports s;
+  n.grid.for_each_near(r, [&](std::size_t j) {
+    if (j == n.i || is_falling(n.p, j) || !n.obstacle(j)) return;
+    const Vec d = separation(r, n.p.position[j], n.domain);
+    if (d.norm() > n.target(j) * 1.01) return;
+    ++s.contacts;
+    if (d[1] > 0.0) {
+      s.below = j;
+      if (d[0] > 0.0) s.left = true;
+      if (d[0] < 0.0) s.right = true;
+    }
+  });
+  return s;
+}
+
+// Balanced on top of a single particle: tips it over (rotates it about that
+// particle by 0.02 rad away from the vertical; by id parity when exactly on
+// top) and gives it the speed of one step of fall along the circle. False
+// when it is not balanced there or the tipped place is taken.
+bool tip_over(const RubbleNeighbourhood& n, std::size_t below, double fall_per_step, Vec& r, Vec& v) {
+  const Vec d = separation(r, n.p.position[below], n.domain);
+  const double angle = std::atan2(d[0], d[1]);
+  if (std::abs(angle) >= 0.01) return false;
+  const double sign = d[0] != 0.0 ? (d[0] > 0.0 ? 1.0 : -1.0) : (n.p.id[n.i] % 2 ? 1.0 : -1.0);
+  const double a = angle + sign * 0.02, radius = d.norm();
+  const Vec tipped = r - d + radius * Vec(std::sin(a), std::cos(a));
+  if (tipped[1] > n.start[1] || n.overlaps(tipped, below)) return false;
+  r = tipped;
+  v = sign * fall_per_step * Vec(std::cos(a), -std::sin(a));
+  return true;
+}
+
+// The solid grid for a settling step, with the water around the falling
+// rubble (its bounding box grown by two contact distances; the whole axis
+// where that box wraps a periodic boundary).
+SolidGrid rubble_grid(const ParticleSet& p, const std::vector<std::size_t>& falling, const Domain& domain,
+                      double contact) {
+  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i : falling) {
+    lo = lo.cwiseMin(p.position[i]);
+    hi = hi.cwiseMax(p.position[i]);
+  }
+  lo -= Vec::Constant(2.0 * contact);
+  hi += Vec::Constant(2.0 * contact);
+  for (int k = 0; k < kDimension; ++k)
+    if (domain.periodic[k] && (lo[k] < domain.min[k] || hi[k] > domain.max[k])) {
+      lo[k] = -std::numeric_limits<double>::infinity();
+      hi[k] = std::numeric_limits<double>::infinity();
+    }
+  // Cells 10 % wider than the contact: the grid holds start-of-step positions,
+  // and nothing moves more than fall_speed dt (at most a tenth of the contact).
+  return make_solid_grid(p, domain, 1.1 * contact, lo, hi);
+}
+
+}  // namespace
+
 SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacing, const CollapseParameters& params,
                              double dt) {
   SettleStepResult result;
@@ -238,127 +361,42 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     return p.position[a][1] != p.position[b][1] ? p.position[a][1] < p.position[b][1] : p.id[a] < p.id[b];
   });
   const double contact = params.contact_ratio * spacing;
-  const double fluid_contact = std::min(params.fluid_contact_ratio * spacing, contact);
-  // Cells 10 % wider than the contact: the grid holds start-of-step positions,
-  // and nothing moves more than fall_speed dt (checked below) within a step.
-  // The fluid near the rubble is in it too: rubble does not crush water
-  // against the seabed or the colony.
-  Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t i : falling) {
-    lo = lo.cwiseMin(p.position[i]);
-    hi = hi.cwiseMax(p.position[i]);
-  }
-  lo -= Vec::Constant(2.0 * contact);
-  hi += Vec::Constant(2.0 * contact);
-  for (int k = 0; k < kDimension; ++k)
-    if (domain.periodic[k] && (lo[k] < domain.min[k] || hi[k] > domain.max[k])) {  // wraps: the whole axis
-      lo[k] = -std::numeric_limits<double>::infinity();
-      hi[k] = std::numeric_limits<double>::infinity();
-    }
-  const SolidGrid grid = make_solid_grid(p, domain, 1.1 * contact, lo, hi);
-  const double g = params.reduced_gravity();
   if (params.fall_speed * dt > 0.1 * contact)
     throw std::invalid_argument("collapse: fall_speed * dt exceeds a tenth of the contact distance");
+  const SolidGrid grid = rubble_grid(p, falling, domain, contact);
+  const double g = params.reduced_gravity();
+  const double fluid_contact = std::min(params.fluid_contact_ratio * spacing, contact);
 
   for (std::size_t i : falling) {
-    const Vec start = p.position[i];
+    const RubbleNeighbourhood n{p, domain, grid, spacing, contact, fluid_contact, i, p.position[i]};
     Vec v = p.velocity[i] + Vec(0.0, -g * dt);
     if (v.norm() > params.fall_speed) v *= params.fall_speed / v.norm();
-    Vec r = start + dt * v;
-    // Contacts: never closer to a solid particle than the contact distance,
-    // or than it already was. Radial projection, inelastic (the normal
-    // approach speed is lost), and rubble does not bounce up (v_y <= 0).
-    auto target = [&](std::size_t j) {
-      return std::min(is_fluid(p.kind[j]) ? fluid_contact : contact, separation(start, p.position[j], domain).norm());
-    };
-    // Water in the open is pushed ahead by the rubble's pressure; water that
-    // lies against a resting solid (seabed, standing colony, landed rubble)
-    // would be crushed: it holds the rubble like a solid (pore water).
-    auto obstacle = [&](std::size_t j) {
-      if (j == i) return false;
-      if (!is_fluid(p.kind[j])) return true;
-      bool trapped = false;
-      grid.for_each_near(p.position[j], [&](std::size_t k) {
-        if (!trapped && k != i && !is_fluid(p.kind[k]) && !is_falling(p, k) &&
-            separation(p.position[j], p.position[k], domain).norm() < 1.25 * spacing)
-          trapped = true;
-      });
-      return trapped;
-    };
-    for (int sweep = 0; sweep < 6; ++sweep) {
-      grid.for_each_near(r, [&](std::size_t j) {
-        const Vec d = separation(r, p.position[j], domain);
-        const double dist = d.norm(), want = target(j);
-        if (dist >= want || !obstacle(j)) return;
-        const Vec normal = dist > 0.0 ? Vec(d / dist) : Vec(0.0, 1.0);
-        r += (want - dist) * normal;
-        const double vn = v.dot(normal);
-        if (vn < 0.0) v -= vn * normal;
-        v[1] = std::min(v[1], 0.0);
-      });
-    }
+    Vec r = n.start + dt * v;
+    resolve_contacts(n, r, v);
     // Where the projections do not resolve every contact, or would lift it, it stays.
-    bool blocked = r[1] > start[1];
-    grid.for_each_near(r, [&](std::size_t j) {
-      if (separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10) && obstacle(j)) blocked = true;
-    });
-    if (blocked) r = start;
-    // Supports: resting solid particles in contact below the centre.
-    bool left = false, right = false;
-    std::size_t contacts = 0, below_contact = SIZE_MAX;
-    grid.for_each_near(r, [&](std::size_t j) {
-      if (j == i || is_falling(p, j) || !obstacle(j)) return;
-      const Vec d = separation(r, p.position[j], domain);
-      if (d.norm() > target(j) * 1.01) return;  // touching: within 1 % (the projections converge only so far)
-      ++contacts;
-      if (d[1] > 0.0) {
-        below_contact = j;
-        if (d[0] > 0.0) left = true;
-        if (d[0] < 0.0) right = true;
-      }
-    });
-    bool rest = left && right;
+    const bool blocked = r[1] > n.start[1] || n.overlaps(r);
+    if (blocked) r = n.start;
+    const Supports s = find_supports(n, r);
+    bool rest = s.left && s.right;  // held from below on both sides
     if (!rest && (blocked || v.norm() == 0.0)) {
-      rest = contacts > 0;
-      // Balanced on top of a single particle: tip it over (rotate about it by
-      // 0.02 rad, away from the vertical; by id parity when exactly on top).
-      if (contacts == 1 && below_contact != SIZE_MAX) {
-        const Vec d = separation(r, p.position[below_contact], domain);
-        const double angle = std::atan2(d[0], d[1]);
-        if (std::abs(angle) < 0.01) {
-          const double sign = d[0] != 0.0 ? (d[0] > 0.0 ? 1.0 : -1.0) : (p.id[i] % 2 ? 1.0 : -1.0);
-          const double a = angle + sign * 0.02, radius = d.norm();
-          const Vec tipped = r - d + radius * Vec(std::sin(a), std::cos(a));
-          bool free = tipped[1] <= start[1];
-          grid.for_each_near(tipped, [&](std::size_t j) {
-            if (j != below_contact && separation(tipped, p.position[j], domain).norm() < target(j) && obstacle(j)) free = false;
-          });
-          if (free) {
-            r = tipped;
-            v = sign * g * dt * Vec(std::cos(a), -std::sin(a));
-            rest = false;
-          }
-        }
-      }
-      if (contacts == 0) v = Vec(0.0, -g * dt);  // stopped by nothing: fall again
+      // Jammed where it touches something, unless it is only balanced on top of one particle.
+      rest = s.contacts > 0;
+      if (s.contacts == 1 && s.below != SIZE_MAX && tip_over(n, s.below, g * dt, r, v)) rest = false;
+      if (s.contacts == 0) v = Vec(0.0, -g * dt);  // stopped by nothing: fall again
     }
     // Creeping in contact (riding on pore water that slowly gives way, or
     // slowing down on a gentle slope): slower than 5 % of the fall speed and
     // not speeding up counts as at rest.
     const double creep = 0.05 * params.fall_speed, speed_before = p.velocity[i].norm();
-    if (!rest && contacts > 0 && speed_before < creep && v.norm() <= speed_before) rest = true;
+    if (!rest && s.contacts > 0 && speed_before < creep && v.norm() <= speed_before) rest = true;
     // A domain without a floor wall: rest on its lower edge.
     if (r[1] < domain.min[1] + 0.5 * contact) {
-      r[1] = std::min(start[1], domain.min[1] + 0.5 * contact);
+      r[1] = std::min(n.start[1], domain.min[1] + 0.5 * contact);
       rest = true;
     }
     p.position[i] = r;
-    if (rest) {
-      v.setZero();
-      ++result.came_to_rest;
-    } else {
-      ++result.falling;
-    }
+    if (rest) v.setZero();
+    ++(rest ? result.came_to_rest : result.falling);
     p.velocity[i] = v;
     p.velocity_previous[i] = v;
   }
