@@ -189,7 +189,8 @@ CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<
     // The most overloaded-by-load particle breaks first: the base of a trunk before its branches.
     std::size_t worst = n;
     for (std::size_t a = 0; a < n; ++a) {
-      if (f.anchored[a] || broken[a] || !(load[a] > capacity(p.kind[f.coral[a]], params))) continue;
+      const std::size_t i = f.coral[a];
+      if (f.anchored[a] || broken[a] || !(load[a] > capacity(p.kind[i], params))) continue;
       if (worst == n || load[a] > load[worst]) worst = a;
     }
     if (worst == n) break;
@@ -204,6 +205,7 @@ CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<
     const std::size_t i = f.coral[a];
     p.velocity[i] = Vec(0.0, -v0);
     p.velocity_previous[i] = p.velocity[i];
+    p.fell[i] = 1;
     ++r.released;
   }
   return r;

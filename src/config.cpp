@@ -133,6 +133,8 @@ const std::vector<KeySpec>& case_schema() {
        "Contact distance of rubble / dx (at most growth.neighbour_radius_ratio)", nullptr},
       {"growth.collapse[].max_steps", K::integer, "steps", "50000", 1, 1e9, false,
        "Most time steps of the collapse; then rubble still falling is fixed where it is", nullptr},
+      {"growth.collapse[].rounds", K::integer, "", "3", 0, 1000, false,
+       "Times the landed framework is checked and may break again", nullptr},
       {"growth.collapse[].recovery_steps", K::integer, "steps", "0", 0, 1e9, false,
        "Least flow steps after the collapse before the steady-state test may end that flow phase", nullptr},
       {"output", K::section, "", nullptr, 0, 0, false, "Output", nullptr},
@@ -705,6 +707,7 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
     k.contact_ratio = r.number(n, "contact_ratio", "growth.collapse[].contact_ratio", base + ".contact_ratio");
     k.max_steps = r.integer(n, "max_steps", "growth.collapse[].max_steps", base + ".max_steps");
     k.recovery_steps = r.integer(n, "recovery_steps", "growth.collapse[].recovery_steps", base + ".recovery_steps");
+    k.rounds = r.integer(n, "rounds", "growth.collapse[].rounds", base + ".rounds");
     if (g.enabled && k.after_step >= g.steps)
       r.fail(CaseReader::child(n, "after_step"), base + ".after_step",
              "expected a growth step before the last one (growth.steps = " + std::to_string(g.steps) + "), got " +

@@ -79,6 +79,7 @@ CollapseEvent start_collapse(SolverState& state, GrowthLoopState& loop, const Co
   CollapseEvent e;
   e.started = true;
   loop.collapse_height_mark = coral_height_sum(state.particles);
+  loop.collapse_rounds = 0;
   e.release = release_framework(state, k, c, spacing, ctx, false);
   loop.collapse_released = e.release.released;
   set_moving_walls(state.particles, ctx, false);
@@ -98,7 +99,9 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
     // (by a tenth of dx per released particle at least; rubble jammed where
     // it lies would otherwise break and "fall" without moving, for ever).
     const double heights = coral_height_sum(p);
-    if (loop.collapse_height_mark - heights >= 0.1 * spacing * loop.collapse_released) {
+    if (loop.collapse_rounds < static_cast<std::uint64_t>(k.rounds) &&
+        loop.collapse_height_mark - heights >= 0.1 * spacing * loop.collapse_released) {
+      ++loop.collapse_rounds;
       e.release = release_framework(state, k, c, spacing, ctx, true);
       e.released_again = e.release.released > 0;
       loop.collapse_height_mark = heights;
@@ -111,6 +114,7 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
   }
   if (e.ended == CollapseEnd::none) return e;
   e.steps = loop.collapse_steps;
+  std::fill(p.fell.begin(), p.fell.end(), 0);
   set_moving_walls(p, ctx, true);
   loop.collapsing = false;
   loop.last_collapse = loop.growth_step;

@@ -181,6 +181,7 @@ SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const Grow
       {"last_collapse", static_cast<double>(loop.last_collapse)},
       {"collapse_height_mark", loop.collapse_height_mark},
       {"collapse_released", static_cast<double>(loop.collapse_released)},
+      {"collapse_rounds", static_cast<double>(loop.collapse_rounds)},
   };
   return info;
 }
@@ -207,6 +208,7 @@ void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& cl
   loop.last_collapse = static_cast<std::uint64_t>(state_or_zero("last_collapse"));
   loop.collapse_height_mark = state_or_zero("collapse_height_mark");
   loop.collapse_released = static_cast<std::uint64_t>(state_or_zero("collapse_released"));
+  loop.collapse_rounds = static_cast<std::uint64_t>(state_or_zero("collapse_rounds"));
   clock.next_output = info.state("next_output");
 }
 

@@ -36,8 +36,12 @@
 //      no speed left) or creeping (in contact, below 5 % of the fall speed and
 //      not speeding up). At rest it is fixed again: velocity zero.
 //   5. When all rubble is at rest, steps 1-3 run again on the landed
-//      framework (a canopy that landed on a few broken branches overloads
-//      them): the break-down ends when nothing more breaks or falls.
+//      framework (a canopy that landed on its broken stem overloads it); what
+//      loses its load path by the new breaks falls again. At most `rounds`
+//      such rounds; the break-down ends when nothing more breaks, when a
+//      round no longer lowers the colony, or after the last round.
+// ParticleSet::fell marks the rubble of the running break-down (snapshots
+// keep it, so a plot can tell fallen from standing framework).
 // Gravity acts on the coral only: the water's own weight is balanced by its
 // hydrostatic pressure, which in a weakly compressible solver would only
 // compress it.
@@ -92,9 +96,9 @@ struct CollapseRelease {
 // Steps 1-3: marks the released coral as falling (velocity (0, -g' dt)) and
 // returns the counts. anchored[i] (indexed like particles; may be empty)
 // marks coral that is part of the seabed. dt is the flow time step, s.
-// only_broken (step 5): release only what breaks and what loses its load path
-// by that, not coral that had no bonded path before (rubble resting on other
-// rubble or on pore water without a bond).
+// only_broken (step 5): only what breaks and what loses its load path by
+// that is released, not coral that had no bonded path before (rubble resting
+// on pore water). Released particles get fell = 1.
 CollapseRelease release_unsupported_framework(ParticleSet& particles, const std::vector<std::uint8_t>& anchored,
                                               const Domain& domain, double spacing,
                                               const CollapseParameters& params, double dt, bool only_broken = false);

@@ -64,6 +64,7 @@ struct CollapseConfig {
   double contact_ratio = 1.0;         // contact distance / dx
   int max_steps = 50000;              // time steps of the collapse at most
   int recovery_steps = 0;             // least flow steps after it before the steady-state test counts
+  int rounds = 3;                     // times the landed framework may break again
 };
 
 // The growth model's settings (DESIGN 4, paper Sections 2.2-2.3).

@@ -30,6 +30,7 @@ struct GrowthLoopState {
   std::uint64_t last_collapse = 0;      // growth step after which the last break-down ended (0: none)
   double collapse_height_mark = 0.0;    // sum of coral heights at the last release, m
   std::uint64_t collapse_released = 0;  // particles of the last release
+  std::uint64_t collapse_rounds = 0;    // rounds of breaking again after landing (step 5 in collapse.hpp)
 };
 
 // What a break-down needs of the initial particle set, by particle id.
