@@ -176,7 +176,7 @@ std::vector<double> framework_loads(const ParticleSet& p, const std::vector<std:
 
 CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<std::uint8_t>& anchored,
                                               const Domain& domain, double spacing,
-                                              const CollapseParameters& params, double dt, bool only_broken) {
+                                              const CollapseParameters& params, double dt) {
   check_collapse_parameters(params);
   const Framework f = make_framework(p, anchored, domain, spacing, params);
   const std::size_t n = f.coral.size();
@@ -184,7 +184,6 @@ CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<
   CollapseRelease r;
   r.coral = n;
   std::vector<double> load = path_loads(f, broken);
-  const std::vector<double> load_before = load;
   for (std::size_t iteration = 0; iteration < n; ++iteration) {
     // The most overloaded-by-load particle breaks first: the base of a trunk before its branches.
     std::size_t worst = n;
@@ -201,7 +200,6 @@ CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<
   const double v0 = std::min(params.reduced_gravity() * dt, params.fall_speed);
   for (std::size_t a = 0; a < n; ++a) {
     if (f.anchored[a] || (load[a] > 0.0 && !broken[a])) continue;
-    if (only_broken && !broken[a] && !(load_before[a] > 0.0)) continue;  // it had no load path before either
     const std::size_t i = f.coral[a];
     p.velocity[i] = Vec(0.0, -v0);
     p.velocity_previous[i] = p.velocity[i];

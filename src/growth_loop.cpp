@@ -58,12 +58,12 @@ void set_moving_walls(ParticleSet& p, const CollapseContext& ctx, bool moving) {
 }
 
 CollapseRelease release_framework(SolverState& state, const CollapseConfig& k, const GrowthConfig& c, double spacing,
-                                  const CollapseContext& ctx, bool only_broken) {
+                                  const CollapseContext& ctx) {
   ParticleSet& p = state.particles;
   std::vector<std::uint8_t> anchored(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) anchored[i] = ctx.anchored_by_id.at(p.id[i]);
   return release_unsupported_framework(p, anchored, state.settings.domain, spacing,
-                                       collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt, only_broken);
+                                       collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt);
 }
 
 // Sum of the coral particles' heights, m: what a break-down lowers.
@@ -80,7 +80,7 @@ CollapseEvent start_collapse(SolverState& state, GrowthLoopState& loop, const Co
   e.started = true;
   loop.collapse_height_mark = coral_height_sum(state.particles);
   loop.collapse_rounds = 0;
-  e.release = release_framework(state, k, c, spacing, ctx, false);
+  e.release = release_framework(state, k, c, spacing, ctx);
   loop.collapse_released = e.release.released;
   set_moving_walls(state.particles, ctx, false);
   return e;
@@ -102,7 +102,7 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
     if (loop.collapse_rounds < static_cast<std::uint64_t>(k.rounds) &&
         loop.collapse_height_mark - heights >= 0.1 * spacing * loop.collapse_released) {
       ++loop.collapse_rounds;
-      e.release = release_framework(state, k, c, spacing, ctx, true);
+      e.release = release_framework(state, k, c, spacing, ctx);
       e.released_again = e.release.released > 0;
       loop.collapse_height_mark = heights;
       loop.collapse_released = e.release.released;

@@ -37,7 +37,8 @@
 //      not speeding up). At rest it is fixed again: velocity zero.
 //   5. When all rubble is at rest, steps 1-3 run again on the landed
 //      framework (a canopy that landed on its broken stem overloads it); what
-//      loses its load path by the new breaks falls again. At most `rounds`
+//      breaks or has no load path falls again (rubble left resting on rubble
+//      that broke away must not hover). At most `rounds`
 //      such rounds; the break-down ends when nothing more breaks, when a
 //      round no longer lowers the colony, or after the last round.
 // ParticleSet::fell marks the rubble of the running break-down (snapshots
@@ -96,12 +97,10 @@ struct CollapseRelease {
 // Steps 1-3: marks the released coral as falling (velocity (0, -g' dt)) and
 // returns the counts. anchored[i] (indexed like particles; may be empty)
 // marks coral that is part of the seabed. dt is the flow time step, s.
-// only_broken (step 5): only what breaks and what loses its load path by
-// that is released, not coral that had no bonded path before (rubble resting
-// on pore water). Released particles get fell = 1.
+// Released particles get fell = 1.
 CollapseRelease release_unsupported_framework(ParticleSet& particles, const std::vector<std::uint8_t>& anchored,
                                               const Domain& domain, double spacing,
-                                              const CollapseParameters& params, double dt, bool only_broken = false);
+                                              const CollapseParameters& params, double dt);
 
 // True for coral particles that are falling.
 inline bool is_falling(const ParticleSet& p, std::size_t i) {
