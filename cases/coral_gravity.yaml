@@ -19,6 +19,10 @@
 # - density_ratio 2: porous dead Lophelia framework (aragonite is 2.9 g/cm^3).
 # - fall_speed 0.2 m/s: settling speed of centimetre fragments in water, below
 #   the lid speed the time step is set for.
+# - rounds 0: the landed rubble is not broken again. With rounds, the mound of
+#   about 600 particles re-collapsed as a block onto the water caught beneath
+#   it, compressed it by up to 50 % and pressed fluid particles through the
+#   seabed (the run stopped); coral_gravity_quick's smaller mound takes 3.
 # - recovery_steps 24000 (36 s, two e-folding times H^2 / (pi^2 nu) of the
 #   3 m channel's Couette flow): the stopped lid lets the flow decay during the
 #   ~10 s fall.
@@ -68,3 +72,5 @@ growth:
       load_capacity: 50      # coral particles per dead coral particle
       max_steps: 40000       # time steps (60 s) at most
       recovery_steps: 24000  # flow steps after it before the steady-state test counts
+      rounds: 0              # no breaking again after landing (see the comment above)
+      pore_water_ratio: 0.9  # rubble rests 0.9 dx from water caught against a solid

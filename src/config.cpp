@@ -131,6 +131,8 @@ const std::vector<KeySpec>& case_schema() {
        "The same for live coral (.inf: live coral never breaks)", nullptr, true},
       {"growth.collapse[].contact_ratio", K::number, "", "1", 0, 1.5, true,
        "Contact distance of rubble / dx (at most growth.neighbour_radius_ratio)", nullptr},
+      {"growth.collapse[].pore_water_ratio", K::number, "", "0.9", 0.5, 1.0, false,
+       "Rubble rests this far (/ dx) from water caught against a solid (pore water)", nullptr},
       {"growth.collapse[].max_steps", K::integer, "steps", "50000", 1, 1e9, false,
        "Most time steps of the collapse; then rubble still falling is fixed where it is", nullptr},
       {"growth.collapse[].rounds", K::integer, "", "3", 0, 1000, false,
@@ -705,6 +707,8 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
     k.live_load_capacity =
         r.number(n, "live_load_capacity", "growth.collapse[].live_load_capacity", base + ".live_load_capacity");
     k.contact_ratio = r.number(n, "contact_ratio", "growth.collapse[].contact_ratio", base + ".contact_ratio");
+    k.pore_water_ratio =
+        r.number(n, "pore_water_ratio", "growth.collapse[].pore_water_ratio", base + ".pore_water_ratio");
     k.max_steps = r.integer(n, "max_steps", "growth.collapse[].max_steps", base + ".max_steps");
     k.recovery_steps = r.integer(n, "recovery_steps", "growth.collapse[].recovery_steps", base + ".recovery_steps");
     k.rounds = r.integer(n, "rounds", "growth.collapse[].rounds", base + ".rounds");

@@ -26,6 +26,7 @@ CollapseParameters collapse_parameters(const CollapseConfig& c, double neighbour
   p.live_load_capacity = c.live_load_capacity;
   p.bond_ratio = neighbour_radius_ratio;
   p.contact_ratio = c.contact_ratio;
+  p.fluid_contact_ratio = c.pore_water_ratio;
   return p;
 }
 

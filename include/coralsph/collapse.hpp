@@ -30,7 +30,9 @@
 //      contact it slides and rolls along what it touches; water in the open
 //      it pushes aside (through the pressure its approach builds), but water
 //      that lies against a resting solid (within 1.25 dx) it cannot crush:
-//      that holds it like a solid at 0.75 dx (pore water); it comes to rest
+//      that holds it like a solid at fluid_contact_ratio dx (pore water, 0.9
+//      by default: closer, the water in a rubble mound is compressed by tens
+//      of per cent and leaks through the seabed); it comes to rest
 //      when it is held from below on both sides (two contacts below its
 //      centre, one to its left and one to its right), jammed (contacts and
 //      no speed left) or creeping (in contact, below 5 % of the fall speed and
@@ -72,7 +74,7 @@ struct CollapseParameters {
   // Rubble comes no closer than this (/ dx) to water that lies against a
   // resting solid than it already is, and rests on it: it never squeezes a
   // fluid particle into the seabed or the colony.
-  double fluid_contact_ratio = 0.75;
+  double fluid_contact_ratio = 0.9;
   // Reduced gravity of coral in water, m/s^2.
   double reduced_gravity() const { return gravity * (1.0 - 1.0 / density_ratio); }
 };

@@ -62,6 +62,7 @@ struct CollapseConfig {
   double load_capacity = 100.0;       // coral particles a dead coral particle carries
   double live_load_capacity = 0.0;    // the same for live coral, may be +inf
   double contact_ratio = 1.0;         // contact distance / dx
+  double pore_water_ratio = 0.9;      // rubble-to-trapped-water distance / dx
   int max_steps = 50000;              // time steps of the collapse at most
   int recovery_steps = 0;             // least flow steps after it before the steady-state test counts
   int rounds = 3;                     // times the landed framework may break again
