@@ -203,7 +203,6 @@ CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<
     const std::size_t i = f.coral[a];
     p.velocity[i] = Vec(0.0, -v0);
     p.velocity_previous[i] = p.velocity[i];
-    p.fell[i] = 1;
     ++r.released;
   }
   return r;

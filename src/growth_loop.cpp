@@ -79,8 +79,10 @@ CollapseEvent start_collapse(SolverState& state, GrowthLoopState& loop, const Co
                              const GrowthConfig& c, double spacing, const CollapseContext& ctx) {
   CollapseEvent e;
   e.started = true;
-  loop.collapse_height_mark = coral_height_sum(state.particles);
+  loop.collapsing = true;
+  loop.collapse_steps = 0;
   loop.collapse_rounds = 0;
+  loop.collapse_height_mark = coral_height_sum(state.particles);
   e.release = release_framework(state, k, c, spacing, ctx);
   loop.collapse_released = e.release.released;
   set_moving_walls(state.particles, ctx, false);
@@ -115,7 +117,6 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
   }
   if (e.ended == CollapseEnd::none) return e;
   e.steps = loop.collapse_steps;
-  std::fill(p.fell.begin(), p.fell.end(), 0);
   set_moving_walls(p, ctx, true);
   loop.collapsing = false;
   loop.last_collapse = loop.growth_step;
@@ -237,8 +238,6 @@ CollapseEvent start_due_collapse(SolverState& state, GrowthLoopState& loop, cons
                                  const CollapseContext& ctx) {
   const CollapseConfig* k = collapse_after(c, loop.growth_step);
   if (loop.collapsing || k == nullptr || loop.last_collapse == loop.growth_step) return {};
-  loop.collapsing = true;
-  loop.collapse_steps = 0;
   return start_collapse(state, loop, *k, c, spacing, ctx);
 }
 

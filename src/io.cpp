@@ -169,7 +169,6 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     write_dataset(id, "velocity_previous", flatten(p.velocity_previous, order), kDimension, tmp);
     write_dataset(id, "density_previous", ordered(p.density_previous, order), 1, tmp);
     write_dataset(id, "speed_sum", ordered(p.speed_sum, order), 1, tmp);
-    write_dataset(id, "fell", ordered(p.fell, order), 1, tmp);
     write_attribute(id, "time", info.time, tmp);
     write_attribute<std::uint64_t>(id, "step", info.step, tmp);
     write_attribute<std::uint64_t>(id, "growth_step", info.growth_step, tmp);
@@ -223,9 +222,6 @@ ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
   p.velocity_previous = unflatten(read_dataset<double>(id, "velocity_previous", n, kDimension, path));
   p.density_previous = read_dataset<double>(id, "density_previous", n, 1, path);
   p.speed_sum = read_dataset<double>(id, "speed_sum", n, 1, path);
-  // Snapshots of coralsph 0.1 have no "fell": no break-down was running.
-  p.fell = H5Lexists(id, "fell", H5P_DEFAULT) > 0 ? read_dataset<std::uint8_t>(id, "fell", n, 1, path)
-                                                  : std::vector<std::uint8_t>(n, 0);
   info.time = read_attribute<double>(id, "time", path);
   info.step = read_attribute<std::uint64_t>(id, "step", path);
   info.growth_step = read_attribute<std::uint64_t>(id, "growth_step", path);
@@ -289,10 +285,23 @@ void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) 
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw IoError(path + ": cannot rename the XDMF index into place");
 }
 
+namespace {
+const double* find_state(const SnapshotInfo& info, const std::string& name) {
+  for (const auto& [n, v] : info.restart_state)
+    if (n == name) return &v;
+  return nullptr;
+}
+}  // namespace
+
+double SnapshotInfo::state_or(const std::string& name, double fallback) const {
+  const double* v = find_state(*this, name);
+  return v ? *v : fallback;
+}
+
 double SnapshotInfo::state(const std::string& name) const {
-  for (const auto& [n, v] : restart_state)
-    if (n == name) return v;
-  throw IoError("snapshot has no restart state '" + name + "' (written by an older coralsph?)");
+  const double* v = find_state(*this, name);
+  if (!v) throw IoError("snapshot has no restart state '" + name + "' (written by an older coralsph?)");
+  return *v;
 }
 
 std::string snapshot_name(std::size_t index) {

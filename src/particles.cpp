@@ -15,7 +15,6 @@ void ParticleSet::resize(std::size_t n) {
   energetic_reserves.resize(n);
   mean_speed.resize(n);
   speed_sum.resize(n);
-  fell.resize(n);
   velocity_previous.resize(n);
   density_previous.resize(n);
 }
@@ -31,7 +30,6 @@ void ParticleSet::push_back(const Vec& r, const Vec& v, double rho, double m, Ki
   energetic_reserves.push_back(0.0);
   mean_speed.push_back(0.0);
   speed_sum.push_back(0.0);
-  fell.push_back(0);
   velocity_previous.push_back(v);
   density_previous.push_back(rho);
 }
@@ -62,7 +60,6 @@ void permute(ParticleSet& p, const std::vector<std::uint32_t>& order, ParticleSe
     gather_nowait(p.energetic_reserves, order, s.energetic_reserves);
     gather_nowait(p.mean_speed, order, s.mean_speed);
     gather_nowait(p.speed_sum, order, s.speed_sum);
-    gather_nowait(p.fell, order, s.fell);
     gather_nowait(p.velocity_previous, order, s.velocity_previous);
     gather_nowait(p.density_previous, order, s.density_previous);
   }

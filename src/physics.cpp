@@ -10,7 +10,6 @@ void InteractionRates::resize(std::size_t n) {
   density_rate.resize(n);
   acceleration.resize(n);
   concentration_gradient.resize(n);
-
 }
 
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {

@@ -38,15 +38,14 @@ void report_progress(ProgressLine& p, double wall, double time, double end_time,
   const double done = by_fraction ? fraction_done - p.start_fraction : time - p.start_time;
   const double left = by_fraction ? 1.0 - fraction_done : end_time - time;
   const double eta = done > 0 ? elapsed * left / done : -1.0;
-  char buf[256];
+  char head[96], buf[256];
   if (by_fraction)
-    std::snprintf(buf, sizeof buf, "t = %.6g s (%5.1f%% of the growth steps)  step %llu  %.0f steps/s  elapsed %s  ETA %s",
-                  time, 100.0 * fraction, static_cast<unsigned long long>(step), rate, format_duration(elapsed).c_str(),
-                  format_duration(eta).c_str());
+    std::snprintf(head, sizeof head, "t = %.6g s (%5.1f%% of the growth steps)", time, 100.0 * fraction);
   else
-    std::snprintf(buf, sizeof buf, "t = %.6g / %.6g s (%5.1f%%)  step %llu  %.0f steps/s  elapsed %s  ETA %s", time,
-                  end_time, 100.0 * fraction, static_cast<unsigned long long>(step), rate,
-                  format_duration(elapsed).c_str(), format_duration(eta).c_str());
+    std::snprintf(head, sizeof head, "t = %.6g / %.6g s (%5.1f%%)", time, end_time, 100.0 * fraction);
+  std::snprintf(buf, sizeof buf, "%s  step %llu  %.0f steps/s  elapsed %s  ETA %s", head,
+                static_cast<unsigned long long>(step), rate, format_duration(elapsed).c_str(),
+                format_duration(eta).c_str());
   if (p.terminal) std::fprintf(p.stream, "\r\033[K%s%s", buf, extra.c_str());
   else std::fprintf(p.stream, "%s%s\n", buf, extra.c_str());
   std::fflush(p.stream);

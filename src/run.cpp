@@ -197,18 +197,13 @@ void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& cl
   loop.detector.last_value = info.state("detector_last_value");
   loop.detector.consecutive = static_cast<int>(info.state("detector_consecutive"));
   // Snapshots of coralsph 0.1 have no break-down state: none was running.
-  auto state_or_zero = [&](const char* name) {
-    for (const auto& [n, v] : info.restart_state)
-      if (n == name) return v;
-    return 0.0;
-  };
-  loop.collapsing = state_or_zero("collapsing") != 0.0;
-  loop.collapse_steps = static_cast<std::uint64_t>(state_or_zero("collapse_steps"));
-  loop.recovery_steps = static_cast<std::uint64_t>(state_or_zero("recovery_steps"));
-  loop.last_collapse = static_cast<std::uint64_t>(state_or_zero("last_collapse"));
-  loop.collapse_height_mark = state_or_zero("collapse_height_mark");
-  loop.collapse_released = static_cast<std::uint64_t>(state_or_zero("collapse_released"));
-  loop.collapse_rounds = static_cast<std::uint64_t>(state_or_zero("collapse_rounds"));
+  loop.collapsing = info.state_or("collapsing", 0.0) != 0.0;
+  loop.collapse_steps = static_cast<std::uint64_t>(info.state_or("collapse_steps", 0.0));
+  loop.recovery_steps = static_cast<std::uint64_t>(info.state_or("recovery_steps", 0.0));
+  loop.last_collapse = static_cast<std::uint64_t>(info.state_or("last_collapse", 0.0));
+  loop.collapse_height_mark = info.state_or("collapse_height_mark", 0.0);
+  loop.collapse_released = static_cast<std::uint64_t>(info.state_or("collapse_released", 0.0));
+  loop.collapse_rounds = static_cast<std::uint64_t>(info.state_or("collapse_rounds", 0.0));
   clock.next_output = info.state("next_output");
 }
 
@@ -426,16 +421,16 @@ int run_case(const RunOptions& o) {
   };
   auto progress_extra = [&]() {
     if (!growth.enabled) return std::string();
-    char buf[160];
-    const ColonyMetrics m = colony_metrics(s.particles, growth.initial_reserves, config.spacing);
+    char phase[64], buf[192];
     if (loop.collapsing)
-      std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase collapse %llu steps, %zu falling",
-                    static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0,
+      std::snprintf(phase, sizeof phase, "collapse %llu steps, %zu falling",
                     static_cast<unsigned long long>(loop.collapse_steps), count_falling(s.particles));
     else
-      std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s %llu steps",
-                    static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0,
-                    loop.averaging ? "averaging" : "settling", static_cast<unsigned long long>(loop.phase_steps));
+      std::snprintf(phase, sizeof phase, "%s %llu steps", loop.averaging ? "averaging" : "settling",
+                    static_cast<unsigned long long>(loop.phase_steps));
+    const ColonyMetrics m = colony_metrics(s.particles, growth.initial_reserves, config.spacing);
+    std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s",
+                  static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0, phase);
     return std::string(buf);
   };
   auto progress_fraction = [&]() {

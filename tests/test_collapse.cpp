@@ -330,14 +330,6 @@ TEST_CASE("A growth run with a break-down: lid stopped, states kept, nothing bel
   CHECK(log.find("break-down after growth step 3:") != std::string::npos);
   CHECK(log.find("settled (all rubble at rest)") != std::string::npos);
   CHECK(log.find("the landed framework broke again") != std::string::npos);
-  // The rubble is marked while the break-down runs, and no longer after it.
-  std::size_t marked_during = 0, marked_after = 0;
-  for (std::size_t i = 0; i < post.size(); ++i) {
-    marked_during += run[first_collapse].particles.fell[i];
-    marked_after += post.fell[i];
-  }
-  CHECK(marked_during > 0);
-  CHECK(marked_after == 0);
   // Growth after the break-down: the colony grew on the rubble.
   std::size_t coral_post = 0, coral_end = 0;
   for (std::size_t i = 0; i < post.size(); ++i) {

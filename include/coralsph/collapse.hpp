@@ -43,8 +43,6 @@
 //      that broke away must not hover). At most `rounds`
 //      such rounds; the break-down ends when nothing more breaks, when a
 //      round no longer lowers the colony, or after the last round.
-// ParticleSet::fell marks the rubble of the running break-down (snapshots
-// keep it, so a plot can tell fallen from standing framework).
 // Gravity acts on the coral only: the water's own weight is balanced by its
 // hydrostatic pressure, which in a weakly compressible solver would only
 // compress it.
@@ -99,7 +97,6 @@ struct CollapseRelease {
 // Steps 1-3: marks the released coral as falling (velocity (0, -g' dt)) and
 // returns the counts. anchored[i] (indexed like particles; may be empty)
 // marks coral that is part of the seabed. dt is the flow time step, s.
-// Released particles get fell = 1.
 CollapseRelease release_unsupported_framework(ParticleSet& particles, const std::vector<std::uint8_t>& anchored,
                                               const Domain& domain, double spacing,
                                               const CollapseParameters& params, double dt);

@@ -30,6 +30,8 @@ struct SnapshotInfo {
   // restart_state with the attribute restart_state_names.
   std::vector<std::pair<std::string, double>> restart_state;
   double state(const std::string& name) const;  // throws IoError when absent
+  // The same, or fallback when absent (state added after older snapshots were written).
+  double state_or(const std::string& name, double fallback) const;
 };
 
 // Writes the particles in id order. Throws IoError on any failure; the

@@ -26,7 +26,6 @@ struct ParticleSet {
   std::vector<double> energetic_reserves;   // growth model units (Eq. 11-13)
   std::vector<double> mean_speed;           // m/s, averaged over the growth window
   std::vector<double> speed_sum;            // running sum of |v| dt for the window, m
-  std::vector<std::uint8_t> fell;           // 1: fell as rubble in the running break-down (collapse.hpp)
   // Verlet scheme's previous step (n-1) state, needed for a restart.
   std::vector<Vec> velocity_previous;
   std::vector<double> density_previous;
