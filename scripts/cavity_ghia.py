@@ -541,22 +541,16 @@ def plot_centrelines(result: dict, snaps: list[dict], scales: dict, n_line: int 
         g = np.array([q["ghia"] for q in pts])
         bad = np.array([q["excluded"] for q in pts])
         mine = prof[line]
-        if line == "u":
-            ax.plot(mine, fine, "-", color="C0", label="coralsph (kernel interpolation)")
-            ax.plot(g[~bad], c[~bad], "o", mfc="none", color="k", label="Ghia et al. (1982)")
-            if bad.any():
-                ax.plot(g[bad], c[bad], "x", color="C3", label="Ghia, probable misprint")
-            ax.set_xlabel("u / U on x = 0.5")
-            ax.set_ylabel("y / L")
-            ax.set_ylim(0, 1)
-        else:
-            ax.plot(fine, mine, "-", color="C0", label="coralsph (kernel interpolation)")
-            ax.plot(c[~bad], g[~bad], "o", mfc="none", color="k", label="Ghia et al. (1982)")
-            if bad.any():
-                ax.plot(c[bad], g[bad], "x", color="C3", label="Ghia, probable misprint")
-            ax.set_xlabel("x / L")
-            ax.set_ylabel("v / U on y = 0.5")
-            ax.set_xlim(0, 1)
+        # u(y) is drawn with y upwards (value on the x axis), v(x) as it is.
+        vertical = line == "u"
+        xy = (lambda coord, value: (value, coord)) if vertical else (lambda coord, value: (coord, value))
+        ax.plot(*xy(fine, mine), "-", color="C0", label="coralsph (kernel interpolation)")
+        ax.plot(*xy(c[~bad], g[~bad]), "o", mfc="none", color="k", label="Ghia et al. (1982)")
+        if bad.any():
+            ax.plot(*xy(c[bad], g[bad]), "x", color="C3", label="Ghia, probable misprint")
+        ax.set_xlabel("u / U on x = 0.5" if vertical else "x / L")
+        ax.set_ylabel("y / L" if vertical else "v / U on y = 0.5")
+        (ax.set_ylim if vertical else ax.set_xlim)(0, 1)
         r = result[line]
         ax.set_title(f"max |dev| = {r['max_abs']:.3f} U, RMS = {r['rms']:.3f} U", fontsize=10)
         ax.grid(alpha=0.3)

@@ -27,13 +27,12 @@ import sys
 import tempfile
 import unittest
 
-try:
-    import h5py  # noqa: F401
-    import numpy as np
-except ImportError as exc:  # ctest reports exit status 77 as skipped (SKIP_RETURN_CODE)
-    print(f"skipped: {exc}; run with a Python that has numpy and h5py "
-          "(configure with PYTHON=/usr/bin/python3 on Debian)")
-    sys.exit(77)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import unittest_main  # noqa: E402
+
+unittest_main.require("h5py", "numpy")
+import h5py  # noqa: E402,F401
+import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
@@ -393,7 +392,4 @@ class TestRealSnapshot(Tmp):
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import unittest_main  # noqa: E402
-
     sys.exit(unittest_main.main(sys.modules[__name__]))

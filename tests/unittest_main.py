@@ -13,6 +13,20 @@ import sys
 import unittest
 
 
+def require(*modules: str) -> None:
+    """Exits with 77, which ctest reports as skipped (SKIP_RETURN_CODE), when
+    this Python lacks one of the modules (Debian's has them all)."""
+    import importlib
+
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except ImportError as exc:
+            print(f"skipped: {exc}; run with a Python that has {', '.join(modules)} "
+                  "(configure with PYTHON=/usr/bin/python3 on Debian)")
+            sys.exit(77)
+
+
 class Counting(unittest.TextTestResult):
     def __init__(self, *a, **k):
         super().__init__(*a, **k)
