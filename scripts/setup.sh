@@ -19,6 +19,7 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 build="${BUILD_DIR:-build}"
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null
+# Tests on even where an earlier configure of this build directory turned them off.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCORALSPH_TESTS=ON ${CMAKE_ARGS:-} >/dev/null
 cmake --build "$build" -j "$(nproc)"
 echo "setup: built $build/coralsph"
