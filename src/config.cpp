@@ -73,6 +73,10 @@ const std::vector<KeySpec>& case_schema() {
        nullptr},
       {"numerics.viscous_renormalisation", K::boolean, "", "true", 0, 0, false,
        "Scale the Morris operator to be exact for quadratic fields (docs/numerics.md)", nullptr},
+      {"numerics.wall_pressure", K::choice, "", "dynamic", 0, 0, false,
+       "Boundary particles' pressure: dynamic (continuity, the paper) or extrapolated from the fluid "
+       "(Adami et al. 2012; docs/numerics.md)",
+       "dynamic|extrapolated"},
       {"numerics.wall_repulsion", K::section, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
       {"numerics.wall_repulsion.enabled", K::boolean, "", "false", 0, 0, false, "Repel fluid from boundary particles",
        nullptr},
@@ -640,6 +644,8 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   c.shifting_coefficient = r.number(sh, "coefficient", "numerics.shifting.coefficient", "numerics.shifting.coefficient");
   c.viscous_renormalisation = r.boolean(numerics, "viscous_renormalisation", "numerics.viscous_renormalisation",
                                         "numerics.viscous_renormalisation");
+  c.wall_pressure_extrapolated =
+      r.string(numerics, "wall_pressure", "numerics.wall_pressure", "numerics.wall_pressure") == "extrapolated";
   const YAML::Node wr = r.section(numerics, "wall_repulsion", "numerics.wall_repulsion");
   c.wall_repulsion = r.boolean(wr, "enabled", "numerics.wall_repulsion.enabled", "numerics.wall_repulsion.enabled");
   const double gravity = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");

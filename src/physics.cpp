@@ -62,7 +62,8 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
 }
 
 void compute_interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const WallRepulsion& repulsion, InteractionRates& rates) {
+                          const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
+                          InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
   const double support2 = kernel.support_radius() * kernel.support_radius();
@@ -85,6 +86,7 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
   const double* volume = f.volume.data();
   const double* p_rho2 = f.p_over_rho2.data();
   const std::uint8_t* boundary = f.boundary.data();
+  const bool boundary_continuity = !model.extrapolate_pressure;
   double max_acc2 = 0.0;
 
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
@@ -94,6 +96,10 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
     cell_of_point(grid, xi, yi, cx, cy);
     double drho = 0.0;
     if (boundary[i]) {
+      rates.acceleration[i].setZero();
+      rates.concentration_gradient[i].setZero();
+      rates.density_rate[i] = 0.0;  // extrapolated walls take their density from the fluid's pressure
+      if (!boundary_continuity) continue;
       // Dynamic boundary particles: continuity only (Crespo et al. 2007), summed
       // over fluid neighbours as in DualSPHysics: boundary-boundary pairs would
       // let a moving lid shear the density of the fixed wall beneath its ends.
@@ -108,8 +114,6 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
         }
       });
       rates.density_rate[i] = drho;
-      rates.acceleration[i].setZero();
-      rates.concentration_gradient[i].setZero();
       continue;
     }
     const double pri = p_rho2[i], wxi = wx[i], wyi = wy[i];
@@ -166,26 +170,45 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
   rates.max_acceleration = std::sqrt(max_acc2);
 }
 
-void viscous_velocity_field(const ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
-                            const WendlandKernel& kernel, bool ghost_no_slip, std::vector<Vec>& out) {
+void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
+                     const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
+                     std::vector<Vec>& viscous_velocity) {
   const std::size_t n = p.size();
-  out.resize(n);
+  viscous_velocity.resize(n);
   const double support2 = kernel.support_radius() * kernel.support_radius();
+  const double rho0 = fluid.reference_density;
+  const double b = fluid.tait_pressure_constant();
+  const Vec g = fluid.body_force;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i]) || !ghost_no_slip) {
-      out[i] = level[i];
+    const bool fluid_particle = is_fluid(p.kind[i]);
+    if (fluid_particle || (!model.ghost_no_slip && !model.extrapolate_pressure)) {
+      viscous_velocity[i] = level[i];
       continue;
     }
-    Vec sum = Vec::Zero();
-    double weight = 0.0;
-    for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec&, double r2) {
+    Vec velocity_sum = Vec::Zero();
+    Vec density_offset_sum = Vec::Zero();  // sum rho_f (r_w - r_f) W
+    double pressure_sum = 0.0, weight = 0.0;
+    for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
       if (!is_fluid(p.kind[j])) return;
       const double w = kernel.value(std::sqrt(r2));
-      sum += w * level[j];
+      velocity_sum += w * level[j];
+      pressure_sum += w * p.pressure[j];
+      density_offset_sum += (w * p.density[j]) * rij;
       weight += w;
     });
-    out[i] = weight > 0.0 ? Vec(2.0 * p.velocity[i] - sum / weight) : p.velocity[i];
+    viscous_velocity[i] = !model.ghost_no_slip ? level[i]
+                          : weight > 0.0       ? Vec(2.0 * p.velocity[i] - velocity_sum / weight)
+                                               : p.velocity[i];
+    if (!model.extrapolate_pressure) continue;
+    // Adami, Hu & Adams (2012), Eq. 27, for walls that do not accelerate:
+    // p_w = (sum_f p_f W + g . sum_f rho_f r_wf W) / sum_f W, and the wall's
+    // density from the inverse of the Tait equation (Eq. 6).
+    double pw = weight > 0.0 ? (pressure_sum + g.dot(density_offset_sum)) / weight : 0.0;
+    pw = std::max(pw, -0.999 * b);  // Eq. 6 has no density for p <= -B
+    p.pressure[i] = pw;
+    p.density[i] = rho0 * std::pow(pw / b + 1.0, 1.0 / 7.0);
+    p.density_previous[i] = p.density[i];  // with a zero rate, the Verlet update then keeps it
   }
 }
 

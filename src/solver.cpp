@@ -23,6 +23,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.repulsion.enabled = c.wall_repulsion;
   s.repulsion.strength = c.wall_repulsion_strength;
   s.repulsion.cutoff = c.wall_repulsion_cutoff;
+  s.boundary_model.extrapolate_pressure = c.wall_pressure_extrapolated;
   s.domain = make_domain(c);
   s.euler_every = c.euler_every;
   s.smoothing_coefficient = c.smoothing_coefficient;
@@ -86,10 +87,10 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   // The reorder's scratch set is idle until the next step: its velocity array
   // holds the viscous velocity field (saves 16 bytes per particle).
   std::vector<Vec>& viscous_velocity = s.scratch.velocity;
-  viscous_velocity_field(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.ghost_no_slip,
-                         viscous_velocity);
+  boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
+                  viscous_velocity);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
-  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, s.rates);
+  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, s.rates);
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;
 

@@ -19,7 +19,7 @@ void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel
                    InteractionRates& rates) {
   PairFields fields;
   pack_pair_fields(p, p.velocity, fields);
-  compute_interactions(fields, g, k, f, WallRepulsion{}, rates);
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, rates);
 }
 }  // namespace
 

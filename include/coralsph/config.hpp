@@ -117,6 +117,7 @@ struct CaseConfig {
   int smoothing_period = 20;            // steps
   double shifting_coefficient = 2.0;    // A of Eq. 9
   bool viscous_renormalisation = true;
+  bool wall_pressure_extrapolated = false;  // Adami et al. 2012 instead of dynamic boundary particles
 
   bool wall_repulsion = false;
   double wall_repulsion_strength = 0.0;  // D, m^2/s^2

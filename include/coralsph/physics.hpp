@@ -30,6 +30,20 @@ struct WallRepulsion {
   double cutoff = 0.0;    // r0, m (default dx)
 };
 
+// How boundary (wall and coral) particles enter the fluid's equations.
+struct BoundaryModel {
+  // The Morris viscous term sees the no-slip ghost velocity 2 v_wall - v~ of
+  // each boundary particle, v~ the kernel (Shepard) average of the fluid's
+  // velocity around it (Adami, Hu & Adams 2012). Plain zero-velocity dynamic
+  // boundaries put the effective wall about 0.7 dx too far out (docs/numerics.md).
+  bool ghost_no_slip = true;
+  // false: dynamic boundary particles (Crespo et al. 2007, the paper), whose
+  // density follows the continuity equation. true: each boundary particle's
+  // pressure is extrapolated from the fluid around it (Adami et al. 2012,
+  // Eq. 27) and its density follows from Eq. 6 (docs/numerics.md).
+  bool extrapolate_pressure = false;
+};
+
 // Per-particle rates from one pass over the neighbours.
 struct InteractionRates {
   std::vector<double> density_rate;         // d rho / dt, kg/m^3/s (Eq. 3)
@@ -72,15 +86,16 @@ void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& visc
 // is a stable forward step rather than a leapfrog step, which is unstable for
 // diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const WallRepulsion& repulsion, InteractionRates& rates);
+                          const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
+                          InteractionRates& rates);
 
-// The velocity field that the Morris viscous term sees: fluid particles carry
-// level[i] (v^n or v^{n-1}); a boundary particle carries the no-slip ghost
-// velocity 2 v_wall - v~, with v~ the kernel (Shepard) average of level over its
-// fluid neighbours (Adami, Hu & Adams 2012). Plain zero-velocity dynamic
-// boundaries put the effective wall about 0.7 dx too far out (docs/numerics.md).
-void viscous_velocity_field(const ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
-                            const WendlandKernel& kernel, bool ghost_no_slip, std::vector<Vec>& out);
+// One pass over boundary particles: the velocity field that the Morris viscous
+// term sees (fluid particles carry level[i], v^n or v^{n-1}; boundary particles
+// the ghost velocity of model.ghost_no_slip) and, with model.extrapolate_pressure,
+// the boundary particles' pressure and density. Fluid pressures must be current.
+void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
+                     const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
+                     std::vector<Vec>& viscous_velocity);
 
 // Density smoothing, Eq. 5 (Ozbulut et al. 2014), for fluid particles over all
 // neighbours. The same correction is applied to the Verlet previous density so

@@ -29,7 +29,7 @@ struct SolverSettings {
   double smoothing_coefficient = 0.0;
   int smoothing_period = 1;
   double shifting_coefficient = 0.0;
-  bool ghost_no_slip = true;
+  BoundaryModel boundary_model;
   double fixed_dt = 0.0;
   double dt_floor = 0.0;
 };
