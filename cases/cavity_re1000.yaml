@@ -22,11 +22,17 @@ geometry:
     - {side: right, from: [1.0, 0.0], to: [1.0, 1.0], layers: 3}
     - {side: above, from: [0.0, 1.0], to: [1.0, 1.0], layers: 3, extend_ends: true, velocity: [1.0, 0.0]}
 numerics:
-  # No particle shifting: with the paper's A = 2 the Re = 100 vortex came out
-  # 30 % weak (max deviation from Ghia 0.18 of the lid speed, 0.03 without;
-  # docs/numerics.md). The cavity's particles stay well ordered without it.
+  # No particle shifting: with the paper's A = 2 the vortex loses most of its
+  # kinetic energy (docs/numerics.md). The transport velocity keeps the
+  # particles evenly spaced instead without damping the flow; it needs the
+  # wall pressure extrapolated from the fluid (Adami et al. 2012) in place of
+  # dynamic boundary particles. With the paper's scheme (these three settings
+  # removed) the Re = 1000 vortex comes out weak (README, cavity).
   shifting:
     coefficient: 0
+  wall_pressure: extrapolated
+  transport_velocity:
+    enabled: true
 fluid:
   density: 1000.0          # kg/m^3
   viscosity: 1.0           # Pa s: nu = 0.001 m^2/s, Re = 1000

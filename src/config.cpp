@@ -77,6 +77,13 @@ const std::vector<KeySpec>& case_schema() {
        "Boundary particles' pressure: dynamic (continuity, the paper) or extrapolated from the fluid "
        "(Adami et al. 2012; docs/numerics.md)",
        "dynamic|extrapolated"},
+      {"numerics.transport_velocity", K::section, "", "{}", 0, 0, false,
+       "Transport-velocity formulation (Adami et al. 2013; docs/numerics.md)", nullptr},
+      {"numerics.transport_velocity.enabled", K::boolean, "", "false", 0, 0, false,
+       "Move particles with v + dt a_b (a_b: Eq. 4's pressure term for p_b); needs wall_pressure: extrapolated",
+       nullptr},
+      {"numerics.transport_velocity.background_pressure_ratio", K::number, "", "1", 0, 2, true,
+       "p_b / (rho0 c^2)", nullptr},
       {"numerics.wall_repulsion", K::section, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
       {"numerics.wall_repulsion.enabled", K::boolean, "", "false", 0, 0, false, "Repel fluid from boundary particles",
        nullptr},
@@ -646,6 +653,16 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
                                         "numerics.viscous_renormalisation");
   c.wall_pressure_extrapolated =
       r.string(numerics, "wall_pressure", "numerics.wall_pressure", "numerics.wall_pressure") == "extrapolated";
+  const YAML::Node tv = r.section(numerics, "transport_velocity", "numerics.transport_velocity");
+  c.transport_velocity =
+      r.boolean(tv, "enabled", "numerics.transport_velocity.enabled", "numerics.transport_velocity.enabled");
+  c.background_pressure_ratio =
+      r.number(tv, "background_pressure_ratio", "numerics.transport_velocity.background_pressure_ratio",
+               "numerics.transport_velocity.background_pressure_ratio");
+  if (c.transport_velocity && !c.wall_pressure_extrapolated)
+    r.fail(CaseReader::child(tv, "enabled"), "numerics.transport_velocity.enabled",
+           "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport velocity "
+           "feeds energy into the flow; docs/numerics.md)");
   const YAML::Node wr = r.section(numerics, "wall_repulsion", "numerics.wall_repulsion");
   c.wall_repulsion = r.boolean(wr, "enabled", "numerics.wall_repulsion.enabled", "numerics.wall_repulsion.enabled");
   const double gravity = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");

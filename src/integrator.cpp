@@ -17,7 +17,7 @@ void integrate_step(ParticleSet& p, const InteractionRates& rates, double dt, bo
     p.velocity_previous[i] = v;
     if (!is_fluid(p.kind[i])) continue;
     const Vec& a = rates.acceleration[i];
-    p.position[i] += dt * v + half_dt2 * a;
+    p.position[i] += dt * (v + rates.transport_correction[i]) + half_dt2 * a;
     p.velocity[i] = v_base + (euler_step ? dt : 2.0 * dt) * a;
   }
 }

@@ -10,6 +10,7 @@ void InteractionRates::resize(std::size_t n) {
   density_rate.resize(n);
   acceleration.resize(n);
   concentration_gradient.resize(n);
+  transport_correction.resize(n);
 }
 
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
@@ -61,9 +62,57 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
   }
 }
 
-void compute_interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          InteractionRates& rates) {
+void transport_velocity_correction(PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
+                                   double background_pressure, double dt) {
+  const std::size_t n = f.x.size();
+  f.dvx.resize(n);
+  f.dvy.resize(n);
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  const double half_inv_h = 0.5 / kernel.smoothing_length;
+  const double grad_factor = kernel.grad_factor;
+  const double* x = f.x.data();
+  const double* y = f.y.data();
+  const double* mass = f.mass.data();
+  const double* volume = f.volume.data();
+#pragma omp parallel for schedule(dynamic, 512)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (f.boundary[i]) {
+      f.dvx[i] = f.dvy[i] = 0.0;
+      continue;
+    }
+    const double xi = x[i], yi = y[i];
+    const double inv_rho_i = volume[i] / mass[i];
+    const double inv_rho2_i = inv_rho_i * inv_rho_i;
+    int cx, cy;
+    cell_of_point(grid, xi, yi, cx, cy);
+    double ax = 0.0, ay = 0.0;
+    for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+      const double bx = xi - sx, by = yi - sy;
+      for (std::uint32_t j = b; j < e; ++j) {
+        const double dx = bx - x[j], dy = by - y[j];
+        const double r2 = dx * dx + dy * dy;
+        if (r2 >= support2) continue;
+        const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
+        const double inv_rho_j = volume[j] / mass[j];
+        // The symmetric pressure term of Eq. 4 for a uniform pressure p_b: zero
+        // on a uniform arrangement, pointing away from where particles crowd.
+        const double t = -background_pressure * mass[j] * fw * (inv_rho2_i + inv_rho_j * inv_rho_j);
+        ax += t * dx;
+        ay += t * dy;
+      }
+    });
+    f.dvx[i] = dt * ax;
+    f.dvy[i] = dt * ay;
+  }
+}
+
+namespace {
+// The pair loop of compute_interactions; kTransport adds the transport-velocity
+// terms (a template, so that the paper's scheme pays nothing for them).
+template <bool kTransport>
+void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
+                  const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
+                  InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
   const double support2 = kernel.support_radius() * kernel.support_radius();
@@ -87,6 +136,8 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
   const double* p_rho2 = f.p_over_rho2.data();
   const std::uint8_t* boundary = f.boundary.data();
   const bool boundary_continuity = !model.extrapolate_pressure;
+  const double* dvx = f.dvx.data();  // transport velocity - velocity (kTransport only)
+  const double* dvy = f.dvy.data();
   double max_acc2 = 0.0;
 
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
@@ -98,6 +149,7 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
     if (boundary[i]) {
       rates.acceleration[i].setZero();
       rates.concentration_gradient[i].setZero();
+      rates.transport_correction[i].setZero();
       rates.density_rate[i] = 0.0;  // extrapolated walls take their density from the fluid's pressure
       if (!boundary_continuity) continue;
       // Dynamic boundary particles: continuity only (Crespo et al. 2007), summed
@@ -117,6 +169,8 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
       continue;
     }
     const double pri = p_rho2[i], wxi = wx[i], wyi = wy[i];
+    const double dvxi = kTransport ? dvx[i] : 0.0, dvyi = kTransport ? dvy[i] : 0.0;
+    const double inv_rho_i = volume[i] / mass[i];
     double ax = 0.0, ay = 0.0;      // pressure and wall repulsion
     double vsx = 0.0, vsy = 0.0;    // Morris viscous sum (times 2 mu / rho_i below)
     double gcx = 0.0, gcy = 0.0;    // grad C, Eq. 10
@@ -129,7 +183,18 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
         if (r2 >= support2) continue;  // the self pair adds nothing: every term carries r_ij
         const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
         const double m_fw = mass[j] * fw;
-        drho += m_fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
+        if (kTransport) {
+          // Continuity follows the particles, which move with the transport
+          // velocity; the momentum equation gains div(rho v (vt - v)) / rho,
+          // in the symmetric form of the pressure term (Adami et al. 2013).
+          drho += m_fw * ((vxi + dvxi - vx[j] - dvx[j]) * dx + (vyi + dvyi - vy[j] - dvy[j]) * dy);
+          const double inv_rho_j = volume[j] / mass[j];
+          const double si = (dvxi * dx + dvyi * dy) * inv_rho_i, sj = (dvx[j] * dx + dvy[j] * dy) * inv_rho_j;
+          ax += m_fw * (vxi * si + vx[j] * sj);
+          ay += m_fw * (vyi * si + vy[j] * sj);
+        } else {
+          drho += m_fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
+        }
         const double pressure_term = -(pri + p_rho2[j]) * m_fw;    // Eq. 4, symmetric pressure
         ax += pressure_term * dx;
         ay += pressure_term * dy;
@@ -158,16 +223,27 @@ void compute_interactions(const PairFields& f, const CellGrid& grid, const Wendl
     // Renormalised Morris operator: scaled so that it is exact for quadratic
     // velocity fields on the local particle arrangement (on the initial lattice
     // at h = 1.3 dx the plain sum is 3.7 % low; docs/numerics.md).
-    double viscous_scale = two_mu * volume[i] / mass[i];  // 2 mu / rho_i
+    double viscous_scale = two_mu * inv_rho_i;  // 2 mu / rho_i
     if (renormalise && laplacian_moment < 0.0) viscous_scale *= -static_cast<double>(kDimension) / laplacian_moment;
     ax += viscous_scale * vsx + fx;
     ay += viscous_scale * vsy + fy;
     rates.density_rate[i] = drho;
     rates.acceleration[i] = Vec(ax, ay);
     rates.concentration_gradient[i] = Vec(gcx, gcy);
+    rates.transport_correction[i] = Vec(dvxi, dvyi);
     max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
   }
   rates.max_acceleration = std::sqrt(max_acc2);
+}
+}  // namespace
+
+void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
+                          const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
+                          bool transport_velocity, InteractionRates& rates) {
+  if (transport_velocity)
+    interactions<true>(fields, grid, kernel, fluid, repulsion, model, rates);
+  else
+    interactions<false>(fields, grid, kernel, fluid, repulsion, model, rates);
 }
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,

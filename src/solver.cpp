@@ -24,6 +24,9 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.repulsion.strength = c.wall_repulsion_strength;
   s.repulsion.cutoff = c.wall_repulsion_cutoff;
   s.boundary_model.extrapolate_pressure = c.wall_pressure_extrapolated;
+  s.background_pressure = c.transport_velocity
+                              ? c.background_pressure_ratio * c.density * c.sound_speed * c.sound_speed
+                              : 0.0;
   s.domain = make_domain(c);
   s.euler_every = c.euler_every;
   s.smoothing_coefficient = c.smoothing_coefficient;
@@ -90,7 +93,9 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
                   viscous_velocity);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
-  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, s.rates);
+  const bool transport = cfg.background_pressure > 0.0;
+  if (transport) transport_velocity_correction(s.pair_fields, s.grid, cfg.kernel, cfg.background_pressure, s.last_dt);
+  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, transport, s.rates);
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;
 

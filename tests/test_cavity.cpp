@@ -47,6 +47,39 @@ Vec interpolate_velocity(const ParticleSet& p, const WendlandKernel& k, const Ve
   }
   return sum / weight;
 }
+
+struct Deviation {
+  double u = 0.0, v = 0.0;  // max |ours - Ghia| on the two centrelines, units of the lid speed
+};
+
+// Advances from `start` in `samples` steps of `every` seconds (the first sample
+// at `start` itself), averages the centreline profiles and compares them.
+Deviation centreline_deviation(SolverState& s, const std::string& re, double start, double every, int samples) {
+  const auto u_ref = ghia("ghia1982_u_vertical_centreline.csv", "u_" + re);
+  const auto v_ref = ghia("ghia1982_v_horizontal_centreline.csv", "v_" + re);
+  std::vector<double> u_mean(u_ref.size(), 0.0), v_mean(v_ref.size(), 0.0);
+  for (int k = 0; k < samples; ++k) {
+    REQUIRE_FALSE(advance_to(s, start + every * k).failed);
+    for (std::size_t m = 0; m < u_ref.size(); ++m)
+      u_mean[m] += interpolate_velocity(s.particles, s.settings.kernel, Vec(0.5, u_ref[m].first))[0] / samples;
+    for (std::size_t m = 0; m < v_ref.size(); ++m)
+      v_mean[m] += interpolate_velocity(s.particles, s.settings.kernel, Vec(v_ref[m].first, 0.5))[1] / samples;
+  }
+  Deviation d;
+  for (std::size_t m = 0; m < u_ref.size(); ++m) d.u = std::max(d.u, std::abs(u_mean[m] - u_ref[m].second));
+  for (std::size_t m = 0; m < v_ref.size(); ++m) d.v = std::max(d.v, std::abs(v_mean[m] - v_ref[m].second));
+  return d;
+}
+
+// Nearest-neighbour distance of the closest fluid pair, in units of dx (brute force).
+double closest_fluid_pair(const ParticleSet& p, double dx) {
+  double best = 1e300;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      if (is_fluid(p.kind[i]) && is_fluid(p.kind[j]))
+        best = std::min(best, (p.position[i] - p.position[j]).squaredNorm());
+  return std::sqrt(best) / dx;
+}
 }  // namespace
 
 TEST_CASE("Lid-driven cavity at Re = 100 matches Ghia et al. within 0.05 of the lid speed", "[validation][cavity]") {
@@ -66,21 +99,34 @@ TEST_CASE("Lid-driven cavity at Re = 100 matches Ghia et al. within 0.05 of the 
   // Ghia's solution is steady; the particles carry noise of a few per cent of
   // the lid speed at any instant, so the profiles are averaged over the last
   // 3 s (13 samples) before they are compared.
-  const auto u_ref = ghia("ghia1982_u_vertical_centreline.csv", "u_Re100");
-  const auto v_ref = ghia("ghia1982_v_horizontal_centreline.csv", "v_Re100");
-  std::vector<double> u_mean(u_ref.size(), 0.0), v_mean(v_ref.size(), 0.0);
-  const int samples = 13;
-  for (int k = 0; k < samples; ++k) {
-    if (k > 0) REQUIRE_FALSE(advance_to(s, 12.0 + 0.25 * k).failed);
-    for (std::size_t m = 0; m < u_ref.size(); ++m)
-      u_mean[m] += interpolate_velocity(s.particles, s.settings.kernel, Vec(0.5, u_ref[m].first))[0] / samples;
-    for (std::size_t m = 0; m < v_ref.size(); ++m)
-      v_mean[m] += interpolate_velocity(s.particles, s.settings.kernel, Vec(v_ref[m].first, 0.5))[1] / samples;
+  const Deviation dev = centreline_deviation(s, "Re100", 12.0, 0.25, 13);
+  INFO("max deviation: u on x = 0.5: " << dev.u << ", v on y = 0.5: " << dev.v);
+  CHECK(dev.u < 0.05);
+  CHECK(dev.v < 0.05);
+}
+
+TEST_CASE("Lid-driven cavity at Re = 1000, 50 x 50, with the transport velocity: a strong, ordered vortex",
+          "[validation][cavity]") {
+  // cases/cavity_re1000.yaml (extrapolated wall pressure, transport velocity)
+  // at 50 x 50. Measured with this scheme at t = 25-35 s: max deviation from
+  // Ghia 0.10 (u) / 0.09 (v), kinetic energy 38-40 J/m, closest pair 0.74 dx.
+  // The paper's scheme (dynamic boundary particles) gives 0.17 / 0.16 and
+  // 28 J/m, the extrapolated wall pressure without the transport velocity
+  // 0.16 / 0.12, 29 J/m and a closest pair of 0.48 dx; so do these bounds.
+  const double dx = 0.02;
+  SolverState s = make_solver(load_case(coralsph_test::source_path("cases/cavity_re1000.yaml"),
+                                        {{"particles.spacing", "0.02"}}));
+  const std::size_t n0 = s.particles.size();
+  const Deviation dev = centreline_deviation(s, "Re1000", 25.0, 5.0, 3);
+  const double kinetic_energy = fluid_kinetic_energy(s.particles);
+  INFO("max deviation: u " << dev.u << ", v " << dev.v << "; kinetic energy " << kinetic_energy << " J/m");
+  CHECK(s.particles.size() == n0);
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const Vec r = s.particles.position[i];
+    if (is_fluid(s.particles.kind[i])) REQUIRE((r.minCoeff() > 0.0 && r.maxCoeff() < 1.0));
   }
-  double worst_u = 0.0, worst_v = 0.0;
-  for (std::size_t m = 0; m < u_ref.size(); ++m) worst_u = std::max(worst_u, std::abs(u_mean[m] - u_ref[m].second));
-  for (std::size_t m = 0; m < v_ref.size(); ++m) worst_v = std::max(worst_v, std::abs(v_mean[m] - v_ref[m].second));
-  INFO("max deviation: u on x = 0.5: " << worst_u << ", v on y = 0.5: " << worst_v);
-  CHECK(worst_u < 0.05);
-  CHECK(worst_v < 0.05);
+  CHECK(dev.u < 0.125);
+  CHECK(dev.v < 0.11);
+  CHECK(kinetic_energy > 34.0);
+  CHECK(closest_fluid_pair(s.particles, dx) > 0.6);
 }

@@ -98,6 +98,14 @@ TEST_CASE("Every class of bad input is refused with the file, the key and what w
   SECTION("a wall face that is not axis-aligned") {
     require_error(error_of(edited("to: [0.001, 0.0]", "to: [0.001, 0.0001]")), {"geometry.walls.0.to"});
   }
+  SECTION("the transport velocity without the extrapolated wall pressure") {
+    require_error(error_of(couette_text(), {{"numerics.transport_velocity.enabled", "true"}}),
+                  {"numerics.transport_velocity.enabled", "numerics.wall_pressure: extrapolated"});
+    require_error(error_of(couette_text(), {{"numerics.wall_pressure", "ghost"}}),
+                  {"numerics.wall_pressure", "dynamic|extrapolated", "ghost"});
+    CHECK(error_of(couette_text(), {{"numerics.wall_pressure", "extrapolated"},
+                                    {"numerics.transport_velocity.enabled", "true"}}) == "");
+  }
   SECTION("--set with an unknown path or a bad value") {
     require_error(error_of(couette_text(), {{"time.ends", "2"}}), {"time.ends", "unknown key"});
     require_error(error_of(couette_text(), {{"time.end", "-2"}}), {"time.end", "> 0"});

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -19,7 +20,7 @@ void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel
                    InteractionRates& rates) {
   PairFields fields;
   pack_pair_fields(p, p.velocity, fields);
-  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, rates);
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, false, rates);
 }
 }  // namespace
 
@@ -204,4 +205,131 @@ TEST_CASE("Results do not depend on the thread count (bitwise)", "[physics][thre
     REQUIRE(one.particles.density[a[k]] == two.particles.density[b[k]]);
   }
   CHECK(max_speed(one.particles) > 0.0);
+}
+
+namespace {
+// A uniform periodic lattice of n x n fluid particles at rest.
+ParticleSet uniform_periodic_lattice(int n, double dx, Domain& d) {
+  d.min = Vec(0, 0);
+  d.max = Vec(n * dx, n * dx);
+  d.periodic = {true, true};
+  ParticleSet p;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      p.push_back(Vec((i + 0.5) * dx, (j + 0.5) * dx), Vec::Zero(), 1000.0, 1000.0 * dx * dx, Kind::fluid);
+  return p;
+}
+
+std::size_t index_of_id(const ParticleSet& p, std::uint32_t id) {
+  return std::find(p.id.begin(), p.id.end(), id) - p.id.begin();
+}
+}  // namespace
+
+TEST_CASE("The transport-velocity correction vanishes on a uniform lattice and spreads crowded particles",
+          "[physics][transport]") {
+  Domain d;
+  const double dx = 0.01, dt = 1e-4, background = 1e5;  // p_b = rho0 c^2 for c = 10 m/s
+  ParticleSet p = uniform_periodic_lattice(20, dx, d);
+  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
+  // |dv| of one particle displaced by a fraction of dx is of order p_b dt / (rho0 dx).
+  const double scale = background * dt / (1000.0 * dx);
+  {
+    CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
+    PairFields fields;
+    pack_pair_fields(p, p.velocity, fields);
+    transport_velocity_correction(fields, g, k, background, dt);
+    for (std::size_t i = 0; i < p.size(); ++i) REQUIRE(std::hypot(fields.dvx[i], fields.dvy[i]) < 1e-10 * scale);
+  }
+  // Particle 210 (row 10, column 10) moved 0.3 dx towards its right-hand neighbour, 211.
+  p.position[index_of_id(p, 210)][0] += 0.3 * dx;
+  CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
+  PairFields fields;
+  pack_pair_fields(p, p.velocity, fields);
+  transport_velocity_correction(fields, g, k, background, dt);
+  const std::size_t moved = index_of_id(p, 210), right = index_of_id(p, 211), left = index_of_id(p, 209);
+  INFO("dv of the moved particle " << fields.dvx[moved] << ", " << fields.dvy[moved] << " m/s");
+  CHECK(fields.dvx[moved] < -0.1 * scale);  // pushed back towards its lattice site
+  CHECK(std::abs(fields.dvy[moved]) < 1e-10 * scale);
+  CHECK(fields.dvx[right] > 0.05 * scale);  // the crowded neighbour away from it
+  CHECK(fields.dvx[left] > 0.05 * scale);   // the neighbour behind into the gap
+  // Linear in p_b dt.
+  std::vector<double> once = fields.dvx;
+  transport_velocity_correction(fields, g, k, 2.0 * background, dt);
+  for (std::size_t i = 0; i < p.size(); ++i) CHECK(fields.dvx[i] == Approx(2.0 * once[i]).margin(1e-14 * scale));
+}
+
+TEST_CASE("The transport-velocity terms conserve momentum", "[physics][transport]") {
+  Domain d;
+  const double dx = 0.01;
+  ParticleSet p = periodic_box(24, dx, d, 5);
+  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
+  FluidProperties f;
+  f.sound_speed = 10.0;
+  f.dynamic_viscosity = 0.0;
+  CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
+  update_pressure(p, f);
+  PairFields fields;
+  pack_pair_fields(p, p.velocity, fields);
+  transport_velocity_correction(fields, g, k, 1e5, 1e-4);
+  InteractionRates with, without;
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, true, with);
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, false, without);
+  Vec momentum_rate = Vec::Zero();
+  double scale = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec extra = with.acceleration[i] - without.acceleration[i];  // div(rho v (v~ - v)) / rho
+    momentum_rate += p.mass[i] * extra;
+    scale += p.mass[i] * extra.norm();
+    CHECK(with.transport_correction[i][0] == fields.dvx[i]);
+    CHECK(without.transport_correction[i].norm() == 0.0);
+  }
+  REQUIRE(scale > 0.0);
+  CHECK(momentum_rate.norm() < 1e-12 * scale);  // pairwise antisymmetric, like the pressure term
+}
+
+TEST_CASE("Extrapolated wall pressure reproduces a hydrostatic column (Adami et al. 2012, Eq. 27)",
+          "[physics][boundaries]") {
+  // Fluid above a three-layer wall (face at y = 0), periodic along x, gravity
+  // down: p_f = p_top + rho0 g (H - y). The wall particles' extrapolated
+  // pressure must continue the same line below the face.
+  Domain d;
+  const double dx = 0.01, g_acc = 9.81, p_top = 50.0, rho0 = 1000.0;
+  const int nx = 20, ny = 12;
+  const double height = ny * dx;
+  d.min = Vec(0, -4 * dx);
+  d.max = Vec(nx * dx, height + 4 * dx);
+  d.periodic = {true, false};
+  ParticleSet p;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j)
+      p.push_back(Vec((i + 0.5) * dx, (j + 0.5) * dx), Vec::Zero(), rho0, rho0 * dx * dx, Kind::fluid);
+    for (int layer = 0; layer < 3; ++layer)
+      p.push_back(Vec((i + 0.5) * dx, -(layer + 0.5) * dx), Vec::Zero(), rho0, rho0 * dx * dx, Kind::wall);
+  }
+  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
+  FluidProperties f;
+  f.sound_speed = 20.0;
+  f.body_force = Vec(0.0, -g_acc);
+  CellGrid grid = coralsph_test::sorted_grid(p, d, k.support_radius());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.pressure[i] = is_fluid(p.kind[i]) ? p_top + rho0 * g_acc * (height - p.position[i][1]) : 0.0;
+  BoundaryModel model;
+  model.extrapolate_pressure = true;
+  std::vector<Vec> viscous_velocity;
+  boundary_fields(p, p.velocity, grid, k, f, model, viscous_velocity);
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (is_fluid(p.kind[i])) continue;
+    const double y = p.position[i][1];
+    if (y < -2.0 * dx) {  // the third layer is beyond the fluid's reach (2h = 2.6 dx from the first fluid row)
+      CHECK(p.pressure[i] == 0.0);
+      continue;
+    }
+    const double expected = p_top + rho0 * g_acc * (height - y);
+    CHECK(p.pressure[i] == Approx(expected).epsilon(1e-10));
+    CHECK(tait_pressure(p.density[i], rho0, f.tait_pressure_constant()) == Approx(expected).epsilon(1e-8));
+    CHECK(p.density_previous[i] == p.density[i]);
+    ++checked;
+  }
+  CHECK(checked == 2 * nx);
 }

@@ -118,6 +118,8 @@ struct CaseConfig {
   double shifting_coefficient = 2.0;    // A of Eq. 9
   bool viscous_renormalisation = true;
   bool wall_pressure_extrapolated = false;  // Adami et al. 2012 instead of dynamic boundary particles
+  bool transport_velocity = false;          // Adami et al. 2013
+  double background_pressure_ratio = 1.0;   // p_b / (rho0 c^2)
 
   bool wall_repulsion = false;
   double wall_repulsion_strength = 0.0;  // D, m^2/s^2

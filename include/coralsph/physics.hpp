@@ -49,6 +49,7 @@ struct InteractionRates {
   std::vector<double> density_rate;         // d rho / dt, kg/m^3/s (Eq. 3)
   std::vector<Vec> acceleration;            // dv/dt, m/s^2 (Eq. 4 + Eq. 18); zero for boundaries
   std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
+  std::vector<Vec> transport_correction;    // transport velocity - velocity, m/s (zero without it)
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
   void resize(std::size_t n);
 };
@@ -73,21 +74,35 @@ struct PairFields {
   std::vector<double> mass;          // kg
   std::vector<double> volume;        // m / rho, m^2
   std::vector<double> p_over_rho2;   // p / rho^2
+  std::vector<double> dvx, dvy;      // transport velocity - velocity, m/s (filled only with it)
   std::vector<std::uint8_t> boundary;  // 1 for walls and coral
   void resize(std::size_t n);
 };
 
 void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity, PairFields& out);
 
+// Transport-velocity formulation (Adami, Hu & Adams 2013, J. Comput. Phys.
+// 241): particles move with v + dv, dv = dt a_b, where a_b is the symmetric
+// pressure term of Eq. 4 for a uniform background pressure p_b. It keeps the
+// particles evenly spaced without the momentum equation feeling p_b (which
+// damps the flow like a viscosity; docs/numerics.md). Fills fields.dvx/dvy
+// (zero for boundary particles); dt is the previous step's (dv = 0 on the first).
+void transport_velocity_correction(PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
+                                   double background_pressure, double dt);
+
 // One fused gather pass: continuity for all particles, momentum and the shifting
 // gradient for fluid particles. Results do not depend on the thread count.
+// With transport_velocity, fields.dvx/dvy hold the transport correction:
+// continuity follows the transport velocity, the momentum equation gains
+// div(rho v (v~ - v)) / rho, and rates.transport_correction carries dv to the
+// position update.
 // The viscous term acts on fields.wx/wy: the base level of the coming update
 // (v^{n-1} for a Verlet step, v^n for an Euler step), so that the viscous part
 // is a stable forward step rather than a leapfrog step, which is unstable for
 // diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          InteractionRates& rates);
+                          bool transport_velocity, InteractionRates& rates);
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees (fluid particles carry level[i], v^n or v^{n-1}; boundary particles

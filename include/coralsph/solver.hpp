@@ -30,6 +30,7 @@ struct SolverSettings {
   int smoothing_period = 1;
   double shifting_coefficient = 0.0;
   BoundaryModel boundary_model;
+  double background_pressure = 0.0;  // p_b of the transport velocity, Pa; 0 = particles move with v
   double fixed_dt = 0.0;
   double dt_floor = 0.0;
 };
