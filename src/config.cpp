@@ -186,7 +186,7 @@ std::string schema_markdown() {
       if (!(std::isinf(k.min) && std::isinf(k.max)))
         allowed = (k.min_open ? "(" : "[") + num(k.min) + ", " + num(k.max) + (std::isinf(k.max) ? ")" : "]");
     } else if (k.type == KeyType::choice) {
-      allowed = k.choices;
+      for (const char* c = k.choices; *c; ++c) allowed += *c == '|' ? std::string(" \\| ") : std::string(1, *c);
     }
     std::string def = k.default_text == nullptr ? "required" : (k.default_text[0] ? k.default_text : "-");
     out << "| `" << k.path << "` | " << type_name(k.type) << " | " << k.unit << " | " << def << " | " << allowed

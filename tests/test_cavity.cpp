@@ -109,7 +109,7 @@ TEST_CASE("Lid-driven cavity at Re = 1000, 50 x 50, with the transport velocity:
           "[validation][cavity]") {
   // cases/cavity_re1000.yaml (extrapolated wall pressure, transport velocity)
   // at 50 x 50. Measured with this scheme at t = 25-35 s: max deviation from
-  // Ghia 0.10 (u) / 0.09 (v), kinetic energy 38-40 J/m, closest pair 0.74 dx.
+  // Ghia 0.10 (u) / 0.08-0.09 (v), kinetic energy 37-42 J/m, closest pair 0.74 dx.
   // The paper's scheme (dynamic boundary particles) gives 0.17 / 0.16 and
   // 28 J/m, the extrapolated wall pressure without the transport velocity
   // 0.16 / 0.12, 29 J/m and a closest pair of 0.48 dx; so do these bounds.
