@@ -67,7 +67,7 @@ ParticleSet periodic_box(int n, double dx, Domain& d, unsigned seed) {
 }
 }  // namespace
 
-TEST_CASE("Pressure forces and continuity conserve momentum and mass", "[physics]") {
+TEST_CASE("Pressure forces and the transport-velocity terms conserve momentum", "[physics][transport]") {
   Domain d;
   const double dx = 0.01;
   ParticleSet p = periodic_box(24, dx, d, 3);
@@ -88,6 +88,24 @@ TEST_CASE("Pressure forces and continuity conserve momentum and mass", "[physics
   REQUIRE(scale > 0.0);
   // The symmetric pressure term of Eq. 4 conserves linear momentum pairwise.
   CHECK(momentum_rate.norm() < 1e-12 * scale);
+
+  // So does the transport velocity's div(rho v (v~ - v)) / rho, in the same symmetric form.
+  PairFields fields;
+  pack_pair_fields(p, p.velocity, fields);
+  transport_velocity_correction(fields, g, k, 1e5, 1e-4);
+  InteractionRates with;
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, true, with);
+  Vec extra_rate = Vec::Zero();
+  double extra_scale = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec extra = with.acceleration[i] - rates.acceleration[i];
+    extra_rate += p.mass[i] * extra;
+    extra_scale += p.mass[i] * extra.norm();
+    CHECK(with.transport_correction[i][0] == fields.dvx[i]);
+    CHECK(rates.transport_correction[i].norm() == 0.0);
+  }
+  REQUIRE(extra_scale > 0.0);
+  CHECK(extra_rate.norm() < 1e-12 * extra_scale);
 }
 
 TEST_CASE("Continuity (Eq. 3) gives -rho div v for a uniform expansion", "[physics]") {
@@ -256,35 +274,6 @@ TEST_CASE("The transport-velocity correction vanishes on a uniform lattice and s
   std::vector<double> once = fields.dvx;
   transport_velocity_correction(fields, g, k, 2.0 * background, dt);
   for (std::size_t i = 0; i < p.size(); ++i) CHECK(fields.dvx[i] == Approx(2.0 * once[i]).margin(1e-14 * scale));
-}
-
-TEST_CASE("The transport-velocity terms conserve momentum", "[physics][transport]") {
-  Domain d;
-  const double dx = 0.01;
-  ParticleSet p = periodic_box(24, dx, d, 5);
-  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
-  FluidProperties f;
-  f.sound_speed = 10.0;
-  f.dynamic_viscosity = 0.0;
-  CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
-  update_pressure(p, f);
-  PairFields fields;
-  pack_pair_fields(p, p.velocity, fields);
-  transport_velocity_correction(fields, g, k, 1e5, 1e-4);
-  InteractionRates with, without;
-  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, true, with);
-  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, false, without);
-  Vec momentum_rate = Vec::Zero();
-  double scale = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec extra = with.acceleration[i] - without.acceleration[i];  // div(rho v (v~ - v)) / rho
-    momentum_rate += p.mass[i] * extra;
-    scale += p.mass[i] * extra.norm();
-    CHECK(with.transport_correction[i][0] == fields.dvx[i]);
-    CHECK(without.transport_correction[i].norm() == 0.0);
-  }
-  REQUIRE(scale > 0.0);
-  CHECK(momentum_rate.norm() < 1e-12 * scale);  // pairwise antisymmetric, like the pressure term
 }
 
 TEST_CASE("Extrapolated wall pressure reproduces a hydrostatic column (Adami et al. 2012, Eq. 27)",
