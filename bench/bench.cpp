@@ -55,6 +55,7 @@ struct Options {
   int reps = 3;
   std::string csv, json;
   bool smoke = false;
+  bool transport = false;  // --scheme transport: extrapolated wall pressure + transport velocity
   bool sizes_given = false, steps_given = false, warmup_given = false, reps_given = false;
 };
 
@@ -93,6 +94,8 @@ void print_usage() {
       "  --reps R        repetitions, the median is reported (default 3)\n"
       "  --csv FILE      write the results as CSV\n"
       "  --json FILE     write the results as JSON\n"
+      "  --scheme S      paper (default: dynamic boundary particles, the paper's scheme) or\n"
+      "                  transport (extrapolated wall pressure + transport velocity, the cavity cases)\n"
       "  --smoke         tiny run for ctest (~2000 particles, 10 steps, 1 rep, 1 thread);\n"
       "                  exit 0 when it ran and the throughput is positive and finite\n"
       "  --help          this text\n"
@@ -160,6 +163,10 @@ Options parse_options(int argc, char** argv) {
     } else if (arg == "--reps") {
       o.reps = static_cast<int>(parse_integer(next(), arg, 1, 1000));
       o.reps_given = true;
+    } else if (arg == "--scheme") {
+      const std::string scheme = next();
+      if (scheme != "paper" && scheme != "transport") usage_error("--scheme: expected paper or transport, got '" + scheme + "'");
+      o.transport = scheme == "transport";
     } else if (arg == "--csv") {
       o.csv = next();
     } else if (arg == "--json") {
@@ -199,7 +206,7 @@ int rows_for(long target) {
   return above < below ? rows + 1 : rows;
 }
 
-std::string shear_box_yaml(int rows) {
+std::string shear_box_yaml(int rows, bool transport) {
   const double dx = kHeight / rows;
   const double width = kAspect * kHeight;
   const double margin = (kWallLayers + 1) * dx;
@@ -219,6 +226,7 @@ std::string shear_box_yaml(int rows) {
                 "  walls:\n"
                 "    - {side: below, from: [0.0, 0.0], to: [%.17g, 0.0], layers: %d}\n"
                 "    - {side: above, from: [0.0, %.17g], to: [%.17g, %.17g], layers: %d, velocity: [%.17g, 0.0]}\n"
+                "%s"
                 "fluid:\n"
                 "  density: 1000.0\n"
                 "  viscosity: 1.0          # Pa s: nu = 1e-3 m^2/s, viscous dt limit >= 9x the acoustic one\n"
@@ -229,7 +237,9 @@ std::string shear_box_yaml(int rows) {
                 "output:\n"
                 "  every: 1000.0\n",
                 rows, dx, -margin, width, kHeight + margin, width, kHeight, kLidSpeed / kHeight, width,
-                kWallLayers, kHeight, width, kHeight, kWallLayers, kLidSpeed, kLidSpeed);
+                kWallLayers, kHeight, width, kHeight, kWallLayers, kLidSpeed,
+                transport ? "numerics: {wall_pressure: extrapolated, transport_velocity: {enabled: true}}\n" : "",
+                kLidSpeed);
   return buf;
 }
 
@@ -362,7 +372,7 @@ bool seconds_per_step(SolverState& s, double& seconds) {
 // change in the machine's load hits all of them alike and the speed-up stays fair.
 bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const int rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(rows), "bench_shear");
+  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport), "bench_shear");
   omp_set_num_threads(o.threads.front());
 
   release_free_memory();
@@ -562,8 +572,9 @@ int main(int argc, char** argv) {
 #endif
   const Options o = parse_options(argc, argv);
   std::printf("coralsph_bench %s: periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
-              "%d hardware threads\n",
-              CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs());
+              "%d hardware threads, %s scheme\n",
+              CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(),
+              o.transport ? "transport-velocity" : "paper's");
   std::printf("warm-up %ld steps, %d repetition(s), %s steps per repetition; medians\n\n", o.warmup, o.reps,
               o.steps > 0 ? std::to_string(o.steps).c_str() : "auto");
   print_header();

@@ -67,13 +67,16 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
   const std::size_t n = f.x.size();
   f.dvx.resize(n);
   f.dvy.resize(n);
+  f.inverse_density.resize(n);
+  double* inverse_density = f.inverse_density.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) inverse_density[i] = f.volume[i] / f.mass[i];
   const double support2 = kernel.support_radius() * kernel.support_radius();
   const double half_inv_h = 0.5 / kernel.smoothing_length;
   const double grad_factor = kernel.grad_factor;
   const double* x = f.x.data();
   const double* y = f.y.data();
   const double* mass = f.mass.data();
-  const double* volume = f.volume.data();
 #pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
     if (f.boundary[i]) {
@@ -81,7 +84,7 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
       continue;
     }
     const double xi = x[i], yi = y[i];
-    const double inv_rho_i = volume[i] / mass[i];
+    const double inv_rho_i = inverse_density[i];
     const double inv_rho2_i = inv_rho_i * inv_rho_i;
     int cx, cy;
     cell_of_point(grid, xi, yi, cx, cy);
@@ -93,7 +96,7 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
         const double r2 = dx * dx + dy * dy;
         if (r2 >= support2) continue;
         const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
-        const double inv_rho_j = volume[j] / mass[j];
+        const double inv_rho_j = inverse_density[j];
         // The symmetric pressure term of Eq. 4 for a uniform pressure p_b: zero
         // on a uniform arrangement, pointing away from where particles crowd.
         const double t = -background_pressure * mass[j] * fw * (inv_rho2_i + inv_rho_j * inv_rho_j);
@@ -138,6 +141,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   const bool boundary_continuity = !model.extrapolate_pressure;
   const double* dvx = f.dvx.data();  // transport velocity - velocity (kTransport only)
   const double* dvy = f.dvy.data();
+  const double* inverse_density = f.inverse_density.data();
   double max_acc2 = 0.0;
 
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
@@ -188,7 +192,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
           // velocity; the momentum equation gains div(rho v (vt - v)) / rho,
           // in the symmetric form of the pressure term (Adami et al. 2013).
           drho += m_fw * ((vxi + dvxi - vx[j] - dvx[j]) * dx + (vyi + dvyi - vy[j] - dvy[j]) * dy);
-          const double inv_rho_j = volume[j] / mass[j];
+          const double inv_rho_j = inverse_density[j];
           const double si = (dvxi * dx + dvyi * dy) * inv_rho_i, sj = (dvx[j] * dx + dvy[j] * dy) * inv_rho_j;
           ax += m_fw * (vxi * si + vx[j] * sj);
           ay += m_fw * (vyi * si + vy[j] * sj);

@@ -75,6 +75,7 @@ struct PairFields {
   std::vector<double> volume;        // m / rho, m^2
   std::vector<double> p_over_rho2;   // p / rho^2
   std::vector<double> dvx, dvy;      // transport velocity - velocity, m/s (filled only with it)
+  std::vector<double> inverse_density;  // 1 / rho, m^3/kg (filled only with the transport velocity)
   std::vector<std::uint8_t> boundary;  // 1 for walls and coral
   void resize(std::size_t n);
 };
