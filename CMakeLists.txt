@@ -95,4 +95,8 @@ if(CORALSPH_TESTS)
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli_errors bench_smoke sweep_script cavity_ghia_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   set_tests_properties(cavity_ghia_script PROPERTIES SKIP_RETURN_CODE 77)  # a Python without numpy/h5py
+  add_test(NAME cavity_convergence_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_convergence.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cavity_convergence_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
 endif()
