@@ -22,23 +22,21 @@ geometry:
     - {side: right, from: [1.0, 0.0], to: [1.0, 1.0], layers: 3}
     - {side: above, from: [0.0, 1.0], to: [1.0, 1.0], layers: 3, extend_ends: true, velocity: [1.0, 0.0]}
 numerics:
-  # No particle shifting: with the paper's A = 2 the vortex loses most of its
-  # kinetic energy (docs/numerics.md). The transport velocity keeps the
-  # particles evenly spaced instead without damping the flow; it needs the
-  # wall pressure extrapolated from the fluid (Adami et al. 2012) in place of
-  # dynamic boundary particles. With the paper's scheme (these three settings
-  # removed) the Re = 1000 vortex comes out weak (README, cavity).
+  # No particle shifting: with the paper's A = 2 the Re = 100 vortex came out
+  # 30 % weak (max deviation from Ghia 0.18 of the lid speed, 0.03 without;
+  # docs/numerics.md).
   shifting:
     coefficient: 0
-  wall_pressure: extrapolated
-  transport_velocity:
-    enabled: true
   # The paper adds the Lennard-Jones force of Eq. 18 (p1 = 12, p2 = 6, r0 = dx,
   # D = 120 dx g) between fluid and wall particles so that no fluid escapes.
-  # With the transport velocity and without it, the vortex hardly spins up
-  # (50 x 50, t = 30 s: kinetic energy 6 J/m against 25 J/m with it).
   wall_repulsion:
     enabled: true
+  # The Re = 1000 case's transport velocity (with the extrapolated wall
+  # pressure) is not used here: together with this Lennard-Jones force it
+  # feeds energy into the flow (100 x 100: kinetic energy 160 J/m by t = 25 s,
+  # particles at twice the lid's speed), and without the force the vortex
+  # spins up no faster than with the paper's scheme (5.5 J/m at t = 10 s).
+  # README, cavity.
 fluid:
   density: 1000.0          # kg/m^3
   viscosity: 0.1           # Pa s: nu = 1e-4 m^2/s, Re = 10000
