@@ -2,7 +2,9 @@
 # square, lid at 1 m/s, rho = 1000, h = 1.3 dx, three layers of dynamic
 # boundary particles on every wall, Re = U L / nu with nu = 0.001 m^2/s.
 # Resolution 100 x 100 (dx = 0.01 m); the paper needed 220 x 220 to match
-# Ghia et al. (1982): `--set particles.spacing=0.004545` for that.
+# Ghia et al. (1982): `--set particles.spacing=0.004545` for that. With the
+# transport velocity below this resolution is enough: max deviation from Ghia
+# 0.025 (u) / 0.024 (v) of the lid speed over t = 50-60 s (README, cavity).
 # Speed of sound 10 m/s (Mach 0.1) instead of the paper's 100 m/s, which
 # would make the run ten times longer (the acoustic time-step limit); use
 # `--set fluid.sound_speed=100` for the paper's value.
@@ -41,4 +43,4 @@ fluid:
 time:
   end: 60.0                # s; Re = 1000 needs about 50 lid passes to settle
 output:
-  every: 5.0
+  every: 1.0               # s; average the last 10 s: scripts/cavity_ghia.py out/cavity_re1000 --since 50
