@@ -1,5 +1,5 @@
 # Lid-driven cavity at Re = 1000, the paper's Table 5 (Section 3.3): a 1 m
-# square, lid at 1 m/s, rho = 1000, h = 1.3 dx, three layers of dynamic
+# square, lid at 1 m/s, rho = 1000, h = 1.3 dx, three layers of
 # boundary particles on every wall, Re = U L / nu with nu = 0.001 m^2/s.
 # Resolution 100 x 100 (dx = 0.01 m); the paper needed 220 x 220 to match
 # Ghia et al. (1982): `--set particles.spacing=0.004545` for that. With the
