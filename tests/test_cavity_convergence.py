@@ -16,9 +16,7 @@ has no numpy, h5py or matplotlib.
 
 from __future__ import annotations
 
-import contextlib
 import csv
-import io
 import math
 import os
 import stat
@@ -56,13 +54,7 @@ SEGMENT = ("[2026-12-13 05:56:03 UTC] finished at t = {t:g} s after {steps} step
 
 def run_script(*args):
     """Runs cavity_convergence.main in-process; returns (status, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            status = cavity_convergence.main([str(a) for a in args])
-        except SystemExit as exc:  # argparse
-            status = exc.code
-    return status, out.getvalue(), err.getvalue()
+    return unittest_main.run_main(cavity_convergence.main, *args)
 
 
 def read_csv(path):
@@ -88,16 +80,7 @@ def make_run(directory, n, snapshots, segments=(), particles=None):
     return directory
 
 
-class Tmp(unittest.TestCase):
-    def setUp(self):
-        self._tmp = tempfile.TemporaryDirectory()
-        self.dir = self._tmp.name
-
-    def tearDown(self):
-        self._tmp.cleanup()
-
-    def path(self, *parts):
-        return os.path.join(self.dir, *parts)
+Tmp = unittest_main.TempDirTestCase
 
 
 class TestOrders(unittest.TestCase):

@@ -17,14 +17,11 @@ Exit status 0 when every test passed (the last line is "N passed, N failed"),
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import math
 import os
 import subprocess
 import sys
-import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -173,23 +170,10 @@ def ghia_field(re_number, scale=1.0, lid=1.0, replace=None):
 
 def run_script(*args):
     """Runs cavity_ghia.main in-process; returns (status, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            status = cavity_ghia.main([str(a) for a in args])
-        except SystemExit as exc:  # argparse
-            status = exc.code
-    return status, out.getvalue(), err.getvalue()
+    return unittest_main.run_main(cavity_ghia.main, *args)
 
 
-class Tmp(unittest.TestCase):
-    def setUp(self):
-        self._tmp = tempfile.TemporaryDirectory()
-        self.dir = self._tmp.name
-
-    def tearDown(self):
-        self._tmp.cleanup()
-
+class Tmp(unittest_main.TempDirTestCase):
     def compare(self, *args):
         js = os.path.join(self.dir, "result.json")
         status, out, err = run_script(*args, "--no-plots", "--json", js, "--ghia-dir", DATA)

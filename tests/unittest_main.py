@@ -8,8 +8,11 @@ reasons) and exits 0 only when nothing failed.
 """
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import sys
+import tempfile
 import unittest
 
 
@@ -25,6 +28,31 @@ def require(*modules: str) -> None:
             print(f"skipped: {exc}; run with a Python that has {', '.join(modules)} "
                   "(configure with PYTHON=/usr/bin/python3 on Debian)")
             sys.exit(77)
+
+
+def run_main(script_main, *args):
+    """Runs a script's main(argv) in-process; returns (status, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = script_main([str(a) for a in args])
+        except SystemExit as exc:  # argparse
+            status = exc.code
+    return status, out.getvalue(), err.getvalue()
+
+
+class TempDirTestCase(unittest.TestCase):
+    """A test case with a fresh temporary directory, self.dir, removed afterwards."""
+
+    def setUp(self):
+        self._tmp = tempfile.TemporaryDirectory()
+        self.dir = self._tmp.name
+
+    def tearDown(self):
+        self._tmp.cleanup()
+
+    def path(self, *parts):
+        return os.path.join(self.dir, *parts)
 
 
 class Counting(unittest.TextTestResult):

@@ -9,8 +9,9 @@ namespace coralsph {
 // Advances fluid positions, velocities and all densities by dt from the rates
 // of the current state. Boundary particles keep their position and prescribed
 // velocity; their density evolves (dynamic boundary particles).
-//   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt v + dt^2 a / 2
-//   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt v + dt^2 a / 2
+//   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
+//   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
+// dv = rates.transport_correction (zero without the transport velocity).
 // The state before the step becomes the "previous" state.
 void integrate_step(ParticleSet& particles, const InteractionRates& rates, double dt, bool euler_step);
 
