@@ -5,6 +5,7 @@ namespace coralsph {
 void integrate_step(ParticleSet& p, const InteractionRates& rates, double dt, bool euler_step) {
   const std::size_t n = p.size();
   const double half_dt2 = 0.5 * dt * dt;
+  const bool transport = !rates.transport_correction.empty();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
@@ -17,7 +18,7 @@ void integrate_step(ParticleSet& p, const InteractionRates& rates, double dt, bo
     p.velocity_previous[i] = v;
     if (!is_fluid(p.kind[i])) continue;
     const Vec& a = rates.acceleration[i];
-    p.position[i] += dt * (v + rates.transport_correction[i]) + half_dt2 * a;
+    p.position[i] += dt * (transport ? Vec(v + rates.transport_correction[i]) : v) + half_dt2 * a;
     p.velocity[i] = v_base + (euler_step ? dt : 2.0 * dt) * a;
   }
 }

@@ -10,7 +10,6 @@ void InteractionRates::resize(std::size_t n) {
   density_rate.resize(n);
   acceleration.resize(n);
   concentration_gradient.resize(n);
-  transport_correction.resize(n);
 }
 
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
@@ -118,6 +117,8 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
                   InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
+  if (kTransport) rates.transport_correction.resize(n);
+  else rates.transport_correction.clear();  // particles move with v
   const double support2 = kernel.support_radius() * kernel.support_radius();
   const double half_inv_h = 0.5 / kernel.smoothing_length;
   const double grad_factor = kernel.grad_factor;
@@ -153,7 +154,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
     if (boundary[i]) {
       rates.acceleration[i].setZero();
       rates.concentration_gradient[i].setZero();
-      rates.transport_correction[i].setZero();
+      if (kTransport) rates.transport_correction[i].setZero();
       rates.density_rate[i] = 0.0;  // extrapolated walls take their density from the fluid's pressure
       if (!boundary_continuity) continue;
       // Dynamic boundary particles: continuity only (Crespo et al. 2007), summed
@@ -174,7 +175,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
     }
     const double pri = p_rho2[i], wxi = wx[i], wyi = wy[i];
     const double dvxi = kTransport ? dvx[i] : 0.0, dvyi = kTransport ? dvy[i] : 0.0;
-    const double inv_rho_i = volume[i] / mass[i];
+    const double inv_rho_i = kTransport ? inverse_density[i] : volume[i] / mass[i];
     double ax = 0.0, ay = 0.0;      // pressure and wall repulsion
     double vsx = 0.0, vsy = 0.0;    // Morris viscous sum (times 2 mu / rho_i below)
     double gcx = 0.0, gcy = 0.0;    // grad C, Eq. 10
@@ -234,7 +235,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
     rates.density_rate[i] = drho;
     rates.acceleration[i] = Vec(ax, ay);
     rates.concentration_gradient[i] = Vec(gcx, gcy);
-    rates.transport_correction[i] = Vec(dvxi, dvyi);
+    if (kTransport) rates.transport_correction[i] = Vec(dvxi, dvyi);
     max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
   }
   rates.max_acceleration = std::sqrt(max_acc2);
@@ -259,10 +260,10 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   const double rho0 = fluid.reference_density;
   const double b = fluid.tait_pressure_constant();
   const Vec g = fluid.body_force;
+  const bool extrapolate = model.extrapolate_pressure;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    const bool fluid_particle = is_fluid(p.kind[i]);
-    if (fluid_particle || (!model.ghost_no_slip && !model.extrapolate_pressure)) {
+    if (is_fluid(p.kind[i])) {
       viscous_velocity[i] = level[i];
       continue;
     }
@@ -273,14 +274,13 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
       if (!is_fluid(p.kind[j])) return;
       const double w = kernel.value(std::sqrt(r2));
       velocity_sum += w * level[j];
+      weight += w;
+      if (!extrapolate) return;
       pressure_sum += w * p.pressure[j];
       density_offset_sum += (w * p.density[j]) * rij;
-      weight += w;
     });
-    viscous_velocity[i] = !model.ghost_no_slip ? level[i]
-                          : weight > 0.0       ? Vec(2.0 * p.velocity[i] - velocity_sum / weight)
-                                               : p.velocity[i];
-    if (!model.extrapolate_pressure) continue;
+    viscous_velocity[i] = weight > 0.0 ? Vec(2.0 * p.velocity[i] - velocity_sum / weight) : p.velocity[i];
+    if (!extrapolate) continue;
     // Adami, Hu & Adams (2012), Eq. 27, for walls that do not accelerate:
     // p_w = (sum_f p_f W + g . sum_f rho_f r_wf W) / sum_f W, and the wall's
     // density from the inverse of the Tait equation (Eq. 6).

@@ -102,8 +102,8 @@ TEST_CASE("Pressure forces and the transport-velocity terms conserve momentum", 
     extra_rate += p.mass[i] * extra;
     extra_scale += p.mass[i] * extra.norm();
     CHECK(with.transport_correction[i][0] == fields.dvx[i]);
-    CHECK(rates.transport_correction[i].norm() == 0.0);
   }
+  CHECK(rates.transport_correction.empty());  // without it particles move with v
   REQUIRE(extra_scale > 0.0);
   CHECK(extra_rate.norm() < 1e-12 * extra_scale);
 }

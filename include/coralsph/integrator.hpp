@@ -11,7 +11,7 @@ namespace coralsph {
 // velocity; their density evolves (dynamic boundary particles).
 //   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 //   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
-// dv = rates.transport_correction (zero without the transport velocity).
+// dv = rates.transport_correction (empty, dv = 0, without the transport velocity).
 // The state before the step becomes the "previous" state.
 void integrate_step(ParticleSet& particles, const InteractionRates& rates, double dt, bool euler_step);
 

@@ -30,13 +30,9 @@ struct WallRepulsion {
   double cutoff = 0.0;    // r0, m (default dx)
 };
 
-// How boundary (wall and coral) particles enter the fluid's equations.
+// How boundary (wall and coral) particles enter the fluid's pressure. (In the
+// viscous term they always carry the no-slip ghost velocity: boundary_fields.)
 struct BoundaryModel {
-  // The Morris viscous term sees the no-slip ghost velocity 2 v_wall - v~ of
-  // each boundary particle, v~ the kernel (Shepard) average of the fluid's
-  // velocity around it (Adami, Hu & Adams 2012). Plain zero-velocity dynamic
-  // boundaries put the effective wall about 0.7 dx too far out (docs/numerics.md).
-  bool ghost_no_slip = true;
   // false: dynamic boundary particles (Crespo et al. 2007, the paper), whose
   // density follows the continuity equation. true: each boundary particle's
   // pressure is extrapolated from the fluid around it (Adami et al. 2012,
@@ -49,7 +45,7 @@ struct InteractionRates {
   std::vector<double> density_rate;         // d rho / dt, kg/m^3/s (Eq. 3)
   std::vector<Vec> acceleration;            // dv/dt, m/s^2 (Eq. 4 + Eq. 18); zero for boundaries
   std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
-  std::vector<Vec> transport_correction;    // transport velocity - velocity, m/s (zero without it)
+  std::vector<Vec> transport_correction;    // transport velocity - velocity, m/s; empty without it
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
   void resize(std::size_t n);
 };
@@ -106,9 +102,12 @@ void compute_interactions(const PairFields& fields, const CellGrid& grid, const 
                           bool transport_velocity, InteractionRates& rates);
 
 // One pass over boundary particles: the velocity field that the Morris viscous
-// term sees (fluid particles carry level[i], v^n or v^{n-1}; boundary particles
-// the ghost velocity of model.ghost_no_slip) and, with model.extrapolate_pressure,
-// the boundary particles' pressure and density. Fluid pressures must be current.
+// term sees and, with model.extrapolate_pressure, the boundary particles'
+// pressure and density (fluid pressures must be current). Fluid particles carry
+// level[i] (v^n or v^{n-1}); a boundary particle the no-slip ghost velocity
+// 2 v_wall - v~, v~ the kernel (Shepard) average of level over its fluid
+// neighbours (Adami, Hu & Adams 2012). Plain zero-velocity dynamic boundaries
+// put the effective wall about 0.7 dx too far out (docs/numerics.md).
 void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
                      std::vector<Vec>& viscous_velocity);
