@@ -2,7 +2,9 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -302,6 +304,17 @@ double SnapshotInfo::state(const std::string& name) const {
   const double* v = find_state(*this, name);
   if (!v) throw IoError("snapshot has no restart state '" + name + "' (written by an older coralsph?)");
   return *v;
+}
+
+std::vector<std::string> snapshot_files(const std::string& output_dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(output_dir) / "snapshots", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 std::string snapshot_name(std::size_t index) {

@@ -50,24 +50,13 @@ void prepare_output_dir(const std::string& dir) {
   std::remove(probe.c_str());
 }
 
-std::vector<fs::path> snapshot_files(const std::string& dir) {
-  std::vector<fs::path> files;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "snapshots", ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("snapshot_", 0) == 0 && e.path().extension() == ".h5") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 bool holds_a_run(const std::string& dir) {
   return fs::exists(fs::path(dir) / "run.log") || !snapshot_files(dir).empty();
 }
 
 void clear_run(const std::string& dir) {
   std::error_code ec;
-  for (const fs::path& f : snapshot_files(dir)) fs::remove(f, ec);
+  for (const std::string& f : snapshot_files(dir)) fs::remove(f, ec);
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string ext = e.path().extension().string();
     const std::string name = e.path().filename().string();
@@ -329,7 +318,7 @@ int run_case(const RunOptions& o) {
       if (path == "latest") {
         const auto files = snapshot_files(dir);
         if (files.empty()) throw CaseError("--restart latest: " + dir + "/snapshots holds no snapshot");
-        path = files.back().string();
+        path = files.back();
       }
       SnapshotInfo info;
       ParticleSet particles;
@@ -354,11 +343,11 @@ int run_case(const RunOptions& o) {
       s.step = info.step;
       s.last_dt = info.last_dt;
       const std::size_t index = static_cast<std::size_t>(info.state("snapshot_index"));
-      for (const fs::path& f : snapshot_files(dir)) {
+      for (const std::string& f : snapshot_files(dir)) {
         if (series.size() > index) break;
-        const std::string rel = "snapshots/" + f.filename().string();
+        const std::string rel = "snapshots/" + fs::path(f).filename().string();
         if (rel != snapshot_name(series.size())) break;
-        series.push_back({rel, read_snapshot_time(f.string()), s.particles.size()});
+        series.push_back({rel, read_snapshot_time(f), s.particles.size()});
       }
       if (series.size() != index + 1)
         throw CaseError("--restart " + path + ": " + dir + "/snapshots does not hold the snapshots before it");

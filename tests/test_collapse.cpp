@@ -246,9 +246,9 @@ struct Snapshot {
 
 std::vector<Snapshot> read_run(const fs::path& dir) {
   std::vector<Snapshot> out;
-  for (const fs::path& f : coralsph_test::snapshot_files(dir)) {
+  for (const std::string& f : snapshot_files(dir.string())) {
     Snapshot s;
-    s.particles = read_snapshot(f.string(), s.info);
+    s.particles = read_snapshot(f, s.info);
     out.push_back(std::move(s));
   }
   return out;

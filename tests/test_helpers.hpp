@@ -1,11 +1,9 @@
 #pragma once
 // Shared helpers for the tests: small particle sets and sorted grids.
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
@@ -20,15 +18,6 @@ inline std::string file_text(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// The snapshot files of an output directory, in order.
-inline std::vector<std::filesystem::path> snapshot_files(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir / "snapshots"))
-    if (e.path().filename().string().rfind("snapshot_", 0) == 0) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 // Sorts the particles by cell and returns the grid that goes with them.

@@ -34,9 +34,9 @@ int run(const std::string& case_file, const fs::path& dir, std::vector<Override>
 }
 
 std::string last_snapshot(const fs::path& dir) {
-  const std::vector<fs::path> files = coralsph_test::snapshot_files(dir);
+  const std::vector<std::string> files = snapshot_files(dir.string());
   REQUIRE_FALSE(files.empty());
-  return files.back().string();
+  return files.back();
 }
 
 void require_identical(const std::string& a, const std::string& b) {

@@ -55,4 +55,8 @@ void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries);
 // "snapshots/snapshot_000012.h5"
 std::string snapshot_name(std::size_t index);
 
+// The snapshot files of a run's output directory (DIR/snapshots/snapshot_*.h5),
+// in order; empty when there are none (the diagnostic snapshot is not one).
+std::vector<std::string> snapshot_files(const std::string& output_dir);
+
 }  // namespace coralsph
