@@ -106,7 +106,21 @@ const std::vector<KeySpec>& case_schema() {
       {"growth.optimal_speed_band", K::vec2, "m/s", "[0.02, 0.06]", 0, kInf, false,
        "Goldilocks band [min, max] of the window-averaged speed", nullptr},
       {"growth.neighbour_radius_ratio", K::number, "", "1.5", 0, 1.99, true,
-       "Growth and reserve cut-off / dx (Algorithm 1: 1.5)", nullptr},
+       "Growth cut-off / dx (Algorithm 1 line 8: 1.5)", nullptr},
+      {"growth.reserve_radius_ratio", K::number, "", "1.5", 0, 5, true,
+       "Radius of the local fluid speed that updates the reserves / dx (line 17; at most 2h / dx)", nullptr},
+      {"growth.local_speed", K::choice, "", "mean", 0, 0, false,
+       "Local fluid speed of line 17: mean of the neighbours' averaged speeds, or kernel (Shepard) "
+       "interpolation", "mean|kernel"},
+      {"growth.local_speed_solids", K::choice, "", "exclude", 0, 0, false,
+       "Solid neighbours (seabed, coral) in the local speed: exclude, or zero (with their zero velocity)",
+       "exclude|zero"},
+      {"growth.death", K::choice, "", "at_zero", 0, 0, false,
+       "Coral death: at_zero (ER <= 0, Eq. 12) or below_zero (ER < 0, Algorithm 1 line 19)", "at_zero|below_zero"},
+      {"growth.reserve_update", K::choice, "", "start_of_step", 0, 0, false,
+       "Reserve update: coral live at the start of the step against the window's fluid (start_of_step), or "
+       "every live coral after growth against the remaining fluid (after_growth, Algorithm 1 literally)",
+       "start_of_step|after_growth"},
       {"growth.seed_points", K::vec2_list, "m", "[]", -kInf, kInf, false,
        "Seed points on the seabed face, e.g. [[2.0, 0.0]]", nullptr},
       {"growth.seed_height", K::number, "m", "0", 0, kInf, false,
@@ -695,6 +709,24 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
   if (g.neighbour_radius_ratio * c.spacing > 2.0 * h)
     r.fail(CaseReader::child(growth, "neighbour_radius_ratio"), "growth.neighbour_radius_ratio",
            "the growth cut-off must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
+  g.reserve_radius_ratio =
+      r.number(growth, "reserve_radius_ratio", "growth.reserve_radius_ratio", "growth.reserve_radius_ratio");
+  if (g.reserve_radius_ratio * c.spacing > 2.0 * h * (1.0 + 1e-12))
+    r.fail(CaseReader::child(growth, "reserve_radius_ratio"), "growth.reserve_radius_ratio",
+           "the reserve radius must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
+  g.local_speed = r.string(growth, "local_speed", "growth.local_speed", "growth.local_speed") == "kernel"
+                      ? LocalSpeed::kernel
+                      : LocalSpeed::mean;
+  g.solid_neighbours =
+      r.string(growth, "local_speed_solids", "growth.local_speed_solids", "growth.local_speed_solids") == "zero"
+          ? SolidNeighbours::zero
+          : SolidNeighbours::exclude;
+  g.death = r.string(growth, "death", "growth.death", "growth.death") == "below_zero" ? DeathTest::below_zero
+                                                                                      : DeathTest::at_zero;
+  g.reserve_update = r.string(growth, "reserve_update", "growth.reserve_update", "growth.reserve_update") ==
+                             "after_growth"
+                         ? ReserveUpdate::after_growth
+                         : ReserveUpdate::start_of_step;
   g.seed_points = r.vec2_list(growth, "seed_points", "growth.seed_points", "growth.seed_points");
   g.seed_height = r.number(growth, "seed_height", "growth.seed_height", "growth.seed_height");
   for (std::size_t i = 0; i < g.seed_points.size(); ++i)

@@ -13,10 +13,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Cut-off radius squared, m^2.
-double cutoff_squared(double spacing, const GrowthRules& rules) {
-  const double radius = rules.neighbour_radius_ratio * spacing;
-  return radius * radius;
+double squared(double x) { return x * x; }
+
+// The larger of the two cut-offs, m: what the grid must reach.
+double widest_cutoff(double spacing, const GrowthRules& rules) {
+  return std::max(rules.neighbour_radius_ratio, rules.reserve_radius_ratio) * spacing;
 }
 
 void check_grid(const ParticleSet& particles, const CellGrid& grid, double spacing, const GrowthRules& rules) {
@@ -25,7 +26,7 @@ void check_grid(const ParticleSet& particles, const CellGrid& grid, double spaci
                                 std::to_string(spacing));
   if (grid.cell_start.empty() || grid.cell_start.back() != particles.size())
     throw std::invalid_argument("growth: the cell grid does not match the particle set (sort_by_cell + permute first)");
-  const double radius = rules.neighbour_radius_ratio * spacing;
+  const double radius = widest_cutoff(spacing, rules);
   for (int d = 0; d < kDimension; ++d) {
     if (grid.cell_size[d] * grid.reach < radius)
       throw std::invalid_argument("growth: the cut-off " + std::to_string(radius) +
@@ -47,23 +48,42 @@ bool grows(const ParticleSet& particles, const std::vector<Kind>& start_kind, co
   return next_to_live_coral;
 }
 
+// One neighbour's share of a local speed: (id, weight, speed); summed in id
+// order so that the value does not depend on the particle order.
+struct SpeedSample {
+  std::uint64_t id;
+  double weight;
+  double speed;  // m/s
+  bool operator<(const SpeedSample& o) const { return id < o.id; }
+};
+
 // Local steady-state fluid speed around coral particle a (Algorithm 1 line 17),
-// m/s: the mean of mean_speed over the particles that were fluid at the start
-// of the step within the cut-off; NaN when there are none (buried). Summed in
-// id order so that the value, and so the band test, does not depend on the
-// particle order. neighbours is scratch storage.
-double local_fluid_speed(const ParticleSet& particles, const std::vector<Kind>& start_kind, const CellGrid& grid,
-                         std::size_t a, double radius2,
-                         std::vector<std::pair<std::uint64_t, double>>& neighbours) {
-  neighbours.clear();
-  for_each_neighbour(grid, particles.position, a, radius2, [&](std::uint32_t b, const Vec&, double) {
-    if (start_kind[b] == Kind::fluid) neighbours.emplace_back(particles.id[b], particles.mean_speed[b]);
+// m/s, over the neighbours within the reserve radius: fluid ones (is_fluid_now)
+// with their window-averaged speed and, with SolidNeighbours::zero, solid ones
+// with their speed (zero for seabed and coral). NaN when no fluid particle is
+// within the radius (buried coral). samples is scratch storage.
+template <class IsFluid>
+double local_fluid_speed(const ParticleSet& p, IsFluid is_fluid_now, const CellGrid& grid, const WendlandKernel& kernel,
+                         std::size_t a, double radius2, const GrowthRules& rules, std::vector<SpeedSample>& samples) {
+  samples.clear();
+  bool any_fluid = false;
+  const bool kernel_weights = rules.local_speed == LocalSpeed::kernel;
+  for_each_neighbour(grid, p.position, a, radius2, [&](std::uint32_t b, const Vec&, double r2) {
+    const bool fluid = is_fluid_now(b);
+    if (!fluid && rules.solid_neighbours == SolidNeighbours::exclude) return;
+    any_fluid = any_fluid || fluid;
+    const double weight = kernel_weights ? p.mass[b] / p.density[b] * kernel.value(std::sqrt(r2)) : 1.0;
+    const double speed = fluid ? p.mean_speed[b] : (p.kind[b] == Kind::moving_wall ? p.velocity[b].norm() : 0.0);
+    samples.push_back({p.id[b], weight, speed});
   });
-  if (neighbours.empty()) return kNaN;
-  std::sort(neighbours.begin(), neighbours.end());
-  double sum = 0.0;
-  for (const auto& n : neighbours) sum += n.second;
-  return sum / static_cast<double>(neighbours.size());
+  if (!any_fluid) return kNaN;
+  std::sort(samples.begin(), samples.end());
+  double weighted = 0.0, weights = 0.0;
+  for (const SpeedSample& s : samples) {
+    weighted += s.weight * s.speed;
+    weights += s.weight;
+  }
+  return weighted / weights;
 }
 
 // Eq. 11 (sub-optimal, ER - 1) and Eq. 13 (optimal, ER + theta).
@@ -71,8 +91,10 @@ double updated_reserves(double reserves, bool optimal, const GrowthRules& rules)
   return optimal ? reserves + rules.theta : reserves - 1.0;
 }
 
-// Eq. 12: coral death at ER <= 0.
-bool dies(double reserves) { return reserves <= 0.0; }
+// Eq. 12 (ER <= 0) or Algorithm 1 line 19 (ER < 0): coral death.
+bool dies(double reserves, const GrowthRules& rules) {
+  return rules.death == DeathTest::at_zero ? reserves <= 0.0 : reserves < 0.0;
+}
 
 double squared_distance(const Vec& a, const Vec& b) { return (a - b).squaredNorm(); }
 
@@ -87,6 +109,9 @@ void check_growth_rules(const GrowthRules& r) {
   if (!(r.neighbour_radius_ratio > 0.0) || !std::isfinite(r.neighbour_radius_ratio))
     throw std::invalid_argument("growth: neighbour_radius_ratio must be positive and finite, got " +
                                 std::to_string(r.neighbour_radius_ratio));
+  if (!(r.reserve_radius_ratio > 0.0) || !std::isfinite(r.reserve_radius_ratio))
+    throw std::invalid_argument("growth: reserve_radius_ratio must be positive and finite, got " +
+                                std::to_string(r.reserve_radius_ratio));
   if (!(r.theta >= 0.0 && r.theta <= 1.0))
     throw std::invalid_argument("growth: theta must lie in [0, 1], got " + std::to_string(r.theta));
   if (!(r.initial_reserves > 0.0))
@@ -132,30 +157,58 @@ void finish_speed_average(ParticleSet& p, SpeedWindow& window) {
 
 // ---------------------------------------------------------------------------
 
-GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double spacing, const GrowthRules& rules) {
+namespace {
+
+// Lines 7-10: which fluid particles become coral, from the start-of-step state.
+std::vector<std::uint8_t> growth_decisions(const ParticleSet& p, const std::vector<Kind>& start_kind,
+                                           const CellGrid& grid, double spacing, const GrowthRules& rules) {
+  const std::size_t n = p.size();
+  const double radius2 = squared(rules.neighbour_radius_ratio * spacing);
+  std::vector<std::uint8_t> becomes_coral(n, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    if (start_kind[i] == Kind::fluid) becomes_coral[i] = grows(p, start_kind, grid, i, radius2, rules) ? 1 : 0;
+  return becomes_coral;
+}
+
+// Lines 15-18: the local speed of every coral particle whose reserves this
+// step updates (NaN elsewhere), before anything is applied.
+std::vector<double> reserve_speeds(const ParticleSet& p, const std::vector<Kind>& start_kind,
+                                   const std::vector<std::uint8_t>& becomes_coral, const CellGrid& grid,
+                                   double spacing, const WendlandKernel& kernel, const GrowthRules& rules) {
+  const std::size_t n = p.size();
+  const double radius2 = squared(rules.reserve_radius_ratio * spacing);
+  const bool after_growth = rules.reserve_update == ReserveUpdate::after_growth;
+  auto updated = [&](std::size_t i) {
+    return start_kind[i] == Kind::live_coral || (after_growth && becomes_coral[i]);
+  };
+  auto fluid_for_reserves = [&](std::size_t b) {
+    return start_kind[b] == Kind::fluid && !(after_growth && becomes_coral[b]);
+  };
+  std::vector<double> speed(n, kNaN);
+#pragma omp parallel
+  {
+    std::vector<SpeedSample> samples;
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t i = 0; i < n; ++i)
+      if (updated(i))
+        speed[i] = local_fluid_speed(p, fluid_for_reserves, grid, kernel, i, radius2, rules, samples);
+  }
+  return speed;
+}
+
+}  // namespace
+
+GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double spacing, const WendlandKernel& kernel,
+                                   const GrowthRules& rules) {
   check_growth_rules(rules);
   check_grid(p, grid, spacing, rules);
   const std::size_t n = p.size();
-  const double radius2 = cutoff_squared(spacing, rules);
   const std::vector<Kind> start_kind = p.kind;
-
-  // Decisions from the start-of-step state only.
-  std::vector<std::uint8_t> becomes_coral(n, 0);
-  std::vector<double> new_reserves(p.energetic_reserves);
-#pragma omp parallel
-  {
-    std::vector<std::pair<std::uint64_t, double>> neighbours;
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (start_kind[i] == Kind::fluid) {
-        becomes_coral[i] = grows(p, start_kind, grid, i, radius2, rules) ? 1 : 0;
-      } else if (start_kind[i] == Kind::live_coral) {
-        // NaN (buried) is outside the band: sub-optimal.
-        const double speed = local_fluid_speed(p, start_kind, grid, i, radius2, neighbours);
-        new_reserves[i] = updated_reserves(p.energetic_reserves[i], in_optimal_band(speed, rules), rules);
-      }
-    }
-  }
+  // Decisions from the state before the step only, so that the result
+  // depends neither on the particle order nor on the thread count.
+  const std::vector<std::uint8_t> becomes_coral = growth_decisions(p, start_kind, grid, spacing, rules);
+  p.local_speed = reserve_speeds(p, start_kind, becomes_coral, grid, spacing, kernel, rules);
 
   // Apply: growth (Algorithm 1 lines 7-13), then reserves and death (15-23).
   GrowthStepResult result;
@@ -167,9 +220,14 @@ GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double 
       p.velocity_previous[i] = Vec::Zero();
       p.speed_sum[i] = 0.0;
       ++result.newly_grown;
-    } else if (start_kind[i] == Kind::live_coral) {
-      p.energetic_reserves[i] = new_reserves[i];
-      if (dies(new_reserves[i])) {
+    }
+    const bool updated = start_kind[i] == Kind::live_coral ||
+                         (becomes_coral[i] && rules.reserve_update == ReserveUpdate::after_growth);
+    if (updated) {
+      // NaN (buried) is outside the band: sub-optimal.
+      p.energetic_reserves[i] =
+          updated_reserves(p.energetic_reserves[i], in_optimal_band(p.local_speed[i], rules), rules);
+      if (dies(p.energetic_reserves[i], rules)) {
         p.kind[i] = Kind::dead_coral;
         ++result.newly_dead;
       }

@@ -12,6 +12,11 @@ GrowthRules growth_rules(const GrowthConfig& c) {
   GrowthRules r;
   r.optimal_speed_band = {c.band_min, c.band_max};
   r.neighbour_radius_ratio = c.neighbour_radius_ratio;
+  r.reserve_radius_ratio = c.reserve_radius_ratio;
+  r.local_speed = c.local_speed;
+  r.solid_neighbours = c.solid_neighbours;
+  r.death = c.death;
+  r.reserve_update = c.reserve_update;
   r.theta = c.theta;
   r.initial_reserves = c.initial_reserves;
   return r;
@@ -219,7 +224,7 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
 
   // The window is complete: one growth step (Algorithm 1 lines 7-23).
   finish_speed_average(state.particles, loop.window);
-  event.result = apply_growth_step(state.particles, state.grid, spacing, growth_rules(c));
+  event.result = apply_growth_step(state.particles, state.grid, spacing, state.settings.kernel, growth_rules(c));
   event.metrics = colony_metrics(state.particles, c.initial_reserves, spacing);
   event.growth_step_done = true;
   event.forced = loop.forced;

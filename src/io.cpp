@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace coralsph {
@@ -167,6 +168,7 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     write_dataset(id, "id", ordered(p.id, order), 1, tmp);
     write_dataset(id, "energetic_reserves", ordered(p.energetic_reserves, order), 1, tmp);
     write_dataset(id, "mean_speed", ordered(p.mean_speed, order), 1, tmp);
+    write_dataset(id, "local_speed", ordered(p.local_speed, order), 1, tmp);
     // Restart state: the Verlet scheme's previous step and the averaging window.
     write_dataset(id, "velocity_previous", flatten(p.velocity_previous, order), kDimension, tmp);
     write_dataset(id, "density_previous", ordered(p.density_previous, order), 1, tmp);
@@ -221,6 +223,10 @@ ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
   p.id = read_dataset<std::uint64_t>(id, "id", n, 1, path);
   p.energetic_reserves = read_dataset<double>(id, "energetic_reserves", n, 1, path);
   p.mean_speed = read_dataset<double>(id, "mean_speed", n, 1, path);
+  // Snapshots of versions before local_speed lack it: NaN, as before any growth step.
+  p.local_speed = H5Lexists(id, "local_speed", H5P_DEFAULT) > 0
+                      ? read_dataset<double>(id, "local_speed", n, 1, path)
+                      : std::vector<double>(n, std::numeric_limits<double>::quiet_NaN());
   p.velocity_previous = unflatten(read_dataset<double>(id, "velocity_previous", n, kDimension, path));
   p.density_previous = read_dataset<double>(id, "density_previous", n, 1, path);
   p.speed_sum = read_dataset<double>(id, "speed_sum", n, 1, path);
@@ -268,7 +274,7 @@ void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) 
       out << "   <Grid Name=\"t\" GridType=\"Uniform\">\n    <Time Value=\"" << e.time << "\"/>\n"
           << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
           << "    <Geometry GeometryType=\"XY\">\n" << item("position", n + " 2", "Float", 8) << "    </Geometry>\n";
-      const char* scalars[] = {"density", "pressure", "mass", "energetic_reserves", "mean_speed"};
+      const char* scalars[] = {"density", "pressure", "mass", "energetic_reserves", "mean_speed", "local_speed"};
       out << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
           << item("velocity", n + " 2", "Float", 8) << "    </Attribute>\n";
       for (const char* s : scalars)

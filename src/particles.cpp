@@ -15,6 +15,7 @@ void ParticleSet::resize(std::size_t n) {
   energetic_reserves.resize(n);
   mean_speed.resize(n);
   speed_sum.resize(n);
+  local_speed.resize(n, std::numeric_limits<double>::quiet_NaN());
   velocity_previous.resize(n);
   density_previous.resize(n);
 }
@@ -30,6 +31,7 @@ void ParticleSet::push_back(const Vec& r, const Vec& v, double rho, double m, Ki
   energetic_reserves.push_back(0.0);
   mean_speed.push_back(0.0);
   speed_sum.push_back(0.0);
+  local_speed.push_back(std::numeric_limits<double>::quiet_NaN());
   velocity_previous.push_back(v);
   density_previous.push_back(rho);
 }
@@ -60,6 +62,7 @@ void permute(ParticleSet& p, const std::vector<std::uint32_t>& order, ParticleSe
     gather_nowait(p.energetic_reserves, order, s.energetic_reserves);
     gather_nowait(p.mean_speed, order, s.mean_speed);
     gather_nowait(p.speed_sum, order, s.speed_sum);
+    gather_nowait(p.local_speed, order, s.local_speed);
     gather_nowait(p.velocity_previous, order, s.velocity_previous);
     gather_nowait(p.density_previous, order, s.density_previous);
   }

@@ -55,9 +55,15 @@ CellGrid sorted_grid(ParticleSet& p, const Domain& d = box()) {
 // Current index of the particle that was pushed as number id.
 std::size_t at(const ParticleSet& p, std::uint64_t id) { return index_by_id(p)[id]; }
 
+// The solver's kernel at h = 1.3 dx.
+const WendlandKernel& kernel() {
+  static const WendlandKernel k = make_wendland_kernel(1.3 * kDx);
+  return k;
+}
+
 GrowthStepResult step(ParticleSet& p, const GrowthRules& r, const Domain& d = box()) {
   const CellGrid g = sorted_grid(p, d);
-  return apply_growth_step(p, g, kDx, r);
+  return apply_growth_step(p, g, kDx, kernel(), r);
 }
 
 }  // namespace
@@ -322,9 +328,9 @@ TEST_CASE("apply_growth_step refuses a grid that does not fit", "[growth]") {
   sort_by_cell(p.position, p.id, small);
   ParticleSet scratch;
   permute(p, small.order, scratch);
-  CHECK_THROWS_AS(apply_growth_step(p, small, kDx, rules_with(0.5, 1.0)), std::invalid_argument);
+  CHECK_THROWS_AS(apply_growth_step(p, small, kDx, kernel(), rules_with(0.5, 1.0)), std::invalid_argument);
   CellGrid unsorted = make_cell_grid(box(), 2.6 * kDx);  // never sorted
-  CHECK_THROWS_AS(apply_growth_step(p, unsorted, kDx, rules_with(0.5, 1.0)), std::invalid_argument);
+  CHECK_THROWS_AS(apply_growth_step(p, unsorted, kDx, kernel(), rules_with(0.5, 1.0)), std::invalid_argument);
   GrowthRules bad = rules_with(1.5, 1.0);
   CHECK_THROWS_AS(check_growth_rules(bad), std::invalid_argument);
   bad = rules_with(0.5, 0.0);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "coralsph/growth.hpp"
 #include "coralsph/vec.hpp"
 
 namespace coralsph {
@@ -75,7 +76,12 @@ struct GrowthConfig {
   double theta = 0.5;                     // Eq. 13
   double initial_reserves = 0.0;          // ER0, may be +inf
   double band_min = 0.02, band_max = 0.06;  // optimal speed band, m/s
-  double neighbour_radius_ratio = 1.5;    // cut-off / dx
+  double neighbour_radius_ratio = 1.5;    // growth cut-off / dx
+  double reserve_radius_ratio = 1.5;      // reserve-update radius / dx
+  LocalSpeed local_speed = LocalSpeed::mean;
+  SolidNeighbours solid_neighbours = SolidNeighbours::exclude;
+  DeathTest death = DeathTest::at_zero;
+  ReserveUpdate reserve_update = ReserveUpdate::start_of_step;
   std::vector<Vec> seed_points;           // m, on the seabed face
   double seed_height = 0.0;               // m of live coral above each seed point
   // Steady state: relative change of the mean fluid speed between checks.

@@ -39,19 +39,47 @@
 #include <limits>
 #include <utility>
 
+#include "coralsph/kernel.hpp"
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
 #include "coralsph/vec.hpp"
 
 namespace coralsph {
 
+// The open choices of Algorithm 1 that the paper's text leaves to the reader
+// (docs/growth_study.md measures each one; docs/model.md §4 records the defaults).
+
+// How the "local steady-state fluid velocity" of line 17 is formed.
+enum class LocalSpeed : std::uint8_t {
+  mean,    // plain mean of the neighbours' window-averaged speeds
+  kernel,  // Shepard-normalised Wendland interpolation, weights (m_b / rho_b) W(r_ab)
+};
+// Whether solid neighbours (seabed, coral) enter the local speed, with their
+// velocity (zero; a moving wall's |v|), or only fluid particles count.
+enum class SolidNeighbours : std::uint8_t { exclude, zero };
+// Eq. 12 says ER <= 0, Algorithm 1 line 19 says ER < 0.
+enum class DeathTest : std::uint8_t { at_zero, below_zero };
+// When the reserve update (lines 15-23) sees the colony:
+//   start_of_step: the coral that was live at the start of the step, against the
+//     fluid as it was over the averaging window (converted particles still count);
+//   after_growth: Algorithm 1 read literally, after lines 7-13: every live coral
+//     particle, new coral included, against the fluid that remains.
+enum class ReserveUpdate : std::uint8_t { start_of_step, after_growth };
+
 struct GrowthRules {
   // Goldilocks zone of the window-averaged flow speed, [min, max] in m/s
   // (paper Section 3.4: 2-6 cm/s).
   std::pair<double, double> optimal_speed_band{0.02, 0.06};
-  // Cut-off of the growth and reserve neighbourhoods in units of the initial
-  // particle spacing dx (paper Section 2.2 and Algorithm 1 line 8: 1.5 r).
+  // Cut-off of the growth neighbourhood (Algorithm 1 line 8: 1.5 r) in units
+  // of the initial particle spacing dx.
   double neighbour_radius_ratio = 1.5;
+  // Radius of the local fluid speed that updates the reserves (line 17), / dx;
+  // the paper does not give it. At most the kernel support 2h / dx.
+  double reserve_radius_ratio = 1.5;
+  LocalSpeed local_speed = LocalSpeed::mean;
+  SolidNeighbours solid_neighbours = SolidNeighbours::exclude;
+  DeathTest death = DeathTest::at_zero;
+  ReserveUpdate reserve_update = ReserveUpdate::start_of_step;
   // Reserve gain per growth step in optimal conditions, Eq. 13, in [0, 1]
   // units of energy.
   double theta = 0.5;
@@ -61,8 +89,8 @@ struct GrowthRules {
   double initial_reserves = std::numeric_limits<double>::infinity();
 };
 
-// Throws std::invalid_argument unless 0 <= min <= max (finite), ratio > 0
-// (finite), theta in [0, 1] and ER0 > 0 (infinity allowed).
+// Throws std::invalid_argument unless 0 <= min <= max (finite), both radius
+// ratios > 0 (finite), theta in [0, 1] and ER0 > 0 (infinity allowed).
 void check_growth_rules(const GrowthRules& rules);
 
 // True when speed (m/s) lies in the inclusive optimal band.
@@ -106,12 +134,15 @@ struct GrowthStepResult {
 
 // Algorithm 1 lines 7-23 with the decisions documented at the top of this file.
 // The particles must be in the order that sort_by_cell produced for grid, and
-// the grid's cells must be at least neighbour_radius_ratio * spacing wide (the
-// solver's grid of cell size 2h qualifies for h >= 0.75 dx). mean_speed must
-// hold the window averages (finish_speed_average). spacing is dx, m.
-// Particle count, order, ids and positions do not change.
+// the grid must reach both cut-offs (the solver's grid of cell size 2h reaches
+// up to 2h). mean_speed must hold the window averages (finish_speed_average).
+// spacing is dx, m; kernel is the solver's (used by LocalSpeed::kernel).
+// Writes local_speed: for every coral particle whose reserves this step
+// updated, the speed that decided it (NaN when it had no fluid neighbour);
+// NaN for every other particle. Particle count, order, ids and positions do
+// not change.
 GrowthStepResult apply_growth_step(ParticleSet& particles, const CellGrid& grid, double spacing,
-                                   const GrowthRules& rules);
+                                   const WendlandKernel& kernel, const GrowthRules& rules);
 
 // ---------------------------------------------------------------------------
 // Colony metrics after a growth step (DESIGN 4; paper Tables 6-8).

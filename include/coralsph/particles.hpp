@@ -26,6 +26,9 @@ struct ParticleSet {
   std::vector<double> energetic_reserves;   // growth model units (Eq. 11-13)
   std::vector<double> mean_speed;           // m/s, averaged over the growth window
   std::vector<double> speed_sum;            // running sum of |v| dt for the window, m
+  // m/s: the local fluid speed that decided each coral particle's reserve
+  // update at the last growth step (Algorithm 1 line 17); NaN elsewhere.
+  std::vector<double> local_speed;
   // Verlet scheme's previous step (n-1) state, needed for a restart.
   std::vector<Vec> velocity_previous;
   std::vector<double> density_previous;
