@@ -106,6 +106,28 @@ TEST_CASE("Every class of bad input is refused with the file, the key and what w
     CHECK(error_of(couette_text(), {{"numerics.wall_pressure", "extrapolated"},
                                     {"numerics.transport_velocity.enabled", "true"}}) == "");
   }
+  SECTION("the growth model's open choices") {
+    require_error(error_of(couette_text(), {{"growth.local_speed", "median"}}),
+                  {"growth.local_speed", "mean|kernel", "median"});
+    require_error(error_of(couette_text(), {{"growth.death", "never"}}), {"growth.death", "at_zero|below_zero"});
+    require_error(error_of(couette_text(), {{"growth.local_speed_solids", "one"}}),
+                  {"growth.local_speed_solids", "exclude|zero"});
+    require_error(error_of(couette_text(), {{"growth.reserve_update", "first"}}),
+                  {"growth.reserve_update", "start_of_step|after_growth"});
+    // Couette: h = 1.3 dx, so the reserve radius may reach 2.6 dx and no further.
+    require_error(error_of(couette_text(), {{"growth.reserve_radius_ratio", "2.7"}}),
+                  {"growth.reserve_radius_ratio", "kernel support"});
+    require_error(error_of(couette_text(), {{"growth.reserve_radius_ratio", "0"}}), {"growth.reserve_radius_ratio"});
+    const CaseConfig c = parse_case(couette_text(), "case.yaml",
+                                    {{"growth.reserve_radius_ratio", "2.6"}, {"growth.local_speed", "kernel"},
+                                     {"growth.local_speed_solids", "zero"}, {"growth.death", "below_zero"},
+                                     {"growth.reserve_update", "after_growth"}});
+    CHECK(c.growth.reserve_radius_ratio == 2.6);
+    CHECK(c.growth.local_speed == LocalSpeed::kernel);
+    CHECK(c.growth.solid_neighbours == SolidNeighbours::zero);
+    CHECK(c.growth.death == DeathTest::below_zero);
+    CHECK(c.growth.reserve_update == ReserveUpdate::after_growth);
+  }
   SECTION("--set with an unknown path or a bad value") {
     require_error(error_of(couette_text(), {{"time.ends", "2"}}), {"time.ends", "unknown key"});
     require_error(error_of(couette_text(), {{"time.end", "-2"}}), {"time.end", "> 0"});

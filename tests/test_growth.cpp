@@ -468,3 +468,174 @@ TEST_CASE("steady-state detector: N consecutive small changes, reset on a big on
   CHECK(relative_change(2.0, 2.5) == 0.25);
   CHECK(relative_change(1.0, 1.0 + 0.5e-2) < d.tolerance);
 }
+
+// ---------------------------------------------------------------------------
+// The open choices of Algorithm 1 (growth.reserve_radius_ratio, local_speed,
+// local_speed_solids, death, reserve_update) and the local_speed dataset.
+
+TEST_CASE("local_speed holds the speed that decided each reserve update, NaN elsewhere", "[growth][variants]") {
+  ParticleSet p;
+  add(p, 0, 0, Kind::live_coral, 0.0, 2.0);
+  add(p, -1, 0, Kind::fluid, 0.01);
+  add(p, 0, -1, Kind::fluid, 0.05);
+  add(p, 8, 0, Kind::dead_coral, 0.0, -1.0);
+  add(p, 12, 12, Kind::live_coral, 0.0, 2.0);  // buried: no fluid within 1.5 dx
+  step(p, rules_with(0.5, 2.0));
+  CHECK(p.local_speed[at(p, 0)] == Approx(0.03).epsilon(1e-15));
+  CHECK(p.energetic_reserves[at(p, 0)] == 2.5);  // in band: +theta
+  CHECK(std::isnan(p.local_speed[at(p, 4)]));    // buried
+  CHECK(p.energetic_reserves[at(p, 4)] == 1.0);  // sub-optimal: -1
+  for (std::uint64_t id : {1u, 2u, 3u}) CHECK(std::isnan(p.local_speed[at(p, id)]));
+}
+
+TEST_CASE("an in-band coral particle whose in-band neighbours convert: start_of_step vs after_growth",
+          "[growth][variants]") {
+  auto colony = [] {
+    ParticleSet p;
+    add(p, 0, 0, Kind::live_coral, 0.0, 3.0);
+    add(p, 1, 0, Kind::fluid, 0.04);   // in band: grows
+    add(p, 0, 1, Kind::fluid, 0.03);   // in band: grows
+    add(p, -1, 0, Kind::fluid, 0.08);  // too fast: stays fluid
+    return p;
+  };
+  GrowthRules r = rules_with(0.5, 3.0);
+  ParticleSet start = colony();
+  step(start, r);
+  // The window's fluid: (0.04 + 0.03 + 0.08) / 3 = 0.05, in band.
+  CHECK(start.local_speed[at(start, 0)] == Approx(0.05).epsilon(1e-14));
+  CHECK(start.energetic_reserves[at(start, 0)] == 3.5);
+  CHECK(start.energetic_reserves[at(start, 1)] == 3.0);  // new coral: ER0, not updated
+  CHECK(std::isnan(start.local_speed[at(start, 1)]));
+
+  r.reserve_update = ReserveUpdate::after_growth;
+  ParticleSet literal = colony();
+  const GrowthStepResult res = step(literal, r);
+  CHECK(res.newly_grown == 2);
+  // Only the fast particle is fluid after growth: 0.08, outside the band.
+  CHECK(literal.local_speed[at(literal, 0)] == Approx(0.08).epsilon(1e-14));
+  CHECK(literal.energetic_reserves[at(literal, 0)] == 2.0);
+  // New coral is updated in its own step against the remaining fluid: particle
+  // 1 (at +dx) has no fluid within 1.5 dx (particle 3 is 2 dx away): buried.
+  CHECK(std::isnan(literal.local_speed[at(literal, 1)]));
+  CHECK(literal.energetic_reserves[at(literal, 1)] == 2.0);
+  // Particle 2 (at +dy) sees particle 3 at sqrt(2) dx: 0.08, sub-optimal.
+  CHECK(literal.local_speed[at(literal, 2)] == Approx(0.08).epsilon(1e-14));
+  CHECK(literal.energetic_reserves[at(literal, 2)] == 2.0);
+}
+
+TEST_CASE("the wider reserve radius sees fluid that the growth cut-off does not", "[growth][variants]") {
+  auto colony = [] {
+    ParticleSet p;
+    add(p, 0, 0, Kind::live_coral, 0.0, 3.0);
+    add(p, 1, 0, Kind::dead_coral, 0.0, -1.0);
+    add(p, 2, 0, Kind::fluid, 0.04);    // 2 dx away: beyond 1.5 dx, within 2.6 dx
+    add(p, 0, 2.5, Kind::fluid, 0.02);  // 2.5 dx away
+    add(p, 0, -2.7, Kind::fluid, 0.5);  // beyond 2.6 dx: never counted
+    return p;
+  };
+  GrowthRules r = rules_with(0.5, 3.0);
+  ParticleSet narrow = colony();
+  step(narrow, r);
+  CHECK(std::isnan(narrow.local_speed[at(narrow, 0)]));  // buried within 1.5 dx
+  CHECK(narrow.energetic_reserves[at(narrow, 0)] == 2.0);
+  CHECK(narrow.kind[at(narrow, 2)] == Kind::fluid);      // and nothing grows at 2 dx
+
+  r.reserve_radius_ratio = 2.6;
+  ParticleSet wide = colony();
+  step(wide, r);
+  CHECK(wide.local_speed[at(wide, 0)] == Approx(0.03).epsilon(1e-14));
+  CHECK(wide.energetic_reserves[at(wide, 0)] == 3.5);
+  CHECK(wide.kind[at(wide, 2)] == Kind::fluid);  // the growth cut-off is still 1.5 dx
+}
+
+TEST_CASE("the kernel local speed is exact for a linear field on a lattice", "[growth][variants]") {
+  // A coral particle at the centre of a 9 x 9 fluid lattice whose window
+  // speeds are linear in x and y: the Shepard interpolation over a symmetric
+  // neighbourhood returns the field's value at the centre.
+  const double a = 0.03, bx = 0.4, by = -0.25;  // m/s, 1/s
+  auto speed_at = [&](double ix, double iy) { return a + bx * ix * kDx + by * iy * kDx; };
+  GrowthRules r = rules_with(0.5, 3.0);
+  r.local_speed = LocalSpeed::kernel;
+  r.reserve_radius_ratio = 2.6;
+  r.optimal_speed_band = {1.0, 2.0};  // nothing grows: only the reserve rule is tested
+  ParticleSet p;
+  add(p, 0, 0, Kind::live_coral, 0.0, 3.0);
+  for (int ix = -4; ix <= 4; ++ix)
+    for (int iy = -4; iy <= 4; ++iy)
+      if (ix != 0 || iy != 0) add(p, ix, iy, Kind::fluid, speed_at(ix, iy));
+  step(p, r);
+  CHECK(p.local_speed[at(p, 0)] == Approx(a).epsilon(1e-12));
+
+  // The plain mean over the same neighbourhood is exact too (symmetric), but
+  // the kernel weights differ from it off the lattice: check the weights on
+  // two neighbours at dx and 2 dx, W(dx) : W(2 dx).
+  ParticleSet q;
+  add(q, 0, 0, Kind::live_coral, 0.0, 3.0);
+  add(q, 1, 0, Kind::fluid, 0.01);
+  add(q, -2, 0, Kind::fluid, 0.05);
+  step(q, r);
+  const WendlandKernel& k = kernel();
+  const double w1 = k.value(kDx), w2 = k.value(2 * kDx);
+  CHECK(q.local_speed[at(q, 0)] == Approx((w1 * 0.01 + w2 * 0.05) / (w1 + w2)).epsilon(1e-14));
+}
+
+TEST_CASE("solid neighbours enter the local speed with zero velocity (local_speed_solids: zero)",
+          "[growth][variants]") {
+  // A coral particle on the colony's face in fast water: its one fluid
+  // neighbour (0.1 m/s) is too fast to convert, its three solid neighbours
+  // are at rest. With solids excluded it is sub-optimal; with them at zero it
+  // sees 0.025 m/s in the mean, inside the band, and stays exposed.
+  auto face = [] {
+    ParticleSet p;
+    add(p, 0, 0, Kind::live_coral, 0.0, 3.0);
+    add(p, 0, 1, Kind::fluid, 0.1);
+    add(p, 1, 0, Kind::live_coral, 0.0, 3.0);  // sees the fluid at sqrt(2) dx, coral 0 and the wall
+    add(p, -1, 0, Kind::dead_coral, 0.0, -1.0);
+    add(p, 0, -1, Kind::wall);
+    add(p, 10, 10, Kind::live_coral, 0.0, 3.0);  // buried
+    add(p, 11, 10, Kind::dead_coral, 0.0, -1.0);
+    return p;
+  };
+  GrowthRules r = rules_with(0.5, 3.0);
+  ParticleSet exclude = face();
+  step(exclude, r);
+  CHECK(exclude.local_speed[at(exclude, 0)] == Approx(0.1).epsilon(1e-14));
+  CHECK(exclude.energetic_reserves[at(exclude, 0)] == 2.0);
+  CHECK(exclude.energetic_reserves[at(exclude, 2)] == 2.0);
+  CHECK(exclude.kind[at(exclude, 1)] == Kind::fluid);
+
+  r.solid_neighbours = SolidNeighbours::zero;
+  ParticleSet zero = face();
+  step(zero, r);
+  CHECK(zero.local_speed[at(zero, 0)] == Approx(0.025).epsilon(1e-14));
+  CHECK(zero.energetic_reserves[at(zero, 0)] == 3.5);
+  CHECK(zero.local_speed[at(zero, 2)] == Approx(0.1 / 3).epsilon(1e-14));
+  CHECK(zero.energetic_reserves[at(zero, 2)] == 3.5);
+  CHECK(zero.kind[at(zero, 1)] == Kind::fluid);  // nothing converts: the face stays exposed
+  // A buried particle stays NaN (sub-optimal) even with solids counted.
+  CHECK(std::isnan(zero.local_speed[at(zero, 5)]));
+  CHECK(zero.energetic_reserves[at(zero, 5)] == 2.0);
+}
+
+TEST_CASE("death at ER = 0 exactly: at_zero (Eq. 12) dies, below_zero (Algorithm 1) lives", "[growth][variants]") {
+  auto buried = [] {
+    ParticleSet p;
+    add(p, 0, 0, Kind::live_coral, 0.0, 1.0);  // one unit: 1 - 1 = 0 exactly
+    return p;
+  };
+  GrowthRules r = rules_with(0.5, 1.0);
+  ParticleSet eq12 = buried();
+  step(eq12, r);
+  CHECK(eq12.energetic_reserves[0] == 0.0);
+  CHECK(eq12.kind[0] == Kind::dead_coral);
+
+  r.death = DeathTest::below_zero;
+  ParticleSet line19 = buried();
+  GrowthStepResult res = step(line19, r);
+  CHECK(line19.energetic_reserves[0] == 0.0);
+  CHECK(line19.kind[0] == Kind::live_coral);
+  CHECK(res.newly_dead == 0);
+  res = step(line19, r);  // -1 < 0
+  CHECK(line19.kind[0] == Kind::dead_coral);
+  CHECK(res.newly_dead == 1);
+}
