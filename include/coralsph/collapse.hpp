@@ -1,5 +1,5 @@
 #pragma once
-// The gravity break-down step (paper Section 3.6, Figure 15; DESIGN 4): the
+// The gravity break-down step (paper Section 3.6, Figure 15; docs/model.md §4): the
 // colony's framework breaks where it carries more than it can bear, and the
 // pieces that lose their load path to the seabed fall as rubble, pile up on
 // the seabed and on each other, and are fixed again.

@@ -68,7 +68,7 @@ struct CollapseConfig {
   int rounds = 3;                     // times the landed framework may break again
 };
 
-// The growth model's settings (DESIGN 4, paper Sections 2.2-2.3).
+// The growth model's settings (docs/model.md §4, paper Sections 2.2-2.3).
 struct GrowthConfig {
   bool enabled = false;
   int steps = 0;                          // growth steps to run

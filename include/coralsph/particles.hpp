@@ -7,7 +7,7 @@
 
 namespace coralsph {
 
-// Stored as uint8 in snapshots (DESIGN 5b).
+// Stored as uint8 in snapshots (docs/model.md §5b).
 enum class Kind : std::uint8_t { fluid = 0, wall = 1, moving_wall = 2, live_coral = 3, dead_coral = 4 };
 
 inline bool is_fluid(Kind k) { return k == Kind::fluid; }
