@@ -134,11 +134,12 @@ TEST_CASE("Every schema key is documented with a unit or a type", "[config]") {
     CHECK(md.find(std::string("`") + k.path + "`") != std::string::npos);
     CHECK(std::string(k.description).size() > 3);
   }
-  // The README's reference table is `coralsph keys` pasted in: every row of it.
-  const std::string readme = coralsph_test::file_text(coralsph_test::source_path("README.md"));
+  // docs/case_reference.md's reference table is `coralsph keys` pasted in: every row of it.
+  const std::string reference = coralsph_test::file_text(coralsph_test::source_path("docs/case_reference.md"));
+  REQUIRE(!reference.empty());
   std::istringstream rows(md);
   for (std::string row; std::getline(rows, row);) {
-    INFO("regenerate the README table with `coralsph keys`; missing or stale row: " << row);
-    CHECK(readme.find(row) != std::string::npos);
+    INFO("regenerate the table in docs/case_reference.md with `coralsph keys`; missing or stale row: " << row);
+    CHECK(reference.find(row) != std::string::npos);
   }
 }
