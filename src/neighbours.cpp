@@ -5,7 +5,7 @@
 
 namespace coralsph {
 
-CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach) {
+CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach) {
   CellGrid g;
   g.reach = reach;
   g.origin = domain.min;
@@ -15,11 +15,16 @@ CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach) 
     int n = static_cast<int>(std::floor(len[d] * reach / support_radius));
     n = std::max(n, 1);
     // A periodic axis too short for the block falls back to cells of the support.
-    if (domain.periodic[d] && n < 2 * reach + 1 && reach > 1) return make_cell_grid(domain, support_radius, 1);
+    if (domain.periodic[d] && n < 2 * reach + 1 && reach > 1) return cell_grid_shape(domain, support_radius, 1);
     g.cells[d] = n;
     g.cell_size[d] = len[d] / n;  // >= support radius / reach
     g.period[d] = domain.periodic[d] ? len[d] : 0.0;
   }
+  return g;
+}
+
+CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach) {
+  CellGrid g = cell_grid_shape(domain, support_radius, reach);
   g.cell_start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
   return g;
 }

@@ -38,6 +38,9 @@ struct CellGrid {
 // than the classic 3x3 block of cells of the support. Periodic axes need at
 // least 2 reach + 1 cells so that the block never visits one cell twice.
 CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach = 2);
+// The same grid without its storage (cells, sizes, reach): what the memory
+// estimate sizes before anything is allocated.
+CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach = 2);
 
 // Sorts the particles by cell, and by id within a cell. Fills grid.order
 // (new index -> old index) and grid.cell_start for the reordered set.
