@@ -11,17 +11,20 @@ namespace {
 
 const char* kUsage =
     "usage: coralsph CASE.yaml [--output DIR] [--set KEY=VALUE ...] [--threads N] [--quiet]\n"
-    "                [--restart SNAPSHOT.h5|latest] [--overwrite]\n"
-    "       coralsph check CASE.yaml [--set KEY=VALUE ...]\n"
+    "                [--restart SNAPSHOT.h5|latest] [--overwrite] [--ignore-memory-limit]\n"
+    "       coralsph check CASE.yaml [--set KEY=VALUE ...] [--ignore-memory-limit]\n"
     "       coralsph keys            print every case key with its unit, default and range\n"
     "       coralsph --help | --version\n"
     "\n"
     "Runs a weakly compressible SPH case (Wendland kernel, Verlet/Euler, density\n"
     "smoothing, Skillen-Lind shifting, dynamic boundaries) and writes HDF5 snapshots,\n"
     "an XDMF index and run.log into DIR (default out/<case name>/).\n"
+    "A case whose estimated memory exceeds the memory available is refused\n"
+    "(exit 2) before anything is allocated; --ignore-memory-limit runs it anyway.\n"
     "Exit codes: 0 success, 1 simulation failed (NaN, particle left the domain,\n"
-    "time step collapsed), 2 bad input, 3 output error (directory not writable or\n"
-    "already holding a run), 4 interrupted by SIGINT/SIGTERM (resumable).\n";
+    "time step collapsed), 2 bad input or too large for the memory, 3 output error\n"
+    "(directory not writable or already holding a run), 4 interrupted by\n"
+    "SIGINT/SIGTERM (resumable).\n";
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "error: %s\n\n%s", message.c_str(), kUsage);
@@ -72,6 +75,7 @@ int main(int argc, char** argv) {
       } else if (a == "--quiet" || a == "-q") o.quiet = true;
       else if (a == "--restart") o.restart = value("--restart");
       else if (a == "--overwrite") o.overwrite = true;
+      else if (a == "--ignore-memory-limit") o.ignore_memory_limit = true;
       else if (a == "--help" || a == "-h") {
         std::printf("%s", kUsage);
         return 0;

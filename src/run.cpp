@@ -18,6 +18,7 @@
 #include "coralsph/boundaries.hpp"
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/io.hpp"
+#include "coralsph/memory.hpp"
 #include "coralsph/progress.hpp"
 #include "coralsph/solver.hpp"
 
@@ -216,6 +217,30 @@ const char* kGrowthHeader =
     "growth_step,time,coral,live,dead,live_ratio,mean_reserves_live,relative_reserves,colony_height,colony_width,"
     "flow_steps,forced";
 
+// check's lines that need no particle: resolution, sound speed, time step, growth.
+void print_case_numbers(const CaseConfig& c) {
+  const SolverSettings st = make_solver_settings(c);
+  const TimeStepLimits l = time_step_limits(st.kernel.smoothing_length, st.fluid.sound_speed, c.reference_speed,
+                                            st.fluid.kinematic_viscosity(), st.fluid.body_force.norm());
+  const double dt = c.fixed_dt > 0 ? c.fixed_dt : l.min();
+  std::printf("  spacing dx     %.6g m\n  smoothing h    %.6g m (%.3g dx)\n", c.spacing, c.smoothing_length(),
+              c.smoothing_ratio);
+  std::printf("  sound speed c  %.6g m/s (%.3g x reference speed %.6g m/s)\n", c.sound_speed,
+              c.sound_speed / c.reference_speed, c.reference_speed);
+  std::printf("  time step dt   %.6g s%s (acoustic %.3g, viscous %.3g, force %.3g)\n", dt,
+              c.fixed_dt > 0 ? " fixed" : "", l.acoustic, l.viscous, l.force);
+  std::printf("  end time       %.6g s, about %.0f steps\n", c.end_time, std::ceil(c.end_time / dt));
+  if (c.growth.enabled)
+    std::printf("  growth         %d steps, theta %.3g, ER0 %.6g, band [%.4g, %.4g] m/s, %zu seed point(s)\n",
+                c.growth.steps, c.growth.theta, c.growth.initial_reserves, c.growth.band_min, c.growth.band_max,
+                c.growth.seed_points.size());
+  for (const CollapseConfig& k : c.growth.collapses)
+    std::printf("  break-down     after growth step %d: dead coral carries %.6g particles, live %.6g; rubble "
+                "falls at %.3g m/s (g %.3g m/s^2, density ratio %.3g); at most %d steps, then %d recovery steps\n",
+                k.after_step, k.load_capacity, k.live_load_capacity, k.fall_speed, k.gravity, k.density_ratio,
+                k.max_steps, k.recovery_steps);
+}
+
 }  // namespace
 
 std::string restart_incompatibility(const std::string& snapshot_yaml, const std::string& case_yaml,
@@ -244,34 +269,31 @@ int check_case(const RunOptions& o) {
   try {
     set_threads(o.threads);
     const CaseConfig c = load_case(o.case_path, o.overrides);
-    ParticleSet particles = build_particles(c);
-    if (c.growth.enabled) place_colony_seeds(particles, c);
-    const SolverState s = make_solver(make_solver_settings(c), std::move(particles));
-    const Counts n = count_kinds(s.particles);
-    const SolverSettings& st = s.settings;
-    const TimeStepLimits l = time_step_limits(st.kernel.smoothing_length, st.fluid.sound_speed,
-                                              c.reference_speed, st.fluid.kinematic_viscosity(),
-                                              st.fluid.body_force.norm());
-    const double dt = c.fixed_dt > 0 ? c.fixed_dt : l.min();
+    // The estimate first, before any particle exists: a case too large for
+    // this machine is answered at once instead of by an out-of-memory kill.
+    const MemoryEstimate need = estimate_memory(c);
+    const double available = available_memory_bytes();
     std::printf("%s: valid case '%s'\n", o.case_path.c_str(), c.name.c_str());
-    std::printf("  particles      %zu (fluid %zu, wall %zu, moving wall %zu, coral %zu)\n", s.particles.size(),
-                n.fluid, n.wall, n.moving, n.coral);
-    std::printf("  spacing dx     %.6g m\n  smoothing h    %.6g m (%.3g dx)\n", c.spacing, c.smoothing_length(),
-                c.smoothing_ratio);
-    std::printf("  sound speed c  %.6g m/s (%.3g x reference speed %.6g m/s)\n", c.sound_speed,
-                c.sound_speed / c.reference_speed, c.reference_speed);
-    std::printf("  time step dt   %.6g s%s (acoustic %.3g, viscous %.3g, force %.3g)\n", dt,
-                c.fixed_dt > 0 ? " fixed" : "", l.acoustic, l.viscous, l.force);
-    std::printf("  end time       %.6g s, about %.0f steps\n", c.end_time, std::ceil(c.end_time / dt));
-    if (c.growth.enabled)
-      std::printf("  growth         %d steps, theta %.3g, ER0 %.6g, band [%.4g, %.4g] m/s, %zu seed point(s)\n",
-                  c.growth.steps, c.growth.theta, c.growth.initial_reserves, c.growth.band_min, c.growth.band_max,
-                  c.growth.seed_points.size());
-    for (const CollapseConfig& k : c.growth.collapses)
-      std::printf("  break-down     after growth step %d: dead coral carries %.6g particles, live %.6g; rubble "
-                  "falls at %.3g m/s (g %.3g m/s^2, density ratio %.3g); at most %d steps, then %d recovery steps\n",
-                  k.after_step, k.load_capacity, k.live_load_capacity, k.fall_speed, k.gravity, k.density_ratio,
-                  k.max_steps, k.recovery_steps);
+    std::printf("  estimate       %llu particles, %s of memory (%s available)\n",
+                static_cast<unsigned long long>(need.particles), bytes_text(need.bytes).c_str(),
+                bytes_text(available).c_str());
+    std::fflush(stdout);
+    const std::string refusal = o.ignore_memory_limit ? "" : memory_refusal(c, need, available);
+    if (refusal.empty()) {
+      ParticleSet particles = build_particles(c);
+      if (c.growth.enabled) place_colony_seeds(particles, c);
+      const Counts n = count_kinds(particles);
+      std::printf("  particles      %zu (fluid %zu, wall %zu, moving wall %zu, coral %zu)\n", particles.size(),
+                  n.fluid, n.wall, n.moving, n.coral);
+    } else {
+      std::printf("  particles      not built (the estimate exceeds the memory available)\n");
+    }
+    print_case_numbers(c);
+    if (!refusal.empty()) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "error: %s\n", refusal.c_str());
+      return exit_bad_input;
+    }
     return exit_ok;
   } catch (const CaseError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -285,6 +307,14 @@ int run_case(const RunOptions& o) {
     config = load_case(o.case_path, o.overrides);
   } catch (const CaseError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    return exit_bad_input;
+  }
+  // Before any allocation and before the output directory is touched: a
+  // case too large for this machine is refused at once, not killed later.
+  const std::string too_large =
+      o.ignore_memory_limit ? "" : memory_refusal(config, estimate_memory(config), available_memory_bytes());
+  if (!too_large.empty()) {
+    std::fprintf(stderr, "error: %s\n", too_large.c_str());
     return exit_bad_input;
   }
   set_threads(o.threads);

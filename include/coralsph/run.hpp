@@ -26,6 +26,7 @@ struct RunOptions {
   bool quiet = false;
   std::string restart;     // snapshot to continue from, or "latest"; empty: a new run
   bool overwrite = false;  // replace an earlier run's output in the directory
+  bool ignore_memory_limit = false;  // run (or build, for check) a case estimated not to fit in memory
 };
 
 // Why a restart may not continue from a snapshot: the first case key that
@@ -38,7 +39,8 @@ std::string restart_incompatibility(const std::string& snapshot_case_yaml, const
 
 int run_case(const RunOptions& options);
 
-// `coralsph check`: validates and prints particle counts, h, c and dt.
+// `coralsph check`: validates and prints the memory estimate, particle counts,
+// h, c and dt; builds no particle when the estimate exceeds the memory available.
 int check_case(const RunOptions& options);
 
 }  // namespace coralsph
