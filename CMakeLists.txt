@@ -34,6 +34,7 @@ add_library(coralsph_core
   src/growth.cpp
   src/growth_loop.cpp
   src/memory.cpp
+  src/output_dir.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
@@ -73,6 +74,7 @@ if(CORALSPH_TESTS)
     tests/test_cavity.cpp
     tests/test_mutation.cpp
     tests/test_memory.cpp
+    tests/test_output_dir.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
@@ -82,6 +84,7 @@ if(CORALSPH_TESTS)
   catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
+  add_test(NAME output_lock COMMAND ${CMAKE_SOURCE_DIR}/tests/output_lock.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   add_test(NAME memory_guard COMMAND ${CMAKE_SOURCE_DIR}/tests/memory_guard.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   # The scripts' tests use the Python from $PYTHON (Debian's has numpy, h5py, matplotlib).
   set(CORALSPH_PYTHON "$ENV{PYTHON}")
@@ -96,7 +99,7 @@ if(CORALSPH_TESTS)
                        SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
   add_test(NAME cavity_ghia_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_ghia.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_errors memory_guard bench_smoke sweep_script cavity_ghia_script
+  set_tests_properties(cli_errors output_lock memory_guard bench_smoke sweep_script cavity_ghia_script
                        PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   set_tests_properties(cavity_ghia_script PROPERTIES SKIP_RETURN_CODE 77)  # a Python without numpy/h5py
   add_test(NAME cavity_convergence_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_convergence.py

@@ -23,8 +23,8 @@ const char* kUsage =
     "(exit 2) before anything is allocated; --ignore-memory-limit runs it anyway.\n"
     "Exit codes: 0 success, 1 simulation failed (NaN, particle left the domain,\n"
     "time step collapsed), 2 bad input or too large for the memory, 3 output error\n"
-    "(directory not writable or already holding a run), 4 interrupted by\n"
-    "SIGINT/SIGTERM (resumable).\n";
+    "(directory not writable, holding a run, or in use by another run), 4\n"
+    "interrupted by SIGINT/SIGTERM (resumable).\n";
 
 int usage_error(const std::string& message) {
   std::fprintf(stderr, "error: %s\n\n%s", message.c_str(), kUsage);

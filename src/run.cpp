@@ -19,6 +19,7 @@
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/io.hpp"
 #include "coralsph/memory.hpp"
+#include "coralsph/output_dir.hpp"
 #include "coralsph/progress.hpp"
 #include "coralsph/solver.hpp"
 
@@ -51,10 +52,14 @@ void prepare_output_dir(const std::string& dir) {
   std::remove(probe.c_str());
 }
 
+// Only a run's own outputs count: a lock file (left by any run, a killed one
+// too) does not make a directory a run.
 bool holds_a_run(const std::string& dir) {
   return fs::exists(fs::path(dir) / "run.log") || !snapshot_files(dir).empty();
 }
 
+// Removes the run's outputs by name; the lock file stays, since this run
+// holds it (removing it would let another run lock a new file beside it).
 void clear_run(const std::string& dir) {
   std::error_code ec;
   for (const std::string& f : snapshot_files(dir)) fs::remove(f, ec);
@@ -320,8 +325,11 @@ int run_case(const RunOptions& o) {
   set_threads(o.threads);
   const std::string dir = o.output_dir.empty() ? (fs::path("out") / config.name).string() : o.output_dir;
   const bool restarting = !o.restart.empty();
+  OutputDirLock lock;  // held until run_case returns, after every file in dir is closed
   RunLog log;
   try {
+    // First of all: another live run in dir must lose nothing to this one.
+    lock = lock_output_dir(dir);
     if (!restarting && holds_a_run(dir)) {
       if (!o.overwrite)
         throw IoError(dir + " already holds a run: continue it with --restart latest, or replace it with --overwrite");

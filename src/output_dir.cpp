@@ -1,0 +1,119 @@
+#include "coralsph/output_dir.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include "coralsph/io.hpp"
+
+namespace coralsph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The lock file's text: what a refused run shows of the holder.
+std::string holder_text() {
+  char host[256] = "unknown host";
+  if (gethostname(host, sizeof host) != 0) std::strcpy(host, "unknown host");
+  host[sizeof host - 1] = '\0';
+  const std::time_t t = std::time(nullptr);
+  char started[64];
+  std::strftime(started, sizeof started, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+  return "pid " + std::to_string(getpid()) + "\nhost " + host + "\nstarted " + started + "\n";
+}
+
+// Value of the line "key value" in the lock file's text, or "".
+std::string field(const std::string& text, const std::string& key) {
+  const std::string prefix = key + " ";
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    if (text.compare(at, prefix.size(), prefix) == 0) return text.substr(at + prefix.size(), end - at - prefix.size());
+    at = end + 1;
+  }
+  return "";
+}
+
+std::string read_all(int fd) {
+  std::string text;
+  char buf[512];
+  ssize_t n;
+  while ((n = pread(fd, buf, sizeof buf, static_cast<off_t>(text.size()))) > 0) text.append(buf, n);
+  return text;
+}
+
+// The holder writes its PID just after taking the lock: a refused run that
+// looks in between finds an empty file, so it looks again for a moment.
+std::string holder_of(int fd) {
+  std::string text;
+  for (int tries = 0; tries < 20; ++tries) {
+    text = read_all(fd);
+    if (!field(text, "pid").empty()) break;
+    usleep(10000);
+  }
+  return text;
+}
+
+std::string refusal(const std::string& dir, const std::string& holder) {
+  const std::string pid = field(holder, "pid"), host = field(holder, "host"), started = field(holder, "started");
+  std::string who = "PID " + (pid.empty() ? std::string("unknown") : pid);
+  if (!host.empty()) who += " on " + host;
+  if (!started.empty()) who += ", started " + started;
+  return dir + " is in use by another coralsph run (" + who +
+         "); wait for it to end or stop it, or choose another --output (nothing in the directory was changed)";
+}
+
+void write_holder(int fd, const std::string& path) {
+  const std::string text = holder_text();
+  if (ftruncate(fd, 0) != 0 || pwrite(fd, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size()))
+    throw IoError(path + ": cannot write the lock file: " + std::strerror(errno));
+}
+
+}  // namespace
+
+OutputDirLock::OutputDirLock(OutputDirLock&& other) noexcept
+    : fd(std::exchange(other.fd, -1)), path(std::move(other.path)) {}
+
+OutputDirLock& OutputDirLock::operator=(OutputDirLock&& other) noexcept {
+  if (this != &other) {
+    if (fd >= 0) close(fd);
+    fd = std::exchange(other.fd, -1);
+    path = std::move(other.path);
+  }
+  return *this;
+}
+
+// The file stays: removing it would let a run that opened it just before
+// lock an unlinked file while a third run locks a new one.
+OutputDirLock::~OutputDirLock() {
+  if (fd >= 0) close(fd);
+}
+
+OutputDirLock lock_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(dir + ": cannot create the output directory: " + ec.message());
+  OutputDirLock lock;
+  lock.path = (fs::path(dir) / kLockFileName).string();
+  // O_CLOEXEC: a child process must not inherit (and so prolong) the lock.
+  lock.fd = open(lock.path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock.fd < 0) throw IoError(dir + ": the output directory is not writable: cannot open " + lock.path + ": " +
+                                 std::strerror(errno));
+  if (flock(lock.fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    if (err == EWOULDBLOCK) throw IoError(refusal(dir, holder_of(lock.fd)));
+    throw IoError(lock.path + ": cannot lock the output directory: " + std::strerror(err));
+  }
+  write_holder(lock.fd, lock.path);
+  return lock;
+}
+
+}  // namespace coralsph

@@ -1,0 +1,89 @@
+// The output-directory lock: one live run per directory; a lock left by a
+// dead process never blocks; a refused run changes nothing in the directory.
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "coralsph/io.hpp"
+#include "coralsph/output_dir.hpp"
+#include "coralsph/run.hpp"
+#include "test_helpers.hpp"
+
+using namespace coralsph;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("coralsph_test_lock_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+int run(const fs::path& dir, bool overwrite, const std::string& restart = "") {
+  RunOptions o;
+  o.case_path = coralsph_test::source_path("cases/couette.yaml");
+  o.output_dir = dir.string();
+  o.overrides = {{"time.end", "0.01"}, {"output.every", "0.005"}, {"particles.spacing", "1e-4"}};
+  o.quiet = true;
+  o.overwrite = overwrite;
+  o.restart = restart;
+  return run_case(o);
+}
+
+std::string lock_refusal(const fs::path& dir) {
+  try {
+    lock_output_dir(dir.string());
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("a locked output directory refuses a second lock, naming the directory and the PID", "[lock]") {
+  const fs::path dir = fresh_dir("second") / "sub";  // created by the lock
+  OutputDirLock first = lock_output_dir(dir.string());
+  REQUIRE(first.held());
+  REQUIRE(fs::exists(dir / kLockFileName));
+  REQUIRE_THAT(coralsph_test::file_text(dir / kLockFileName), Catch::StartsWith("pid " + std::to_string(getpid())));
+  // flock conflicts between two open file descriptions even in one process.
+  const std::string why = lock_refusal(dir);
+  REQUIRE_THAT(why, Catch::Contains(dir.string()) && Catch::Contains("PID " + std::to_string(getpid())));
+  OutputDirLock moved = std::move(first);
+  REQUIRE_FALSE(first.held());
+  REQUIRE_FALSE(lock_refusal(dir).empty());
+  moved = OutputDirLock();  // released
+  REQUIRE(lock_refusal(dir).empty());
+}
+
+TEST_CASE("a lock file that no live process holds does not block", "[lock]") {
+  const fs::path dir = fresh_dir("stale");
+  fs::create_directories(dir);
+  std::ofstream(dir / kLockFileName) << "pid 999999\nhost elsewhere\nstarted long ago\n";
+  REQUIRE(lock_refusal(dir).empty());
+  // Nor does it make the directory a run: a new run there needs no --overwrite.
+  REQUIRE(run(dir, false) == exit_ok);
+  REQUIRE(fs::exists(dir / "run.log"));
+  // --overwrite clears the run's outputs but keeps the lock file.
+  REQUIRE(run(dir, true) == exit_ok);
+  REQUIRE(fs::exists(dir / kLockFileName));
+}
+
+TEST_CASE("a run into a directory another run holds is refused with exit code 3 and changes nothing", "[lock]") {
+  const fs::path dir = fresh_dir("busy");
+  REQUIRE(run(dir, false) == exit_ok);
+  const std::string log = coralsph_test::file_text(dir / "run.log");
+  const std::vector<std::string> snapshots = snapshot_files(dir.string());
+  REQUIRE(snapshots.size() == 3);
+  {
+    const OutputDirLock other = lock_output_dir(dir.string());
+    REQUIRE(run(dir, true) == exit_output_error);
+    REQUIRE(run(dir, false) == exit_output_error);
+    REQUIRE(run(dir, false, "latest") == exit_output_error);
+    REQUIRE(coralsph_test::file_text(dir / "run.log") == log);
+    REQUIRE(snapshot_files(dir.string()) == snapshots);
+  }
+  REQUIRE(run(dir, false, "latest") == exit_ok);  // released with `other`
+}
