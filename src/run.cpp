@@ -18,6 +18,8 @@
 #include "coralsph/boundaries.hpp"
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/io.hpp"
+#include "coralsph/memory.hpp"
+#include "coralsph/output_dir.hpp"
 #include "coralsph/progress.hpp"
 #include "coralsph/solver.hpp"
 
@@ -50,10 +52,14 @@ void prepare_output_dir(const std::string& dir) {
   std::remove(probe.c_str());
 }
 
+// Only a run's own outputs count: a lock file (left by any run, a killed one
+// too) does not make a directory a run.
 bool holds_a_run(const std::string& dir) {
   return fs::exists(fs::path(dir) / "run.log") || !snapshot_files(dir).empty();
 }
 
+// Removes the run's outputs by name; the lock file stays, since this run
+// holds it (removing it would let another run lock a new file beside it).
 void clear_run(const std::string& dir) {
   std::error_code ec;
   for (const std::string& f : snapshot_files(dir)) fs::remove(f, ec);
@@ -216,6 +222,30 @@ const char* kGrowthHeader =
     "growth_step,time,coral,live,dead,live_ratio,mean_reserves_live,relative_reserves,colony_height,colony_width,"
     "flow_steps,forced";
 
+// check's lines that need no particle: resolution, sound speed, time step, growth.
+void print_case_numbers(const CaseConfig& c) {
+  const SolverSettings st = make_solver_settings(c);
+  const TimeStepLimits l = time_step_limits(st.kernel.smoothing_length, st.fluid.sound_speed, c.reference_speed,
+                                            st.fluid.kinematic_viscosity(), st.fluid.body_force.norm());
+  const double dt = c.fixed_dt > 0 ? c.fixed_dt : l.min();
+  std::printf("  spacing dx     %.6g m\n  smoothing h    %.6g m (%.3g dx)\n", c.spacing, c.smoothing_length(),
+              c.smoothing_ratio);
+  std::printf("  sound speed c  %.6g m/s (%.3g x reference speed %.6g m/s)\n", c.sound_speed,
+              c.sound_speed / c.reference_speed, c.reference_speed);
+  std::printf("  time step dt   %.6g s%s (acoustic %.3g, viscous %.3g, force %.3g)\n", dt,
+              c.fixed_dt > 0 ? " fixed" : "", l.acoustic, l.viscous, l.force);
+  std::printf("  end time       %.6g s, about %.0f steps\n", c.end_time, std::ceil(c.end_time / dt));
+  if (c.growth.enabled)
+    std::printf("  growth         %d steps, theta %.3g, ER0 %.6g, band [%.4g, %.4g] m/s, %zu seed point(s)\n",
+                c.growth.steps, c.growth.theta, c.growth.initial_reserves, c.growth.band_min, c.growth.band_max,
+                c.growth.seed_points.size());
+  for (const CollapseConfig& k : c.growth.collapses)
+    std::printf("  break-down     after growth step %d: dead coral carries %.6g particles, live %.6g; rubble "
+                "falls at %.3g m/s (g %.3g m/s^2, density ratio %.3g); at most %d steps, then %d recovery steps\n",
+                k.after_step, k.load_capacity, k.live_load_capacity, k.fall_speed, k.gravity, k.density_ratio,
+                k.max_steps, k.recovery_steps);
+}
+
 }  // namespace
 
 std::string restart_incompatibility(const std::string& snapshot_yaml, const std::string& case_yaml,
@@ -244,34 +274,31 @@ int check_case(const RunOptions& o) {
   try {
     set_threads(o.threads);
     const CaseConfig c = load_case(o.case_path, o.overrides);
-    ParticleSet particles = build_particles(c);
-    if (c.growth.enabled) place_colony_seeds(particles, c);
-    const SolverState s = make_solver(make_solver_settings(c), std::move(particles));
-    const Counts n = count_kinds(s.particles);
-    const SolverSettings& st = s.settings;
-    const TimeStepLimits l = time_step_limits(st.kernel.smoothing_length, st.fluid.sound_speed,
-                                              c.reference_speed, st.fluid.kinematic_viscosity(),
-                                              st.fluid.body_force.norm());
-    const double dt = c.fixed_dt > 0 ? c.fixed_dt : l.min();
+    // The estimate first, before any particle exists: a case too large for
+    // this machine is answered at once instead of by an out-of-memory kill.
+    const MemoryEstimate need = estimate_memory(c);
+    const double available = available_memory_bytes();
     std::printf("%s: valid case '%s'\n", o.case_path.c_str(), c.name.c_str());
-    std::printf("  particles      %zu (fluid %zu, wall %zu, moving wall %zu, coral %zu)\n", s.particles.size(),
-                n.fluid, n.wall, n.moving, n.coral);
-    std::printf("  spacing dx     %.6g m\n  smoothing h    %.6g m (%.3g dx)\n", c.spacing, c.smoothing_length(),
-                c.smoothing_ratio);
-    std::printf("  sound speed c  %.6g m/s (%.3g x reference speed %.6g m/s)\n", c.sound_speed,
-                c.sound_speed / c.reference_speed, c.reference_speed);
-    std::printf("  time step dt   %.6g s%s (acoustic %.3g, viscous %.3g, force %.3g)\n", dt,
-                c.fixed_dt > 0 ? " fixed" : "", l.acoustic, l.viscous, l.force);
-    std::printf("  end time       %.6g s, about %.0f steps\n", c.end_time, std::ceil(c.end_time / dt));
-    if (c.growth.enabled)
-      std::printf("  growth         %d steps, theta %.3g, ER0 %.6g, band [%.4g, %.4g] m/s, %zu seed point(s)\n",
-                  c.growth.steps, c.growth.theta, c.growth.initial_reserves, c.growth.band_min, c.growth.band_max,
-                  c.growth.seed_points.size());
-    for (const CollapseConfig& k : c.growth.collapses)
-      std::printf("  break-down     after growth step %d: dead coral carries %.6g particles, live %.6g; rubble "
-                  "falls at %.3g m/s (g %.3g m/s^2, density ratio %.3g); at most %d steps, then %d recovery steps\n",
-                  k.after_step, k.load_capacity, k.live_load_capacity, k.fall_speed, k.gravity, k.density_ratio,
-                  k.max_steps, k.recovery_steps);
+    std::printf("  estimate       %llu particles, %s of memory (%s available)\n",
+                static_cast<unsigned long long>(need.particles), bytes_text(need.bytes).c_str(),
+                bytes_text(available).c_str());
+    std::fflush(stdout);
+    const std::string refusal = o.ignore_memory_limit ? "" : memory_refusal(c, need, available);
+    if (refusal.empty()) {
+      ParticleSet particles = build_particles(c);
+      if (c.growth.enabled) place_colony_seeds(particles, c);
+      const Counts n = count_kinds(particles);
+      std::printf("  particles      %zu (fluid %zu, wall %zu, moving wall %zu, coral %zu)\n", particles.size(),
+                  n.fluid, n.wall, n.moving, n.coral);
+    } else {
+      std::printf("  particles      not built (the estimate exceeds the memory available)\n");
+    }
+    print_case_numbers(c);
+    if (!refusal.empty()) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "error: %s\n", refusal.c_str());
+      return exit_bad_input;
+    }
     return exit_ok;
   } catch (const CaseError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -287,11 +314,22 @@ int run_case(const RunOptions& o) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return exit_bad_input;
   }
+  // Before any allocation and before the output directory is touched: a
+  // case too large for this machine is refused at once, not killed later.
+  const std::string too_large =
+      o.ignore_memory_limit ? "" : memory_refusal(config, estimate_memory(config), available_memory_bytes());
+  if (!too_large.empty()) {
+    std::fprintf(stderr, "error: %s\n", too_large.c_str());
+    return exit_bad_input;
+  }
   set_threads(o.threads);
   const std::string dir = o.output_dir.empty() ? (fs::path("out") / config.name).string() : o.output_dir;
   const bool restarting = !o.restart.empty();
+  OutputDirLock lock;  // held until run_case returns, after every file in dir is closed
   RunLog log;
   try {
+    // First of all: another live run in dir must lose nothing to this one.
+    lock = lock_output_dir(dir);
     if (!restarting && holds_a_run(dir)) {
       if (!o.overwrite)
         throw IoError(dir + " already holds a run: continue it with --restart latest, or replace it with --overwrite");

@@ -1,0 +1,201 @@
+#!/usr/bin/env python3
+"""The growth study: today's rules and each reading of Algorithm 1's open
+choices, swept over theta and seeds, and compared with the paper's trends.
+
+Each variant is a set of case keys (the growth.* choices of
+docs/growth_study.md). For each variant the script runs scripts/sweep.py into
+DIR/<variant>/ (resumable: finished runs are skipped), then writes DIR/report.md:
+one table per variant in the layout of the paper's Tables 7-8 at two growth
+steps, and the trend checks that decide whether a variant reproduces the
+paper (live/total rising with theta at both steps by more than the seed
+spread, falling with the step; relative reserves rising with theta).
+
+Usage:
+    $PYTHON scripts/growth_study.py run CASE.yaml --variants today,zero_kernel
+        --theta 0,0.9 --seeds 2 --output DIR [--jobs 2] [--threads 1]
+        [--set KEY=VALUE ...] [--binary PATH] [--reserves 3.1]
+    $PYTHON scripts/growth_study.py report DIR [--steps 20,40]
+    $PYTHON scripts/growth_study.py list
+
+'run' also writes the report when its sweeps are done. Only the standard
+library is needed.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import sweep  # noqa: E402  (the project's sweep runner and its summary reader)
+
+# The readings of Algorithm 1 that the study compares: name -> (case keys, what it means).
+VARIANTS: dict[str, tuple[list[str], str]] = {
+    "today": ([], "mean of the fluid neighbours' speeds within 1.5 dx, start-of-step fluid, ER <= 0"),
+    "mean_2h": (["growth.reserve_radius_ratio=2.6"], "today's mean over the kernel support 2h = 2.6 dx"),
+    "kernel_2h": (["growth.local_speed=kernel", "growth.reserve_radius_ratio=2.6"],
+                  "Shepard kernel interpolation of the fluid speeds over 2h"),
+    "mean_zero": (["growth.local_speed_solids=zero"],
+                  "mean within 1.5 dx, solid neighbours at zero velocity"),
+    "kernel_zero_2h": (["growth.local_speed=kernel", "growth.local_speed_solids=zero",
+                        "growth.reserve_radius_ratio=2.6"],
+                       "kernel interpolation over 2h, solid neighbours at zero velocity (SPH's local velocity)"),
+    "literal": (["growth.reserve_update=after_growth"],
+                "Algorithm 1 literally: reserves after growth, new coral included, converted fluid no longer fluid"),
+    "below_zero": (["growth.death=below_zero"], "today's rules with death at ER < 0 (Algorithm 1 line 19)"),
+}
+
+
+def parse_steps(text: str) -> list[int]:
+    steps = [int(s) for s in text.split(",") if s.strip()]
+    if len(steps) != 2 or steps[0] >= steps[1]:
+        raise SystemExit(f"growth_study: --steps: expected two increasing growth steps, got '{text}'")
+    return steps
+
+
+def variant_sets(name: str) -> list[str]:
+    if name not in VARIANTS:
+        raise SystemExit(f"growth_study: unknown variant '{name}'; known: {', '.join(VARIANTS)}")
+    return VARIANTS[name][0]
+
+
+def run_variants(a) -> int:
+    status = 0
+    for name in a.variants.split(","):
+        sets = variant_sets(name) + a.set
+        cmd = [sys.executable, os.path.join(HERE, "sweep.py"), a.case, "--theta", a.theta, "--reserves", a.reserves,
+               "--seeds", str(a.seeds), "--jobs", str(a.jobs), "--threads", str(a.threads),
+               "--output", os.path.join(a.output, name)]
+        for s in sets:
+            cmd += ["--set", s]
+        if a.binary:
+            cmd += ["--binary", a.binary]
+        print("growth_study:", name, " ".join(sets) or "(today's rules)", flush=True)
+        status = max(status, subprocess.call(cmd))
+    write_report(a.output, a.steps)
+    return status
+
+
+def summaries(study_dir: str) -> dict[str, list[dict]]:
+    found = {}
+    for name in sorted(os.listdir(study_dir)):
+        path = os.path.join(study_dir, name, "summary.csv")
+        if os.path.isfile(path):
+            found[name] = sweep.read_summary(path)
+    return found
+
+
+def at(rows: list[dict], theta: float, step: int) -> dict | None:
+    for r in rows:
+        if r["theta"] == theta and r["growth_step"] == step:
+            return r
+    return None
+
+
+def pm(mean: float, std: float, scale: float, digits: int) -> str:
+    if math.isnan(mean):
+        return "nan"
+    return f"{mean * scale:.{digits}f} ± {std * scale:.{digits}f}"
+
+
+def rises(lo: dict, hi: dict, key: str) -> bool:
+    """hi's mean above lo's by more than their combined seed spread."""
+    spread = math.hypot(lo[key + "_std"], hi[key + "_std"])
+    return hi[key + "_mean"] - lo[key + "_mean"] > spread
+
+
+def trend_checks(rows: list[dict], steps: list[int]) -> list[tuple[str, bool]]:
+    thetas = sorted({r["theta"] for r in rows})
+    t0, t1 = thetas[0], thetas[-1]
+    s1, s2 = steps
+    cells = {(t, s): at(rows, t, s) for t in (t0, t1) for s in (s1, s2)}
+    if any(c is None for c in cells.values()) or t0 == t1:
+        return []
+    checks = [
+        (f"live/total higher at theta {t1:g} than at {t0:g}, step {s1}", rises(cells[t0, s1], cells[t1, s1], "live_ratio")),
+        (f"live/total higher at theta {t1:g} than at {t0:g}, step {s2}", rises(cells[t0, s2], cells[t1, s2], "live_ratio")),
+        (f"relative reserves higher at theta {t1:g}, step {s2}",
+         rises(cells[t0, s2], cells[t1, s2], "relative_reserves")),
+        (f"live/total falls from step {s1} to {s2} (theta {t0:g} and {t1:g})",
+         all(cells[t, s2]["live_ratio_mean"] < cells[t, s1]["live_ratio_mean"] for t in (t0, t1))),
+        (f"live/total inside the in-situ 10-27 % at steps {s1} and {s2}",
+         all(0.10 <= cells[t, s]["live_ratio_mean"] <= 0.27 for t in (t0, t1) for s in (s1, s2))),
+    ]
+    return checks
+
+
+def variant_table(name: str, rows: list[dict], steps: list[int]) -> list[str]:
+    s1, s2 = steps
+    sets = " ".join(f"`{s}`" for s in VARIANTS.get(name, ([], ""))[0]) or "(defaults)"
+    lines = [f"### {name}", "", f"{VARIANTS.get(name, ([], 'not a named variant'))[1]}; keys: {sets}", "",
+             f"| θ | runs | live/total % at step {s1} | live/total % at step {s2} | relative reserves at step {s2} |",
+             "|---|---|---|---|---|"]
+    for theta in sorted({r["theta"] for r in rows}):
+        a, b = at(rows, theta, s1), at(rows, theta, s2)
+        if a is None or b is None:
+            lines.append(f"| {theta:g} | | (runs do not reach step {s2}) | | |")
+            continue
+        lines.append(f"| {theta:g} | {b['runs']} | {pm(a['live_ratio_mean'], a['live_ratio_std'], 100, 1)} | "
+                     f"{pm(b['live_ratio_mean'], b['live_ratio_std'], 100, 1)} | "
+                     f"{pm(b['relative_reserves_mean'], b['relative_reserves_std'], 1, 2)} |")
+    lines.append("")
+    for text, ok in trend_checks(rows, steps):
+        lines.append(f"- {'yes' if ok else 'no'}: {text}")
+    lines.append("")
+    return lines
+
+
+def write_report(study_dir: str, steps_text: str | None) -> str:
+    found = summaries(study_dir)
+    if not found:
+        raise SystemExit(f"growth_study: no summary.csv under {study_dir}/*/")
+    last = min(max(r["growth_step"] for r in rows) for rows in found.values())
+    steps = parse_steps(steps_text) if steps_text else [last // 2, last]
+    lines = [f"# Growth study: {study_dir}", "",
+             "Mean ± sample standard deviation over the seeds. A trend counts only when the difference "
+             "exceeds the combined seed spread.", ""]
+    for name, rows in found.items():
+        lines += variant_table(name, rows, steps)
+    path = os.path.join(study_dir, "report.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines))
+    print("\n".join(lines))
+    print(f"growth_study: wrote {path}")
+    return path
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="sweep each variant, then report")
+    r.add_argument("case")
+    r.add_argument("--variants", required=True, help="comma-separated names (see 'list')")
+    r.add_argument("--theta", default="0,0.9")
+    r.add_argument("--reserves", default="3.1")
+    r.add_argument("--seeds", type=int, default=2)
+    r.add_argument("--jobs", type=int, default=2)
+    r.add_argument("--threads", type=int, default=1)
+    r.add_argument("--output", required=True)
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="passed to every run")
+    r.add_argument("--binary")
+    r.add_argument("--steps", help="the report's two growth steps (default: half the last and the last)")
+    rep = sub.add_parser("report", help="write DIR/report.md from the variants' summary.csv")
+    rep.add_argument("dir")
+    rep.add_argument("--steps")
+    sub.add_parser("list", help="the named variants")
+    a = p.parse_args(argv)
+    if a.command == "list":
+        for name, (sets, text) in VARIANTS.items():
+            print(f"{name:16s} {' '.join(sets) or '(defaults)':70s} {text}")
+        return 0
+    if a.command == "report":
+        write_report(a.dir, a.steps)
+        return 0
+    return run_variants(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
