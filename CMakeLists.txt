@@ -102,6 +102,10 @@ if(CORALSPH_TESTS)
   set_tests_properties(cli_errors output_lock memory_guard bench_smoke sweep_script cavity_ghia_script
                        PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   set_tests_properties(cavity_ghia_script PROPERTIES SKIP_RETURN_CODE 77)  # a Python without numpy/h5py
+  add_test(NAME growth_rules_check_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_growth_rules_check.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(growth_rules_check_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/yaml
   add_test(NAME cavity_convergence_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_convergence.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cavity_convergence_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"

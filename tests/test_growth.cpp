@@ -1,4 +1,4 @@
-// The Goldilocks growth and death model (paper Algorithm 1, Eq. 11-13; DESIGN 4)
+// The Goldilocks growth and death model (paper Algorithm 1, Eq. 11-13; docs/model.md §4)
 // on small hand-built particle sets.
 #include "coralsph/growth.hpp"
 

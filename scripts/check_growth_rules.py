@@ -1,0 +1,194 @@
+#!/usr/bin/env python3
+"""Checks a growth run's snapshots against the growth rules, from the
+snapshots alone (Algorithm 1 lines 7-23 as configured in the run's case).
+
+For every growth step n, the last snapshot of step n-1 (kinds and reserves do
+not change during a flow phase) is compared with the snapshot written right
+after step n:
+
+  - new coral comes only from fluid whose window-averaged speed (mean_speed,
+    kept by the new coral) lies in the band, within the growth cut-off of a
+    particle that was live coral before the step;
+  - every reserve change is +theta or -1, +theta exactly when the particle's
+    local_speed lies in the band (NaN: buried, sub-optimal);
+  - a particle dies exactly when its reserves reach the death test;
+  - nothing else changes kind (dead stays dead, walls stay walls).
+
+Snapshots of a gravity break-down (phase 'collapse') are skipped: coral moves.
+
+Usage:
+    $PYTHON scripts/check_growth_rules.py RUN_DIR [--quiet]
+
+Exit status 0 when every step passes, 1 with the first violations listed,
+2 for bad arguments. Needs numpy, h5py and yaml (Debian: python3-numpy,
+python3-h5py, python3-yaml).
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import os
+import sys
+
+FLUID, WALL, MOVING_WALL, LIVE, DEAD = 0, 1, 2, 3, 4
+
+
+def read(path: str) -> dict:
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        snap = {k: f[k][()] for k in ("position", "kind", "id", "energetic_reserves", "mean_speed")}
+        snap["local_speed"] = f["local_speed"][()] if "local_speed" in f else None
+        for a in ("growth_step", "spacing", "phase", "case_yaml"):
+            v = f.attrs[a]
+            snap[a] = v.decode() if isinstance(v, bytes) else v
+    snap["path"] = path
+    return snap
+
+
+def rules_of(case_yaml: str) -> dict:
+    import yaml
+
+    case = yaml.safe_load(case_yaml)
+    g = case.get("growth", {}) or {}
+    d = case.get("domain", {}) or {}
+    band = g.get("optimal_speed_band", [0.02, 0.06])
+    return {
+        "theta": float(g.get("theta", 0.5)),
+        "band": (float(band[0]), float(band[1])),
+        "growth_ratio": float(g.get("neighbour_radius_ratio", 1.5)),
+        "death": g.get("death", "at_zero"),
+        "reserve_update": g.get("reserve_update", "start_of_step"),
+        "period": [float(d["max"][k]) - float(d["min"][k]) if (d.get("periodic") or [False, False])[k] else 0.0
+                   for k in range(2)],
+    }
+
+
+def growth_pairs(run_dir: str) -> list[tuple[dict, dict]]:
+    """(last snapshot of step n-1, first snapshot of step n) for every n."""
+    files = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snapshot_*.h5")))
+    if not files:
+        raise SystemExit(f"check_growth_rules: no snapshots in {run_dir}/snapshots")
+    snaps = [read(f) for f in files]
+    last_of, first_of = {}, {}
+    for s in snaps:
+        last_of[s["growth_step"]] = s
+        first_of.setdefault(s["growth_step"], s)
+    return [(last_of[n - 1], first_of[n]) for n in sorted(first_of) if n - 1 in last_of]
+
+
+def in_band(speed, band):
+    import numpy as np
+
+    with np.errstate(invalid="ignore"):
+        return (speed >= band[0]) & (speed <= band[1])
+
+
+def near_live(position, live_before, candidates, radius, period):
+    """For each candidate index: is a particle live before the step within radius?"""
+    import numpy as np
+
+    live = position[live_before]
+    ok = np.zeros(len(candidates), dtype=bool)
+    for k, i in enumerate(candidates):
+        d = live - position[i]
+        for axis in range(2):
+            if period[axis] > 0:
+                d[:, axis] -= period[axis] * np.round(d[:, axis] / period[axis])
+        ok[k] = bool(np.any((d * d).sum(axis=1) < radius * radius))
+    return ok
+
+
+def check_step(before: dict, after: dict, rules: dict) -> list[str]:
+    import numpy as np
+
+    problems = []
+    n = after["growth_step"]
+    kb, ka = before["kind"], after["kind"]
+    band = rules["band"]
+    if not np.array_equal(before["id"], after["id"]):
+        return [f"step {n}: the particle ids differ between {before['path']} and {after['path']}"]
+    local = after["local_speed"]
+    if local is None:
+        return [f"step {n}: {after['path']} has no local_speed dataset"]
+    grown = np.flatnonzero((kb == FLUID) & (ka == LIVE))
+    if len(grown):
+        speeds_ok = in_band(after["mean_speed"][grown], band)
+        near_ok = near_live(after["position"], kb == LIVE, grown, rules["growth_ratio"] * after["spacing"],
+                            rules["period"])
+        for i in grown[~(speeds_ok & near_ok)][:5]:
+            problems.append(f"step {n}: particle {after['id'][i]} became coral with mean_speed "
+                            f"{after['mean_speed'][i]:.5g} m/s (band {band}) or away from live coral")
+    allowed = {(FLUID, FLUID), (FLUID, LIVE), (LIVE, LIVE), (LIVE, DEAD), (DEAD, DEAD), (WALL, WALL),
+               (MOVING_WALL, MOVING_WALL)}
+    if rules["reserve_update"] == "after_growth":
+        allowed.add((FLUID, DEAD))
+    for a, b in {(int(x), int(y)) for x, y in zip(kb, ka)} - allowed:
+        problems.append(f"step {n}: a particle changed kind {a} -> {b}")
+    updated = kb == LIVE
+    if rules["reserve_update"] == "after_growth":
+        updated = updated | ((kb == FLUID) & (ka != FLUID))
+    stray = np.flatnonzero(~updated & np.isfinite(local))
+    for i in stray[:5]:
+        problems.append(f"step {n}: particle {after['id'][i]} has a local_speed but no reserve update")
+    idx = np.flatnonzero(updated)
+    er_before = np.where(kb[idx] == LIVE, before["energetic_reserves"][idx], after["energetic_reserves"][idx])
+    if rules["reserve_update"] == "after_growth":
+        # New coral starts at ER0 and is updated in its own step: its "before" is ER0.
+        pass
+    er_after = after["energetic_reserves"][idx]
+    optimal = in_band(local[idx], band)
+    finite = np.isfinite(er_before)
+    expected = np.where(optimal, er_before + rules["theta"], er_before - 1.0)
+    new_coral = kb[idx] == FLUID
+    wrong = finite & ~new_coral & ~np.isclose(er_after, expected, rtol=0, atol=1e-9)
+    for i in idx[wrong][:5]:
+        problems.append(f"step {n}: particle {after['id'][i]}: reserves {before['energetic_reserves'][i]:.6g} -> "
+                        f"{after['energetic_reserves'][i]:.6g} with local_speed {local[i]:.5g} m/s "
+                        f"(expected +{rules['theta']:g} in the band {band}, -1 outside)")
+    dead_test = er_after <= 0 if rules["death"] == "at_zero" else er_after < 0
+    wrong_death = (ka[idx] == DEAD) != dead_test
+    for i in idx[wrong_death][:5]:
+        problems.append(f"step {n}: particle {after['id'][i]} with reserves {after['energetic_reserves'][i]:.6g} "
+                        f"is {'dead' if ka[i] == DEAD else 'live'} (death: {rules['death']})")
+    return problems
+
+
+def check_run(run_dir: str) -> tuple[int, int, list[str]]:
+    """(growth steps checked, reserve updates checked, problems)."""
+    import numpy as np
+
+    steps = updates = 0
+    problems: list[str] = []
+    for before, after in growth_pairs(run_dir):
+        if "collapse" in (before["phase"], after["phase"]):
+            continue
+        rules = rules_of(after["case_yaml"])
+        problems += check_step(before, after, rules)
+        steps += 1
+        updates += int(np.sum(before["kind"] == LIVE))
+    return steps, updates, problems
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("run_dir")
+    p.add_argument("--quiet", action="store_true")
+    a = p.parse_args(argv)
+    if not os.path.isdir(a.run_dir):
+        print(f"check_growth_rules: {a.run_dir}: not a directory", file=sys.stderr)
+        return 2
+    steps, updates, problems = check_run(a.run_dir)
+    if steps == 0:
+        print(f"check_growth_rules: {a.run_dir}: no growth step to check", file=sys.stderr)
+        return 1
+    for line in problems[:20]:
+        print(line)
+    if not a.quiet or problems:
+        print(f"check_growth_rules: {steps} growth steps, {updates} reserve updates checked, "
+              f"{len(problems)} violations")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

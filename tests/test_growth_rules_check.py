@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""End-to-end check of the growth rules from a real run's snapshots
+(scripts/check_growth_rules.py) and of the checker itself.
+
+    $PYTHON tests/test_growth_rules_check.py --binary PATH [-v]
+
+Runs coralsph on tests/data/coral_tiny.yaml (6 growth steps, seconds) with
+today's rules and with the literal reading of Algorithm 1 (after_growth,
+death below zero, the kernel local speed over 2h, solids at zero), then checks
+every growth step: new coral only from in-band fluid next to coral that was
+live before the step, every reserve change +theta or -1 in agreement with
+local_speed and the band, death exactly at the death test. Corrupted copies
+of the snapshots must fail the check. Skipped without a binary; exit status 77
+(skipped) without numpy, h5py or yaml.
+"""
+from __future__ import annotations
+
+import glob
+import os
+import shutil
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import unittest_main  # noqa: E402
+
+unittest_main.require("h5py", "numpy", "yaml")
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(REPO, "scripts"))
+import check_growth_rules as cgr  # noqa: E402
+
+REAL_BINARY = None
+CASE = os.path.join(HERE, "data", "coral_tiny.yaml")
+
+
+class GrowthRulesFromSnapshots(unittest_main.TempDirTestCase):
+    def run_case(self, name, *sets):
+        if REAL_BINARY is None:
+            self.skipTest("no coralsph binary (--binary)")
+        out = self.path(name)
+        cmd = [REAL_BINARY, CASE, "--output", out, "--quiet", "--threads", "1"]
+        for s in sets:
+            cmd += ["--set", s]
+        subprocess.run(cmd, check=True, capture_output=True)
+        return out
+
+    def snapshot_after(self, run_dir, step):
+        for f in sorted(glob.glob(os.path.join(run_dir, "snapshots", "snapshot_*.h5"))):
+            with h5py.File(f, "r") as h:
+                if h.attrs["growth_step"] == step:
+                    return f
+        self.fail(f"no snapshot after growth step {step}")
+
+    def test_todays_rules_hold_in_every_step(self):
+        run = self.run_case("today")
+        steps, updates, problems = cgr.check_run(run)
+        self.assertEqual(problems, [])
+        self.assertEqual(steps, 6)
+        self.assertGreater(updates, 20)
+        # local_speed: finite only where a reserve update happened.
+        with h5py.File(self.snapshot_after(run, 6), "r") as h:
+            local, kind = h["local_speed"][()], h["kind"][()]
+        self.assertTrue(np.all(np.isnan(local[kind == cgr.FLUID])))
+        self.assertTrue(np.any(np.isfinite(local[kind == cgr.LIVE])))
+
+    def test_the_variants_hold_their_own_rules(self):
+        run = self.run_case("variants", "growth.reserve_update=after_growth", "growth.death=below_zero",
+                            "growth.local_speed=kernel", "growth.local_speed_solids=zero",
+                            "growth.reserve_radius_ratio=2.6")
+        steps, _, problems = cgr.check_run(run)
+        self.assertEqual(problems, [])
+        self.assertEqual(steps, 6)
+
+    def test_a_wrong_reserve_change_is_caught(self):
+        run = self.run_case("corrupt")
+        bad = shutil.copytree(run, self.path("corrupt_copy"))
+        path = self.snapshot_after(bad, 4)
+        with h5py.File(path, "r+") as h:
+            er, kind = h["energetic_reserves"], h["kind"][()]
+            live = np.flatnonzero(kind == cgr.LIVE)
+            self.assertGreater(len(live), 0)
+            values = er[()]
+            values[live[0]] += 0.3
+            er[...] = values
+        _, _, problems = cgr.check_run(bad)
+        self.assertTrue(any("reserves" in p for p in problems), problems)
+
+    def test_growth_from_out_of_band_fluid_is_caught(self):
+        run = self.run_case("corrupt_growth")
+        bad = shutil.copytree(run, self.path("corrupt_growth_copy"))
+        path = self.snapshot_after(bad, 2)
+        before = self.snapshot_after(bad, 1)
+        with h5py.File(before, "r") as h:
+            kind_before = h["kind"][()]
+        with h5py.File(path, "r+") as h:
+            kind = h["kind"][()]
+            grown = np.flatnonzero((kind_before == cgr.FLUID) & (kind == cgr.LIVE))
+            self.assertGreater(len(grown), 0)
+            speed = h["mean_speed"][()]
+            speed[grown[0]] = 0.5
+            h["mean_speed"][...] = speed
+        _, _, problems = cgr.check_run(bad)
+        self.assertTrue(any("became coral" in p for p in problems), problems)
+
+
+if __name__ == "__main__":
+    sys.exit(unittest_main.main(sys.modules[__name__]))
