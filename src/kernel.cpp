@@ -11,6 +11,7 @@ WendlandKernel make_wendland_kernel(double smoothing_length) {
   // The paper (Eq. 1) omits the h^-D of the normalisation; DESIGN section 3 restores it.
   k.alpha = (kDimension == 2) ? 7.0 / (4.0 * M_PI * h * h) : 21.0 / (16.0 * M_PI * h * h * h);
   k.grad_factor = -5.0 * k.alpha / (h * h);
+  k.half_inv_h = 0.5 / h;
   return k;
 }
 

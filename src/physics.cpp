@@ -22,15 +22,6 @@ void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b);
 }
 
-namespace {
-// F(r) of grad_i W_ij = r_ij F for the Wendland C2 kernel, for r < 2h. (A
-// branch-free, vectorised variant over all candidates measured twice as slow.)
-inline double kernel_gradient_factor(double r2, double half_inv_h, double grad_factor) {
-  const double t = 1.0 - std::sqrt(r2) * half_inv_h;
-  return grad_factor * t * t * t;
-}
-}  // namespace
-
 void PairFields::resize(std::size_t n) {
   for (auto* v : {&x, &y, &vx, &vy, &wx, &wy, &mass, &volume, &p_over_rho2}) v->resize(n);
   boundary.resize(n);
@@ -71,8 +62,6 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) inverse_density[i] = f.volume[i] / f.mass[i];
   const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double half_inv_h = 0.5 / kernel.smoothing_length;
-  const double grad_factor = kernel.grad_factor;
   const double* x = f.x.data();
   const double* y = f.y.data();
   const double* mass = f.mass.data();
@@ -94,7 +83,7 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
         const double dx = bx - x[j], dy = by - y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= support2) continue;
-        const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
+        const double fw = kernel.gradient_factor(r2);
         const double inv_rho_j = inverse_density[j];
         // The symmetric pressure term of Eq. 4 for a uniform pressure p_b: zero
         // on a uniform arrangement, pointing away from where particles crowd.
@@ -120,8 +109,6 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   if (kTransport) rates.transport_correction.resize(n);
   else rates.transport_correction.clear();  // particles move with v
   const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double half_inv_h = 0.5 / kernel.smoothing_length;
-  const double grad_factor = kernel.grad_factor;
   const double two_mu = 2.0 * fluid.dynamic_viscosity;
   const double eta2 = 0.01 * kernel.smoothing_length * kernel.smoothing_length;  // Morris's eta^2 = 0.01 h^2
   const double r02 = repulsion.cutoff * repulsion.cutoff;
@@ -166,7 +153,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
           const double dx = bx - x[j], dy = by - y[j];
           const double r2 = dx * dx + dy * dy;
           if (r2 >= support2 || boundary[j]) continue;  // the self pair is a boundary pair too
-          const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
+          const double fw = kernel.gradient_factor(r2);
           drho += mass[j] * fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
         }
       });
@@ -186,7 +173,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
         const double dx = bx - x[j], dy = by - y[j];
         const double r2 = dx * dx + dy * dy;
         if (r2 >= support2) continue;  // the self pair adds nothing: every term carries r_ij
-        const double fw = kernel_gradient_factor(r2, half_inv_h, grad_factor);
+        const double fw = kernel.gradient_factor(r2);
         const double m_fw = mass[j] * fw;
         if (kTransport) {
           // Continuity follows the particles, which move with the transport
