@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <cstdint>
 
 namespace coralsph {
 
@@ -254,27 +254,19 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
       viscous_velocity[i] = level[i];
       continue;
     }
-    Vec velocity_sum = Vec::Zero();
-    Vec density_offset_sum = Vec::Zero();  // sum rho_f (r_w - r_f) W
-    double pressure_sum = 0.0, weight = 0.0;
+    WallFluidSums sums;
     for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
       if (!is_fluid(p.kind[j])) return;
       const double w = kernel.value(std::sqrt(r2));
-      velocity_sum += w * level[j];
-      weight += w;
+      add_ghost_velocity_neighbour(sums, w, level[j]);
       if (!extrapolate) return;
-      pressure_sum += w * p.pressure[j];
-      density_offset_sum += (w * p.density[j]) * rij;
+      add_wall_pressure_neighbour(sums, w, p.pressure[j], p.density[j], rij);
     });
-    viscous_velocity[i] = weight > 0.0 ? Vec(2.0 * p.velocity[i] - velocity_sum / weight) : p.velocity[i];
+    viscous_velocity[i] = ghost_velocity(sums, p.velocity[i]);
     if (!extrapolate) continue;
-    // Adami, Hu & Adams (2012), Eq. 27, for walls that do not accelerate:
-    // p_w = (sum_f p_f W + g . sum_f rho_f r_wf W) / sum_f W, and the wall's
-    // density from the inverse of the Tait equation (Eq. 6).
-    double pw = weight > 0.0 ? (pressure_sum + g.dot(density_offset_sum)) / weight : 0.0;
-    pw = std::max(pw, -0.999 * b);  // Eq. 6 has no density for p <= -B
+    const double pw = extrapolated_wall_pressure(sums, g, b);
     p.pressure[i] = pw;
-    p.density[i] = rho0 * std::pow(pw / b + 1.0, 1.0 / 7.0);
+    p.density[i] = tait_density(pw, rho0, b);
     p.density_previous[i] = p.density[i];  // with a zero rate, the Verlet update then keeps it
   }
 }
@@ -293,10 +285,9 @@ void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& 
     }
     double sum = 0.0;
     for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec&, double r2) {
-      const double rhoj = p.density[j];
-      sum += p.mass[j] * (rhoi - rhoj) * kernel.value(std::sqrt(r2)) / (0.5 * (rhoi + rhoj));  // Eq. 5
+      sum += density_smoothing_term(p.mass[j], rhoi, p.density[j], kernel.value(std::sqrt(r2)));  // Eq. 5
     });
-    scratch[i] = rhoi - coefficient * sum;
+    scratch[i] = smoothed_density(rhoi, coefficient, sum);
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -309,21 +300,8 @@ void apply_shifting(ParticleSet& p, const std::vector<Vec>& grad_c, double a, do
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (!is_fluid(p.kind[i])) continue;
-    const double diffusion = a * h * p.velocity[i].norm() * dt;  // Eq. 9
-    p.position[i] -= diffusion * grad_c[i];                       // Eq. 8
+    if (is_fluid(p.kind[i])) shift_particle(p.position[i], p.velocity[i], grad_c[i], a, h, dt);  // Eq. 8-9
   }
-}
-
-double TimeStepLimits::min() const { return std::min({acoustic, viscous, force}); }
-
-TimeStepLimits time_step_limits(double h, double c, double vmax, double nu, double amax) {
-  const double inf = std::numeric_limits<double>::infinity();
-  TimeStepLimits l;
-  l.acoustic = 0.25 * h / (c + vmax);
-  l.viscous = nu > 0.0 ? 0.125 * h * h / nu : inf;
-  l.force = amax > 0.0 ? 0.25 * std::sqrt(h / amax) : inf;
-  return l;
 }
 
 double max_speed(const ParticleSet& p) {

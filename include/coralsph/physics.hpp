@@ -1,10 +1,23 @@
 #pragma once
-// The WCSPH equations of the paper, Section 2.1: continuity (Eq. 3), momentum
-// with Morris viscosity (Eq. 4), Tait equation of state (Eq. 6-7), density
-// smoothing (Eq. 5), Skillen-Lind shifting (Eq. 8-10), wall repulsion (Eq. 18)
-// and the time-step limits. Functions take arrays and fill arrays.
+// The passes of the WCSPH scheme of the paper, Section 2.1, over the particle
+// set: functions take arrays and fill arrays (src/physics.cpp). The equations
+// themselves, each pair term an inline function, are in equations/ by name
+// (the pair loop's continuity, momentum and transport terms still in src/physics.cpp):
+//   equation_of_state.hpp     Tait, Eq. 6-7
+//   density_smoothing.hpp     Eq. 5
+//   shifting.hpp              Skillen-Lind, Eq. 8-10
+//   wall_repulsion.hpp        Lennard-Jones wall force, Eq. 18
+//   wall_boundary_fields.hpp  ghost velocity, extrapolated wall pressure (option)
+//   time_step.hpp             acoustic, viscous and force limits
+// and the kernel and its gradient in kernel.hpp (Eq. 1-2).
 #include <vector>
 
+#include "coralsph/equations/density_smoothing.hpp"
+#include "coralsph/equations/equation_of_state.hpp"
+#include "coralsph/equations/shifting.hpp"
+#include "coralsph/equations/time_step.hpp"
+#include "coralsph/equations/wall_boundary_fields.hpp"
+#include "coralsph/equations/wall_repulsion.hpp"
 #include "coralsph/kernel.hpp"
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
@@ -19,25 +32,7 @@ struct FluidProperties {
   bool renormalise_viscous_operator = true;
   double kinematic_viscosity() const { return dynamic_viscosity / reference_density; }
   // Eq. 7 with gamma = 7.
-  double tait_pressure_constant() const { return reference_density * sound_speed * sound_speed / 7.0; }
-};
-
-// Lennard-Jones repulsion from boundary (wall and coral) particles on fluid
-// particles, Eq. 18 with exponents p1 = 12, p2 = 6, acting only for r < r0.
-struct WallRepulsion {
-  bool enabled = false;
-  double strength = 0.0;  // D, m^2/s^2 (paper: 120 dx g)
-  double cutoff = 0.0;    // r0, m (default dx)
-};
-
-// How boundary (wall and coral) particles enter the fluid's pressure. (In the
-// viscous term they always carry the no-slip ghost velocity: boundary_fields.)
-struct BoundaryModel {
-  // false: dynamic boundary particles (Crespo et al. 2007, the paper), whose
-  // density follows the continuity equation. true: each boundary particle's
-  // pressure is extrapolated from the fluid around it (Adami et al. 2012,
-  // Eq. 27) and its density follows from Eq. 6 (docs/numerics.md).
-  bool extrapolate_pressure = false;
+  double tait_pressure_constant() const { return coralsph::tait_pressure_constant(reference_density, sound_speed); }
 };
 
 // Per-particle rates from one pass over the neighbours.
@@ -50,14 +45,7 @@ struct InteractionRates {
   void resize(std::size_t n);
 };
 
-// Tait equation of state, Eq. 6 (gamma = 7, no std::pow).
-inline double tait_pressure(double density, double reference_density, double pressure_constant) {
-  const double x = density / reference_density;
-  const double x2 = x * x;
-  const double x4 = x2 * x2;
-  return pressure_constant * (x4 * x2 * x - 1.0);
-}
-
+// p = tait_pressure(rho) for every particle (Eq. 6).
 void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 
 // The hot per-particle fields of the pair loop, packed contiguously in cell
@@ -123,15 +111,6 @@ void smooth_density(ParticleSet& particles, const CellGrid& grid, const Wendland
 // tried and did not change the cavity results; docs/numerics.md.)
 void apply_shifting(ParticleSet& particles, const std::vector<Vec>& concentration_gradient,
                     double shifting_coefficient, double smoothing_length, double dt);
-
-struct TimeStepLimits {
-  double acoustic;  // 0.25 h / (c + |v|max), CFL
-  double viscous;   // 0.125 h^2 / nu
-  double force;     // 0.25 sqrt(h / |f|max)
-  double min() const;
-};
-TimeStepLimits time_step_limits(double smoothing_length, double sound_speed, double max_speed,
-                                double kinematic_viscosity, double max_acceleration);
 
 // Max |v| over fluid and moving particles, m/s.
 double max_speed(const ParticleSet& particles);
