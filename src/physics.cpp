@@ -84,10 +84,9 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
         const double r2 = dx * dx + dy * dy;
         if (r2 >= support2) continue;
         const double fw = kernel.gradient_factor(r2);
-        const double inv_rho_j = inverse_density[j];
-        // The symmetric pressure term of Eq. 4 for a uniform pressure p_b: zero
-        // on a uniform arrangement, pointing away from where particles crowd.
-        const double t = -background_pressure * mass[j] * fw * (inv_rho2_i + inv_rho_j * inv_rho_j);
+        // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
+        // away from where particles crowd.
+        const double t = background_pressure_term(background_pressure, mass[j], fw, inv_rho2_i, inverse_density[j]);
         ax += t * dx;
         ay += t * dy;
       }
@@ -98,8 +97,165 @@ void transport_velocity_correction(PairFields& f, const CellGrid& grid, const We
 }
 
 namespace {
-// The pair loop of compute_interactions; kTransport adds the transport-velocity
-// terms (a template, so that the paper's scheme pays nothing for them).
+// The packed fields of the pair loop as plain arrays.
+struct PairArrays {
+  const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
+  const double *dvx, *dvy, *inverse_density;  // filled only with the transport velocity
+  const std::uint8_t* boundary;
+};
+
+PairArrays pair_arrays(const PairFields& f) {
+  return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
+          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.inverse_density.data(),
+          f.boundary.data()};
+}
+
+// The constants of the pair loop.
+struct PairConstants {
+  WendlandKernel kernel;
+  double support2;     // (2h)^2
+  double two_mu;       // 2 mu (Morris)
+  double eta2;         // Morris's eta^2
+  double r02;          // r0^2 of Eq. 18
+  double lj_strength;  // D of Eq. 18
+  bool repel;          // Eq. 18 on
+  bool renormalise;    // renormalised Morris operator
+  double fx, fy;       // body force
+};
+
+PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties& fluid,
+                             const WallRepulsion& repulsion) {
+  PairConstants c;
+  c.kernel = kernel;
+  c.support2 = kernel.support_radius() * kernel.support_radius();
+  c.two_mu = 2.0 * fluid.dynamic_viscosity;
+  c.eta2 = morris_eta2(kernel.smoothing_length);
+  c.r02 = repulsion.cutoff * repulsion.cutoff;
+  c.lj_strength = repulsion.strength;
+  c.repel = repulsion.enabled && repulsion.strength > 0.0;
+  c.renormalise = fluid.renormalise_viscous_operator;
+  c.fx = fluid.body_force[0];
+  c.fy = fluid.body_force[1];
+  return c;
+}
+
+// Continuity of a dynamic boundary particle (Crespo et al. 2007), summed over
+// its fluid neighbours as in DualSPHysics: boundary-boundary pairs would let a
+// moving lid shear the density of the fixed wall beneath its ends.
+inline double boundary_density_rate(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
+                                    std::size_t i) {
+  const double xi = a.x[i], yi = a.y[i], vxi = a.vx[i], vyi = a.vy[i];
+  int cx, cy;
+  cell_of_point(grid, xi, yi, cx, cy);
+  double drho = 0.0;
+  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+    const double bx = xi - sx, by = yi - sy;
+    for (std::uint32_t j = b; j < e; ++j) {
+      const double dx = bx - a.x[j], dy = by - a.y[j];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 >= c.support2 || a.boundary[j]) continue;  // the self pair is a boundary pair too
+      const double fw = c.kernel.gradient_factor(r2);
+      drho += continuity_term(a.mass[j] * fw, vxi - a.vx[j], vyi - a.vy[j], dx, dy);  // Eq. 3
+    }
+  });
+  return drho;
+}
+
+// A fluid particle i as its pair terms see it.
+struct FluidParticle {
+  double x, y;
+  TransportMotion motion;  // dv = 0 without the transport velocity
+  double p_rho2;           // p / rho^2
+  double wx, wy;           // viscous velocity
+};
+
+template <bool kTransport>
+inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
+  FluidParticle p;
+  p.x = a.x[i];
+  p.y = a.y[i];
+  p.motion.vx = a.vx[i];
+  p.motion.vy = a.vy[i];
+  p.motion.dvx = kTransport ? a.dvx[i] : 0.0;
+  p.motion.dvy = kTransport ? a.dvy[i] : 0.0;
+  p.motion.inv_rho = kTransport ? a.inverse_density[i] : a.volume[i] / a.mass[i];
+  p.p_rho2 = a.p_rho2[i];
+  p.wx = a.wx[i];
+  p.wy = a.wy[i];
+  return p;
+}
+
+// The sums over the neighbours of one fluid particle.
+struct FluidSums {
+  double drho = 0.0;            // Eq. 3
+  double ax = 0.0, ay = 0.0;    // pressure (Eq. 4), transport term, wall repulsion (Eq. 18)
+  double gcx = 0.0, gcy = 0.0;  // grad C, Eq. 10
+  MorrisSum morris;             // Morris viscous sum
+};
+
+// Every pair term of fluid particle i and neighbour j within the support, in
+// the order that makes the results bitwise those of earlier versions.
+template <bool kTransport>
+inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const FluidParticle& pi, std::uint32_t j,
+                           double dx, double dy, double r2, FluidSums& s) {
+  const double fw = c.kernel.gradient_factor(r2);
+  const double m_fw = a.mass[j] * fw;
+  if (kTransport) {
+    const TransportMotion mj{a.vx[j], a.vy[j], a.dvx[j], a.dvy[j], a.inverse_density[j]};
+    s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
+    add_transport_momentum_term(m_fw, pi.motion, mj, dx, dy, s.ax, s.ay);
+  } else {
+    s.drho += continuity_term(m_fw, pi.motion.vx - a.vx[j], pi.motion.vy - a.vy[j], dx, dy);  // Eq. 3
+  }
+  add_pressure_term(pi.p_rho2, a.p_rho2[j], m_fw, dx, dy, s.ax, s.ay);  // Eq. 4
+  const double v_fw = a.volume[j] * fw;
+  add_concentration_gradient(v_fw, dx, dy, s.gcx, s.gcy);  // Eq. 10
+  add_morris_term(v_fw, r2, c.eta2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
+}
+
+// Eq. 18 for a fluid particle at (bx, by) (shifted by the range's periodic
+// image) and the boundary particles of the range [b, e).
+inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c, double bx, double by,
+                                     std::uint32_t b, std::uint32_t e, double& ax, double& ay) {
+  for (std::uint32_t j = b; j < e; ++j) {
+    if (!a.boundary[j]) continue;
+    const double dx = bx - a.x[j], dy = by - a.y[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= c.r02) continue;
+    add_wall_repulsion(c.lj_strength, c.r02, r2, dx, dy, ax, ay);
+  }
+}
+
+// The rates of fluid particle i; returns |dv/dt|^2.
+template <bool kTransport>
+inline double fluid_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
+                          InteractionRates& rates) {
+  const FluidParticle pi = fluid_particle<kTransport>(a, i);
+  int cx, cy;
+  cell_of_point(grid, pi.x, pi.y, cx, cy);
+  FluidSums s;
+  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+    const double bx = pi.x - sx, by = pi.y - sy;
+    for (std::uint32_t j = b; j < e; ++j) {
+      const double dx = bx - a.x[j], dy = by - a.y[j];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 >= c.support2) continue;  // the self pair adds nothing: every term carries r_ij
+      add_fluid_pair<kTransport>(a, c, pi, j, dx, dy, r2, s);
+    }
+    if (c.repel) add_wall_repulsion_range(a, c, bx, by, b, e, s.ax, s.ay);
+  });
+  const double viscous_scale = morris_scale(s.morris, c.two_mu, pi.motion.inv_rho, c.renormalise);
+  add_viscous_and_body_force(s.morris, viscous_scale, c.fx, c.fy, s.ax, s.ay);
+  rates.density_rate[i] = s.drho;
+  rates.acceleration[i] = Vec(s.ax, s.ay);
+  rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
+  if (kTransport) rates.transport_correction[i] = Vec(pi.motion.dvx, pi.motion.dvy);
+  return s.ax * s.ax + s.ay * s.ay;
+}
+
+// The one fused pair loop of compute_interactions; kTransport adds the
+// transport-velocity terms (a template, so that the paper's scheme pays
+// nothing for them).
 template <bool kTransport>
 void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
@@ -108,122 +264,21 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   rates.resize(n);
   if (kTransport) rates.transport_correction.resize(n);
   else rates.transport_correction.clear();  // particles move with v
-  const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double two_mu = 2.0 * fluid.dynamic_viscosity;
-  const double eta2 = 0.01 * kernel.smoothing_length * kernel.smoothing_length;  // Morris's eta^2 = 0.01 h^2
-  const double r02 = repulsion.cutoff * repulsion.cutoff;
-  const bool repel = repulsion.enabled && repulsion.strength > 0.0;
-  const double lj_strength = repulsion.strength;
-  const bool renormalise = fluid.renormalise_viscous_operator;
-  const double fx = fluid.body_force[0], fy = fluid.body_force[1];
-  const double* x = f.x.data();
-  const double* y = f.y.data();
-  const double* vx = f.vx.data();
-  const double* vy = f.vy.data();
-  const double* wx = f.wx.data();
-  const double* wy = f.wy.data();
-  const double* mass = f.mass.data();
-  const double* volume = f.volume.data();
-  const double* p_rho2 = f.p_over_rho2.data();
-  const std::uint8_t* boundary = f.boundary.data();
+  const PairArrays a = pair_arrays(f);
+  const PairConstants c = pair_constants(kernel, fluid, repulsion);
   const bool boundary_continuity = !model.extrapolate_pressure;
-  const double* dvx = f.dvx.data();  // transport velocity - velocity (kTransport only)
-  const double* dvy = f.dvy.data();
-  const double* inverse_density = f.inverse_density.data();
   double max_acc2 = 0.0;
-
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
-    int cx, cy;
-    cell_of_point(grid, xi, yi, cx, cy);
-    double drho = 0.0;
-    if (boundary[i]) {
+    if (a.boundary[i]) {
       rates.acceleration[i].setZero();
       rates.concentration_gradient[i].setZero();
       if (kTransport) rates.transport_correction[i].setZero();
-      rates.density_rate[i] = 0.0;  // extrapolated walls take their density from the fluid's pressure
-      if (!boundary_continuity) continue;
-      // Dynamic boundary particles: continuity only (Crespo et al. 2007), summed
-      // over fluid neighbours as in DualSPHysics: boundary-boundary pairs would
-      // let a moving lid shear the density of the fixed wall beneath its ends.
-      for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-        const double bx = xi - sx, by = yi - sy;
-        for (std::uint32_t j = b; j < e; ++j) {
-          const double dx = bx - x[j], dy = by - y[j];
-          const double r2 = dx * dx + dy * dy;
-          if (r2 >= support2 || boundary[j]) continue;  // the self pair is a boundary pair too
-          const double fw = kernel.gradient_factor(r2);
-          drho += mass[j] * fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
-        }
-      });
-      rates.density_rate[i] = drho;
+      // Extrapolated walls take their density from the fluid's pressure.
+      rates.density_rate[i] = boundary_continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
       continue;
     }
-    const double pri = p_rho2[i], wxi = wx[i], wyi = wy[i];
-    const double dvxi = kTransport ? dvx[i] : 0.0, dvyi = kTransport ? dvy[i] : 0.0;
-    const double inv_rho_i = kTransport ? inverse_density[i] : volume[i] / mass[i];
-    double ax = 0.0, ay = 0.0;      // pressure and wall repulsion
-    double vsx = 0.0, vsy = 0.0;    // Morris viscous sum (times 2 mu / rho_i below)
-    double gcx = 0.0, gcy = 0.0;    // grad C, Eq. 10
-    double laplacian_moment = 0.0;  // sum V_j fw r^4/(r^2+eta^2); -D for an exact operator
-    for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-      const double bx = xi - sx, by = yi - sy;
-      for (std::uint32_t j = b; j < e; ++j) {
-        const double dx = bx - x[j], dy = by - y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= support2) continue;  // the self pair adds nothing: every term carries r_ij
-        const double fw = kernel.gradient_factor(r2);
-        const double m_fw = mass[j] * fw;
-        if (kTransport) {
-          // Continuity follows the particles, which move with the transport
-          // velocity; the momentum equation gains div(rho v (vt - v)) / rho,
-          // in the symmetric form of the pressure term (Adami et al. 2013).
-          drho += m_fw * ((vxi + dvxi - vx[j] - dvx[j]) * dx + (vyi + dvyi - vy[j] - dvy[j]) * dy);
-          const double inv_rho_j = inverse_density[j];
-          const double si = (dvxi * dx + dvyi * dy) * inv_rho_i, sj = (dvx[j] * dx + dvy[j] * dy) * inv_rho_j;
-          ax += m_fw * (vxi * si + vx[j] * sj);
-          ay += m_fw * (vyi * si + vy[j] * sj);
-        } else {
-          drho += m_fw * ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy);  // Eq. 3
-        }
-        const double pressure_term = -(pri + p_rho2[j]) * m_fw;    // Eq. 4, symmetric pressure
-        ax += pressure_term * dx;
-        ay += pressure_term * dy;
-        const double v_fw = volume[j] * fw;
-        gcx += v_fw * dx;  // Eq. 10
-        gcy += v_fw * dy;
-        const double morris = v_fw * r2 / (r2 + eta2);  // (m_j/rho_j) r_ij.grad W / (r^2 + eta^2)
-        vsx += morris * (wxi - wx[j]);
-        vsy += morris * (wyi - wy[j]);
-        laplacian_moment += morris * r2;
-      }
-      if (!repel) return;
-      for (std::uint32_t j = b; j < e; ++j) {
-        if (!boundary[j]) continue;
-        const double dx = bx - x[j], dy = by - y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= r02) continue;
-        // Eq. 18 with p1 = 12, p2 = 6 and dx = r0: D[(r0/r)^12 - (r0/r)^6] r_ij / r^2.
-        const double s2 = r02 / r2;
-        const double s6 = s2 * s2 * s2;
-        const double lj = lj_strength * (s6 * s6 - s6) / r2;
-        ax += lj * dx;
-        ay += lj * dy;
-      }
-    });
-    // Renormalised Morris operator: scaled so that it is exact for quadratic
-    // velocity fields on the local particle arrangement (on the initial lattice
-    // at h = 1.3 dx the plain sum is 3.7 % low; docs/numerics.md).
-    double viscous_scale = two_mu * inv_rho_i;  // 2 mu / rho_i
-    if (renormalise && laplacian_moment < 0.0) viscous_scale *= -static_cast<double>(kDimension) / laplacian_moment;
-    ax += viscous_scale * vsx + fx;
-    ay += viscous_scale * vsy + fy;
-    rates.density_rate[i] = drho;
-    rates.acceleration[i] = Vec(ax, ay);
-    rates.concentration_gradient[i] = Vec(gcx, gcy);
-    if (kTransport) rates.transport_correction[i] = Vec(dvxi, dvyi);
-    max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
+    max_acc2 = std::max(max_acc2, fluid_rates<kTransport>(a, c, grid, i, rates));
   }
   rates.max_acceleration = std::sqrt(max_acc2);
 }

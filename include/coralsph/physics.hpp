@@ -1,21 +1,26 @@
 #pragma once
 // The passes of the WCSPH scheme of the paper, Section 2.1, over the particle
 // set: functions take arrays and fill arrays (src/physics.cpp). The equations
-// themselves, each pair term an inline function, are in equations/ by name
-// (the pair loop's continuity, momentum and transport terms still in src/physics.cpp):
+// themselves, each pair term an inline function, are in equations/ by name:
 //   equation_of_state.hpp     Tait, Eq. 6-7
+//   continuity.hpp            Eq. 3
+//   momentum.hpp              Eq. 4: pressure term, Morris viscosity, body force
 //   density_smoothing.hpp     Eq. 5
 //   shifting.hpp              Skillen-Lind, Eq. 8-10
 //   wall_repulsion.hpp        Lennard-Jones wall force, Eq. 18
+//   transport_velocity.hpp    Adami et al. 2013 (option)
 //   wall_boundary_fields.hpp  ghost velocity, extrapolated wall pressure (option)
 //   time_step.hpp             acoustic, viscous and force limits
 // and the kernel and its gradient in kernel.hpp (Eq. 1-2).
 #include <vector>
 
+#include "coralsph/equations/continuity.hpp"
 #include "coralsph/equations/density_smoothing.hpp"
 #include "coralsph/equations/equation_of_state.hpp"
+#include "coralsph/equations/momentum.hpp"
 #include "coralsph/equations/shifting.hpp"
 #include "coralsph/equations/time_step.hpp"
+#include "coralsph/equations/transport_velocity.hpp"
 #include "coralsph/equations/wall_boundary_fields.hpp"
 #include "coralsph/equations/wall_repulsion.hpp"
 #include "coralsph/kernel.hpp"
@@ -45,7 +50,7 @@ struct InteractionRates {
   void resize(std::size_t n);
 };
 
-// p = tait_pressure(rho) for every particle (Eq. 6).
+// p = tait_pressure(rho) for every particle (Eq. 6, equations/equation_of_state.hpp).
 void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 
 // The hot per-particle fields of the pair loop, packed contiguously in cell
@@ -72,11 +77,14 @@ void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& visc
 // particles evenly spaced without the momentum equation feeling p_b (which
 // damps the flow like a viscosity; docs/numerics.md). Fills fields.dvx/dvy
 // (zero for boundary particles); dt is the previous step's (dv = 0 on the first).
+// Pair term: equations/transport_velocity.hpp.
 void transport_velocity_correction(PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                                    double background_pressure, double dt);
 
 // One fused gather pass: continuity for all particles, momentum and the shifting
-// gradient for fluid particles. Results do not depend on the thread count.
+// gradient for fluid particles (the pair terms: equations/continuity.hpp,
+// momentum.hpp, shifting.hpp, wall_repulsion.hpp, transport_velocity.hpp).
+// Results do not depend on the thread count.
 // With transport_velocity, fields.dvx/dvy hold the transport correction:
 // continuity follows the transport velocity, the momentum equation gains
 // div(rho v (v~ - v)) / rho, and rates.transport_correction carries dv to the
@@ -96,6 +104,7 @@ void compute_interactions(const PairFields& fields, const CellGrid& grid, const 
 // 2 v_wall - v~, v~ the kernel (Shepard) average of level over its fluid
 // neighbours (Adami, Hu & Adams 2012). Plain zero-velocity dynamic boundaries
 // put the effective wall about 0.7 dx too far out (docs/numerics.md).
+// Formulas: equations/wall_boundary_fields.hpp.
 void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
                      std::vector<Vec>& viscous_velocity);
@@ -103,12 +112,14 @@ void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, cons
 // Density smoothing, Eq. 5 (Ozbulut et al. 2014), for fluid particles over all
 // neighbours. The same correction is applied to the Verlet previous density so
 // that the next Verlet step does not undo it. scratch holds the new densities.
+// Pair term: equations/density_smoothing.hpp.
 void smooth_density(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                     double coefficient, std::vector<double>& scratch);
 
 // Skillen-Lind shifting, Eq. 8-9: dr = -A h |v| dt grad C, fluid particles only.
 // (Taylor corrections of the shifted particle's velocity and density were
 // tried and did not change the cavity results; docs/numerics.md.)
+// Formula: equations/shifting.hpp.
 void apply_shifting(ParticleSet& particles, const std::vector<Vec>& concentration_gradient,
                     double shifting_coefficient, double smoothing_length, double dt);
 
