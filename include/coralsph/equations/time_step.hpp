@@ -1,5 +1,5 @@
 #pragma once
-// The time-step limits (DESIGN 3; docs/numerics.md, Defaults): the smallest of
+// The time-step limits (docs/model.md §3; docs/numerics.md, Defaults): the smallest of
 //   acoustic (CFL)  0.25 h / (c + |v|max),
 //   viscous         0.125 h^2 / nu,
 //   force           0.25 sqrt(h / |f|max),
