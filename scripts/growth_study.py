@@ -15,7 +15,14 @@ Usage:
         --theta 0,0.9 --seeds 2 --output DIR [--jobs 2] [--threads 1]
         [--set KEY=VALUE ...] [--binary PATH] [--reserves 3.1]
     $PYTHON scripts/growth_study.py report DIR [--steps 20,40]
+    $PYTHON scripts/growth_study.py sensitivity BASE_SWEEP NAME=SWEEP ... [--steps 20,40]
     $PYTHON scripts/growth_study.py list
+
+'sensitivity' compares single changes of the numerics (each a sweep
+directory of runs at one theta) with a base sweep of several seeds: for each
+output (live/total, coral count, colony height and width at both steps) the
+change from the base mean, and whether it lies within twice the base's seed
+standard deviation (robust) or not (follows the numerics).
 
 'run' also writes the report when its sweeps are done. Only the standard
 library is needed.
@@ -23,6 +30,7 @@ library is needed.
 from __future__ import annotations
 
 import argparse
+import csv
 import math
 import os
 import subprocess
@@ -167,6 +175,62 @@ def write_report(study_dir: str, steps_text: str | None) -> str:
     return path
 
 
+SENSITIVITY_COLUMNS = [("live_ratio", "live/total %", 100.0, 1), ("coral", "coral", 1.0, 0),
+                       ("colony_height", "height m", 1.0, 2), ("colony_width", "width m", 1.0, 2)]
+
+
+def read_growth_table(path: str) -> dict[int, dict[str, float]]:
+    """Every column of a growth.csv, as floats, by growth step."""
+    with open(path, newline="") as f:
+        return {int(float(r["growth_step"])): {k: float(v) for k, v in r.items()} for r in csv.DictReader(f)}
+
+
+def run_rows(sweep_dir: str) -> list[dict[int, dict[str, float]]]:
+    """growth.csv of every run of a sweep directory, by growth step (a run
+    stopped early counts at the steps it reached)."""
+    rows = []
+    for name in sorted(os.listdir(sweep_dir)):
+        path = os.path.join(sweep_dir, name, "growth.csv")
+        if os.path.isfile(path):
+            rows.append(read_growth_table(path))
+    if not rows:
+        raise SystemExit(f"growth_study: no run with a growth.csv in {sweep_dir}")
+    return rows
+
+
+def sensitivity_table(base_dir: str, changes: list[tuple[str, str]], steps: list[int]) -> list[str]:
+    base = run_rows(base_dir)
+    header = ["change", "runs"] + [f"{label} @{s}" for s in steps for _, label, _, _ in SENSITIVITY_COLUMNS]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+
+    def cells(runs, reference=None):
+        out = []
+        for s in steps:
+            for key, _, scale, digits in SENSITIVITY_COLUMNS:
+                values = [r[s][key] for r in runs if s in r]
+                mean, std, n = sweep.mean_std(values)
+                if n == 0:
+                    out.append("-")
+                elif reference is None:
+                    out.append(f"{mean * scale:.{digits}f} ± {std * scale:.{digits}f}")
+                else:
+                    ref_mean, ref_std = reference[(s, key)]
+                    robust = abs(mean - ref_mean) <= 2 * ref_std
+                    out.append(f"{mean * scale:.{digits}f} ({'robust' if robust else 'changes'})")
+        return out
+
+    reference = {}
+    for s in steps:
+        for key, *_ in SENSITIVITY_COLUMNS:
+            m, sd, _ = sweep.mean_std([r[s][key] for r in base if s in r])
+            reference[(s, key)] = (m, sd)
+    lines.append("| base (seed spread) | " + str(len(base)) + " | " + " | ".join(cells(base)) + " |")
+    for name, d in changes:
+        runs = run_rows(d)
+        lines.append(f"| {name} | {len(runs)} | " + " | ".join(cells(runs, reference)) + " |")
+    return lines
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -185,11 +249,21 @@ def main(argv=None) -> int:
     rep = sub.add_parser("report", help="write DIR/report.md from the variants' summary.csv")
     rep.add_argument("dir")
     rep.add_argument("--steps")
+    sen = sub.add_parser("sensitivity", help="single changes of the numerics against a base sweep")
+    sen.add_argument("base")
+    sen.add_argument("changes", nargs="+", metavar="NAME=SWEEP_DIR")
+    sen.add_argument("--steps", default="20,40")
     sub.add_parser("list", help="the named variants")
     a = p.parse_args(argv)
     if a.command == "list":
         for name, (sets, text) in VARIANTS.items():
             print(f"{name:16s} {' '.join(sets) or '(defaults)':70s} {text}")
+        return 0
+    if a.command == "sensitivity":
+        changes = [tuple(c.split("=", 1)) for c in a.changes]
+        if any(len(c) != 2 for c in changes):
+            raise SystemExit("growth_study: sensitivity: expected NAME=SWEEP_DIR")
+        print("\n".join(sensitivity_table(a.base, changes, parse_steps(a.steps))))
         return 0
     if a.command == "report":
         write_report(a.dir, a.steps)

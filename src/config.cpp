@@ -107,8 +107,9 @@ const std::vector<KeySpec>& case_schema() {
        "Goldilocks band [min, max] of the window-averaged speed", nullptr},
       {"growth.neighbour_radius_ratio", K::number, "", "1.5", 0, 1.99, true,
        "Growth cut-off / dx (Algorithm 1 line 8: 1.5)", nullptr},
-      {"growth.reserve_radius_ratio", K::number, "", "1.5", 0, 5, true,
-       "Radius of the local fluid speed that updates the reserves / dx (line 17; at most 2h / dx)", nullptr},
+      {"growth.reserve_radius_ratio", K::number, "", "", 0, 5, true,
+       "Radius of the local fluid speed that updates the reserves / dx (line 17); default the kernel support "
+       "2h / dx, at most that (docs/growth_study.md)", nullptr},
       {"growth.local_speed", K::choice, "", "mean", 0, 0, false,
        "Local fluid speed of line 17: mean of the neighbours' averaged speeds, or kernel (Shepard) "
        "interpolation", "mean|kernel"},
@@ -711,6 +712,8 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
            "the growth cut-off must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
   g.reserve_radius_ratio =
       r.number(growth, "reserve_radius_ratio", "growth.reserve_radius_ratio", "growth.reserve_radius_ratio");
+  // Default: the particle's neighbour list (Algorithm 1 line 2), the kernel support 2h.
+  if (std::isnan(g.reserve_radius_ratio)) g.reserve_radius_ratio = 2.0 * h / c.spacing;
   if (g.reserve_radius_ratio * c.spacing > 2.0 * h * (1.0 + 1e-12))
     r.fail(CaseReader::child(growth, "reserve_radius_ratio"), "growth.reserve_radius_ratio",
            "the reserve radius must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");

@@ -20,6 +20,7 @@ GrowthRules rules_with(double theta, double initial_reserves) {
   GrowthRules r;
   r.optimal_speed_band = {0.02, 0.06};
   r.neighbour_radius_ratio = 1.5;
+  r.reserve_radius_ratio = 1.5;  // the hand-built colonies below are laid out for the 1.5 dx cut-off
   r.theta = theta;
   r.initial_reserves = initial_reserves;
   return r;

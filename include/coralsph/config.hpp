@@ -77,7 +77,7 @@ struct GrowthConfig {
   double initial_reserves = 0.0;          // ER0, may be +inf
   double band_min = 0.02, band_max = 0.06;  // optimal speed band, m/s
   double neighbour_radius_ratio = 1.5;    // growth cut-off / dx
-  double reserve_radius_ratio = 1.5;      // reserve-update radius / dx
+  double reserve_radius_ratio = 2.6;      // reserve-update radius / dx (the reader's default: 2h / dx)
   LocalSpeed local_speed = LocalSpeed::mean;
   SolidNeighbours solid_neighbours = SolidNeighbours::exclude;
   DeathTest death = DeathTest::at_zero;

@@ -1,6 +1,6 @@
 #pragma once
 // The Goldilocks growth and death model of cold-water coral (Lophelia pertusa):
-// paper Sections 2.2-2.3, Algorithm 1 lines 6-23, Eq. 11-13; DESIGN section 4.
+// paper Sections 2.2-2.3, Algorithm 1 lines 6-23, Eq. 11-13; docs/model.md §4.
 //
 // Plain structs and free functions on the particle set. Nothing here reads a
 // case file, prints or writes files; invalid arguments throw std::invalid_argument.
@@ -10,30 +10,37 @@
 //      lies in the optimal band and that is within the cut-off of a particle
 //      that was live coral at the start of the step becomes live coral with
 //      reserves ER0 and zero velocity;
-//   2. reserves (lines 15-23, Eq. 11-13): every particle that was live coral at
-//      the start of the step updates its energetic reserves from the mean
-//      window-averaged speed of its fluid neighbours; ER <= 0 -> dead coral.
+//   2. reserves (lines 15-23, Eq. 11-13): the live coral updates its energetic
+//      reserves from the local fluid speed around it: +theta inside the band,
+//      -1 outside; then death.
 // Decisions made from the start-of-step state, then applied, so that the result
-// depends neither on the particle order nor on the thread count:
-//   - "live coral" in both parts means live at the start of the step. Coral
-//     grown in part 1 is not reserve-updated in its own step (DESIGN 4).
+// depends neither on the particle order nor on the thread count.
+//
+// The paper leaves five choices open; each is a case key (GrowthRules below).
+// docs/growth_study.md measured every one on coral_quick, and none makes the
+// live/total ratio follow theta as Tables 7-8 do: in-band fluid next to live
+// coral turns into coral in the same step, so a coral particle is in the band
+// at most in the step its neighbourhood converts, and theta acts at most once
+// per particle. The defaults are therefore the reading closest to the text:
+//   - reserve_update: start_of_step. "Live coral" in both parts means live at
+//     the start of the step; coral grown in part 1 is not reserve-updated in
+//     its own step (it has not yet lived through a window). The local speed is
+//     taken over the particles that were fluid during the averaging window,
+//     those that part 1 has just converted included: the coral experienced
+//     that flow. after_growth (Algorithm 1 read line by line) charges a growing
+//     tip for the sub-optimal remainder of a flow it never saw.
 //   - Coral that dies in part 2 of a step did seed growth in part 1 of that
-//     step: growth precedes the death update in Algorithm 1 (lines 7-13 before
-//     15-23), so the particle was alive when the colony grew. From the next step
-//     on it is dead and never grows anything again.
-//   - The "local steady-state fluid velocity" of part 2 (Algorithm 1 line 17) is
-//     taken over the particles that were fluid at the start of the step, i.e.
-//     over the flow the coral experienced during the averaging window, including
-//     fluid particles that part 1 has just converted. Otherwise a growing tip
-//     whose optimal neighbours just turned to coral would be charged for the
-//     sub-optimal remainder of the flow it never saw.
-//   - A coral particle without a fluid neighbour (buried) is sub-optimal (DESIGN 4).
-//   - Death at ER <= 0 (Eq. 12, DESIGN 4; Algorithm 1 line 19 writes ER < 0, the
-//     equation and the design page are followed). ER0 = +infinity never dies
-//     (inf - 1 = inf, inf + theta = inf).
-//   - "Within the cut-off" is |r_ab| < neighbour_radius_ratio * dx, strict, as
-//     in the neighbour search; periodic axes are honoured through the grid.
-//   - The band is inclusive: min <= mean_speed <= max. A NaN speed is outside.
+//     step: growth precedes the death update in Algorithm 1.
+//   - local_speed: mean, over fluid only (local_speed_solids: exclude), within
+//     reserve_radius_ratio = 1.5 dx, the cut-off the paper names (Section 2.2).
+//     The kernel interpolation over 2h and the solids at zero velocity only
+//     lower the speed further below the band (docs/growth_study.md).
+//   - A coral particle without a fluid neighbour (buried) is sub-optimal.
+//   - death: at_zero, Eq. 12 (ER <= 0); Algorithm 1 line 19 writes ER < 0.
+//     ER0 = +infinity never dies (inf - 1 = inf, inf + theta = inf).
+//   - "Within the cut-off" is |r_ab| < ratio * dx, strict, as in the neighbour
+//     search; periodic axes are honoured through the grid.
+//   - The band is inclusive: min <= speed <= max. A NaN speed is outside.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -74,8 +81,9 @@ struct GrowthRules {
   // of the initial particle spacing dx.
   double neighbour_radius_ratio = 1.5;
   // Radius of the local fluid speed that updates the reserves (line 17), / dx;
-  // the paper does not give it. At most the kernel support 2h / dx.
-  double reserve_radius_ratio = 1.5;
+  // the paper does not give it. The case reader's default is the kernel
+  // support 2h / dx (2.6 at the usual h = 1.3 dx), at most that.
+  double reserve_radius_ratio = 2.6;
   LocalSpeed local_speed = LocalSpeed::mean;
   SolidNeighbours solid_neighbours = SolidNeighbours::exclude;
   DeathTest death = DeathTest::at_zero;
@@ -145,7 +153,7 @@ GrowthStepResult apply_growth_step(ParticleSet& particles, const CellGrid& grid,
                                    const WendlandKernel& kernel, const GrowthRules& rules);
 
 // ---------------------------------------------------------------------------
-// Colony metrics after a growth step (DESIGN 4; paper Tables 6-8).
+// Colony metrics after a growth step (docs/model.md §4; paper Tables 6-8).
 
 struct ColonyMetrics {
   std::size_t coral = 0;  // live + dead coral particles
@@ -175,7 +183,7 @@ ColonyMetrics colony_metrics(const ParticleSet& particles, double initial_reserv
 
 // ---------------------------------------------------------------------------
 // Seeding (paper Section 2.3: "colony grown from a single seed point on the
-// seabed", DESIGN 4).
+// seabed", docs/model.md §4).
 
 // Index of the wall particle (Kind::wall) nearest to point (Euclidean, ties to
 // the smaller id, so independent of the particle order); throws if there is none.
@@ -196,7 +204,7 @@ bool seed_on_seabed(const ParticleSet& particles, const Vec& seed_point, double 
 
 // ---------------------------------------------------------------------------
 // Steady-state detector (paper Section 2.3: growth is instigated once the flow
-// is in steady state; DESIGN 4). Fed one value per check, e.g. the mean fluid
+// is in steady state; docs/model.md §4). Fed one value per check, e.g. the mean fluid
 // speed (m/s); steady when the relative change between consecutive checks,
 // |value - last| / |last|, stays below tolerance for required_checks
 // consecutive checks (so required_checks + 1 values at the least). The minimum
