@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -20,15 +21,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// "2026-12-15 06:33:16 UTC": the lock file's start time and run.log's stamps.
+std::string utc_now_text() {
+  const std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+  return buf;
+}
+
 // The lock file's text: what a refused run shows of the holder.
 std::string holder_text() {
   char host[256] = "unknown host";
   if (gethostname(host, sizeof host) != 0) std::strcpy(host, "unknown host");
   host[sizeof host - 1] = '\0';
-  const std::time_t t = std::time(nullptr);
-  char started[64];
-  std::strftime(started, sizeof started, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-  return "pid " + std::to_string(getpid()) + "\nhost " + host + "\nstarted " + started + "\n";
+  return "pid " + std::to_string(getpid()) + "\nhost " + host + "\nstarted " + utc_now_text() + "\n";
 }
 
 // Value of the line "key value" in the lock file's text, or "".
@@ -114,6 +120,48 @@ OutputDirLock lock_output_dir(const std::string& dir) {
   }
   write_holder(lock.fd, lock.path);
   return lock;
+}
+
+std::string diagnostic_snapshot_path(const std::string& dir) {
+  return (fs::path(dir) / "snapshots" / "diagnostic_failure.h5").string();
+}
+
+void prepare_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "snapshots", ec);
+  if (ec) throw IoError(dir + ": cannot create the output directory: " + ec.message());
+  const std::string probe = (fs::path(dir) / ".write_test").string();
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (f == nullptr || std::fputs("ok", f) < 0 || std::fclose(f) != 0)
+    throw IoError(dir + ": the output directory is not writable: " + std::strerror(errno));
+  std::remove(probe.c_str());
+}
+
+bool holds_a_run(const std::string& dir) {
+  return fs::exists(fs::path(dir) / kRunLogName) || !snapshot_files(dir).empty();
+}
+
+void clear_run(const std::string& dir) {
+  std::error_code ec;
+  for (const std::string& f : snapshot_files(dir)) fs::remove(f, ec);
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    const std::string name = e.path().filename().string();
+    if (ext == ".xdmf" || name == kGrowthTableName || name == kRunLogName) fs::remove(e.path(), ec);
+  }
+  fs::remove(diagnostic_snapshot_path(dir), ec);
+}
+
+void RunLog::line(const std::string& text) {
+  out << "[" << utc_now_text() << "] " << text << "\n";
+  out.flush();
+}
+
+RunLog open_run_log(const std::string& dir) {
+  RunLog log;
+  log.out.open((fs::path(dir) / kRunLogName).string(), std::ios::app);
+  if (!log.out) throw IoError(dir + "/" + kRunLogName + ": cannot open the log");
+  return log;
 }
 
 }  // namespace coralsph

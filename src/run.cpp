@@ -4,12 +4,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -32,52 +29,6 @@ namespace {
 // Set by SIGINT/SIGTERM; the run loop finishes its step, writes a snapshot and stops.
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
-
-std::string now_text() {
-  std::time_t t = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-  return buf;
-}
-
-// Creates dir and dir/snapshots and proves they are writable.
-void prepare_output_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(fs::path(dir) / "snapshots", ec);
-  if (ec) throw IoError(dir + ": cannot create the output directory: " + ec.message());
-  const std::string probe = (fs::path(dir) / ".write_test").string();
-  std::FILE* f = std::fopen(probe.c_str(), "w");
-  if (f == nullptr || std::fputs("ok", f) < 0 || std::fclose(f) != 0)
-    throw IoError(dir + ": the output directory is not writable: " + std::strerror(errno));
-  std::remove(probe.c_str());
-}
-
-// Only a run's own outputs count: a lock file (left by any run, a killed one
-// too) does not make a directory a run.
-bool holds_a_run(const std::string& dir) {
-  return fs::exists(fs::path(dir) / "run.log") || !snapshot_files(dir).empty();
-}
-
-// Removes the run's outputs by name; the lock file stays, since this run
-// holds it (removing it would let another run lock a new file beside it).
-void clear_run(const std::string& dir) {
-  std::error_code ec;
-  for (const std::string& f : snapshot_files(dir)) fs::remove(f, ec);
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string ext = e.path().extension().string();
-    const std::string name = e.path().filename().string();
-    if (ext == ".xdmf" || name == "growth.csv" || name == "run.log") fs::remove(e.path(), ec);
-  }
-  fs::remove(fs::path(dir) / "snapshots" / "diagnostic_failure.h5", ec);
-}
-
-struct RunLog {
-  std::ofstream out;
-  void line(const std::string& s) {
-    out << "[" << now_text() << "] " << s << "\n";
-    out.flush();
-  }
-};
 
 struct Counts {
   std::size_t fluid = 0, wall = 0, moving = 0, coral = 0;
@@ -336,8 +287,7 @@ int run_case(const RunOptions& o) {
       clear_run(dir);
     }
     prepare_output_dir(dir);
-    log.out.open((fs::path(dir) / "run.log").string(), std::ios::app);
-    if (!log.out) throw IoError(dir + "/run.log: cannot open the log");
+    log = open_run_log(dir);
   } catch (const IoError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return exit_output_error;
@@ -497,7 +447,7 @@ int run_case(const RunOptions& o) {
       if (f.failed) {
         finish_progress(progress);
         // The last good snapshot stays as it is; the failed state goes to a diagnostic file.
-        const std::string diag = (fs::path(dir) / "snapshots" / "diagnostic_failure.h5").string();
+        const std::string diag = diagnostic_snapshot_path(dir);
         try {
           write_snapshot(diag, s.particles, snapshot_info(config, s, loop, clock, series.size(), "diagnostic"));
         } catch (const IoError&) {

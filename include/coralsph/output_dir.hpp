@@ -1,15 +1,24 @@
 #pragma once
-// The advisory lock a run holds on its output directory for its whole life,
-// so that two runs never write into (or clear) the same directory at once.
-// flock() on DIR/.coralsph.lock: the kernel releases it when the process ends
-// in any way (SIGKILL included), so a lock file left behind never blocks the
-// next run; only a lock that a live process holds does.
+// A run's output directory: its layout, the lock, preparing and clearing it,
+// and run.log.
+//
+// The lock: the advisory lock a run holds on its output directory for its
+// whole life, so that two runs never write into (or clear) the same directory
+// at once. flock() on DIR/.coralsph.lock: the kernel releases it when the
+// process ends in any way (SIGKILL included), so a lock file left behind never
+// blocks the next run; only a lock that a live process holds does.
+#include <fstream>
 #include <string>
 
 namespace coralsph {
 
-// The lock file's name inside the output directory (clear_run keeps it).
+// The files of a run in its output directory, besides snapshots/snapshot_*.h5
+// (io.hpp) and NAME.xdmf. The lock file stays when clear_run clears the rest.
 inline constexpr const char* kLockFileName = ".coralsph.lock";
+inline constexpr const char* kRunLogName = "run.log";
+inline constexpr const char* kGrowthTableName = "growth.csv";
+// DIR/snapshots/diagnostic_failure.h5: the state of a failed time step (not one of the snapshots).
+std::string diagnostic_snapshot_path(const std::string& dir);
 
 // Holds the lock while it lives; moving hands it on, destruction releases it.
 struct OutputDirLock {
@@ -30,5 +39,25 @@ struct OutputDirLock {
 // the directory cannot be created or another process holds the lock (the
 // message names the directory and the holder's PID, read from the lock file).
 OutputDirLock lock_output_dir(const std::string& dir);
+
+// Creates dir and dir/snapshots and proves they are writable (IoError otherwise).
+void prepare_output_dir(const std::string& dir);
+
+// Whether dir holds a run's outputs (run.log or a snapshot). Only a run's own
+// outputs count: a lock file (left by any run, a killed one too) does not.
+bool holds_a_run(const std::string& dir);
+
+// Removes a run's outputs by name: the snapshots, the diagnostic snapshot, the
+// XDMF index, growth.csv and run.log. The lock file stays, since this run
+// holds it (removing it would let another run lock a new file beside it).
+void clear_run(const std::string& dir);
+
+// DIR/run.log: every line stamped with the UTC time and flushed at once.
+struct RunLog {
+  std::ofstream out;
+  void line(const std::string& text);
+};
+// Opens DIR/run.log for appending (a restart continues the log); IoError when it cannot.
+RunLog open_run_log(const std::string& dir);
 
 }  // namespace coralsph
