@@ -33,6 +33,7 @@ add_library(coralsph_core
   src/collapse.cpp
   src/growth.cpp
   src/growth_loop.cpp
+  src/growth_table.cpp
   src/memory.cpp
   src/output_dir.cpp
 )

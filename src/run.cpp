@@ -14,6 +14,7 @@
 
 #include "coralsph/boundaries.hpp"
 #include "coralsph/growth_loop.hpp"
+#include "coralsph/growth_table.hpp"
 #include "coralsph/io.hpp"
 #include "coralsph/memory.hpp"
 #include "coralsph/output_dir.hpp"
@@ -152,26 +153,6 @@ void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& cl
   loop.collapse_rounds = static_cast<std::uint64_t>(info.state_or("collapse_rounds", 0.0));
   clock.next_output = info.state("next_output");
 }
-
-// Keeps the rows of growth.csv up to growth step `last` (a restart from an
-// earlier snapshot must not leave rows of a future that is run again).
-void truncate_growth_csv(const std::string& path, std::uint64_t last) {
-  std::ifstream in(path);
-  if (!in) return;
-  std::string header, line, kept;
-  std::getline(in, header);
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (std::stoull(line.substr(0, line.find(','))) <= last) kept += line + "\n";
-  }
-  in.close();
-  std::ofstream out(path, std::ios::trunc);
-  out << header << "\n" << kept;
-}
-
-const char* kGrowthHeader =
-    "growth_step,time,coral,live,dead,live_ratio,mean_reserves_live,relative_reserves,colony_height,colony_width,"
-    "flow_steps,forced";
 
 // check's lines that need no particle: resolution, sound speed, time step, growth.
 void print_case_numbers(const CaseConfig& c) {
@@ -339,7 +320,7 @@ int run_case(const RunOptions& o) {
       }
       if (series.size() != index + 1)
         throw CaseError("--restart " + path + ": " + dir + "/snapshots does not hold the snapshots before it");
-      if (growth.enabled) truncate_growth_csv((fs::path(dir) / "growth.csv").string(), loop.growth_step);
+      if (growth.enabled) truncate_growth_table(dir, loop.growth_step);
       log.line("restart from " + path + " at t = " + std::to_string(s.time) + " s, step " + std::to_string(s.step));
     } else {
       ParticleSet initial = build_particles(config);
@@ -355,15 +336,12 @@ int run_case(const RunOptions& o) {
     return exit_output_error;
   }
 
-  std::ofstream growth_csv;
+  GrowthTable growth_csv;
   if (growth.enabled) {
-    const std::string path = (fs::path(dir) / "growth.csv").string();
-    const bool append = restarting && fs::exists(path);
-    growth_csv.open(path, append ? std::ios::app : std::ios::trunc);
-    if (!append) growth_csv << kGrowthHeader << "\n";
-    growth_csv.flush();
-    if (!growth_csv) {
-      std::fprintf(stderr, "error: %s: cannot write\n", path.c_str());
+    try {
+      growth_csv = open_growth_table(dir, restarting);
+    } catch (const IoError& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
       return exit_output_error;
     }
   }
@@ -483,12 +461,7 @@ int run_case(const RunOptions& o) {
         }
         if (ev.growth_step_done) {
           const ColonyMetrics& m = ev.metrics;
-          growth_csv << loop.growth_step << "," << s.time << "," << m.coral << "," << m.live << "," << m.dead << ","
-                     << m.live_ratio << "," << m.mean_reserves_live << "," << m.relative_reserves << ","
-                     << m.colony_height << "," << m.colony_width << "," << ev.flow_steps << ","
-                     << (ev.forced ? 1 : 0) << "\n";
-          growth_csv.flush();
-          if (!growth_csv) throw IoError(dir + "/growth.csv: write failed (disk full?)");
+          write_growth_row(growth_csv, {loop.growth_step, s.time, m, ev.flow_steps, ev.forced});
           std::ostringstream line;
           line << "growth step " << loop.growth_step << " at t = " << s.time << " s after " << ev.flow_steps
                << " flow steps" << (ev.forced ? " (FORCED: no steady state within max_steps)" : " (steady)")
