@@ -30,6 +30,7 @@ add_library(coralsph_core
   src/solver.cpp
   src/progress.cpp
   src/run.cpp
+  src/restart.cpp
   src/collapse.cpp
   src/growth.cpp
   src/growth_loop.cpp

@@ -1,7 +1,6 @@
 #include "coralsph/run.hpp"
 
 #include <omp.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include "coralsph/memory.hpp"
 #include "coralsph/output_dir.hpp"
 #include "coralsph/progress.hpp"
+#include "coralsph/restart.hpp"
 #include "coralsph/solver.hpp"
 
 namespace coralsph {
@@ -49,111 +49,6 @@ void set_threads(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
 }
 
-// "path = value" lines of a YAML tree, sorted.
-void flatten(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
-  if (n.IsMap()) {
-    for (const auto& kv : n) flatten(kv.second, path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar(), out);
-  } else if (n.IsSequence()) {
-    bool scalars = true;
-    for (const auto& e : n) scalars = scalars && e.IsScalar();
-    if (scalars) {
-      std::string v;
-      for (const auto& e : n) v += (v.empty() ? "" : ", ") + e.Scalar();
-      out.push_back(path + " = [" + v + "]");
-    } else {
-      for (std::size_t i = 0; i < n.size(); ++i) flatten(n[i], path + "." + std::to_string(i), out);
-    }
-  } else {
-    out.push_back(path + " = " + (n.IsScalar() ? n.Scalar() : std::string("~")));
-  }
-}
-
-bool restart_may_change(const std::string& line) {
-  return line.rfind("output.", 0) == 0 || line.rfind("time.end =", 0) == 0 || line.rfind("growth.steps =", 0) == 0 ||
-         line.rfind("name =", 0) == 0;
-}
-
-// Drops the lines of the break-downs that lie ahead of the snapshot (after_step
-// above `past`): those may be added, removed or changed on a restart.
-void drop_future_collapses(const YAML::Node& root, std::uint64_t past, std::vector<std::string>& lines) {
-  const YAML::Node list = root["growth"] ? root["growth"]["collapse"] : YAML::Node();
-  if (!list || !list.IsSequence()) return;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    double after = 0;
-    try {
-      after = list[i]["after_step"].as<double>();
-    } catch (const YAML::Exception&) {
-      continue;
-    }
-    if (after <= static_cast<double>(past)) continue;
-    const std::string prefix = "growth.collapse." + std::to_string(i) + ".";
-    lines.erase(std::remove_if(lines.begin(), lines.end(),
-                               [&](const std::string& l) { return l.rfind(prefix, 0) == 0; }),
-                lines.end());
-  }
-}
-
-// The restart-relevant run-loop state, stored in every snapshot.
-struct LoopClock {
-  double next_output = 0.0;  // s
-};
-
-SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const GrowthLoopState& loop,
-                           const LoopClock& clock, std::size_t index, const std::string& phase) {
-  SnapshotInfo info;
-  info.time = s.time;
-  info.step = s.step;
-  info.growth_step = loop.growth_step;
-  info.phase = phase;
-  info.spacing = c.spacing;
-  info.smoothing_length = c.smoothing_length();
-  info.last_dt = s.last_dt;
-  info.case_yaml = c.case_text;
-  info.version = CORALSPH_VERSION;
-  info.restart_state = {
-      {"snapshot_index", static_cast<double>(index)},
-      {"next_output", clock.next_output},
-      {"dt_floor", s.settings.dt_floor},
-      {"growth_averaging", loop.averaging ? 1.0 : 0.0},
-      {"growth_forced", loop.forced ? 1.0 : 0.0},
-      {"growth_phase_steps", static_cast<double>(loop.phase_steps)},
-      {"growth_averaging_done", static_cast<double>(loop.averaging_done)},
-      {"window_duration", loop.window.duration},
-      {"detector_has_last", loop.detector.has_last ? 1.0 : 0.0},
-      {"detector_last_value", loop.detector.last_value},
-      {"detector_consecutive", static_cast<double>(loop.detector.consecutive)},
-      {"collapsing", loop.collapsing ? 1.0 : 0.0},
-      {"collapse_steps", static_cast<double>(loop.collapse_steps)},
-      {"recovery_steps", static_cast<double>(loop.recovery_steps)},
-      {"last_collapse", static_cast<double>(loop.last_collapse)},
-      {"collapse_height_mark", loop.collapse_height_mark},
-      {"collapse_released", static_cast<double>(loop.collapse_released)},
-      {"collapse_rounds", static_cast<double>(loop.collapse_rounds)},
-  };
-  return info;
-}
-
-void restore_loop(const SnapshotInfo& info, GrowthLoopState& loop, LoopClock& clock) {
-  loop.growth_step = info.growth_step;
-  loop.averaging = info.state("growth_averaging") != 0.0;
-  loop.forced = info.state("growth_forced") != 0.0;
-  loop.phase_steps = static_cast<std::uint64_t>(info.state("growth_phase_steps"));
-  loop.averaging_done = static_cast<std::uint64_t>(info.state("growth_averaging_done"));
-  loop.window.duration = info.state("window_duration");
-  loop.detector.has_last = info.state("detector_has_last") != 0.0;
-  loop.detector.last_value = info.state("detector_last_value");
-  loop.detector.consecutive = static_cast<int>(info.state("detector_consecutive"));
-  // Snapshots of coralsph 0.1 have no break-down state: none was running.
-  loop.collapsing = info.state_or("collapsing", 0.0) != 0.0;
-  loop.collapse_steps = static_cast<std::uint64_t>(info.state_or("collapse_steps", 0.0));
-  loop.recovery_steps = static_cast<std::uint64_t>(info.state_or("recovery_steps", 0.0));
-  loop.last_collapse = static_cast<std::uint64_t>(info.state_or("last_collapse", 0.0));
-  loop.collapse_height_mark = info.state_or("collapse_height_mark", 0.0);
-  loop.collapse_released = static_cast<std::uint64_t>(info.state_or("collapse_released", 0.0));
-  loop.collapse_rounds = static_cast<std::uint64_t>(info.state_or("collapse_rounds", 0.0));
-  clock.next_output = info.state("next_output");
-}
-
 // check's lines that need no particle: resolution, sound speed, time step, growth.
 void print_case_numbers(const CaseConfig& c) {
   const SolverSettings st = make_solver_settings(c);
@@ -179,28 +74,6 @@ void print_case_numbers(const CaseConfig& c) {
 }
 
 }  // namespace
-
-std::string restart_incompatibility(const std::string& snapshot_yaml, const std::string& case_yaml,
-                                   std::uint64_t past_collapses) {
-  std::vector<std::string> a, b;
-  const YAML::Node snapshot_root = YAML::Load(snapshot_yaml), case_root = YAML::Load(case_yaml);
-  flatten(snapshot_root, "", a);
-  flatten(case_root, "", b);
-  drop_future_collapses(snapshot_root, past_collapses, a);
-  drop_future_collapses(case_root, past_collapses, b);
-  a.erase(std::remove_if(a.begin(), a.end(), restart_may_change), a.end());
-  b.erase(std::remove_if(b.begin(), b.end(), restart_may_change), b.end());
-  std::sort(a.begin(), a.end());
-  std::sort(b.begin(), b.end());
-  std::vector<std::string> only_a, only_b;
-  std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
-  std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(only_b));
-  if (only_a.empty() && only_b.empty()) return "";
-  if (!only_b.empty() && !only_a.empty())
-    return "the case has '" + only_b.front() + "' where the snapshot's case has '" + only_a.front() + "'";
-  if (!only_b.empty()) return "the case has '" + only_b.front() + "', which the snapshot's case does not";
-  return "the snapshot's case has '" + only_a.front() + "', which the case does not";
-}
 
 int check_case(const RunOptions& o) {
   try {
@@ -277,49 +150,17 @@ int run_case(const RunOptions& o) {
   // The initial state: a new particle set, or a snapshot.
   const GrowthConfig& growth = config.growth;
   GrowthLoopState loop = make_growth_loop(growth);
-  LoopClock clock;
-  clock.next_output = config.output_every;
+  double next_output = config.output_every;
   std::vector<XdmfEntry> series;
   SolverState s;
   try {
     if (restarting) {
-      std::string path = o.restart;
-      if (path == "latest") {
-        const auto files = snapshot_files(dir);
-        if (files.empty()) throw CaseError("--restart latest: " + dir + "/snapshots holds no snapshot");
-        path = files.back();
-      }
-      SnapshotInfo info;
-      ParticleSet particles;
-      try {
-        particles = read_snapshot(path, info);
-        restore_loop(info, loop, clock);
-        // A break-down after the snapshot's growth step that has not started yet may still change.
-        const bool current_started = loop.collapsing || loop.last_collapse == loop.growth_step;
-        const std::uint64_t past = current_started || loop.growth_step == 0 ? loop.growth_step : loop.growth_step - 1;
-        const std::string why = restart_incompatibility(info.case_yaml, config.case_text, past);
-        if (!why.empty())
-          throw CaseError("--restart " + path + ": cannot continue this snapshot with " + o.case_path + ": " + why +
-                          " (only name, output.*, time.end, growth.steps and the growth.collapse steps still ahead "
-                          "may change)");
-      } catch (const IoError& e) {
-        throw CaseError(std::string("--restart: ") + e.what());
-      }
-      SolverSettings settings = make_solver_settings(config);
-      settings.dt_floor = info.state("dt_floor");
-      s = make_solver(settings, std::move(particles));
-      s.time = info.time;
-      s.step = info.step;
-      s.last_dt = info.last_dt;
-      const std::size_t index = static_cast<std::size_t>(info.state("snapshot_index"));
-      for (const std::string& f : snapshot_files(dir)) {
-        if (series.size() > index) break;
-        const std::string rel = "snapshots/" + fs::path(f).filename().string();
-        if (rel != snapshot_name(series.size())) break;
-        series.push_back({rel, read_snapshot_time(f), s.particles.size()});
-      }
-      if (series.size() != index + 1)
-        throw CaseError("--restart " + path + ": " + dir + "/snapshots does not hold the snapshots before it");
+      ResumedRun resumed = resume_run(o.restart, dir, config, o.case_path);
+      s = std::move(resumed.solver);
+      loop = resumed.loop;
+      next_output = resumed.next_output;
+      series = std::move(resumed.series);
+      const std::string& path = resumed.snapshot;
       if (growth.enabled) truncate_growth_table(dir, loop.growth_step);
       log.line("restart from " + path + " at t = " + std::to_string(s.time) + " s, step " + std::to_string(s.step));
     } else {
@@ -369,7 +210,7 @@ int run_case(const RunOptions& o) {
     const std::string name = snapshot_name(series.size());
     const char* phase = loop.collapsing || ends_collapse ? "collapse" : "flow";
     write_snapshot((fs::path(dir) / name).string(), s.particles,
-                   snapshot_info(config, s, loop, clock, series.size(), phase));
+                   snapshot_info(config, s, loop, next_output, series.size(), phase));
     series.push_back({name, s.time, s.particles.size()});
     write_xdmf(xdmf, series);
     s.times.output += omp_get_wtime() - t0;
@@ -420,14 +261,14 @@ int run_case(const RunOptions& o) {
                    std::to_string(start.release.released) + " of " + std::to_string(start.release.coral) +
                    " released to fall; moving walls stopped");
       }
-      const double target = std::min(clock.next_output, config.end_time);
+      const double target = std::min(next_output, config.end_time);
       const StepFailure f = advance_step(s, target - s.time);
       if (f.failed) {
         finish_progress(progress);
         // The last good snapshot stays as it is; the failed state goes to a diagnostic file.
         const std::string diag = diagnostic_snapshot_path(dir);
         try {
-          write_snapshot(diag, s.particles, snapshot_info(config, s, loop, clock, series.size(), "diagnostic"));
+          write_snapshot(diag, s.particles, snapshot_info(config, s, loop, next_output, series.size(), "diagnostic"));
         } catch (const IoError&) {
         }
         std::fprintf(stderr,
@@ -473,7 +314,7 @@ int run_case(const RunOptions& o) {
         }
       }
       if (s.time >= target * (1 - 1e-12)) {
-        if (target == clock.next_output) clock.next_output += config.output_every;
+        if (target == next_output) next_output += config.output_every;
         if (!written) write_output();
         written = true;
       }

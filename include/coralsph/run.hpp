@@ -29,14 +29,6 @@ struct RunOptions {
   bool ignore_memory_limit = false;  // run (or build, for check) a case estimated not to fit in memory
 };
 
-// Why a restart may not continue from a snapshot: the first case key that
-// differs in a way that breaks continuity, or "" when the cases are
-// compatible. name, output.*, time.end and growth.steps may change, and so may
-// the break-downs (growth.collapse items) with after_step above past_collapses,
-// which have not started at the snapshot.
-std::string restart_incompatibility(const std::string& snapshot_case_yaml, const std::string& case_yaml,
-                                    std::uint64_t past_collapses = UINT64_MAX);
-
 int run_case(const RunOptions& options);
 
 // `coralsph check`: validates and prints the memory estimate, particle counts,
