@@ -7,8 +7,6 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <sstream>
 
 #include "coralsph/boundaries.hpp"
@@ -31,22 +29,393 @@ namespace {
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
 
-struct Counts {
-  std::size_t fluid = 0, wall = 0, moving = 0, coral = 0;
-};
-Counts count_kinds(const ParticleSet& p) {
-  Counts c;
-  for (Kind k : p.kind) {
-    if (k == Kind::fluid) ++c.fluid;
-    else if (k == Kind::wall) ++c.wall;
-    else if (k == Kind::moving_wall) ++c.moving;
-    else ++c.coral;
+// While it lives, SIGINT and SIGTERM set stop_signal; then the previous handlers come back.
+struct StopSignals {
+  using Handler = void (*)(int);
+  Handler previous_int, previous_term;
+  StopSignals() {
+    stop_signal = 0;
+    previous_int = std::signal(SIGINT, on_stop_signal);
+    previous_term = std::signal(SIGTERM, on_stop_signal);
   }
-  return c;
+  ~StopSignals() {
+    std::signal(SIGINT, previous_int);
+    std::signal(SIGTERM, previous_term);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+};
+
+int print_error(int code, const std::string& message) {
+  std::fprintf(stderr, "error: %s\n", message.c_str());
+  return code;
 }
 
 void set_threads(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
+}
+
+// "N (fluid a, wall b, moving wall c, coral d)": check's and run.log's particle line.
+std::string particle_counts_text(const ParticleSet& p) {
+  std::size_t fluid = 0, wall = 0, moving = 0, coral = 0;
+  for (Kind k : p.kind) {
+    if (k == Kind::fluid) ++fluid;
+    else if (k == Kind::wall) ++wall;
+    else if (k == Kind::moving_wall) ++moving;
+    else ++coral;
+  }
+  return std::to_string(p.size()) + " (fluid " + std::to_string(fluid) + ", wall " + std::to_string(wall) +
+         ", moving wall " + std::to_string(moving) + ", coral " + std::to_string(coral) + ")";
+}
+
+// A run in progress: what the loop reads and writes. The lock comes first, so
+// that it is released last, after every file in dir is closed.
+struct Run {
+  explicit Run(const RunOptions& o) : options(o) {}
+  const RunOptions& options;
+  OutputDirLock lock;
+  RunLog log;
+  CaseConfig config;
+  std::string dir;
+  bool restarting = false;
+  SolverState s;
+  GrowthLoopState loop;
+  double next_output = 0.0;       // s, when the next scheduled snapshot falls due
+  std::vector<XdmfEntry> series;  // the snapshots written, for the XDMF index
+  GrowthTable growth_csv;
+  CollapseContext collapse;
+  ProgressLine progress;
+  double wall0 = 0.0;             // wall time at the start of the loop, s
+  std::uint64_t step0 = 0;        // the step the loop started from
+
+  bool growing() const { return config.growth.enabled; }
+  bool growth_steps_done() const {
+    return growing() && loop.growth_step >= static_cast<std::uint64_t>(config.growth.steps);
+  }
+};
+
+// ---- Starting: the case, the output directory, the initial state.
+
+// The case with its overrides; refused (exit 2) when it is invalid or, before
+// any allocation and before the output directory is touched, when it is too
+// large for this machine (refused at once, not killed later).
+int load_run_case(const RunOptions& o, CaseConfig& config) {
+  try {
+    config = load_case(o.case_path, o.overrides);
+  } catch (const CaseError& e) {
+    return print_error(exit_bad_input, e.what());
+  }
+  const std::string too_large =
+      o.ignore_memory_limit ? "" : memory_refusal(config, estimate_memory(config), available_memory_bytes());
+  if (!too_large.empty()) return print_error(exit_bad_input, too_large);
+  return exit_ok;
+}
+
+// First of all the lock: another live run in dir must lose nothing to this
+// one. A new run refuses a directory that holds a run unless --overwrite,
+// which clears it. Then snapshots/ and run.log.
+int open_output(Run& r) {
+  try {
+    r.lock = lock_output_dir(r.dir);
+    if (!r.restarting && holds_a_run(r.dir)) {
+      if (!r.options.overwrite)
+        throw IoError(r.dir +
+                      " already holds a run: continue it with --restart latest, or replace it with --overwrite");
+      clear_run(r.dir);
+    }
+    prepare_output_dir(r.dir);
+    r.log = open_run_log(r.dir);
+  } catch (const IoError& e) {
+    return print_error(exit_output_error, e.what());
+  }
+  return exit_ok;
+}
+
+void start_new(Run& r) {
+  r.loop = make_growth_loop(r.config.growth);
+  r.next_output = r.config.output_every;
+  ParticleSet initial = build_particles(r.config);
+  if (r.growing()) place_colony_seeds(initial, r.config);
+  r.s = make_solver(make_solver_settings(r.config), std::move(initial));
+}
+
+void resume(Run& r) {
+  ResumedRun resumed = resume_run(r.options.restart, r.dir, r.config, r.options.case_path);
+  r.s = std::move(resumed.solver);
+  r.loop = resumed.loop;
+  r.next_output = resumed.next_output;
+  r.series = std::move(resumed.series);
+  if (r.growing()) truncate_growth_table(r.dir, r.loop.growth_step);
+  r.log.line("restart from " + resumed.snapshot + " at t = " + std::to_string(r.s.time) + " s, step " +
+             std::to_string(r.s.step));
+}
+
+// The initial state (a new particle set, or the snapshot a restart continues
+// from) and growth.csv. A refused restart is logged.
+int start_state(Run& r) {
+  try {
+    if (r.restarting) resume(r);
+    else start_new(r);
+    if (r.growing()) r.growth_csv = open_growth_table(r.dir, r.restarting);
+  } catch (const CaseError& e) {
+    print_error(exit_bad_input, e.what());
+    r.log.line("REFUSED: " + std::string(e.what()));
+    return exit_bad_input;
+  } catch (const IoError& e) {
+    return print_error(exit_output_error, e.what());
+  }
+  if (r.growing() && !r.config.growth.collapses.empty())
+    r.collapse = make_collapse_context(build_particles(r.config));
+  return exit_ok;
+}
+
+void log_start(Run& r) {
+  const RunOptions& o = r.options;
+  r.log.line(std::string("coralsph " CORALSPH_VERSION " ") + (r.restarting ? "restarted" : "run") + " of " +
+             o.case_path + " into " + r.dir);
+  r.log.line("threads: " + std::to_string(omp_get_max_threads()));
+  r.log.line("particles: " + particle_counts_text(r.s.particles));
+  r.log.line("case after overrides:\n" + r.config.case_text);
+  if (!o.quiet)
+    std::fprintf(stderr, "coralsph %s: %s, %zu particles, %d threads, output %s%s\n", CORALSPH_VERSION,
+                 r.config.name.c_str(), r.s.particles.size(), omp_get_max_threads(), r.dir.c_str(),
+                 r.restarting ? " (restart)" : "");
+}
+
+// ---- Outputs and progress.
+
+// A snapshot of now, added to the XDMF index. Its phase: "collapse" during a
+// break-down and for the snapshot that ends it (ends_collapse), "flow" otherwise.
+void write_output(Run& r, bool ends_collapse = false) {
+  const double t0 = omp_get_wtime();
+  const std::string name = snapshot_name(r.series.size());
+  const char* phase = r.loop.collapsing || ends_collapse ? "collapse" : "flow";
+  write_snapshot((fs::path(r.dir) / name).string(), r.s.particles,
+                 snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(), phase));
+  r.series.push_back({name, r.s.time, r.s.particles.size()});
+  write_xdmf((fs::path(r.dir) / (r.config.name + ".xdmf")).string(), r.series);
+  r.s.times.output += omp_get_wtime() - t0;
+}
+
+// The part of the run done (growth steps), or -1 for a flow run (measured by time).
+double progress_fraction(const Run& r) {
+  return r.growing() ? static_cast<double>(r.loop.growth_step) / r.config.growth.steps : -1.0;
+}
+
+// The progress line's growth part: growth step, live ratio and the growth loop's phase.
+std::string growth_progress(const Run& r) {
+  if (!r.growing()) return std::string();
+  char phase[64], buf[192];
+  if (r.loop.collapsing)
+    std::snprintf(phase, sizeof phase, "collapse %llu steps, %zu falling",
+                  static_cast<unsigned long long>(r.loop.collapse_steps), count_falling(r.s.particles));
+  else
+    std::snprintf(phase, sizeof phase, "%s %llu steps", r.loop.averaging ? "averaging" : "settling",
+                  static_cast<unsigned long long>(r.loop.phase_steps));
+  const ColonyMetrics m = colony_metrics(r.s.particles, r.config.growth.initial_reserves, r.config.spacing);
+  std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s",
+                static_cast<unsigned long long>(r.loop.growth_step), r.config.growth.steps,
+                m.coral ? m.live_ratio : 1.0, phase);
+  return std::string(buf);
+}
+
+void start_progress(Run& r) {
+  r.wall0 = omp_get_wtime();
+  r.step0 = r.s.step;
+  r.progress = make_progress_line(r.options.quiet, r.config.progress_every, r.wall0, r.s.step, r.s.time);
+  if (r.growing()) r.progress.start_fraction = progress_fraction(r);
+}
+
+// The colony metrics behind the progress line are an O(N) pass: only when printing.
+void show_progress(Run& r) {
+  const double wall = omp_get_wtime();
+  if (progress_due(r.progress, wall))
+    report_progress(r.progress, wall, r.s.time, r.config.end_time, r.s.step, growth_progress(r), false,
+                    progress_fraction(r));
+}
+
+// ---- The growth loop's log lines.
+
+std::string break_down_text(std::uint64_t growth_step) {
+  return "break-down after growth step " + std::to_string(growth_step);
+}
+
+std::string break_down_start_text(std::uint64_t growth_step, const CollapseRelease& release) {
+  return break_down_text(growth_step) + ": " + std::to_string(release.broken) + " coral particles broke, " +
+         std::to_string(release.released) + " of " + std::to_string(release.coral) +
+         " released to fall; moving walls stopped";
+}
+
+std::string broke_again_text(std::uint64_t growth_step, double time, const CollapseRelease& release) {
+  return break_down_text(growth_step) + ": the landed framework broke again at t = " + std::to_string(time) +
+         " s: " + std::to_string(release.broken) + " coral particles broke, " + std::to_string(release.released) +
+         " released to fall";
+}
+
+std::string break_down_end_text(std::uint64_t growth_step, double time, const CollapseEvent& e) {
+  std::ostringstream line;
+  line << break_down_text(growth_step) << " ended after " << e.steps << " steps at t = " << time << " s: ";
+  if (e.ended == CollapseEnd::settled) line << "settled (all rubble at rest)";
+  else line << "by collapse max_steps, " << e.fixed_falling << " rubble particles still falling were fixed where they were";
+  line << "; moving walls restarted";
+  return line.str();
+}
+
+std::string growth_step_text(std::uint64_t growth_step, double time, const GrowthEvent& e) {
+  std::ostringstream line;
+  line << "growth step " << growth_step << " at t = " << time << " s after " << e.flow_steps << " flow steps"
+       << (e.forced ? " (FORCED: no steady state within max_steps)" : " (steady)") << ": +" << e.result.newly_grown
+       << " grown, +" << e.result.newly_dead << " died, live " << e.metrics.live << ", dead " << e.metrics.dead;
+  return line.str();
+}
+
+// ---- One pass of the loop.
+
+// Before the time step: the break-down due after this growth step starts.
+void start_due_break_down(Run& r) {
+  if (!r.growing()) return;
+  const CollapseEvent start = start_due_collapse(r.s, r.loop, r.config.growth, r.config.spacing, r.collapse);
+  if (start.started) r.log.line(break_down_start_text(r.loop.growth_step, start.release));
+}
+
+// After the time step: the growth loop's event. A snapshot ends a break-down
+// and follows each growth step (and its row in growth.csv); returns whether
+// one was written.
+bool growth_loop_event(Run& r) {
+  if (!r.growing()) return false;
+  const GrowthEvent ev = after_flow_step(r.s, r.loop, r.config.growth, r.config.spacing, r.collapse);
+  bool written = false;
+  if (ev.collapse.released_again)
+    r.log.line(broke_again_text(r.loop.growth_step, r.s.time, ev.collapse.release));
+  if (ev.collapse.ended != CollapseEnd::none) {
+    r.log.line(break_down_end_text(r.loop.growth_step, r.s.time, ev.collapse));
+    write_output(r, true);
+    written = true;
+  }
+  if (ev.growth_step_done) {
+    write_growth_row(r.growth_csv, {r.loop.growth_step, r.s.time, ev.metrics, ev.flow_steps, ev.forced});
+    r.log.line(growth_step_text(r.loop.growth_step, r.s.time, ev));
+    write_output(r);
+    written = true;
+  }
+  return written;
+}
+
+// The scheduled snapshot, when the step reached it (target) and none was
+// written at this step; returns whether a snapshot of this step is written.
+bool write_due_output(Run& r, double target, bool written) {
+  if (!(r.s.time >= target * (1 - 1e-12))) return written;
+  if (target == r.next_output) r.next_output += r.config.output_every;
+  if (!written) write_output(r);
+  return true;
+}
+
+// time.end: the end of a flow run, a cap on a growth run (logged when it cuts
+// the growth steps short).
+bool time_end_reached(Run& r) {
+  if (!(r.s.time >= r.config.end_time * (1 - 1e-12))) return false;
+  if (r.growing())
+    r.log.line("time.end reached after " + std::to_string(r.loop.growth_step) + " of " +
+               std::to_string(r.config.growth.steps) + " growth steps");
+  return true;
+}
+
+// A failed time step: the last good snapshot stays as it is; the failed state
+// goes to a diagnostic file.
+int stop_on_failure(Run& r, const StepFailure& f) {
+  finish_progress(r.progress);
+  const std::string diag = diagnostic_snapshot_path(r.dir);
+  try {
+    write_snapshot(diag, r.s.particles, snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(),
+                                                      "diagnostic"));
+  } catch (const IoError&) {
+  }
+  const XdmfEntry& good = r.series.back();
+  std::fprintf(stderr,
+               "error: simulation stopped: %s\n  last good snapshot: %s/%s (t = %g s)\n"
+               "  diagnostic snapshot of the failed state: %s\n",
+               f.message.c_str(), r.dir.c_str(), good.file.c_str(), good.time, diag.c_str());
+  r.log.line("FAILED: " + f.message + "; last good snapshot " + good.file + ", diagnostic " + diag);
+  return exit_simulation_failed;
+}
+
+// SIGINT/SIGTERM: a snapshot of now (unless this step wrote one) to resume from.
+int stop_on_signal(Run& r, bool written) {
+  if (!written) write_output(r);
+  finish_progress(r.progress);
+  const std::string how = "coralsph " + r.options.case_path + " --output " + r.dir + " --restart latest";
+  std::fprintf(stderr, "interrupted by signal %d at t = %g s: wrote %s/%s\n  resume with: %s\n",
+               static_cast<int>(stop_signal), r.s.time, r.dir.c_str(), r.series.back().file.c_str(), how.c_str());
+  r.log.line("INTERRUPTED by signal " + std::to_string(stop_signal) + "; resume with: " + how);
+  return exit_interrupted;
+}
+
+// ---- The loop (paper Algorithm 1).
+
+// Time steps until the growth steps are done (a growth run) or time.end; after
+// each one the growth loop's event, the outputs and the stop checks. Throws
+// IoError when an output cannot be written.
+int run_loop(Run& r) {
+  if (!r.restarting) write_output(r);
+  while (!r.growth_steps_done() && !time_end_reached(r)) {
+    start_due_break_down(r);
+    const double target = std::min(r.next_output, r.config.end_time);
+    const StepFailure failure = advance_step(r.s, target - r.s.time);
+    if (failure.failed) return stop_on_failure(r, failure);
+    bool written = growth_loop_event(r);
+    written = write_due_output(r, target, written);
+    if (stop_signal != 0) return stop_on_signal(r, written);
+    show_progress(r);
+  }
+  if (r.series.empty() || r.series.back().time != r.s.time) write_output(r);
+  return exit_ok;
+}
+
+// ---- The end.
+
+std::string ending_text(const Run& r, int code) {
+  if (code == exit_simulation_failed) return "stopped by failure at t = ";
+  if (code == exit_interrupted) return "interrupted at t = ";
+  if (r.growing() && !r.growth_steps_done()) return "reached time.end before the last growth step, at t = ";
+  return "finished at t = ";
+}
+
+// The last progress line and the end line: the time reached, the throughput
+// and the time spent in each phase.
+void report_end(Run& r, int code) {
+  if (code != exit_interrupted)
+    report_progress(r.progress, omp_get_wtime(), r.s.time, r.config.end_time, r.s.step, growth_progress(r), true,
+                    progress_fraction(r));
+  finish_progress(r.progress);
+  const double wall = omp_get_wtime() - r.wall0;
+  const PhaseTimes& t = r.s.times;
+  std::ostringstream end;
+  end << ending_text(r, code) << r.s.time << " s after " << r.s.step << " steps in " << wall << " s wall ("
+      << (wall > 0 ? (r.s.step - r.step0) * r.s.particles.size() / wall : 0.0) << " particle-steps/s); phases: grid "
+      << t.neighbour_grid << " s, interactions " << t.interactions << " s, integration " << t.integration
+      << " s, shifting " << t.shifting << " s, smoothing " << t.smoothing << " s, output " << t.output << " s";
+  r.log.line(end.str());
+  if (!r.options.quiet) std::fprintf(stderr, "%s\n", end.str().c_str());
+}
+
+// The loop under SIGINT/SIGTERM, then the end line. A failed write ends the
+// run at once (earlier snapshots are intact).
+int run_and_report(Run& r) {
+  int code = exit_ok;
+  {
+    const StopSignals signals;
+    start_progress(r);
+    try {
+      code = run_loop(r);
+    } catch (const IoError& e) {
+      finish_progress(r.progress);
+      print_error(exit_output_error, e.what());
+      r.log.line("FAILED writing output: " + std::string(e.what()) + " (earlier snapshots are intact)");
+      return exit_output_error;
+    }
+  }
+  report_end(r, code);
+  return code;
 }
 
 // check's lines that need no particle: resolution, sound speed, time step, growth.
@@ -75,6 +444,18 @@ void print_case_numbers(const CaseConfig& c) {
 
 }  // namespace
 
+int run_case(const RunOptions& o) {
+  Run r(o);
+  if (const int code = load_run_case(o, r.config); code != exit_ok) return code;
+  set_threads(o.threads);
+  r.dir = o.output_dir.empty() ? (fs::path("out") / r.config.name).string() : o.output_dir;
+  r.restarting = !o.restart.empty();
+  if (const int code = open_output(r); code != exit_ok) return code;
+  if (const int code = start_state(r); code != exit_ok) return code;
+  log_start(r);
+  return run_and_report(r);
+}
+
 int check_case(const RunOptions& o) {
   try {
     set_threads(o.threads);
@@ -92,273 +473,17 @@ int check_case(const RunOptions& o) {
     if (refusal.empty()) {
       ParticleSet particles = build_particles(c);
       if (c.growth.enabled) place_colony_seeds(particles, c);
-      const Counts n = count_kinds(particles);
-      std::printf("  particles      %zu (fluid %zu, wall %zu, moving wall %zu, coral %zu)\n", particles.size(),
-                  n.fluid, n.wall, n.moving, n.coral);
+      std::printf("  particles      %s\n", particle_counts_text(particles).c_str());
     } else {
       std::printf("  particles      not built (the estimate exceeds the memory available)\n");
     }
     print_case_numbers(c);
-    if (!refusal.empty()) {
-      std::fflush(stdout);
-      std::fprintf(stderr, "error: %s\n", refusal.c_str());
-      return exit_bad_input;
-    }
-    return exit_ok;
+    if (refusal.empty()) return exit_ok;
+    std::fflush(stdout);
+    return print_error(exit_bad_input, refusal);
   } catch (const CaseError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return exit_bad_input;
+    return print_error(exit_bad_input, e.what());
   }
-}
-
-int run_case(const RunOptions& o) {
-  CaseConfig config;
-  try {
-    config = load_case(o.case_path, o.overrides);
-  } catch (const CaseError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return exit_bad_input;
-  }
-  // Before any allocation and before the output directory is touched: a
-  // case too large for this machine is refused at once, not killed later.
-  const std::string too_large =
-      o.ignore_memory_limit ? "" : memory_refusal(config, estimate_memory(config), available_memory_bytes());
-  if (!too_large.empty()) {
-    std::fprintf(stderr, "error: %s\n", too_large.c_str());
-    return exit_bad_input;
-  }
-  set_threads(o.threads);
-  const std::string dir = o.output_dir.empty() ? (fs::path("out") / config.name).string() : o.output_dir;
-  const bool restarting = !o.restart.empty();
-  OutputDirLock lock;  // held until run_case returns, after every file in dir is closed
-  RunLog log;
-  try {
-    // First of all: another live run in dir must lose nothing to this one.
-    lock = lock_output_dir(dir);
-    if (!restarting && holds_a_run(dir)) {
-      if (!o.overwrite)
-        throw IoError(dir + " already holds a run: continue it with --restart latest, or replace it with --overwrite");
-      clear_run(dir);
-    }
-    prepare_output_dir(dir);
-    log = open_run_log(dir);
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return exit_output_error;
-  }
-
-  // The initial state: a new particle set, or a snapshot.
-  const GrowthConfig& growth = config.growth;
-  GrowthLoopState loop = make_growth_loop(growth);
-  double next_output = config.output_every;
-  std::vector<XdmfEntry> series;
-  SolverState s;
-  try {
-    if (restarting) {
-      ResumedRun resumed = resume_run(o.restart, dir, config, o.case_path);
-      s = std::move(resumed.solver);
-      loop = resumed.loop;
-      next_output = resumed.next_output;
-      series = std::move(resumed.series);
-      const std::string& path = resumed.snapshot;
-      if (growth.enabled) truncate_growth_table(dir, loop.growth_step);
-      log.line("restart from " + path + " at t = " + std::to_string(s.time) + " s, step " + std::to_string(s.step));
-    } else {
-      ParticleSet initial = build_particles(config);
-      if (growth.enabled) place_colony_seeds(initial, config);
-      s = make_solver(make_solver_settings(config), std::move(initial));
-    }
-  } catch (const CaseError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    log.line("REFUSED: " + std::string(e.what()));
-    return exit_bad_input;
-  } catch (const IoError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return exit_output_error;
-  }
-
-  GrowthTable growth_csv;
-  if (growth.enabled) {
-    try {
-      growth_csv = open_growth_table(dir, restarting);
-    } catch (const IoError& e) {
-      std::fprintf(stderr, "error: %s\n", e.what());
-      return exit_output_error;
-    }
-  }
-
-  CollapseContext collapse_context;
-  if (growth.enabled && !growth.collapses.empty()) collapse_context = make_collapse_context(build_particles(config));
-
-  const Counts n = count_kinds(s.particles);
-  log.line(std::string("coralsph " CORALSPH_VERSION " ") + (restarting ? "restarted" : "run") + " of " +
-           o.case_path + " into " + dir);
-  log.line("threads: " + std::to_string(omp_get_max_threads()));
-  log.line("particles: " + std::to_string(s.particles.size()) + " (fluid " + std::to_string(n.fluid) + ", wall " +
-           std::to_string(n.wall) + ", moving wall " + std::to_string(n.moving) + ", coral " +
-           std::to_string(n.coral) + ")");
-  log.line("case after overrides:\n" + config.case_text);
-  if (!o.quiet)
-    std::fprintf(stderr, "coralsph %s: %s, %zu particles, %d threads, output %s%s\n", CORALSPH_VERSION,
-                 config.name.c_str(), s.particles.size(), omp_get_max_threads(), dir.c_str(),
-                 restarting ? " (restart)" : "");
-
-  const std::string xdmf = (fs::path(dir) / (config.name + ".xdmf")).string();
-  // phase: "collapse" during a break-down and for the snapshot that ends it, "flow" otherwise.
-  auto write_output = [&](bool ends_collapse = false) {
-    const double t0 = omp_get_wtime();
-    const std::string name = snapshot_name(series.size());
-    const char* phase = loop.collapsing || ends_collapse ? "collapse" : "flow";
-    write_snapshot((fs::path(dir) / name).string(), s.particles,
-                   snapshot_info(config, s, loop, next_output, series.size(), phase));
-    series.push_back({name, s.time, s.particles.size()});
-    write_xdmf(xdmf, series);
-    s.times.output += omp_get_wtime() - t0;
-  };
-  auto progress_extra = [&]() {
-    if (!growth.enabled) return std::string();
-    char phase[64], buf[192];
-    if (loop.collapsing)
-      std::snprintf(phase, sizeof phase, "collapse %llu steps, %zu falling",
-                    static_cast<unsigned long long>(loop.collapse_steps), count_falling(s.particles));
-    else
-      std::snprintf(phase, sizeof phase, "%s %llu steps", loop.averaging ? "averaging" : "settling",
-                    static_cast<unsigned long long>(loop.phase_steps));
-    const ColonyMetrics m = colony_metrics(s.particles, growth.initial_reserves, config.spacing);
-    std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s",
-                  static_cast<unsigned long long>(loop.growth_step), growth.steps, m.coral ? m.live_ratio : 1.0, phase);
-    return std::string(buf);
-  };
-  auto progress_fraction = [&]() {
-    return growth.enabled ? static_cast<double>(loop.growth_step) / growth.steps : -1.0;
-  };
-
-  stop_signal = 0;
-  auto previous_int = std::signal(SIGINT, on_stop_signal);
-  auto previous_term = std::signal(SIGTERM, on_stop_signal);
-  const double wall0 = omp_get_wtime();
-  const std::uint64_t step0 = s.step;
-  ProgressLine progress = make_progress_line(o.quiet, config.progress_every, wall0, s.step, s.time);
-  if (growth.enabled) progress.start_fraction = progress_fraction();
-  int code = exit_ok;
-  std::string ending = "finished at t = ";
-  try {
-    if (!restarting) write_output();
-    while (!(growth.enabled && loop.growth_step >= static_cast<std::uint64_t>(growth.steps))) {
-      if (s.time >= config.end_time * (1 - 1e-12)) {
-        if (growth.enabled) {
-          ending = "reached time.end before the last growth step, at t = ";
-          log.line("time.end reached after " + std::to_string(loop.growth_step) + " of " +
-                   std::to_string(growth.steps) + " growth steps");
-        }
-        break;
-      }
-      if (growth.enabled) {
-        const CollapseEvent start = start_due_collapse(s, loop, growth, config.spacing, collapse_context);
-        if (start.started)
-          log.line("break-down after growth step " + std::to_string(loop.growth_step) + ": " +
-                   std::to_string(start.release.broken) + " coral particles broke, " +
-                   std::to_string(start.release.released) + " of " + std::to_string(start.release.coral) +
-                   " released to fall; moving walls stopped");
-      }
-      const double target = std::min(next_output, config.end_time);
-      const StepFailure f = advance_step(s, target - s.time);
-      if (f.failed) {
-        finish_progress(progress);
-        // The last good snapshot stays as it is; the failed state goes to a diagnostic file.
-        const std::string diag = diagnostic_snapshot_path(dir);
-        try {
-          write_snapshot(diag, s.particles, snapshot_info(config, s, loop, next_output, series.size(), "diagnostic"));
-        } catch (const IoError&) {
-        }
-        std::fprintf(stderr,
-                     "error: simulation stopped: %s\n  last good snapshot: %s/%s (t = %g s)\n"
-                     "  diagnostic snapshot of the failed state: %s\n",
-                     f.message.c_str(), dir.c_str(), series.back().file.c_str(), series.back().time, diag.c_str());
-        log.line("FAILED: " + f.message + "; last good snapshot " + series.back().file + ", diagnostic " + diag);
-        ending = "stopped by failure at t = ";
-        code = exit_simulation_failed;
-        break;
-      }
-      bool written = false;
-      if (growth.enabled) {
-        const GrowthEvent ev = after_flow_step(s, loop, growth, config.spacing, collapse_context);
-        if (ev.collapse.released_again)
-          log.line("break-down after growth step " + std::to_string(loop.growth_step) + ": the landed framework " +
-                   "broke again at t = " + std::to_string(s.time) + " s: " + std::to_string(ev.collapse.release.broken) +
-                   " coral particles broke, " + std::to_string(ev.collapse.release.released) + " released to fall");
-        if (ev.collapse.ended != CollapseEnd::none) {
-          std::ostringstream line;
-          line << "break-down after growth step " << loop.growth_step << " ended after " << ev.collapse.steps
-               << " steps at t = " << s.time << " s: ";
-          if (ev.collapse.ended == CollapseEnd::settled) line << "settled (all rubble at rest)";
-          else
-            line << "by collapse max_steps, " << ev.collapse.fixed_falling
-                 << " rubble particles still falling were fixed where they were";
-          line << "; moving walls restarted";
-          log.line(line.str());
-          write_output(true);
-          written = true;
-        }
-        if (ev.growth_step_done) {
-          const ColonyMetrics& m = ev.metrics;
-          write_growth_row(growth_csv, {loop.growth_step, s.time, m, ev.flow_steps, ev.forced});
-          std::ostringstream line;
-          line << "growth step " << loop.growth_step << " at t = " << s.time << " s after " << ev.flow_steps
-               << " flow steps" << (ev.forced ? " (FORCED: no steady state within max_steps)" : " (steady)")
-               << ": +" << ev.result.newly_grown << " grown, +" << ev.result.newly_dead << " died, live "
-               << m.live << ", dead " << m.dead;
-          log.line(line.str());
-          write_output();
-          written = true;
-        }
-      }
-      if (s.time >= target * (1 - 1e-12)) {
-        if (target == next_output) next_output += config.output_every;
-        if (!written) write_output();
-        written = true;
-      }
-      if (stop_signal != 0) {
-        if (!written) write_output();
-        finish_progress(progress);
-        const std::string how = "coralsph " + o.case_path + " --output " + dir + " --restart latest";
-        std::fprintf(stderr, "interrupted by signal %d at t = %g s: wrote %s/%s\n  resume with: %s\n",
-                     static_cast<int>(stop_signal), s.time, dir.c_str(), series.back().file.c_str(), how.c_str());
-        log.line("INTERRUPTED by signal " + std::to_string(stop_signal) + "; resume with: " + how);
-        ending = "interrupted at t = ";
-        code = exit_interrupted;
-        break;
-      }
-      // The colony metrics behind the progress line are an O(N) pass: only when printing.
-      const double wall = omp_get_wtime();
-      if (progress_due(progress, wall))
-        report_progress(progress, wall, s.time, config.end_time, s.step, progress_extra(), false, progress_fraction());
-    }
-    if (code == exit_ok && (series.empty() || series.back().time != s.time)) write_output();
-  } catch (const IoError& e) {
-    finish_progress(progress);
-    std::fprintf(stderr, "error: %s\n", e.what());
-    log.line("FAILED writing output: " + std::string(e.what()) + " (earlier snapshots are intact)");
-    std::signal(SIGINT, previous_int);
-    std::signal(SIGTERM, previous_term);
-    return exit_output_error;
-  }
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
-  if (code != exit_interrupted)
-    report_progress(progress, omp_get_wtime(), s.time, config.end_time, s.step, progress_extra(), true,
-                    progress_fraction());
-  finish_progress(progress);
-  const double wall = omp_get_wtime() - wall0;
-  std::ostringstream end;
-  end << ending << s.time << " s after " << s.step << " steps in " << wall << " s wall ("
-      << (wall > 0 ? (s.step - step0) * s.particles.size() / wall : 0.0) << " particle-steps/s); phases: grid "
-      << s.times.neighbour_grid << " s, interactions " << s.times.interactions << " s, integration "
-      << s.times.integration << " s, shifting " << s.times.shifting << " s, smoothing " << s.times.smoothing
-      << " s, output " << s.times.output << " s";
-  log.line(end.str());
-  if (!o.quiet) std::fprintf(stderr, "%s\n", end.str().c_str());
-  return code;
 }
 
 }  // namespace coralsph
