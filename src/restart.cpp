@@ -56,8 +56,8 @@ auto value(const char* name, bool always_written = true) {
                              always_written};
 }
 
-// The run loop's own values: where the snapshot stands in the series, when the
-// next scheduled snapshot falls due, and the time-step floor (derived once
+// The run loop's own values: where the snapshot stands in the series, when
+// the next scheduled snapshot falls due, and the time-step floor (derived once
 // from the initial speeds when the case leaves it unset).
 struct RunMarks {
   std::size_t snapshot_index = 0;
@@ -72,9 +72,11 @@ const RestartValue<RunMarks> kRunValues[] = {
 };
 
 using G = GrowthLoopState;
+// The break-down's values: snapshots of coralsph 0.1 lack them (none was running: 0).
 constexpr bool kSinceBreakDowns = false;
 
 // The growth loop's values (the growth step is the snapshot's growth_step).
+// A snapshot stores kRunValues, then these; a restart reads these first.
 const RestartValue<G> kGrowthLoopValues[] = {
     value<&G::averaging>("growth_averaging"),
     value<&G::forced>("growth_forced"),

@@ -357,16 +357,19 @@ int stop_on_signal(Run& r, bool written) {
 // IoError when an output cannot be written.
 int run_loop(Run& r) {
   if (!r.restarting) write_output(r);
-  while (!r.growth_steps_done() && !time_end_reached(r)) {
+  while (!r.growth_steps_done()) {
+    if (time_end_reached(r)) break;
     start_due_break_down(r);
+    // One time step, at most up to the next scheduled snapshot or time.end.
     const double target = std::min(r.next_output, r.config.end_time);
     const StepFailure failure = advance_step(r.s, target - r.s.time);
     if (failure.failed) return stop_on_failure(r, failure);
-    bool written = growth_loop_event(r);
+    bool written = growth_loop_event(r);  // a break-down step, or the flow phase and a growth step
     written = write_due_output(r, target, written);
     if (stop_signal != 0) return stop_on_signal(r, written);
     show_progress(r);
   }
+  // The end state, unless the last snapshot holds it already.
   if (r.series.empty() || r.series.back().time != r.s.time) write_output(r);
   return exit_ok;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // A whole run: validated case -> output directory -> solver loop with
 // snapshots, progress and log. main.cpp only parses the command line and calls this.
+// The run loop (src/run.cpp) uses output_dir.hpp (the directory, its lock and
+// run.log), restart.hpp (continuing from a snapshot) and growth_table.hpp (growth.csv).
 #include <cstdint>
 #include <string>
 #include <vector>
