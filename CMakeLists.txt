@@ -30,9 +30,11 @@ add_library(coralsph_core
   src/solver.cpp
   src/progress.cpp
   src/run.cpp
+  src/restart.cpp
   src/collapse.cpp
   src/growth.cpp
   src/growth_loop.cpp
+  src/growth_table.cpp
   src/memory.cpp
   src/output_dir.cpp
 )

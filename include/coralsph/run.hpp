@@ -1,6 +1,8 @@
 #pragma once
 // A whole run: validated case -> output directory -> solver loop with
 // snapshots, progress and log. main.cpp only parses the command line and calls this.
+// The run loop (src/run.cpp) uses output_dir.hpp (the directory, its lock and
+// run.log), restart.hpp (continuing from a snapshot) and growth_table.hpp (growth.csv).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,14 +30,6 @@ struct RunOptions {
   bool overwrite = false;  // replace an earlier run's output in the directory
   bool ignore_memory_limit = false;  // run (or build, for check) a case estimated not to fit in memory
 };
-
-// Why a restart may not continue from a snapshot: the first case key that
-// differs in a way that breaks continuity, or "" when the cases are
-// compatible. name, output.*, time.end and growth.steps may change, and so may
-// the break-downs (growth.collapse items) with after_step above past_collapses,
-// which have not started at the snapshot.
-std::string restart_incompatibility(const std::string& snapshot_case_yaml, const std::string& case_yaml,
-                                    std::uint64_t past_collapses = UINT64_MAX);
 
 int run_case(const RunOptions& options);
 
