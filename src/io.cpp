@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <limits>
 #include <sstream>
 
 namespace coralsph {
@@ -127,23 +126,66 @@ std::string read_string_attribute(hid_t file, const std::string& name, const std
   return value;
 }
 
-std::vector<double> flatten(const std::vector<Vec>& v, const std::vector<std::uint32_t>& order) {
-  std::vector<double> out(v.size() * kDimension);
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (int d = 0; d < kDimension; ++d) out[k * kDimension + d] = v[order[k]][d];
-  return out;
-}
+// How a field's element type is stored: the HDF5 scalar, the columns per
+// particle and the XDMF number type.
 template <class T>
-std::vector<T> ordered(const std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+struct Stored;
+template <>
+struct Stored<double> {
+  using Scalar = double;
+  static constexpr int columns = 1;
+  static constexpr const char* xdmf_type = "Float";
+  static void put(double v, Scalar* out) { *out = v; }
+  static bool get(const Scalar* in, double& v) { return v = *in, true; }
+};
+template <>
+struct Stored<Vec> {
+  using Scalar = double;
+  static constexpr int columns = kDimension;
+  static constexpr const char* xdmf_type = "Float";
+  static void put(const Vec& v, Scalar* out) {
+    for (int d = 0; d < kDimension; ++d) out[d] = v[d];
+  }
+  static bool get(const Scalar* in, Vec& v) {
+    for (int d = 0; d < kDimension; ++d) v[d] = in[d];
+    return true;
+  }
+};
+template <>
+struct Stored<Kind> {
+  using Scalar = std::uint8_t;
+  static constexpr int columns = 1;
+  static constexpr const char* xdmf_type = "UChar";
+  static void put(Kind v, Scalar* out) { *out = static_cast<Scalar>(v); }
+  static bool get(const Scalar* in, Kind& v) {
+    if (*in > static_cast<Scalar>(Kind::dead_coral)) return false;  // an unknown kind
+    return v = static_cast<Kind>(*in), true;
+  }
+};
+template <>
+struct Stored<std::uint64_t> {
+  using Scalar = std::uint64_t;
+  static constexpr int columns = 1;
+  static constexpr const char* xdmf_type = "UInt";
+  static void put(std::uint64_t v, Scalar* out) { *out = v; }
+  static bool get(const Scalar* in, std::uint64_t& v) { return v = *in, true; }
+};
+
+// The field in the given order, as the HDF5 dataset's rows.
+template <class T>
+std::vector<typename Stored<T>::Scalar> stored(const std::vector<T>& field, const std::vector<std::uint32_t>& order) {
+  constexpr int c = Stored<T>::columns;
+  std::vector<typename Stored<T>::Scalar> out(order.size() * c);
+  for (std::size_t k = 0; k < order.size(); ++k) Stored<T>::put(field[order[k]], &out[k * c]);
   return out;
 }
-std::vector<Vec> unflatten(const std::vector<double>& v) {
-  std::vector<Vec> out(v.size() / kDimension);
-  for (std::size_t k = 0; k < out.size(); ++k)
-    for (int d = 0; d < kDimension; ++d) out[k][d] = v[k * kDimension + d];
-  return out;
+
+// Every field of ParticleSet with all of the flags `with` and none of `without`.
+template <class F>
+void for_each_stored_field(unsigned with, unsigned without, F&& f) {
+  for_each_field([&](const FieldInfo& info, auto member) {
+    if ((info.flags & with) == with && !(info.flags & without)) f(info, member);
+  });
 }
 
 }  // namespace
@@ -154,25 +196,12 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
   const std::vector<std::uint32_t> order = index_by_id(p);
   for (std::uint32_t k : order)
     if (k >= p.size()) throw IoError(path + ": particle ids are not 0..N-1");
-  std::vector<std::uint8_t> kind(p.size());
-  for (std::size_t k = 0; k < order.size(); ++k) kind[k] = static_cast<std::uint8_t>(p.kind[order[k]]);
   try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp);
     const hid_t id = f.id();
-    write_dataset(id, "position", flatten(p.position, order), kDimension, tmp);
-    write_dataset(id, "velocity", flatten(p.velocity, order), kDimension, tmp);
-    write_dataset(id, "density", ordered(p.density, order), 1, tmp);
-    write_dataset(id, "pressure", ordered(p.pressure, order), 1, tmp);
-    write_dataset(id, "mass", ordered(p.mass, order), 1, tmp);
-    write_dataset(id, "kind", kind, 1, tmp);
-    write_dataset(id, "id", ordered(p.id, order), 1, tmp);
-    write_dataset(id, "energetic_reserves", ordered(p.energetic_reserves, order), 1, tmp);
-    write_dataset(id, "mean_speed", ordered(p.mean_speed, order), 1, tmp);
-    write_dataset(id, "local_speed", ordered(p.local_speed, order), 1, tmp);
-    // Restart state: the Verlet scheme's previous step and the averaging window.
-    write_dataset(id, "velocity_previous", flatten(p.velocity_previous, order), kDimension, tmp);
-    write_dataset(id, "density_previous", ordered(p.density_previous, order), 1, tmp);
-    write_dataset(id, "speed_sum", ordered(p.speed_sum, order), 1, tmp);
+    for_each_stored_field(kSnapshot, 0, [&](const FieldInfo& field, auto member) {
+      write_dataset(id, field.name, stored(p.*member, order), Stored<FieldElement<decltype(member)>>::columns, tmp);
+    });
     write_attribute(id, "time", info.time, tmp);
     write_attribute<std::uint64_t>(id, "step", info.step, tmp);
     write_attribute<std::uint64_t>(id, "growth_step", info.growth_step, tmp);
@@ -208,28 +237,22 @@ ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
   const hid_t id = f.id();
   ParticleSet p;
-  p.position = unflatten(read_dataset<double>(id, "position", 0, kDimension, path));
-  const std::size_t n = p.position.size();
-  p.velocity = unflatten(read_dataset<double>(id, "velocity", n, kDimension, path));
-  p.density = read_dataset<double>(id, "density", n, 1, path);
-  p.pressure = read_dataset<double>(id, "pressure", n, 1, path);
-  p.mass = read_dataset<double>(id, "mass", n, 1, path);
-  const auto kind = read_dataset<std::uint8_t>(id, "kind", n, 1, path);
-  p.kind.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (kind[i] > 4) throw IoError(path + ": dataset 'kind' holds an unknown kind");
-    p.kind[i] = static_cast<Kind>(kind[i]);
-  }
-  p.id = read_dataset<std::uint64_t>(id, "id", n, 1, path);
-  p.energetic_reserves = read_dataset<double>(id, "energetic_reserves", n, 1, path);
-  p.mean_speed = read_dataset<double>(id, "mean_speed", n, 1, path);
-  // Snapshots of versions before local_speed lack it: NaN, as before any growth step.
-  p.local_speed = H5Lexists(id, "local_speed", H5P_DEFAULT) > 0
-                      ? read_dataset<double>(id, "local_speed", n, 1, path)
-                      : std::vector<double>(n, std::numeric_limits<double>::quiet_NaN());
-  p.velocity_previous = unflatten(read_dataset<double>(id, "velocity_previous", n, kDimension, path));
-  p.density_previous = read_dataset<double>(id, "density_previous", n, 1, path);
-  p.speed_sum = read_dataset<double>(id, "speed_sum", n, 1, path);
+  std::size_t n = 0;  // the rows of the first field (position); every other field has as many
+  for_each_field([&](const FieldInfo& field, auto member) {
+    auto& out = p.*member;
+    using T = FieldElement<decltype(member)>;
+    constexpr int c = Stored<T>::columns;
+    if (!(field.flags & kSnapshot) || ((field.flags & kOptional) && H5Lexists(id, field.name, H5P_DEFAULT) <= 0)) {
+      out.assign(n, field_fill(out, field));
+      return;
+    }
+    const auto data = read_dataset<typename Stored<T>::Scalar>(id, field.name, n, c, path);
+    out.resize(data.size() / c);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (!Stored<T>::get(&data[i * c], out[i]))
+        throw IoError(path + ": dataset '" + field.name + "' holds an unknown " + field.name);
+    if (n == 0) n = out.size();
+  });
   info.time = read_attribute<double>(id, "time", path);
   info.step = read_attribute<std::uint64_t>(id, "step", path);
   info.growth_step = read_attribute<std::uint64_t>(id, "growth_step", path);
@@ -257,6 +280,19 @@ double read_snapshot_time(const std::string& path) {
   return read_attribute<double>(f.id(), "time", path);
 }
 
+namespace {
+// One field of one snapshot in the XDMF index.
+template <class T>
+std::string xdmf_item(const XdmfEntry& e, const char* name) {
+  const std::string n = std::to_string(e.particles);
+  const int columns = Stored<T>::columns;
+  return "     <DataItem Dimensions=\"" + (columns == 1 ? n : n + " " + std::to_string(columns)) +
+         "\" NumberType=\"" + Stored<T>::xdmf_type + "\" Precision=\"" +
+         std::to_string(sizeof(typename Stored<T>::Scalar)) + "\" Format=\"HDF\">" + e.file + ":/" + name +
+         "</DataItem>\n";
+}
+}  // namespace
+
 void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) {
   const std::string tmp = path + ".tmp";
   {
@@ -267,23 +303,19 @@ void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) 
         << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const XdmfEntry& e : entries) {
       const std::string n = std::to_string(e.particles);
-      auto item = [&](const std::string& name, const std::string& dims, const char* type, int prec) {
-        return "     <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
-               std::to_string(prec) + "\" Format=\"HDF\">" + e.file + ":/" + name + "</DataItem>\n";
-      };
       out << "   <Grid Name=\"t\" GridType=\"Uniform\">\n    <Time Value=\"" << e.time << "\"/>\n"
-          << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-          << "    <Geometry GeometryType=\"XY\">\n" << item("position", n + " 2", "Float", 8) << "    </Geometry>\n";
-      const char* scalars[] = {"density", "pressure", "mass", "energetic_reserves", "mean_speed", "local_speed"};
-      out << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
-          << item("velocity", n + " 2", "Float", 8) << "    </Attribute>\n";
-      for (const char* s : scalars)
-        out << "    <Attribute Name=\"" << s << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-            << item(s, n, "Float", 8) << "    </Attribute>\n";
-      out << "    <Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << item("kind", n, "UChar", 1) << "    </Attribute>\n";
-      out << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-          << item("id", n, "UInt", 8) << "    </Attribute>\n";
+          << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n";
+      // The geometry, then every other field but the restart state as an attribute.
+      for_each_stored_field(kSnapshot | kGeometry, 0, [&](const FieldInfo& field, auto member) {
+        out << "    <Geometry GeometryType=\"XY\">\n"
+            << xdmf_item<FieldElement<decltype(member)>>(e, field.name) << "    </Geometry>\n";
+      });
+      for_each_stored_field(kSnapshot, kGeometry | kRestart, [&](const FieldInfo& field, auto member) {
+        using T = FieldElement<decltype(member)>;
+        out << "    <Attribute Name=\"" << field.name << "\" AttributeType=\""
+            << (Stored<T>::columns == 1 ? "Scalar" : "Vector") << "\" Center=\"Node\">\n"
+            << xdmf_item<T>(e, field.name) << "    </Attribute>\n";
+      });
       out << "   </Grid>\n";
     }
     out << "  </Grid>\n </Domain>\n</Xdmf>\n";

@@ -1,39 +1,40 @@
 #include "coralsph/particles.hpp"
 
-#include <limits>
-
 namespace coralsph {
 
+namespace {
+constexpr std::size_t field_count() {
+  std::size_t n = 0;
+  for_each_field([&](const FieldInfo&, auto) { ++n; });
+  return n;
+}
+}  // namespace
+// Every member of ParticleSet is one of for_each_field's fields.
+static_assert(sizeof(ParticleSet) == field_count() * sizeof(std::vector<double>),
+              "a member of ParticleSet is missing from for_each_field");
+
 void ParticleSet::resize(std::size_t n) {
-  position.resize(n);
-  velocity.resize(n);
-  density.resize(n);
-  pressure.resize(n);
-  mass.resize(n);
-  kind.resize(n);
-  id.resize(n);
-  energetic_reserves.resize(n);
-  mean_speed.resize(n);
-  speed_sum.resize(n);
-  local_speed.resize(n, std::numeric_limits<double>::quiet_NaN());
-  velocity_previous.resize(n);
-  density_previous.resize(n);
+  for_each_field([&](const FieldInfo& f, auto member) {
+    auto& field = this->*member;
+    field.resize(n, field_fill(field, f));
+  });
 }
 
 void ParticleSet::push_back(const Vec& r, const Vec& v, double rho, double m, Kind k) {
-  id.push_back(position.size());
-  position.push_back(r);
-  velocity.push_back(v);
-  density.push_back(rho);
-  pressure.push_back(0.0);
-  mass.push_back(m);
-  kind.push_back(k);
-  energetic_reserves.push_back(0.0);
-  mean_speed.push_back(0.0);
-  speed_sum.push_back(0.0);
-  local_speed.push_back(std::numeric_limits<double>::quiet_NaN());
-  velocity_previous.push_back(v);
-  density_previous.push_back(rho);
+  const Vec r_copy = r, v_copy = v;  // r or v may be an element of this set
+  const std::size_t i = size();
+  for_each_field([&](const FieldInfo& f, auto member) {
+    auto& field = this->*member;
+    field.push_back(field_fill(field, f));
+  });
+  position[i] = r_copy;
+  velocity[i] = v_copy;
+  density[i] = rho;
+  mass[i] = m;
+  kind[i] = k;
+  id[i] = i;
+  velocity_previous[i] = v_copy;
+  density_previous[i] = rho;
 }
 
 namespace {
@@ -51,21 +52,7 @@ void permute(ParticleSet& p, const std::vector<std::uint32_t>& order, ParticleSe
   // each, which is slow when the cores are shared with other processes.
   s.resize(order.size());
 #pragma omp parallel
-  {
-    gather_nowait(p.position, order, s.position);
-    gather_nowait(p.velocity, order, s.velocity);
-    gather_nowait(p.density, order, s.density);
-    gather_nowait(p.pressure, order, s.pressure);
-    gather_nowait(p.mass, order, s.mass);
-    gather_nowait(p.kind, order, s.kind);
-    gather_nowait(p.id, order, s.id);
-    gather_nowait(p.energetic_reserves, order, s.energetic_reserves);
-    gather_nowait(p.mean_speed, order, s.mean_speed);
-    gather_nowait(p.speed_sum, order, s.speed_sum);
-    gather_nowait(p.local_speed, order, s.local_speed);
-    gather_nowait(p.velocity_previous, order, s.velocity_previous);
-    gather_nowait(p.density_previous, order, s.density_previous);
-  }
+  for_each_field([&](const FieldInfo&, auto member) { gather_nowait(p.*member, order, s.*member); });
   std::swap(p, s);
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // The particle set: structure of arrays, one entry per particle.
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "coralsph/vec.hpp"
@@ -13,30 +15,95 @@ enum class Kind : std::uint8_t { fluid = 0, wall = 1, moving_wall = 2, live_cora
 inline bool is_fluid(Kind k) { return k == Kind::fluid; }
 inline bool is_coral(Kind k) { return k == Kind::live_coral || k == Kind::dead_coral; }
 
+// The particle set: one std::vector per field, each declared in the struct
+// and listed once in for_each_field below, which resize, push_back, permute,
+// the snapshot writer and reader and the XDMF index all go through.
 struct ParticleSet {
   // Hot fields, read in every pair loop.
-  std::vector<Vec> position;      // m
-  std::vector<Vec> velocity;      // m/s (prescribed for walls)
-  std::vector<double> density;    // kg/m^3
-  std::vector<double> pressure;   // Pa
-  std::vector<double> mass;       // kg (per unit depth in 2D)
+  std::vector<Vec> position;
+  std::vector<Vec> velocity;
+  std::vector<double> density;
+  std::vector<double> pressure;
+  std::vector<double> mass;
   std::vector<Kind> kind;
   // Cold fields.
-  std::vector<std::uint64_t> id;            // stable across the run
-  std::vector<double> energetic_reserves;   // growth model units (Eq. 11-13)
-  std::vector<double> mean_speed;           // m/s, averaged over the growth window
-  std::vector<double> speed_sum;            // running sum of |v| dt for the window, m
-  // m/s: the local fluid speed that decided each coral particle's reserve
-  // update at the last growth step (Algorithm 1 line 17); NaN elsewhere.
+  std::vector<std::uint64_t> id;
+  std::vector<double> energetic_reserves;
+  std::vector<double> mean_speed;
+  std::vector<double> speed_sum;
   std::vector<double> local_speed;
-  // Verlet scheme's previous step (n-1) state, needed for a restart.
   std::vector<Vec> velocity_previous;
   std::vector<double> density_previous;
 
   std::size_t size() const { return position.size(); }
+  // New entries hold each field's FieldInfo::fill.
   void resize(std::size_t n);
+  // id = the new index; velocity_previous = v, density_previous = rho; the
+  // other fields their FieldInfo::fill.
   void push_back(const Vec& r, const Vec& v, double rho, double m, Kind k);
 };
+
+// What a field is, beyond its C++ type (which fixes its HDF5 type and width:
+// Vec = N x kDimension float64, double = float64, Kind = uint8, uint64).
+enum FieldFlags : unsigned {
+  kSnapshot = 1u << 0,  // written to every snapshot, read back by read_snapshot
+  kRestart = 1u << 1,   // restart state only: not in the XDMF index
+  kOptional = 1u << 2,  // absent from older snapshots: read as fill
+  kGeometry = 1u << 3,  // the XDMF geometry (the others are its attributes)
+};
+
+struct FieldInfo {
+  const char* name;  // the snapshot dataset and XDMF attribute
+  const char* unit;  // SI; "" where none
+  unsigned flags;    // FieldFlags
+  double fill = 0.0; // the value of a new particle (resize, push_back) and of an absent optional field
+};
+
+// Calls f(info, &ParticleSet::field) for every field, in the order of the
+// snapshot datasets and the XDMF attributes. The one list of the fields: a
+// new field is added here and in the struct.
+template <class F>
+constexpr void for_each_field(F&& f) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  f(FieldInfo{"position", "m", kSnapshot | kGeometry}, &ParticleSet::position);
+  f(FieldInfo{"velocity", "m/s", kSnapshot}, &ParticleSet::velocity);  // prescribed for walls
+  f(FieldInfo{"density", "kg/m^3", kSnapshot}, &ParticleSet::density);
+  f(FieldInfo{"pressure", "Pa", kSnapshot}, &ParticleSet::pressure);
+  f(FieldInfo{"mass", "kg", kSnapshot}, &ParticleSet::mass);  // per unit depth in 2D
+  // Growth model units (Eq. 11-13).
+  f(FieldInfo{"energetic_reserves", "", kSnapshot}, &ParticleSet::energetic_reserves);
+  // Averaged over the growth window.
+  f(FieldInfo{"mean_speed", "m/s", kSnapshot}, &ParticleSet::mean_speed);
+  // The local fluid speed that decided each coral particle's reserve update
+  // at the last growth step (Algorithm 1 line 17); NaN elsewhere. Snapshots
+  // of versions before it lack it: NaN, as before any growth step.
+  f(FieldInfo{"local_speed", "m/s", kSnapshot | kOptional, nan}, &ParticleSet::local_speed);
+  f(FieldInfo{"kind", "", kSnapshot}, &ParticleSet::kind);
+  f(FieldInfo{"id", "", kSnapshot}, &ParticleSet::id);  // stable across the run
+  // Restart state: the Verlet scheme's previous step (n-1) and the running
+  // sum of |v| dt over the averaging window.
+  f(FieldInfo{"velocity_previous", "m/s", kSnapshot | kRestart}, &ParticleSet::velocity_previous);
+  f(FieldInfo{"density_previous", "kg/m^3", kSnapshot | kRestart}, &ParticleSet::density_previous);
+  f(FieldInfo{"speed_sum", "m", kSnapshot | kRestart}, &ParticleSet::speed_sum);
+}
+
+// The element type of a field, from its pointer to member: Vec, double, Kind, std::uint64_t.
+template <class Member>
+struct FieldElementOf;
+template <class T>
+struct FieldElementOf<std::vector<T> ParticleSet::*> {
+  using type = T;
+};
+template <class Member>
+using FieldElement = typename FieldElementOf<Member>::type;
+
+// FieldInfo::fill as an element of field.
+template <class T>
+T field_fill(const std::vector<T>& /*field*/, const FieldInfo& info) {
+  if constexpr (std::is_same_v<T, Vec>) return Vec::Constant(info.fill);
+  else if constexpr (std::is_enum_v<T>) return static_cast<T>(static_cast<std::underlying_type_t<T>>(info.fill));
+  else return static_cast<T>(info.fill);
+}
 
 // Reorders every field so that new[i] = old[order[i]]; scratch is reused storage.
 void permute(ParticleSet& particles, const std::vector<std::uint32_t>& order, ParticleSet& scratch);
