@@ -83,6 +83,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import cavity_ghia  # noqa: E402
+import coralsph_io as cio  # noqa: E402
 from convergence import read_log, run_finished  # noqa: E402
 
 DEFAULT_RESOLUTIONS = (50, 100, 150)
@@ -260,7 +261,7 @@ def analyse(n: int, directory: str, since: float, ghia_dir: str, until: float | 
     """One table row: the comparison of the mean of the snapshots at since <= t (<= until)."""
     try:
         paths = cavity_ghia.select_snapshots([directory], None, since, False)
-    except cavity_ghia.CavityError as exc:
+    except (cavity_ghia.CavityError, cio.OutputError) as exc:
         raise ConvergenceError(f"run {directory} (N = {n}): {exc}"
                                + (f" (--since {since:g})" if "time >=" in str(exc) else "")) from exc
     if until is not None:
@@ -274,7 +275,7 @@ def analyse(n: int, directory: str, since: float, ghia_dir: str, until: float | 
     last = snaps[-1]
     row = {"resolution": n, "spacing_m": res["spacing"],
            "particles": info.get("particles", len(last["kind"])),
-           "fluid_particles": info.get("fluid", int((last["kind"] == cavity_ghia.FLUID).sum())),
+           "fluid_particles": info.get("fluid", int((last["kind"] == cio.FLUID).sum())),
            "steps": info.get("steps", last["attrs"].get("step")),
            "wall_s": info.get("wall_s"), "threads": info.get("threads"), "segments": info.get("segments"),
            "end_time_s": info.get("end_time", res["times"][-1]), "finished": info["finished"],
@@ -484,7 +485,7 @@ def main(argv=None) -> int:
     a = parse_args(argv)
     try:
         return study(a)
-    except (ConvergenceError, cavity_ghia.CavityError) as exc:
+    except (ConvergenceError, cavity_ghia.CavityError, cio.OutputError) as exc:
         print(f"cavity_convergence.py: error: {exc}", file=sys.stderr)
         detail = getattr(exc, "detail", "")
         if detail:

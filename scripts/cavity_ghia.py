@@ -68,7 +68,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import glob
 import json
 import math
 import os
@@ -80,7 +79,13 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 
-FLUID = 0
+sys.path.insert(0, HERE)
+import coralsph_io as cio  # noqa: E402
+from coralsph_io import FLUID, MOVING_WALL  # noqa: E402
+
+# What the comparison reads of a snapshot.
+SNAPSHOT_DATASETS = ("position", "velocity", "density", "mass", "kind")
+SNAPSHOT_ATTRIBUTES = ("time", "spacing", "smoothing_length")
 REYNOLDS = (100, 400, 1000, 3200, 5000, 7500, 10000)
 U_FILE = "ghia1982_u_vertical_centreline.csv"
 V_FILE = "ghia1982_v_horizontal_centreline.csv"
@@ -98,68 +103,15 @@ class CavityError(Exception):
 
 # ------------------------------------------------------------ snapshots ---
 
-def _attr(value):
-    if isinstance(value, bytes):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.ndarray) and value.shape == ():
-        return _attr(value.item())
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
 def load_snapshot(path: str) -> dict:
-    """The fields the comparison needs from one snapshot (layout of src/io.cpp).
-
-    Returns a dict with position (N,2), velocity (N,2), density, mass, kind
-    (uint8), id, 'attrs' (time, spacing, smoothing_length, case_yaml, ...) and
-    'path'. Particles are in id order, as written.
-    """
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            snap = {}
-            for name in ("position", "velocity", "density", "mass", "kind"):
-                if name not in f:
-                    raise CavityError(f"snapshot {path} has no '{name}' dataset")
-                snap[name] = f[name][()]
-            snap["attrs"] = {k: _attr(v) for k, v in f.attrs.items()}
-    except OSError as exc:
-        raise CavityError(f"cannot read snapshot {path}: {exc}") from exc
-    n = snap["position"].shape[0]
-    if snap["position"].shape != (n, 2) or snap["velocity"].shape != (n, 2):
-        raise CavityError(f"snapshot {path}: position/velocity are not N x 2")
-    for name in ("density", "mass", "kind"):
-        if snap[name].shape != (n,):
-            raise CavityError(f"snapshot {path}: dataset '{name}' has the wrong shape")
-    for name in ("time", "spacing", "smoothing_length"):
-        if name not in snap["attrs"]:
-            raise CavityError(f"snapshot {path} has no attribute '{name}'")
-    snap["kind"] = snap["kind"].astype(np.uint8)
-    snap["path"] = path
-    return snap
+    """The fields the comparison needs from one snapshot (coralsph_io.read_snapshot):
+    SNAPSHOT_DATASETS, 'attrs' (SNAPSHOT_ATTRIBUTES, case_yaml, ...) and 'path'.
+    Particles are in id order, as written."""
+    return cio.read_snapshot(path, SNAPSHOT_DATASETS, SNAPSHOT_ATTRIBUTES)
 
 
 def snapshot_time(path: str) -> float:
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            return float(_attr(f.attrs["time"]))
-    except (OSError, KeyError) as exc:
-        raise CavityError(f"cannot read the time of snapshot {path}: {exc}") from exc
-
-
-def snapshots_in(directory: str) -> list[str]:
-    """snapshot_*.h5 in DIR/snapshots (a run directory) or in DIR itself."""
-    if not os.path.isdir(directory):
-        raise CavityError(f"{directory} does not exist")
-    for d in (os.path.join(directory, "snapshots"), directory):
-        paths = sorted(glob.glob(os.path.join(d, "snapshot_*.h5")))
-        if paths:
-            return paths
-    raise CavityError(f"no snapshots in {directory} (looked for snapshots/snapshot_*.h5)")
+    return float(cio.read_snapshot_attributes(path, ("time",))["time"])
 
 
 def select_snapshots(inputs: list[str], last: int | None, since: float | None,
@@ -170,7 +122,7 @@ def select_snapshots(inputs: list[str], last: int | None, since: float | None,
         if os.path.isdir(item):
             if explicit_average and last is None and since is None:
                 raise CavityError(f"--average {item}: a directory needs --last N or --since T")
-            files += snapshots_in(item)
+            files += cio.list_snapshots(item, required=True)
         elif os.path.isfile(item):
             files.append(item)
         else:
@@ -262,7 +214,7 @@ def cavity_scales(snap: dict) -> dict:
         lid = 1.0
         notes.append("no fluid.reference_speed in the case; lid speed U = 1")
     # The moving wall's particles carry the lid velocity: cross-check.
-    moving = snap["kind"] == 2
+    moving = snap["kind"] == MOVING_WALL
     if moving.any():
         wall_speed = float(np.median(np.hypot(*snap["velocity"][moving].T)))
         if abs(wall_speed - lid) > 0.01 * lid:
@@ -648,7 +600,7 @@ def main(argv=None) -> int:
             with open(args.json, "w") as fh:
                 json.dump(result, fh, indent=1)
             print(f"wrote {args.json}")
-    except CavityError as exc:
+    except (CavityError, cio.OutputError) as exc:
         print(f"cavity_ghia.py: error: {exc}", file=sys.stderr)
         return 1
     return 0

@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import glob
 import math
 import os
 import re
@@ -45,6 +44,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import analytic  # noqa: E402
+import coralsph_io as cio  # noqa: E402
 
 # Morris et al. (1997) setup, the paper's Tables 1 and 3.
 L = 1.0e-3  # m, plate separation
@@ -158,20 +158,12 @@ def run_case(binary, flow, n, directory, threads, end_time, extra_sets=()):
 
 # ----------------------------------------------------------------------------- analysis
 
-def snapshots(directory):
-    return sorted(glob.glob(os.path.join(directory, "snapshots", "snapshot_*.h5")))
-
-
 def load_fluid(path):
-    import h5py
-    with h5py.File(path, "r") as f:
-        kind = f["kind"][:]
-        fluid = kind == 0
-        pos = f["position"][:]
-        vel = f["velocity"][:]
-        t = float(f.attrs["time"])
-        dx = float(f.attrs["spacing"])
-    return t, dx, pos[fluid, 1], vel[fluid, 0]
+    """(time, spacing, y, u) of the fluid particles of one snapshot."""
+    snap = cio.read_snapshot(path, ("kind", "position", "velocity"), ("time", "spacing"))
+    fluid = snap["kind"] == cio.FLUID
+    return (float(snap["attrs"]["time"]), float(snap["attrs"]["spacing"]),
+            snap["position"][fluid, 1], snap["velocity"][fluid, 0])
 
 
 def exact(flow, y, t, terms):
@@ -187,7 +179,7 @@ def speed_scale(flow):
 def analyse_run(flow, directory, terms):
     """Returns (times, errors) for all snapshots with t > 0 (errors as fractions)."""
     times, errors = [], []
-    for path in snapshots(directory):
+    for path in cio.list_snapshots(directory):
         t, _, y, u = load_fluid(path)
         if t <= 0:
             continue
@@ -234,7 +226,7 @@ def plot_profiles(flow, directory, n, figures):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    paths = snapshots(directory)
+    paths = cio.list_snapshots(directory)
     by_time = {}
     for p in paths:
         t, dx, y, u = load_fluid(p)
@@ -462,4 +454,7 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except cio.OutputError as exc:
+        sys.exit(f"convergence.py: error: {exc}")

@@ -41,6 +41,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import coralsph_io as cio  # noqa: E402
 import growth_curves as gc  # noqa: E402
 import plot_colony as pc  # noqa: E402
 
@@ -215,7 +216,7 @@ def main(argv=None) -> int:
         for path, f in ((out, fig), (curves_out, curves)):
             os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
             f.savefig(path, dpi=args.dpi)
-    except (GravityFigureError, pc.ColonyPlotError, gc.GrowthCurvesError) as exc:
+    except (GravityFigureError, pc.ColonyPlotError, gc.GrowthCurvesError, cio.OutputError) as exc:
         print(f"gravity_figure.py: error: {exc}", file=sys.stderr)
         return 1
     print(out)

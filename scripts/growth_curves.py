@@ -34,18 +34,15 @@ PYTHON=/usr/bin/python3 on Debian.
 from __future__ import annotations
 
 import argparse
-import csv
-import glob
-import math
 import os
-import re
 import sys
 
 import numpy as np
 
-COLUMNS = ("growth_step", "time", "coral", "live", "dead", "live_ratio",
-           "mean_reserves_live", "relative_reserves", "colony_height", "colony_width",
-           "flow_steps", "forced")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import coralsph_io as cio  # noqa: E402
+
+# The columns the plots need (growth.csv has coralsph_io.GROWTH_COLUMNS).
 REQUIRED = ("growth_step", "coral", "live", "dead", "live_ratio", "relative_reserves")
 LIVE_COLOUR, DEAD_COLOUR, TOTAL_COLOUR = "#d7191c", "#e6b400", "black"
 
@@ -54,69 +51,26 @@ class GrowthCurvesError(Exception):
     """A problem with a run directory or its growth.csv; reported in one line."""
 
 
-def _float(text: str) -> float:
-    text = text.strip()
-    if text == "" or text.lower() in ("nan", "-nan"):
-        return math.nan
-    return float(text)          # also 'inf' (infinite reserves)
-
-
 def read_growth_csv(path: str) -> dict[str, np.ndarray]:
-    """Read a growth.csv (a run directory or the file) into column arrays.
-
-    Missing values and 'nan' become NaN; integer columns stay float so they
-    can hold NaN. Rows are sorted by growth_step.
-    """
-    if os.path.isdir(path):
-        path = os.path.join(path, "growth.csv")
-    if not os.path.isfile(path):
-        parent = os.path.dirname(path) or "."
-        if not os.path.isdir(parent):
-            raise GrowthCurvesError(f"run directory {parent} does not exist")
-        raise GrowthCurvesError(f"no growth.csv in {parent}")
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise GrowthCurvesError(f"{path} is empty") from None
-        missing = [c for c in REQUIRED if c not in header]
-        if missing:
-            raise GrowthCurvesError(f"{path} lacks column(s) {', '.join(missing)}")
-        rows = []
-        for lineno, row in enumerate(reader, start=2):
-            if not row or all(not c.strip() for c in row):
-                continue
-            if len(row) != len(header):
-                raise GrowthCurvesError(
-                    f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
-            try:
-                rows.append([_float(c) for c in row])
-            except ValueError:
-                raise GrowthCurvesError(f"{path}:{lineno}: a field is not a number") from None
-    if not rows:
-        raise GrowthCurvesError(f"{path} has no growth steps")
-    table = np.array(rows, dtype=float)
-    table = table[np.argsort(table[:, header.index("growth_step")], kind="stable")]
-    return {name: table[:, i] for i, name in enumerate(header)}
+    """Read a growth.csv (a run directory or the file) into column arrays
+    (coralsph_io.read_growth_csv): NaN where missing or 'nan', integer columns
+    float, rows sorted by growth_step; at least one row."""
+    columns = cio.read_growth_csv(path, REQUIRED)
+    if not columns["growth_step"]:
+        raise GrowthCurvesError(f"{cio.growth_csv_path(path)} has no growth steps")
+    return {name: np.array(values, dtype=float) for name, values in columns.items()}
 
 
 def run_label(run_dir: str) -> str:
     """The case name from the run's first snapshot, else the directory name."""
-    paths = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snapshot_*.h5")))
-    if paths:
-        try:
-            import h5py
-
-            with h5py.File(paths[0], "r") as f:
-                text = f.attrs.get("case_yaml", b"")
-            if isinstance(text, bytes):
-                text = text.decode("utf-8", "replace")
-            m = re.search(r"^name\s*:\s*(\S+)", str(text), re.M)
-            if m:
-                return m.group(1)
-        except Exception:  # noqa: BLE001 - a label is not worth failing over
-            pass
+    try:
+        paths = cio.list_snapshots(run_dir)
+        if paths:
+            name = cio.case_name(cio.read_snapshot_attributes(paths[0]).get("case_yaml", ""))
+            if name:
+                return name
+    except Exception:  # noqa: BLE001 - a label is not worth failing over
+        pass
     return os.path.basename(os.path.normpath(run_dir))
 
 
@@ -246,7 +200,7 @@ def main(argv=None) -> int:
         out = args.output or os.path.join(dirs[0], "growth.png")
         os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
         fig.savefig(out, dpi=args.dpi)
-    except GrowthCurvesError as exc:
+    except (GrowthCurvesError, cio.OutputError) as exc:
         print(f"growth_curves.py: error: {exc}", file=sys.stderr)
         return 1
     print(out)

@@ -41,7 +41,7 @@ Output: --output, default RUN_DIR/colony.png. Errors (missing directory, no
 snapshots, a growth step the run does not have, 'Nc' without a break-down
 after growth step N) give one line on stderr and exit status 1.
 
-Reusable: load_snapshot, snapshot_table, snapshots_by_growth_step,
+Reusable: snapshot_table, snapshots_by_growth_step,
 collapse_snapshots_by_growth_step, colony_snapshots, shared_view,
 legend_handles, speed_colorbar, plot_colony_panel and plot_colony (returns
 the matplotlib Figure).
@@ -52,7 +52,6 @@ Needs numpy, h5py, matplotlib and scipy (PYTHON=/usr/bin/python3 on Debian).
 from __future__ import annotations
 
 import argparse
-import glob
 import os
 import re
 import sys
@@ -60,8 +59,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FLUID, WALL, MOVING_WALL, LIVE_CORAL, DEAD_CORAL = 0, 1, 2, 3, 4
-COLLAPSE_PHASE = "collapse"   # snapshot 'phase' attribute during a break-down
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import coralsph_io as cio  # noqa: E402
+from coralsph_io import COLLAPSE_PHASE, DEAD_CORAL, FLUID, LIVE_CORAL, MOVING_WALL, WALL  # noqa: E402,F401
 
 KIND_COLOURS = {
     WALL: "#b0b0b0",
@@ -87,65 +87,16 @@ class ColonyPlotError(Exception):
 
 # ---------------------------------------------------------------- reading --
 
-def _attr(value):
-    if isinstance(value, bytes):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.ndarray) and value.shape == ():
-        return value.item()
-    return value
-
-
-def load_snapshot(path: str) -> dict:
-    """Read one snapshot: datasets as numpy arrays, attributes as Python values.
-
-    Returns a dict with the dataset names (position, velocity, kind, ...) and
-    'attrs' (time, step, growth_step, spacing, smoothing_length, phase,
-    case_yaml, ...) and 'path'.
-    """
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            snap = {name: f[name][()] for name in f.keys()
-                    if isinstance(f[name], h5py.Dataset)}
-            snap["attrs"] = {k: _attr(v) for k, v in f.attrs.items()}
-    except OSError as exc:
-        raise ColonyPlotError(f"cannot read snapshot {path}: {exc}") from exc
-    for name in ("position", "velocity", "kind"):
-        if name not in snap:
-            raise ColonyPlotError(f"snapshot {path} has no '{name}' dataset")
-    snap["kind"] = snap["kind"].astype(np.uint8)
-    snap["path"] = path
-    return snap
-
-
-def snapshot_paths(run_dir: str) -> list[str]:
-    """The run's snapshot files in order; errors for a missing dir or none."""
-    if not os.path.isdir(run_dir):
-        raise ColonyPlotError(f"run directory {run_dir} does not exist")
-    paths = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snapshot_*.h5")))
-    if not paths:
-        raise ColonyPlotError(f"no snapshots in {os.path.join(run_dir, 'snapshots')}")
-    return paths
-
-
 def snapshot_table(run_dir: str) -> list[tuple[str, int, str]]:
     """(path, growth_step, phase) of every snapshot of the run, in file order.
 
     phase is the snapshot's 'phase' attribute ('flow' or 'collapse'; 'flow'
     for snapshots written before the attribute existed).
     """
-    import h5py
-
     table = []
-    for path in snapshot_paths(run_dir):
-        try:
-            with h5py.File(path, "r") as f:
-                k = int(_attr(f.attrs["growth_step"]))
-                phase = str(_attr(f.attrs["phase"])) if "phase" in f.attrs else "flow"
-        except (OSError, KeyError) as exc:
-            raise ColonyPlotError(f"cannot read growth_step of {path}: {exc}") from exc
-        table.append((path, k, phase))
+    for path in cio.list_snapshots(run_dir, required=True):
+        attrs = cio.read_snapshot_attributes(path, required=("growth_step",))
+        table.append((path, int(attrs["growth_step"]), str(attrs["phase"])))
     return table
 
 
@@ -248,7 +199,7 @@ def colony_snapshots(run_dir: str, steps=None) -> list[dict]:
     if isinstance(steps, (list, tuple)):
         steps = ",".join(str(s) for s in steps)
     chosen = parse_selection(steps, sorted(index), sorted(after))
-    return [load_snapshot(after[p.step] if p.after_collapse else index[p.step]) for p in chosen]
+    return [cio.read_snapshot(after[p.step] if p.after_collapse else index[p.step]) for p in chosen]
 
 
 def case_settings(case_yaml: str) -> dict:
@@ -718,7 +669,7 @@ def plot_colony(run_dir: str, steps=None, streamlines: bool = False, zoom: str =
     centre = 0.5 * (plot_left + plot_right) if ncol == len(handles) else 0.5
     fig.legend(handles=handles, loc="lower center", ncol=ncol, frameon=False,
                fontsize=9, bbox_to_anchor=(centre, 0.04 / fh))
-    case_name = _case_name(snaps[0]["attrs"].get("case_yaml", "")) or os.path.basename(
+    case_name = cio.case_name(snaps[0]["attrs"].get("case_yaml", "")) or os.path.basename(
         os.path.normpath(run_dir))
     fig.suptitle(f"{case_name}: coral colony (particle spacing {float(snaps[0]['attrs']['spacing']):g} m)",
                  x=0.5 * (plot_left + plot_right), y=1 - 0.08 / fh, va="top", fontsize=12)
@@ -728,11 +679,6 @@ def plot_colony(run_dir: str, steps=None, streamlines: bool = False, zoom: str =
 def _moving_wall_visible(snaps, extent) -> bool:
     s = snaps[-1]
     return bool((_in_view(s["position"], extent, 0.0) & (s["kind"] == MOVING_WALL)).any())
-
-
-def _case_name(case_yaml: str) -> str | None:
-    m = re.search(r"^name\s*:\s*(\S+)", case_yaml, re.M)
-    return m.group(1) if m else None
 
 
 # ------------------------------------------------------------------ CLI --
@@ -765,7 +711,7 @@ def main(argv=None) -> int:
         out = args.output or os.path.join(args.run_dir, "colony.png")
         os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
         fig.savefig(out, dpi=args.dpi)
-    except ColonyPlotError as exc:
+    except (ColonyPlotError, cio.OutputError) as exc:
         print(f"plot_colony.py: error: {exc}", file=sys.stderr)
         return 1
     print(out)

@@ -216,6 +216,30 @@ class TestRealRun(unittest.TestCase):
         first_collapse = min(r[3] for r in snapshot_attrs(self.run_dir) if r[2] == "collapse")
         self.assertLess(float(snap["attrs"]["time"]), first_collapse)
 
+    def test_coralsph_io_matches_what_coralsph_writes(self):
+        import coralsph_io as cio
+
+        with open(os.path.join(self.run_dir, "growth.csv")) as f:
+            self.assertEqual(tuple(f.readline().strip().split(",")), cio.GROWTH_COLUMNS)
+        growth = cio.read_growth_csv(self.run_dir, cio.GROWTH_COLUMNS)
+        self.assertEqual(growth["growth_step"], [float(k) for k in range(1, 7)])
+        paths = cio.list_snapshots(self.run_dir)
+        self.assertEqual([p for p, _, _ in pc.snapshot_table(self.run_dir)], paths)
+        self.assertEqual([r[0] for r in snapshot_attrs(self.run_dir)], paths)
+        snap = cio.read_snapshot(paths[-1])
+        with h5py.File(paths[-1], "r") as f:
+            self.assertEqual(set(snap) - {"attrs", "path"}, set(f.keys()))
+            self.assertEqual(set(snap["attrs"]), set(f.attrs.keys()))
+        n = len(snap["id"])
+        np.testing.assert_array_equal(snap["id"], np.arange(n))
+        for name in cio.VECTOR_DATASETS:
+            self.assertEqual(snap[name].shape, (n, cio.DIMENSION))
+        self.assertLessEqual(set(np.unique(snap["kind"]).tolist()), set(cio.KIND_NAMES))
+        self.assertTrue((snap["kind"] == cio.LIVE_CORAL).any() and (snap["kind"] == cio.FLUID).any())
+        coral = (snap["kind"] == cio.LIVE_CORAL) | (snap["kind"] == cio.DEAD_CORAL)
+        self.assertTrue(np.isnan(snap["local_speed"][~coral]).all())
+        self.assertEqual(cio.case_name(snap["attrs"]["case_yaml"]), "coral_tiny_collapse")
+
     def test_plot_colony_with_nc(self):
         png = os.path.join(self.out, "colony.png")
         p = script("plot_colony.py", self.run_dir, "--steps", "3,3c,last", "--output", png)
