@@ -78,6 +78,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import coralsph_io as cio  # noqa: E402  (its growth.csv reader needs only the standard library)
 
 SWEPT_KEYS = ("growth.theta", "growth.initial_reserves", "particles.seed", "particles.jitter")
 SUMMARY_COLUMNS = ("theta", "initial_reserves", "growth_step", "live_ratio_mean", "live_ratio_std",
@@ -190,25 +192,15 @@ def _float(text: str) -> float:
 
 def read_growth(path: str) -> dict[int, dict[str, float]]:
     """growth.csv -> {growth_step: {'live_ratio': x, 'relative_reserves': y}}."""
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise SweepError(f"{path}: empty file") from None
-        for col in ("growth_step", "live_ratio", "relative_reserves"):
-            if col not in header:
-                raise SweepError(f"{path}: no column '{col}'")
-        ig, il, ir = (header.index(c) for c in ("growth_step", "live_ratio", "relative_reserves"))
-        rows = {}
-        for n, row in enumerate(reader, start=2):
-            if not row or not "".join(row).strip():
-                continue
-            try:
-                step = int(float(row[ig]))
-                rows[step] = {"live_ratio": _float(row[il]), "relative_reserves": _float(row[ir])}
-            except (ValueError, IndexError, SweepError):
-                raise SweepError(f"{path}:{n}: malformed row") from None
+    try:
+        c = cio.read_growth_csv(path, ("growth_step", "live_ratio", "relative_reserves"))
+    except cio.OutputError as e:
+        raise SweepError(str(e)) from None
+    rows = {}
+    for step, lr, rr in zip(c["growth_step"], c["live_ratio"], c["relative_reserves"]):
+        if not math.isfinite(step):
+            raise SweepError(f"{path}: a growth_step is {step}")
+        rows[int(step)] = {"live_ratio": lr, "relative_reserves": rr}
     return rows
 
 

@@ -215,6 +215,31 @@ class TestAggregation(unittest.TestCase):
             self.assertEqual((r["live_ratio_mean"], r["live_ratio_std"], r["relative_reserves_mean"], r["runs"]),
                              ("nan", "nan", "nan", "0"))
 
+    def test_aggregation_needs_only_the_standard_library(self):
+        # coralsph_io's growth.csv reader must not import numpy or h5py.
+        with tempfile.TemporaryDirectory() as d:
+            write_growth(os.path.join(d, "0.1_3.1_0", "growth.csv"), [(2, 0.5, 1.5), (1, 0.75, "inf")])
+            code = ("import sys; sys.modules['numpy'] = sys.modules['h5py'] = None; "
+                    f"sys.path.insert(0, {os.path.join(REPO, 'scripts')!r}); import io, sweep; "
+                    f"sweep.aggregate({d!r}, out=io.StringIO()); print(sorted(sweep.read_growth("
+                    f"{os.path.join(d, '0.1_3.1_0', 'growth.csv')!r}).items()))")
+            p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertEqual(p.stdout.strip(), "[(1, {'live_ratio': 0.75, 'relative_reserves': inf}), "
+                                               "(2, {'live_ratio': 0.5, 'relative_reserves': 1.5})]")
+            self.assertTrue(os.path.isfile(os.path.join(d, "summary.csv")))
+
+    def test_malformed_growth_csv(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "growth.csv")
+            for text, message in (("", "is empty"), ("growth_step,live_ratio\n1,0.5\n", "relative_reserves"),
+                                  ("growth_step,live_ratio,relative_reserves\n1,0.5\n", ":2: 2 fields"),
+                                  ("growth_step,live_ratio,relative_reserves\n1,x,1\n", "not a number")):
+                with open(path, "w") as f:
+                    f.write(text)
+                with self.assertRaisesRegex(sweep.SweepError, message):
+                    sweep.read_growth(path)
+
     def test_data_files_and_missing_run(self):
         # tests/data/sweep: two hand-made growth.csv of a real-looking run (copied), one run missing
         with tempfile.TemporaryDirectory() as d:
