@@ -87,67 +87,73 @@ TEST_CASE("XDMF index lists every snapshot", "[io]") {
   fs::remove_all(dir);
 }
 
-TEST_CASE("Every field is in a snapshot, and all but the restart state in the XDMF index", "[io]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_fields";
-  fs::create_directories(dir);
-  const std::string path = (dir / "s.h5").string();
+namespace {
+// Live coral and fluid, written to DIR/s.h5 (DIR made afresh under the temporary directory).
+struct TwoParticles {
+  fs::path dir;
+  std::string path;
   ParticleSet p;
-  p.push_back(Vec(0, 0), Vec(1, 2), 1000, 1, Kind::live_coral);
+  explicit TwoParticles(const std::string& name) : dir(fs::temp_directory_path() / name), path((dir / "s.h5").string()) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    p.push_back(Vec(0, 0), Vec(1, 2), 1000, 1, Kind::live_coral);
+    p.push_back(Vec(1, 0), Vec(0, 0), 1000, 1, Kind::fluid);
+  }
+  ~TwoParticles() { fs::remove_all(dir); }
+};
+}  // namespace
+
+TEST_CASE("Every field is in a snapshot, and all but the restart state in the XDMF index", "[io]") {
+  TwoParticles t("coralsph_test_fields");
   // push_back's values: the arguments, id = index, the previous step = the given state, the fills.
-  CHECK(p.id[0] == 0);
-  CHECK(p.velocity_previous[0] == Vec(1, 2));
-  CHECK(p.density_previous[0] == 1000);
-  CHECK(p.pressure[0] == 0.0);
-  CHECK(p.speed_sum[0] == 0.0);
-  CHECK(std::isnan(p.local_speed[0]));
-  write_snapshot(path, p, SnapshotInfo{});
-  write_xdmf((dir / "run.xdmf").string(), {{"s.h5", 0.0, 1}});
-  std::ifstream in((dir / "run.xdmf").string());
-  std::stringstream xdmf;
-  xdmf << in.rdbuf();
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  CHECK(t.p.id[1] == 1);
+  CHECK(t.p.velocity_previous[0] == Vec(1, 2));
+  CHECK(t.p.density_previous[0] == 1000);
+  CHECK(t.p.pressure[0] == 0.0);
+  CHECK(t.p.speed_sum[0] == 0.0);
+  CHECK(std::isnan(t.p.local_speed[0]));
+  write_snapshot(t.path, t.p, SnapshotInfo{});
+  write_xdmf((t.dir / "run.xdmf").string(), {{"s.h5", 0.0, 2}});
+  std::ifstream in((t.dir / "run.xdmf").string());
+  std::stringstream read;
+  read << in.rdbuf();
+  const std::string xdmf = read.str();
+  const hid_t f = H5Fopen(t.path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   REQUIRE(f >= 0);
   std::size_t fields = 0;
   for_each_field([&](const FieldInfo& field, auto) {
     ++fields;
     CHECK(H5Lexists(f, field.name, H5P_DEFAULT) > 0);
-    CHECK((xdmf.str().find(std::string("s.h5:/") + field.name + "<") != std::string::npos) == !(field.flags & kRestart));
+    CHECK((xdmf.find(std::string("s.h5:/") + field.name + "<") != std::string::npos) == !(field.flags & kRestart));
   });
   H5Fclose(f);
   CHECK(fields == 13);
-  CHECK(xdmf.str().find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-                        "     <DataItem Dimensions=\"1\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">s.h5:/kind<") !=
+  CHECK(xdmf.find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+                  "     <DataItem Dimensions=\"2\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">s.h5:/kind<") !=
         std::string::npos);
-  CHECK(xdmf.str().find("<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
-                        "     <DataItem Dimensions=\"1 2\" NumberType=\"Float\" Precision=\"8\"") != std::string::npos);
-  CHECK(xdmf.str().find("NumberType=\"UInt\" Precision=\"8\" Format=\"HDF\">s.h5:/id<") != std::string::npos);
-  fs::remove_all(dir);
+  CHECK(xdmf.find("<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
+                  "     <DataItem Dimensions=\"2 2\" NumberType=\"Float\" Precision=\"8\"") != std::string::npos);
+  CHECK(xdmf.find("NumberType=\"UInt\" Precision=\"8\" Format=\"HDF\">s.h5:/id<") != std::string::npos);
 }
 
 TEST_CASE("A snapshot of an older version without local_speed reads it as NaN; other fields are required", "[io]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_local_speed";
-  fs::create_directories(dir);
-  const std::string path = (dir / "s.h5").string();
-  ParticleSet p;
-  p.push_back(Vec(0, 0), Vec(1, 2), 1000, 1, Kind::live_coral);
-  p.push_back(Vec(1, 0), Vec(0, 0), 1000, 1, Kind::fluid);
-  p.local_speed[0] = 0.25;
-  write_snapshot(path, p, SnapshotInfo{});
+  TwoParticles t("coralsph_test_local_speed");
+  t.p.local_speed[0] = 0.25;
+  write_snapshot(t.path, t.p, SnapshotInfo{});
   auto remove = [&](const char* name) {
-    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t f = H5Fopen(t.path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     REQUIRE(f >= 0);
     REQUIRE(H5Ldelete(f, name, H5P_DEFAULT) >= 0);
     H5Fclose(f);
   };
   SnapshotInfo back;
-  CHECK(read_snapshot(path, back).local_speed[0] == 0.25);
+  CHECK(read_snapshot(t.path, back).local_speed[0] == 0.25);
   remove("local_speed");
-  const ParticleSet q = read_snapshot(path, back);
+  const ParticleSet q = read_snapshot(t.path, back);
   REQUIRE(q.local_speed.size() == 2);
   CHECK(std::isnan(q.local_speed[0]));
   CHECK(std::isnan(q.local_speed[1]));
   CHECK(q.kind[0] == Kind::live_coral);
   remove("speed_sum");
-  CHECK_THROWS_WITH(read_snapshot(path, back), Catch::Contains("snapshot has no dataset 'speed_sum'"));
-  fs::remove_all(dir);
+  CHECK_THROWS_WITH(read_snapshot(t.path, back), Catch::Contains("snapshot has no dataset 'speed_sum'"));
 }
