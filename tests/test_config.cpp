@@ -1,9 +1,14 @@
+#include <yaml-cpp/yaml.h>
+
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
 
 #include "coralsph/boundaries.hpp"
 #include "coralsph/config.hpp"
+#include "coralsph/solver.hpp"
 #include "test_helpers.hpp"
 
 using namespace coralsph;
@@ -164,4 +169,236 @@ TEST_CASE("Every schema key is documented with a unit or a type", "[config]") {
     INFO("regenerate the table in docs/case_reference.md with `coralsph keys`; missing or stale row: " << row);
     CHECK(reference.find(row) != std::string::npos);
   }
+}
+
+// ---------------------------------------------------------------------------
+// Defaults live in the schema alone: the parsed value of every key left out
+// is the schema's default_text, and the struct member defaults agree with it.
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+std::string flag(bool b) { return b ? "true" : "false"; }
+std::string pair_text(const Vec& v) { return "[" + num(v[0]) + ", " + num(v[1]) + "]"; }
+std::string flags(const std::array<bool, 2>& b) { return "[" + flag(b[0]) + ", " + flag(b[1]) + "]"; }
+std::string points(const std::vector<Vec>& list) {
+  std::string s = "[";
+  for (const Vec& p : list) s += (s.size() > 1 ? ", " : "") + pair_text(p);
+  return s + "]";
+}
+
+const KeySpec& schema_key(const std::string& path) {
+  for (const KeySpec& k : case_schema())
+    if (path == k.path) return k;
+  FAIL("not a schema key: " << path);
+  throw std::logic_error(path);
+}
+
+// The schema's default of a key, in the form the tables below give.
+std::string schema_default(const KeySpec& k) {
+  const YAML::Node n = YAML::Load(k.default_text);
+  auto vec = [](const YAML::Node& e) { return Vec(e[0].as<double>(), e[1].as<double>()); };
+  switch (k.type) {
+    case KeyType::number:
+    case KeyType::integer: return num(n.as<double>());
+    case KeyType::boolean: return flag(n.as<bool>());
+    case KeyType::vec2: return pair_text(vec(n));
+    case KeyType::bool2: return flags({n[0].as<bool>(), n[1].as<bool>()});
+    case KeyType::vec2_list: {
+      std::vector<Vec> list;
+      for (const YAML::Node& e : n) list.push_back(vec(e));
+      return points(list);
+    }
+    case KeyType::string:
+    case KeyType::choice: return n.as<std::string>();
+    case KeyType::section: break;
+  }
+  return "(section)";
+}
+
+bool has_default(const KeySpec& k) {
+  return k.type != KeyType::section && k.default_text != nullptr && k.default_text[0] != 0;
+}
+
+// Schema key -> the struct member that holds it.
+template <class S>
+using Fields = std::vector<std::pair<std::string, std::function<std::string(const S&)>>>;
+
+const Fields<CaseConfig> case_fields = {
+    {"particles.smoothing_ratio", [](const CaseConfig& c) { return num(c.smoothing_ratio); }},
+    {"particles.jitter", [](const CaseConfig& c) { return num(c.jitter); }},
+    {"particles.seed", [](const CaseConfig& c) { return num(c.seed); }},
+    {"domain.periodic", [](const CaseConfig& c) { return flags(c.periodic); }},
+    {"fluid.density", [](const CaseConfig& c) { return num(c.density); }},
+    {"fluid.body_force", [](const CaseConfig& c) { return pair_text(c.body_force); }},
+    {"numerics.euler_every", [](const CaseConfig& c) { return num(c.euler_every); }},
+    {"numerics.density_smoothing.coefficient", [](const CaseConfig& c) { return num(c.smoothing_coefficient); }},
+    {"numerics.density_smoothing.period", [](const CaseConfig& c) { return num(c.smoothing_period); }},
+    {"numerics.shifting.coefficient", [](const CaseConfig& c) { return num(c.shifting_coefficient); }},
+    {"numerics.viscous_renormalisation", [](const CaseConfig& c) { return flag(c.viscous_renormalisation); }},
+    {"numerics.wall_pressure",
+     [](const CaseConfig& c) { return std::string(c.wall_pressure_extrapolated ? "extrapolated" : "dynamic"); }},
+    {"numerics.transport_velocity.enabled", [](const CaseConfig& c) { return flag(c.transport_velocity); }},
+    {"numerics.transport_velocity.background_pressure_ratio",
+     [](const CaseConfig& c) { return num(c.background_pressure_ratio); }},
+    {"numerics.wall_repulsion.enabled", [](const CaseConfig& c) { return flag(c.wall_repulsion); }},
+    {"output.progress_every", [](const CaseConfig& c) { return num(c.progress_every); }},
+};
+
+const Fields<FluidBlock> block_fields = {
+    {"geometry.fluid[].velocity", [](const FluidBlock& b) { return pair_text(b.velocity); }},
+    {"geometry.fluid[].velocity_gradient", [](const FluidBlock& b) { return pair_text(b.velocity_gradient); }},
+};
+
+const Fields<WallRegion> wall_fields = {
+    {"geometry.walls[].layers", [](const WallRegion& w) { return num(w.layers); }},
+    {"geometry.walls[].velocity", [](const WallRegion& w) { return pair_text(w.velocity); }},
+    {"geometry.walls[].extend_ends", [](const WallRegion& w) { return flag(w.extend_ends); }},
+};
+
+const Fields<GrowthConfig> growth_fields = {
+    {"growth.enabled", [](const GrowthConfig& g) { return flag(g.enabled); }},
+    {"growth.steps", [](const GrowthConfig& g) { return num(g.steps); }},
+    {"growth.theta", [](const GrowthConfig& g) { return num(g.theta); }},
+    {"growth.initial_reserves", [](const GrowthConfig& g) { return num(g.initial_reserves); }},
+    {"growth.optimal_speed_band", [](const GrowthConfig& g) { return pair_text(Vec(g.band_min, g.band_max)); }},
+    {"growth.neighbour_radius_ratio", [](const GrowthConfig& g) { return num(g.neighbour_radius_ratio); }},
+    {"growth.reserve_radius_ratio", [](const GrowthConfig& g) { return num(g.reserve_radius_ratio); }},
+    {"growth.local_speed",
+     [](const GrowthConfig& g) { return std::string(g.local_speed == LocalSpeed::kernel ? "kernel" : "mean"); }},
+    {"growth.local_speed_solids",
+     [](const GrowthConfig& g) {
+       return std::string(g.solid_neighbours == SolidNeighbours::zero ? "zero" : "exclude");
+     }},
+    {"growth.death",
+     [](const GrowthConfig& g) { return std::string(g.death == DeathTest::below_zero ? "below_zero" : "at_zero"); }},
+    {"growth.reserve_update",
+     [](const GrowthConfig& g) {
+       return std::string(g.reserve_update == ReserveUpdate::after_growth ? "after_growth" : "start_of_step");
+     }},
+    {"growth.seed_points", [](const GrowthConfig& g) { return points(g.seed_points); }},
+    {"growth.seed_height", [](const GrowthConfig& g) { return num(g.seed_height); }},
+    {"growth.steady_state.check_every", [](const GrowthConfig& g) { return num(g.check_every); }},
+    {"growth.steady_state.tolerance", [](const GrowthConfig& g) { return num(g.tolerance); }},
+    {"growth.steady_state.margin", [](const GrowthConfig& g) { return num(g.steady_margin); }},
+    {"growth.steady_state.required_checks", [](const GrowthConfig& g) { return num(g.required_checks); }},
+    {"growth.steady_state.min_steps", [](const GrowthConfig& g) { return num(g.min_steps); }},
+    {"growth.steady_state.max_steps", [](const GrowthConfig& g) { return num(g.max_steps); }},
+    {"growth.averaging_steps", [](const GrowthConfig& g) { return num(g.averaging_steps); }},
+};
+
+const Fields<CollapseConfig> collapse_fields = {
+    {"growth.collapse[].gravity", [](const CollapseConfig& k) { return num(k.gravity); }},
+    {"growth.collapse[].density_ratio", [](const CollapseConfig& k) { return num(k.density_ratio); }},
+    {"growth.collapse[].fall_speed", [](const CollapseConfig& k) { return num(k.fall_speed); }},
+    {"growth.collapse[].load_capacity", [](const CollapseConfig& k) { return num(k.load_capacity); }},
+    {"growth.collapse[].live_load_capacity", [](const CollapseConfig& k) { return num(k.live_load_capacity); }},
+    {"growth.collapse[].contact_ratio", [](const CollapseConfig& k) { return num(k.contact_ratio); }},
+    {"growth.collapse[].pore_water_ratio", [](const CollapseConfig& k) { return num(k.pore_water_ratio); }},
+    {"growth.collapse[].max_steps", [](const CollapseConfig& k) { return num(k.max_steps); }},
+    {"growth.collapse[].rounds", [](const CollapseConfig& k) { return num(k.rounds); }},
+    {"growth.collapse[].recovery_steps", [](const CollapseConfig& k) { return num(k.recovery_steps); }},
+};
+
+// The solver's copy of the case keys (make_solver_settings).
+const Fields<SolverSettings> solver_fields = {
+    {"fluid.density", [](const SolverSettings& s) { return num(s.fluid.reference_density); }},
+    {"fluid.body_force", [](const SolverSettings& s) { return pair_text(s.fluid.body_force); }},
+    {"numerics.euler_every", [](const SolverSettings& s) { return num(s.euler_every); }},
+    {"numerics.density_smoothing.coefficient", [](const SolverSettings& s) { return num(s.smoothing_coefficient); }},
+    {"numerics.density_smoothing.period", [](const SolverSettings& s) { return num(s.smoothing_period); }},
+    {"numerics.shifting.coefficient", [](const SolverSettings& s) { return num(s.shifting_coefficient); }},
+    {"numerics.viscous_renormalisation",
+     [](const SolverSettings& s) { return flag(s.fluid.renormalise_viscous_operator); }},
+    {"numerics.wall_pressure",
+     [](const SolverSettings& s) {
+       return std::string(s.boundary_model.extrapolate_pressure ? "extrapolated" : "dynamic");
+     }},
+    {"numerics.wall_repulsion.enabled", [](const SolverSettings& s) { return flag(s.repulsion.enabled); }},
+};
+
+// Keys the config keeps only through what they set: true when the parsed case
+// holds what the default d gives.
+const std::vector<std::pair<std::string, std::function<bool(const CaseConfig&, double)>>> derived_fields = {
+    {"fluid.sound_speed_factor", [](const CaseConfig& c, double d) { return c.sound_speed == d * c.reference_speed; }},
+    {"numerics.wall_repulsion.gravity",
+     [](const CaseConfig& c, double d) { return c.wall_repulsion_strength == 120.0 * c.spacing * d; }},
+    {"numerics.wall_repulsion.cutoff_ratio",
+     [](const CaseConfig& c, double d) { return c.wall_repulsion_cutoff == c.spacing * d; }},
+};
+
+// Checks every field of the table on s; counts the keys it covered.
+template <class S>
+void check_fields(const Fields<S>& fields, const S& s, std::set<std::string>& covered) {
+  for (const auto& [key, get] : fields) {
+    INFO("key " << key);
+    const KeySpec& k = schema_key(key);
+    REQUIRE(has_default(k));
+    CHECK(get(s) == schema_default(k));
+    covered.insert(key);
+  }
+}
+
+// Only the required keys, a wall and a collapse step with nothing but theirs.
+std::string minimal_case(bool lists) {
+  std::string t =
+      "name: minimal\n"
+      "particles: {spacing: 0.125}\n"
+      "domain: {min: [0, 0], max: [2, 2]}\n"
+      "geometry:\n"
+      "  fluid: [{min: [0, 0.5], max: [2, 2]}]\n";
+  if (lists) t += "  walls: [{side: below, from: [0, 0.5], to: [2, 0.5]}]\ngrowth: {collapse: [{after_step: 1}]}\n";
+  return t + "fluid: {viscosity: 1.0e-3, reference_speed: 1}\ntime: {end: 1}\noutput: {every: 0.5}\n";
+}
+}  // namespace
+
+TEST_CASE("A key left out takes the schema's default, for every key that has one", "[config][defaults]") {
+  const CaseConfig c = parse_case(minimal_case(true), "minimal.yaml");
+  REQUIRE(c.walls.size() == 1);
+  REQUIRE(c.growth.collapses.size() == 1);
+  std::set<std::string> covered;
+  check_fields(case_fields, c, covered);
+  check_fields(block_fields, c.fluid_blocks.at(0), covered);
+  check_fields(wall_fields, c.walls.at(0), covered);
+  check_fields(growth_fields, c.growth, covered);
+  check_fields(collapse_fields, c.growth.collapses.at(0), covered);
+  for (const auto& [key, holds] : derived_fields) {
+    INFO("key " << key);
+    CHECK(holds(c, YAML::Load(schema_key(key).default_text).as<double>()));
+    covered.insert(key);
+  }
+  std::set<std::string> solver_covered;
+  check_fields(solver_fields, make_solver_settings(c), solver_covered);
+  // The lists that default to [] are empty when left out.
+  const CaseConfig bare = parse_case(minimal_case(false), "minimal.yaml");
+  CHECK(bare.walls.empty());
+  CHECK(bare.growth.collapses.empty());
+  covered.insert("geometry.walls");
+  covered.insert("growth.collapse");
+  CHECK(std::string(schema_key("geometry.walls").default_text) == "[]");
+  CHECK(std::string(schema_key("growth.collapse").default_text) == "[]");
+  // Every key with a default is covered: a new key needs its row in a table above.
+  for (const KeySpec& k : case_schema()) {
+    if (!has_default(k)) continue;
+    INFO("schema key with a default that no table above checks: " << k.path);
+    CHECK(covered.count(k.path) == 1);
+  }
+}
+
+TEST_CASE("The struct member defaults agree with the schema's defaults", "[config][defaults]") {
+  // A default-constructed struct must not carry a second, different default
+  // (as GrowthConfig::initial_reserves = 0 once did where the schema says .inf).
+  std::set<std::string> covered;
+  check_fields(case_fields, CaseConfig{}, covered);
+  check_fields(block_fields, FluidBlock{}, covered);
+  check_fields(wall_fields, WallRegion{}, covered);
+  check_fields(growth_fields, GrowthConfig{}, covered);
+  check_fields(collapse_fields, CollapseConfig{}, covered);
+  check_fields(growth_fields, CaseConfig{}.growth, covered);
+  check_fields(solver_fields, SolverSettings{}, covered);
+  CHECK(covered.size() == case_fields.size() + block_fields.size() + wall_fields.size() + growth_fields.size() +
+                              collapse_fields.size());
 }

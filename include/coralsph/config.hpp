@@ -5,6 +5,7 @@
 // case_schema().
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ std::string schema_markdown();
 
 enum class WallSide { below, above, left, right };
 
+// The member defaults below are the schema's (case_schema(), the one place a
+// default is set); tests/test_config.cpp checks that they agree.
+
 struct FluidBlock {
   Vec min = Vec::Zero(), max = Vec::Zero();  // m
   Vec velocity = Vec::Zero();                // initial velocity, m/s
@@ -61,7 +65,7 @@ struct CollapseConfig {
   double density_ratio = 2.0;         // coral framework / water
   double fall_speed = 0.1;            // m/s, terminal speed of rubble
   double load_capacity = 100.0;       // coral particles a dead coral particle carries
-  double live_load_capacity = 0.0;    // the same for live coral, may be +inf
+  double live_load_capacity = std::numeric_limits<double>::infinity();  // the same for live coral
   double contact_ratio = 1.0;         // contact distance / dx
   double pore_water_ratio = 0.9;      // rubble-to-trapped-water distance / dx
   int max_steps = 50000;              // time steps of the collapse at most
@@ -74,7 +78,7 @@ struct GrowthConfig {
   bool enabled = false;
   int steps = 0;                          // growth steps to run
   double theta = 0.5;                     // Eq. 13
-  double initial_reserves = 0.0;          // ER0, may be +inf
+  double initial_reserves = std::numeric_limits<double>::infinity();  // ER0 (+inf: no death, case A)
   double band_min = 0.02, band_max = 0.06;  // optimal speed band, m/s
   double neighbour_radius_ratio = 1.5;    // growth cut-off / dx
   double reserve_radius_ratio = 1.5;      // reserve-update radius / dx

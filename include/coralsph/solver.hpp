@@ -25,10 +25,11 @@ struct SolverSettings {
   FluidProperties fluid;
   WallRepulsion repulsion;
   Domain domain;
+  // The defaults are the case schema's (tests/test_config.cpp checks them).
   int euler_every = 50;
-  double smoothing_coefficient = 0.0;
-  int smoothing_period = 1;
-  double shifting_coefficient = 0.0;
+  double smoothing_coefficient = 0.05;
+  int smoothing_period = 20;
+  double shifting_coefficient = 2.0;
   BoundaryModel boundary_model;
   double background_pressure = 0.0;  // p_b of the transport velocity, Pa; 0 = particles move with v
   double fixed_dt = 0.0;
