@@ -5,9 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <map>
-#include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace coralsph {
 
@@ -224,12 +223,66 @@ const KeySpec* find_spec(const std::string& path) {
   return nullptr;
 }
 
+const KeySpec& spec_of(const std::string& spec_path) {
+  const KeySpec* k = find_spec(spec_path);
+  if (k == nullptr) throw std::logic_error("key not in schema: " + spec_path);
+  return *k;
+}
+
 bool is_index(const std::string& s) {
   return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
 }
 
-// Walks the case and reads typed, range-checked values; every error names the
-// file, the line and the key.
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+// The node for key under parent, or an undefined node.
+YAML::Node child(const YAML::Node& parent, const std::string& key) {
+  if (!parent || !parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  for (const auto& kv : parent)
+    if (kv.first.Scalar() == key) return kv.second;
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
+std::string show(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+std::string range_text(const KeySpec& k) {
+  std::ostringstream s;
+  const bool has_min = !std::isinf(k.min), has_max = !std::isinf(k.max);
+  if (has_min && has_max) s << "in " << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
+  else if (has_min) s << (k.min_open ? "> " : ">= ") << k.min;
+  else if (has_max) s << "<= " << k.max;
+  if (k.unit[0]) s << " (" << k.unit << ")";
+  return s.str();
+}
+
+// " (expected one of: a, b)": the keys the schema knows beside spec.
+std::string suggestion(const std::string& spec) {
+  const auto dot = spec.rfind('.');
+  const std::string parent = dot == std::string::npos ? "" : spec.substr(0, dot);
+  std::string known;
+  for (const KeySpec& k : case_schema()) {
+    std::string p = k.path;
+    const auto d = p.rfind('.');
+    const std::string kp = d == std::string::npos ? "" : p.substr(0, d);
+    if (kp == parent) known += (known.empty() ? "" : ", ") + p.substr(d == std::string::npos ? 0 : d + 1);
+  }
+  return known.empty() ? "" : " (expected one of: " + known + ")";
+}
+
+// One key's value as found in the case, or its schema default.
+struct Value {
+  YAML::Node node;     // undefined: an optional key without a default, left out
+  std::string shown;   // the path in messages: geometry.walls.1.layers
+  const KeySpec& spec;
+};
+
+// The case file being read: turns values into typed, range-checked ones, and
+// every error names the file, the line and the key (or that --set gave it).
 class CaseReader {
  public:
   CaseReader(std::string file, std::vector<std::string> overridden)
@@ -246,124 +299,112 @@ class CaseReader {
     throw CaseError(s.str());
   }
 
+  // Refuses keys that the schema does not know (typos must not be ignored).
+  void check_known_keys(const YAML::Node& node, const std::string& spec_path, const std::string& shown_path) const {
+    if (!node.IsMap()) return;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      const std::string spec = join(spec_path, key), shown = join(shown_path, key);
+      const KeySpec* k = find_spec(spec);
+      if (k == nullptr) fail(kv.first, shown, "unknown key" + suggestion(spec));
+      if (k->type != KeyType::section) continue;
+      if (kv.second.IsSequence()) {
+        for (std::size_t i = 0; i < kv.second.size(); ++i)
+          check_known_keys(kv.second[i], spec + "[]", shown + "." + std::to_string(i));
+      } else {
+        check_known_keys(kv.second, spec, shown);
+      }
+    }
+  }
+
+  // Optional numbers give NaN when left out.
+  double number(const Value& v) const {
+    if (!v.node) return std::numeric_limits<double>::quiet_NaN();
+    return to_number(v.node, v.shown, v.spec);
+  }
+
+  int integer(const Value& v) const {
+    const double x = to_number(v.node, v.shown, v.spec);
+    if (x != std::floor(x))
+      fail(v.node, v.shown, "expected an integer " + range_text(v.spec) + ", got " + show(v.node));
+    return static_cast<int>(x);
+  }
+
+  bool boolean(const Value& v) const { return to_bool(v.node, v.shown); }
+
+  // A string, or one of a choice's options.
+  std::string text(const Value& v) const {
+    const YAML::Node& n = v.node;
+    if (!n.IsScalar() || n.Scalar().empty()) fail(n, v.shown, "expected a non-empty string, got " + show(n));
+    if (v.spec.type == KeyType::choice) {
+      const std::string choices = v.spec.choices;
+      std::stringstream ss(choices);
+      std::string c;
+      while (std::getline(ss, c, '|'))
+        if (c == n.Scalar()) return c;
+      fail(n, v.shown, "expected one of " + choices + ", got " + show(n));
+    }
+    return n.Scalar();
+  }
+
+  Vec vec2(const Value& v) const {
+    const YAML::Node& n = v.node;
+    const char* unit = v.spec.unit;
+    if (!n.IsSequence() || n.size() != 2)
+      fail(n, v.shown, std::string("expected a pair [x, y]") + (unit[0] ? std::string(" in ") + unit : "") +
+                           ", got " + show(n));
+    Vec x;
+    for (int d = 0; d < 2; ++d) {
+      x[d] = to_number(n[d], v.shown, v.spec);
+      if (std::isinf(x[d])) fail(n, v.shown, "expected finite numbers, got " + show(n));
+    }
+    return x;
+  }
+
+  std::vector<Vec> vec2_list(const Value& v) const {
+    const YAML::Node& n = v.node;
+    if (!n.IsSequence())
+      fail(n, v.shown, "expected a list of pairs [[x, y], ...] in " + std::string(v.spec.unit) + ", got " + show(n));
+    std::vector<Vec> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node e = n[i];
+      const std::string s = v.shown + "." + std::to_string(i);
+      if (!e.IsSequence() || e.size() != 2) fail(e, s, "expected a pair [x, y], got " + show(e));
+      out.push_back(Vec(to_number(e[0], s, v.spec), to_number(e[1], s, v.spec)));
+    }
+    return out;
+  }
+
+  std::array<bool, 2> bool2(const Value& v) const {
+    const YAML::Node& n = v.node;
+    if (!n.IsSequence() || n.size() != 2)
+      fail(n, v.shown, "expected a pair [true|false, true|false], got " + show(n));
+    return {to_bool(n[0], v.shown), to_bool(n[1], v.shown)};
+  }
+
+ private:
   // True when key (or a section or list above it) was set on the command line.
   bool from_override(const std::string& key) const {
     for (const std::string& o : overridden_)
       if (key == o || key.rfind(o + ".", 0) == 0) return true;
     return false;
   }
-  // Refuses keys that the schema does not know (typos must not be ignored).
-  void check_known_keys(const YAML::Node& node, const std::string& spec_path, const std::string& shown_path) const {
-    if (!node.IsMap()) return;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.Scalar();
-      const std::string spec = spec_path.empty() ? key : spec_path + "." + key;
-      const std::string shown = shown_path.empty() ? key : shown_path + "." + key;
-      const KeySpec* k = find_spec(spec);
-      if (k == nullptr) fail(kv.first, shown, "unknown key" + suggestion(spec));
-      if (k->type == KeyType::section) {
-        if (kv.second.IsSequence()) {
-          for (std::size_t i = 0; i < kv.second.size(); ++i)
-            check_known_keys(kv.second[i], spec + "[]", shown + "." + std::to_string(i));
-        } else {
-          check_known_keys(kv.second, spec, shown);
-        }
-      }
-    }
-  }
-
-  std::string suggestion(const std::string& spec) const {
-    const auto dot = spec.rfind('.');
-    const std::string parent = dot == std::string::npos ? "" : spec.substr(0, dot);
-    std::string known;
-    for (const KeySpec& k : case_schema()) {
-      std::string p = k.path;
-      const auto d = p.rfind('.');
-      const std::string kp = d == std::string::npos ? "" : p.substr(0, d);
-      if (kp == parent) known += (known.empty() ? "" : ", ") + p.substr(d == std::string::npos ? 0 : d + 1);
-    }
-    return known.empty() ? "" : " (expected one of: " + known + ")";
-  }
-
-  // The node for key under parent, or an undefined node.
-  static YAML::Node child(const YAML::Node& parent, const std::string& key) {
-    if (!parent || !parent.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-    for (const auto& kv : parent)
-      if (kv.first.Scalar() == key) return kv.second;
-    return YAML::Node(YAML::NodeType::Undefined);
-  }
-
-  // The node for a key with its default applied; undefined when optional and absent.
-  YAML::Node value_node(const YAML::Node& parent, const std::string& key, const std::string& shown,
-                        const KeySpec& spec) const {
-    YAML::Node n = child(parent, key);
-    if (n && !n.IsNull()) return n;
-    if (spec.default_text == nullptr) fail(parent, shown, "missing required key (" + std::string(spec.description) + ")");
-    if (spec.default_text[0] == 0) return YAML::Node(YAML::NodeType::Undefined);
-    return YAML::Load(spec.default_text);
-  }
-
-  const KeySpec& spec(const std::string& spec_path) const {
-    const KeySpec* k = find_spec(spec_path);
-    if (k == nullptr) throw std::logic_error("key not in schema: " + spec_path);
-    return *k;
-  }
-
-  static std::string show(const YAML::Node& n) {
-    if (n.IsScalar()) return "'" + n.Scalar() + "'";
-    YAML::Emitter e;
-    e << YAML::Flow << n;
-    return e.c_str();
-  }
-
-  std::string range_text(const KeySpec& k) const {
-    std::ostringstream s;
-    const bool has_min = !std::isinf(k.min), has_max = !std::isinf(k.max);
-    if (has_min && has_max) s << "in " << (k.min_open ? "(" : "[") << k.min << ", " << k.max << "]";
-    else if (has_min) s << (k.min_open ? "> " : ">= ") << k.min;
-    else if (has_max) s << "<= " << k.max;
-    if (k.unit[0]) s << " (" << k.unit << ")";
-    return s.str();
-  }
 
   double to_number(const YAML::Node& n, const std::string& shown, const KeySpec& k) const {
-    if (!n.IsScalar()) fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
+    const std::string expected = "expected a number " + range_text(k) + ", got ";
+    if (!n.IsScalar()) fail(n, shown, expected + show(n));
     double v;
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
+      fail(n, shown, expected + show(n));
     }
-    if (std::isnan(v)) fail(n, shown, "expected a number " + range_text(k) + ", got NaN");
-    if (std::isinf(v) && !k.allow_infinity) fail(n, shown, "expected a finite number " + range_text(k) + ", got " + show(n));
+    if (std::isnan(v)) fail(n, shown, expected + "NaN");
+    if (std::isinf(v) && !k.allow_infinity)
+      fail(n, shown, "expected a finite number " + range_text(k) + ", got " + show(n));
     const bool low = k.min_open ? !(v > k.min) : !(v >= k.min);
-    if (low || v > k.max) fail(n, shown, "expected a number " + range_text(k) + ", got " + show(n));
+    if (low || v > k.max) fail(n, shown, expected + show(n));
     return v;
-  }
-
-  // Optional numbers return NaN when absent.
-  double number(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-                const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    if (!n) return std::numeric_limits<double>::quiet_NaN();
-    return to_number(n, shown, k);
-  }
-
-  int integer(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-              const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    const double v = to_number(n, shown, k);
-    if (v != std::floor(v)) fail(n, shown, "expected an integer " + range_text(k) + ", got " + show(n));
-    return static_cast<int>(v);
-  }
-
-  bool boolean(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-               const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    return to_bool(n, shown);
   }
 
   bool to_bool(const YAML::Node& n, const std::string& shown) const {
@@ -375,89 +416,103 @@ class CaseReader {
     fail(n, shown, "expected true or false, got " + show(n));
   }
 
-  std::string string(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-                     const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    if (!n.IsScalar() || n.Scalar().empty()) fail(n, shown, "expected a non-empty string, got " + show(n));
-    if (k.type == KeyType::choice) {
-      const std::string choices = k.choices;
-      std::stringstream ss(choices);
-      std::string c;
-      while (std::getline(ss, c, '|'))
-        if (c == n.Scalar()) return c;
-      fail(n, shown, "expected one of " + choices + ", got " + show(n));
-    }
-    return n.Scalar();
-  }
-
-  Vec vec2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-           const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    if (!n.IsSequence() || n.size() != 2)
-      fail(n, shown, std::string("expected a pair [x, y]") + (k.unit[0] ? std::string(" in ") + k.unit : "") +
-                         ", got " + show(n));
-    Vec v;
-    for (int d = 0; d < 2; ++d) {
-      v[d] = to_number(n[d], shown, k);
-      if (std::isinf(v[d])) fail(n, shown, "expected finite numbers, got " + show(n));
-    }
-    return v;
-  }
-
-  std::vector<Vec> vec2_list(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-                             const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    if (!n.IsSequence()) fail(n, shown, "expected a list of pairs [[x, y], ...] in " + std::string(k.unit) + ", got " + show(n));
-    std::vector<Vec> out;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const YAML::Node e = n[i];
-      const std::string s = shown + "." + std::to_string(i);
-      if (!e.IsSequence() || e.size() != 2) fail(e, s, "expected a pair [x, y], got " + show(e));
-      out.push_back(Vec(to_number(e[0], s, k), to_number(e[1], s, k)));
-    }
-    return out;
-  }
-
-  std::array<bool, 2> bool2(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-                            const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = value_node(parent, key, shown, k);
-    if (!n.IsSequence() || n.size() != 2) fail(n, shown, "expected a pair [true|false, true|false], got " + show(n));
-    return {to_bool(n[0], shown), to_bool(n[1], shown)};
-  }
-
-  // A section (map) that must be a map when present.
-  YAML::Node section(const YAML::Node& parent, const std::string& key, const std::string& shown) const {
-    const KeySpec& k = spec(shown);
-    YAML::Node n = child(parent, key);
-    if (!n || n.IsNull()) {
-      if (k.default_text == nullptr) fail(parent, shown, "missing required section (" + std::string(k.description) + ")");
-      return YAML::Node(YAML::NodeType::Map);
-    }
-    if (!n.IsMap()) fail(n, shown, "expected a section of keys, got " + show(n));
-    return n;
-  }
-
-  YAML::Node sequence(const YAML::Node& parent, const std::string& key, const std::string& spec_path,
-                      const std::string& shown) const {
-    const KeySpec& k = spec(spec_path);
-    YAML::Node n = child(parent, key);
-    if (!n || n.IsNull()) {
-      if (k.default_text == nullptr) fail(parent, shown, "missing required list (" + std::string(k.description) + ")");
-      return YAML::Node(YAML::NodeType::Sequence);
-    }
-    if (!n.IsSequence()) fail(n, shown, "expected a list, got " + show(n));
-    for (std::size_t i = 0; i < n.size(); ++i)
-      if (!n[i].IsMap()) fail(n[i], shown + "." + std::to_string(i), "expected a section of keys, got " + show(n[i]));
-    return n;
-  }
-
- private:
   std::string file_;
   std::vector<std::string> overridden_;
+};
+
+// A choice's options and what each one means.
+template <class E>
+using Options = std::initializer_list<std::pair<const char*, E>>;
+
+// One map of the case at its dotted path. Its keys are read by name alone:
+// the path in messages ("geometry.walls.1.layers") and the schema's
+// ("geometry.walls[].layers") both follow from the section's own.
+class Section {
+ public:
+  Section(const CaseReader& reader, YAML::Node node, std::string shown, std::string spec)
+      : reader_(&reader), node_(std::move(node)), shown_(std::move(shown)), spec_(std::move(spec)) {}
+
+  std::string path(const std::string& key) const { return join(shown_, key); }
+  YAML::Node at(const std::string& key) const { return child(node_, key); }
+  // The key is there (has: even with an empty value; given: with a value).
+  bool has(const std::string& key) const { return static_cast<bool>(at(key)); }
+  bool given(const std::string& key) const {
+    const YAML::Node n = at(key);
+    return n && !n.IsNull();
+  }
+
+  double number(const std::string& key) const { return reader_->number(value(key)); }  // NaN: optional, left out
+  int integer(const std::string& key) const { return reader_->integer(value(key)); }
+  bool boolean(const std::string& key) const { return reader_->boolean(value(key)); }
+  std::string text(const std::string& key) const { return reader_->text(value(key)); }
+  Vec vec2(const std::string& key) const { return reader_->vec2(value(key)); }
+  std::vector<Vec> vec2_list(const std::string& key) const { return reader_->vec2_list(value(key)); }
+  std::array<bool, 2> bool2(const std::string& key) const { return reader_->bool2(value(key)); }
+  template <class E>
+  E choice(const std::string& key, Options<E> options) const {
+    const std::string name = text(key);
+    for (const auto& o : options)
+      if (name == o.first) return o.second;
+    throw std::logic_error("choice without a meaning: " + path(key) + " = " + name);
+  }
+
+  // A section (map), empty when left out and optional.
+  Section section(const std::string& key) const {
+    if (left_out(key, "section")) return Section(*reader_, YAML::Node(YAML::NodeType::Map), path(key), spec_path(key));
+    const YAML::Node n = at(key);
+    if (!n.IsMap()) fail(key, "expected a section of keys, got " + show(n));
+    return Section(*reader_, n, path(key), spec_path(key));
+  }
+
+  // A list of sections, empty when left out and optional.
+  std::vector<Section> list(const std::string& key) const {
+    std::vector<Section> items;
+    if (left_out(key, "list")) return items;
+    const YAML::Node n = at(key);
+    if (!n.IsSequence()) fail(key, "expected a list, got " + show(n));
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string shown = path(key) + "." + std::to_string(i);
+      if (!n[i].IsMap()) reader_->fail(n[i], shown, "expected a section of keys, got " + show(n[i]));
+      items.emplace_back(*reader_, n[i], shown, spec_path(key) + "[]");
+    }
+    return items;
+  }
+
+  // Refuses a key, at its line.
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    reader_->fail(at(key), path(key), what);
+  }
+  // Refuses a key, at the section's line (the key may be left out).
+  [[noreturn]] void fail_in_section(const std::string& key, const std::string& what) const {
+    reader_->fail(node_, path(key), what);
+  }
+  // Refuses the section (a list item) as a whole.
+  [[noreturn]] void fail_here(const std::string& what) const { reader_->fail(node_, shown_, what); }
+  const CaseReader& reader() const { return *reader_; }
+
+ private:
+  std::string spec_path(const std::string& key) const { return join(spec_, key); }
+
+  // True when the key is left out (or empty) and optional; refuses it when required.
+  bool left_out(const std::string& key, const char* what) const {
+    if (given(key)) return false;
+    const KeySpec& k = spec_of(spec_path(key));
+    if (k.default_text == nullptr)
+      fail_in_section(key, std::string("missing required ") + what + " (" + k.description + ")");
+    return true;
+  }
+
+  // The key's node with its schema default applied.
+  Value value(const std::string& key) const {
+    const KeySpec& k = spec_of(spec_path(key));
+    if (!left_out(key, "key")) return {at(key), path(key), k};
+    if (k.default_text[0] == 0) return {YAML::Node(YAML::NodeType::Undefined), path(key), k};
+    return {YAML::Load(k.default_text), path(key), k};
+  }
+
+  const CaseReader* reader_;
+  YAML::Node node_;
+  std::string shown_, spec_;
 };
 
 void apply_override(YAML::Node& root, const Override& o, const std::string& file) {
@@ -515,103 +570,95 @@ std::string pair(const Vec& v) {
 }  // namespace
 
 CaseConfig parse_case(const std::string& text, const std::string& file, const std::vector<Override>& overrides) {
-  YAML::Node root;
+  YAML::Node root_node;
   try {
-    root = YAML::Load(text);
+    root_node = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw CaseError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                     ": malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw CaseError(file + ": malformed YAML: " + e.msg);
   }
-  if (!root || root.IsNull()) throw CaseError(file + ": the case file is empty (expected a YAML map of case keys)");
-  if (!root.IsMap()) throw CaseError(file + ": expected a YAML map of case keys at the top level");
-  for (const Override& o : overrides) apply_override(root, o, file);
+  if (!root_node || root_node.IsNull())
+    throw CaseError(file + ": the case file is empty (expected a YAML map of case keys)");
+  if (!root_node.IsMap()) throw CaseError(file + ": expected a YAML map of case keys at the top level");
+  for (const Override& o : overrides) apply_override(root_node, o, file);
 
   std::vector<std::string> overridden;
   for (const Override& o : overrides) overridden.push_back(o.path);
-  CaseReader r(file, overridden);
-  r.check_known_keys(root, "", "");
+  const CaseReader r(file, overridden);
+  r.check_known_keys(root_node, "", "");
+  const Section root(r, root_node, "", "");
 
   CaseConfig c;
   c.source_path = file;
   {
     YAML::Emitter e;
-    e << root;
+    e << root_node;
     c.case_text = std::string(e.c_str()) + "\n";
   }
-  c.name = r.string(root, "name", "name", "name");
+  c.name = root.text("name");
   if (c.name.find('/') != std::string::npos || c.name == "." || c.name == "..")
-    r.fail(CaseReader::child(root, "name"), "name", "expected a name without '/', got '" + c.name + "'");
+    root.fail("name", "expected a name without '/', got '" + c.name + "'");
 
-  const YAML::Node particles = r.section(root, "particles", "particles");
-  c.spacing = r.number(particles, "spacing", "particles.spacing", "particles.spacing");
-  c.smoothing_ratio = r.number(particles, "smoothing_ratio", "particles.smoothing_ratio", "particles.smoothing_ratio");
-  c.jitter = r.number(particles, "jitter", "particles.jitter", "particles.jitter");
-  c.seed = static_cast<std::uint32_t>(r.number(particles, "seed", "particles.seed", "particles.seed"));
+  const Section particles = root.section("particles");
+  c.spacing = particles.number("spacing");
+  c.smoothing_ratio = particles.number("smoothing_ratio");
+  c.jitter = particles.number("jitter");
+  c.seed = static_cast<std::uint32_t>(particles.number("seed"));
 
-  const YAML::Node domain = r.section(root, "domain", "domain");
-  c.domain_min = r.vec2(domain, "min", "domain.min", "domain.min");
-  c.domain_max = r.vec2(domain, "max", "domain.max", "domain.max");
-  c.periodic = r.bool2(domain, "periodic", "domain.periodic", "domain.periodic");
+  const Section domain = root.section("domain");
+  c.domain_min = domain.vec2("min");
+  c.domain_max = domain.vec2("max");
+  c.periodic = domain.bool2("periodic");
   if (!(c.domain_max[0] > c.domain_min[0] && c.domain_max[1] > c.domain_min[1]))
-    r.fail(CaseReader::child(domain, "max"), "domain.max",
-           "expected a corner above and to the right of domain.min " + pair(c.domain_min) + ", got " +
-               pair(c.domain_max));
+    domain.fail("max", "expected a corner above and to the right of domain.min " + pair(c.domain_min) + ", got " +
+                           pair(c.domain_max));
   const double h = c.smoothing_length();
   for (int d = 0; d < 2; ++d) {
     const double len = c.domain_max[d] - c.domain_min[d];
     if (c.periodic[d] && len < 3.0 * 2.0 * h * (1.0 - 1e-9))
-      r.fail(CaseReader::child(domain, "periodic"), "domain.periodic",
-             std::string("a periodic length along ") + (d == 0 ? "x" : "y") +
-                 " must be at least 3 kernel supports (6h = " + std::to_string(6 * h) + " m), got " +
-                 std::to_string(len) + " m");
+      domain.fail("periodic", std::string("a periodic length along ") + (d == 0 ? "x" : "y") +
+                                  " must be at least 3 kernel supports (6h = " + std::to_string(6 * h) + " m), got " +
+                                  std::to_string(len) + " m");
     if (len / c.spacing > 1e5)
-      r.fail(CaseReader::child(particles, "spacing"), "particles.spacing",
-             "more than 1e5 particles along one axis of the domain; expected a coarser spacing");
+      particles.fail("spacing", "more than 1e5 particles along one axis of the domain; expected a coarser spacing");
   }
 
-  const YAML::Node geometry = r.section(root, "geometry", "geometry");
-  const YAML::Node fluid_list = r.sequence(geometry, "fluid", "geometry.fluid", "geometry.fluid");
-  if (fluid_list.size() == 0) r.fail(geometry, "geometry.fluid", "expected at least one fluid block");
-  for (std::size_t i = 0; i < fluid_list.size(); ++i) {
-    const std::string base = "geometry.fluid." + std::to_string(i);
-    const YAML::Node b = fluid_list[i];
+  const Section geometry = root.section("geometry");
+  const std::vector<Section> fluid_list = geometry.list("fluid");
+  if (fluid_list.empty()) geometry.fail_in_section("fluid", "expected at least one fluid block");
+  for (const Section& b : fluid_list) {
     FluidBlock fb;
-    fb.min = r.vec2(b, "min", "geometry.fluid[].min", base + ".min");
-    fb.max = r.vec2(b, "max", "geometry.fluid[].max", base + ".max");
-    fb.velocity = r.vec2(b, "velocity", "geometry.fluid[].velocity", base + ".velocity");
-    fb.velocity_gradient = r.vec2(b, "velocity_gradient", "geometry.fluid[].velocity_gradient",
-                                  base + ".velocity_gradient");
+    fb.min = b.vec2("min");
+    fb.max = b.vec2("max");
+    fb.velocity = b.vec2("velocity");
+    fb.velocity_gradient = b.vec2("velocity_gradient");
     if (!(fb.max[0] > fb.min[0] && fb.max[1] > fb.min[1]))
-      r.fail(CaseReader::child(b, "max"), base + ".max", "expected a corner above and to the right of min");
+      b.fail("max", "expected a corner above and to the right of min");
     if (!inside(fb.min, c.domain_min, c.domain_max) || !inside(fb.max, c.domain_min, c.domain_max))
-      r.fail(b, base, "the block " + pair(fb.min) + "-" + pair(fb.max) + " is outside the domain " +
-                          pair(c.domain_min) + "-" + pair(c.domain_max));
+      b.fail_here("the block " + pair(fb.min) + "-" + pair(fb.max) + " is outside the domain " + pair(c.domain_min) +
+                  "-" + pair(c.domain_max));
     c.fluid_blocks.push_back(fb);
   }
-  const YAML::Node wall_list = r.sequence(geometry, "walls", "geometry.walls", "geometry.walls");
-  for (std::size_t i = 0; i < wall_list.size(); ++i) {
-    const std::string base = "geometry.walls." + std::to_string(i);
-    const YAML::Node w = wall_list[i];
+  for (const Section& w : geometry.list("walls")) {
     WallRegion wr;
-    const std::string side = r.string(w, "side", "geometry.walls[].side", base + ".side");
+    const std::string side = w.text("side");
     wr.side = side == "below" ? WallSide::below
               : side == "above" ? WallSide::above
               : side == "left" ? WallSide::left
                                : WallSide::right;
-    wr.from = r.vec2(w, "from", "geometry.walls[].from", base + ".from");
-    wr.to = r.vec2(w, "to", "geometry.walls[].to", base + ".to");
-    wr.layers = r.integer(w, "layers", "geometry.walls[].layers", base + ".layers");
-    wr.velocity = r.vec2(w, "velocity", "geometry.walls[].velocity", base + ".velocity");
-    wr.extend_ends = r.boolean(w, "extend_ends", "geometry.walls[].extend_ends", base + ".extend_ends");
+    wr.from = w.vec2("from");
+    wr.to = w.vec2("to");
+    wr.layers = w.integer("layers");
+    wr.velocity = w.vec2("velocity");
+    wr.extend_ends = w.boolean("extend_ends");
     const bool horizontal = wr.side == WallSide::below || wr.side == WallSide::above;
     const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
     if (wr.from[across] != wr.to[across] || !(wr.to[along] > wr.from[along]))
-      r.fail(CaseReader::child(w, "to"), base + ".to",
-             std::string("a '") + side + "' wall runs along " + (horizontal ? "x" : "y") +
-                 ": expected 'to' with the same " + (horizontal ? "y" : "x") + " as 'from' and a larger " +
-                 (horizontal ? "x" : "y") + ", got from " + pair(wr.from) + " to " + pair(wr.to));
+      w.fail("to", std::string("a '") + side + "' wall runs along " + (horizontal ? "x" : "y") +
+                       ": expected 'to' with the same " + (horizontal ? "y" : "x") + " as 'from' and a larger " +
+                       (horizontal ? "x" : "y") + ", got from " + pair(wr.from) + " to " + pair(wr.to));
     // The wall's particles must lie in the domain.
     const double thick = wr.layers * c.spacing;
     const double ext = wr.extend_ends ? thick : 0.0;
@@ -623,172 +670,144 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
     for (int d = 0; d < 2; ++d) {
       if (c.periodic[d]) continue;
       if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
-        r.fail(w, base, "the wall's " + std::to_string(wr.layers) + " layers span " + pair(lo) + "-" + pair(hi) +
-                            ", outside the domain " + pair(c.domain_min) + "-" + pair(c.domain_max));
+        w.fail_here("the wall's " + std::to_string(wr.layers) + " layers span " + pair(lo) + "-" + pair(hi) +
+                    ", outside the domain " + pair(c.domain_min) + "-" + pair(c.domain_max));
     }
     c.walls.push_back(wr);
   }
 
-  const YAML::Node fluid = r.section(root, "fluid", "fluid");
-  c.density = r.number(fluid, "density", "fluid.density", "fluid.density");
-  c.viscosity = r.number(fluid, "viscosity", "fluid.viscosity", "fluid.viscosity");
-  c.body_force = r.vec2(fluid, "body_force", "fluid.body_force", "fluid.body_force");
-  c.reference_speed = r.number(fluid, "reference_speed", "fluid.reference_speed", "fluid.reference_speed");
-  const double c_given = r.number(fluid, "sound_speed", "fluid.sound_speed", "fluid.sound_speed");
-  const bool factor_given = static_cast<bool>(CaseReader::child(fluid, "sound_speed_factor"));
-  const double factor = r.number(fluid, "sound_speed_factor", "fluid.sound_speed_factor", "fluid.sound_speed_factor");
+  const Section fluid = root.section("fluid");
+  c.density = fluid.number("density");
+  c.viscosity = fluid.number("viscosity");
+  c.body_force = fluid.vec2("body_force");
+  c.reference_speed = fluid.number("reference_speed");
+  const double c_given = fluid.number("sound_speed");
+  const bool factor_given = fluid.has("sound_speed_factor");
+  const double factor = fluid.number("sound_speed_factor");
   if (!std::isnan(c_given)) {
     if (factor_given)
-      r.fail(CaseReader::child(fluid, "sound_speed_factor"), "fluid.sound_speed_factor",
-             "give either fluid.sound_speed or fluid.sound_speed_factor, not both");
+      fluid.fail("sound_speed_factor", "give either fluid.sound_speed or fluid.sound_speed_factor, not both");
     if (c_given < 10.0 * c.reference_speed * (1 - 1e-12))
-      r.fail(CaseReader::child(fluid, "sound_speed"), "fluid.sound_speed",
-             "expected at least 10 x fluid.reference_speed = " + std::to_string(10 * c.reference_speed) +
-                 " m/s (weak compressibility), got " + std::to_string(c_given));
+      fluid.fail("sound_speed", "expected at least 10 x fluid.reference_speed = " +
+                                    std::to_string(10 * c.reference_speed) + " m/s (weak compressibility), got " +
+                                    std::to_string(c_given));
     c.sound_speed = c_given;
   } else {
     c.sound_speed = factor * c.reference_speed;
   }
   for (const WallRegion& w : c.walls)
     if (w.velocity.norm() > c.reference_speed * (1 + 1e-9))
-      r.fail(fluid, "fluid.reference_speed",
-             "a wall moves at " + std::to_string(w.velocity.norm()) +
-                 " m/s, faster than the expected maximum speed; expected reference_speed >= the wall speed");
+      fluid.fail_in_section("reference_speed",
+                            "a wall moves at " + std::to_string(w.velocity.norm()) +
+                                " m/s, faster than the expected maximum speed; expected reference_speed >= the wall "
+                                "speed");
 
-  const YAML::Node numerics = r.section(root, "numerics", "numerics");
-  c.euler_every = r.integer(numerics, "euler_every", "numerics.euler_every", "numerics.euler_every");
-  const YAML::Node ds = r.section(numerics, "density_smoothing", "numerics.density_smoothing");
-  c.smoothing_coefficient = r.number(ds, "coefficient", "numerics.density_smoothing.coefficient",
-                                     "numerics.density_smoothing.coefficient");
-  c.smoothing_period = r.integer(ds, "period", "numerics.density_smoothing.period", "numerics.density_smoothing.period");
-  const YAML::Node sh = r.section(numerics, "shifting", "numerics.shifting");
-  c.shifting_coefficient = r.number(sh, "coefficient", "numerics.shifting.coefficient", "numerics.shifting.coefficient");
-  c.viscous_renormalisation = r.boolean(numerics, "viscous_renormalisation", "numerics.viscous_renormalisation",
-                                        "numerics.viscous_renormalisation");
-  c.wall_pressure_extrapolated =
-      r.string(numerics, "wall_pressure", "numerics.wall_pressure", "numerics.wall_pressure") == "extrapolated";
-  const YAML::Node tv = r.section(numerics, "transport_velocity", "numerics.transport_velocity");
-  c.transport_velocity =
-      r.boolean(tv, "enabled", "numerics.transport_velocity.enabled", "numerics.transport_velocity.enabled");
-  c.background_pressure_ratio =
-      r.number(tv, "background_pressure_ratio", "numerics.transport_velocity.background_pressure_ratio",
-               "numerics.transport_velocity.background_pressure_ratio");
+  const Section numerics = root.section("numerics");
+  c.euler_every = numerics.integer("euler_every");
+  const Section ds = numerics.section("density_smoothing");
+  c.smoothing_coefficient = ds.number("coefficient");
+  c.smoothing_period = ds.integer("period");
+  c.shifting_coefficient = numerics.section("shifting").number("coefficient");
+  c.viscous_renormalisation = numerics.boolean("viscous_renormalisation");
+  c.wall_pressure_extrapolated = numerics.text("wall_pressure") == "extrapolated";
+  const Section tv = numerics.section("transport_velocity");
+  c.transport_velocity = tv.boolean("enabled");
+  c.background_pressure_ratio = tv.number("background_pressure_ratio");
   if (c.transport_velocity && !c.wall_pressure_extrapolated)
-    r.fail(CaseReader::child(tv, "enabled"), "numerics.transport_velocity.enabled",
-           "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport velocity "
-           "feeds energy into the flow; docs/numerics.md)");
-  const YAML::Node wr = r.section(numerics, "wall_repulsion", "numerics.wall_repulsion");
-  c.wall_repulsion = r.boolean(wr, "enabled", "numerics.wall_repulsion.enabled", "numerics.wall_repulsion.enabled");
-  const double gravity = r.number(wr, "gravity", "numerics.wall_repulsion.gravity", "numerics.wall_repulsion.gravity");
-  const double strength = r.number(wr, "strength", "numerics.wall_repulsion.strength", "numerics.wall_repulsion.strength");
+    tv.fail("enabled", "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport "
+                       "velocity feeds energy into the flow; docs/numerics.md)");
+  const Section wr = numerics.section("wall_repulsion");
+  c.wall_repulsion = wr.boolean("enabled");
+  const double gravity = wr.number("gravity");
+  const double strength = wr.number("strength");
   c.wall_repulsion_strength = std::isnan(strength) ? 120.0 * c.spacing * gravity : strength;  // paper, after Eq. 18
-  c.wall_repulsion_cutoff = c.spacing * r.number(wr, "cutoff_ratio", "numerics.wall_repulsion.cutoff_ratio",
-                                                 "numerics.wall_repulsion.cutoff_ratio");
+  c.wall_repulsion_cutoff = c.spacing * wr.number("cutoff_ratio");
 
-  const YAML::Node time = r.section(root, "time", "time");
-  c.end_time = r.number(time, "end", "time.end", "time.end");
-  const double fixed = r.number(time, "fixed_dt", "time.fixed_dt", "time.fixed_dt");
+  const Section time = root.section("time");
+  c.end_time = time.number("end");
+  const double fixed = time.number("fixed_dt");
   c.fixed_dt = std::isnan(fixed) ? 0.0 : fixed;
-  const double floor_dt = r.number(time, "dt_floor", "time.dt_floor", "time.dt_floor");
+  const double floor_dt = time.number("dt_floor");
   c.dt_floor = std::isnan(floor_dt) ? 0.0 : floor_dt;
 
-  const YAML::Node growth = r.section(root, "growth", "growth");
+  const Section growth = root.section("growth");
   GrowthConfig& g = c.growth;
-  g.enabled = r.boolean(growth, "enabled", "growth.enabled", "growth.enabled");
-  g.steps = r.integer(growth, "steps", "growth.steps", "growth.steps");
-  g.theta = r.number(growth, "theta", "growth.theta", "growth.theta");
-  g.initial_reserves = r.number(growth, "initial_reserves", "growth.initial_reserves", "growth.initial_reserves");
-  const Vec band = r.vec2(growth, "optimal_speed_band", "growth.optimal_speed_band", "growth.optimal_speed_band");
+  g.enabled = growth.boolean("enabled");
+  g.steps = growth.integer("steps");
+  g.theta = growth.number("theta");
+  g.initial_reserves = growth.number("initial_reserves");
+  const Vec band = growth.vec2("optimal_speed_band");
   g.band_min = band[0];
   g.band_max = band[1];
   if (!(band[1] > band[0]))
-    r.fail(CaseReader::child(growth, "optimal_speed_band"), "growth.optimal_speed_band",
-           "expected [min, max] with max > min in m/s, got " + pair(band));
-  g.neighbour_radius_ratio = r.number(growth, "neighbour_radius_ratio", "growth.neighbour_radius_ratio",
-                                      "growth.neighbour_radius_ratio");
+    growth.fail("optimal_speed_band", "expected [min, max] with max > min in m/s, got " + pair(band));
+  g.neighbour_radius_ratio = growth.number("neighbour_radius_ratio");
   if (g.neighbour_radius_ratio * c.spacing > 2.0 * h)
-    r.fail(CaseReader::child(growth, "neighbour_radius_ratio"), "growth.neighbour_radius_ratio",
-           "the growth cut-off must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
-  g.reserve_radius_ratio =
-      r.number(growth, "reserve_radius_ratio", "growth.reserve_radius_ratio", "growth.reserve_radius_ratio");
+    growth.fail("neighbour_radius_ratio", "the growth cut-off must not exceed the kernel support 2h = " +
+                                              std::to_string(2 * h / c.spacing) + " dx");
+  g.reserve_radius_ratio = growth.number("reserve_radius_ratio");
   if (g.reserve_radius_ratio * c.spacing > 2.0 * h * (1.0 + 1e-12))
-    r.fail(CaseReader::child(growth, "reserve_radius_ratio"), "growth.reserve_radius_ratio",
-           "the reserve radius must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
-  g.local_speed = r.string(growth, "local_speed", "growth.local_speed", "growth.local_speed") == "kernel"
-                      ? LocalSpeed::kernel
-                      : LocalSpeed::mean;
+    growth.fail("reserve_radius_ratio", "the reserve radius must not exceed the kernel support 2h = " +
+                                            std::to_string(2 * h / c.spacing) + " dx");
+  g.local_speed = growth.text("local_speed") == "kernel" ? LocalSpeed::kernel : LocalSpeed::mean;
   g.solid_neighbours =
-      r.string(growth, "local_speed_solids", "growth.local_speed_solids", "growth.local_speed_solids") == "zero"
-          ? SolidNeighbours::zero
-          : SolidNeighbours::exclude;
-  g.death = r.string(growth, "death", "growth.death", "growth.death") == "below_zero" ? DeathTest::below_zero
-                                                                                      : DeathTest::at_zero;
-  g.reserve_update = r.string(growth, "reserve_update", "growth.reserve_update", "growth.reserve_update") ==
-                             "after_growth"
-                         ? ReserveUpdate::after_growth
-                         : ReserveUpdate::start_of_step;
-  g.seed_points = r.vec2_list(growth, "seed_points", "growth.seed_points", "growth.seed_points");
-  g.seed_height = r.number(growth, "seed_height", "growth.seed_height", "growth.seed_height");
+      growth.text("local_speed_solids") == "zero" ? SolidNeighbours::zero : SolidNeighbours::exclude;
+  g.death = growth.text("death") == "below_zero" ? DeathTest::below_zero : DeathTest::at_zero;
+  g.reserve_update =
+      growth.text("reserve_update") == "after_growth" ? ReserveUpdate::after_growth : ReserveUpdate::start_of_step;
+  g.seed_points = growth.vec2_list("seed_points");
+  g.seed_height = growth.number("seed_height");
   for (std::size_t i = 0; i < g.seed_points.size(); ++i)
     if (!inside(g.seed_points[i], c.domain_min, c.domain_max))
-      r.fail(CaseReader::child(growth, "seed_points"), "growth.seed_points." + std::to_string(i),
+      r.fail(growth.at("seed_points"), growth.path("seed_points") + "." + std::to_string(i),
              "the seed point " + pair(g.seed_points[i]) + " is outside the domain " + pair(c.domain_min) + "-" +
                  pair(c.domain_max));
   if (g.enabled && g.seed_points.empty())
-    r.fail(growth, "growth.seed_points", "growth is enabled: expected at least one seed point on the seabed");
-  if (g.enabled && g.steps < 1) r.fail(growth, "growth.steps", "growth is enabled: expected at least 1 growth step");
-  const YAML::Node steady = r.section(growth, "steady_state", "growth.steady_state");
-  g.check_every = r.integer(steady, "check_every", "growth.steady_state.check_every", "growth.steady_state.check_every");
-  g.tolerance = r.number(steady, "tolerance", "growth.steady_state.tolerance", "growth.steady_state.tolerance");
-  g.steady_margin = r.number(steady, "margin", "growth.steady_state.margin", "growth.steady_state.margin");
-  g.required_checks = r.integer(steady, "required_checks", "growth.steady_state.required_checks",
-                                "growth.steady_state.required_checks");
-  g.min_steps = r.integer(steady, "min_steps", "growth.steady_state.min_steps", "growth.steady_state.min_steps");
-  g.max_steps = r.integer(steady, "max_steps", "growth.steady_state.max_steps", "growth.steady_state.max_steps");
+    growth.fail_in_section("seed_points", "growth is enabled: expected at least one seed point on the seabed");
+  if (g.enabled && g.steps < 1) growth.fail_in_section("steps", "growth is enabled: expected at least 1 growth step");
+  const Section steady = growth.section("steady_state");
+  g.check_every = steady.integer("check_every");
+  g.tolerance = steady.number("tolerance");
+  g.steady_margin = steady.number("margin");
+  g.required_checks = steady.integer("required_checks");
+  g.min_steps = steady.integer("min_steps");
+  g.max_steps = steady.integer("max_steps");
   if (g.max_steps < g.min_steps)
-    r.fail(CaseReader::child(steady, "max_steps"), "growth.steady_state.max_steps",
-           "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
-  g.averaging_steps = r.integer(growth, "averaging_steps", "growth.averaging_steps", "growth.averaging_steps");
-  const YAML::Node collapse_list = r.sequence(growth, "collapse", "growth.collapse", "growth.collapse");
-  for (std::size_t i = 0; i < collapse_list.size(); ++i) {
-    const std::string base = "growth.collapse." + std::to_string(i);
-    const YAML::Node n = collapse_list[i];
+    steady.fail("max_steps", "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
+  g.averaging_steps = growth.integer("averaging_steps");
+  for (const Section& n : growth.list("collapse")) {
     CollapseConfig k;
-    k.after_step = r.integer(n, "after_step", "growth.collapse[].after_step", base + ".after_step");
-    k.gravity = r.number(n, "gravity", "growth.collapse[].gravity", base + ".gravity");
-    k.density_ratio = r.number(n, "density_ratio", "growth.collapse[].density_ratio", base + ".density_ratio");
-    k.fall_speed = r.number(n, "fall_speed", "growth.collapse[].fall_speed", base + ".fall_speed");
-    k.load_capacity = r.number(n, "load_capacity", "growth.collapse[].load_capacity", base + ".load_capacity");
-    k.live_load_capacity =
-        r.number(n, "live_load_capacity", "growth.collapse[].live_load_capacity", base + ".live_load_capacity");
-    k.contact_ratio = r.number(n, "contact_ratio", "growth.collapse[].contact_ratio", base + ".contact_ratio");
-    k.pore_water_ratio =
-        r.number(n, "pore_water_ratio", "growth.collapse[].pore_water_ratio", base + ".pore_water_ratio");
-    k.max_steps = r.integer(n, "max_steps", "growth.collapse[].max_steps", base + ".max_steps");
-    k.recovery_steps = r.integer(n, "recovery_steps", "growth.collapse[].recovery_steps", base + ".recovery_steps");
-    k.rounds = r.integer(n, "rounds", "growth.collapse[].rounds", base + ".rounds");
+    k.after_step = n.integer("after_step");
+    k.gravity = n.number("gravity");
+    k.density_ratio = n.number("density_ratio");
+    k.fall_speed = n.number("fall_speed");
+    k.load_capacity = n.number("load_capacity");
+    k.live_load_capacity = n.number("live_load_capacity");
+    k.contact_ratio = n.number("contact_ratio");
+    k.pore_water_ratio = n.number("pore_water_ratio");
+    k.max_steps = n.integer("max_steps");
+    k.recovery_steps = n.integer("recovery_steps");
+    k.rounds = n.integer("rounds");
     if (g.enabled && k.after_step >= g.steps)
-      r.fail(CaseReader::child(n, "after_step"), base + ".after_step",
-             "expected a growth step before the last one (growth.steps = " + std::to_string(g.steps) + "), got " +
-                 std::to_string(k.after_step));
+      n.fail("after_step", "expected a growth step before the last one (growth.steps = " + std::to_string(g.steps) +
+                               "), got " + std::to_string(k.after_step));
     if (!g.collapses.empty() && k.after_step <= g.collapses.back().after_step)
-      r.fail(CaseReader::child(n, "after_step"), base + ".after_step",
-             "expected the break-down steps in increasing order, got " + std::to_string(k.after_step) + " after " +
-                 std::to_string(g.collapses.back().after_step));
+      n.fail("after_step", "expected the break-down steps in increasing order, got " + std::to_string(k.after_step) +
+                               " after " + std::to_string(g.collapses.back().after_step));
     if (k.fall_speed > c.reference_speed * (1 + 1e-9))
-      r.fail(CaseReader::child(n, "fall_speed"), base + ".fall_speed",
-             "expected at most fluid.reference_speed = " + std::to_string(c.reference_speed) +
-                 " m/s (the time step and the speed of sound are set for that), got " + std::to_string(k.fall_speed));
+      n.fail("fall_speed", "expected at most fluid.reference_speed = " + std::to_string(c.reference_speed) +
+                               " m/s (the time step and the speed of sound are set for that), got " +
+                               std::to_string(k.fall_speed));
     if (k.contact_ratio > g.neighbour_radius_ratio)
-      r.fail(CaseReader::child(n, "contact_ratio"), base + ".contact_ratio",
-             "expected at most growth.neighbour_radius_ratio = " + std::to_string(g.neighbour_radius_ratio) +
-                 " (the bond length), got " + std::to_string(k.contact_ratio));
+      n.fail("contact_ratio", "expected at most growth.neighbour_radius_ratio = " +
+                                  std::to_string(g.neighbour_radius_ratio) + " (the bond length), got " +
+                                  std::to_string(k.contact_ratio));
     g.collapses.push_back(k);
   }
 
-  const YAML::Node output = r.section(root, "output", "output");
-  c.output_every = r.number(output, "every", "output.every", "output.every");
-  c.progress_every = r.number(output, "progress_every", "output.progress_every", "output.progress_every");
+  const Section output = root.section("output");
+  c.output_every = output.number("every");
+  c.progress_every = output.number("progress_every");
   return c;
 }
 
