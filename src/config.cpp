@@ -1,3 +1,8 @@
+// The case file, in four parts: the schema (every key once, with its type,
+// unit, default and range: the only place a default is set); the reader
+// (CaseReader for the file, Section for one map of it at its dotted path);
+// one read_* function a section, each key named once; and validate(), the
+// checks that relate keys to one another, after everything is read.
 #include "coralsph/config.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -14,6 +19,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
+// One row a key, in the order of `coralsph keys`: a table, hence longer than
+// a function should be.
 const std::vector<KeySpec>& case_schema() {
   using K = KeyType;
   static const std::vector<KeySpec> schema = {
@@ -567,50 +574,174 @@ std::string pair(const Vec& v) {
   return s.str();
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------
+// Reading: one function a section, each key named once; each checks its own
+// values (type, range, choice) and nothing that relates one key to another.
 
-CaseConfig parse_case(const std::string& text, const std::string& file, const std::vector<Override>& overrides) {
-  YAML::Node root_node;
-  try {
-    root_node = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw CaseError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                    ": malformed YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw CaseError(file + ": malformed YAML: " + e.msg);
-  }
-  if (!root_node || root_node.IsNull())
-    throw CaseError(file + ": the case file is empty (expected a YAML map of case keys)");
-  if (!root_node.IsMap()) throw CaseError(file + ": expected a YAML map of case keys at the top level");
-  for (const Override& o : overrides) apply_override(root_node, o, file);
+// (validate_wall names the side back.)
+const Options<WallSide> kWallSides = {
+    {"below", WallSide::below}, {"above", WallSide::above}, {"left", WallSide::left}, {"right", WallSide::right}};
 
-  std::vector<std::string> overridden;
-  for (const Override& o : overrides) overridden.push_back(o.path);
-  const CaseReader r(file, overridden);
-  r.check_known_keys(root_node, "", "");
-  const Section root(r, root_node, "", "");
+template <class E>
+const char* option_name(Options<E> options, E value) {
+  for (const auto& o : options)
+    if (o.second == value) return o.first;
+  return "";
+}
 
-  CaseConfig c;
-  c.source_path = file;
-  {
-    YAML::Emitter e;
-    e << root_node;
-    c.case_text = std::string(e.c_str()) + "\n";
-  }
+// An optional number without a default: 0 when left out.
+double or_zero(double v) { return std::isnan(v) ? 0.0 : v; }
+
+void read_particles(const Section& s, CaseConfig& c) {
+  c.spacing = s.number("spacing");
+  c.smoothing_ratio = s.number("smoothing_ratio");
+  c.jitter = s.number("jitter");
+  c.seed = static_cast<std::uint32_t>(s.number("seed"));
+}
+
+void read_domain(const Section& s, CaseConfig& c) {
+  c.domain_min = s.vec2("min");
+  c.domain_max = s.vec2("max");
+  c.periodic = s.bool2("periodic");
+}
+
+FluidBlock read_fluid_block(const Section& s) {
+  FluidBlock b;
+  b.min = s.vec2("min");
+  b.max = s.vec2("max");
+  b.velocity = s.vec2("velocity");
+  b.velocity_gradient = s.vec2("velocity_gradient");
+  return b;
+}
+
+WallRegion read_wall(const Section& s) {
+  WallRegion w;
+  w.side = s.choice("side", kWallSides);
+  w.from = s.vec2("from");
+  w.to = s.vec2("to");
+  w.layers = s.integer("layers");
+  w.velocity = s.vec2("velocity");
+  w.extend_ends = s.boolean("extend_ends");
+  return w;
+}
+
+void read_geometry(const Section& s, CaseConfig& c) {
+  const std::vector<Section> blocks = s.list("fluid");
+  if (blocks.empty()) s.fail_in_section("fluid", "expected at least one fluid block");
+  for (const Section& b : blocks) c.fluid_blocks.push_back(read_fluid_block(b));
+  for (const Section& w : s.list("walls")) c.walls.push_back(read_wall(w));
+}
+
+void read_fluid(const Section& s, CaseConfig& c) {
+  c.density = s.number("density");
+  c.viscosity = s.number("viscosity");
+  c.body_force = s.vec2("body_force");
+  c.reference_speed = s.number("reference_speed");
+  const double given = s.number("sound_speed");
+  const double factor = s.number("sound_speed_factor");
+  c.sound_speed = std::isnan(given) ? factor * c.reference_speed : given;
+}
+
+void read_numerics(const Section& s, CaseConfig& c) {
+  c.euler_every = s.integer("euler_every");
+  const Section smoothing = s.section("density_smoothing");
+  c.smoothing_coefficient = smoothing.number("coefficient");
+  c.smoothing_period = smoothing.integer("period");
+  c.shifting_coefficient = s.section("shifting").number("coefficient");
+  c.viscous_renormalisation = s.boolean("viscous_renormalisation");
+  c.wall_pressure_extrapolated = s.choice<bool>("wall_pressure", {{"dynamic", false}, {"extrapolated", true}});
+  const Section transport = s.section("transport_velocity");
+  c.transport_velocity = transport.boolean("enabled");
+  c.background_pressure_ratio = transport.number("background_pressure_ratio");
+  const Section repulsion = s.section("wall_repulsion");
+  c.wall_repulsion = repulsion.boolean("enabled");
+  const double gravity = repulsion.number("gravity");
+  const double strength = repulsion.number("strength");
+  c.wall_repulsion_strength = std::isnan(strength) ? 120.0 * c.spacing * gravity : strength;  // paper, after Eq. 18
+  c.wall_repulsion_cutoff = c.spacing * repulsion.number("cutoff_ratio");
+}
+
+void read_time(const Section& s, CaseConfig& c) {
+  c.end_time = s.number("end");
+  c.fixed_dt = or_zero(s.number("fixed_dt"));
+  c.dt_floor = or_zero(s.number("dt_floor"));
+}
+
+void read_steady_state(const Section& s, GrowthConfig& g) {
+  g.check_every = s.integer("check_every");
+  g.tolerance = s.number("tolerance");
+  g.steady_margin = s.number("margin");
+  g.required_checks = s.integer("required_checks");
+  g.min_steps = s.integer("min_steps");
+  g.max_steps = s.integer("max_steps");
+}
+
+CollapseConfig read_collapse(const Section& s) {
+  CollapseConfig k;
+  k.after_step = s.integer("after_step");
+  k.gravity = s.number("gravity");
+  k.density_ratio = s.number("density_ratio");
+  k.fall_speed = s.number("fall_speed");
+  k.load_capacity = s.number("load_capacity");
+  k.live_load_capacity = s.number("live_load_capacity");
+  k.contact_ratio = s.number("contact_ratio");
+  k.pore_water_ratio = s.number("pore_water_ratio");
+  k.max_steps = s.integer("max_steps");
+  k.recovery_steps = s.integer("recovery_steps");
+  k.rounds = s.integer("rounds");
+  return k;
+}
+
+void read_growth(const Section& s, GrowthConfig& g) {
+  g.enabled = s.boolean("enabled");
+  g.steps = s.integer("steps");
+  g.theta = s.number("theta");
+  g.initial_reserves = s.number("initial_reserves");
+  const Vec band = s.vec2("optimal_speed_band");
+  g.band_min = band[0];
+  g.band_max = band[1];
+  g.neighbour_radius_ratio = s.number("neighbour_radius_ratio");
+  g.reserve_radius_ratio = s.number("reserve_radius_ratio");
+  g.local_speed = s.choice<LocalSpeed>("local_speed", {{"mean", LocalSpeed::mean}, {"kernel", LocalSpeed::kernel}});
+  g.solid_neighbours = s.choice<SolidNeighbours>(
+      "local_speed_solids", {{"exclude", SolidNeighbours::exclude}, {"zero", SolidNeighbours::zero}});
+  g.death = s.choice<DeathTest>("death", {{"at_zero", DeathTest::at_zero}, {"below_zero", DeathTest::below_zero}});
+  g.reserve_update = s.choice<ReserveUpdate>("reserve_update", {{"start_of_step", ReserveUpdate::start_of_step},
+                                                                {"after_growth", ReserveUpdate::after_growth}});
+  g.seed_points = s.vec2_list("seed_points");
+  g.seed_height = s.number("seed_height");
+  read_steady_state(s.section("steady_state"), g);
+  g.averaging_steps = s.integer("averaging_steps");
+  for (const Section& k : s.list("collapse")) g.collapses.push_back(read_collapse(k));
+}
+
+void read_output(const Section& s, CaseConfig& c) {
+  c.output_every = s.number("every");
+  c.progress_every = s.number("progress_every");
+}
+
+void read_case(const Section& root, CaseConfig& c) {
   c.name = root.text("name");
   if (c.name.find('/') != std::string::npos || c.name == "." || c.name == "..")
     root.fail("name", "expected a name without '/', got '" + c.name + "'");
+  read_particles(root.section("particles"), c);
+  read_domain(root.section("domain"), c);
+  read_geometry(root.section("geometry"), c);
+  read_fluid(root.section("fluid"), c);
+  read_numerics(root.section("numerics"), c);
+  read_time(root.section("time"), c);
+  read_growth(root.section("growth"), c.growth);
+  read_output(root.section("output"), c);
+}
 
-  const Section particles = root.section("particles");
-  c.spacing = particles.number("spacing");
-  c.smoothing_ratio = particles.number("smoothing_ratio");
-  c.jitter = particles.number("jitter");
-  c.seed = static_cast<std::uint32_t>(particles.number("seed"));
+// ---------------------------------------------------------------------------
+// Validation: the checks that relate keys to one another, once every key has
+// been read. Each refuses the key it names, at its line.
 
+std::string domain_text(const CaseConfig& c) { return pair(c.domain_min) + "-" + pair(c.domain_max); }
+
+void validate_domain(const Section& root, const CaseConfig& c) {
   const Section domain = root.section("domain");
-  c.domain_min = domain.vec2("min");
-  c.domain_max = domain.vec2("max");
-  c.periodic = domain.bool2("periodic");
   if (!(c.domain_max[0] > c.domain_min[0] && c.domain_max[1] > c.domain_min[1]))
     domain.fail("max", "expected a corner above and to the right of domain.min " + pair(c.domain_min) + ", got " +
                            pair(c.domain_max));
@@ -622,78 +753,57 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
                                   " must be at least 3 kernel supports (6h = " + std::to_string(6 * h) + " m), got " +
                                   std::to_string(len) + " m");
     if (len / c.spacing > 1e5)
-      particles.fail("spacing", "more than 1e5 particles along one axis of the domain; expected a coarser spacing");
+      root.section("particles")
+          .fail("spacing", "more than 1e5 particles along one axis of the domain; expected a coarser spacing");
   }
+}
 
-  const Section geometry = root.section("geometry");
-  const std::vector<Section> fluid_list = geometry.list("fluid");
-  if (fluid_list.empty()) geometry.fail_in_section("fluid", "expected at least one fluid block");
-  for (const Section& b : fluid_list) {
-    FluidBlock fb;
-    fb.min = b.vec2("min");
-    fb.max = b.vec2("max");
-    fb.velocity = b.vec2("velocity");
-    fb.velocity_gradient = b.vec2("velocity_gradient");
-    if (!(fb.max[0] > fb.min[0] && fb.max[1] > fb.min[1]))
-      b.fail("max", "expected a corner above and to the right of min");
-    if (!inside(fb.min, c.domain_min, c.domain_max) || !inside(fb.max, c.domain_min, c.domain_max))
-      b.fail_here("the block " + pair(fb.min) + "-" + pair(fb.max) + " is outside the domain " + pair(c.domain_min) +
-                  "-" + pair(c.domain_max));
-    c.fluid_blocks.push_back(fb);
-  }
-  for (const Section& w : geometry.list("walls")) {
-    WallRegion wr;
-    const std::string side = w.text("side");
-    wr.side = side == "below" ? WallSide::below
-              : side == "above" ? WallSide::above
-              : side == "left" ? WallSide::left
-                               : WallSide::right;
-    wr.from = w.vec2("from");
-    wr.to = w.vec2("to");
-    wr.layers = w.integer("layers");
-    wr.velocity = w.vec2("velocity");
-    wr.extend_ends = w.boolean("extend_ends");
-    const bool horizontal = wr.side == WallSide::below || wr.side == WallSide::above;
-    const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
-    if (wr.from[across] != wr.to[across] || !(wr.to[along] > wr.from[along]))
-      w.fail("to", std::string("a '") + side + "' wall runs along " + (horizontal ? "x" : "y") +
-                       ": expected 'to' with the same " + (horizontal ? "y" : "x") + " as 'from' and a larger " +
-                       (horizontal ? "x" : "y") + ", got from " + pair(wr.from) + " to " + pair(wr.to));
-    // The wall's particles must lie in the domain.
-    const double thick = wr.layers * c.spacing;
-    const double ext = wr.extend_ends ? thick : 0.0;
-    Vec lo = wr.from, hi = wr.to;
-    lo[along] -= ext;
-    hi[along] += ext;
-    if (wr.side == WallSide::below || wr.side == WallSide::left) lo[across] -= thick;
-    else hi[across] += thick;
-    for (int d = 0; d < 2; ++d) {
-      if (c.periodic[d]) continue;
-      if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
-        w.fail_here("the wall's " + std::to_string(wr.layers) + " layers span " + pair(lo) + "-" + pair(hi) +
-                    ", outside the domain " + pair(c.domain_min) + "-" + pair(c.domain_max));
-    }
-    c.walls.push_back(wr);
-  }
+void validate_fluid_block(const Section& s, const FluidBlock& b, const CaseConfig& c) {
+  if (!(b.max[0] > b.min[0] && b.max[1] > b.min[1])) s.fail("max", "expected a corner above and to the right of min");
+  if (!inside(b.min, c.domain_min, c.domain_max) || !inside(b.max, c.domain_min, c.domain_max))
+    s.fail_here("the block " + pair(b.min) + "-" + pair(b.max) + " is outside the domain " + domain_text(c));
+}
 
+// The face is axis-aligned and the wall's particles lie in the domain.
+void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
+  const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
+  const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
+  if (w.from[across] != w.to[across] || !(w.to[along] > w.from[along]))
+    s.fail("to", std::string("a '") + option_name(kWallSides, w.side) + "' wall runs along " +
+                     (horizontal ? "x" : "y") + ": expected 'to' with the same " + (horizontal ? "y" : "x") +
+                     " as 'from' and a larger " + (horizontal ? "x" : "y") + ", got from " + pair(w.from) + " to " +
+                     pair(w.to));
+  const double thick = w.layers * c.spacing;
+  const double ext = w.extend_ends ? thick : 0.0;
+  Vec lo = w.from, hi = w.to;
+  lo[along] -= ext;
+  hi[along] += ext;
+  if (w.side == WallSide::below || w.side == WallSide::left) lo[across] -= thick;
+  else hi[across] += thick;
+  for (int d = 0; d < 2; ++d) {
+    if (c.periodic[d]) continue;
+    if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
+      s.fail_here("the wall's " + std::to_string(w.layers) + " layers span " + pair(lo) + "-" + pair(hi) +
+                  ", outside the domain " + domain_text(c));
+  }
+}
+
+void validate_geometry(const Section& geometry, const CaseConfig& c) {
+  const std::vector<Section> blocks = geometry.list("fluid"), walls = geometry.list("walls");
+  for (std::size_t i = 0; i < blocks.size(); ++i) validate_fluid_block(blocks[i], c.fluid_blocks[i], c);
+  for (std::size_t i = 0; i < walls.size(); ++i) validate_wall(walls[i], c.walls[i], c);
+}
+
+// The speed of sound and the speeds the case sets against the expected maximum speed.
+void validate_speeds(const Section& root, const CaseConfig& c) {
   const Section fluid = root.section("fluid");
-  c.density = fluid.number("density");
-  c.viscosity = fluid.number("viscosity");
-  c.body_force = fluid.vec2("body_force");
-  c.reference_speed = fluid.number("reference_speed");
-  const double c_given = fluid.number("sound_speed");
-  const bool factor_given = fluid.has("sound_speed_factor");
-  const double factor = fluid.number("sound_speed_factor");
-  if (!std::isnan(c_given)) {
-    if (factor_given)
+  if (fluid.given("sound_speed")) {
+    if (fluid.has("sound_speed_factor"))
       fluid.fail("sound_speed_factor", "give either fluid.sound_speed or fluid.sound_speed_factor, not both");
-    if (c_given < 10.0 * c.reference_speed * (1 - 1e-12))
+    if (c.sound_speed < 10.0 * c.reference_speed * (1 - 1e-12))
       fluid.fail("sound_speed", "expected at least 10 x fluid.reference_speed = " +
                                     std::to_string(10 * c.reference_speed) + " m/s (weak compressibility), got " +
-                                    std::to_string(c_given));
-    c.sound_speed = c_given;
-  } else {
-    c.sound_speed = factor * c.reference_speed;
+                                    std::to_string(c.sound_speed));
   }
   for (const WallRegion& w : c.walls)
     if (w.velocity.norm() > c.reference_speed * (1 + 1e-9))
@@ -701,113 +811,105 @@ CaseConfig parse_case(const std::string& text, const std::string& file, const st
                             "a wall moves at " + std::to_string(w.velocity.norm()) +
                                 " m/s, faster than the expected maximum speed; expected reference_speed >= the wall "
                                 "speed");
-
-  const Section numerics = root.section("numerics");
-  c.euler_every = numerics.integer("euler_every");
-  const Section ds = numerics.section("density_smoothing");
-  c.smoothing_coefficient = ds.number("coefficient");
-  c.smoothing_period = ds.integer("period");
-  c.shifting_coefficient = numerics.section("shifting").number("coefficient");
-  c.viscous_renormalisation = numerics.boolean("viscous_renormalisation");
-  c.wall_pressure_extrapolated = numerics.text("wall_pressure") == "extrapolated";
-  const Section tv = numerics.section("transport_velocity");
-  c.transport_velocity = tv.boolean("enabled");
-  c.background_pressure_ratio = tv.number("background_pressure_ratio");
   if (c.transport_velocity && !c.wall_pressure_extrapolated)
-    tv.fail("enabled", "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport "
-                       "velocity feeds energy into the flow; docs/numerics.md)");
-  const Section wr = numerics.section("wall_repulsion");
-  c.wall_repulsion = wr.boolean("enabled");
-  const double gravity = wr.number("gravity");
-  const double strength = wr.number("strength");
-  c.wall_repulsion_strength = std::isnan(strength) ? 120.0 * c.spacing * gravity : strength;  // paper, after Eq. 18
-  c.wall_repulsion_cutoff = c.spacing * wr.number("cutoff_ratio");
+    root.section("numerics")
+        .section("transport_velocity")
+        .fail("enabled", "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport "
+                         "velocity feeds energy into the flow; docs/numerics.md)");
+}
 
-  const Section time = root.section("time");
-  c.end_time = time.number("end");
-  const double fixed = time.number("fixed_dt");
-  c.fixed_dt = std::isnan(fixed) ? 0.0 : fixed;
-  const double floor_dt = time.number("dt_floor");
-  c.dt_floor = std::isnan(floor_dt) ? 0.0 : floor_dt;
+// A growth radius (/ dx) within the kernel support 2h.
+void validate_radius(const Section& growth, const std::string& key, double ratio, double tolerance,
+                     const std::string& what, const CaseConfig& c) {
+  const double h = c.smoothing_length();
+  if (ratio * c.spacing > 2.0 * h * tolerance)
+    growth.fail(key, what + " must not exceed the kernel support 2h = " + std::to_string(2 * h / c.spacing) + " dx");
+}
 
-  const Section growth = root.section("growth");
-  GrowthConfig& g = c.growth;
-  g.enabled = growth.boolean("enabled");
-  g.steps = growth.integer("steps");
-  g.theta = growth.number("theta");
-  g.initial_reserves = growth.number("initial_reserves");
-  const Vec band = growth.vec2("optimal_speed_band");
-  g.band_min = band[0];
-  g.band_max = band[1];
-  if (!(band[1] > band[0]))
-    growth.fail("optimal_speed_band", "expected [min, max] with max > min in m/s, got " + pair(band));
-  g.neighbour_radius_ratio = growth.number("neighbour_radius_ratio");
-  if (g.neighbour_radius_ratio * c.spacing > 2.0 * h)
-    growth.fail("neighbour_radius_ratio", "the growth cut-off must not exceed the kernel support 2h = " +
-                                              std::to_string(2 * h / c.spacing) + " dx");
-  g.reserve_radius_ratio = growth.number("reserve_radius_ratio");
-  if (g.reserve_radius_ratio * c.spacing > 2.0 * h * (1.0 + 1e-12))
-    growth.fail("reserve_radius_ratio", "the reserve radius must not exceed the kernel support 2h = " +
-                                            std::to_string(2 * h / c.spacing) + " dx");
-  g.local_speed = growth.text("local_speed") == "kernel" ? LocalSpeed::kernel : LocalSpeed::mean;
-  g.solid_neighbours =
-      growth.text("local_speed_solids") == "zero" ? SolidNeighbours::zero : SolidNeighbours::exclude;
-  g.death = growth.text("death") == "below_zero" ? DeathTest::below_zero : DeathTest::at_zero;
-  g.reserve_update =
-      growth.text("reserve_update") == "after_growth" ? ReserveUpdate::after_growth : ReserveUpdate::start_of_step;
-  g.seed_points = growth.vec2_list("seed_points");
-  g.seed_height = growth.number("seed_height");
+void validate_collapse(const Section& s, const CollapseConfig& k, const CollapseConfig* before, const CaseConfig& c) {
+  const GrowthConfig& g = c.growth;
+  if (g.enabled && k.after_step >= g.steps)
+    s.fail("after_step", "expected a growth step before the last one (growth.steps = " + std::to_string(g.steps) +
+                             "), got " + std::to_string(k.after_step));
+  if (before != nullptr && k.after_step <= before->after_step)
+    s.fail("after_step", "expected the break-down steps in increasing order, got " + std::to_string(k.after_step) +
+                             " after " + std::to_string(before->after_step));
+  if (k.fall_speed > c.reference_speed * (1 + 1e-9))
+    s.fail("fall_speed", "expected at most fluid.reference_speed = " + std::to_string(c.reference_speed) +
+                             " m/s (the time step and the speed of sound are set for that), got " +
+                             std::to_string(k.fall_speed));
+  if (k.contact_ratio > g.neighbour_radius_ratio)
+    s.fail("contact_ratio", "expected at most growth.neighbour_radius_ratio = " +
+                                std::to_string(g.neighbour_radius_ratio) + " (the bond length), got " +
+                                std::to_string(k.contact_ratio));
+}
+
+void validate_growth(const Section& growth, const CaseConfig& c) {
+  const GrowthConfig& g = c.growth;
+  if (!(g.band_max > g.band_min))
+    growth.fail("optimal_speed_band",
+                "expected [min, max] with max > min in m/s, got " + pair(Vec(g.band_min, g.band_max)));
+  validate_radius(growth, "neighbour_radius_ratio", g.neighbour_radius_ratio, 1.0, "the growth cut-off", c);
+  validate_radius(growth, "reserve_radius_ratio", g.reserve_radius_ratio, 1.0 + 1e-12, "the reserve radius", c);
   for (std::size_t i = 0; i < g.seed_points.size(); ++i)
     if (!inside(g.seed_points[i], c.domain_min, c.domain_max))
-      r.fail(growth.at("seed_points"), growth.path("seed_points") + "." + std::to_string(i),
-             "the seed point " + pair(g.seed_points[i]) + " is outside the domain " + pair(c.domain_min) + "-" +
-                 pair(c.domain_max));
+      growth.reader().fail(growth.at("seed_points"), growth.path("seed_points") + "." + std::to_string(i),
+                           "the seed point " + pair(g.seed_points[i]) + " is outside the domain " + domain_text(c));
   if (g.enabled && g.seed_points.empty())
     growth.fail_in_section("seed_points", "growth is enabled: expected at least one seed point on the seabed");
   if (g.enabled && g.steps < 1) growth.fail_in_section("steps", "growth is enabled: expected at least 1 growth step");
-  const Section steady = growth.section("steady_state");
-  g.check_every = steady.integer("check_every");
-  g.tolerance = steady.number("tolerance");
-  g.steady_margin = steady.number("margin");
-  g.required_checks = steady.integer("required_checks");
-  g.min_steps = steady.integer("min_steps");
-  g.max_steps = steady.integer("max_steps");
   if (g.max_steps < g.min_steps)
-    steady.fail("max_steps", "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
-  g.averaging_steps = growth.integer("averaging_steps");
-  for (const Section& n : growth.list("collapse")) {
-    CollapseConfig k;
-    k.after_step = n.integer("after_step");
-    k.gravity = n.number("gravity");
-    k.density_ratio = n.number("density_ratio");
-    k.fall_speed = n.number("fall_speed");
-    k.load_capacity = n.number("load_capacity");
-    k.live_load_capacity = n.number("live_load_capacity");
-    k.contact_ratio = n.number("contact_ratio");
-    k.pore_water_ratio = n.number("pore_water_ratio");
-    k.max_steps = n.integer("max_steps");
-    k.recovery_steps = n.integer("recovery_steps");
-    k.rounds = n.integer("rounds");
-    if (g.enabled && k.after_step >= g.steps)
-      n.fail("after_step", "expected a growth step before the last one (growth.steps = " + std::to_string(g.steps) +
-                               "), got " + std::to_string(k.after_step));
-    if (!g.collapses.empty() && k.after_step <= g.collapses.back().after_step)
-      n.fail("after_step", "expected the break-down steps in increasing order, got " + std::to_string(k.after_step) +
-                               " after " + std::to_string(g.collapses.back().after_step));
-    if (k.fall_speed > c.reference_speed * (1 + 1e-9))
-      n.fail("fall_speed", "expected at most fluid.reference_speed = " + std::to_string(c.reference_speed) +
-                               " m/s (the time step and the speed of sound are set for that), got " +
-                               std::to_string(k.fall_speed));
-    if (k.contact_ratio > g.neighbour_radius_ratio)
-      n.fail("contact_ratio", "expected at most growth.neighbour_radius_ratio = " +
-                                  std::to_string(g.neighbour_radius_ratio) + " (the bond length), got " +
-                                  std::to_string(k.contact_ratio));
-    g.collapses.push_back(k);
-  }
+    growth.section("steady_state")
+        .fail("max_steps", "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
+  const std::vector<Section> collapses = growth.list("collapse");
+  for (std::size_t i = 0; i < collapses.size(); ++i)
+    validate_collapse(collapses[i], g.collapses[i], i > 0 ? &g.collapses[i - 1] : nullptr, c);
+}
 
-  const Section output = root.section("output");
-  c.output_every = output.number("every");
-  c.progress_every = output.number("progress_every");
+// In the order the keys are read, so that of several faults the first is named.
+void validate(const Section& root, const CaseConfig& c) {
+  validate_domain(root, c);
+  validate_geometry(root.section("geometry"), c);
+  validate_speeds(root, c);
+  validate_growth(root.section("growth"), c);
+}
+
+// The case text as YAML: parsed, not empty, a map.
+YAML::Node load_yaml(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw CaseError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                    ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw CaseError(file + ": malformed YAML: " + e.msg);
+  }
+  if (!root || root.IsNull()) throw CaseError(file + ": the case file is empty (expected a YAML map of case keys)");
+  if (!root.IsMap()) throw CaseError(file + ": expected a YAML map of case keys at the top level");
+  return root;
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& file, const std::vector<Override>& overrides) {
+  YAML::Node yaml = load_yaml(text, file);
+  std::vector<std::string> overridden;
+  for (const Override& o : overrides) {
+    apply_override(yaml, o, file);
+    overridden.push_back(o.path);
+  }
+  const CaseReader reader(file, overridden);
+  reader.check_known_keys(yaml, "", "");
+
+  CaseConfig c;
+  c.source_path = file;
+  YAML::Emitter e;
+  e << yaml;
+  c.case_text = std::string(e.c_str()) + "\n";
+  const Section root(reader, yaml, "", "");
+  read_case(root, c);
+  validate(root, c);
   return c;
 }
 

@@ -77,6 +77,12 @@ TEST_CASE("Every class of bad input is refused with the file, the key and what w
   SECTION("unknown key inside a list item") {
     require_error(error_of(edited("layers: 3}", "layer: 3}")), {"geometry.walls.0.layer", "unknown key"});
   }
+  SECTION("a value inside a list item names the item and is checked against the list's schema entry") {
+    require_error(error_of(edited("layers: 3, velocity", "layers: 13, velocity")),
+                  {"case.yaml:18: geometry.walls.1.layers", "expected a number in [1, 12]", "'13'"});
+    require_error(error_of(couette_text(), {{"growth.collapse", "[{after_step: 1}, {after_step: 2, rounds: 1.5}]"}}),
+                  {"growth.collapse.1.rounds (from --set)", "expected an integer in [0, 1000]"});
+  }
   SECTION("missing required key") {
     require_error(error_of(edited("  viscosity: 1.0e-3\n", "")), {"fluid.viscosity", "missing required"});
   }
