@@ -794,7 +794,7 @@ void validate_geometry(const Section& geometry, const CaseConfig& c) {
   for (std::size_t i = 0; i < walls.size(); ++i) validate_wall(walls[i], c.walls[i], c);
 }
 
-// The speed of sound and the speeds the case sets against the expected maximum speed.
+// The speed of sound and the wall speeds against the expected maximum speed.
 void validate_speeds(const Section& root, const CaseConfig& c) {
   const Section fluid = root.section("fluid");
   if (fluid.given("sound_speed")) {
@@ -811,9 +811,11 @@ void validate_speeds(const Section& root, const CaseConfig& c) {
                             "a wall moves at " + std::to_string(w.velocity.norm()) +
                                 " m/s, faster than the expected maximum speed; expected reference_speed >= the wall "
                                 "speed");
+}
+
+void validate_numerics(const Section& numerics, const CaseConfig& c) {
   if (c.transport_velocity && !c.wall_pressure_extrapolated)
-    root.section("numerics")
-        .section("transport_velocity")
+    numerics.section("transport_velocity")
         .fail("enabled", "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport "
                          "velocity feeds energy into the flow; docs/numerics.md)");
 }
@@ -871,6 +873,7 @@ void validate(const Section& root, const CaseConfig& c) {
   validate_domain(root, c);
   validate_geometry(root.section("geometry"), c);
   validate_speeds(root, c);
+  validate_numerics(root.section("numerics"), c);
   validate_growth(root.section("growth"), c);
 }
 
