@@ -276,7 +276,7 @@ const Fields<GrowthConfig> growth_fields = {
     {"growth.initial_reserves", [](const GrowthConfig& g) { return num(g.initial_reserves); }},
     {"growth.optimal_speed_band", [](const GrowthConfig& g) { return pair_text(Vec(g.band_min, g.band_max)); }},
     {"growth.neighbour_radius_ratio", [](const GrowthConfig& g) { return num(g.neighbour_radius_ratio); }},
-    {"growth.reserve_radius_ratio", [](const GrowthConfig& g) { return num(g.reserve_radius_ratio); }},
+    // growth.reserve_radius_ratio has no fixed default (2h / dx): "the growth model's open choices" checks it.
     {"growth.local_speed",
      [](const GrowthConfig& g) { return std::string(g.local_speed == LocalSpeed::kernel ? "kernel" : "mean"); }},
     {"growth.local_speed_solids",
