@@ -56,6 +56,9 @@ growth:
   steps: 120
   theta: 0.5
   initial_reserves: 3.1
+  # The reserve radius before the growth study (docs/growth_study.md), kept so that the
+  # published numbers of this case stay reproducible; the default is now 2h (2.6 dx).
+  reserve_radius_ratio: 1.5
   optimal_speed_band: [0.02, 0.06]   # m/s
   seed_points: [[4.0, 0.0]]
   seed_height: 0.3         # m
