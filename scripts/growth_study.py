@@ -260,7 +260,7 @@ def main(argv=None) -> int:
             print(f"{name:16s} {' '.join(sets) or '(defaults)':70s} {text}")
         return 0
     if a.command == "sensitivity":
-        changes = [tuple(c.split("=", 1)) for c in a.changes]
+        changes = [tuple(c.rsplit("=", 1)) for c in a.changes]
         if any(len(c) != 2 for c in changes):
             raise SystemExit("growth_study: sensitivity: expected NAME=SWEEP_DIR")
         print("\n".join(sensitivity_table(a.base, changes, parse_steps(a.steps))))

@@ -17,11 +17,15 @@
 // depends neither on the particle order nor on the thread count.
 //
 // The paper leaves five choices open; each is a case key (GrowthRules below).
-// docs/growth_study.md measured every one on coral_quick, and none makes the
-// live/total ratio follow theta as Tables 7-8 do: in-band fluid next to live
-// coral turns into coral in the same step, so a coral particle is in the band
-// at most in the step its neighbourhood converts, and theta acts at most once
-// per particle. The defaults are therefore the reading closest to the text:
+// docs/growth_study.md measured every one on coral_quick. In-band fluid next
+// to live coral turns into coral in the same step, so with a 1.5 dx reserve
+// radius a coral particle is in the band at most in the step its
+// neighbourhood converts, and theta cannot change the colony. The defaults:
+//   - reserve_radius_ratio: the kernel support 2h (the case reader's default).
+//     The paper names no radius for line 17; "local" in SPH is the particle's
+//     neighbour list (Algorithm 1 line 2), and it is the only reading under
+//     which theta acts (relative reserves 0.66 -> 0.95, live coral +1.5 points
+//     at step 40 for theta 0 -> 0.9). The growth cut-off stays 1.5 dx (line 8).
 //   - reserve_update: start_of_step. "Live coral" in both parts means live at
 //     the start of the step; coral grown in part 1 is not reserve-updated in
 //     its own step (it has not yet lived through a window). The local speed is
@@ -29,12 +33,11 @@
 //     those that part 1 has just converted included: the coral experienced
 //     that flow. after_growth (Algorithm 1 read line by line) charges a growing
 //     tip for the sub-optimal remainder of a flow it never saw.
+//   - local_speed: mean, over fluid only (local_speed_solids: exclude). The
+//     kernel weights and the solids at zero velocity lower the speed further
+//     below the band (fewer than 1 % of the updates in the band).
 //   - Coral that dies in part 2 of a step did seed growth in part 1 of that
 //     step: growth precedes the death update in Algorithm 1.
-//   - local_speed: mean, over fluid only (local_speed_solids: exclude), within
-//     reserve_radius_ratio = 1.5 dx, the cut-off the paper names (Section 2.2).
-//     The kernel interpolation over 2h and the solids at zero velocity only
-//     lower the speed further below the band (docs/growth_study.md).
 //   - A coral particle without a fluid neighbour (buried) is sub-optimal.
 //   - death: at_zero, Eq. 12 (ER <= 0); Algorithm 1 line 19 writes ER < 0.
 //     ER0 = +infinity never dies (inf - 1 = inf, inf + theta = inf).
