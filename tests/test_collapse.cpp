@@ -257,7 +257,7 @@ std::vector<Snapshot> read_run(const fs::path& dir) {
 
 TEST_CASE("A growth run with a break-down: lid stopped, states kept, nothing below the seabed, growth resumes",
           "[collapse][run]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_collapse_run";
+  const fs::path dir = coralsph_test::fresh_dir("collapse_run");
   fs::remove_all(dir);
   RunOptions o;
   o.case_path = coralsph_test::source_path("tests/data/coral_tiny_collapse.yaml");
@@ -341,7 +341,7 @@ TEST_CASE("A growth run with a break-down: lid stopped, states kept, nothing bel
 }
 
 TEST_CASE("A break-down that hits collapse.max_steps fixes the rubble and says so", "[collapse][run]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_collapse_max";
+  const fs::path dir = coralsph_test::fresh_dir("collapse_max");
   fs::remove_all(dir);
   RunOptions o;
   o.case_path = coralsph_test::source_path("tests/data/coral_tiny_collapse.yaml");

@@ -36,7 +36,7 @@ std::vector<std::map<std::string, double>> read_csv(const std::string& path) {
 }  // namespace
 
 TEST_CASE("A growth run keeps particles, fixes coral, only kills live coral and matches growth.csv", "[growth][run]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_growth_run";
+  const fs::path dir = coralsph_test::fresh_dir("growth_run");
   fs::remove_all(dir);
   RunOptions o;
   o.case_path = coralsph_test::source_path("tests/data/coral_tiny.yaml");

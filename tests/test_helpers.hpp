@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
 
@@ -18,6 +20,15 @@ inline std::string file_text(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// A path for a test's output directory, removed if it exists: unique per
+// process, so that test runs of two checkouts at once do not collide.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("coralsph_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  return d;
 }
 
 // Sorts the particles by cell and returns the grid that goes with them.

@@ -18,7 +18,7 @@ TEST_CASE("HDF5 snapshot round trip keeps every field bitwise", "[io]") {
   SolverState s = make_solver(load_case(coralsph_test::source_path("cases/couette.yaml")));
   for (int i = 0; i < 30; ++i) REQUIRE_FALSE(advance_step(s, 1.0).failed);  // particles are reordered by now
   s.particles.energetic_reserves[3] = std::numeric_limits<double>::infinity();
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_io";
+  const fs::path dir = coralsph_test::fresh_dir("io");
   fs::create_directories(dir);
   const std::string path = (dir / "snap.h5").string();
   SnapshotInfo info;
@@ -57,7 +57,7 @@ TEST_CASE("HDF5 snapshot round trip keeps every field bitwise", "[io]") {
 }
 
 TEST_CASE("A failed snapshot write leaves the previous file intact", "[io]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_io2";
+  const fs::path dir = coralsph_test::fresh_dir("io2");
   fs::create_directories(dir);
   ParticleSet p;
   p.push_back(Vec(0, 0), Vec(1, 2), 1000, 1, Kind::fluid);
@@ -75,7 +75,7 @@ TEST_CASE("A failed snapshot write leaves the previous file intact", "[io]") {
 }
 
 TEST_CASE("XDMF index lists every snapshot", "[io]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_xdmf";
+  const fs::path dir = coralsph_test::fresh_dir("xdmf");
   fs::create_directories(dir);
   const std::string path = (dir / "run.xdmf").string();
   write_xdmf(path, {{snapshot_name(0), 0.0, 10}, {snapshot_name(1), 0.5, 10}});

@@ -55,7 +55,7 @@ TEST_CASE("the memory estimate of a 1e9-particle case comes at once", "[memory]"
 }
 
 TEST_CASE("a run too large for the memory is refused with exit code 2 before any output", "[memory]") {
-  const fs::path dir = fs::temp_directory_path() / "coralsph_test_memory_refused";
+  const fs::path dir = coralsph_test::fresh_dir("memory_refused");
   fs::remove_all(dir);
   RunOptions o;
   o.case_path = coralsph_test::source_path("cases/coral_B.yaml");

@@ -15,11 +15,7 @@ using namespace coralsph;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("coralsph_test_lock_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return coralsph_test::fresh_dir("lock_" + name); }
 
 int run(const fs::path& dir, bool overwrite, const std::string& restart = "") {
   RunOptions o;

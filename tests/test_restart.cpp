@@ -16,11 +16,7 @@ using namespace coralsph;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("coralsph_test_restart_" + name);
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return coralsph_test::fresh_dir("restart_" + name); }
 
 int run(const std::string& case_file, const fs::path& dir, std::vector<Override> overrides,
         const std::string& restart = "") {
