@@ -63,31 +63,35 @@ if(CORALSPH_TESTS)
   include(Catch)
   add_executable(coralsph_tests
     tests/main.cpp
-    tests/test_kernel.cpp
-    tests/test_neighbours.cpp
-    tests/test_physics.cpp
-    tests/test_config.cpp
-    tests/test_io.cpp
-    tests/test_validation.cpp
-    tests/test_growth.cpp
-    tests/test_growth_run.cpp
-    tests/test_collapse.cpp
-    tests/test_restart.cpp
-    tests/test_cavity.cpp
-    tests/test_mutation.cpp
-    tests/test_memory.cpp
-    tests/test_output_dir.cpp
+    tests/unit/test_kernel.cpp
+    tests/unit/test_neighbours.cpp
+    tests/unit/test_physics.cpp
+    tests/unit/test_config.cpp
+    tests/unit/test_io.cpp
+    tests/validation/test_validation.cpp
+    tests/unit/test_growth.cpp
+    tests/integration/test_growth_run.cpp
+    tests/unit/test_collapse.cpp
+    tests/integration/test_restart.cpp
+    tests/validation/test_cavity.cpp
+    tests/unit/test_mutation.cpp
+    tests/unit/test_memory.cpp
+    tests/unit/test_output_dir.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
     CORALSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  # tests/unit (one function on hand-built data), tests/integration (whole
+  # runs, restarts, the command line), tests/validation (analytical solutions
+  # and reference data); the scripts' tests are tests/test_*.py.
+  target_include_directories(coralsph_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   # One OpenMP thread per test: ctest -j2 runs two at once on two cores, and
   # oversubscribed OpenMP barriers are slow. The thread-count test sets its own.
   catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
-  add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
-  add_test(NAME output_lock COMMAND ${CMAKE_SOURCE_DIR}/tests/output_lock.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
-  add_test(NAME memory_guard COMMAND ${CMAKE_SOURCE_DIR}/tests/memory_guard.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
+  add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
+  add_test(NAME output_lock COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/output_lock.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
+  add_test(NAME memory_guard COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/memory_guard.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   # The scripts' tests use the Python from $PYTHON (Debian's has numpy, h5py, matplotlib).
   set(CORALSPH_PYTHON "$ENV{PYTHON}")
   if(NOT CORALSPH_PYTHON)

@@ -13,7 +13,7 @@ particles only, with the snapshot's smoothing length h (support 2h):
 
 With several snapshots, each one is interpolated and the profiles (and the
 gridded field of the second figure) are averaged: a WCSPH cavity keeps some
-acoustic noise, and tests/test_cavity.cpp averages the same way.
+acoustic noise, and tests/validation/test_cavity.cpp averages the same way.
 
 Coordinates are scaled by the cavity side L and velocities by the lid speed U,
 both read from the case text stored in the snapshot (case_yaml): L and the

@@ -14,7 +14,7 @@ namespace coralsph {
 ParticleSet build_particles(const CaseConfig& config);
 // The number of particles build_particles makes, counted from the same
 // lattices without building them (the memory guard runs it before any
-// allocation; exact, tests/test_memory.cpp checks it against the built sets).
+// allocation; exact, tests/unit/test_memory.cpp checks it against the built sets).
 std::uint64_t estimate_particle_count(const CaseConfig& config);
 Domain make_domain(const CaseConfig& config);
 

@@ -42,7 +42,7 @@ std::string schema_markdown();
 enum class WallSide { below, above, left, right };
 
 // The member defaults below are the schema's (case_schema(), the one place a
-// default is set); tests/test_config.cpp checks that they agree.
+// default is set); tests/unit/test_config.cpp checks that they agree.
 
 struct FluidBlock {
   Vec min = Vec::Zero(), max = Vec::Zero();  // m

@@ -25,7 +25,7 @@ struct SolverSettings {
   FluidProperties fluid;
   WallRepulsion repulsion;
   Domain domain;
-  // The defaults are the case schema's (tests/test_config.cpp checks them).
+  // The defaults are the case schema's (tests/unit/test_config.cpp checks them).
   int euler_every = 50;
   double smoothing_coefficient = 0.05;
   int smoothing_period = 20;
