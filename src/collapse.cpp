@@ -5,73 +5,44 @@
 #include <array>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace coralsph {
 
 namespace {
 
-// Separation a - b with the minimum image on periodic axes.
-Vec separation(const Vec& a, const Vec& b, const Domain& domain) {
-  Vec d = a - b;
-  for (int k = 0; k < kDimension; ++k)
-    if (domain.periodic[k]) {
-      const double length = domain.length()[k];
-      d[k] -= length * std::round(d[k] / length);
-    }
-  return d;
-}
+// The solver's cell lists (neighbours.hpp) over a subset of the particles:
+// the solids of the break-down, sorted by cell, by id within a cell.
+struct MemberGrid {
+  CellGrid cells;
+  std::vector<std::uint32_t> sorted;  // particle indices in cell order
 
-// A hash grid over the solid particles with cells at least `cell` wide,
-// honouring periodic axes (there the cells tile the length exactly); small,
-// rebuilt whenever needed.
-struct SolidGrid {
-  Domain domain;
-  Vec cell_size = Vec::Ones();
-  std::array<long, kDimension> cells{};  // on periodic axes
-  std::unordered_map<long, std::vector<std::size_t>> members;
-
-  long wrap(long c, int axis) const {
-    return domain.periodic[axis] ? ((c % cells[axis]) + cells[axis]) % cells[axis] : c;
-  }
-  long coordinate(double x, int axis) const {
-    return wrap(static_cast<long>(std::floor((x - domain.min[axis]) / cell_size[axis])), axis);
-  }
-  static long key(long cx, long cy) { return cx * 1000003L + cy; }
-
-  // Calls f(j) for every member in the 3 x 3 block of cells around point.
+  // Calls f(j, d) for every member j in the block of cells around point,
+  // d = point - r_j to the image of j next to point.
   template <class F>
-  void for_each_near(const Vec& point, F&& f) const {
-    const long cx = coordinate(point[0], 0), cy = coordinate(point[1], 1);
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = members.find(key(wrap(cx + dx, 0), wrap(cy + dy, 1)));
-        if (it == members.end()) continue;
-        for (std::size_t j : it->second) f(j);
-      }
+  void for_each_near(const std::vector<Vec>& position, const Vec& point, F&& f) const {
+    for_each_member_near(cells, sorted, position, point, f);
   }
 };
 
 bool solid_kind(Kind k) { return k != Kind::fluid; }
 
 // The solid particles, and the fluid particles inside [fluid_lo, fluid_hi]
-// (none by default).
-SolidGrid make_solid_grid(const ParticleSet& p, const Domain& domain, double cell,
-                          const Vec& fluid_lo = Vec::Constant(1.0), const Vec& fluid_hi = Vec::Constant(-1.0)) {
-  SolidGrid g;
-  g.domain = domain;
-  for (int k = 0; k < kDimension; ++k) {
-    g.cell_size[k] = cell;
-    if (!domain.periodic[k]) continue;
-    g.cells[k] = static_cast<long>(std::floor(domain.length()[k] / cell));
-    // At least 3 cells, so that the 3 x 3 block never visits a cell twice.
-    if (g.cells[k] < 3) throw std::invalid_argument("collapse: a periodic axis is shorter than 3 bond lengths");
-    g.cell_size[k] = domain.length()[k] / g.cells[k];
-  }
+// (none by default), in cell lists that see every member within `radius` of
+// a point.
+MemberGrid make_member_grid(const ParticleSet& p, const Domain& domain, double radius,
+                            const Vec& fluid_lo = Vec::Constant(1.0), const Vec& fluid_hi = Vec::Constant(-1.0)) {
+  MemberGrid g;
+  g.cells = cell_grid_shape(domain, radius);
+  for (int k = 0; k < kDimension; ++k)
+    // Enough cells that the block never visits a cell twice.
+    if (domain.periodic[k] && g.cells.cells[k] < 2 * g.cells.reach + 1)
+      throw std::invalid_argument("collapse: a periodic axis is shorter than 3 bond lengths");
+  std::vector<std::uint32_t> members;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (solid_kind(p.kind[i]) ||
         ((p.position[i].array() >= fluid_lo.array()).all() && (p.position[i].array() <= fluid_hi.array()).all()))
-      g.members[SolidGrid::key(g.coordinate(p.position[i][0], 0), g.coordinate(p.position[i][1], 1))].push_back(i);
+      members.push_back(static_cast<std::uint32_t>(i));
+  g.sorted = sort_members_by_cell(p.position, p.id, members, g.cells);
   return g;
 }
 
@@ -97,7 +68,7 @@ Framework make_framework(const ParticleSet& p, const std::vector<std::uint8_t>& 
   Framework f;
   f.coral = coral_by_id(p);
   const double bond = params.bond_ratio * spacing;
-  const SolidGrid grid = make_solid_grid(p, domain, bond);
+  const MemberGrid grid = make_member_grid(p, domain, bond);
   std::vector<std::uint32_t> slot(p.size(), UINT32_MAX);
   for (std::size_t a = 0; a < f.coral.size(); ++a) slot[f.coral[a]] = static_cast<std::uint32_t>(a);
   f.bonds.resize(f.coral.size());
@@ -107,8 +78,8 @@ Framework make_framework(const ParticleSet& p, const std::vector<std::uint8_t>& 
     const std::size_t i = f.coral[a];
     f.anchored[a] = !anchored.empty() && anchored[i];
     if (f.anchored[a]) f.grounded[a] = 1;
-    grid.for_each_near(p.position[i], [&](std::size_t j) {
-      if (j == i || separation(p.position[i], p.position[j], domain).norm() >= bond) return;
+    grid.for_each_near(p.position, p.position[i], [&](std::size_t j, const Vec& d) {
+      if (j == i || d.norm() >= bond) return;
       if (p.kind[j] == Kind::wall) f.grounded[a] = 1;
       else if (is_coral(p.kind[j])) f.bonds[a].push_back(slot[j]);
     });
@@ -231,15 +202,16 @@ namespace {
 // the water around the rubble), the contact distances, its start position.
 struct RubbleNeighbourhood {
   const ParticleSet& p;
-  const Domain& domain;
-  const SolidGrid& grid;
+  const MemberGrid& grid;
   double spacing, contact, fluid_contact;
   std::size_t i;
   Vec start;
 
-  // Never closer than the contact distance, or than it already was.
-  double target(std::size_t j) const {
-    return std::min(is_fluid(p.kind[j]) ? fluid_contact : contact, separation(start, p.position[j], domain).norm());
+  // Never closer than the contact distance, or than it already was; d is
+  // r - r_j for the image of j next to r (the grid's), so that start - r_j
+  // is d + start - r.
+  double target(std::size_t j, const Vec& r, const Vec& d) const {
+    return std::min(is_fluid(p.kind[j]) ? fluid_contact : contact, Vec(d + start - r).norm());
   }
   // Water in the open is pushed ahead by the rubble's pressure; water that
   // lies against a resting solid (seabed, standing colony, landed rubble)
@@ -248,9 +220,8 @@ struct RubbleNeighbourhood {
     if (j == i) return false;
     if (!is_fluid(p.kind[j])) return true;
     bool trapped = false;
-    grid.for_each_near(p.position[j], [&](std::size_t k) {
-      if (!trapped && k != i && !is_fluid(p.kind[k]) && !is_falling(p, k) &&
-          separation(p.position[j], p.position[k], domain).norm() < 1.25 * spacing)
+    grid.for_each_near(p.position, p.position[j], [&](std::size_t k, const Vec& d) {
+      if (!trapped && k != i && !is_fluid(p.kind[k]) && !is_falling(p, k) && d.norm() < 1.25 * spacing)
         trapped = true;
     });
     return trapped;
@@ -258,10 +229,8 @@ struct RubbleNeighbourhood {
   // True when r comes closer to an obstacle than allowed.
   bool overlaps(const Vec& r, std::size_t ignore = SIZE_MAX) const {
     bool found = false;
-    grid.for_each_near(r, [&](std::size_t j) {
-      if (!found && j != ignore && separation(r, p.position[j], domain).norm() < target(j) * (1.0 - 1e-10) &&
-          obstacle(j))
-        found = true;
+    grid.for_each_near(p.position, r, [&](std::size_t j, const Vec& d) {
+      if (!found && j != ignore && d.norm() < target(j, r, d) * (1.0 - 1e-10) && obstacle(j)) found = true;
     });
     return found;
   }
@@ -271,9 +240,8 @@ struct RubbleNeighbourhood {
 // the approach speed out of v: inelastic, and rubble does not bounce up.
 void resolve_contacts(const RubbleNeighbourhood& n, Vec& r, Vec& v) {
   for (int sweep = 0; sweep < 6; ++sweep) {
-    n.grid.for_each_near(r, [&](std::size_t j) {
-      const Vec d = separation(r, n.p.position[j], n.domain);
-      const double dist = d.norm(), want = n.target(j);
+    n.grid.for_each_near(n.p.position, r, [&](std::size_t j, const Vec& d) {
+      const double dist = d.norm(), want = n.target(j, r, d);
       if (dist >= want || !n.obstacle(j)) return;
       const Vec normal = dist > 0.0 ? Vec(d / dist) : Vec(0.0, 1.0);
       r += (want - dist) * normal;
@@ -289,17 +257,18 @@ void resolve_contacts(const RubbleNeighbourhood& n, Vec& r, Vec& v) {
 struct Supports {
   std::size_t contacts = 0;
   std::size_t below = SIZE_MAX;  // a contact below the centre
+  Vec below_d = Vec::Zero();     // r - r_below
   bool left = false, right = false;
 };
 Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
   Supports s;
-  n.grid.for_each_near(r, [&](std::size_t j) {
+  n.grid.for_each_near(n.p.position, r, [&](std::size_t j, const Vec& d) {
     if (j == n.i || is_falling(n.p, j) || !n.obstacle(j)) return;
-    const Vec d = separation(r, n.p.position[j], n.domain);
-    if (d.norm() > n.target(j) * 1.01) return;
+    if (d.norm() > n.target(j, r, d) * 1.01) return;
     ++s.contacts;
     if (d[1] > 0.0) {
       s.below = j;
+      s.below_d = d;
       if (d[0] > 0.0) s.left = true;
       if (d[0] < 0.0) s.right = true;
     }
@@ -311,8 +280,9 @@ Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
 // particle by 0.02 rad away from the vertical; by id parity when exactly on
 // top) and gives it the speed of one step of fall along the circle. False
 // when it is not balanced there or the tipped place is taken.
-bool tip_over(const RubbleNeighbourhood& n, std::size_t below, double fall_per_step, Vec& r, Vec& v) {
-  const Vec d = separation(r, n.p.position[below], n.domain);
+bool tip_over(const RubbleNeighbourhood& n, const Supports& s, double fall_per_step, Vec& r, Vec& v) {
+  const std::size_t below = s.below;
+  const Vec d = s.below_d;
   const double angle = std::atan2(d[0], d[1]);
   if (std::abs(angle) >= 0.01) return false;
   const double sign = d[0] != 0.0 ? (d[0] > 0.0 ? 1.0 : -1.0) : (n.p.id[n.i] % 2 ? 1.0 : -1.0);
@@ -327,8 +297,8 @@ bool tip_over(const RubbleNeighbourhood& n, std::size_t below, double fall_per_s
 // The solid grid for a settling step, with the water around the falling
 // rubble (its bounding box grown by two contact distances; the whole axis
 // where that box wraps a periodic boundary).
-SolidGrid rubble_grid(const ParticleSet& p, const std::vector<std::size_t>& falling, const Domain& domain,
-                      double contact) {
+MemberGrid rubble_grid(const ParticleSet& p, const std::vector<std::size_t>& falling, const Domain& domain,
+                       double spacing, double contact) {
   Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i : falling) {
     lo = lo.cwiseMin(p.position[i]);
@@ -341,9 +311,12 @@ SolidGrid rubble_grid(const ParticleSet& p, const std::vector<std::size_t>& fall
       lo[k] = -std::numeric_limits<double>::infinity();
       hi[k] = std::numeric_limits<double>::infinity();
     }
-  // Cells 10 % wider than the contact: the grid holds start-of-step positions,
-  // and nothing moves more than fall_speed dt (at most a tenth of the contact).
-  return make_solid_grid(p, domain, 1.1 * contact, lo, hi);
+  // The grid holds start-of-step positions, and nothing moves more than
+  // fall_speed dt (at most a tenth of the contact): it sees everything within
+  // 1.2 contacts of a point (contacts are tested up to 1.01 of the contact
+  // distance), and every resting solid within the 1.25 dx of the pore-water
+  // test around a water particle (which does not move in a settling step).
+  return make_member_grid(p, domain, std::max(1.2 * contact, 1.25 * spacing), lo, hi);
 }
 
 }  // namespace
@@ -362,12 +335,12 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
   const double contact = params.contact_ratio * spacing;
   if (params.fall_speed * dt > 0.1 * contact)
     throw std::invalid_argument("collapse: fall_speed * dt exceeds a tenth of the contact distance");
-  const SolidGrid grid = rubble_grid(p, falling, domain, contact);
+  const MemberGrid grid = rubble_grid(p, falling, domain, spacing, contact);
   const double g = params.reduced_gravity();
   const double fluid_contact = std::min(params.fluid_contact_ratio * spacing, contact);
 
   for (std::size_t i : falling) {
-    const RubbleNeighbourhood n{p, domain, grid, spacing, contact, fluid_contact, i, p.position[i]};
+    const RubbleNeighbourhood n{p, grid, spacing, contact, fluid_contact, i, p.position[i]};
     Vec v = p.velocity[i] + Vec(0.0, -g * dt);
     if (v.norm() > params.fall_speed) v *= params.fall_speed / v.norm();
     Vec r = n.start + dt * v;
@@ -380,7 +353,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     if (!rest && (blocked || v.norm() == 0.0)) {
       // Jammed where it touches something, unless it is only balanced on top of one particle.
       rest = s.contacts > 0;
-      if (s.contacts == 1 && s.below != SIZE_MAX && tip_over(n, s.below, g * dt, r, v)) rest = false;
+      if (s.contacts == 1 && s.below != SIZE_MAX && tip_over(n, s, g * dt, r, v)) rest = false;
       if (s.contacts == 0) v = Vec(0.0, -g * dt);  // stopped by nothing: fall again
     }
     // Creeping in contact (riding on pore water that slowly gives way, or

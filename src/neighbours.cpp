@@ -65,6 +65,30 @@ void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint6
   }
 }
 
+std::vector<std::uint32_t> sort_members_by_cell(const std::vector<Vec>& position,
+                                                const std::vector<std::uint64_t>& id,
+                                                const std::vector<std::uint32_t>& members, CellGrid& g) {
+  const std::size_t n = members.size();
+  const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
+  g.cell_of.resize(n);
+  g.cursor.resize(ncell);
+  g.cell_start.assign(ncell + 1, 0u);
+  for (std::size_t k = 0; k < n; ++k) {
+    int cx, cy;
+    cell_of_point(g, position[members[k]][0], position[members[k]][1], cx, cy);
+    g.cell_of[k] = static_cast<std::uint32_t>(g.cell_index(cx, cy));
+    ++g.cell_start[g.cell_of[k] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) g.cell_start[c + 1] += g.cell_start[c];
+  std::copy(g.cell_start.begin(), g.cell_start.end() - 1, g.cursor.begin());
+  std::vector<std::uint32_t> sorted(n);
+  for (std::size_t k = 0; k < n; ++k) sorted[g.cursor[g.cell_of[k]]++] = members[k];
+  for (std::size_t c = 0; c < ncell; ++c)
+    std::sort(sorted.begin() + g.cell_start[c], sorted.begin() + g.cell_start[c + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return id[a] < id[b]; });
+  return sorted;
+}
+
 std::vector<std::vector<std::uint32_t>> brute_force_neighbours(const std::vector<Vec>& position,
                                                                const Domain& domain, double support) {
   const std::size_t n = position.size();

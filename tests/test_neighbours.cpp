@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "coralsph/neighbours.hpp"
@@ -62,4 +63,53 @@ TEST_CASE("Sorting by cell is a permutation that groups cells contiguously", "[n
       const int cy = std::min(static_cast<int>(p.position[i][1] / g.cell_size[1]), g.cells[1] - 1);
       REQUIRE(g.cell_index(cx, cy) == c);
     }
+}
+
+TEST_CASE("Cell lists over an unsorted subset find the brute-force neighbours of any point", "[neighbours]") {
+  for (const bool periodic : {false, true}) {
+    Domain d;
+    d.min = Vec(-0.5, 0.0);
+    d.max = Vec(1.5, 1.2);
+    d.periodic = {periodic, periodic};
+    const double radius = 0.13;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ux(d.min[0], d.max[0]), uy(d.min[1], d.max[1]);
+    std::vector<Vec> position;
+    std::vector<std::uint64_t> id;
+    std::vector<std::uint32_t> members;
+    for (std::uint32_t i = 0; i < 1200; ++i) {
+      position.emplace_back(ux(rng), uy(rng));
+      id.push_back(1200 - i);  // ids against the index order
+      if (i % 3 == 0) members.push_back(i);  // a third of the set, not contiguous
+    }
+    CellGrid g = make_cell_grid(d, radius);
+    const std::vector<std::uint32_t> sorted = sort_members_by_cell(position, id, members, g);
+    // A permutation of the members, by cell and by id within a cell.
+    std::vector<std::uint32_t> a = sorted, b = members;
+    std::sort(a.begin(), a.end());
+    REQUIRE(a == b);
+    for (int c = 0; c < g.cells[0] * g.cells[1]; ++c)
+      for (std::uint32_t k = g.cell_start[c]; k + 1 < g.cell_start[c + 1]; ++k) REQUIRE(id[sorted[k]] < id[sorted[k + 1]]);
+    const Vec len = d.length();
+    for (int q = 0; q < 300; ++q) {
+      const Vec point(ux(rng), uy(rng));
+      std::vector<std::uint32_t> found, expected;
+      for_each_member_near(g, sorted, position, point, [&](std::size_t j, const Vec& r) {
+        if (r.norm() >= radius) return;
+        found.push_back(static_cast<std::uint32_t>(j));
+        Vec m = point - position[j];
+        for (int k = 0; k < kDimension; ++k)
+          if (d.periodic[k]) m[k] -= len[k] * std::round(m[k] / len[k]);
+        CHECK((r - m).norm() < 1e-12);  // the image next to the point
+      });
+      for (std::uint32_t j : members) {
+        Vec m = point - position[j];
+        for (int k = 0; k < kDimension; ++k)
+          if (d.periodic[k]) m[k] -= len[k] * std::round(m[k] / len[k]);
+        if (m.norm() < radius) expected.push_back(j);
+      }
+      std::sort(found.begin(), found.end());
+      REQUIRE(found == expected);
+    }
+  }
 }

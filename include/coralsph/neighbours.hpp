@@ -46,6 +46,16 @@ CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach 
 // (new index -> old index) and grid.cell_start for the reordered set.
 void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& grid);
 
+// The same for a subset of the particles that is neither sorted nor
+// contiguous (members: indices into position and id, e.g. the solids of a
+// break-down). Leaves the particles where they are; returns the members in
+// cell order (by cell, by id within a cell): the members of cell c are
+// sorted[grid.cell_start[c]] .. sorted[grid.cell_start[c+1] - 1]. Query it
+// with for_each_member_near.
+std::vector<std::uint32_t> sort_members_by_cell(const std::vector<Vec>& position,
+                                                const std::vector<std::uint64_t>& id,
+                                                const std::vector<std::uint32_t>& members, CellGrid& grid);
+
 // The cell of a point, clamped into the grid.
 inline void cell_of_point(const CellGrid& grid, double x, double y, int& cx, int& cy) {
   cx = static_cast<int>((x - grid.origin[0]) / grid.cell_size[0]);
@@ -104,6 +114,26 @@ inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& pos
       const double dy = by - position[j][1];
       const double r2 = dx * dx + dy * dy;
       if (r2 < support2 && j != i) f(j, Vec(dx, dy), r2);
+    }
+  });
+}
+
+// For a grid built by sort_members_by_cell: calls f(j, d) for every member j
+// (a particle index) in the block of cells around point, with d = point - r_j
+// taken to the image of j next to the point (across periodic axes). No
+// distance test: the caller filters. Positions are read from position as they
+// are now, so members may have moved since the grid was built, by less than
+// cell_size * reach minus the radius the caller needs.
+template <class F>
+inline void for_each_member_near(const CellGrid& grid, const std::vector<std::uint32_t>& sorted,
+                                 const std::vector<Vec>& position, const Vec& point, F&& f) {
+  int cx, cy;
+  cell_of_point(grid, point[0], point[1], cx, cy);
+  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t begin, std::uint32_t end, double sx, double sy) {
+    const Vec base(point[0] - sx, point[1] - sy);
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const std::uint32_t j = sorted[k];
+      f(static_cast<std::size_t>(j), Vec(base - position[j]));
     }
   });
 }
