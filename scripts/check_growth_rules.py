@@ -26,23 +26,21 @@ python3-h5py, python3-yaml).
 from __future__ import annotations
 
 import argparse
-import glob
 import os
 import sys
 
-FLUID, WALL, MOVING_WALL, LIVE, DEAD = 0, 1, 2, 3, 4
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import coralsph_io as cio  # noqa: E402  (the one snapshot reader)
+
+FLUID, WALL, MOVING_WALL, LIVE, DEAD = cio.FLUID, cio.WALL, cio.MOVING_WALL, cio.LIVE_CORAL, cio.DEAD_CORAL
+DATASETS = ("position", "kind", "id", "energetic_reserves", "mean_speed", "local_speed")
 
 
 def read(path: str) -> dict:
-    import h5py
-
-    with h5py.File(path, "r") as f:
-        snap = {k: f[k][()] for k in ("position", "kind", "id", "energetic_reserves", "mean_speed")}
-        snap["local_speed"] = f["local_speed"][()] if "local_speed" in f else None
-        for a in ("growth_step", "spacing", "phase", "case_yaml"):
-            v = f.attrs[a]
-            snap[a] = v.decode() if isinstance(v, bytes) else v
-    snap["path"] = path
+    snap = cio.read_snapshot(path, datasets=DATASETS,
+                             required_attributes=("growth_step", "spacing", "case_yaml"))
+    for a in ("growth_step", "spacing", "phase", "case_yaml"):
+        snap[a] = snap["attrs"][a]
     return snap
 
 
@@ -66,7 +64,7 @@ def rules_of(case_yaml: str) -> dict:
 
 def growth_pairs(run_dir: str) -> list[tuple[dict, dict]]:
     """(last snapshot of step n-1, first snapshot of step n) for every n."""
-    files = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snapshot_*.h5")))
+    files = cio.list_snapshots(run_dir)
     if not files:
         raise SystemExit(f"check_growth_rules: no snapshots in {run_dir}/snapshots")
     snaps = [read(f) for f in files]
@@ -109,8 +107,6 @@ def check_step(before: dict, after: dict, rules: dict) -> list[str]:
     if not np.array_equal(before["id"], after["id"]):
         return [f"step {n}: the particle ids differ between {before['path']} and {after['path']}"]
     local = after["local_speed"]
-    if local is None:
-        return [f"step {n}: {after['path']} has no local_speed dataset"]
     grown = np.flatnonzero((kb == FLUID) & (ka == LIVE))
     if len(grown):
         speeds_ok = in_band(after["mean_speed"][grown], band)

@@ -30,7 +30,6 @@ library is needed.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import os
 import subprocess
@@ -38,6 +37,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import coralsph_io as cio  # noqa: E402  (the one growth.csv reader)
 import sweep  # noqa: E402  (the project's sweep runner and its summary reader)
 
 # The readings of Algorithm 1 that the study compares: name -> (case keys, what it means).
@@ -181,8 +181,8 @@ SENSITIVITY_COLUMNS = [("live_ratio", "live/total %", 100.0, 1), ("coral", "cora
 
 def read_growth_table(path: str) -> dict[int, dict[str, float]]:
     """Every column of a growth.csv, as floats, by growth step."""
-    with open(path, newline="") as f:
-        return {int(float(r["growth_step"])): {k: float(v) for k, v in r.items()} for r in csv.DictReader(f)}
+    cols = cio.read_growth_csv(path)
+    return {int(step): {k: cols[k][i] for k in cols} for i, step in enumerate(cols["growth_step"])}
 
 
 def run_rows(sweep_dir: str) -> list[dict[int, dict[str, float]]]:
