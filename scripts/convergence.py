@@ -79,8 +79,8 @@ def parse_args(argv=None):
     p.add_argument("--profile-resolution", type=int, default=20,
                    help="N whose velocity profiles are drawn (default 20, or the first resolution run)")
     p.add_argument("--paper-dir", default=None,
-                   help="folder with paper_*_convergence.csv (default: shared/reference in the repo, "
-                        "then /work/shared/reference)")
+                   help="folder with paper_*_convergence.csv (default: data/reference in the repo, "
+                        "then ../shared/reference beside it)")
     p.add_argument("--terms", type=int, default=analytic.DEFAULT_TERMS, help="series terms (default 200)")
     p.add_argument("--no-run", action="store_true", help="only analyse runs that already exist")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
@@ -197,7 +197,8 @@ def error_at(times, errors, t, tol=1e-6):
 
 
 def find_paper_dir(explicit):
-    candidates = [explicit] if explicit else [os.path.join(REPO, "shared", "reference"), "/work/shared/reference"]
+    candidates = [explicit] if explicit else [os.path.join(REPO, "data", "reference"),
+                                              os.path.join(os.path.dirname(REPO), "shared", "reference")]
     for d in candidates:
         if d and all(os.path.exists(os.path.join(d, f)) for f in PAPER_FILES.values()):
             return d

@@ -339,6 +339,7 @@ def read_summary(path: str) -> list[dict]:
 
 def default_paper_path() -> str | None:
     for p in (os.environ.get("CORALSPH_PAPER_SWEEP", ""),
+              os.path.join(REPO, "data", "reference", "paper_growth_theta_sweep.csv"),
               os.path.join(REPO, "shared", "reference", "paper_growth_theta_sweep.csv"),
               os.path.join(os.path.dirname(REPO), "shared", "reference", "paper_growth_theta_sweep.csv")):
         if p and os.path.isfile(p):
