@@ -41,19 +41,23 @@ import coralsph_io as cio  # noqa: E402  (the one growth.csv reader)
 import sweep  # noqa: E402  (the project's sweep runner and its summary reader)
 
 # The readings of Algorithm 1 that the study compares: name -> (case keys, what it means).
+OLD = "growth.reserve_radius_ratio=1.5"  # the rules before the study (the default is now 2h)
 VARIANTS: dict[str, tuple[list[str], str]] = {
-    "today": ([], "mean of the fluid neighbours' speeds within 1.5 dx, start-of-step fluid, ER <= 0"),
-    "mean_2h": (["growth.reserve_radius_ratio=2.6"], "today's mean over the kernel support 2h = 2.6 dx"),
+    "today": ([OLD], "the rules before the study: mean of the fluid neighbours' speeds within 1.5 dx, "
+                     "start-of-step fluid, ER <= 0"),
+    "mean_2h": (["growth.reserve_radius_ratio=2.6"], "the mean over the kernel support 2h = 2.6 dx (the default now)"),
     "kernel_2h": (["growth.local_speed=kernel", "growth.reserve_radius_ratio=2.6"],
                   "Shepard kernel interpolation of the fluid speeds over 2h"),
-    "mean_zero": (["growth.local_speed_solids=zero"],
+    "mean_zero": ([OLD, "growth.local_speed_solids=zero"],
                   "mean within 1.5 dx, solid neighbours at zero velocity"),
     "kernel_zero_2h": (["growth.local_speed=kernel", "growth.local_speed_solids=zero",
                         "growth.reserve_radius_ratio=2.6"],
                        "kernel interpolation over 2h, solid neighbours at zero velocity (SPH's local velocity)"),
-    "literal": (["growth.reserve_update=after_growth"],
+    "literal": ([OLD, "growth.reserve_update=after_growth"],
                 "Algorithm 1 literally: reserves after growth, new coral included, converted fluid no longer fluid"),
-    "below_zero": (["growth.death=below_zero"], "today's rules with death at ER < 0 (Algorithm 1 line 19)"),
+    "below_zero": ([OLD, "growth.death=below_zero"], "the old rules with death at ER < 0 (Algorithm 1 line 19)"),
+    "mean_2h_below_zero": (["growth.reserve_radius_ratio=2.6", "growth.death=below_zero"],
+                           "the mean over 2h with death at ER < 0"),
 }
 
 
