@@ -128,20 +128,17 @@ def check_step(before: dict, after: dict, rules: dict) -> list[str]:
     for i in stray[:5]:
         problems.append(f"step {n}: particle {after['id'][i]} has a local_speed but no reserve update")
     idx = np.flatnonzero(updated)
-    er_before = np.where(kb[idx] == LIVE, before["energetic_reserves"][idx], after["energetic_reserves"][idx])
-    if rules["reserve_update"] == "after_growth":
-        # New coral starts at ER0 and is updated in its own step: its "before" is ER0.
-        pass
-    er_after = after["energetic_reserves"][idx]
-    optimal = in_band(local[idx], band)
-    finite = np.isfinite(er_before)
-    expected = np.where(optimal, er_before + rules["theta"], er_before - 1.0)
-    new_coral = kb[idx] == FLUID
-    wrong = finite & ~new_coral & ~np.isclose(er_after, expected, rtol=0, atol=1e-9)
-    for i in idx[wrong][:5]:
+    # New coral (after_growth) starts at ER0, which no earlier snapshot holds:
+    # only its death test is checked below.
+    old = idx[kb[idx] == LIVE]
+    er_before, er_after = before["energetic_reserves"][old], after["energetic_reserves"][old]
+    expected = np.where(in_band(local[old], band), er_before + rules["theta"], er_before - 1.0)
+    wrong = np.isfinite(er_before) & ~np.isclose(er_after, expected, rtol=0, atol=1e-9)
+    for i in old[wrong][:5]:
         problems.append(f"step {n}: particle {after['id'][i]}: reserves {before['energetic_reserves'][i]:.6g} -> "
                         f"{after['energetic_reserves'][i]:.6g} with local_speed {local[i]:.5g} m/s "
                         f"(expected +{rules['theta']:g} in the band {band}, -1 outside)")
+    er_after = after["energetic_reserves"][idx]
     dead_test = er_after <= 0 if rules["death"] == "at_zero" else er_after < 0
     wrong_death = (ka[idx] == DEAD) != dead_test
     for i in idx[wrong_death][:5]:

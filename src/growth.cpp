@@ -86,6 +86,13 @@ double local_fluid_speed(const ParticleSet& p, IsFluid is_fluid_now, const CellG
   return weighted / weights;
 }
 
+// Whether particle i's reserves are updated in this step (Algorithm 1 line
+// 16): the coral live at the start of the step and, read literally
+// (after_growth), the coral grown in it.
+bool reserve_updated(Kind start_kind, bool becomes_coral, const GrowthRules& rules) {
+  return start_kind == Kind::live_coral || (becomes_coral && rules.reserve_update == ReserveUpdate::after_growth);
+}
+
 // Eq. 11 (sub-optimal, ER - 1) and Eq. 13 (optimal, ER + theta).
 double updated_reserves(double reserves, bool optimal, const GrowthRules& rules) {
   return optimal ? reserves + rules.theta : reserves - 1.0;
@@ -179,9 +186,6 @@ std::vector<double> reserve_speeds(const ParticleSet& p, const std::vector<Kind>
   const std::size_t n = p.size();
   const double radius2 = squared(rules.reserve_radius_ratio * spacing);
   const bool after_growth = rules.reserve_update == ReserveUpdate::after_growth;
-  auto updated = [&](std::size_t i) {
-    return start_kind[i] == Kind::live_coral || (after_growth && becomes_coral[i]);
-  };
   auto fluid_for_reserves = [&](std::size_t b) {
     return start_kind[b] == Kind::fluid && !(after_growth && becomes_coral[b]);
   };
@@ -191,7 +195,7 @@ std::vector<double> reserve_speeds(const ParticleSet& p, const std::vector<Kind>
     std::vector<SpeedSample> samples;
 #pragma omp for schedule(dynamic, 256)
     for (std::size_t i = 0; i < n; ++i)
-      if (updated(i))
+      if (reserve_updated(start_kind[i], becomes_coral[i], rules))
         speed[i] = local_fluid_speed(p, fluid_for_reserves, grid, kernel, i, radius2, rules, samples);
   }
   return speed;
@@ -221,9 +225,7 @@ GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double 
       p.speed_sum[i] = 0.0;
       ++result.newly_grown;
     }
-    const bool updated = start_kind[i] == Kind::live_coral ||
-                         (becomes_coral[i] && rules.reserve_update == ReserveUpdate::after_growth);
-    if (updated) {
+    if (reserve_updated(start_kind[i], becomes_coral[i], rules)) {
       // NaN (buried) is outside the band: sub-optimal.
       p.energetic_reserves[i] =
           updated_reserves(p.energetic_reserves[i], in_optimal_band(p.local_speed[i], rules), rules);
