@@ -56,9 +56,11 @@ growth:
   steps: 120
   theta: 0.5
   initial_reserves: 3.1
-  # The reserve radius before the growth study (docs/growth_study.md), kept so that the
-  # published numbers of this case stay reproducible; the default is now 2h (2.6 dx).
+  # The reserve rules before the growth study (docs/growth_study.md), kept so that the
+  # published numbers of this case stay reproducible; the defaults are now a 2h (2.6 dx)
+  # radius and death below zero.
   reserve_radius_ratio: 1.5
+  death: at_zero
   optimal_speed_band: [0.02, 0.06]   # m/s
   seed_points: [[4.0, 0.0]]
   seed_height: 0.3         # m

@@ -134,8 +134,8 @@ std::vector<KeySpec> growth_keys() {
     {"growth.local_speed_solids", K::choice, "", "exclude", 0, 0, false,
      "Solid neighbours (seabed, coral) in the local speed: exclude, or zero (with their zero velocity)",
      "exclude|zero"},
-    {"growth.death", K::choice, "", "at_zero", 0, 0, false,
-     "Coral death: at_zero (ER <= 0, Eq. 12) or below_zero (ER < 0, Algorithm 1 line 19)", "at_zero|below_zero"},
+    {"growth.death", K::choice, "", "below_zero", 0, 0, false,
+     "Coral death: below_zero (ER < 0, Section 2.2 and Algorithm 1 line 19) or at_zero (ER <= 0, Eq. 12)", "at_zero|below_zero"},
     {"growth.reserve_update", K::choice, "", "start_of_step", 0, 0, false,
      "Reserve update: coral live at the start of the step against the window's fluid (start_of_step), or "
      "every live coral after growth against the remaining fluid (after_growth, Algorithm 1 literally)",

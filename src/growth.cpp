@@ -98,9 +98,14 @@ double updated_reserves(double reserves, bool optimal, const GrowthRules& rules)
   return optimal ? reserves + rules.theta : reserves - 1.0;
 }
 
-// Eq. 12 (ER <= 0) or Algorithm 1 line 19 (ER < 0): coral death.
+// Eq. 12 (ER <= 0) or Algorithm 1 line 19 (ER < 0): coral death, in exact
+// arithmetic. The reserves are sums of gains theta and unit losses, and a sum
+// that is zero exactly comes out a few ulps either side of it in floating point
+// (3.1 + 0.3 + 0.3 + 0.3 - 4 = -4.4e-16), which would decide life or death by
+// the order of the additions. Zero is therefore anything within
+// kReserveRoundOff, far below any theta a case can give.
 bool dies(double reserves, const GrowthRules& rules) {
-  return rules.death == DeathTest::at_zero ? reserves <= 0.0 : reserves < 0.0;
+  return rules.death == DeathTest::at_zero ? reserves <= kReserveRoundOff : reserves < -kReserveRoundOff;
 }
 
 double squared_distance(const Vec& a, const Vec& b) { return (a - b).squaredNorm(); }

@@ -84,7 +84,7 @@ struct GrowthConfig {
   double reserve_radius_ratio = 2.6;      // reserve-update radius / dx (the reader's default: 2h / dx)
   LocalSpeed local_speed = LocalSpeed::mean;
   SolidNeighbours solid_neighbours = SolidNeighbours::exclude;
-  DeathTest death = DeathTest::at_zero;
+  DeathTest death = DeathTest::below_zero;
   ReserveUpdate reserve_update = ReserveUpdate::start_of_step;
   std::vector<Vec> seed_points;           // m, on the seabed face
   double seed_height = 0.0;               // m of live coral above each seed point

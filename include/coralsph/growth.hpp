@@ -39,7 +39,12 @@
 //   - Coral that dies in part 2 of a step did seed growth in part 1 of that
 //     step: growth precedes the death update in Algorithm 1.
 //   - A coral particle without a fluid neighbour (buried) is sub-optimal.
-//   - death: at_zero, Eq. 12 (ER <= 0); Algorithm 1 line 19 writes ER < 0.
+//   - death: below_zero (ER < 0). Two of the paper's three statements say so:
+//     Section 2.2 ("drops below zero") and Algorithm 1 line 19; Eq. 12 writes
+//     ER <= 0 (death: at_zero). With integer losses and ER0 = 3.1, below zero
+//     is the reading under which a single gain of theta = 0.9 buys a buried
+//     particle one more step, and the only one under which live coral rises
+//     with theta by more than the seed spread (docs/growth_study.md).
 //     ER0 = +infinity never dies (inf - 1 = inf, inf + theta = inf).
 //   - "Within the cut-off" is |r_ab| < ratio * dx, strict, as in the neighbour
 //     search; periodic axes are honoured through the grid.
@@ -67,7 +72,7 @@ enum class LocalSpeed : std::uint8_t {
 // Whether solid neighbours (seabed, coral) enter the local speed, with their
 // velocity (zero; a moving wall's |v|), or only fluid particles count.
 enum class SolidNeighbours : std::uint8_t { exclude, zero };
-// Eq. 12 says ER <= 0, Algorithm 1 line 19 says ER < 0.
+// Eq. 12 says ER <= 0; Section 2.2 ("drops below zero") and Algorithm 1 line 19 say ER < 0.
 enum class DeathTest : std::uint8_t { at_zero, below_zero };
 // When the reserve update (lines 15-23) sees the colony:
 //   start_of_step: the coral that was live at the start of the step, against the
@@ -75,6 +80,11 @@ enum class DeathTest : std::uint8_t { at_zero, below_zero };
 //   after_growth: Algorithm 1 read literally, after lines 7-13: every live coral
 //     particle, new coral included, against the fluid that remains.
 enum class ReserveUpdate : std::uint8_t { start_of_step, after_growth };
+
+// Energetic reserves within this of zero count as zero in the death test
+// (units of energy): they are zero in exact arithmetic, and round-off must not
+// decide a death (src/growth.cpp, dies()).
+constexpr double kReserveRoundOff = 1e-9;
 
 struct GrowthRules {
   // Goldilocks zone of the window-averaged flow speed, [min, max] in m/s
@@ -89,7 +99,7 @@ struct GrowthRules {
   double reserve_radius_ratio = 2.6;
   LocalSpeed local_speed = LocalSpeed::mean;
   SolidNeighbours solid_neighbours = SolidNeighbours::exclude;
-  DeathTest death = DeathTest::at_zero;
+  DeathTest death = DeathTest::below_zero;
   ReserveUpdate reserve_update = ReserveUpdate::start_of_step;
   // Reserve gain per growth step in optimal conditions, Eq. 13, in [0, 1]
   // units of energy.

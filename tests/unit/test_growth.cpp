@@ -186,17 +186,22 @@ TEST_CASE("death at ER <= 0 and not before (Eq. 12)", "[growth]") {
     CHECK(res.newly_grown == 0);
     CHECK(res.newly_dead == 0);
   }
-  SECTION("ER exactly reaching 0 dies") {
-    ParticleSet p;
-    add(p, 0, 0, Kind::live_coral, 0.0, 2.0);
-    add(p, 1, 0, Kind::fluid, 0.1);
-    step(p, rules_with(0.5, 2.0));
-    CHECK(p.kind[at(p, 0)] == Kind::live_coral);
-    CHECK(p.energetic_reserves[at(p, 0)] == 1.0);
-    const GrowthStepResult res = step(p, rules_with(0.5, 2.0));
-    CHECK(p.energetic_reserves[at(p, 0)] == 0.0);
-    CHECK(p.kind[at(p, 0)] == Kind::dead_coral);
-    CHECK(res.newly_dead == 1);
+  SECTION("ER exactly reaching 0 dies under Eq. 12 (death: at_zero), lives on under the default") {
+    for (const DeathTest death : {DeathTest::at_zero, DeathTest::below_zero}) {
+      GrowthRules r = rules_with(0.5, 2.0);
+      r.death = death;
+      ParticleSet p;
+      add(p, 0, 0, Kind::live_coral, 0.0, 2.0);
+      add(p, 1, 0, Kind::fluid, 0.1);
+      step(p, r);
+      CHECK(p.kind[at(p, 0)] == Kind::live_coral);
+      CHECK(p.energetic_reserves[at(p, 0)] == 1.0);
+      const GrowthStepResult res = step(p, r);
+      CHECK(p.energetic_reserves[at(p, 0)] == 0.0);
+      const bool eq12 = death == DeathTest::at_zero;
+      CHECK(p.kind[at(p, 0)] == (eq12 ? Kind::dead_coral : Kind::live_coral));
+      CHECK(res.newly_dead == (eq12 ? 1u : 0u));
+    }
   }
 }
 
@@ -625,6 +630,7 @@ TEST_CASE("death at ER = 0 exactly: at_zero (Eq. 12) dies, below_zero (Algorithm
     return p;
   };
   GrowthRules r = rules_with(0.5, 1.0);
+  r.death = DeathTest::at_zero;
   ParticleSet eq12 = buried();
   step(eq12, r);
   CHECK(eq12.energetic_reserves[0] == 0.0);
@@ -639,4 +645,31 @@ TEST_CASE("death at ER = 0 exactly: at_zero (Eq. 12) dies, below_zero (Algorithm
   res = step(line19, r);  // -1 < 0
   CHECK(line19.kind[0] == Kind::dead_coral);
   CHECK(res.newly_dead == 1);
+}
+
+TEST_CASE("the death test takes reserves that are zero in exact arithmetic as zero", "[growth][variants]") {
+  // 3.1 + 3 x 0.3 - 4 is zero, and -4.4e-16 in floating point; 3.1 + 9 x 0.1 - 4
+  // is +8.9e-16. Round-off must not decide the death.
+  auto reserves_after = [](double theta, int gains, int losses) {
+    double er = 3.1;
+    for (int i = 0; i < gains; ++i) er += theta;
+    for (int i = 0; i < losses; ++i) er -= 1.0;
+    return er;
+  };
+  const double point_three = reserves_after(0.3, 3, 4), point_one = reserves_after(0.1, 9, 4);
+  REQUIRE(point_three < 0.0);  // the round-off this test is about
+  REQUIRE(point_one > 0.0);
+  REQUIRE(std::abs(point_three) < 1e-12);
+  REQUIRE(std::abs(point_one) < 1e-12);
+  for (const double er : {point_three, point_one}) {
+    for (const DeathTest death : {DeathTest::below_zero, DeathTest::at_zero}) {
+      ParticleSet p;
+      add(p, 0, 0, Kind::live_coral, 0.0, er + 1.0);  // buried: one more loss brings it to er
+      GrowthRules r = rules_with(0.5, 3.1);
+      r.death = death;
+      step(p, r);
+      INFO("reserves " << er << (death == DeathTest::at_zero ? ", at_zero" : ", below_zero"));
+      CHECK(p.kind[0] == (death == DeathTest::at_zero ? Kind::dead_coral : Kind::live_coral));
+    }
+  }
 }
