@@ -85,6 +85,15 @@ if(CORALSPH_TESTS)
   # runs, restarts, the command line), tests/validation (analytical solutions
   # and reference data); the scripts' tests are tests/test_*.py.
   target_include_directories(coralsph_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  # ctest cuts a discovered test name at a ';', and the cut name then matches
+  # no Catch2 test: it "passes" without running. Refuse such names.
+  file(GLOB_RECURSE _coralsph_test_sources ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  foreach(_source ${_coralsph_test_sources})
+    file(STRINGS ${_source} _bad_names REGEX "TEST_CASE\\(\"[^\"]*;")
+    if(_bad_names)
+      message(FATAL_ERROR "${_source}: a TEST_CASE name contains ';', which ctest cannot run; use a comma")
+    endif()
+  endforeach()
   # One OpenMP thread per test: ctest -j2 runs two at once on two cores, and
   # oversubscribed OpenMP barriers are slow. The thread-count test sets its own.
   catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
@@ -92,10 +101,13 @@ if(CORALSPH_TESTS)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   add_test(NAME output_lock COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/output_lock.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   add_test(NAME memory_guard COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/memory_guard.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
-  # The scripts' tests use the Python from $PYTHON (Debian's has numpy, h5py, matplotlib).
-  set(CORALSPH_PYTHON "$ENV{PYTHON}")
-  if(NOT CORALSPH_PYTHON)
-    set(CORALSPH_PYTHON python3)
+  # The scripts' interpreter: PYTHON at configure time, remembered in the cache
+  # so that a later cmake run without it does not switch to a python3 that
+  # lacks numpy and h5py (the script tests would then skip).
+  if(NOT "$ENV{PYTHON}" STREQUAL "")
+    set(CORALSPH_PYTHON "$ENV{PYTHON}" CACHE STRING "Python interpreter of the script tests" FORCE)
+  elseif(NOT CORALSPH_PYTHON)
+    set(CORALSPH_PYTHON python3 CACHE STRING "Python interpreter of the script tests")
   endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

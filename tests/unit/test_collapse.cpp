@@ -78,7 +78,7 @@ TEST_CASE("Framework loads follow the shortest path to the seabed", "[collapse]"
   CHECK(load[0] == 0.0);         // wall particles carry nothing in this count
 }
 
-TEST_CASE("Dead framework breaks above its capacity; live coral and the seabed do not", "[collapse]") {
+TEST_CASE("Dead framework breaks above its capacity, live coral and the seabed do not", "[collapse]") {
   const double dt = 1e-3;
   auto column_case = [&](Kind kind) {
     ParticleSet p = seabed(1.0);

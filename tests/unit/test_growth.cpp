@@ -149,7 +149,7 @@ TEST_CASE("reserves: +theta in the band, -1 outside (Eq. 11, 13)", "[growth]") {
   CHECK(res.live == 4);
 }
 
-TEST_CASE("local speed is the mean over fluid only; coral and wall neighbours do not count", "[growth]") {
+TEST_CASE("local speed is the mean over fluid only, coral and wall neighbours do not count", "[growth]") {
   ParticleSet p;
   add(p, 0, 0, Kind::live_coral, 0.0, 1.0);
   add(p, 1, 0, Kind::fluid, 0.07);          // out of band alone
@@ -264,7 +264,7 @@ TEST_CASE("coral that dies in a step still seeds growth in that step (Algorithm 
   CHECK(res.coral == 2);
 }
 
-TEST_CASE("growth keeps the particle count and ids; the result does not depend on the order", "[growth]") {
+TEST_CASE("growth keeps the particle count and ids, and the result does not depend on the order", "[growth]") {
   // A lattice of fluid with a speed field, a seabed of wall and a few coral.
   auto build = [](bool reversed) {
     std::vector<std::size_t> order;

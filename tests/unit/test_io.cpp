@@ -136,7 +136,7 @@ TEST_CASE("Every field is in a snapshot, and all but the restart state in the XD
   CHECK(xdmf.find("NumberType=\"UInt\" Precision=\"8\" Format=\"HDF\">s.h5:/id<") != std::string::npos);
 }
 
-TEST_CASE("A snapshot of an older version without local_speed reads it as NaN; other fields are required", "[io]") {
+TEST_CASE("A snapshot of an older version without local_speed reads it as NaN, and other fields are required", "[io]") {
   TwoParticles t("coralsph_test_local_speed");
   t.p.local_speed[0] = 0.25;
   write_snapshot(t.path, t.p, SnapshotInfo{});
