@@ -37,6 +37,9 @@ add_library(coralsph_core
   src/growth_table.cpp
   src/memory.cpp
   src/output_dir.cpp
+  src/shapes.cpp
+  src/body_forces.cpp
+  src/force_table.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
@@ -77,6 +80,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_mutation.cpp
     tests/unit/test_memory.cpp
     tests/unit/test_output_dir.cpp
+    tests/validation/test_bodies.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE

@@ -5,6 +5,8 @@
 #include <limits>
 #include <random>
 
+#include "coralsph/shapes.hpp"
+
 namespace coralsph {
 
 namespace {
@@ -45,7 +47,91 @@ WallLattice wall_lattice(const WallRegion& w, double dx) {
   l.n = lattice_count(l.start, w.to[l.along] + ext, dx);
   return l;
 }
+// The lattice point (i, j) of a fluid block (before any jitter).
+Vec block_point(const FluidBlock& b, std::int64_t i, std::int64_t j, double dx) {
+  return Vec(b.min[0] + (i + 0.5) * dx, b.min[1] + (j + 0.5) * dx);
+}
+
+bool inside_any_obstacle(const CaseConfig& c, const Vec& r) {
+  for (const Obstacle& o : c.obstacles)
+    if (inside_obstacle(o, r)) return true;
+  return false;
+}
+
+// The block's lattice points that an obstacle covers (they are left out of the
+// fluid), counted over the obstacle's box only.
+std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
+  const BlockLattice l = block_lattice(b, dx);
+  Vec lo, hi;
+  obstacle_box(o, lo, hi);
+  auto first = [&](double x, double m) { return std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((x - m) / dx - 0.5))); };
+  const std::int64_t i0 = first(lo[0], b.min[0]), j0 = first(lo[1], b.min[1]);
+  const std::int64_t i1 = std::min(l.nx, static_cast<std::int64_t>(std::ceil((hi[0] - b.min[0]) / dx)) + 1);
+  const std::int64_t j1 = std::min(l.ny, static_cast<std::int64_t>(std::ceil((hi[1] - b.min[1]) / dx)) + 1);
+  std::int64_t n = 0;
+  for (std::int64_t j = j0; j < j1; ++j)
+    for (std::int64_t i = i0; i < i1; ++i) n += inside_obstacle(o, block_point(b, i, j, dx)) ? 1 : 0;
+  return n;
+}
+
+// A circle: rings at R - (k + 1/2) dx of round(2 pi r / dx) particles, each
+// ring turned by half a spacing against the one outside it, so that the
+// body's surface is smooth (a lattice staircase would make the benchmark's
+// drag depend on where the circle falls on the lattice).
+std::vector<Vec> circle_points(const Obstacle& o, double dx) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<Vec> out;
+  const double radius = 0.5 * o.diameter;
+  for (int k = 0; radius - (k + 0.5) * dx > 0.0; ++k) {
+    const double r = radius - (k + 0.5) * dx;
+    const int n = std::max(1, static_cast<int>(std::lround(2.0 * kPi * r / dx)));
+    for (int m = 0; m < n; ++m) {
+      const double a = 2.0 * kPi * (m + 0.5 * (k % 2)) / n;
+      out.push_back(n == 1 ? o.centre : Vec(o.centre + r * Vec(std::cos(a), std::sin(a))));
+    }
+  }
+  return out;
+}
+
+// A polygon: the points of the domain's lattice (domain.min + (i + 1/2) dx) inside it.
+std::vector<Vec> polygon_points(const Obstacle& o, const CaseConfig& c) {
+  const double dx = c.spacing;
+  Vec lo, hi;
+  obstacle_box(o, lo, hi);
+  std::vector<Vec> out;
+  const auto i0 = static_cast<std::int64_t>(std::floor((lo[0] - c.domain_min[0]) / dx - 0.5));
+  const auto j0 = static_cast<std::int64_t>(std::floor((lo[1] - c.domain_min[1]) / dx - 0.5));
+  const auto i1 = static_cast<std::int64_t>(std::ceil((hi[0] - c.domain_min[0]) / dx));
+  const auto j1 = static_cast<std::int64_t>(std::ceil((hi[1] - c.domain_min[1]) / dx));
+  for (std::int64_t j = j0; j <= j1; ++j)
+    for (std::int64_t i = i0; i <= i1; ++i) {
+      const Vec r = c.domain_min + Vec(i + 0.5, j + 0.5) * dx;
+      if (point_in_polygon(o.vertices, r)) out.push_back(r);
+    }
+  return out;
+}
 }  // namespace
+
+std::vector<Vec> obstacle_points(const Obstacle& o, const CaseConfig& c) {
+  return o.shape == ObstacleShape::circle ? circle_points(o, c.spacing) : polygon_points(o, c);
+}
+
+std::vector<BodyIds> obstacle_ids(const CaseConfig& c) {
+  std::uint64_t next = 0;
+  for (const FluidBlock& b : c.fluid_blocks) {
+    const BlockLattice l = block_lattice(b, c.spacing);
+    next += static_cast<std::uint64_t>(l.nx * l.ny);
+    for (const Obstacle& o : c.obstacles) next -= static_cast<std::uint64_t>(covered_points(b, o, c.spacing));
+  }
+  for (const WallRegion& w : c.walls) next += static_cast<std::uint64_t>(w.layers * wall_lattice(w, c.spacing).n);
+  std::vector<BodyIds> out;
+  for (const Obstacle& o : c.obstacles) {
+    const std::uint64_t n = obstacle_points(o, c).size();
+    out.push_back({o.name, next, next + n});
+    next += n;
+  }
+  return out;
+}
 
 Domain make_domain(const CaseConfig& c) {
   Domain d;
@@ -61,7 +147,9 @@ std::uint64_t estimate_particle_count(const CaseConfig& c) {
   for (const FluidBlock& b : c.fluid_blocks) {
     const BlockLattice l = block_lattice(b, c.spacing);
     n += static_cast<double>(l.nx) * static_cast<double>(l.ny);
+    for (const Obstacle& o : c.obstacles) n -= static_cast<double>(covered_points(b, o, c.spacing));
   }
+  for (const Obstacle& o : c.obstacles) n += static_cast<double>(obstacle_points(o, c).size());
   for (const WallRegion& w : c.walls) n += static_cast<double>(w.layers) * static_cast<double>(wall_lattice(w, c.spacing).n);
   return n < 1.8e19 ? static_cast<std::uint64_t>(n) : std::numeric_limits<std::uint64_t>::max();
 }
@@ -78,7 +166,8 @@ ParticleSet build_particles(const CaseConfig& c) {
     const BlockLattice l = block_lattice(b, dx);
     for (std::int64_t j = 0; j < l.ny; ++j) {
       for (std::int64_t i = 0; i < l.nx; ++i) {
-        Vec r(b.min[0] + (i + 0.5) * dx, b.min[1] + (j + 0.5) * dx);
+        Vec r = block_point(b, i, j, dx);
+        if (!c.obstacles.empty() && inside_any_obstacle(c, r)) continue;  // the body's particles take its place
         if (c.jitter > 0.0) r += Vec(jitter(), jitter());
         Vec v = b.velocity;
         v[0] += b.velocity_gradient[0] * (r[1] - b.min[1]);
@@ -99,6 +188,9 @@ ParticleSet build_particles(const CaseConfig& c) {
       }
     }
   }
+  // Bodies in the flow: fixed dynamic boundary particles like the walls.
+  for (const Obstacle& o : c.obstacles)
+    for (const Vec& r : obstacle_points(o, c)) p.push_back(r, Vec::Zero(), c.density, mass, Kind::wall);
   wrap_periodic(p.position, make_domain(c));
   return p;
 }

@@ -5,6 +5,8 @@
 // checks that relate keys to one another, after everything is read.
 #include "coralsph/config.hpp"
 
+#include "coralsph/shapes.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -53,6 +55,16 @@ std::vector<KeySpec> input_keys() {
      "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
     {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
      "Extend the wall by layers*dx past both ends, to close corners", nullptr},
+    {"geometry.obstacles", K::section, "", "[]", 0, 0, false,
+     "List of fixed bodies filled with dynamic boundary particles; the fluid's force on each goes to forces.csv",
+     nullptr},
+    {"geometry.obstacles[].name", K::string, "", nullptr, 0, 0, false, "The body's name in forces.csv", nullptr},
+    {"geometry.obstacles[].shape", K::choice, "", nullptr, 0, 0, false,
+     "circle (centre, diameter) or polygon (vertices)", "circle|polygon"},
+    {"geometry.obstacles[].centre", K::vec2, "m", "", -kInf, kInf, false, "Circle: its centre", nullptr},
+    {"geometry.obstacles[].diameter", K::number, "m", "", 0, kInf, true, "Circle: its diameter", nullptr},
+    {"geometry.obstacles[].vertices", K::vec2_list, "m", "", -kInf, kInf, false,
+     "Polygon: at least 3 corners in order, not crossing itself", nullptr},
   };
 }
 
@@ -193,6 +205,12 @@ std::vector<KeySpec> output_keys() {
     {"output", K::section, "", nullptr, 0, 0, false, "Output", nullptr},
     {"output.every", K::number, "s", nullptr, 0, kInf, true, "Snapshot interval in simulated time", nullptr},
     {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
+    {"output.forces_every", K::number, "s", "", 0, kInf, true,
+     "Interval of the rows of forces.csv (the fluid's force on each obstacle); left out: no forces.csv", nullptr},
+    {"output.force_reference_speed", K::number, "m/s", "", 0, kInf, true,
+     "U of the coefficients c_D = 2 F_x / (rho U^2 L), c_L = 2 F_y / (rho U^2 L) in forces.csv", nullptr},
+    {"output.force_reference_length", K::number, "m", "", 0, kInf, true,
+     "L of the coefficients (with force_reference_speed)", nullptr},
   };
 }
 
@@ -657,11 +675,39 @@ WallRegion read_wall(const Section& s) {
   return w;
 }
 
+const Options<ObstacleShape> kObstacleShapes = {{"circle", ObstacleShape::circle},
+                                                {"polygon", ObstacleShape::polygon}};
+
+// A circle needs centre and diameter, a polygon its vertices (and not the other's keys).
+Obstacle read_obstacle(const Section& s) {
+  Obstacle o;
+  o.name = s.text("name");
+  if (o.name.find_first_of(",\n\"") != std::string::npos)
+    s.fail("name", "expected a name without commas or quotes (it is a column of forces.csv), got '" + o.name + "'");
+  o.shape = s.choice("shape", kObstacleShapes);
+  const bool circle = o.shape == ObstacleShape::circle;
+  for (const char* key : {"centre", "diameter", "vertices"}) {
+    const bool needed = (std::string(key) == "vertices") != circle;
+    if (needed && !s.given(key))
+      s.fail_in_section(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle needs " + key);
+    if (!needed && s.has(key))
+      s.fail(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle takes no " + key);
+  }
+  if (circle) {
+    o.centre = s.vec2("centre");
+    o.diameter = s.number("diameter");
+  } else {
+    o.vertices = s.vec2_list("vertices");
+  }
+  return o;
+}
+
 void read_geometry(const Section& s, CaseConfig& c) {
   const std::vector<Section> blocks = s.list("fluid");
   if (blocks.empty()) s.fail_in_section("fluid", "expected at least one fluid block");
   for (const Section& b : blocks) c.fluid_blocks.push_back(read_fluid_block(b));
   for (const Section& w : s.list("walls")) c.walls.push_back(read_wall(w));
+  for (const Section& o : s.list("obstacles")) c.obstacles.push_back(read_obstacle(o));
 }
 
 void read_fluid(const Section& s, CaseConfig& c) {
@@ -750,6 +796,9 @@ void read_growth(const Section& s, GrowthConfig& g) {
 void read_output(const Section& s, CaseConfig& c) {
   c.output_every = s.number("every");
   c.progress_every = s.number("progress_every");
+  c.forces_every = or_zero(s.number("forces_every"));
+  c.force_reference_speed = or_zero(s.number("force_reference_speed"));
+  c.force_reference_length = or_zero(s.number("force_reference_length"));
 }
 
 void read_case(const Section& root, CaseConfig& c) {
@@ -799,6 +848,20 @@ void validate_fluid_block(const Section& s, const FluidBlock& b, const CaseConfi
     s.fail_here("the block " + pair(b.min) + "-" + pair(b.max) + " is outside the domain " + domain_text(c));
 }
 
+// The box lo-hi that a wall's layers fill.
+void wall_box(const WallRegion& w, double dx, Vec& lo, Vec& hi) {
+  const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
+  const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
+  const double thick = w.layers * dx;
+  const double ext = w.extend_ends ? thick : 0.0;
+  lo = w.from;
+  hi = w.to;
+  lo[along] -= ext;
+  hi[along] += ext;
+  if (w.side == WallSide::below || w.side == WallSide::left) lo[across] -= thick;
+  else hi[across] += thick;
+}
+
 // The face is axis-aligned and the wall's particles lie in the domain.
 void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
   const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
@@ -808,13 +871,8 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
                      (horizontal ? "x" : "y") + ": expected 'to' with the same " + (horizontal ? "y" : "x") +
                      " as 'from' and a larger " + (horizontal ? "x" : "y") + ", got from " + pair(w.from) + " to " +
                      pair(w.to));
-  const double thick = w.layers * c.spacing;
-  const double ext = w.extend_ends ? thick : 0.0;
-  Vec lo = w.from, hi = w.to;
-  lo[along] -= ext;
-  hi[along] += ext;
-  if (w.side == WallSide::below || w.side == WallSide::left) lo[across] -= thick;
-  else hi[across] += thick;
+  Vec lo, hi;
+  wall_box(w, c.spacing, lo, hi);
   for (int d = 0; d < 2; ++d) {
     if (c.periodic[d]) continue;
     if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
@@ -823,10 +881,59 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
   }
 }
 
+// An obstacle has a shape (a polygon of 3 corners or more, not crossing
+// itself), lies in the domain and overlaps no wall and no obstacle before it.
+void validate_obstacle(const Section& s, std::size_t index, const CaseConfig& c) {
+  const Obstacle& o = c.obstacles[index];
+  if (o.shape == ObstacleShape::polygon) {
+    if (o.vertices.size() < 3)
+      s.fail("vertices", "expected at least 3 corners, got " + std::to_string(o.vertices.size()));
+    const auto crossing = first_self_crossing(o.vertices, true);
+    if (crossing.first >= 0)
+      s.fail("vertices", "the polygon crosses itself: its edges " + std::to_string(crossing.first) + " and " +
+                             std::to_string(crossing.second) + " (from corner i to i+1) cross");
+    if (std::abs(polygon_area(o.vertices)) < c.spacing * c.spacing)
+      s.fail("vertices", "the polygon's area is below dx^2: expected a body of at least one particle");
+  } else if (o.diameter < c.spacing) {
+    s.fail("diameter", "expected at least the spacing dx = " + std::to_string(c.spacing) + " m, got " +
+                           std::to_string(o.diameter));
+  }
+  Vec lo, hi;
+  obstacle_box(o, lo, hi);
+  if (!inside(lo, c.domain_min, c.domain_max) || !inside(hi, c.domain_min, c.domain_max))
+    s.fail_here("the obstacle spans " + pair(lo) + "-" + pair(hi) + ", outside the domain " + domain_text(c));
+  const std::vector<Vec> outline = obstacle_outline(o);
+  for (std::size_t w = 0; w < c.walls.size(); ++w) {
+    Vec wlo, whi;
+    wall_box(c.walls[w], c.spacing, wlo, whi);
+    if (polygons_overlap(outline, rectangle(wlo, whi)))
+      s.fail_here("the obstacle overlaps the layers of geometry.walls." + std::to_string(w) + " (" + pair(wlo) +
+                  "-" + pair(whi) + ")");
+  }
+  for (std::size_t k = 0; k < index; ++k) {
+    if (c.obstacles[k].name == o.name) s.fail("name", "the name '" + o.name + "' is taken by geometry.obstacles." +
+                                                          std::to_string(k) + "; expected a name of its own");
+    if (polygons_overlap(outline, obstacle_outline(c.obstacles[k])))
+      s.fail_here("the obstacle overlaps geometry.obstacles." + std::to_string(k) + " ('" + c.obstacles[k].name + "')");
+  }
+}
+
 void validate_geometry(const Section& geometry, const CaseConfig& c) {
   const std::vector<Section> blocks = geometry.list("fluid"), walls = geometry.list("walls");
   for (std::size_t i = 0; i < blocks.size(); ++i) validate_fluid_block(blocks[i], c.fluid_blocks[i], c);
   for (std::size_t i = 0; i < walls.size(); ++i) validate_wall(walls[i], c.walls[i], c);
+  const std::vector<Section> obstacles = geometry.list("obstacles");
+  for (std::size_t i = 0; i < obstacles.size(); ++i) validate_obstacle(obstacles[i], i, c);
+}
+
+// forces.csv needs a body; its coefficients a reference speed and length, both.
+void validate_output(const Section& output, const CaseConfig& c) {
+  if (c.forces_every > 0.0 && c.obstacles.empty())
+    output.fail("forces_every", "forces.csv holds the force on each obstacle: expected geometry.obstacles");
+  if ((c.force_reference_speed > 0.0) != (c.force_reference_length > 0.0))
+    output.fail_in_section(c.force_reference_speed > 0.0 ? "force_reference_length" : "force_reference_speed",
+                           "the coefficients need both output.force_reference_speed and "
+                           "output.force_reference_length");
 }
 
 // The speed of sound and the wall speeds against the expected maximum speed.
@@ -910,6 +1017,7 @@ void validate(const Section& root, const CaseConfig& c) {
   validate_speeds(root, c);
   validate_numerics(root.section("numerics"), c);
   validate_growth(root.section("growth"), c);
+  validate_output(root.section("output"), c);
 }
 
 // The case text as YAML: parsed, not empty, a map.

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "coralsph/body_forces.hpp"
 #include "coralsph/boundaries.hpp"
+#include "coralsph/force_table.hpp"
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/growth_table.hpp"
 #include "coralsph/io.hpp"
@@ -83,6 +85,8 @@ struct Run {
   double next_output = 0.0;       // s, when the next scheduled snapshot falls due
   std::vector<XdmfEntry> series;  // the snapshots written, for the XDMF index
   GrowthTable growth_csv;
+  ForceTable forces_csv;           // open when output.forces_every is set
+  std::vector<BodyIds> bodies;     // the obstacles' particle ids
   CollapseContext collapse;
   ProgressLine progress;
   double wall0 = 0.0;             // wall time at the start of the loop, s
@@ -157,6 +161,10 @@ int start_state(Run& r) {
     if (r.restarting) resume(r);
     else start_new(r);
     if (r.growing()) r.growth_csv = open_growth_table(r.dir, r.restarting);
+    if (r.config.forces_every > 0.0) {
+      r.bodies = obstacle_ids(r.config);
+      r.forces_csv = open_force_table(r.dir, r.config, r.restarting, r.s.time);
+    }
   } catch (const CaseError& e) {
     print_error(exit_bad_input, e.what());
     r.log.line("REFUSED: " + std::string(e.what()));
@@ -195,6 +203,24 @@ void write_output(Run& r, bool ends_collapse = false) {
   r.series.push_back({name, r.s.time, r.s.particles.size()});
   write_xdmf((fs::path(r.dir) / (r.config.name + ".xdmf")).string(), r.series);
   r.s.times.output += omp_get_wtime() - t0;
+}
+
+// The rows of forces.csv, when due: the forces of the step just taken, from
+// its pair fields (in the particle order of that step, which integration
+// keeps), at the time that step started.
+void write_due_forces(Run& r) {
+  if (r.config.forces_every <= 0.0) return;
+  const double t = r.s.time - r.s.last_dt;
+  if (!forces_due(t, r.s.time, r.config.forces_every)) return;
+  const ParticleSet& p = r.s.particles;
+  std::vector<std::int32_t> body_of(p.size(), -1);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t b = 0; b < r.bodies.size(); ++b)
+      if (p.id[i] >= r.bodies[b].first && p.id[i] < r.bodies[b].end) body_of[i] = static_cast<std::int32_t>(b);
+  const SolverSettings& cfg = r.s.settings;
+  const std::vector<BodyForce> forces =
+      body_forces(r.s.pair_fields, r.s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, body_of, r.bodies.size());
+  write_force_rows(r.forces_csv, t, r.bodies, forces);
 }
 
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).
@@ -364,6 +390,7 @@ int run_loop(Run& r) {
     const double target = std::min(r.next_output, r.config.end_time);
     const StepFailure failure = advance_step(r.s, target - r.s.time);
     if (failure.failed) return stop_on_failure(r, failure);
+    write_due_forces(r);
     bool written = growth_loop_event(r);  // a break-down step, or the flow phase and a growth step
     written = write_due_output(r, target, written);
     if (stop_signal != 0) return stop_on_signal(r, written);

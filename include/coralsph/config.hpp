@@ -58,6 +58,18 @@ struct WallRegion {
   bool extend_ends = false;                  // extend by layers*dx past both ends (closed corners)
 };
 
+enum class ObstacleShape { circle, polygon };
+
+// A fixed body in the flow, filled with dynamic boundary particles like the
+// walls (docs/open_boundaries.md); the force of the fluid on it goes to forces.csv.
+struct Obstacle {
+  std::string name;
+  ObstacleShape shape = ObstacleShape::circle;
+  Vec centre = Vec::Zero();   // circle, m
+  double diameter = 0.0;      // circle, m
+  std::vector<Vec> vertices;  // polygon, m, in order (either sense)
+};
+
 // One gravity break-down step (paper Section 3.6; the mechanism in collapse.hpp).
 struct CollapseConfig {
   int after_step = 0;                 // growth step after which it happens
@@ -115,6 +127,7 @@ struct CaseConfig {
 
   std::vector<FluidBlock> fluid_blocks;
   std::vector<WallRegion> walls;
+  std::vector<Obstacle> obstacles;
 
   double density = 1000.0;          // rho0, kg/m^3
   double viscosity = 0.0;           // mu, Pa s
@@ -143,6 +156,9 @@ struct CaseConfig {
 
   double output_every = 0.0;     // s of simulated time
   double progress_every = 2.0;   // s of wall time
+  double forces_every = 0.0;     // s of simulated time between rows of forces.csv; 0 = none
+  double force_reference_speed = 0.0;   // U of c_D = 2 F_x / (rho U^2 L), m/s; 0 = no coefficients
+  double force_reference_length = 0.0;  // L, m
 };
 
 struct Override {

@@ -388,6 +388,9 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
   CHECK(bare.growth.collapses.empty());
   covered.insert("geometry.walls");
   covered.insert("growth.collapse");
+  CHECK(bare.obstacles.empty());
+  covered.insert("geometry.obstacles");
+  CHECK(std::string(schema_key("geometry.obstacles").default_text) == "[]");
   CHECK(std::string(schema_key("geometry.walls").default_text) == "[]");
   CHECK(std::string(schema_key("growth.collapse").default_text) == "[]");
   // Every key with a default is covered: a new key needs its row in a table above.

@@ -1,0 +1,34 @@
+#pragma once
+// The force of the fluid on the bodies in the flow (geometry.obstacles),
+// N per metre of depth. A body is made of dynamic boundary particles, which
+// only the fluid feels: the momentum equation (Eq. 4) accelerates fluid
+// particle i by a_ij for each body neighbour j. By the third law the fluid
+// pushes the body with
+//   F = - sum_i sum_{j in body} m_i a_ij,
+// split into the pressure part (the symmetric pressure term of Eq. 4, which is
+// antisymmetric in i and j, plus the wall repulsion of Eq. 18 where it is on)
+// and the viscous part (the Morris term with the fluid particle's
+// renormalisation factor, which takes the ghost velocity of the body's
+// particles). It is what the fluid loses, so that the fluid's momentum
+// balance and the body's force agree exactly (docs/open_boundaries.md).
+#include <cstdint>
+#include <vector>
+
+#include "coralsph/physics.hpp"
+
+namespace coralsph {
+
+struct BodyForce {
+  Vec pressure = Vec::Zero();  // N/m
+  Vec viscous = Vec::Zero();   // N/m
+  Vec total() const { return pressure + viscous; }
+};
+
+// The force on each body from the pair fields and the cell grid of one step
+// (those of compute_interactions); body_of[i] is the body of particle i
+// (an index into the result) or -1. Results do not depend on the thread count.
+std::vector<BodyForce> body_forces(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
+                                   const FluidProperties& fluid, const WallRepulsion& repulsion,
+                                   const std::vector<std::int32_t>& body_of, std::size_t bodies);
+
+}  // namespace coralsph
