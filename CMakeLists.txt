@@ -40,6 +40,7 @@ add_library(coralsph_core
   src/shapes.cpp
   src/body_forces.cpp
   src/force_table.cpp
+  src/open_boundaries.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
@@ -81,6 +82,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_memory.cpp
     tests/unit/test_output_dir.cpp
     tests/validation/test_bodies.cpp
+    tests/validation/test_open_boundaries.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE

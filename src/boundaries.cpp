@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 
+#include "coralsph/open_boundaries.hpp"
 #include "coralsph/shapes.hpp"
 
 namespace coralsph {
@@ -150,6 +151,8 @@ std::uint64_t estimate_particle_count(const CaseConfig& c) {
     for (const Obstacle& o : c.obstacles) n -= static_cast<double>(covered_points(b, o, c.spacing));
   }
   for (const Obstacle& o : c.obstacles) n += static_cast<double>(obstacle_points(o, c).size());
+  for (const OpenBoundaryConfig* b : {&c.inflow, &c.outflow})
+    if (b->enabled) n += static_cast<double>(b->layers) * std::floor((b->to[1] - b->from[1]) / c.spacing + 1e-6);
   for (const WallRegion& w : c.walls) n += static_cast<double>(w.layers) * static_cast<double>(wall_lattice(w, c.spacing).n);
   return n < 1.8e19 ? static_cast<std::uint64_t>(n) : std::numeric_limits<std::uint64_t>::max();
 }
@@ -191,6 +194,7 @@ ParticleSet build_particles(const CaseConfig& c) {
   // Bodies in the flow: fixed dynamic boundary particles like the walls.
   for (const Obstacle& o : c.obstacles)
     for (const Vec& r : obstacle_points(o, c)) p.push_back(r, Vec::Zero(), c.density, mass, Kind::wall);
+  add_buffer_particles(c, p);
   wrap_periodic(p.position, make_domain(c));
   return p;
 }

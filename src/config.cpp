@@ -5,11 +5,14 @@
 // checks that relate keys to one another, after everything is read.
 #include "coralsph/config.hpp"
 
+#include "coralsph/open_boundaries.hpp"
 #include "coralsph/shapes.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -55,6 +58,32 @@ std::vector<KeySpec> input_keys() {
      "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
     {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
      "Extend the wall by layers*dx past both ends, to close corners", nullptr},
+    {"geometry.inflow", K::section, "", "", 0, 0, false,
+     "Inflow buffer zone on a vertical segment: buffer particles carry the profile into the domain", nullptr},
+    {"geometry.inflow.side", K::choice, "", nullptr, 0, 0, false,
+     "Side of the segment on which the buffer lies (the flow enters towards the other)", "left|right"},
+    {"geometry.inflow.from", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
+    {"geometry.inflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.inflow.layers", K::integer, "", "4", 1, 12, false,
+     "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
+    {"geometry.inflow.profile", K::choice, "", nullptr, 0, 0, false,
+     "u(y): uniform (speed), parabolic (speed at mid-segment, 0 at its ends), table (table_file), log_law "
+     "(u*/kappa ln(z/z0), z above from)", "uniform|parabolic|table|log_law"},
+    {"geometry.inflow.speed", K::number, "m/s", "", -kInf, kInf, false,
+     "uniform: the speed; parabolic: the largest speed", nullptr},
+    {"geometry.inflow.table_file", K::string, "", "", 0, 0, false,
+     "table: CSV of y (m), u (m/s) with a header line, y increasing and covering the segment; relative to the "
+     "case file", nullptr},
+    {"geometry.inflow.friction_velocity", K::number, "m/s", "", 0, kInf, true, "log_law: u*", nullptr},
+    {"geometry.inflow.roughness_length", K::number, "m", "", 0, kInf, true, "log_law: z0", nullptr},
+    {"geometry.outflow", K::section, "", "", 0, 0, false,
+     "Outflow buffer zone on a vertical segment: velocity from the fluid (zero gradient), pressure 0", nullptr},
+    {"geometry.outflow.side", K::choice, "", nullptr, 0, 0, false,
+     "Side of the segment on which the buffer lies (the flow leaves towards it)", "left|right"},
+    {"geometry.outflow.from", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
+    {"geometry.outflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.outflow.layers", K::integer, "", "4", 1, 12, false,
+     "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
     {"geometry.obstacles", K::section, "", "[]", 0, 0, false,
      "List of fixed bodies filled with dynamic boundary particles; the fluid's force on each goes to forces.csv",
      nullptr},
@@ -702,12 +731,76 @@ Obstacle read_obstacle(const Section& s) {
   return o;
 }
 
+const Options<WallSide> kBufferSides = {{"left", WallSide::left}, {"right", WallSide::right}};
+const Options<InflowProfile> kProfiles = {{"uniform", InflowProfile::uniform},
+                                          {"parabolic", InflowProfile::parabolic},
+                                          {"table", InflowProfile::table},
+                                          {"log_law", InflowProfile::log_law}};
+
+// The (y, u) rows of an inflow table: a CSV with a header line.
+std::vector<Vec> read_profile_table(const Section& s, const std::string& case_path) {
+  const std::string name = s.text("table_file");
+  const std::filesystem::path path = std::filesystem::path(case_path).parent_path() / name;
+  std::ifstream in(path);
+  if (!in) s.fail("table_file", "cannot open the profile table " + path.string());
+  std::string line;
+  std::getline(in, line);  // the header
+  std::vector<Vec> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    Vec row;
+    if (!(fields >> row[0] >> row[1]) || !row.allFinite())
+      s.fail("table_file", path.string() + ":" + std::to_string(n) + ": expected two numbers y (m), u (m/s)");
+    if (!rows.empty() && !(row[0] > rows.back()[0]))
+      s.fail("table_file", path.string() + ":" + std::to_string(n) + ": expected y increasing");
+    rows.push_back(row);
+  }
+  if (rows.size() < 2) s.fail("table_file", path.string() + ": expected at least two rows of y, u");
+  return rows;
+}
+
+// An inflow (with its profile) or an outflow; enabled when the section is given.
+OpenBoundaryConfig read_open_boundary(const Section& parent, const std::string& key, const std::string& case_path) {
+  OpenBoundaryConfig b;
+  b.enabled = parent.given(key);
+  if (!b.enabled) return b;
+  const Section s = parent.section(key);
+  b.side = s.choice("side", kBufferSides);
+  b.from = s.vec2("from");
+  b.to = s.vec2("to");
+  b.layers = s.integer("layers");
+  if (key != "inflow") return b;
+  b.profile = s.choice("profile", kProfiles);
+  const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic;
+  const bool log_law = b.profile == InflowProfile::log_law;
+  const std::pair<const char*, bool> needed[] = {{"speed", uses_speed},
+                                                 {"table_file", b.profile == InflowProfile::table},
+                                                 {"friction_velocity", log_law},
+                                                 {"roughness_length", log_law}};
+  const std::string profile = s.text("profile");
+  for (const auto& [name, need] : needed) {
+    if (need && !s.given(name)) s.fail_in_section(name, "the " + profile + " profile needs " + name);
+    if (!need && s.has(name)) s.fail(name, "the " + profile + " profile takes no " + name);
+  }
+  if (uses_speed) b.speed = s.number("speed");
+  if (log_law) {
+    b.friction_velocity = s.number("friction_velocity");
+    b.roughness_length = s.number("roughness_length");
+  }
+  if (b.profile == InflowProfile::table) b.table = read_profile_table(s, case_path);
+  return b;
+}
+
 void read_geometry(const Section& s, CaseConfig& c) {
   const std::vector<Section> blocks = s.list("fluid");
   if (blocks.empty()) s.fail_in_section("fluid", "expected at least one fluid block");
   for (const Section& b : blocks) c.fluid_blocks.push_back(read_fluid_block(b));
   for (const Section& w : s.list("walls")) c.walls.push_back(read_wall(w));
   for (const Section& o : s.list("obstacles")) c.obstacles.push_back(read_obstacle(o));
+  c.inflow = read_open_boundary(s, "inflow", c.source_path);
+  c.outflow = read_open_boundary(s, "outflow", c.source_path);
 }
 
 void read_fluid(const Section& s, CaseConfig& c) {
@@ -926,6 +1019,69 @@ void validate_geometry(const Section& geometry, const CaseConfig& c) {
   for (std::size_t i = 0; i < obstacles.size(); ++i) validate_obstacle(obstacles[i], i, c);
 }
 
+// An open face is a vertical segment on an axis that is not periodic; its
+// buffer lies in the domain, covers the kernel support and holds no fluid block.
+void validate_open_boundary(const Section& s, const OpenBoundaryConfig& b, const CaseConfig& c) {
+  if (b.from[0] != b.to[0] || !(b.to[1] > b.from[1]))
+    s.fail("to", "an open face is vertical: expected 'to' with the same x as 'from' and a larger y, got from " +
+                     pair(b.from) + " to " + pair(b.to));
+  if (c.periodic[0]) s.fail_here("an open boundary on x needs domain.periodic false along x");
+  const double depth = b.layers * c.spacing;
+  if (depth < 2.0 * c.smoothing_length() * (1 - 1e-9))
+    s.fail("layers", "expected layers * dx >= the kernel support 2h = " + std::to_string(2 * c.smoothing_length()) +
+                         " m (at least " + std::to_string(static_cast<int>(std::ceil(2 * c.smoothing_ratio - 1e-9))) +
+                         " layers), got " + std::to_string(b.layers));
+  const double far = b.from[0] + (b.side == WallSide::right ? depth : -depth);
+  const Vec lo(std::min(b.from[0], far), b.from[1]), hi(std::max(b.from[0], far), b.to[1]);
+  if (!inside(lo, c.domain_min, c.domain_max) || !inside(hi, c.domain_min, c.domain_max))
+    s.fail_here("the buffer spans " + pair(lo) + "-" + pair(hi) + ", outside the domain " + domain_text(c));
+  for (std::size_t i = 0; i < c.fluid_blocks.size(); ++i) {
+    const FluidBlock& f = c.fluid_blocks[i];
+    if (f.min[0] < hi[0] - 1e-12 && f.max[0] > lo[0] + 1e-12 && f.min[1] < hi[1] - 1e-12 && f.max[1] > lo[1] + 1e-12)
+      s.fail_here("the buffer " + pair(lo) + "-" + pair(hi) + " overlaps geometry.fluid." + std::to_string(i) +
+                  "; expected the fluid on the other side of the face");
+  }
+}
+
+// The inflow's profile is defined along its whole face and within the expected speeds.
+void validate_inflow(const Section& s, const CaseConfig& c) {
+  const OpenBoundaryConfig& b = c.inflow;
+  if (b.profile == InflowProfile::table && (b.table.front()[0] > b.from[1] + 1e-12 || b.table.back()[0] < b.to[1] - 1e-12))
+    s.fail("table_file", "the table's y from " + std::to_string(b.table.front()[0]) + " to " +
+                             std::to_string(b.table.back()[0]) + " m does not cover the face from " +
+                             std::to_string(b.from[1]) + " to " + std::to_string(b.to[1]) + " m");
+  double fastest = 0.0, slowest = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double u = inflow_profile_speed(b, b.from[1] + (b.to[1] - b.from[1]) * k / 1000.0);
+    fastest = std::max(fastest, std::abs(u));
+    slowest = std::min(slowest, u * (b.side == WallSide::left ? 1.0 : -1.0));
+  }
+  if (slowest < 0.0) s.fail("profile", "the profile points out of the domain somewhere; expected u >= 0 into it");
+  if (fastest > c.reference_speed * (1 + 1e-9))
+    s.fail("profile", "the inflow reaches " + std::to_string(fastest) +
+                          " m/s, above fluid.reference_speed = " + std::to_string(c.reference_speed) +
+                          " m/s (the speed of sound and the time step are set from it)");
+}
+
+// Open boundaries leave out what they were not made for.
+void validate_open_boundaries(const Section& root, const CaseConfig& c) {
+  const Section geometry = root.section("geometry");
+  if (c.inflow.enabled) {
+    validate_open_boundary(geometry.section("inflow"), c.inflow, c);
+    validate_inflow(geometry.section("inflow"), c);
+  }
+  if (c.outflow.enabled) validate_open_boundary(geometry.section("outflow"), c.outflow, c);
+  if (!c.inflow.enabled && !c.outflow.enabled) return;
+  const Section numerics = root.section("numerics");
+  if (c.wall_repulsion)
+    numerics.section("wall_repulsion").fail("enabled", "is not available with open boundaries (buffer particles are "
+                                                       "not walls)");
+  if (c.transport_velocity)
+    numerics.section("transport_velocity").fail("enabled", "is not available with open boundaries");
+  if (!c.growth.collapses.empty())
+    root.section("growth").fail("collapse", "the break-down is not available with open boundaries");
+}
+
 // forces.csv needs a body; its coefficients a reference speed and length, both.
 void validate_output(const Section& output, const CaseConfig& c) {
   if (c.forces_every > 0.0 && c.obstacles.empty())
@@ -1017,6 +1173,7 @@ void validate(const Section& root, const CaseConfig& c) {
   validate_speeds(root, c);
   validate_numerics(root.section("numerics"), c);
   validate_growth(root.section("growth"), c);
+  validate_open_boundaries(root, c);
   validate_output(root.section("output"), c);
 }
 

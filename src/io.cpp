@@ -158,7 +158,7 @@ struct Stored<Kind> {
   static constexpr const char* xdmf_type = "UChar";
   static void put(Kind v, Scalar* out) { *out = static_cast<Scalar>(v); }
   static bool get(const Scalar* in, Kind& v) {
-    if (*in > static_cast<Scalar>(Kind::dead_coral)) return false;  // an unknown kind
+    if (*in > static_cast<Scalar>(Kind::outflow_buffer)) return false;  // an unknown kind
     return v = static_cast<Kind>(*in), true;
   }
 };
@@ -195,7 +195,7 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
   const std::string tmp = path + ".tmp";
   const std::vector<std::uint32_t> order = index_by_id(p);
   for (std::uint32_t k : order)
-    if (k >= p.size()) throw IoError(path + ": particle ids are not 0..N-1");
+    if (k >= p.size()) throw IoError(path + ": particle ids are not unique");
   try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp);
     const hid_t id = f.id();
@@ -278,6 +278,20 @@ double read_snapshot_time(const std::string& path) {
   static H5Silence silence;
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
   return read_attribute<double>(f.id(), "time", path);
+}
+
+std::size_t read_snapshot_count(const std::string& path) {
+  static H5Silence silence;
+  File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
+  const hid_t set = H5Dopen2(f.id(), "id", H5P_DEFAULT);
+  if (set < 0) throw IoError(path + ": snapshot has no dataset 'id'");
+  const hid_t space = H5Dget_space(set);
+  hsize_t dims[2] = {0, 1};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  H5Dclose(set);
+  if (rank < 1) throw IoError(path + ": dataset 'id' has the wrong shape");
+  return static_cast<std::size_t>(dims[0]);
 }
 
 namespace {

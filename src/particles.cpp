@@ -1,5 +1,7 @@
 #include "coralsph/particles.hpp"
 
+#include <algorithm>
+
 namespace coralsph {
 
 namespace {
@@ -57,8 +59,16 @@ void permute(ParticleSet& p, const std::vector<std::uint32_t>& order, ParticleSe
 }
 
 std::vector<std::uint32_t> index_by_id(const ParticleSet& p) {
-  std::vector<std::uint32_t> index(p.size(), std::numeric_limits<std::uint32_t>::max());
-  for (std::size_t i = 0; i < p.size(); ++i) index[p.id[i]] = static_cast<std::uint32_t>(i);
+  const std::size_t n = p.size();
+  bool dense = true;  // ids 0..N-1: placed directly
+  for (std::size_t i = 0; i < n && dense; ++i) dense = p.id[i] < n;
+  std::vector<std::uint32_t> index(n, std::numeric_limits<std::uint32_t>::max());
+  if (dense) {
+    for (std::size_t i = 0; i < n; ++i) index[p.id[i]] = static_cast<std::uint32_t>(i);
+    return index;
+  }
+  for (std::size_t i = 0; i < n; ++i) index[i] = static_cast<std::uint32_t>(i);
+  std::sort(index.begin(), index.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
   return index;
 }
 

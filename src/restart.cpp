@@ -95,6 +95,16 @@ const RestartValue<G> kGrowthLoopValues[] = {
     value<&G::collapse_rounds>("collapse_rounds", kSinceBreakDowns),
 };
 
+// The open boundaries' values, in snapshots of runs with them only (a closed
+// domain's snapshots stay as they were).
+const RestartValue<OpenFlux> kOpenFluxValues[] = {
+    value<&OpenFlux::next_id>("open_next_id", false),
+    value<&OpenFlux::mass_in>("open_mass_in", false),
+    value<&OpenFlux::mass_out>("open_mass_out", false),
+    value<&OpenFlux::removed>("open_removed", false),
+    value<&OpenFlux::reflected>("open_reflected", false),
+};
+
 template <class Owner, std::size_t N>
 void store(const RestartValue<Owner> (&values)[N], const Owner& object, SnapshotInfo& info) {
   for (const RestartValue<Owner>& v : values) info.restart_state.emplace_back(v.name, v.get(object));
@@ -189,15 +199,15 @@ std::string restart_snapshot_path(const std::string& restart, const std::string&
 }
 
 // The XDMF entries of dir's snapshots 0 to index, the last the one resumed from
-// (at `path`); a CaseError when one of them is missing.
-std::vector<XdmfEntry> snapshot_series(const std::string& dir, std::size_t index, std::size_t particles,
-                                       const std::string& path) {
+// (at `path`), each with its own particle count (open boundaries change it);
+// a CaseError when one of them is missing.
+std::vector<XdmfEntry> snapshot_series(const std::string& dir, std::size_t index, const std::string& path) {
   std::vector<XdmfEntry> series;
   for (const std::string& f : snapshot_files(dir)) {
     if (series.size() > index) break;
     const std::string rel = "snapshots/" + fs::path(f).filename().string();
     if (rel != snapshot_name(series.size())) break;
-    series.push_back({rel, read_snapshot_time(f), particles});
+    series.push_back({rel, read_snapshot_time(f), read_snapshot_count(f)});
   }
   if (series.size() != index + 1)
     throw CaseError("--restart " + path + ": " + dir + "/snapshots does not hold the snapshots before it");
@@ -220,6 +230,7 @@ SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const Grow
   info.version = CORALSPH_VERSION;
   store(kRunValues, RunMarks{index, next_output, s.settings.dt_floor}, info);
   store(kGrowthLoopValues, loop, info);
+  if (s.settings.open.any()) store(kOpenFluxValues, s.open_flux, info);
   return info;
 }
 
@@ -246,8 +257,17 @@ ResumedRun resume_run(const std::string& restart, const std::string& dir, const 
   run.solver.time = info.time;
   run.solver.step = info.step;
   run.solver.last_dt = info.last_dt;
+  if (settings.open.any()) {
+    const std::uint64_t next_id = run.solver.open_flux.next_id;  // max id + 1
+    try {
+      restore(kOpenFluxValues, info, run.solver.open_flux);
+    } catch (const IoError& e) {
+      throw CaseError(std::string("--restart: ") + e.what());
+    }
+    run.solver.open_flux.next_id = std::max(run.solver.open_flux.next_id, next_id);
+  }
   run.next_output = marks.next_output;
-  run.series = snapshot_series(dir, marks.snapshot_index, run.solver.particles.size(), run.snapshot);
+  run.series = snapshot_series(dir, marks.snapshot_index, run.snapshot);
   return run;
 }
 

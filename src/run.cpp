@@ -59,15 +59,17 @@ void set_threads(int threads) {
 
 // "N (fluid a, wall b, moving wall c, coral d)": check's and run.log's particle line.
 std::string particle_counts_text(const ParticleSet& p) {
-  std::size_t fluid = 0, wall = 0, moving = 0, coral = 0;
+  std::size_t fluid = 0, wall = 0, moving = 0, coral = 0, buffer = 0;
   for (Kind k : p.kind) {
     if (k == Kind::fluid) ++fluid;
     else if (k == Kind::wall) ++wall;
     else if (k == Kind::moving_wall) ++moving;
+    else if (is_buffer(k)) ++buffer;
     else ++coral;
   }
   return std::to_string(p.size()) + " (fluid " + std::to_string(fluid) + ", wall " + std::to_string(wall) +
-         ", moving wall " + std::to_string(moving) + ", coral " + std::to_string(coral) + ")";
+         ", moving wall " + std::to_string(moving) + ", coral " + std::to_string(coral) +
+         (buffer ? ", open-boundary buffer " + std::to_string(buffer) : std::string()) + ")";
 }
 
 // A run in progress: what the loop reads and writes. The lock comes first, so

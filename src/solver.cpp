@@ -34,6 +34,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.shifting_coefficient = c.shifting_coefficient;
   s.fixed_dt = c.fixed_dt;
   s.dt_floor = c.dt_floor;
+  s.open = make_open_boundaries(c);
   return s;
 }
 
@@ -50,6 +51,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
     s.settings.dt_floor = 1e-6 * (settings.fixed_dt > 0 ? settings.fixed_dt : l.min());
   }
   update_pressure(s.particles, s.settings.fluid);
+  for (std::uint64_t id : s.particles.id) s.open_flux.next_id = std::max(s.open_flux.next_id, id + 1);
   return s;
 }
 
@@ -92,7 +94,10 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   std::vector<Vec>& viscous_velocity = s.scratch.velocity;
   boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
                   viscous_velocity);
+  const bool open = cfg.open.any();
+  if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.open);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
+  if (open) buffer_pair_velocities(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
   if (transport) transport_velocity_correction(s.pair_fields, s.grid, cfg.kernel, cfg.background_pressure, s.last_dt);
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, transport, s.rates);
@@ -107,12 +112,14 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   }
   dt = std::min(dt, max_dt);
   integrate_step(p, s.rates, dt, euler);
+  if (open) move_buffer_particles(p, dt);
   double t3 = omp_get_wtime();
   s.times.integration += t3 - t2;
 
   if (cfg.shifting_coefficient > 0.0)
     apply_shifting(p, s.rates.concentration_gradient, cfg.shifting_coefficient, cfg.kernel.smoothing_length, dt);
   s.times.shifting += omp_get_wtime() - t3;
+  if (open) cross_open_faces(p, cfg.open, s.open_flux, s.scratch);  // the particle count changes here
 
   s.time += dt;
   s.last_dt = dt;

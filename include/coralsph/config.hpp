@@ -60,6 +60,23 @@ struct WallRegion {
 
 enum class ObstacleShape { circle, polygon };
 
+enum class InflowProfile { uniform, parabolic, table, log_law };
+
+// An inflow or outflow buffer zone (Tafuni et al. 2018; docs/open_boundaries.md):
+// `layers` columns of buffer particles on one side of a vertical segment.
+struct OpenBoundaryConfig {
+  bool enabled = false;
+  WallSide side = WallSide::left;  // the side of the segment on which the buffer lies (left | right)
+  Vec from = Vec::Zero(), to = Vec::Zero();  // the segment, m (same x)
+  int layers = 4;
+  // The inflow's velocity profile u(y) along x, m/s.
+  InflowProfile profile = InflowProfile::uniform;
+  double speed = 0.0;               // uniform: u; parabolic: u at the middle of the segment
+  double friction_velocity = 0.0;   // log law: u*, m/s
+  double roughness_length = 0.0;    // log law: z0, m
+  std::vector<Vec> table;           // table: (y, u) points in increasing y (from table_file)
+};
+
 // A fixed body in the flow, filled with dynamic boundary particles like the
 // walls (docs/open_boundaries.md); the force of the fluid on it goes to forces.csv.
 struct Obstacle {
@@ -128,6 +145,7 @@ struct CaseConfig {
   std::vector<FluidBlock> fluid_blocks;
   std::vector<WallRegion> walls;
   std::vector<Obstacle> obstacles;
+  OpenBoundaryConfig inflow, outflow;
 
   double density = 1000.0;          // rho0, kg/m^3
   double viscosity = 0.0;           // mu, Pa s

@@ -43,6 +43,8 @@ ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info);
 
 // The time attribute alone, s (for rebuilding the XDMF index on a restart).
 double read_snapshot_time(const std::string& path);
+// Its particle count (open boundaries change it during a run).
+std::size_t read_snapshot_count(const std::string& path);
 
 struct XdmfEntry {
   std::string file;  // relative to the XDMF file

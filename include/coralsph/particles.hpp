@@ -10,10 +10,20 @@
 namespace coralsph {
 
 // Stored as uint8 in snapshots (docs/model.md §5b).
-enum class Kind : std::uint8_t { fluid = 0, wall = 1, moving_wall = 2, live_coral = 3, dead_coral = 4 };
+// Buffer particles of the open boundaries (open_boundaries.hpp) are 5 and 6.
+enum class Kind : std::uint8_t {
+  fluid = 0,
+  wall = 1,
+  moving_wall = 2,
+  live_coral = 3,
+  dead_coral = 4,
+  inflow_buffer = 5,
+  outflow_buffer = 6
+};
 
 inline bool is_fluid(Kind k) { return k == Kind::fluid; }
 inline bool is_coral(Kind k) { return k == Kind::live_coral || k == Kind::dead_coral; }
+inline bool is_buffer(Kind k) { return k == Kind::inflow_buffer || k == Kind::outflow_buffer; }
 
 // The particle set: one std::vector per field, each declared in the struct
 // and listed once in for_each_field below, which resize, push_back, permute,
@@ -108,7 +118,9 @@ T field_fill(const std::vector<T>& /*field*/, const FieldInfo& info) {
 // Reorders every field so that new[i] = old[order[i]]; scratch is reused storage.
 void permute(ParticleSet& particles, const std::vector<std::uint32_t>& order, ParticleSet& scratch);
 
-// Index of each particle in id order (ids are 0..N-1): result[id] = current index.
+// The particle indices in increasing id order: result[k] is the index of the
+// particle with the k-th smallest id, for ids 0..N-1 that of id k. (Ids are
+// unique; with open boundaries they are not 0..N-1: removed ids are not reused.)
 std::vector<std::uint32_t> index_by_id(const ParticleSet& particles);
 
 }  // namespace coralsph

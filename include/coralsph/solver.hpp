@@ -9,6 +9,7 @@
 #include "coralsph/config.hpp"
 #include "coralsph/kernel.hpp"
 #include "coralsph/neighbours.hpp"
+#include "coralsph/open_boundaries.hpp"
 #include "coralsph/particles.hpp"
 #include "coralsph/physics.hpp"
 
@@ -34,6 +35,7 @@ struct SolverSettings {
   double background_pressure = 0.0;  // p_b of the transport velocity, Pa; 0 = particles move with v
   double fixed_dt = 0.0;
   double dt_floor = 0.0;
+  OpenBoundaries open;  // inflow and outflow buffers (none: the step is that of a closed domain)
 };
 
 struct SolverState {
@@ -42,6 +44,7 @@ struct SolverState {
   double time = 0.0;          // s
   std::uint64_t step = 0;     // steps taken
   double last_dt = 0.0;       // s
+  OpenFlux open_flux;         // with open boundaries: ids given, mass in and out
   // Working storage, reused every step (no allocation in the time loop).
   CellGrid grid;
   ParticleSet scratch;

@@ -393,6 +393,23 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
   CHECK(std::string(schema_key("geometry.obstacles").default_text) == "[]");
   CHECK(std::string(schema_key("geometry.walls").default_text) == "[]");
   CHECK(std::string(schema_key("growth.collapse").default_text) == "[]");
+  // The open boundaries' keys with defaults, on faces given with only their required keys.
+  std::string open_text = minimal_case(false);
+  const std::string block = "  fluid: [{min: [0, 0.5], max: [2, 2]}]\n";
+  REQUIRE(open_text.find(block) != std::string::npos);
+  open_text.replace(open_text.find(block), block.size(),
+                    "  fluid: [{min: [0.5, 0.5], max: [1.5, 2]}]\n"
+                    "  inflow: {side: left, from: [0.5, 0.5], to: [0.5, 2], profile: uniform, speed: 1}\n"
+                    "  outflow: {side: right, from: [1.5, 0.5], to: [1.5, 2]}\n");
+  const CaseConfig open = parse_case(open_text, "open.yaml");
+  REQUIRE(open.inflow.enabled);
+  REQUIRE(open.outflow.enabled);
+  for (const auto& [key, layers] : {std::pair{"geometry.inflow.layers", open.inflow.layers},
+                                    std::pair{"geometry.outflow.layers", open.outflow.layers}}) {
+    CHECK(num(layers) == schema_default(schema_key(key)));
+    covered.insert(key);
+  }
+  CHECK(num(OpenBoundaryConfig{}.layers) == schema_default(schema_key("geometry.inflow.layers")));
   // Every key with a default is covered: a new key needs its row in a table above.
   for (const KeySpec& k : case_schema()) {
     if (!has_default(k)) continue;

@@ -1,0 +1,91 @@
+#pragma once
+// Inflow and outflow buffer zones (Tafuni, Dominguez, Vacondio & Crespo
+// 2018, Comput. Methods Appl. Mech. Engrg. 342; docs/open_boundaries.md).
+// A buffer is `layers` columns of particles beyond a vertical segment (the
+// open face). Buffer particles are neighbours of the fluid like boundary
+// particles, but move: an inflow buffer carries the imposed profile u(y) and
+// takes its density from the fluid (zero gradient of pressure across the
+// face); an outflow buffer takes its velocity from the fluid (zero gradient)
+// and holds the pressure at 0 (do-nothing). Values "from the fluid" are the
+// kernel (Shepard) averages over the fluid around the mirror image of the
+// buffer particle in the face.
+// Crossings, after each step: an inflow buffer particle that crosses the face
+// becomes fluid and a new buffer particle takes its place layers*dx behind
+// it (same y, a fresh id); a fluid particle that crosses the outflow face
+// becomes an outflow buffer particle, which is removed once it is layers*dx
+// beyond the face; an outflow buffer particle that comes back becomes fluid.
+// The inflow face admits no outflow: a fluid particle pushed back behind it
+// (by pressure noise or shifting, where the imposed speed is small: near a
+// wall) is mirrored back in with the imposed speed, so that no mass is lost
+// and no void opens at the inlet.
+#include <cstdint>
+#include <vector>
+
+#include "coralsph/config.hpp"
+#include "coralsph/kernel.hpp"
+#include "coralsph/neighbours.hpp"
+#include "coralsph/particles.hpp"
+#include "coralsph/physics.hpp"
+
+namespace coralsph {
+
+// von Karman's constant of the log law.
+inline constexpr double kVonKarman = 0.41;
+
+// The inflow's u(y) along x, m/s (positive into the domain for a buffer on
+// the left of its face, so the sign follows the side).
+double inflow_profile_speed(const OpenBoundaryConfig& inflow, double y);
+
+// One buffer zone as the solver uses it.
+struct OpenFace {
+  bool enabled = false;
+  double x = 0.0;          // the face, m
+  double outward = -1.0;   // +1: the buffer lies at x > face (right), -1: at x < face (left)
+  double y_min = 0.0, y_max = 0.0;
+  double depth = 0.0;      // layers * dx, m
+  // True when the point lies beyond the face (in the buffer or past it).
+  bool beyond(const Vec& r) const { return outward * (r[0] - x) > 0.0; }
+};
+
+// The buffers (solver settings).
+struct OpenBoundaries {
+  OpenBoundaryConfig inflow_config;
+  OpenFace inflow, outflow;
+  double reference_density = 1000.0;  // kg/m^3, the outflow's density (p = 0)
+  double pressure_constant = 0.0;     // B of Eq. 7
+  bool any() const { return inflow.enabled || outflow.enabled; }
+};
+
+// What crossed them (solver state, in the restart state of a snapshot).
+struct OpenFlux {
+  std::uint64_t next_id = 0;  // the id the next new particle gets (ids are never reused)
+  double mass_in = 0.0;       // kg/m, net mass that entered the fluid through the inflow face
+  double mass_out = 0.0;      // kg/m, net mass that left the fluid through the outflow face
+  std::uint64_t removed = 0;  // particles removed
+  std::uint64_t reflected = 0;  // fluid particles mirrored back in through the inflow face
+};
+
+OpenBoundaries make_open_boundaries(const CaseConfig& config);
+
+// The buffers' initial particles (appended by build_particles after the
+// obstacles): the fluid lattice continued into the buffer, layers columns.
+void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
+
+// Before the pair loop (pressures current, grid sorted): the buffers'
+// velocity, density and pressure from the profile and the fluid near the
+// mirror points.
+void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
+                          const OpenBoundaries& open);
+
+// After pack_pair_fields: the pair loop sees buffer particles move with their
+// velocity, in continuity and in the viscous term (not as a wall).
+void buffer_pair_velocities(const ParticleSet& particles, PairFields& fields);
+
+// After integration: buffer particles move with their velocity.
+void move_buffer_particles(ParticleSet& particles, double dt);
+
+// After the step: the crossings above. Changes the particle count; scratch is
+// reused storage for the compaction.
+void cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, OpenFlux& flux, ParticleSet& scratch);
+
+}  // namespace coralsph

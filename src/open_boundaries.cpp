@@ -1,0 +1,192 @@
+#include "coralsph/open_boundaries.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "coralsph/equations/equation_of_state.hpp"
+
+namespace coralsph {
+
+double inflow_profile_speed(const OpenBoundaryConfig& b, double y) {
+  const double y0 = b.from[1], y1 = b.to[1];
+  const double sign = b.side == WallSide::left ? 1.0 : -1.0;  // into the domain
+  double u = 0.0;
+  switch (b.profile) {
+    case InflowProfile::uniform: u = b.speed; break;
+    case InflowProfile::parabolic: u = 4.0 * b.speed * (y - y0) * (y1 - y) / ((y1 - y0) * (y1 - y0)); break;
+    case InflowProfile::log_law: {
+      const double z = y - y0;  // above the bed at the segment's lower end
+      u = z > b.roughness_length ? b.friction_velocity / kVonKarman * std::log(z / b.roughness_length) : 0.0;
+      break;
+    }
+    case InflowProfile::table: {
+      const std::vector<Vec>& t = b.table;
+      if (y <= t.front()[0]) u = t.front()[1];
+      else if (y >= t.back()[0]) u = t.back()[1];
+      else {
+        const auto hi = std::upper_bound(t.begin(), t.end(), y, [](double v, const Vec& row) { return v < row[0]; });
+        const Vec& a = *(hi - 1);
+        const Vec& c = *hi;
+        u = a[1] + (c[1] - a[1]) * (y - a[0]) / (c[0] - a[0]);
+      }
+      break;
+    }
+  }
+  return sign * u;
+}
+
+namespace {
+OpenFace make_face(const OpenBoundaryConfig& b, double dx) {
+  OpenFace f;
+  f.enabled = b.enabled;
+  f.x = b.from[0];
+  f.outward = b.side == WallSide::right ? 1.0 : -1.0;
+  f.y_min = b.from[1];
+  f.y_max = b.to[1];
+  f.depth = b.layers * dx;
+  return f;
+}
+}  // namespace
+
+OpenBoundaries make_open_boundaries(const CaseConfig& c) {
+  OpenBoundaries o;
+  o.inflow_config = c.inflow;
+  o.inflow = make_face(c.inflow, c.spacing);
+  o.outflow = make_face(c.outflow, c.spacing);
+  o.reference_density = c.density;
+  o.pressure_constant = tait_pressure_constant(c.density, c.sound_speed);
+  return o;
+}
+
+void add_buffer_particles(const CaseConfig& c, ParticleSet& p) {
+  const double dx = c.spacing;
+  const double mass = c.density * std::pow(dx, kDimension);
+  for (int which = 0; which < 2; ++which) {
+    const OpenBoundaryConfig& b = which == 0 ? c.inflow : c.outflow;
+    if (!b.enabled) continue;
+    const OpenFace f = make_face(b, dx);
+    const Kind kind = which == 0 ? Kind::inflow_buffer : Kind::outflow_buffer;
+    const auto rows = static_cast<int>(std::floor((f.y_max - f.y_min) / dx + 1e-6));
+    for (int k = 0; k < b.layers; ++k) {
+      for (int j = 0; j < rows; ++j) {
+        const Vec r(f.x + f.outward * (k + 0.5) * dx, f.y_min + (j + 0.5) * dx);
+        const Vec v = which == 0 ? Vec(inflow_profile_speed(b, r[1]), 0.0) : Vec::Zero();
+        p.push_back(r, v, c.density, mass, kind);
+      }
+    }
+  }
+}
+
+namespace {
+// Shepard averages of the fluid's density and velocity around point.
+struct FluidAverage {
+  double weight = 0.0, density = 0.0;
+  Vec velocity = Vec::Zero();
+};
+
+FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
+                           const Vec& point) {
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  FluidAverage a;
+  int cx, cy;
+  cell_of_point(grid, point[0], point[1], cx, cy);
+  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+    for (std::uint32_t j = b; j < e; ++j) {
+      if (!is_fluid(p.kind[j])) continue;
+      const Vec d(point[0] - sx - p.position[j][0], point[1] - sy - p.position[j][1]);
+      const double r2 = d.squaredNorm();
+      if (r2 >= support2) continue;
+      const double w = kernel.value(std::sqrt(r2));
+      a.weight += w;
+      a.density += w * p.density[j];
+      a.velocity += w * p.velocity[j];
+    }
+  });
+  return a;
+}
+}  // namespace
+
+void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
+                          const OpenBoundaries& o) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Kind k = p.kind[i];
+    if (!is_buffer(k)) continue;
+    const OpenFace& f = k == Kind::inflow_buffer ? o.inflow : o.outflow;
+    const Vec mirror(2.0 * f.x - p.position[i][0], p.position[i][1]);
+    const FluidAverage a = fluid_average(p, grid, kernel, mirror);
+    if (k == Kind::inflow_buffer) {
+      // Imposed velocity; pressure of zero gradient across the face.
+      p.velocity[i] = Vec(inflow_profile_speed(o.inflow_config, p.position[i][1]), 0.0);
+      if (a.weight > 0.0) p.density[i] = a.density / a.weight;
+    } else {
+      // Velocity of zero gradient; the do-nothing pressure p = 0.
+      if (a.weight > 0.0) p.velocity[i] = a.velocity / a.weight;
+      p.density[i] = o.reference_density;
+    }
+    p.velocity_previous[i] = p.velocity[i];
+    p.density_previous[i] = p.density[i];
+    p.pressure[i] = tait_pressure(p.density[i], o.reference_density, o.pressure_constant);
+  }
+}
+
+void buffer_pair_velocities(const ParticleSet& p, PairFields& f) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_buffer(p.kind[i])) continue;
+    f.vx[i] = f.wx[i] = p.velocity[i][0];
+    f.vy[i] = f.wy[i] = p.velocity[i][1];
+  }
+}
+
+void move_buffer_particles(ParticleSet& p, double dt) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_buffer(p.kind[i])) p.position[i] += dt * p.velocity[i];
+}
+
+void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, OpenFlux& flux, ParticleSet& scratch) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> keep;
+  keep.reserve(n);
+  std::vector<std::uint32_t> entered;  // inflow buffer particles that became fluid
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec& r = p.position[i];
+    Kind& k = p.kind[i];
+    bool removed = false;
+    if (k == Kind::inflow_buffer && !o.inflow.beyond(r)) {
+      k = Kind::fluid;
+      flux.mass_in += p.mass[i];
+      entered.push_back(static_cast<std::uint32_t>(i));
+    } else if (k == Kind::fluid && o.inflow.enabled && o.inflow.beyond(r)) {
+      // Pushed back behind the inflow face, which admits no outflow (u >= 0
+      // into the domain, validated): mirrored back in with the imposed speed.
+      p.position[i][0] = 2.0 * o.inflow.x - r[0];
+      p.velocity[i][0] = inflow_profile_speed(o.inflow_config, r[1]);
+      ++flux.reflected;
+    } else if (k == Kind::fluid && o.outflow.enabled && o.outflow.beyond(r)) {
+      k = Kind::outflow_buffer;
+      flux.mass_out += p.mass[i];
+    } else if (k == Kind::outflow_buffer && !o.outflow.beyond(r)) {
+      k = Kind::fluid;
+      flux.mass_out -= p.mass[i];
+    }
+    if (k == Kind::outflow_buffer && o.outflow.outward * (r[0] - o.outflow.x) > o.outflow.depth) removed = true;
+    if (removed) ++flux.removed;
+    else keep.push_back(static_cast<std::uint32_t>(i));
+  }
+  // A new buffer particle behind each one that entered: the column stays full.
+  for (std::uint32_t i : entered) {
+    const Vec r(p.position[i][0] + o.inflow.outward * o.inflow.depth, p.position[i][1]);
+    const std::size_t j = p.size();
+    p.push_back(r, p.velocity[i], p.density[i], p.mass[i], Kind::inflow_buffer);
+    p.id[j] = flux.next_id++;
+    keep.push_back(static_cast<std::uint32_t>(j));
+  }
+  if (keep.size() != p.size()) permute(p, keep, scratch);
+}
+
+}  // namespace coralsph

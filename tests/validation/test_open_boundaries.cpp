@@ -1,0 +1,242 @@
+// Inflow and outflow buffers (open_boundaries.hpp) in an empty channel: the
+// imposed profile and flow rate downstream, mass in = mass out, no voids or
+// pile-up, ids unique, and a restart that continues bitwise.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "coralsph/boundaries.hpp"
+#include "coralsph/open_boundaries.hpp"
+#include "coralsph/io.hpp"
+#include "coralsph/run.hpp"
+#include "coralsph/solver.hpp"
+#include "test_helpers.hpp"
+
+using namespace coralsph;
+
+namespace {
+const char* kChannel = "tests/data/open_channel.yaml";
+constexpr double kH = 0.1, kUmax = 0.15;
+
+double parabola(double y) { return 4.0 * kUmax * y * (kH - y) / (kH * kH); }
+
+// The channel with the fluid started on the imposed profile.
+SolverState channel(const CaseConfig& c) {
+  ParticleSet p = build_particles(c);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i])) p.velocity[i] = p.velocity_previous[i] = Vec(parabola(p.position[i][1]), 0.0);
+  return make_solver(make_solver_settings(c), std::move(p));
+}
+
+// The fluid's u(y) in bins of dx across the channel, in the slab |x - x0| < half_width,
+// and its mass flow rate / rho0 (the volume flow rate of the fluid at rho0).
+std::vector<double> profile_at(const ParticleSet& p, double x0, double half_width, double dx, double rho0,
+                               double& flow_rate) {
+  const int bins = static_cast<int>(std::lround(kH / dx));
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+  flow_rate = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_fluid(p.kind[i]) || std::abs(p.position[i][0] - x0) >= half_width) continue;
+    const int b = std::clamp(static_cast<int>(p.position[i][1] / dx), 0, bins - 1);
+    sum[b] += p.velocity[i][0];
+    count[b] += 1.0;
+    flow_rate += p.mass[i] * p.velocity[i][0] / (2.0 * half_width);  // integral of rho u dy, kg/m/s
+  }
+  flow_rate /= rho0;  // m^2/s
+  for (int b = 0; b < bins; ++b) sum[b] = count[b] > 0 ? sum[b] / count[b] : 0.0;
+  return sum;
+}
+}  // namespace
+
+// Fluid particles within [x0, x1), and the same for one row of dx at the walls.
+std::size_t fluid_between(const ParticleSet& p, double x0, double x1) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i]) && p.position[i][0] >= x0 && p.position[i][0] < x1) ++n;
+  return n;
+}
+
+TEST_CASE("An inflow delivers its parabolic profile and flow rate downstream, and mass in = mass out",
+          "[open][validation]") {
+  const CaseConfig c = load_case(coralsph_test::source_path(kChannel));
+  const double dx = c.spacing;
+  SolverState s = channel(c);
+  const std::size_t n0 = s.particles.size(), fluid0 = fluid_between(s.particles, 0.0, 0.4);
+  REQUIRE_FALSE(advance_to(s, 3.0).failed);
+  const double in0 = s.open_flux.mass_in, out0 = s.open_flux.mass_out;
+  // From 3 s to 6 s (from about one flow-through after the start on the
+  // profile, when the pressure field has settled), sampled every 0.25 s.
+  const double exact_rate = 2.0 / 3.0 * kUmax * kH;  // m^2/s
+  std::vector<double> mean_u(20, 0.0);
+  double mass_rate[2] = {0.0, 0.0};
+  constexpr int kSamples = 12;
+  for (int k = 1; k <= kSamples; ++k) {
+    REQUIRE_FALSE(advance_to(s, 3.0 + 0.25 * k).failed);
+    for (int x = 0; x < 2; ++x) {
+      double q = 0.0;
+      const std::vector<double> u = profile_at(s.particles, x == 0 ? 0.15 : 0.25, 0.02, dx, c.density, q);
+      mass_rate[x] += q / kSamples;
+      if (x == 1)
+        for (std::size_t b = 0; b < u.size(); ++b) mean_u[b] += u[b] / kSamples;
+    }
+    // No void and no pile-up at the faces: 8 columns of 20 rows within 8 dx of
+    // each (a void one dx wide would take 20 of the 160).
+    const std::size_t at_inlet = fluid_between(s.particles, 0.0, 8 * dx);
+    const std::size_t at_outlet = fluid_between(s.particles, 0.4 - 8 * dx, 0.4);
+    INFO("t = " << s.time << " s: " << at_inlet << " fluid particles in the 8 dx after the inlet, " << at_outlet
+                << " before the outlet, " << fluid_between(s.particles, 0.0, 0.4) << " in all (" << fluid0
+                << " at the start)");
+    CHECK(std::abs(static_cast<double>(at_inlet) / 160.0 - 1.0) < 0.05);
+    CHECK(std::abs(static_cast<double>(at_outlet) / 160.0 - 1.0) < 0.05);
+    CHECK(std::abs(static_cast<double>(fluid_between(s.particles, 0.0, 0.4)) / fluid0 - 1.0) < 0.03);
+  }
+  const double in = s.open_flux.mass_in - in0, out = s.open_flux.mass_out - out0;
+  const double imposed = c.density * exact_rate * 3.0;  // kg/m over the 3 s
+  double worst = 0.0;
+  for (std::size_t b = 0; b < mean_u.size(); ++b) worst = std::max(worst, std::abs(mean_u[b] - parabola((b + 0.5) * dx)));
+  INFO("over 3 s: mass in " << in << " kg/m, out " << out << " kg/m, imposed " << imposed << " kg/m; mass flow rate / rho0 at x = 0.15 m "
+                  << mass_rate[0] << ", at 0.25 m " << mass_rate[1] << " m^2/s (imposed " << exact_rate
+                  << "); u(y) at x = 0.25 m within " << 100 * worst / kUmax << " % of U_max; particles " << n0 << " -> "
+                  << s.particles.size());
+  // Measured (dx = H / 20): in/out +0.17 %, in/imposed +0.5 %, flow rates
+  // +0.08 % and +0.43 %, profile within 0.59 % of U_max.
+  CHECK(std::abs(in / out - 1.0) < 0.01);
+  CHECK(std::abs(in / imposed - 1.0) < 0.01);
+  for (double q : mass_rate) CHECK(std::abs(q / exact_rate - 1.0) < 0.01);
+  CHECK(worst < 0.01 * kUmax);
+  // Ids stay unique, and the new ones are above every id the run started with.
+  std::set<std::uint64_t> ids(s.particles.id.begin(), s.particles.id.end());
+  CHECK(ids.size() == s.particles.size());
+  CHECK(s.open_flux.next_id > *ids.rbegin());
+  CHECK(s.open_flux.next_id >= n0 + static_cast<std::uint64_t>(s.open_flux.mass_in / (c.density * dx * dx)) - 1);
+}
+
+namespace {
+int run_channel(const std::filesystem::path& dir, const std::string& end, const std::string& restart = "") {
+  RunOptions o;
+  o.case_path = coralsph_test::source_path(kChannel);
+  o.output_dir = dir.string();
+  o.overrides = {{"time.end", end}, {"output.every", "0.25"}};
+  o.quiet = true;
+  o.restart = restart;
+  return run_case(o);
+}
+}  // namespace
+
+TEST_CASE("A run with open boundaries restarted mid-way equals the straight run bitwise; the XDMF follows N",
+          "[open][restart]") {
+  namespace fs = std::filesystem;
+  const fs::path straight = coralsph_test::fresh_dir("open_straight"), split = coralsph_test::fresh_dir("open_split");
+  REQUIRE(run_channel(straight, "1.0") == exit_ok);
+  REQUIRE(run_channel(split, "0.5") == exit_ok);
+  REQUIRE(run_channel(split, "1.0", "latest") == exit_ok);
+  const std::vector<std::string> a = snapshot_files(straight.string()), b = snapshot_files(split.string());
+  REQUIRE(a.size() == 5);
+  REQUIRE(b.size() == 5);
+  std::set<std::size_t> counts;
+  const std::string xdmf = coralsph_test::file_text(straight / "open_channel.xdmf");
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    SnapshotInfo ia, ib;
+    const ParticleSet pa = read_snapshot(a[k], ia), pb = read_snapshot(b[k], ib);
+    INFO("snapshot " << k << ": " << pa.size() << " and " << pb.size() << " particles");
+    REQUIRE(pa.size() == pb.size());
+    CHECK(ia.time == ib.time);
+    CHECK(pa.id == pb.id);
+    CHECK(pa.position == pb.position);
+    CHECK(pa.velocity == pb.velocity);
+    CHECK(pa.density == pb.density);
+    CHECK(pa.kind == pb.kind);
+    counts.insert(pa.size());
+    // Each snapshot's entry in the XDMF index has its own particle count.
+    CHECK(xdmf.find("Dimensions=\"" + std::to_string(pa.size()) + " 2\"") != std::string::npos);
+    CHECK(ia.state("open_next_id") == ib.state("open_next_id"));
+  }
+  CHECK(counts.size() > 1);  // the particle count changed during the run
+  fs::remove_all(straight);
+  fs::remove_all(split);
+}
+
+namespace {
+// The channel case with one text replaced, and the error it gives ("" if none).
+std::string channel_error(const std::string& from, const std::string& to) {
+  std::string text = coralsph_test::file_text(coralsph_test::source_path(kChannel));
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+  try {
+    parse_case(text, coralsph_test::source_path("tests/data/channel_edited.yaml"));
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+const std::string kInflowProfile = "profile: parabolic, speed: 0.15}";
+}  // namespace
+
+TEST_CASE("Bad open boundaries are refused with the key that is wrong", "[open][config]") {
+  using Catch::Matchers::Contains;
+  CHECK_THAT(channel_error("to: [0.0, 0.1], profile", "to: [0.01, 0.1], profile"),
+             Contains("geometry.inflow.to") && Contains("vertical"));
+  CHECK_THAT(channel_error("{side: right, from: [0.4, 0.0], to: [0.4, 0.1]}",
+                           "{side: right, from: [0.4, 0.0], to: [0.4, 0.1], layers: 8}"),
+             Contains("geometry.outflow") && Contains("outside the domain"));
+  CHECK_THAT(channel_error("{side: right, from: [0.4, 0.0], to: [0.4, 0.1]}",
+                           "{side: right, from: [0.4, 0.0], to: [0.4, 0.1], layers: 2}"),
+             Contains("geometry.outflow.layers") && Contains("kernel support"));
+  CHECK_THAT(channel_error("{side: right, from: [0.4, 0.0]", "{side: left, from: [0.4, 0.0]"),
+             Contains("geometry.outflow") && Contains("overlaps geometry.fluid.0"));
+  CHECK_THAT(channel_error("max: [0.43, 0.12]", "max: [0.43, 0.12]\n  periodic: [true, false]"),
+             Contains("geometry.inflow") && Contains("periodic"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: parabolic}"),
+             Contains("geometry.inflow.speed") && Contains("needs speed"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: parabolic, speed: 0.15, roughness_length: 0.001}"),
+             Contains("geometry.inflow.roughness_length") && Contains("takes no"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: parabolic, speed: 0.3}"),
+             Contains("geometry.inflow.profile") && Contains("reference_speed"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: uniform, speed: -0.1}"),
+             Contains("geometry.inflow.profile") && Contains("out of the domain"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: table, table_file: no_such_table.csv}"),
+             Contains("geometry.inflow.table_file") && Contains("cannot open"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: table, table_file: inflow_table_short.csv}"),
+             Contains("geometry.inflow.table_file") && Contains("does not cover"));
+  CHECK_THAT(channel_error("fluid:\n  density", "numerics: {wall_repulsion: {enabled: true}}\nfluid:\n  density"),
+             Contains("numerics.wall_repulsion.enabled") && Contains("open boundaries"));
+  CHECK_THAT(channel_error("profile: parabolic", "profile: cubic"),
+             Contains("geometry.inflow.profile") && Contains("uniform|parabolic|table|log_law"));
+}
+
+TEST_CASE("The inflow profiles: uniform, parabolic, a table and the log law", "[open]") {
+  OpenBoundaryConfig b;
+  b.enabled = true;
+  b.side = WallSide::left;
+  b.from = Vec(0.0, 0.0);
+  b.to = Vec(0.0, 0.4);
+  b.profile = InflowProfile::uniform;
+  b.speed = 0.2;
+  CHECK(inflow_profile_speed(b, 0.1) == 0.2);
+  b.side = WallSide::right;  // the buffer on the right: the flow enters towards -x
+  CHECK(inflow_profile_speed(b, 0.1) == -0.2);
+  b.side = WallSide::left;
+  b.profile = InflowProfile::parabolic;
+  CHECK(inflow_profile_speed(b, 0.2) == Approx(0.2));
+  CHECK(inflow_profile_speed(b, 0.1) == Approx(0.15));
+  CHECK(inflow_profile_speed(b, 0.0) == 0.0);
+  b.profile = InflowProfile::table;
+  b.table = {Vec(0.0, 0.0), Vec(0.1, 0.1), Vec(0.4, 0.4)};
+  CHECK(inflow_profile_speed(b, 0.05) == Approx(0.05));
+  CHECK(inflow_profile_speed(b, 0.25) == Approx(0.25));
+  b.profile = InflowProfile::log_law;
+  b.friction_velocity = 0.01;
+  b.roughness_length = 0.001;
+  // u = u*/kappa ln(z / z0), zero below z0.
+  CHECK(inflow_profile_speed(b, 0.1) == Approx(0.01 / 0.41 * std::log(100.0)));
+  CHECK(inflow_profile_speed(b, 0.0005) == 0.0);
+  // The table is read from its CSV, relative to the case file.
+  const CaseConfig c = load_case(coralsph_test::source_path(kChannel),
+                                 {{"geometry.inflow", "{side: left, from: [0.0, 0.0], to: [0.0, 0.1], profile: table, "
+                                                      "table_file: inflow_table.csv}"}});
+  REQUIRE(c.inflow.table.size() == 3);
+  CHECK(inflow_profile_speed(c.inflow, 0.025) == Approx(0.075));
+}
