@@ -8,6 +8,7 @@
     list_snapshots(run_dir)         DIR/snapshots/snapshot_*.h5, in order
     case_name(case_yaml)            the case's name from the case_yaml attribute
     read_growth_csv(path)           growth.csv as {column: [float, ...]}
+    read_forces_csv(path)           forces.csv as {column: [...]} ('body' as str)
     FLUID, WALL, MOVING_WALL, LIVE_CORAL, DEAD_CORAL
                                     the particle kinds (the uint8 dataset 'kind')
 
@@ -28,8 +29,10 @@ import re
 
 # The particle kinds, as in the 'kind' dataset (include/coralsph/particles.hpp).
 FLUID, WALL, MOVING_WALL, LIVE_CORAL, DEAD_CORAL = 0, 1, 2, 3, 4
+INFLOW_BUFFER, OUTFLOW_BUFFER = 5, 6   # open boundaries (include/coralsph/open_boundaries.hpp)
 KIND_NAMES = {FLUID: "fluid", WALL: "wall", MOVING_WALL: "moving wall",
-              LIVE_CORAL: "live coral", DEAD_CORAL: "dead coral"}
+              LIVE_CORAL: "live coral", DEAD_CORAL: "dead coral",
+              INFLOW_BUFFER: "inflow buffer", OUTFLOW_BUFFER: "outflow buffer"}
 
 DIMENSION = 2
 # The particle datasets of N x DIMENSION values; the others hold N values,
@@ -212,3 +215,44 @@ def read_growth_csv(path: str, required=("growth_step",)) -> dict[str, list[floa
         k = header.index("growth_step")
         rows.sort(key=lambda r: (math.isnan(r[k]), r[k]))
     return {name: [r[i] for r in rows] for i, name in enumerate(header)}
+
+
+# ----------------------------------------------------------------- forces.csv
+
+# forces.csv's first columns, as src/force_table.cpp writes them (c_D, c_L
+# follow when the case gives a reference speed and length).
+FORCE_COLUMNS = ("time", "body", "Fx", "Fy", "Fx_pressure", "Fy_pressure", "Fx_viscous", "Fy_viscous")
+
+
+def read_forces_csv(path: str, body: str | None = None) -> dict[str, list]:
+    """forces.csv (the file, or the run directory that holds it) as {column:
+    list}, 'body' as strings and the others as floats, in the file's order;
+    only the rows of `body` when given. OutputError when the file is missing,
+    lacks the columns of FORCE_COLUMNS, or has a malformed row."""
+    if os.path.isdir(path):
+        path = os.path.join(path, "forces.csv")
+    if not os.path.isfile(path):
+        raise OutputError(f"no forces.csv at {path}")
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise OutputError(f"{path} is empty") from None
+        missing = [c for c in FORCE_COLUMNS if c not in header]
+        if missing:
+            raise OutputError(f"{path} lacks column(s) {', '.join(missing)}")
+        columns: dict[str, list] = {name: [] for name in header}
+        for lineno, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            if len(row) != len(header):
+                raise OutputError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
+            if body is not None and row[header.index("body")] != body:
+                continue
+            try:
+                for name, cell in zip(header, row):
+                    columns[name].append(cell if name == "body" else _number(cell))
+            except ValueError:
+                raise OutputError(f"{path}:{lineno}: a field is not a number") from None
+    return columns

@@ -79,4 +79,19 @@ std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, co
   return out;
 }
 
+std::vector<std::int32_t> body_of_ids(const std::vector<std::uint64_t>& ids, const std::vector<BodyIds>& bodies) {
+  std::vector<std::int32_t> body_of(ids.size(), -1);
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    for (std::size_t b = 0; b < bodies.size(); ++b)
+      if (ids[i] >= bodies[b].first && ids[i] < bodies[b].end) body_of[i] = static_cast<std::int32_t>(b);
+  return body_of;
+}
+
+std::vector<BodyForce> last_step_body_forces(const SolverState& s, const std::vector<BodyIds>& bodies) {
+  const std::vector<std::uint64_t>& ids = s.settings.open.any() ? s.pair_ids : s.particles.id;
+  const SolverSettings& cfg = s.settings;
+  return body_forces(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, body_of_ids(ids, bodies),
+                     bodies.size());
+}
+
 }  // namespace coralsph

@@ -208,20 +208,13 @@ void write_output(Run& r, bool ends_collapse = false) {
 }
 
 // The rows of forces.csv, when due: the forces of the step just taken, from
-// its pair fields (in the particle order of that step, which integration
-// keeps), at the time that step started.
+// its pair fields (in the particle order of that step's pair loop), at the
+// time that step started.
 void write_due_forces(Run& r) {
   if (r.config.forces_every <= 0.0) return;
   const double t = r.s.time - r.s.last_dt;
   if (!forces_due(t, r.s.time, r.config.forces_every)) return;
-  const ParticleSet& p = r.s.particles;
-  std::vector<std::int32_t> body_of(p.size(), -1);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t b = 0; b < r.bodies.size(); ++b)
-      if (p.id[i] >= r.bodies[b].first && p.id[i] < r.bodies[b].end) body_of[i] = static_cast<std::int32_t>(b);
-  const SolverSettings& cfg = r.s.settings;
-  const std::vector<BodyForce> forces =
-      body_forces(r.s.pair_fields, r.s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, body_of, r.bodies.size());
+  const std::vector<BodyForce> forces = last_step_body_forces(r.s, r.bodies);
   write_force_rows(r.forces_csv, t, r.bodies, forces);
 }
 

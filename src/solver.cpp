@@ -119,7 +119,10 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   if (cfg.shifting_coefficient > 0.0)
     apply_shifting(p, s.rates.concentration_gradient, cfg.shifting_coefficient, cfg.kernel.smoothing_length, dt);
   s.times.shifting += omp_get_wtime() - t3;
-  if (open) cross_open_faces(p, cfg.open, s.open_flux, s.scratch);  // the particle count changes here
+  if (open) {
+    s.pair_ids = p.id;
+    cross_open_faces(p, cfg.open, s.open_flux, s.scratch);  // the particle count and order change here
+  }
 
   s.time += dt;
   s.last_dt = dt;

@@ -14,7 +14,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "coralsph/boundaries.hpp"
 #include "coralsph/physics.hpp"
+#include "coralsph/solver.hpp"
 
 namespace coralsph {
 
@@ -30,5 +32,13 @@ struct BodyForce {
 std::vector<BodyForce> body_forces(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                                    const FluidProperties& fluid, const WallRepulsion& repulsion,
                                    const std::vector<std::int32_t>& body_of, std::size_t bodies);
+
+// body_of for the particles of the ids: the index of the body whose id range holds each, or -1.
+std::vector<std::int32_t> body_of_ids(const std::vector<std::uint64_t>& ids, const std::vector<BodyIds>& bodies);
+
+// The force on each body in the last step of the solver: from its pair
+// fields, in their order (with open boundaries the particles were reordered
+// after the pair loop; state.pair_ids holds the order).
+std::vector<BodyForce> last_step_body_forces(const SolverState& state, const std::vector<BodyIds>& bodies);
 
 }  // namespace coralsph

@@ -51,6 +51,10 @@ struct SolverState {
   InteractionRates rates;
   std::vector<double> smoothing_scratch;
   PairFields pair_fields;
+  // With open boundaries, the ids of pair_fields' particles: the crossings at
+  // the end of a step reorder the particle set (body forces read the pair
+  // fields after the step).
+  std::vector<std::uint64_t> pair_ids;
   PhaseTimes times;
 };
 

@@ -34,13 +34,6 @@ ParticleSet hydrostatic_tank(const CaseConfig& c, double lid_y) {
   return p;
 }
 
-std::vector<std::int32_t> bodies_of(const ParticleSet& p, const std::vector<BodyIds>& bodies) {
-  std::vector<std::int32_t> out(p.size(), -1);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t b = 0; b < bodies.size(); ++b)
-      if (p.id[i] >= bodies[b].first && p.id[i] < bodies[b].end) out[i] = static_cast<std::int32_t>(b);
-  return out;
-}
 }  // namespace
 
 TEST_CASE("Obstacles are filled with fixed boundary particles and the fluid leaves their place", "[bodies]") {
@@ -90,8 +83,7 @@ TEST_CASE("The fluid's force on a body at rest in a tank under gravity is its bu
   constexpr int kSamples = 300;
   for (int k = 1; k <= kSamples; ++k) {
     REQUIRE_FALSE(advance_to(s, 0.001 * k).failed);
-    const std::vector<BodyForce> f = body_forces(s.pair_fields, s.grid, s.settings.kernel, s.settings.fluid,
-                                                 s.settings.repulsion, bodies_of(s.particles, bodies), 2);
+    const std::vector<BodyForce> f = last_step_body_forces(s, bodies);
     for (int b = 0; b < 2; ++b) {
       mean[b].pressure += f[b].pressure / kSamples;
       mean[b].viscous += f[b].viscous / kSamples;

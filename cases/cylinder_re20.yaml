@@ -1,0 +1,39 @@
+# Schaefer & Turek (1996), benchmark 2D-1: steady flow past a cylinder in a
+# channel at Re = U_mean D / nu = 20 (docs/open_boundaries.md). Channel
+# 2.2 m x 0.41 m with no-slip walls, cylinder D = 0.1 m centred at (0.2, 0.2)
+# (slightly off the centreline, so that it has a lift), rho = 1, nu = 1e-3,
+# parabolic inflow with U_max = 0.3 m/s (U_mean = 0.2 m/s) and an outflow of
+# zero-gradient velocity at p = 0 (do-nothing). The fluid's force on the
+# cylinder goes to forces.csv with c_D and c_L (U = U_mean, L = D);
+# scripts/cylinder.py gives c_D, c_L, the pressure difference and the
+# recirculation length against data/reference/schafer_turek_2d1.csv.
+# As shipped, D/dx = 20, minutes on two cores. The study's finer runs:
+#   coralsph cases/cylinder_re20.yaml --set particles.spacing=0.0025   # D/dx = 40
+name: cylinder_re20
+particles:
+  spacing: 0.005             # m, D / 20
+domain:
+  min: [-0.03, -0.02]        # m; room for the buffers (4 dx) and 3 wall layers
+  max: [2.23, 0.43]
+geometry:
+  fluid:
+    - {min: [0.0, 0.0], max: [2.2, 0.41]}
+  walls:                     # along the buffers too, so that these see the walls
+    - {side: below, from: [-0.02, 0.0], to: [2.22, 0.0]}
+    - {side: above, from: [-0.02, 0.41], to: [2.22, 0.41]}
+  obstacles:
+    - {name: cylinder, shape: circle, centre: [0.2, 0.2], diameter: 0.1}
+  inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.41], profile: parabolic, speed: 0.3}
+  outflow: {side: right, from: [2.2, 0.0], to: [2.2, 0.41]}
+fluid:
+  density: 1.0               # kg/m^3
+  viscosity: 1.0e-3          # Pa s (nu = 1e-3 m^2/s)
+  reference_speed: 0.5       # m/s, above the fastest flow beside the cylinder (about 0.45 m/s)
+  sound_speed_factor: 10     # c = 5 m/s: density varies by about 1 %
+time:
+  end: 6.0                   # s; c_D settles within 1 % after about 4 s (docs/open_boundaries.md)
+output:
+  every: 1.0                 # s
+  forces_every: 0.01         # s
+  force_reference_speed: 0.2 # m/s, U_mean
+  force_reference_length: 0.1  # m, D

@@ -1,0 +1,208 @@
+#!/usr/bin/env python3
+"""The Schaefer-Turek 2D-1 quantities of a cylinder run (cases/cylinder_re20.yaml)
+against the reference intervals (data/reference/schafer_turek_2d1.csv):
+
+    $PYTHON scripts/cylinder.py RUN_DIR [--window S] [--snapshots N]
+                                [--figure PNG] [--output CSV] [--body NAME]
+
+- c_D, c_L: the mean of forces.csv's c_D and c_L over the last --window
+  seconds (default 1 s; the mean removes the acoustic noise of the weakly
+  compressible pressure);
+- dp = p(0.15, 0.2) - p(0.25, 0.2), the pressure in front of and behind the
+  cylinder (on its surface: a kernel-weighted linear least-squares fit to the
+  fluid particles within 2h, which the fluid reaches from one side only), and
+  the recirculation length L_a (from the back of the cylinder, x = 0.25 m, to
+  where u_x on y = 0.2 m turns positive again; kernel (Shepard) averages of
+  the fluid), from the last --snapshots snapshots (default 1), averaged;
+- --figure: the speed with streamlines around the cylinder.
+
+Prints one line per quantity (value, reference interval, error against the
+interval's middle) and, with --output, writes them as CSV
+(quantity,value,lower,upper,relative_error). Exit 0, or 2 with a one-line
+message when the run directory is unusable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import coralsph_io as cio  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+REFERENCE = os.path.join(REPO, "data", "reference", "schafer_turek_2d1.csv")
+CENTRE = np.array([0.2, 0.2])   # m
+DIAMETER = 0.1                  # m
+FRONT, BACK = np.array([0.15, 0.2]), np.array([0.25, 0.2])
+NAMES = {"drag_coefficient": "c_D", "lift_coefficient": "c_L",
+         "pressure_difference": "dp", "recirculation_length": "L_a"}
+
+
+def wendland(r, h):
+    """The Wendland C2 kernel without its constant (Shepard averages do not need it)."""
+    q = np.clip(r / h, 0.0, 2.0)
+    return (1.0 - 0.5 * q) ** 4 * (2.0 * q + 1.0)
+
+
+def shepard(points, positions, values, h):
+    """Kernel average of values (N or N x k) at each point, support 2h; NaN where none is near."""
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(positions)
+    out = []
+    for p in np.atleast_2d(points):
+        idx = tree.query_ball_point(p, 2.0 * h)
+        if not idx:
+            out.append(np.full(np.shape(values)[1:], np.nan))
+            continue
+        w = wendland(np.linalg.norm(positions[idx] - p, axis=1), h)
+        out.append(np.tensordot(w, values[idx], axes=1) / w.sum())
+    return np.array(out)
+
+
+def linear_fit(points, positions, values, h):
+    """Kernel-weighted least-squares fit of a + b.(r - point) to values around each point, support 2h: a.
+
+    Exact for linear fields, so unbiased at a wall, where the fluid lies on one
+    side of the point and a Shepard average would give the value at the
+    centroid of the fluid near it, not at the point."""
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(positions)
+    out = []
+    for p in np.atleast_2d(points):
+        idx = tree.query_ball_point(p, 2.0 * h)
+        if len(idx) < 3:
+            out.append(np.nan)
+            continue
+        d = positions[idx] - p
+        w = wendland(np.linalg.norm(d, axis=1), h)
+        basis = np.column_stack([np.ones(len(idx)), d])
+        gram = basis.T @ (w[:, None] * basis)
+        out.append(np.linalg.solve(gram, basis.T @ (w * values[idx]))[0])
+    return np.array(out)
+
+
+def fluid_of(snap):
+    keep = snap["kind"] == cio.FLUID
+    return snap["position"][keep], snap["velocity"][keep], snap["pressure"][keep]
+
+
+def pressure_difference(snap, h):
+    pos, _, p = fluid_of(snap)
+    front, back = linear_fit(np.array([FRONT, BACK]), pos, p, h)
+    return float(front - back)
+
+
+def recirculation_length(snap, h, dx):
+    """From x = 0.25 m along y = 0.2 m: where u_x, negative behind the cylinder, turns positive; 0 without a wake."""
+    pos, vel, _ = fluid_of(snap)
+    xs = np.arange(BACK[0], BACK[0] + 5 * DIAMETER, dx / 4)
+    u = shepard(np.column_stack([xs, np.full_like(xs, BACK[1])]), pos, vel[:, 0], h)
+    negative = np.where(u < 0)[0]
+    if len(negative) == 0:
+        return 0.0
+    after = np.where((np.arange(len(u)) > negative[0]) & (u >= 0))[0]
+    if len(after) == 0:
+        return float("nan")
+    k = after[0]   # u[k-1] < 0 <= u[k]: linear interpolation of the zero
+    x0 = xs[k - 1] + (xs[k] - xs[k - 1]) * (-u[k - 1]) / (u[k] - u[k - 1])
+    return float(x0 - BACK[0])
+
+
+def read_reference(path=REFERENCE):
+    with open(path, newline="") as f:
+        return {row["quantity"]: (float(row["lower"]), float(row["upper"])) for row in csv.DictReader(f)}
+
+
+def coefficients(run_dir, window, body):
+    forces = cio.read_forces_csv(run_dir, body)
+    if "c_D" not in forces:
+        raise cio.OutputError(f"{run_dir}/forces.csv has no c_D, c_L (set output.force_reference_speed and _length)")
+    t = np.array(forces["time"])
+    if len(t) == 0:
+        raise cio.OutputError(f"{run_dir}/forces.csv has no row for body '{body}'")
+    late = t >= t[-1] - window
+    return float(np.mean(np.array(forces["c_D"])[late])), float(np.mean(np.array(forces["c_L"])[late]))
+
+
+def figure(snap, path, h):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pos, vel, _ = fluid_of(snap)
+    xs, ys = np.linspace(0.0, 1.0, 200), np.linspace(0.0, 0.41, 83)
+    gx, gy = np.meshgrid(xs, ys)
+    uv = shepard(np.column_stack([gx.ravel(), gy.ravel()]), pos, vel, h)
+    inside = np.linalg.norm(np.column_stack([gx.ravel(), gy.ravel()]) - CENTRE, axis=1) < DIAMETER / 2
+    uv[inside] = np.nan
+    u, v = uv[:, 0].reshape(gx.shape), uv[:, 1].reshape(gx.shape)
+    fig, ax = plt.subplots(figsize=(10, 4.6))
+    m = ax.pcolormesh(gx, gy, np.hypot(u, v), shading="auto", cmap="viridis")
+    ax.streamplot(xs, ys, np.nan_to_num(u), np.nan_to_num(v), color="w", density=1.6, linewidth=0.6, arrowsize=0.6)
+    ax.add_patch(plt.Circle(CENTRE, DIAMETER / 2, color="0.5"))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"Schaefer-Turek 2D-1, Re = 20, t = {snap['attrs']['time']:.2f} s, "
+                 f"D/dx = {DIAMETER / snap['attrs']['spacing']:.0f}")
+    fig.colorbar(m, ax=ax, label="|u| (m/s)", shrink=0.8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def measure(run_dir, window=1.0, snapshots=1, body="cylinder"):
+    """{quantity: value} for the four reference quantities."""
+    paths = cio.list_snapshots(run_dir, required=True)[-snapshots:]
+    c_d, c_l = coefficients(run_dir, window, body)
+    dps, las = [], []
+    for path in paths:
+        snap = cio.read_snapshot(path, datasets=("position", "velocity", "pressure", "kind"))
+        h, dx = snap["attrs"]["smoothing_length"], snap["attrs"]["spacing"]
+        dps.append(pressure_difference(snap, h))
+        las.append(recirculation_length(snap, h, dx))
+    return {"drag_coefficient": c_d, "lift_coefficient": c_l,
+            "pressure_difference": float(np.mean(dps)), "recirculation_length": float(np.mean(las))}, snap
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("run_dir")
+    ap.add_argument("--window", type=float, default=1.0, help="s of forces.csv to average (the last)")
+    ap.add_argument("--snapshots", type=int, default=1, help="last snapshots to average dp and L_a over")
+    ap.add_argument("--body", default="cylinder")
+    ap.add_argument("--figure")
+    ap.add_argument("--output")
+    ap.add_argument("--reference", default=REFERENCE)
+    a = ap.parse_args(argv)
+    try:
+        values, last = measure(a.run_dir, a.window, a.snapshots, a.body)
+        reference = read_reference(a.reference)
+    except (cio.OutputError, OSError, KeyError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    rows = []
+    for q, v in values.items():
+        lo, hi = reference[q]
+        err = v / (0.5 * (lo + hi)) - 1.0
+        rows.append((q, v, lo, hi, err))
+        print(f"{NAMES[q]:4s} {v:10.5g}   reference [{lo:g}, {hi:g}]   error {100 * err:+.1f} %")
+    if a.output:
+        with open(a.output, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["quantity", "value", "lower", "upper", "relative_error"])
+            w.writerows(rows)
+    if a.figure:
+        figure(last, a.figure, last["attrs"]["smoothing_length"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

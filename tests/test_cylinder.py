@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""Tests of scripts/cylinder.py (the Schaefer-Turek 2D-1 quantities) on a
+synthetic run directory: forces.csv rows and one snapshot written with h5py
+in the layout of src/io.cpp, with fields whose answers are known.
+
+    $PYTHON tests/test_cylinder.py [-v]
+
+Exit status 0 when every test passed, 77 (skipped) when this Python has no
+numpy, scipy, h5py or matplotlib.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import unittest_main  # noqa: E402
+
+unittest_main.require("h5py", "matplotlib", "numpy", "scipy")
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(REPO, "scripts"))
+import cylinder  # noqa: E402
+
+DX, H = 0.005, 0.0065
+L_A = 0.085        # m, the recirculation length of the synthetic wake
+DP = 0.1           # Pa, the synthetic front-back pressure difference
+
+
+def write_run(directory: str) -> None:
+    """forces.csv (a transient, then c_D = 5.58 + noise and c_L = 0.0107) and one snapshot."""
+    os.makedirs(os.path.join(directory, "snapshots"))
+    t = np.arange(0.0, 5.0, 0.01)
+    period = 0.05  # the noise: whole periods in the last second, mean zero
+    c_d = np.where(t < 3.0, 20.0, 5.58 + 0.5 * np.sin(2 * np.pi * t / period))
+    c_l = np.where(t < 3.0, 1.0, 0.0107 + 0.01 * np.cos(2 * np.pi * t / period))
+    with open(os.path.join(directory, "forces.csv"), "w") as f:
+        f.write("time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous,c_D,c_L\n")
+        for k in range(len(t)):
+            f.write(f"{t[k]!r},cylinder,0,0,0,0,0,0,{c_d[k]!r},{c_l[k]!r}\n")
+            f.write(f"{t[k]!r},other,0,0,0,0,0,0,99,99\n")
+    # Fluid on the lattice around the cylinder; u_x < 0 behind it on
+    # 0.25 < x < 0.25 + L_A.
+    xs = np.arange(DX / 2, 0.8, DX)
+    ys = np.arange(DX / 2, 0.41, DX)
+    gx, gy = np.meshgrid(xs, ys)
+    pos = np.column_stack([gx.ravel(), gy.ravel()])
+    outside = np.linalg.norm(pos - cylinder.CENTRE, axis=1) >= 0.05
+    body = pos[~outside]
+    pos = pos[outside]
+    u = (pos[:, 0] - 0.25) * (pos[:, 0] - 0.25 - L_A) + 0.01 * (pos[:, 1] - 0.2) ** 2
+    vel = np.column_stack([u, np.zeros(len(pos))])
+    # A pressure falling linearly along x (a one-sided kernel average would be
+    # biased at the surface points) plus a part symmetric about the cylinder.
+    p = 1.0 - DP / 0.1 * (pos[:, 0] - 0.15) + 0.3 * np.linalg.norm(pos - cylinder.CENTRE, axis=1) ** 2
+    n = len(pos) + len(body)
+    with h5py.File(os.path.join(directory, "snapshots", "snapshot_000000.h5"), "w") as f:
+        f["position"] = np.vstack([pos, body])
+        f["velocity"] = np.vstack([vel, np.zeros((len(body), 2))])
+        f["pressure"] = np.concatenate([p, np.full(len(body), 50.0)])  # the body's must not count
+        f["kind"] = np.concatenate([np.zeros(len(pos)), np.ones(len(body))]).astype(np.uint8)
+        f["id"] = np.arange(n, dtype=np.uint64)
+        f.attrs["time"] = 5.0
+        f.attrs["spacing"] = DX
+        f.attrs["smoothing_length"] = H
+
+
+class CylinderTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.run_dir = os.path.join(cls.tmp.name, "run")
+        write_run(cls.run_dir)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_quantities(self):
+        values, _ = cylinder.measure(self.run_dir, window=1.0)
+        # The mean over the last second of the cylinder's rows, not the transient or the other body.
+        self.assertAlmostEqual(values["drag_coefficient"], 5.58, delta=0.01)
+        self.assertAlmostEqual(values["lift_coefficient"], 0.0107, delta=2e-4)
+        # From the fluid alone (the body's particles hold 50 Pa): the linear fit
+        # at the surface within 1 %, the kernel average of u_x within 1 %.
+        self.assertAlmostEqual(values["pressure_difference"], DP, delta=0.01 * DP)
+        self.assertAlmostEqual(values["recirculation_length"], L_A, delta=0.01 * L_A)
+
+    def test_command_line_writes_the_table_and_the_figure(self):
+        out = os.path.join(self.tmp.name, "st.csv")
+        png = os.path.join(self.tmp.name, "st.png")
+        status, stdout, _ = unittest_main.run_main(cylinder.main, self.run_dir, "--output", out, "--figure", png)
+        self.assertEqual(status, 0)
+        self.assertIn("c_D", stdout)
+        with open(out) as f:
+            lines = f.read().splitlines()
+        self.assertEqual(lines[0], "quantity,value,lower,upper,relative_error")
+        self.assertEqual(len(lines), 5)
+        drag = [line for line in lines if line.startswith("drag_coefficient")][0].split(",")
+        self.assertEqual((float(drag[2]), float(drag[3])), (5.57, 5.59))   # data/reference
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_unusable_run_directory(self):
+        status, _, stderr = unittest_main.run_main(cylinder.main, os.path.join(self.tmp.name, "missing"))
+        self.assertEqual(status, 2)
+        self.assertIn("error:", stderr)
+
+
+if __name__ == "__main__":
+    sys.exit(unittest_main.main(sys.modules[__name__]))
