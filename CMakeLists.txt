@@ -125,6 +125,7 @@ if(CORALSPH_TESTS)
   set_tests_properties(cavity_convergence_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
                        SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
   add_test(NAME cylinder_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cylinder.py
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cylinder_script PROPERTIES SKIP_RETURN_CODE 77)  # a Python without numpy/scipy/h5py/matplotlib
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cylinder_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       SKIP_RETURN_CODE 77)  # 77: a Python without numpy/scipy/h5py/matplotlib
 endif()

@@ -75,6 +75,9 @@ std::vector<KeySpec> input_keys() {
      "table: CSV of y (m), u (m/s) with a header line, y increasing and covering the segment; relative to the "
      "case file", nullptr},
     {"geometry.inflow.friction_velocity", K::number, "m/s", "", 0, kInf, true, "log_law: u*", nullptr},
+    {"geometry.inflow.ramp_time", K::number, "s", "", 0, kInf, true,
+     "The profile rises as (1 - cos(pi t / ramp_time)) / 2 from t = 0: a start without the water hammer of an "
+     "impulsive one; left out: the full profile from t = 0", nullptr},
     {"geometry.inflow.roughness_length", K::number, "m", "", 0, kInf, true, "log_law: z0", nullptr},
     {"geometry.outflow", K::section, "", "", 0, 0, false,
      "Outflow buffer zone on a vertical segment: velocity from the fluid (zero gradient), pressure 0", nullptr},
@@ -112,6 +115,9 @@ std::vector<KeySpec> fluid_and_solver_keys() {
     {"fluid.sound_speed", K::number, "m/s", "", 0, kInf, true,
      "Speed of sound c; at least 10 x reference_speed (give this or sound_speed_factor)", nullptr},
     {"fluid.sound_speed_factor", K::number, "", "100", 10, kInf, false, "c = factor x reference_speed", nullptr},
+    {"fluid.background_pressure", K::number, "Pa", "0", 0, kInf, false,
+     "p_b added to the equation of state (Eq. 6): keeps the pressure positive where the flow's own is below the "
+     "reference (a wake), against the tensile instability; dynamic wall pressure only", nullptr},
     {"numerics", K::section, "", "{}", 0, 0, false, "Solver settings", nullptr},
     {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
      nullptr},
@@ -773,6 +779,7 @@ OpenBoundaryConfig read_open_boundary(const Section& parent, const std::string& 
   b.layers = s.integer("layers");
   if (key != "inflow") return b;
   b.profile = s.choice("profile", kProfiles);
+  b.ramp_time = or_zero(s.number("ramp_time"));
   const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic;
   const bool log_law = b.profile == InflowProfile::log_law;
   const std::pair<const char*, bool> needed[] = {{"speed", uses_speed},
@@ -811,6 +818,7 @@ void read_fluid(const Section& s, CaseConfig& c) {
   const double given = s.number("sound_speed");
   const double factor = s.number("sound_speed_factor");
   c.sound_speed = std::isnan(given) ? factor * c.reference_speed : given;
+  c.background_pressure = s.number("background_pressure");
 }
 
 void read_numerics(const Section& s, CaseConfig& c) {
@@ -1112,6 +1120,8 @@ void validate_speeds(const Section& root, const CaseConfig& c) {
 }
 
 void validate_numerics(const Section& numerics, const CaseConfig& c) {
+  if (c.background_pressure > 0.0 && c.wall_pressure_extrapolated)
+    numerics.fail("wall_pressure", "fluid.background_pressure needs numerics.wall_pressure: dynamic");
   if (c.transport_velocity && !c.wall_pressure_extrapolated)
     numerics.section("transport_velocity")
         .fail("enabled", "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport "

@@ -35,6 +35,11 @@ double inflow_profile_speed(const OpenBoundaryConfig& b, double y) {
   return sign * u;
 }
 
+double inflow_ramp(const OpenBoundaryConfig& b, double t) {
+  constexpr double kPi = 3.14159265358979323846;
+  return t < b.ramp_time ? 0.5 * (1.0 - std::cos(kPi * t / b.ramp_time)) : 1.0;
+}
+
 namespace {
 OpenFace make_face(const OpenBoundaryConfig& b, double dx) {
   OpenFace f;
@@ -55,6 +60,7 @@ OpenBoundaries make_open_boundaries(const CaseConfig& c) {
   o.outflow = make_face(c.outflow, c.spacing);
   o.reference_density = c.density;
   o.pressure_constant = tait_pressure_constant(c.density, c.sound_speed);
+  o.background_pressure = c.background_pressure;
   return o;
 }
 
@@ -70,7 +76,7 @@ void add_buffer_particles(const CaseConfig& c, ParticleSet& p) {
     for (int k = 0; k < b.layers; ++k) {
       for (int j = 0; j < rows; ++j) {
         const Vec r(f.x + f.outward * (k + 0.5) * dx, f.y_min + (j + 0.5) * dx);
-        const Vec v = which == 0 ? Vec(inflow_profile_speed(b, r[1]), 0.0) : Vec::Zero();
+        const Vec v = which == 0 ? Vec(inflow_ramp(b, 0.0) * inflow_profile_speed(b, r[1]), 0.0) : Vec::Zero();
         p.push_back(r, v, c.density, mass, kind);
       }
     }
@@ -107,8 +113,9 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 }  // namespace
 
 void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
-                          const OpenBoundaries& o) {
+                          const OpenBoundaries& o, double time) {
   const std::size_t n = p.size();
+  const double ramp = inflow_ramp(o.inflow_config, time);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const Kind k = p.kind[i];
@@ -118,16 +125,16 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
     const FluidAverage a = fluid_average(p, grid, kernel, mirror);
     if (k == Kind::inflow_buffer) {
       // Imposed velocity; pressure of zero gradient across the face.
-      p.velocity[i] = Vec(inflow_profile_speed(o.inflow_config, p.position[i][1]), 0.0);
+      p.velocity[i] = Vec(ramp * inflow_profile_speed(o.inflow_config, p.position[i][1]), 0.0);
       if (a.weight > 0.0) p.density[i] = a.density / a.weight;
     } else {
-      // Velocity of zero gradient; the do-nothing pressure p = 0.
+      // Velocity of zero gradient; the do-nothing pressure p = p_b (rho = rho0).
       if (a.weight > 0.0) p.velocity[i] = a.velocity / a.weight;
       p.density[i] = o.reference_density;
     }
     p.velocity_previous[i] = p.velocity[i];
     p.density_previous[i] = p.density[i];
-    p.pressure[i] = tait_pressure(p.density[i], o.reference_density, o.pressure_constant);
+    p.pressure[i] = tait_pressure(p.density[i], o.reference_density, o.pressure_constant) + o.background_pressure;
   }
 }
 
@@ -148,8 +155,9 @@ void move_buffer_particles(ParticleSet& p, double dt) {
     if (is_buffer(p.kind[i])) p.position[i] += dt * p.velocity[i];
 }
 
-void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, OpenFlux& flux, ParticleSet& scratch) {
+void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, ParticleSet& scratch) {
   const std::size_t n = p.size();
+  const double ramp = inflow_ramp(o.inflow_config, time);
   std::vector<std::uint32_t> keep;
   keep.reserve(n);
   std::vector<std::uint32_t> entered;  // inflow buffer particles that became fluid
@@ -165,7 +173,7 @@ void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, OpenFlux& flux, P
       // Pushed back behind the inflow face, which admits no outflow (u >= 0
       // into the domain, validated): mirrored back in with the imposed speed.
       p.position[i][0] = 2.0 * o.inflow.x - r[0];
-      p.velocity[i][0] = inflow_profile_speed(o.inflow_config, r[1]);
+      p.velocity[i][0] = ramp * inflow_profile_speed(o.inflow_config, r[1]);
       ++flux.reflected;
     } else if (k == Kind::fluid && o.outflow.enabled && o.outflow.beyond(r)) {
       k = Kind::outflow_buffer;

@@ -18,8 +18,14 @@ void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   const std::size_t n = p.size();
   double* pressure = p.pressure.data();
   const double* density = p.density.data();
+  const double pb = fluid.background_pressure;
+  if (pb == 0.0) {
 #pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b);
+    for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b);
+    return;
+  }
+#pragma omp parallel for simd schedule(static)
+  for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b) + pb;
 }
 
 void PairFields::resize(std::size_t n) {

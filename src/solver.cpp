@@ -20,6 +20,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.fluid.sound_speed = c.sound_speed;
   s.fluid.body_force = c.body_force;
   s.fluid.renormalise_viscous_operator = c.viscous_renormalisation;
+  s.fluid.background_pressure = c.background_pressure;
   s.repulsion.enabled = c.wall_repulsion;
   s.repulsion.strength = c.wall_repulsion_strength;
   s.repulsion.cutoff = c.wall_repulsion_cutoff;
@@ -95,7 +96,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
                   viscous_velocity);
   const bool open = cfg.open.any();
-  if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.open);
+  if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.open, s.time);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
   if (open) buffer_pair_velocities(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
@@ -121,7 +122,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   s.times.shifting += omp_get_wtime() - t3;
   if (open) {
     s.pair_ids = p.id;
-    cross_open_faces(p, cfg.open, s.open_flux, s.scratch);  // the particle count and order change here
+    cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.scratch);  // the particle count and order change here
   }
 
   s.time += dt;

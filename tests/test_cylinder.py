@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Tests of scripts/cylinder.py (the Schaefer-Turek 2D-1 quantities) on a
 synthetic run directory: forces.csv rows and one snapshot written with h5py
-in the layout of src/io.cpp, with fields whose answers are known.
+in the layout of src/io.cpp, with fields whose answers are known; and, with
+the coralsph binary (--binary), the coarse regression run of
+cases/cylinder_re20.yaml at D/dx = 10 (about a minute on one core).
 
-    $PYTHON tests/test_cylinder.py [-v]
+    $PYTHON tests/test_cylinder.py [--binary PATH] [-v]
 
 Exit status 0 when every test passed, 77 (skipped) when this Python has no
 numpy, scipy, h5py or matplotlib.
@@ -12,6 +14,7 @@ numpy, scipy, h5py or matplotlib.
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -27,6 +30,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(REPO, "scripts"))
 import cylinder  # noqa: E402
 
+REAL_BINARY = None   # from --binary
 DX, H = 0.005, 0.0065
 L_A = 0.085        # m, the recirculation length of the synthetic wake
 DP = 0.1           # Pa, the synthetic front-back pressure difference
@@ -110,6 +114,43 @@ class CylinderTest(unittest.TestCase):
         status, _, stderr = unittest_main.run_main(cylinder.main, os.path.join(self.tmp.name, "missing"))
         self.assertEqual(status, 2)
         self.assertIn("error:", stderr)
+
+
+# The coarse run: D/dx = 10 (the domain and walls widened for its 4-layer buffers of 0.04 m).
+COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.04]", "domain.max=[2.25,0.45]",
+          "geometry.walls.0.from=[-0.04,0.0]", "geometry.walls.0.to=[2.24,0.0]",
+          "geometry.walls.1.from=[-0.04,0.41]", "geometry.walls.1.to=[2.24,0.41]",
+          "output.every=0.5", "time.end=3"]
+
+
+class CoarseRegressionTest(unittest.TestCase):
+    """cases/cylinder_re20.yaml at D/dx = 10 to t = 3 s, c_D and c_L over the
+    last second, against limits from the measured runs (docs/open_boundaries.md
+    §4): c_D was 5.88 at D/dx = 10 (t = 2-3 s) and 5.5-6.1 at D/dx = 20 (2-8 s),
+    against 5.58; the limits hold both resolutions and fail a body force
+    without its viscous part (about a third of the drag at Re = 20) or with a
+    wrong sign. c_L (0.0107) is below the pressure noise at these resolutions
+    (0.5-s means within +-0.11): only its size is checked. dp and L_a are not:
+    a snapshot's pressure carries acoustic noise of +-0.1 Pa, and the start-up
+    void in the wake (§4) is still behind the cylinder at 3 s."""
+
+    def test_coarse_run(self):
+        if REAL_BINARY is None:
+            self.skipTest("no --binary")
+        with tempfile.TemporaryDirectory() as tmp:
+            args = [REAL_BINARY, os.path.join(REPO, "cases", "cylinder_re20.yaml"), "--output", tmp, "--quiet",
+                    "--overwrite"]
+            for s in COARSE:
+                args += ["--set", s]
+            done = subprocess.run(args, capture_output=True, text=True, timeout=900)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            values = {"drag_coefficient": cylinder.coefficients(tmp, 1.0, "cylinder")[0],
+                      "lift_coefficient": cylinder.coefficients(tmp, 1.0, "cylinder")[1]}
+        limits = {"drag_coefficient": (5.3, 6.9), "lift_coefficient": (-0.3, 0.3)}
+        for quantity, (low, high) in limits.items():
+            with self.subTest(quantity=quantity):
+                self.assertGreaterEqual(values[quantity], low)
+                self.assertLessEqual(values[quantity], high)
 
 
 if __name__ == "__main__":

@@ -75,6 +75,7 @@ struct OpenBoundaryConfig {
   double friction_velocity = 0.0;   // log law: u*, m/s
   double roughness_length = 0.0;    // log law: z0, m
   std::vector<Vec> table;           // table: (y, u) points in increasing y (from table_file)
+  double ramp_time = 0.0;           // s; 0: the full profile from t = 0
 };
 
 // A fixed body in the flow, filled with dynamic boundary particles like the
@@ -152,6 +153,7 @@ struct CaseConfig {
   Vec body_force = Vec::Zero();     // m/s^2
   double reference_speed = 0.0;     // expected maximum speed, m/s
   double sound_speed = 0.0;         // c, m/s (resolved from the factor if not given)
+  double background_pressure = 0.0;  // p_b added to Eq. 6, Pa
 
   int euler_every = 50;
   double smoothing_coefficient = 0.05;  // epsilon of Eq. 5

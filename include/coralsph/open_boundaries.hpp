@@ -6,7 +6,7 @@
 // particles, but move: an inflow buffer carries the imposed profile u(y) and
 // takes its density from the fluid (zero gradient of pressure across the
 // face); an outflow buffer takes its velocity from the fluid (zero gradient)
-// and holds the pressure at 0 (do-nothing). Values "from the fluid" are the
+// and holds the pressure at p_b (do-nothing; p_b = fluid.background_pressure, 0 by default). Values "from the fluid" are the
 // kernel (Shepard) averages over the fluid around the mirror image of the
 // buffer particle in the face.
 // Crossings, after each step: an inflow buffer particle that crosses the face
@@ -36,6 +36,9 @@ inline constexpr double kVonKarman = 0.41;
 // the left of its face, so the sign follows the side).
 double inflow_profile_speed(const OpenBoundaryConfig& inflow, double y);
 
+// The factor of the profile at time t: (1 - cos(pi t / ramp_time)) / 2 until ramp_time, then 1.
+double inflow_ramp(const OpenBoundaryConfig& inflow, double t);
+
 // One buffer zone as the solver uses it.
 struct OpenFace {
   bool enabled = false;
@@ -53,6 +56,7 @@ struct OpenBoundaries {
   OpenFace inflow, outflow;
   double reference_density = 1000.0;  // kg/m^3, the outflow's density (p = 0)
   double pressure_constant = 0.0;     // B of Eq. 7
+  double background_pressure = 0.0;   // p_b of Eq. 6, Pa: the outflow's pressure
   bool any() const { return inflow.enabled || outflow.enabled; }
 };
 
@@ -75,7 +79,7 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 // velocity, density and pressure from the profile and the fluid near the
 // mirror points.
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
-                          const OpenBoundaries& open);
+                          const OpenBoundaries& open, double time);
 
 // After pack_pair_fields: the pair loop sees buffer particles move with their
 // velocity, in continuity and in the viscous term (not as a wall).
@@ -86,6 +90,7 @@ void move_buffer_particles(ParticleSet& particles, double dt);
 
 // After the step: the crossings above. Changes the particle count; scratch is
 // reused storage for the compaction.
-void cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, OpenFlux& flux, ParticleSet& scratch);
+void cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
+                      ParticleSet& scratch);
 
 }  // namespace coralsph

@@ -35,6 +35,7 @@ struct FluidProperties {
   double sound_speed = 1.0;           // c, m/s
   Vec body_force = Vec::Zero();       // F, m/s^2 (force per unit mass)
   bool renormalise_viscous_operator = true;
+  double background_pressure = 0.0;   // p_b added to Eq. 6, Pa (fluid.background_pressure)
   double kinematic_viscosity() const { return dynamic_viscosity / reference_density; }
   // Eq. 7 with gamma = 7.
   double tait_pressure_constant() const { return coralsph::tait_pressure_constant(reference_density, sound_speed); }
@@ -50,7 +51,7 @@ struct InteractionRates {
   void resize(std::size_t n);
 };
 
-// p = tait_pressure(rho) for every particle (Eq. 6, equations/equation_of_state.hpp).
+// p = tait_pressure(rho) + p_b for every particle (Eq. 6, equations/equation_of_state.hpp).
 void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 
 // The hot per-particle fields of the pair loop, packed contiguously in cell

@@ -244,6 +244,7 @@ const Fields<CaseConfig> case_fields = {
     {"domain.periodic", [](const CaseConfig& c) { return flags(c.periodic); }},
     {"fluid.density", [](const CaseConfig& c) { return num(c.density); }},
     {"fluid.body_force", [](const CaseConfig& c) { return pair_text(c.body_force); }},
+    {"fluid.background_pressure", [](const CaseConfig& c) { return num(c.background_pressure); }},
     {"numerics.euler_every", [](const CaseConfig& c) { return num(c.euler_every); }},
     {"numerics.density_smoothing.coefficient", [](const CaseConfig& c) { return num(c.smoothing_coefficient); }},
     {"numerics.density_smoothing.period", [](const CaseConfig& c) { return num(c.smoothing_period); }},

@@ -233,6 +233,11 @@ TEST_CASE("The inflow profiles: uniform, parabolic, a table and the log law", "[
   // u = u*/kappa ln(z / z0), zero below z0.
   CHECK(inflow_profile_speed(b, 0.1) == Approx(0.01 / 0.41 * std::log(100.0)));
   CHECK(inflow_profile_speed(b, 0.0005) == 0.0);
+  // The start ramp: half the profile at half the ramp time, all of it after.
+  b.ramp_time = 2.0;
+  CHECK(inflow_ramp(b, 0.0) == 0.0);
+  CHECK(inflow_ramp(b, 1.0) == Approx(0.5));
+  CHECK(inflow_ramp(b, 2.5) == 1.0);
   // The table is read from its CSV, relative to the case file.
   const CaseConfig c = load_case(coralsph_test::source_path(kChannel),
                                  {{"geometry.inflow", "{side: left, from: [0.0, 0.0], to: [0.0, 0.1], profile: table, "
