@@ -9,6 +9,7 @@
 # recirculation length against data/reference/schafer_turek_2d1.csv.
 # As shipped, D/dx = 20, minutes on two cores. The study's finer runs:
 #   coralsph cases/cylinder_re20.yaml --set particles.spacing=0.0025   # D/dx = 40
+# Measured results and what is still wrong with them: docs/open_boundaries.md §4.
 name: cylinder_re20
 particles:
   spacing: 0.005             # m, D / 20
@@ -31,9 +32,10 @@ fluid:
   reference_speed: 0.5       # m/s, above the fastest flow beside the cylinder (about 0.45 m/s)
   sound_speed_factor: 10     # c = 5 m/s: density varies by about 1 %
 time:
-  end: 6.0                   # s; c_D settles within 1 % after about 4 s (docs/open_boundaries.md)
+  end: 8.0                   # s; NOT steady yet: a start-up void in the wake is still
+                             # leaving the channel (docs/open_boundaries.md §4)
 output:
-  every: 1.0                 # s
+  every: 0.5                 # s
   forces_every: 0.01         # s
   force_reference_speed: 0.2 # m/s, U_mean
   force_reference_length: 0.1  # m, D

@@ -171,6 +171,29 @@ def _number(text: str) -> float:
     return math.nan if text == "" else float(text)   # also nan, -nan, inf (infinite reserves)
 
 
+def _csv_table(path: str, required) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    """A CSV table's header and its non-empty rows with their line numbers.
+    OutputError when it is empty, lacks a column of `required` or has a row
+    that is not as long as the header."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        try:
+            header = [h.strip() for h in next(reader)]
+        except StopIteration:
+            raise OutputError(f"{path} is empty") from None
+        missing = [c for c in required if c not in header]
+        if missing:
+            raise OutputError(f"{path} lacks column(s) {', '.join(missing)}")
+        rows = []
+        for lineno, row in enumerate(reader, start=2):
+            if not row or all(not c.strip() for c in row):
+                continue
+            if len(row) != len(header):
+                raise OutputError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
+            rows.append((lineno, row))
+    return header, rows
+
+
 def growth_csv_path(path: str) -> str:
     """RUN_DIR/growth.csv for a run directory, else path itself."""
     return os.path.join(path, "growth.csv") if os.path.isdir(path) else path
@@ -192,25 +215,13 @@ def read_growth_csv(path: str, required=("growth_step",)) -> dict[str, list[floa
         if not os.path.isdir(parent):
             raise OutputError(f"run directory {parent} does not exist")
         raise OutputError(f"no growth.csv in {parent}")
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
+    header, lines = _csv_table(path, required)
+    rows = []
+    for lineno, row in lines:
         try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise OutputError(f"{path} is empty") from None
-        missing = [c for c in required if c not in header]
-        if missing:
-            raise OutputError(f"{path} lacks column(s) {', '.join(missing)}")
-        rows = []
-        for lineno, row in enumerate(reader, start=2):
-            if not row or all(not c.strip() for c in row):
-                continue
-            if len(row) != len(header):
-                raise OutputError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
-            try:
-                rows.append([_number(c) for c in row])
-            except ValueError:
-                raise OutputError(f"{path}:{lineno}: a field is not a number") from None
+            rows.append([_number(c) for c in row])
+        except ValueError:
+            raise OutputError(f"{path}:{lineno}: a field is not a number") from None
     if "growth_step" in header:
         k = header.index("growth_step")
         rows.sort(key=lambda r: (math.isnan(r[k]), r[k]))
@@ -233,26 +244,15 @@ def read_forces_csv(path: str, body: str | None = None) -> dict[str, list]:
         path = os.path.join(path, "forces.csv")
     if not os.path.isfile(path):
         raise OutputError(f"no forces.csv at {path}")
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
+    header, rows = _csv_table(path, FORCE_COLUMNS)
+    columns: dict[str, list] = {name: [] for name in header}
+    for lineno, row in rows:
+        if body is not None and row[header.index("body")] != body:
+            continue
         try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise OutputError(f"{path} is empty") from None
-        missing = [c for c in FORCE_COLUMNS if c not in header]
-        if missing:
-            raise OutputError(f"{path} lacks column(s) {', '.join(missing)}")
-        columns: dict[str, list] = {name: [] for name in header}
-        for lineno, row in enumerate(reader, start=2):
-            if not row:
-                continue
-            if len(row) != len(header):
-                raise OutputError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
-            if body is not None and row[header.index("body")] != body:
-                continue
-            try:
-                for name, cell in zip(header, row):
-                    columns[name].append(cell if name == "body" else _number(cell))
-            except ValueError:
-                raise OutputError(f"{path}:{lineno}: a field is not a number") from None
+            values = [cell if name == "body" else _number(cell) for name, cell in zip(header, row)]
+        except ValueError:
+            raise OutputError(f"{path}:{lineno}: a field is not a number") from None
+        for name, v in zip(header, values):
+            columns[name].append(v)
     return columns

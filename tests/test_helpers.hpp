@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include "coralsph/config.hpp"
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
 
@@ -29,6 +30,22 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
       std::filesystem::temp_directory_path() / ("coralsph_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   return d;
+}
+
+// The error that parsing a case file with one text replaced gives ("" when it
+// parses). The text is parsed as if it were the file (relative paths in it
+// resolve next to it).
+inline std::string edited_case_error(const std::string& case_file, const std::string& from, const std::string& to) {
+  std::string text = file_text(source_path(case_file));
+  const auto at = text.find(from);
+  if (at == std::string::npos) return "the test's text to replace is not in " + case_file + ": " + from;
+  text.replace(at, from.size(), to);
+  try {
+    coralsph::parse_case(text, source_path(case_file));
+  } catch (const coralsph::CaseError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 // Sorts the particles by cell and returns the grid that goes with them.

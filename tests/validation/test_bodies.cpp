@@ -150,16 +150,7 @@ TEST_CASE("forces.csv has a row per body every forces_every, and a restart conti
 namespace {
 // The tank case with one text replaced, and the error it gives ("" if none).
 std::string tank_error(const std::string& from, const std::string& to) {
-  std::string text = coralsph_test::file_text(coralsph_test::source_path(kTank));
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), to);
-  try {
-    parse_case(text, "tank.yaml");
-  } catch (const CaseError& e) {
-    return e.what();
-  }
-  return "";
+  return coralsph_test::edited_case_error(kTank, from, to);
 }
 const std::string kDisc = "{name: disc, shape: circle, centre: [0.08, 0.1], diameter: 0.06}";
 }  // namespace

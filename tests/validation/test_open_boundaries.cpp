@@ -161,16 +161,7 @@ TEST_CASE("A run with open boundaries restarted mid-way equals the straight run 
 namespace {
 // The channel case with one text replaced, and the error it gives ("" if none).
 std::string channel_error(const std::string& from, const std::string& to) {
-  std::string text = coralsph_test::file_text(coralsph_test::source_path(kChannel));
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), to);
-  try {
-    parse_case(text, coralsph_test::source_path("tests/data/channel_edited.yaml"));
-  } catch (const CaseError& e) {
-    return e.what();
-  }
-  return "";
+  return coralsph_test::edited_case_error(kChannel, from, to);
 }
 const std::string kInflowProfile = "profile: parabolic, speed: 0.15}";
 }  // namespace
@@ -244,4 +235,23 @@ TEST_CASE("The inflow profiles: uniform, parabolic, a table and the log law", "[
                                                       "table_file: inflow_table.csv}"}});
   REQUIRE(c.inflow.table.size() == 3);
   CHECK(inflow_profile_speed(c.inflow, 0.025) == Approx(0.075));
+}
+
+TEST_CASE("A background pressure is added to the equation of state and held at the outflow", "[open]") {
+  ParticleSet p;
+  p.push_back(Vec(0.0, 0.0), Vec::Zero(), 1000.0, 1.0, Kind::fluid);
+  p.push_back(Vec(1.0, 0.0), Vec::Zero(), 1001.0, 1.0, Kind::fluid);
+  FluidProperties fluid;
+  fluid.sound_speed = 10.0;
+  update_pressure(p, fluid);
+  const double p_at_1001 = p.pressure[1];
+  CHECK(p.pressure[0] == 0.0);
+  fluid.background_pressure = 50.0;
+  update_pressure(p, fluid);
+  CHECK(p.pressure[0] == 50.0);
+  CHECK(p.pressure[1] == Approx(p_at_1001 + 50.0));
+  // It needs the dynamic boundary particles (the extrapolated wall pressure inverts Eq. 6 without it).
+  using Catch::Matchers::Contains;
+  CHECK_THAT(channel_error("fluid:\n  density", "numerics: {wall_pressure: extrapolated}\nfluid:\n  background_pressure: 1.0\n  density"),
+             Contains("numerics.wall_pressure") && Contains("background_pressure"));
 }
