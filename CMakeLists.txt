@@ -83,6 +83,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_output_dir.cpp
     tests/validation/test_bodies.cpp
     tests/validation/test_open_boundaries.cpp
+    tests/validation/test_seabed.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE

@@ -75,6 +75,70 @@ std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
   return n;
 }
 
+// The seabed's height at x (linear between its points); NaN outside its x range.
+double bed_height(const Seabed& bed, double x) {
+  const std::vector<Vec>& p = bed.points;
+  if (!bed.enabled || x < p.front()[0] || x > p.back()[0]) return std::numeric_limits<double>::quiet_NaN();
+  const auto hi = std::upper_bound(p.begin(), p.end(), x, [](double v, const Vec& q) { return v < q[0]; });
+  if (hi == p.end()) return p.back()[1];
+  const Vec& a = *(hi - 1);
+  const Vec& b = *hi;
+  return a[1] + (b[1] - a[1]) * (x - a[0]) / (b[0] - a[0]);
+}
+
+// The fluid block's points of column i below the seabed (y < z(x)): the
+// lowest ones, counted from the bed height so that the build and the
+// estimate agree exactly.
+std::int64_t points_below_bed(const FluidBlock& b, const Seabed& bed, std::int64_t i, std::int64_t ny, double dx) {
+  const double z = bed_height(bed, b.min[0] + (i + 0.5) * dx);
+  if (std::isnan(z)) return 0;
+  const double n = std::ceil((z - b.min[1]) / dx - 0.5);
+  return n <= 0.0 ? 0 : std::min<std::int64_t>(ny, static_cast<std::int64_t>(n));
+}
+
+std::int64_t block_points_below_bed(const FluidBlock& b, const Seabed& bed, double dx) {
+  if (!bed.enabled) return 0;
+  const BlockLattice l = block_lattice(b, dx);
+  std::int64_t n = 0;
+  for (std::int64_t i = 0; i < l.nx; ++i) n += points_below_bed(b, bed, i, l.ny, dx);
+  return n;
+}
+
+double distance_to_polyline(const std::vector<Vec>& pts, const Vec& r) {
+  double d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const Vec u = pts[k + 1] - pts[k];
+    const double t = std::clamp(u.dot(r - pts[k]) / u.squaredNorm(), 0.0, 1.0);
+    d2 = std::min(d2, (r - (pts[k] + t * u)).squaredNorm());
+  }
+  return std::sqrt(d2);
+}
+
+// The seabed's particles: the domain's lattice points below the line within
+// layers * dx of it (a normal thickness, the same on a slope as on the flat).
+std::vector<Vec> seabed_points(const CaseConfig& c) {
+  std::vector<Vec> out;
+  const Seabed& bed = c.seabed;
+  if (!bed.enabled) return out;
+  const double dx = c.spacing, thick = bed.layers * dx;
+  double zmin = bed.points.front()[1], zmax = zmin;
+  for (const Vec& q : bed.points) {
+    zmin = std::min(zmin, q[1]);
+    zmax = std::max(zmax, q[1]);
+  }
+  const auto i0 = static_cast<std::int64_t>(std::floor((bed.points.front()[0] - c.domain_min[0]) / dx - 0.5));
+  const auto i1 = static_cast<std::int64_t>(std::ceil((bed.points.back()[0] - c.domain_min[0]) / dx));
+  const auto j0 = static_cast<std::int64_t>(std::floor((zmin - thick - c.domain_min[1]) / dx - 0.5));
+  const auto j1 = static_cast<std::int64_t>(std::ceil((zmax - c.domain_min[1]) / dx));
+  for (std::int64_t j = j0; j <= j1; ++j)
+    for (std::int64_t i = i0; i <= i1; ++i) {
+      const Vec r = c.domain_min + Vec(i + 0.5, j + 0.5) * dx;
+      const double z = bed_height(bed, r[0]);
+      if (!std::isnan(z) && r[1] < z && distance_to_polyline(bed.points, r) <= thick * (1 + 1e-9)) out.push_back(r);
+    }
+  return out;
+}
+
 // A circle: rings at R - (k + 1/2) dx of round(2 pi r / dx) particles, each
 // ring turned by half a spacing against the one outside it, so that the
 // body's surface is smooth (a lattice staircase would make the benchmark's
@@ -123,8 +187,10 @@ std::vector<BodyIds> obstacle_ids(const CaseConfig& c) {
     const BlockLattice l = block_lattice(b, c.spacing);
     next += static_cast<std::uint64_t>(l.nx * l.ny);
     for (const Obstacle& o : c.obstacles) next -= static_cast<std::uint64_t>(covered_points(b, o, c.spacing));
+    next -= static_cast<std::uint64_t>(block_points_below_bed(b, c.seabed, c.spacing));
   }
   for (const WallRegion& w : c.walls) next += static_cast<std::uint64_t>(w.layers * wall_lattice(w, c.spacing).n);
+  next += seabed_points(c).size();
   std::vector<BodyIds> out;
   for (const Obstacle& o : c.obstacles) {
     const std::uint64_t n = obstacle_points(o, c).size();
@@ -149,7 +215,9 @@ std::uint64_t estimate_particle_count(const CaseConfig& c) {
     const BlockLattice l = block_lattice(b, c.spacing);
     n += static_cast<double>(l.nx) * static_cast<double>(l.ny);
     for (const Obstacle& o : c.obstacles) n -= static_cast<double>(covered_points(b, o, c.spacing));
+    n -= static_cast<double>(block_points_below_bed(b, c.seabed, c.spacing));
   }
+  n += static_cast<double>(seabed_points(c).size());
   for (const Obstacle& o : c.obstacles) n += static_cast<double>(obstacle_points(o, c).size());
   for (const OpenBoundaryConfig* b : {&c.inflow, &c.outflow})
     if (b->enabled) n += static_cast<double>(b->layers) * std::floor((b->to[1] - b->from[1]) / c.spacing + 1e-6);
@@ -167,8 +235,11 @@ ParticleSet build_particles(const CaseConfig& c) {
   const double mass = c.density * std::pow(dx, kDimension);
   for (const FluidBlock& b : c.fluid_blocks) {
     const BlockLattice l = block_lattice(b, dx);
+    std::vector<std::int64_t> below(c.seabed.enabled ? l.nx : 0);  // the fluid's place is above the seabed
+    for (std::size_t i = 0; i < below.size(); ++i) below[i] = points_below_bed(b, c.seabed, i, l.ny, dx);
     for (std::int64_t j = 0; j < l.ny; ++j) {
       for (std::int64_t i = 0; i < l.nx; ++i) {
+        if (!below.empty() && j < below[i]) continue;
         Vec r = block_point(b, i, j, dx);
         if (!c.obstacles.empty() && inside_any_obstacle(c, r)) continue;  // the body's particles take its place
         if (c.jitter > 0.0) r += Vec(jitter(), jitter());
@@ -191,6 +262,7 @@ ParticleSet build_particles(const CaseConfig& c) {
       }
     }
   }
+  for (const Vec& r : seabed_points(c)) p.push_back(r, Vec::Zero(), c.density, mass, Kind::wall);
   // Bodies in the flow: fixed dynamic boundary particles like the walls.
   for (const Obstacle& o : c.obstacles)
     for (const Vec& r : obstacle_points(o, c)) p.push_back(r, Vec::Zero(), c.density, mass, Kind::wall);

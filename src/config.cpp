@@ -87,6 +87,12 @@ std::vector<KeySpec> input_keys() {
     {"geometry.outflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
     {"geometry.outflow.layers", K::integer, "", "4", 1, 12, false,
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
+    {"geometry.seabed", K::section, "", "", 0, 0, false,
+     "A wall along a polyline (a bathymetry profile), its layers below it, the fluid above it", nullptr},
+    {"geometry.seabed.file", K::string, "", nullptr, 0, 0, false,
+     "CSV of x (m), z (m) with a header line, x increasing, relative to the case file", nullptr},
+    {"geometry.seabed.layers", K::integer, "", "3", 1, 12, false,
+     "Layers of boundary particles: the particles within layers * dx below the line", nullptr},
     {"geometry.obstacles", K::section, "", "[]", 0, 0, false,
      "List of fixed bodies filled with dynamic boundary particles; the fluid's force on each goes to forces.csv",
      nullptr},
@@ -743,12 +749,15 @@ const Options<InflowProfile> kProfiles = {{"uniform", InflowProfile::uniform},
                                           {"table", InflowProfile::table},
                                           {"log_law", InflowProfile::log_law}};
 
-// The (y, u) rows of an inflow table: a CSV with a header line.
-std::vector<Vec> read_profile_table(const Section& s, const std::string& case_path) {
-  const std::string name = s.text("table_file");
+// The rows of a two-column CSV with a header line (an inflow table's y, u; a
+// seabed's x, z), read from `key`'s file, relative to the case file; with
+// increasing, the first column must increase.
+std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
+                                 const std::string& columns, bool increasing) {
+  const std::string name = s.text(key);
   const std::filesystem::path path = std::filesystem::path(case_path).parent_path() / name;
   std::ifstream in(path);
-  if (!in) s.fail("table_file", "cannot open the profile table " + path.string());
+  if (!in) s.fail(key, "cannot open " + path.string());
   std::string line;
   std::getline(in, line);  // the header
   std::vector<Vec> rows;
@@ -758,12 +767,12 @@ std::vector<Vec> read_profile_table(const Section& s, const std::string& case_pa
     std::istringstream fields(line);
     Vec row;
     if (!(fields >> row[0] >> row[1]) || !row.allFinite())
-      s.fail("table_file", path.string() + ":" + std::to_string(n) + ": expected two numbers y (m), u (m/s)");
-    if (!rows.empty() && !(row[0] > rows.back()[0]))
-      s.fail("table_file", path.string() + ":" + std::to_string(n) + ": expected y increasing");
+      s.fail(key, path.string() + ":" + std::to_string(n) + ": expected two numbers " + columns);
+    if (increasing && !rows.empty() && !(row[0] > rows.back()[0]))
+      s.fail(key, path.string() + ":" + std::to_string(n) + ": expected the first column increasing");
     rows.push_back(row);
   }
-  if (rows.size() < 2) s.fail("table_file", path.string() + ": expected at least two rows of y, u");
+  if (rows.size() < 2) s.fail(key, path.string() + ": expected at least two rows of " + columns);
   return rows;
 }
 
@@ -796,7 +805,7 @@ OpenBoundaryConfig read_open_boundary(const Section& parent, const std::string& 
     b.friction_velocity = s.number("friction_velocity");
     b.roughness_length = s.number("roughness_length");
   }
-  if (b.profile == InflowProfile::table) b.table = read_profile_table(s, case_path);
+  if (b.profile == InflowProfile::table) b.table = read_pair_table(s, "table_file", case_path, "y (m), u (m/s)", true);
   return b;
 }
 
@@ -806,6 +815,12 @@ void read_geometry(const Section& s, CaseConfig& c) {
   for (const Section& b : blocks) c.fluid_blocks.push_back(read_fluid_block(b));
   for (const Section& w : s.list("walls")) c.walls.push_back(read_wall(w));
   for (const Section& o : s.list("obstacles")) c.obstacles.push_back(read_obstacle(o));
+  if (s.given("seabed")) {
+    const Section bed = s.section("seabed");
+    c.seabed.enabled = true;
+    c.seabed.points = read_pair_table(bed, "file", c.source_path, "x (m), z (m)", false);
+    c.seabed.layers = bed.integer("layers");
+  }
   c.inflow = read_open_boundary(s, "inflow", c.source_path);
   c.outflow = read_open_boundary(s, "outflow", c.source_path);
 }
@@ -982,6 +997,25 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
   }
 }
 
+// The seabed does not cross itself, is a profile (x increasing) and lies,
+// with its layers, in the domain.
+void validate_seabed(const Section& s, const CaseConfig& c) {
+  const std::vector<Vec>& pts = c.seabed.points;
+  const auto crossing = first_self_crossing(pts, false);
+  if (crossing.first >= 0)
+    s.fail("file", "the seabed crosses itself: its segments " + std::to_string(crossing.first) + " and " +
+                       std::to_string(crossing.second) + " (from point i to i+1) cross");
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (!(pts[i][0] > pts[i - 1][0]))
+      s.fail("file", "the seabed turns back at point " + std::to_string(i) + " " + pair(pts[i]) +
+                         ": expected x increasing (a bathymetry profile)");
+  const double thick = c.seabed.layers * c.spacing;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!inside(pts[i], c.domain_min, c.domain_max) || pts[i][1] - thick < c.domain_min[1] - 1e-12)
+      s.fail("file", "the seabed's point " + std::to_string(i) + " " + pair(pts[i]) + " with its " +
+                         std::to_string(c.seabed.layers) + " layers leaves the domain " + domain_text(c));
+}
+
 // An obstacle has a shape (a polygon of 3 corners or more, not crossing
 // itself), lies in the domain and overlaps no wall and no obstacle before it.
 void validate_obstacle(const Section& s, std::size_t index, const CaseConfig& c) {
@@ -1023,6 +1057,7 @@ void validate_geometry(const Section& geometry, const CaseConfig& c) {
   const std::vector<Section> blocks = geometry.list("fluid"), walls = geometry.list("walls");
   for (std::size_t i = 0; i < blocks.size(); ++i) validate_fluid_block(blocks[i], c.fluid_blocks[i], c);
   for (std::size_t i = 0; i < walls.size(); ++i) validate_wall(walls[i], c.walls[i], c);
+  if (c.seabed.enabled) validate_seabed(geometry.section("seabed"), c);
   const std::vector<Section> obstacles = geometry.list("obstacles");
   for (std::size_t i = 0; i < obstacles.size(); ++i) validate_obstacle(obstacles[i], i, c);
 }

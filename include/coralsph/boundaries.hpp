@@ -26,7 +26,8 @@ Domain make_domain(const CaseConfig& config);
 std::vector<Vec> obstacle_points(const Obstacle& obstacle, const CaseConfig& config);
 
 // The ids of each obstacle's particles, [first, end), in the order of
-// geometry.obstacles: build_particles gives ids in build order, and they stay
+// geometry.obstacles: build_particles gives ids in build order (fluid, walls,
+// seabed, obstacles, open-boundary buffers), and they stay
 // with the particles (sorting, growth and restarts keep them).
 struct BodyIds {
   std::string name;

@@ -60,6 +60,14 @@ struct WallRegion {
 
 enum class ObstacleShape { circle, polygon };
 
+// A wall along a polyline (geometry.seabed): the boundary particles of the
+// domain's lattice within layers * dx below it; the fluid above it.
+struct Seabed {
+  bool enabled = false;
+  std::vector<Vec> points;  // (x, z), m, x increasing
+  int layers = 3;
+};
+
 enum class InflowProfile { uniform, parabolic, table, log_law };
 
 // An inflow or outflow buffer zone (Tafuni et al. 2018; docs/open_boundaries.md):
@@ -146,6 +154,7 @@ struct CaseConfig {
   std::vector<FluidBlock> fluid_blocks;
   std::vector<WallRegion> walls;
   std::vector<Obstacle> obstacles;
+  Seabed seabed;
   OpenBoundaryConfig inflow, outflow;
 
   double density = 1000.0;          // rho0, kg/m^3

@@ -411,6 +411,12 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
     covered.insert(key);
   }
   CHECK(num(OpenBoundaryConfig{}.layers) == schema_default(schema_key("geometry.inflow.layers")));
+  // The seabed's layers, on a seabed given with its file alone.
+  const CaseConfig bed = load_case(coralsph_test::source_path("tests/data/seabed_tank.yaml"));
+  REQUIRE(bed.seabed.enabled);
+  CHECK(num(bed.seabed.layers) == schema_default(schema_key("geometry.seabed.layers")));
+  CHECK(num(Seabed{}.layers) == schema_default(schema_key("geometry.seabed.layers")));
+  covered.insert("geometry.seabed.layers");
   // Every key with a default is covered: a new key needs its row in a table above.
   for (const KeySpec& k : case_schema()) {
     if (!has_default(k)) continue;
