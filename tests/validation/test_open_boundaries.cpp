@@ -125,7 +125,7 @@ int run_channel(const std::filesystem::path& dir, const std::string& end, const 
 }
 }  // namespace
 
-TEST_CASE("A run with open boundaries restarted mid-way equals the straight run bitwise; the XDMF follows N",
+TEST_CASE("A run with open boundaries restarted mid-way equals the straight run bitwise and the XDMF follows N",
           "[open][restart]") {
   namespace fs = std::filesystem;
   const fs::path straight = coralsph_test::fresh_dir("open_straight"), split = coralsph_test::fresh_dir("open_split");
