@@ -37,6 +37,10 @@ add_library(coralsph_core
   src/growth_table.cpp
   src/memory.cpp
   src/output_dir.cpp
+  src/shapes.cpp
+  src/body_forces.cpp
+  src/force_table.cpp
+  src/open_boundaries.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
@@ -77,6 +81,9 @@ if(CORALSPH_TESTS)
     tests/unit/test_mutation.cpp
     tests/unit/test_memory.cpp
     tests/unit/test_output_dir.cpp
+    tests/validation/test_bodies.cpp
+    tests/validation/test_open_boundaries.cpp
+    tests/validation/test_seabed.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
@@ -130,4 +137,8 @@ if(CORALSPH_TESTS)
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cavity_convergence_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
                        SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
+  add_test(NAME cylinder_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cylinder.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cylinder_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       SKIP_RETURN_CODE 77)  # 77: a Python without numpy/scipy/h5py/matplotlib
 endif()

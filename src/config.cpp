@@ -5,9 +5,14 @@
 // checks that relate keys to one another, after everything is read.
 #include "coralsph/config.hpp"
 
+#include "coralsph/open_boundaries.hpp"
+#include "coralsph/shapes.hpp"
+
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -53,6 +58,51 @@ std::vector<KeySpec> input_keys() {
      "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
     {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
      "Extend the wall by layers*dx past both ends, to close corners", nullptr},
+    {"geometry.inflow", K::section, "", "", 0, 0, false,
+     "Inflow buffer zone on a vertical segment: buffer particles carry the profile into the domain", nullptr},
+    {"geometry.inflow.side", K::choice, "", nullptr, 0, 0, false,
+     "Side of the segment on which the buffer lies (the flow enters towards the other)", "left|right"},
+    {"geometry.inflow.from", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
+    {"geometry.inflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.inflow.layers", K::integer, "", "4", 1, 12, false,
+     "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
+    {"geometry.inflow.profile", K::choice, "", nullptr, 0, 0, false,
+     "u(y): uniform (speed), parabolic (speed at mid-segment, 0 at its ends), table (table_file), log_law "
+     "(u*/kappa ln(z/z0), z above from)", "uniform|parabolic|table|log_law"},
+    {"geometry.inflow.speed", K::number, "m/s", "", -kInf, kInf, false,
+     "uniform: the speed; parabolic: the largest speed", nullptr},
+    {"geometry.inflow.table_file", K::string, "", "", 0, 0, false,
+     "table: CSV of y (m), u (m/s) with a header line, y increasing and covering the segment; relative to the "
+     "case file", nullptr},
+    {"geometry.inflow.friction_velocity", K::number, "m/s", "", 0, kInf, true, "log_law: u*", nullptr},
+    {"geometry.inflow.ramp_time", K::number, "s", "", 0, kInf, true,
+     "The profile rises as (1 - cos(pi t / ramp_time)) / 2 from t = 0: a start without the water hammer of an "
+     "impulsive one; left out: the full profile from t = 0", nullptr},
+    {"geometry.inflow.roughness_length", K::number, "m", "", 0, kInf, true, "log_law: z0", nullptr},
+    {"geometry.outflow", K::section, "", "", 0, 0, false,
+     "Outflow buffer zone on a vertical segment: velocity from the fluid (zero gradient), pressure 0", nullptr},
+    {"geometry.outflow.side", K::choice, "", nullptr, 0, 0, false,
+     "Side of the segment on which the buffer lies (the flow leaves towards it)", "left|right"},
+    {"geometry.outflow.from", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
+    {"geometry.outflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.outflow.layers", K::integer, "", "4", 1, 12, false,
+     "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
+    {"geometry.seabed", K::section, "", "", 0, 0, false,
+     "A wall along a polyline (a bathymetry profile), its layers below it, the fluid above it", nullptr},
+    {"geometry.seabed.file", K::string, "", nullptr, 0, 0, false,
+     "CSV of x (m), z (m) with a header line, x increasing, relative to the case file", nullptr},
+    {"geometry.seabed.layers", K::integer, "", "3", 1, 12, false,
+     "Layers of boundary particles: the particles within layers * dx below the line", nullptr},
+    {"geometry.obstacles", K::section, "", "[]", 0, 0, false,
+     "List of fixed bodies filled with dynamic boundary particles; the fluid's force on each goes to forces.csv",
+     nullptr},
+    {"geometry.obstacles[].name", K::string, "", nullptr, 0, 0, false, "The body's name in forces.csv", nullptr},
+    {"geometry.obstacles[].shape", K::choice, "", nullptr, 0, 0, false,
+     "circle (centre, diameter) or polygon (vertices)", "circle|polygon"},
+    {"geometry.obstacles[].centre", K::vec2, "m", "", -kInf, kInf, false, "Circle: its centre", nullptr},
+    {"geometry.obstacles[].diameter", K::number, "m", "", 0, kInf, true, "Circle: its diameter", nullptr},
+    {"geometry.obstacles[].vertices", K::vec2_list, "m", "", -kInf, kInf, false,
+     "Polygon: at least 3 corners in order, not crossing itself", nullptr},
   };
 }
 
@@ -71,6 +121,9 @@ std::vector<KeySpec> fluid_and_solver_keys() {
     {"fluid.sound_speed", K::number, "m/s", "", 0, kInf, true,
      "Speed of sound c; at least 10 x reference_speed (give this or sound_speed_factor)", nullptr},
     {"fluid.sound_speed_factor", K::number, "", "100", 10, kInf, false, "c = factor x reference_speed", nullptr},
+    {"fluid.background_pressure", K::number, "Pa", "0", 0, kInf, false,
+     "p_b added to the equation of state (Eq. 6): keeps the pressure positive where the flow's own is below the "
+     "reference (a wake), against the tensile instability; dynamic wall pressure only", nullptr},
     {"numerics", K::section, "", "{}", 0, 0, false, "Solver settings", nullptr},
     {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
      nullptr},
@@ -193,6 +246,12 @@ std::vector<KeySpec> output_keys() {
     {"output", K::section, "", nullptr, 0, 0, false, "Output", nullptr},
     {"output.every", K::number, "s", nullptr, 0, kInf, true, "Snapshot interval in simulated time", nullptr},
     {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
+    {"output.forces_every", K::number, "s", "", 0, kInf, true,
+     "Interval of the rows of forces.csv (the fluid's force on each obstacle); left out: no forces.csv", nullptr},
+    {"output.force_reference_speed", K::number, "m/s", "", 0, kInf, true,
+     "U of the coefficients c_D = 2 F_x / (rho U^2 L), c_L = 2 F_y / (rho U^2 L) in forces.csv", nullptr},
+    {"output.force_reference_length", K::number, "m", "", 0, kInf, true,
+     "L of the coefficients (with force_reference_speed)", nullptr},
   };
 }
 
@@ -657,11 +716,113 @@ WallRegion read_wall(const Section& s) {
   return w;
 }
 
+const Options<ObstacleShape> kObstacleShapes = {{"circle", ObstacleShape::circle},
+                                                {"polygon", ObstacleShape::polygon}};
+
+// A circle needs centre and diameter, a polygon its vertices (and not the other's keys).
+Obstacle read_obstacle(const Section& s) {
+  Obstacle o;
+  o.name = s.text("name");
+  if (o.name.find_first_of(",\n\"") != std::string::npos)
+    s.fail("name", "expected a name without commas or quotes (it is a column of forces.csv), got '" + o.name + "'");
+  o.shape = s.choice("shape", kObstacleShapes);
+  const bool circle = o.shape == ObstacleShape::circle;
+  for (const char* key : {"centre", "diameter", "vertices"}) {
+    const bool needed = (std::string(key) == "vertices") != circle;
+    if (needed && !s.given(key))
+      s.fail_in_section(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle needs " + key);
+    if (!needed && s.has(key))
+      s.fail(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle takes no " + key);
+  }
+  if (circle) {
+    o.centre = s.vec2("centre");
+    o.diameter = s.number("diameter");
+  } else {
+    o.vertices = s.vec2_list("vertices");
+  }
+  return o;
+}
+
+const Options<WallSide> kBufferSides = {{"left", WallSide::left}, {"right", WallSide::right}};
+const Options<InflowProfile> kProfiles = {{"uniform", InflowProfile::uniform},
+                                          {"parabolic", InflowProfile::parabolic},
+                                          {"table", InflowProfile::table},
+                                          {"log_law", InflowProfile::log_law}};
+
+// The rows of a two-column CSV with a header line (an inflow table's y, u; a
+// seabed's x, z), read from `key`'s file, relative to the case file; with
+// increasing, the first column must increase.
+std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
+                                 const std::string& columns, bool increasing) {
+  const std::string name = s.text(key);
+  const std::filesystem::path path = std::filesystem::path(case_path).parent_path() / name;
+  std::ifstream in(path);
+  if (!in) s.fail(key, "cannot open " + path.string());
+  std::string line;
+  std::getline(in, line);  // the header
+  std::vector<Vec> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    Vec row;
+    if (!(fields >> row[0] >> row[1]) || !row.allFinite())
+      s.fail(key, path.string() + ":" + std::to_string(n) + ": expected two numbers " + columns);
+    if (increasing && !rows.empty() && !(row[0] > rows.back()[0]))
+      s.fail(key, path.string() + ":" + std::to_string(n) + ": expected the first column increasing");
+    rows.push_back(row);
+  }
+  if (rows.size() < 2) s.fail(key, path.string() + ": expected at least two rows of " + columns);
+  return rows;
+}
+
+// An inflow (with its profile) or an outflow; enabled when the section is given.
+OpenBoundaryConfig read_open_boundary(const Section& parent, const std::string& key, const std::string& case_path) {
+  OpenBoundaryConfig b;
+  b.enabled = parent.given(key);
+  if (!b.enabled) return b;
+  const Section s = parent.section(key);
+  b.side = s.choice("side", kBufferSides);
+  b.from = s.vec2("from");
+  b.to = s.vec2("to");
+  b.layers = s.integer("layers");
+  if (key != "inflow") return b;
+  b.profile = s.choice("profile", kProfiles);
+  b.ramp_time = or_zero(s.number("ramp_time"));
+  const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic;
+  const bool log_law = b.profile == InflowProfile::log_law;
+  const std::pair<const char*, bool> needed[] = {{"speed", uses_speed},
+                                                 {"table_file", b.profile == InflowProfile::table},
+                                                 {"friction_velocity", log_law},
+                                                 {"roughness_length", log_law}};
+  const std::string profile = s.text("profile");
+  for (const auto& [name, need] : needed) {
+    if (need && !s.given(name)) s.fail_in_section(name, "the " + profile + " profile needs " + name);
+    if (!need && s.has(name)) s.fail(name, "the " + profile + " profile takes no " + name);
+  }
+  if (uses_speed) b.speed = s.number("speed");
+  if (log_law) {
+    b.friction_velocity = s.number("friction_velocity");
+    b.roughness_length = s.number("roughness_length");
+  }
+  if (b.profile == InflowProfile::table) b.table = read_pair_table(s, "table_file", case_path, "y (m), u (m/s)", true);
+  return b;
+}
+
 void read_geometry(const Section& s, CaseConfig& c) {
   const std::vector<Section> blocks = s.list("fluid");
   if (blocks.empty()) s.fail_in_section("fluid", "expected at least one fluid block");
   for (const Section& b : blocks) c.fluid_blocks.push_back(read_fluid_block(b));
   for (const Section& w : s.list("walls")) c.walls.push_back(read_wall(w));
+  for (const Section& o : s.list("obstacles")) c.obstacles.push_back(read_obstacle(o));
+  if (s.given("seabed")) {
+    const Section bed = s.section("seabed");
+    c.seabed.enabled = true;
+    c.seabed.points = read_pair_table(bed, "file", c.source_path, "x (m), z (m)", false);
+    c.seabed.layers = bed.integer("layers");
+  }
+  c.inflow = read_open_boundary(s, "inflow", c.source_path);
+  c.outflow = read_open_boundary(s, "outflow", c.source_path);
 }
 
 void read_fluid(const Section& s, CaseConfig& c) {
@@ -672,6 +833,7 @@ void read_fluid(const Section& s, CaseConfig& c) {
   const double given = s.number("sound_speed");
   const double factor = s.number("sound_speed_factor");
   c.sound_speed = std::isnan(given) ? factor * c.reference_speed : given;
+  c.background_pressure = s.number("background_pressure");
 }
 
 void read_numerics(const Section& s, CaseConfig& c) {
@@ -750,6 +912,9 @@ void read_growth(const Section& s, GrowthConfig& g) {
 void read_output(const Section& s, CaseConfig& c) {
   c.output_every = s.number("every");
   c.progress_every = s.number("progress_every");
+  c.forces_every = or_zero(s.number("forces_every"));
+  c.force_reference_speed = or_zero(s.number("force_reference_speed"));
+  c.force_reference_length = or_zero(s.number("force_reference_length"));
 }
 
 void read_case(const Section& root, CaseConfig& c) {
@@ -799,6 +964,20 @@ void validate_fluid_block(const Section& s, const FluidBlock& b, const CaseConfi
     s.fail_here("the block " + pair(b.min) + "-" + pair(b.max) + " is outside the domain " + domain_text(c));
 }
 
+// The box lo-hi that a wall's layers fill.
+void wall_box(const WallRegion& w, double dx, Vec& lo, Vec& hi) {
+  const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
+  const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
+  const double thick = w.layers * dx;
+  const double ext = w.extend_ends ? thick : 0.0;
+  lo = w.from;
+  hi = w.to;
+  lo[along] -= ext;
+  hi[along] += ext;
+  if (w.side == WallSide::below || w.side == WallSide::left) lo[across] -= thick;
+  else hi[across] += thick;
+}
+
 // The face is axis-aligned and the wall's particles lie in the domain.
 void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
   const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
@@ -808,13 +987,8 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
                      (horizontal ? "x" : "y") + ": expected 'to' with the same " + (horizontal ? "y" : "x") +
                      " as 'from' and a larger " + (horizontal ? "x" : "y") + ", got from " + pair(w.from) + " to " +
                      pair(w.to));
-  const double thick = w.layers * c.spacing;
-  const double ext = w.extend_ends ? thick : 0.0;
-  Vec lo = w.from, hi = w.to;
-  lo[along] -= ext;
-  hi[along] += ext;
-  if (w.side == WallSide::below || w.side == WallSide::left) lo[across] -= thick;
-  else hi[across] += thick;
+  Vec lo, hi;
+  wall_box(w, c.spacing, lo, hi);
   for (int d = 0; d < 2; ++d) {
     if (c.periodic[d]) continue;
     if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
@@ -823,10 +997,142 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
   }
 }
 
+// The seabed does not cross itself, is a profile (x increasing) and lies,
+// with its layers, in the domain.
+void validate_seabed(const Section& s, const CaseConfig& c) {
+  const std::vector<Vec>& pts = c.seabed.points;
+  const auto crossing = first_self_crossing(pts, false);
+  if (crossing.first >= 0)
+    s.fail("file", "the seabed crosses itself: its segments " + std::to_string(crossing.first) + " and " +
+                       std::to_string(crossing.second) + " (from point i to i+1) cross");
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (!(pts[i][0] > pts[i - 1][0]))
+      s.fail("file", "the seabed turns back at point " + std::to_string(i) + " " + pair(pts[i]) +
+                         ": expected x increasing (a bathymetry profile)");
+  const double thick = c.seabed.layers * c.spacing;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!inside(pts[i], c.domain_min, c.domain_max) || pts[i][1] - thick < c.domain_min[1] - 1e-12)
+      s.fail("file", "the seabed's point " + std::to_string(i) + " " + pair(pts[i]) + " with its " +
+                         std::to_string(c.seabed.layers) + " layers leaves the domain " + domain_text(c));
+}
+
+// An obstacle has a shape (a polygon of 3 corners or more, not crossing
+// itself), lies in the domain and overlaps no wall and no obstacle before it.
+void validate_obstacle(const Section& s, std::size_t index, const CaseConfig& c) {
+  const Obstacle& o = c.obstacles[index];
+  if (o.shape == ObstacleShape::polygon) {
+    if (o.vertices.size() < 3)
+      s.fail("vertices", "expected at least 3 corners, got " + std::to_string(o.vertices.size()));
+    const auto crossing = first_self_crossing(o.vertices, true);
+    if (crossing.first >= 0)
+      s.fail("vertices", "the polygon crosses itself: its edges " + std::to_string(crossing.first) + " and " +
+                             std::to_string(crossing.second) + " (from corner i to i+1) cross");
+    if (std::abs(polygon_area(o.vertices)) < c.spacing * c.spacing)
+      s.fail("vertices", "the polygon's area is below dx^2: expected a body of at least one particle");
+  } else if (o.diameter < c.spacing) {
+    s.fail("diameter", "expected at least the spacing dx = " + std::to_string(c.spacing) + " m, got " +
+                           std::to_string(o.diameter));
+  }
+  Vec lo, hi;
+  obstacle_box(o, lo, hi);
+  if (!inside(lo, c.domain_min, c.domain_max) || !inside(hi, c.domain_min, c.domain_max))
+    s.fail_here("the obstacle spans " + pair(lo) + "-" + pair(hi) + ", outside the domain " + domain_text(c));
+  const std::vector<Vec> outline = obstacle_outline(o);
+  for (std::size_t w = 0; w < c.walls.size(); ++w) {
+    Vec wlo, whi;
+    wall_box(c.walls[w], c.spacing, wlo, whi);
+    if (polygons_overlap(outline, rectangle(wlo, whi)))
+      s.fail_here("the obstacle overlaps the layers of geometry.walls." + std::to_string(w) + " (" + pair(wlo) +
+                  "-" + pair(whi) + ")");
+  }
+  for (std::size_t k = 0; k < index; ++k) {
+    if (c.obstacles[k].name == o.name) s.fail("name", "the name '" + o.name + "' is taken by geometry.obstacles." +
+                                                          std::to_string(k) + "; expected a name of its own");
+    if (polygons_overlap(outline, obstacle_outline(c.obstacles[k])))
+      s.fail_here("the obstacle overlaps geometry.obstacles." + std::to_string(k) + " ('" + c.obstacles[k].name + "')");
+  }
+}
+
 void validate_geometry(const Section& geometry, const CaseConfig& c) {
   const std::vector<Section> blocks = geometry.list("fluid"), walls = geometry.list("walls");
   for (std::size_t i = 0; i < blocks.size(); ++i) validate_fluid_block(blocks[i], c.fluid_blocks[i], c);
   for (std::size_t i = 0; i < walls.size(); ++i) validate_wall(walls[i], c.walls[i], c);
+  if (c.seabed.enabled) validate_seabed(geometry.section("seabed"), c);
+  const std::vector<Section> obstacles = geometry.list("obstacles");
+  for (std::size_t i = 0; i < obstacles.size(); ++i) validate_obstacle(obstacles[i], i, c);
+}
+
+// An open face is a vertical segment on an axis that is not periodic; its
+// buffer lies in the domain, covers the kernel support and holds no fluid block.
+void validate_open_boundary(const Section& s, const OpenBoundaryConfig& b, const CaseConfig& c) {
+  if (b.from[0] != b.to[0] || !(b.to[1] > b.from[1]))
+    s.fail("to", "an open face is vertical: expected 'to' with the same x as 'from' and a larger y, got from " +
+                     pair(b.from) + " to " + pair(b.to));
+  if (c.periodic[0]) s.fail_here("an open boundary on x needs domain.periodic false along x");
+  const double depth = b.layers * c.spacing;
+  if (depth < 2.0 * c.smoothing_length() * (1 - 1e-9))
+    s.fail("layers", "expected layers * dx >= the kernel support 2h = " + std::to_string(2 * c.smoothing_length()) +
+                         " m (at least " + std::to_string(static_cast<int>(std::ceil(2 * c.smoothing_ratio - 1e-9))) +
+                         " layers), got " + std::to_string(b.layers));
+  const double far = b.from[0] + (b.side == WallSide::right ? depth : -depth);
+  const Vec lo(std::min(b.from[0], far), b.from[1]), hi(std::max(b.from[0], far), b.to[1]);
+  if (!inside(lo, c.domain_min, c.domain_max) || !inside(hi, c.domain_min, c.domain_max))
+    s.fail_here("the buffer spans " + pair(lo) + "-" + pair(hi) + ", outside the domain " + domain_text(c));
+  for (std::size_t i = 0; i < c.fluid_blocks.size(); ++i) {
+    const FluidBlock& f = c.fluid_blocks[i];
+    if (f.min[0] < hi[0] - 1e-12 && f.max[0] > lo[0] + 1e-12 && f.min[1] < hi[1] - 1e-12 && f.max[1] > lo[1] + 1e-12)
+      s.fail_here("the buffer " + pair(lo) + "-" + pair(hi) + " overlaps geometry.fluid." + std::to_string(i) +
+                  "; expected the fluid on the other side of the face");
+  }
+}
+
+// The inflow's profile is defined along its whole face and within the expected speeds.
+void validate_inflow(const Section& s, const CaseConfig& c) {
+  const OpenBoundaryConfig& b = c.inflow;
+  if (b.profile == InflowProfile::table && (b.table.front()[0] > b.from[1] + 1e-12 || b.table.back()[0] < b.to[1] - 1e-12))
+    s.fail("table_file", "the table's y from " + std::to_string(b.table.front()[0]) + " to " +
+                             std::to_string(b.table.back()[0]) + " m does not cover the face from " +
+                             std::to_string(b.from[1]) + " to " + std::to_string(b.to[1]) + " m");
+  double fastest = 0.0, slowest = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double u = inflow_profile_speed(b, b.from[1] + (b.to[1] - b.from[1]) * k / 1000.0);
+    fastest = std::max(fastest, std::abs(u));
+    slowest = std::min(slowest, u * (b.side == WallSide::left ? 1.0 : -1.0));
+  }
+  if (slowest < 0.0) s.fail("profile", "the profile points out of the domain somewhere; expected u >= 0 into it");
+  if (fastest > c.reference_speed * (1 + 1e-9))
+    s.fail("profile", "the inflow reaches " + std::to_string(fastest) +
+                          " m/s, above fluid.reference_speed = " + std::to_string(c.reference_speed) +
+                          " m/s (the speed of sound and the time step are set from it)");
+}
+
+// Open boundaries leave out what they were not made for.
+void validate_open_boundaries(const Section& root, const CaseConfig& c) {
+  const Section geometry = root.section("geometry");
+  if (c.inflow.enabled) {
+    validate_open_boundary(geometry.section("inflow"), c.inflow, c);
+    validate_inflow(geometry.section("inflow"), c);
+  }
+  if (c.outflow.enabled) validate_open_boundary(geometry.section("outflow"), c.outflow, c);
+  if (!c.inflow.enabled && !c.outflow.enabled) return;
+  const Section numerics = root.section("numerics");
+  if (c.wall_repulsion)
+    numerics.section("wall_repulsion").fail("enabled", "is not available with open boundaries (buffer particles are "
+                                                       "not walls)");
+  if (c.transport_velocity)
+    numerics.section("transport_velocity").fail("enabled", "is not available with open boundaries");
+  if (!c.growth.collapses.empty())
+    root.section("growth").fail("collapse", "the break-down is not available with open boundaries");
+}
+
+// forces.csv needs a body; its coefficients a reference speed and length, both.
+void validate_output(const Section& output, const CaseConfig& c) {
+  if (c.forces_every > 0.0 && c.obstacles.empty())
+    output.fail("forces_every", "forces.csv holds the force on each obstacle: expected geometry.obstacles");
+  if ((c.force_reference_speed > 0.0) != (c.force_reference_length > 0.0))
+    output.fail_in_section(c.force_reference_speed > 0.0 ? "force_reference_length" : "force_reference_speed",
+                           "the coefficients need both output.force_reference_speed and "
+                           "output.force_reference_length");
 }
 
 // The speed of sound and the wall speeds against the expected maximum speed.
@@ -849,6 +1155,8 @@ void validate_speeds(const Section& root, const CaseConfig& c) {
 }
 
 void validate_numerics(const Section& numerics, const CaseConfig& c) {
+  if (c.background_pressure > 0.0 && c.wall_pressure_extrapolated)
+    numerics.fail("wall_pressure", "fluid.background_pressure needs numerics.wall_pressure: dynamic");
   if (c.transport_velocity && !c.wall_pressure_extrapolated)
     numerics.section("transport_velocity")
         .fail("enabled", "needs numerics.wall_pressure: extrapolated (with dynamic boundary particles the transport "
@@ -910,6 +1218,8 @@ void validate(const Section& root, const CaseConfig& c) {
   validate_speeds(root, c);
   validate_numerics(root.section("numerics"), c);
   validate_growth(root.section("growth"), c);
+  validate_open_boundaries(root, c);
+  validate_output(root.section("output"), c);
 }
 
 // The case text as YAML: parsed, not empty, a map.

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "coralsph/body_forces.hpp"
 #include "coralsph/boundaries.hpp"
+#include "coralsph/force_table.hpp"
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/growth_table.hpp"
 #include "coralsph/io.hpp"
@@ -57,15 +59,17 @@ void set_threads(int threads) {
 
 // "N (fluid a, wall b, moving wall c, coral d)": check's and run.log's particle line.
 std::string particle_counts_text(const ParticleSet& p) {
-  std::size_t fluid = 0, wall = 0, moving = 0, coral = 0;
+  std::size_t fluid = 0, wall = 0, moving = 0, coral = 0, buffer = 0;
   for (Kind k : p.kind) {
     if (k == Kind::fluid) ++fluid;
     else if (k == Kind::wall) ++wall;
     else if (k == Kind::moving_wall) ++moving;
+    else if (is_buffer(k)) ++buffer;
     else ++coral;
   }
   return std::to_string(p.size()) + " (fluid " + std::to_string(fluid) + ", wall " + std::to_string(wall) +
-         ", moving wall " + std::to_string(moving) + ", coral " + std::to_string(coral) + ")";
+         ", moving wall " + std::to_string(moving) + ", coral " + std::to_string(coral) +
+         (buffer ? ", open-boundary buffer " + std::to_string(buffer) : std::string()) + ")";
 }
 
 // A run in progress: what the loop reads and writes. The lock comes first, so
@@ -83,6 +87,8 @@ struct Run {
   double next_output = 0.0;       // s, when the next scheduled snapshot falls due
   std::vector<XdmfEntry> series;  // the snapshots written, for the XDMF index
   GrowthTable growth_csv;
+  ForceTable forces_csv;           // open when output.forces_every is set
+  std::vector<BodyIds> bodies;     // the obstacles' particle ids
   CollapseContext collapse;
   ProgressLine progress;
   double wall0 = 0.0;             // wall time at the start of the loop, s
@@ -157,6 +163,10 @@ int start_state(Run& r) {
     if (r.restarting) resume(r);
     else start_new(r);
     if (r.growing()) r.growth_csv = open_growth_table(r.dir, r.restarting);
+    if (r.config.forces_every > 0.0) {
+      r.bodies = obstacle_ids(r.config);
+      r.forces_csv = open_force_table(r.dir, r.config, r.restarting, r.s.time);
+    }
   } catch (const CaseError& e) {
     print_error(exit_bad_input, e.what());
     r.log.line("REFUSED: " + std::string(e.what()));
@@ -195,6 +205,17 @@ void write_output(Run& r, bool ends_collapse = false) {
   r.series.push_back({name, r.s.time, r.s.particles.size()});
   write_xdmf((fs::path(r.dir) / (r.config.name + ".xdmf")).string(), r.series);
   r.s.times.output += omp_get_wtime() - t0;
+}
+
+// The rows of forces.csv, when due: the forces of the step just taken, from
+// its pair fields (in the particle order of that step's pair loop), at the
+// time that step started.
+void write_due_forces(Run& r) {
+  if (r.config.forces_every <= 0.0) return;
+  const double t = r.s.time - r.s.last_dt;
+  if (!forces_due(t, r.s.time, r.config.forces_every)) return;
+  const std::vector<BodyForce> forces = last_step_body_forces(r.s, r.bodies);
+  write_force_rows(r.forces_csv, t, r.bodies, forces);
 }
 
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).
@@ -364,6 +385,7 @@ int run_loop(Run& r) {
     const double target = std::min(r.next_output, r.config.end_time);
     const StepFailure failure = advance_step(r.s, target - r.s.time);
     if (failure.failed) return stop_on_failure(r, failure);
+    write_due_forces(r);
     bool written = growth_loop_event(r);  // a break-down step, or the flow phase and a growth step
     written = write_due_output(r, target, written);
     if (stop_signal != 0) return stop_on_signal(r, written);

@@ -58,6 +58,44 @@ struct WallRegion {
   bool extend_ends = false;                  // extend by layers*dx past both ends (closed corners)
 };
 
+enum class ObstacleShape { circle, polygon };
+
+// A wall along a polyline (geometry.seabed): the boundary particles of the
+// domain's lattice within layers * dx below it; the fluid above it.
+struct Seabed {
+  bool enabled = false;
+  std::vector<Vec> points;  // (x, z), m, x increasing
+  int layers = 3;
+};
+
+enum class InflowProfile { uniform, parabolic, table, log_law };
+
+// An inflow or outflow buffer zone (Tafuni et al. 2018; docs/open_boundaries.md):
+// `layers` columns of buffer particles on one side of a vertical segment.
+struct OpenBoundaryConfig {
+  bool enabled = false;
+  WallSide side = WallSide::left;  // the side of the segment on which the buffer lies (left | right)
+  Vec from = Vec::Zero(), to = Vec::Zero();  // the segment, m (same x)
+  int layers = 4;
+  // The inflow's velocity profile u(y) along x, m/s.
+  InflowProfile profile = InflowProfile::uniform;
+  double speed = 0.0;               // uniform: u; parabolic: u at the middle of the segment
+  double friction_velocity = 0.0;   // log law: u*, m/s
+  double roughness_length = 0.0;    // log law: z0, m
+  std::vector<Vec> table;           // table: (y, u) points in increasing y (from table_file)
+  double ramp_time = 0.0;           // s; 0: the full profile from t = 0
+};
+
+// A fixed body in the flow, filled with dynamic boundary particles like the
+// walls (docs/open_boundaries.md); the force of the fluid on it goes to forces.csv.
+struct Obstacle {
+  std::string name;
+  ObstacleShape shape = ObstacleShape::circle;
+  Vec centre = Vec::Zero();   // circle, m
+  double diameter = 0.0;      // circle, m
+  std::vector<Vec> vertices;  // polygon, m, in order (either sense)
+};
+
 // One gravity break-down step (paper Section 3.6; the mechanism in collapse.hpp).
 struct CollapseConfig {
   int after_step = 0;                 // growth step after which it happens
@@ -115,12 +153,16 @@ struct CaseConfig {
 
   std::vector<FluidBlock> fluid_blocks;
   std::vector<WallRegion> walls;
+  std::vector<Obstacle> obstacles;
+  Seabed seabed;
+  OpenBoundaryConfig inflow, outflow;
 
   double density = 1000.0;          // rho0, kg/m^3
   double viscosity = 0.0;           // mu, Pa s
   Vec body_force = Vec::Zero();     // m/s^2
   double reference_speed = 0.0;     // expected maximum speed, m/s
   double sound_speed = 0.0;         // c, m/s (resolved from the factor if not given)
+  double background_pressure = 0.0;  // p_b added to Eq. 6, Pa
 
   int euler_every = 50;
   double smoothing_coefficient = 0.05;  // epsilon of Eq. 5
@@ -143,6 +185,9 @@ struct CaseConfig {
 
   double output_every = 0.0;     // s of simulated time
   double progress_every = 2.0;   // s of wall time
+  double forces_every = 0.0;     // s of simulated time between rows of forces.csv; 0 = none
+  double force_reference_speed = 0.0;   // U of c_D = 2 F_x / (rho U^2 L), m/s; 0 = no coefficients
+  double force_reference_length = 0.0;  // L, m
 };
 
 struct Override {
