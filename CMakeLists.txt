@@ -23,6 +23,7 @@ add_library(coralsph_core
   src/particles.cpp
   src/neighbours.cpp
   src/physics.cpp
+  src/food.cpp
   src/integrator.cpp
   src/boundaries.cpp
   src/config.cpp

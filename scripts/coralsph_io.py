@@ -50,7 +50,7 @@ SNAPSHOT_GLOB = "snapshot_*.h5"
 # growth.csv's header, as src/run.cpp writes it (kGrowthHeader).
 GROWTH_COLUMNS = ("growth_step", "time", "coral", "live", "dead", "live_ratio",
                   "mean_reserves_live", "relative_reserves", "colony_height", "colony_width",
-                  "flow_steps", "forced")
+                  "flow_steps", "forced", "food_captured", "fed")
 
 
 class OutputError(Exception):

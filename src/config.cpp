@@ -119,6 +119,10 @@ std::vector<KeySpec> growth_keys() {
     {"growth.enabled", K::boolean, "", "false", 0, 0, false, "Grow a colony; the run ends after growth.steps", nullptr},
     {"growth.steps", K::integer, "", "0", 0, 1e7, false, "Growth steps to run", nullptr},
     {"growth.theta", K::number, "", "0.5", 0, 1, false, "Reserve gain in the optimal band, Eq. 13", nullptr},
+    {"growth.energy_demand", K::number, "", "1", 0, 100, true,
+     "Energy E a coral particle spends per growth step: ER -= E sub-optimal (Eq. 11), ER += theta + 1 - E optimal "
+     "(Eq. 13); 1 is the paper's model; more acidic water raises it (docs/food.md)",
+     nullptr},
     {"growth.initial_reserves", K::number, "", ".inf", 0, kInf, true,
      "ER0 of new coral (.inf: no death, case A)", nullptr, true},
     {"growth.optimal_speed_band", K::vec2, "m/s", "[0.02, 0.06]", 0, kInf, false,
@@ -186,6 +190,34 @@ std::vector<KeySpec> growth_keys() {
   };
 }
 
+// The schema rows of food, one row a key (docs/food.md).
+std::vector<KeySpec> food_keys() {
+  using K = KeyType;
+  return {
+    {"food", K::section, "", "{}", 0, 0, false,
+     "Food carried by the water (C / C_inf) and taken up by live coral (docs/food.md)", nullptr},
+    {"food.enabled", K::boolean, "", "false", 0, 0, false,
+     "Carry, diffuse and take up food; growth needs food (false: the paper's infinite food)", nullptr},
+    {"food.diffusivity", K::number, "m^2/s", "", 0, kInf, false,
+     "D of the food's diffusion (Cleary & Monaghan 1999); default the fluid's nu (turbulent Schmidt number 1)",
+     nullptr},
+    {"food.relaxation_zones", K::section, "", "[]", 0, 0, false,
+     "List of boxes in which C relaxes to 1 (the upstream supply of a periodic channel)", nullptr},
+    {"food.relaxation_zones[].min", K::vec2, "m", nullptr, -kInf, kInf, false, "Box lower-left corner", nullptr},
+    {"food.relaxation_zones[].max", K::vec2, "m", nullptr, -kInf, kInf, false, "Box upper-right corner", nullptr},
+    {"food.relaxation_time", K::number, "s", "0.5", 0, kInf, true,
+     "Time scale tau of the relaxation: C -> 1 + (C - 1) exp(-dt / tau)", nullptr},
+    {"food.uptake_rate", K::number, "m/s", "5e-5", 0, kInf, false,
+     "Capture velocity k: a live coral particle takes k dx C_local per second (reefs: 16-144 um/s, Thomas & "
+     "Atkinson 1997)",
+     nullptr},
+    {"food.growth_threshold", K::number, "", "0.5", 0, 1, false,
+     "C_g: fluid grows into coral only where its window-averaged C >= C_g; a live coral particle is fed when it "
+     "captured at least E C_g k dx T over the window T",
+     nullptr},
+  };
+}
+
 // The schema rows of output, one row a key.
 std::vector<KeySpec> output_keys() {
   using K = KeyType;
@@ -202,7 +234,7 @@ std::vector<KeySpec> output_keys() {
 const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
-    for (const auto& part : {input_keys(), fluid_and_solver_keys(), growth_keys(), output_keys()})
+    for (const auto& part : {input_keys(), fluid_and_solver_keys(), growth_keys(), food_keys(), output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
   }();
@@ -728,6 +760,7 @@ void read_growth(const Section& s, GrowthConfig& g) {
   g.enabled = s.boolean("enabled");
   g.steps = s.integer("steps");
   g.theta = s.number("theta");
+  g.energy_demand = s.number("energy_demand");
   g.initial_reserves = s.number("initial_reserves");
   const Vec band = s.vec2("optimal_speed_band");
   g.band_min = band[0];
@@ -745,6 +778,18 @@ void read_growth(const Section& s, GrowthConfig& g) {
   read_steady_state(s.section("steady_state"), g);
   g.averaging_steps = s.integer("averaging_steps");
   for (const Section& k : s.list("collapse")) g.collapses.push_back(read_collapse(k));
+}
+
+void read_food(const Section& s, CaseConfig& c) {
+  FoodSettings& f = c.food;
+  f.enabled = s.boolean("enabled");
+  const double diffusivity = s.number("diffusivity");
+  // Left out: the fluid's kinematic viscosity (the coral cases' eddy viscosity: Schmidt number 1).
+  f.diffusivity = std::isnan(diffusivity) ? c.viscosity / c.density : diffusivity;
+  for (const Section& z : s.list("relaxation_zones")) f.relaxation_zones.push_back({z.vec2("min"), z.vec2("max")});
+  f.relaxation_time = s.number("relaxation_time");
+  f.uptake_rate = s.number("uptake_rate");
+  f.growth_threshold = s.number("growth_threshold");
 }
 
 void read_output(const Section& s, CaseConfig& c) {
@@ -766,6 +811,7 @@ void read_case(const Section& root, CaseConfig& c) {
   // The reserve radius left out: the particle's neighbour list (Algorithm 1
   // line 2), the kernel support 2h (docs/growth_study.md).
   if (std::isnan(c.growth.reserve_radius_ratio)) c.growth.reserve_radius_ratio = 2.0 * c.smoothing_ratio;
+  read_food(root.section("food"), c);
   read_output(root.section("output"), c);
 }
 
@@ -903,6 +949,18 @@ void validate_growth(const Section& growth, const CaseConfig& c) {
     validate_collapse(collapses[i], g.collapses[i], i > 0 ? &g.collapses[i - 1] : nullptr, c);
 }
 
+void validate_food(const Section& food, const CaseConfig& c) {
+  const std::vector<Section> zones = food.list("relaxation_zones");
+  for (std::size_t i = 0; i < zones.size(); ++i) {
+    const Box& z = c.food.relaxation_zones[i];
+    if (!(z.max[0] > z.min[0] && z.max[1] > z.min[1]))
+      zones[i].fail("max", "expected max > min on both axes, got min " + pair(z.min) + ", max " + pair(z.max));
+    if (!inside(z.min, c.domain_min, c.domain_max) || !inside(z.max, c.domain_min, c.domain_max))
+      zones[i].fail("min", "expected a box inside the domain " + domain_text(c) + ", got " + pair(z.min) + "-" +
+                               pair(z.max));
+  }
+}
+
 // In the order the keys are read, so that of several faults the first is named.
 void validate(const Section& root, const CaseConfig& c) {
   validate_domain(root, c);
@@ -910,6 +968,7 @@ void validate(const Section& root, const CaseConfig& c) {
   validate_speeds(root, c);
   validate_numerics(root.section("numerics"), c);
   validate_growth(root.section("growth"), c);
+  validate_food(root.section("food"), c);
 }
 
 // The case text as YAML: parsed, not empty, a map.

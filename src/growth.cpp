@@ -40,7 +40,7 @@ void check_grid(const ParticleSet& particles, const CellGrid& grid, double spaci
 // coral at the start of the step lies within the cut-off.
 bool grows(const ParticleSet& particles, const std::vector<Kind>& start_kind, const CellGrid& grid,
            std::size_t b, double radius2, const GrowthRules& rules) {
-  if (start_kind[b] != Kind::fluid || !in_optimal_band(particles.mean_speed[b], rules)) return false;
+  if (start_kind[b] != Kind::fluid || !growth_conditions(particles, b, rules)) return false;
   bool next_to_live_coral = false;
   for_each_neighbour(grid, particles.position, b, radius2, [&](std::uint32_t a, const Vec&, double) {
     if (start_kind[a] == Kind::live_coral) next_to_live_coral = true;
@@ -93,9 +93,11 @@ bool reserve_updated(Kind start_kind, bool becomes_coral, const GrowthRules& rul
   return start_kind == Kind::live_coral || (becomes_coral && rules.reserve_update == ReserveUpdate::after_growth);
 }
 
-// Eq. 11 (sub-optimal, ER - 1) and Eq. 13 (optimal, ER + theta).
+// Eq. 11 (sub-optimal, ER - E) and Eq. 13 (optimal, ER + theta - (E - 1)),
+// with the energetic demand E; E = 1 gives ER - 1 and ER + theta exactly.
 double updated_reserves(double reserves, bool optimal, const GrowthRules& rules) {
-  return optimal ? reserves + rules.theta : reserves - 1.0;
+  const double e = rules.energy_demand;
+  return optimal ? reserves + rules.theta - (e - 1.0) : reserves - e;
 }
 
 // Eq. 12 (ER <= 0) or Algorithm 1 line 19 (ER < 0): coral death.
@@ -124,10 +126,28 @@ void check_growth_rules(const GrowthRules& r) {
   if (!(r.initial_reserves > 0.0))
     throw std::invalid_argument("growth: initial_reserves must be positive (or infinity), got " +
                                 std::to_string(r.initial_reserves));
+  if (!(r.energy_demand > 0.0) || !std::isfinite(r.energy_demand))
+    throw std::invalid_argument("growth: energy_demand must be positive and finite, got " +
+                                std::to_string(r.energy_demand));
+  if (r.food && !(r.food_growth_threshold >= 0.0 && r.food_growth_threshold <= 1.0))
+    throw std::invalid_argument("growth: the food growth threshold must lie in [0, 1], got " +
+                                std::to_string(r.food_growth_threshold));
+  if (r.food && !(r.food_demand >= 0.0))
+    throw std::invalid_argument("growth: the food demand must be >= 0, got " + std::to_string(r.food_demand));
 }
 
 bool in_optimal_band(double speed, const GrowthRules& rules) {
   return speed >= rules.optimal_speed_band.first && speed <= rules.optimal_speed_band.second;
+}
+
+bool growth_conditions(const ParticleSet& p, std::size_t b, const GrowthRules& rules) {
+  if (!in_optimal_band(p.mean_speed[b], rules)) return false;
+  return !rules.food || p.mean_food[b] >= rules.food_growth_threshold;  // NaN (no window yet): no growth
+}
+
+bool optimal_conditions(double local_speed, double food_captured, const GrowthRules& rules) {
+  if (!in_optimal_band(local_speed, rules)) return false;  // NaN (buried) is outside the band
+  return !rules.food || food_captured >= rules.energy_demand * rules.food_demand;
 }
 
 // ---------------------------------------------------------------------------
@@ -223,12 +243,15 @@ GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double 
       p.velocity[i] = Vec::Zero();
       p.velocity_previous[i] = Vec::Zero();
       p.speed_sum[i] = 0.0;
+      p.food_captured[i] = 0.0;  // it has captured nothing yet
       ++result.newly_grown;
     }
     if (reserve_updated(start_kind[i], becomes_coral[i], rules)) {
-      // NaN (buried) is outside the band: sub-optimal.
+      // The captured food is read before a new coral particle's is zeroed above
+      // (reserve_update: after_growth): new coral has captured nothing.
+      const double captured = becomes_coral[i] ? 0.0 : p.food_captured[i];
       p.energetic_reserves[i] =
-          updated_reserves(p.energetic_reserves[i], in_optimal_band(p.local_speed[i], rules), rules);
+          updated_reserves(p.energetic_reserves[i], optimal_conditions(p.local_speed[i], captured, rules), rules);
       if (dies(p.energetic_reserves[i], rules)) {
         p.kind[i] = Kind::dead_coral;
         ++result.newly_dead;

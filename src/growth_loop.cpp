@@ -19,7 +19,25 @@ GrowthRules growth_rules(const GrowthConfig& c) {
   r.reserve_update = c.reserve_update;
   r.theta = c.theta;
   r.initial_reserves = c.initial_reserves;
+  r.energy_demand = c.energy_demand;
   return r;
+}
+
+GrowthRules food_growth_rules(const GrowthConfig& c, const FoodSettings& food, double spacing, double window) {
+  GrowthRules r = growth_rules(c);
+  r.food = food.enabled;
+  r.food_growth_threshold = food.growth_threshold;
+  r.food_demand = food.growth_threshold * food.uptake_rate * spacing * window;  // C_g k dx T
+  return r;
+}
+
+FoodUptake food_uptake(const SolverState& state, const GrowthConfig& c, double spacing) {
+  FoodUptake u;
+  u.uptake_rate = state.settings.food.uptake_rate;
+  u.spacing = spacing;
+  u.radius = c.neighbour_radius_ratio * spacing;  // the growth cut-off (Algorithm 1 line 8)
+  u.reference_density = state.settings.fluid.reference_density;
+  return u;
 }
 
 CollapseParameters collapse_parameters(const CollapseConfig& c, double neighbour_radius_ratio) {
@@ -70,6 +88,16 @@ CollapseRelease release_framework(SolverState& state, const CollapseConfig& k, c
   for (std::size_t i = 0; i < p.size(); ++i) anchored[i] = ctx.anchored_by_id.at(p.id[i]);
   return release_unsupported_framework(p, anchored, state.settings.domain, spacing,
                                        collapse_parameters(k, c.neighbour_radius_ratio), state.last_dt);
+}
+
+// What the live coral captured over the window, and how many were fed, before the growth step.
+void record_feeding(const ParticleSet& p, const GrowthRules& rules, GrowthEvent& event) {
+  auto live = [&](std::size_t i) { return p.kind[i] == Kind::live_coral; };
+  event.food_captured = deterministic_sum(p.size(), [&](std::size_t i) { return live(i) ? p.food_captured[i] : 0.0; });
+  const double need = rules.energy_demand * rules.food_demand;
+  event.fed = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (live(i) && p.food_captured[i] >= need) ++event.fed;
 }
 
 // Sum of the coral particles' heights, m: what a break-down lowers.
@@ -204,6 +232,8 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
     return event;
   }
   ++loop.phase_steps;
+  const bool food = state.settings.food.enabled;
+  if (food) take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
   if (!loop.averaging) {
     // After a break-down the flow restarts from a stopped lid: the phase lasts
     // at least recovery_steps, and at most that plus max_steps.
@@ -217,14 +247,20 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
       loop.averaging = true;
       loop.forced = true;
     }
+    if (loop.averaging && food) start_food_window(state.particles);
     return event;
   }
   accumulate_speed(state.particles, loop.window, state.last_dt);
+  if (food) accumulate_food(state.particles, state.last_dt);
   if (++loop.averaging_done < static_cast<std::uint64_t>(c.averaging_steps)) return event;
 
   // The window is complete: one growth step (Algorithm 1 lines 7-23).
+  const GrowthRules rules = food_growth_rules(c, state.settings.food, spacing, loop.window.duration);
+  if (food) finish_food_average(state.particles, loop.window.duration);
   finish_speed_average(state.particles, loop.window);
-  event.result = apply_growth_step(state.particles, state.grid, spacing, state.settings.kernel, growth_rules(c));
+  if (food) record_feeding(state.particles, rules, event);
+  else event.food_captured = std::numeric_limits<double>::quiet_NaN();
+  event.result = apply_growth_step(state.particles, state.grid, spacing, state.settings.kernel, rules);
   event.metrics = colony_metrics(state.particles, c.initial_reserves, spacing);
   event.growth_step_done = true;
   event.forced = loop.forced;

@@ -36,6 +36,8 @@ const GrowthColumn kGrowthColumns[] = {
     {"colony_width", [](Out o, Row r) { o << r.metrics.colony_width; }},
     {"flow_steps", [](Out o, Row r) { o << r.flow_steps; }},
     {"forced", [](Out o, Row r) { o << (r.forced ? 1 : 0); }},
+    {"food_captured", [](Out o, Row r) { o << r.food_captured; }},
+    {"fed", [](Out o, Row r) { o << r.fed; }},
 };
 
 std::string growth_table_path(const std::string& dir) { return (fs::path(dir) / kGrowthTableName).string(); }

@@ -12,6 +12,17 @@ void InteractionRates::resize(std::size_t n) {
   concentration_gradient.resize(n);
 }
 
+void pack_food_fields(const ParticleSet& p, PairFields& f) {
+  const std::size_t n = p.size();
+  f.food.resize(n);
+  f.density.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    f.food[i] = p.food[i];
+    f.density[i] = p.density[i];
+  }
+}
+
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   const double rho0 = fluid.reference_density;
   const double b = fluid.tait_pressure_constant();
@@ -101,13 +112,14 @@ namespace {
 struct PairArrays {
   const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
   const double *dvx, *dvy, *inverse_density;  // filled only with the transport velocity
+  const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
 };
 
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
           f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.inverse_density.data(),
-          f.boundary.data()};
+          f.food.data(), f.density.data(), f.boundary.data()};
 }
 
 // The constants of the pair loop.
@@ -121,10 +133,11 @@ struct PairConstants {
   bool repel;          // Eq. 18 on
   bool renormalise;    // renormalised Morris operator
   double fx, fy;       // body force
+  double four_d;       // 4 D of the food's diffusion, m^2/s
 };
 
 PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties& fluid,
-                             const WallRepulsion& repulsion) {
+                             const WallRepulsion& repulsion, double food_diffusivity) {
   PairConstants c;
   c.kernel = kernel;
   c.support2 = kernel.support_radius() * kernel.support_radius();
@@ -136,6 +149,7 @@ PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties
   c.renormalise = fluid.renormalise_viscous_operator;
   c.fx = fluid.body_force[0];
   c.fy = fluid.body_force[1];
+  c.four_d = 4.0 * food_diffusivity;
   return c;
 }
 
@@ -167,9 +181,10 @@ struct FluidParticle {
   TransportMotion motion;  // dv = 0 without the transport velocity
   double p_rho2;           // p / rho^2
   double wx, wy;           // viscous velocity
+  double food, rho;        // C and rho (0 without food)
 };
 
-template <bool kTransport>
+template <bool kTransport, bool kFood>
 inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   FluidParticle p;
   p.x = a.x[i];
@@ -182,6 +197,8 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.p_rho2 = a.p_rho2[i];
   p.wx = a.wx[i];
   p.wy = a.wy[i];
+  p.food = kFood ? a.food[i] : 0.0;
+  p.rho = kFood ? a.density[i] : 0.0;
   return p;
 }
 
@@ -191,11 +208,12 @@ struct FluidSums {
   double ax = 0.0, ay = 0.0;    // pressure (Eq. 4), transport term, wall repulsion (Eq. 18)
   double gcx = 0.0, gcy = 0.0;  // grad C, Eq. 10
   MorrisSum morris;             // Morris viscous sum
+  double dfood = 0.0;           // dC/dt, equations/food_diffusion.hpp
 };
 
 // Every pair term of fluid particle i and neighbour j within the support, in
 // the order that makes the results bitwise those of earlier versions.
-template <bool kTransport>
+template <bool kTransport, bool kFood>
 inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const FluidParticle& pi, std::uint32_t j,
                            double dx, double dy, double r2, FluidSums& s) {
   const double fw = c.kernel.gradient_factor(r2);
@@ -211,6 +229,9 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   const double v_fw = a.volume[j] * fw;
   add_concentration_gradient(v_fw, dx, dy, s.gcx, s.gcy);  // Eq. 10
   add_morris_term(v_fw, r2, c.eta2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
+  // Fluid-fluid pairs only: no food flux through walls and coral.
+  if (kFood && !a.boundary[j])
+    s.dfood += food_diffusion_term(c.four_d, m_fw, pi.rho, a.density[j], r2, c.eta2, pi.food, a.food[j]);
 }
 
 // Eq. 18 for a fluid particle at (bx, by) (shifted by the range's periodic
@@ -227,10 +248,10 @@ inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c
 }
 
 // The rates of fluid particle i; returns |dv/dt|^2.
-template <bool kTransport>
+template <bool kTransport, bool kFood>
 inline double fluid_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
                           InteractionRates& rates) {
-  const FluidParticle pi = fluid_particle<kTransport>(a, i);
+  const FluidParticle pi = fluid_particle<kTransport, kFood>(a, i);
   int cx, cy;
   cell_of_point(grid, pi.x, pi.y, cx, cy);
   FluidSums s;
@@ -240,7 +261,7 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
       const double dx = bx - a.x[j], dy = by - a.y[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= c.support2) continue;  // the self pair adds nothing: every term carries r_ij
-      add_fluid_pair<kTransport>(a, c, pi, j, dx, dy, r2, s);
+      add_fluid_pair<kTransport, kFood>(a, c, pi, j, dx, dy, r2, s);
     }
     if (c.repel) add_wall_repulsion_range(a, c, bx, by, b, e, s.ax, s.ay);
   });
@@ -250,22 +271,25 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
   rates.acceleration[i] = Vec(s.ax, s.ay);
   rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
   if (kTransport) rates.transport_correction[i] = Vec(pi.motion.dvx, pi.motion.dvy);
+  if (kFood) rates.food_rate[i] = s.dfood;
   return s.ax * s.ax + s.ay * s.ay;
 }
 
 // The one fused pair loop of compute_interactions; kTransport adds the
-// transport-velocity terms (a template, so that the paper's scheme pays
-// nothing for them).
-template <bool kTransport>
+// transport-velocity terms, kFood the food's diffusion (templates, so that
+// the paper's scheme pays nothing for them).
+template <bool kTransport, bool kFood>
 void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                  InteractionRates& rates) {
+                  double food_diffusivity, InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
   if (kTransport) rates.transport_correction.resize(n);
   else rates.transport_correction.clear();  // particles move with v
+  if (kFood) rates.food_rate.resize(n);
+  else rates.food_rate.clear();
   const PairArrays a = pair_arrays(f);
-  const PairConstants c = pair_constants(kernel, fluid, repulsion);
+  const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity);
   const bool boundary_continuity = !model.extrapolate_pressure;
   double max_acc2 = 0.0;
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
@@ -274,11 +298,12 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
       rates.acceleration[i].setZero();
       rates.concentration_gradient[i].setZero();
       if (kTransport) rates.transport_correction[i].setZero();
+      if (kFood) rates.food_rate[i] = 0.0;
       // Extrapolated walls take their density from the fluid's pressure.
       rates.density_rate[i] = boundary_continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
       continue;
     }
-    max_acc2 = std::max(max_acc2, fluid_rates<kTransport>(a, c, grid, i, rates));
+    max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
   }
   rates.max_acceleration = std::sqrt(max_acc2);
 }
@@ -286,11 +311,13 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
 
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          bool transport_velocity, InteractionRates& rates) {
-  if (transport_velocity)
-    interactions<true>(fields, grid, kernel, fluid, repulsion, model, rates);
-  else
-    interactions<false>(fields, grid, kernel, fluid, repulsion, model, rates);
+                          bool transport_velocity, InteractionRates& rates, double food_diffusivity) {
+  const bool food = food_diffusivity > 0.0;
+  const double d = food_diffusivity;
+  if (transport_velocity && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, rates);
+  else if (transport_velocity) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, rates);
+  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, rates);
+  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, rates);
 }
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,

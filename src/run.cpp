@@ -293,7 +293,9 @@ bool growth_loop_event(Run& r) {
     written = true;
   }
   if (ev.growth_step_done) {
-    write_growth_row(r.growth_csv, {r.loop.growth_step, r.s.time, ev.metrics, ev.flow_steps, ev.forced});
+    const bool food = r.config.food.enabled;
+    write_growth_row(r.growth_csv, {r.loop.growth_step, r.s.time, ev.metrics, ev.flow_steps, ev.forced,
+                                    ev.food_captured, food ? static_cast<double>(ev.fed) : ev.food_captured});
     r.log.line(growth_step_text(r.loop.growth_step, r.s.time, ev));
     write_output(r);
     written = true;
@@ -425,7 +427,7 @@ int run_and_report(Run& r) {
 void print_case_numbers(const CaseConfig& c) {
   const SolverSettings st = make_solver_settings(c);
   const TimeStepLimits l = time_step_limits(st.kernel.smoothing_length, st.fluid.sound_speed, c.reference_speed,
-                                            st.fluid.kinematic_viscosity(), st.fluid.body_force.norm());
+                                            diffusion_limit_coefficient(st), st.fluid.body_force.norm());
   const double dt = c.fixed_dt > 0 ? c.fixed_dt : l.min();
   std::printf("  spacing dx     %.6g m\n  smoothing h    %.6g m (%.3g dx)\n", c.spacing, c.smoothing_length(),
               c.smoothing_ratio);

@@ -34,7 +34,14 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.shifting_coefficient = c.shifting_coefficient;
   s.fixed_dt = c.fixed_dt;
   s.dt_floor = c.dt_floor;
+  s.food = c.food;
+  s.food.diffusion_scale = lattice_laplacian_scale(s.kernel, c.spacing);
   return s;
+}
+
+double diffusion_limit_coefficient(const SolverSettings& s) {
+  const double nu = s.fluid.kinematic_viscosity();
+  return s.food.enabled ? std::max(nu, s.food.diffusivity) : nu;
 }
 
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
@@ -45,7 +52,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
   if (s.settings.dt_floor <= 0.0) {
     // Default floor: a millionth of the time step the case starts with.
     const TimeStepLimits l = time_step_limits(settings.kernel.smoothing_length, settings.fluid.sound_speed,
-                                              max_speed(s.particles), settings.fluid.kinematic_viscosity(),
+                                              max_speed(s.particles), diffusion_limit_coefficient(settings),
                                               settings.fluid.body_force.norm());
     s.settings.dt_floor = 1e-6 * (settings.fixed_dt > 0 ? settings.fixed_dt : l.min());
   }
@@ -61,7 +68,7 @@ double next_time_step(const SolverState& s) {
   if (s.settings.fixed_dt > 0.0) return s.settings.fixed_dt;
   const TimeStepLimits l =
       time_step_limits(s.settings.kernel.smoothing_length, s.settings.fluid.sound_speed, max_speed(s.particles),
-                       s.settings.fluid.kinematic_viscosity(), s.rates.max_acceleration);
+                       diffusion_limit_coefficient(s.settings), s.rates.max_acceleration);
   return l.min();
 }
 
@@ -93,9 +100,12 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
                   viscous_velocity);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
+  const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
+  if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
   if (transport) transport_velocity_correction(s.pair_fields, s.grid, cfg.kernel, cfg.background_pressure, s.last_dt);
-  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, transport, s.rates);
+  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, transport, s.rates,
+                       food_diffusivity);
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;
 
@@ -107,6 +117,10 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   }
   dt = std::min(dt, max_dt);
   integrate_step(p, s.rates, dt, euler);
+  if (cfg.food.enabled) {
+    integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
+    relax_food(p, cfg.food.relaxation_zones, cfg.food.relaxation_time, dt);
+  }
   double t3 = omp_get_wtime();
   s.times.integration += t3 - t2;
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "coralsph/food.hpp"
 #include "coralsph/growth.hpp"
 #include "coralsph/vec.hpp"
 
@@ -78,6 +79,7 @@ struct GrowthConfig {
   bool enabled = false;
   int steps = 0;                          // growth steps to run
   double theta = 0.5;                     // Eq. 13
+  double energy_demand = 1.0;             // E: spent per growth step, Eq. 11 and 13 (docs/food.md)
   double initial_reserves = std::numeric_limits<double>::infinity();  // ER0 (+inf: no death, case A)
   double band_min = 0.02, band_max = 0.06;  // optimal speed band, m/s
   double neighbour_radius_ratio = 1.5;    // growth cut-off / dx
@@ -140,6 +142,7 @@ struct CaseConfig {
   double dt_floor = 0.0;   // s, a time step below this stops the run
 
   GrowthConfig growth;
+  FoodSettings food;  // food.* (docs/food.md)
 
   double output_every = 0.0;     // s of simulated time
   double progress_every = 2.0;   // s of wall time

@@ -98,10 +98,34 @@ struct GrowthRules {
   // keeps a coral particle alive for one sub-optimal growth step); may be
   // +infinity (paper Table 6, case A: no death).
   double initial_reserves = std::numeric_limits<double>::infinity();
+  // Energetic demand E (growth.energy_demand, docs/food.md): what a coral
+  // particle spends per growth step, in the paper's unit of Eq. 11. A step in
+  // optimal conditions brings in 1 + theta, so Eq. 11 becomes ER - E and
+  // Eq. 13 ER + theta - (E - 1); E = 1 is the paper's model, bit for bit.
+  double energy_demand = 1.0;
+  // Food-limited growth (food.hpp, docs/food.md). With food on, fluid grows
+  // into coral only where also its window-averaged C (mean_food) >= C_g, and
+  // a live coral particle is in optimal conditions only when also its
+  // food_captured over the window >= E * food_demand.
+  bool food = false;
+  double food_growth_threshold = 0.5;  // C_g, C / C_inf
+  // Food a live coral particle captures over the window from water at C_g:
+  // C_g k dx T (m^2; k the capture velocity, T the window's length).
+  double food_demand = 0.0;
 };
 
+// The band test for fluid particle b (Algorithm 1 line 9), food-aware: its
+// averaged speed in the band and, with food on, its averaged food >= C_g.
+bool growth_conditions(const ParticleSet& particles, std::size_t b, const GrowthRules& rules);
+
+// The optimal-conditions test of a live coral particle's reserve update
+// (Algorithm 1 line 18), food-aware: its local speed (m/s) in the band and,
+// with food on, what it captured (m^2) at least E * food_demand.
+bool optimal_conditions(double local_speed, double food_captured, const GrowthRules& rules);
+
 // Throws std::invalid_argument unless 0 <= min <= max (finite), both radius
-// ratios > 0 (finite), theta in [0, 1] and ER0 > 0 (infinity allowed).
+// ratios > 0 (finite), theta in [0, 1], ER0 > 0 (infinity allowed), E > 0
+// (finite) and, with food, C_g in [0, 1] and food_demand >= 0.
 void check_growth_rules(const GrowthRules& rules);
 
 // True when speed (m/s) lies in the inclusive optimal band.

@@ -59,10 +59,17 @@ struct GrowthEvent {
   std::uint64_t flow_steps = 0;         // time steps of the flow phase that ended
   GrowthStepResult result;
   ColonyMetrics metrics;
+  // Food captured over the window by the coral live before the step, m^2
+  // (NaN without food), and how many of them were fed (E food_demand at least).
+  double food_captured = 0.0;
+  std::size_t fed = 0;
   CollapseEvent collapse;
 };
 
 GrowthRules growth_rules(const GrowthConfig& config);
+// growth_rules with the food's part (growth.hpp): food_demand = C_g k dx T for
+// a window of `window` s.
+GrowthRules food_growth_rules(const GrowthConfig& config, const FoodSettings& food, double spacing, double window);
 CollapseParameters collapse_parameters(const CollapseConfig& config, double neighbour_radius_ratio);
 // The break-down after growth step `step`, or nullptr.
 const CollapseConfig* collapse_after(const GrowthConfig& config, std::uint64_t step);

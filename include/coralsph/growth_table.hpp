@@ -4,6 +4,7 @@
 // and the rows alike.
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "coralsph/growth.hpp"
@@ -17,6 +18,10 @@ struct GrowthRow {
   ColonyMetrics metrics;          // after the growth step
   std::uint64_t flow_steps = 0;   // time steps of the flow phase before it
   bool forced = false;            // the steady state was not reached within max_steps
+  // Food (docs/food.md): captured over the window by the coral live before the
+  // step, m^2 (NaN without food), and how many of them were fed.
+  double food_captured = std::numeric_limits<double>::quiet_NaN();
+  double fed = std::numeric_limits<double>::quiet_NaN();
 };
 
 // An open DIR/growth.csv.

@@ -32,6 +32,11 @@ struct ParticleSet {
   std::vector<double> mean_speed;
   std::vector<double> speed_sum;
   std::vector<double> local_speed;
+  // Food (docs/food.md): concentration C / C_inf, its window sums and what coral captured.
+  std::vector<double> food;
+  std::vector<double> mean_food;
+  std::vector<double> food_sum;
+  std::vector<double> food_captured;
   std::vector<Vec> velocity_previous;
   std::vector<double> density_previous;
 
@@ -78,6 +83,14 @@ constexpr void for_each_field(F&& f) {
   // at the last growth step (Algorithm 1 line 17); NaN elsewhere. Snapshots
   // of versions before it lack it: NaN, as before any growth step.
   f(FieldInfo{"local_speed", "m/s", kSnapshot | kOptional, nan}, &ParticleSet::local_speed);
+  // Food (docs/food.md), all absent from older snapshots. food: C / C_inf,
+  // carried by the fluid (1, the far field, where food is off); mean_food:
+  // its average over the last growth window (fluid); food_captured: the
+  // food a live coral particle took up since its window began, in m^2 of
+  // far-field water (per unit depth) whose food it equals.
+  f(FieldInfo{"food", "", kSnapshot | kOptional, 1.0}, &ParticleSet::food);
+  f(FieldInfo{"mean_food", "", kSnapshot | kOptional, nan}, &ParticleSet::mean_food);
+  f(FieldInfo{"food_captured", "m^2", kSnapshot | kOptional, 0.0}, &ParticleSet::food_captured);
   f(FieldInfo{"kind", "", kSnapshot}, &ParticleSet::kind);
   f(FieldInfo{"id", "", kSnapshot}, &ParticleSet::id);  // stable across the run
   // Restart state: the Verlet scheme's previous step (n-1) and the running
@@ -85,6 +98,8 @@ constexpr void for_each_field(F&& f) {
   f(FieldInfo{"velocity_previous", "m/s", kSnapshot | kRestart}, &ParticleSet::velocity_previous);
   f(FieldInfo{"density_previous", "kg/m^3", kSnapshot | kRestart}, &ParticleSet::density_previous);
   f(FieldInfo{"speed_sum", "m", kSnapshot | kRestart}, &ParticleSet::speed_sum);
+  // The running sum of C dt over the averaging window (food).
+  f(FieldInfo{"food_sum", "s", kSnapshot | kRestart | kOptional, 0.0}, &ParticleSet::food_sum);
 }
 
 // The element type of a field, from its pointer to member: Vec, double, Kind, std::uint64_t.

@@ -10,6 +10,7 @@
 //   wall_repulsion.hpp        Lennard-Jones wall force, Eq. 18
 //   transport_velocity.hpp    Adami et al. 2013 (option)
 //   wall_boundary_fields.hpp  ghost velocity, extrapolated wall pressure (option)
+//   food_diffusion.hpp        Cleary & Monaghan 1999 diffusion of the food (option)
 //   time_step.hpp             acoustic, viscous and force limits
 // and the kernel and its gradient in kernel.hpp (Eq. 1-2).
 #include <vector>
@@ -17,6 +18,7 @@
 #include "coralsph/equations/continuity.hpp"
 #include "coralsph/equations/density_smoothing.hpp"
 #include "coralsph/equations/equation_of_state.hpp"
+#include "coralsph/equations/food_diffusion.hpp"
 #include "coralsph/equations/momentum.hpp"
 #include "coralsph/equations/shifting.hpp"
 #include "coralsph/equations/time_step.hpp"
@@ -46,6 +48,7 @@ struct InteractionRates {
   std::vector<Vec> acceleration;            // dv/dt, m/s^2 (Eq. 4 + Eq. 18); zero for boundaries
   std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
   std::vector<Vec> transport_correction;    // transport velocity - velocity, m/s; empty without it
+  std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
   void resize(std::size_t n);
 };
@@ -65,11 +68,14 @@ struct PairFields {
   std::vector<double> p_over_rho2;   // p / rho^2
   std::vector<double> dvx, dvy;      // transport velocity - velocity, m/s (filled only with it)
   std::vector<double> inverse_density;  // 1 / rho, m^3/kg (filled only with the transport velocity)
+  std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // 1 for walls and coral
   void resize(std::size_t n);
 };
 
 void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity, PairFields& out);
+// The food's fields of the pair loop (food and density), after pack_pair_fields.
+void pack_food_fields(const ParticleSet& particles, PairFields& out);
 
 // Transport-velocity formulation (Adami, Hu & Adams 2013, J. Comput. Phys.
 // 241): particles move with v + dv, dv = dt a_b, where a_b is the symmetric
@@ -93,9 +99,12 @@ void transport_velocity_correction(PairFields& fields, const CellGrid& grid, con
 // (v^{n-1} for a Verlet step, v^n for an Euler step), so that the viscous part
 // is a stable forward step rather than a leapfrog step, which is unstable for
 // diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
+// With food_diffusivity D > 0 (m^2/s; pack_food_fields first), rates.food_rate
+// gets dC/dt of the food's diffusion (equations/food_diffusion.hpp) for fluid
+// particles, 0 for the others; with D = 0 it is empty and nothing is computed.
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          bool transport_velocity, InteractionRates& rates);
+                          bool transport_velocity, InteractionRates& rates, double food_diffusivity = 0.0);
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees and, with model.extrapolate_pressure, the boundary particles'

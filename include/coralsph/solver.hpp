@@ -1,12 +1,13 @@
 #pragma once
 // The solver loop: one time step is neighbour grid -> density smoothing ->
-// equation of state -> interactions -> time step -> integration -> shifting.
+// equation of state -> interactions -> time step -> integration (-> food) -> shifting.
 #include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "coralsph/config.hpp"
+#include "coralsph/food.hpp"
 #include "coralsph/kernel.hpp"
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
@@ -34,7 +35,12 @@ struct SolverSettings {
   double background_pressure = 0.0;  // p_b of the transport velocity, Pa; 0 = particles move with v
   double fixed_dt = 0.0;
   double dt_floor = 0.0;
+  FoodSettings food;  // off: the solver never touches the food fields
 };
+
+// The diffusivity that the viscous time-step limit 0.125 h^2 / nu must
+// respect, m^2/s: nu, or the food's D where food is on and D > nu.
+double diffusion_limit_coefficient(const SolverSettings& settings);
 
 struct SolverState {
   SolverSettings settings;

@@ -273,6 +273,7 @@ const Fields<GrowthConfig> growth_fields = {
     {"growth.enabled", [](const GrowthConfig& g) { return flag(g.enabled); }},
     {"growth.steps", [](const GrowthConfig& g) { return num(g.steps); }},
     {"growth.theta", [](const GrowthConfig& g) { return num(g.theta); }},
+    {"growth.energy_demand", [](const GrowthConfig& g) { return num(g.energy_demand); }},
     {"growth.initial_reserves", [](const GrowthConfig& g) { return num(g.initial_reserves); }},
     {"growth.optimal_speed_band", [](const GrowthConfig& g) { return pair_text(Vec(g.band_min, g.band_max)); }},
     {"growth.neighbour_radius_ratio", [](const GrowthConfig& g) { return num(g.neighbour_radius_ratio); }},
@@ -311,6 +312,14 @@ const Fields<CollapseConfig> collapse_fields = {
     {"growth.collapse[].max_steps", [](const CollapseConfig& k) { return num(k.max_steps); }},
     {"growth.collapse[].rounds", [](const CollapseConfig& k) { return num(k.rounds); }},
     {"growth.collapse[].recovery_steps", [](const CollapseConfig& k) { return num(k.recovery_steps); }},
+};
+
+const Fields<FoodSettings> food_fields = {
+    {"food.enabled", [](const FoodSettings& f) { return flag(f.enabled); }},
+    // food.diffusivity has no fixed default (the fluid's nu): "food.diffusivity defaults" checks it.
+    {"food.relaxation_time", [](const FoodSettings& f) { return num(f.relaxation_time); }},
+    {"food.uptake_rate", [](const FoodSettings& f) { return num(f.uptake_rate); }},
+    {"food.growth_threshold", [](const FoodSettings& f) { return num(f.growth_threshold); }},
 };
 
 // The solver's copy of the case keys (make_solver_settings).
@@ -375,6 +384,7 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
   check_fields(wall_fields, c.walls.at(0), covered);
   check_fields(growth_fields, c.growth, covered);
   check_fields(collapse_fields, c.growth.collapses.at(0), covered);
+  check_fields(food_fields, c.food, covered);
   for (const auto& [key, holds] : derived_fields) {
     INFO("key " << key);
     CHECK(holds(c, YAML::Load(schema_key(key).default_text).as<double>()));
@@ -386,8 +396,11 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
   const CaseConfig bare = parse_case(minimal_case(false), "minimal.yaml");
   CHECK(bare.walls.empty());
   CHECK(bare.growth.collapses.empty());
+  CHECK(bare.food.relaxation_zones.empty());
   covered.insert("geometry.walls");
   covered.insert("growth.collapse");
+  covered.insert("food.relaxation_zones");
+  CHECK(std::string(schema_key("food.relaxation_zones").default_text) == "[]");
   CHECK(std::string(schema_key("geometry.walls").default_text) == "[]");
   CHECK(std::string(schema_key("growth.collapse").default_text) == "[]");
   // Every key with a default is covered: a new key needs its row in a table above.
@@ -407,8 +420,35 @@ TEST_CASE("The struct member defaults agree with the schema's defaults", "[confi
   check_fields(wall_fields, WallRegion{}, covered);
   check_fields(growth_fields, GrowthConfig{}, covered);
   check_fields(collapse_fields, CollapseConfig{}, covered);
+  check_fields(food_fields, FoodSettings{}, covered);
   check_fields(growth_fields, CaseConfig{}.growth, covered);
+  check_fields(food_fields, CaseConfig{}.food, covered);
   check_fields(solver_fields, SolverSettings{}, covered);
   CHECK(covered.size() == case_fields.size() + block_fields.size() + wall_fields.size() + growth_fields.size() +
-                              collapse_fields.size());
+                              collapse_fields.size() + food_fields.size());
+}
+
+TEST_CASE("food.diffusivity defaults to the fluid's kinematic viscosity", "[config][food]") {
+  const CaseConfig c = parse_case(minimal_case(false), "minimal.yaml");
+  CHECK_FALSE(c.food.enabled);
+  CHECK(c.food.diffusivity == c.viscosity / c.density);
+  const CaseConfig given = parse_case(minimal_case(false), "minimal.yaml", {{"food.diffusivity", "2.5e-3"}});
+  CHECK(given.food.diffusivity == 2.5e-3);
+}
+
+TEST_CASE("Bad food keys and energy demand are refused with the key and the expected value", "[config][food]") {
+  const std::string t = minimal_case(false);
+  require_error(error_of(t, {{"growth.energy_demand", "0"}}), {"growth.energy_demand", "(0, 100]"});
+  require_error(error_of(t, {{"growth.energy_demand", "-1"}}), {"growth.energy_demand"});
+  require_error(error_of(t, {{"food.diffusivity", "-1e-3"}}), {"food.diffusivity"});
+  require_error(error_of(t, {{"food.uptake_rate", "-1"}}), {"food.uptake_rate"});
+  require_error(error_of(t, {{"food.growth_threshold", "1.5"}}), {"food.growth_threshold", "[0, 1]"});
+  require_error(error_of(t, {{"food.relaxation_time", "0"}}), {"food.relaxation_time"});
+  require_error(error_of(t, {{"food.enabled", "maybe"}}), {"food.enabled"});
+  require_error(error_of(t, {{"food.relaxation_zones", "[{min: [0, 0.5], max: [0.2, 0.4]}]"}}),
+                {"food.relaxation_zones.0.max", "max > min"});
+  require_error(error_of(t, {{"food.relaxation_zones", "[{min: [0, 0.5], max: [3, 1]}]"}}),
+                {"food.relaxation_zones.0.min", "inside the domain"});
+  require_error(error_of(t, {{"food.relaxation_zones", "[{min: [0, 0.5]}]"}}), {"food.relaxation_zones.0", "max"});
+  CHECK(error_of(t, {{"food.relaxation_zones", "[{min: [0, 0.5], max: [0.2, 2]}]"}, {"food.enabled", "true"}}) == "");
 }

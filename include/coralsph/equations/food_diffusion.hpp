@@ -1,0 +1,50 @@
+#pragma once
+// Diffusion of the food concentration C (C / C_inf) carried by the fluid,
+// dC/dt = (1 / rho) div(rho D grad C), in the conservative pairwise form of
+// Cleary & Monaghan (1999, J. Comput. Phys. 148, Eq. 12 there) with a
+// uniform diffusivity D:
+//   dC_i/dt = sum_j 4 m_j D / (rho_i + rho_j) (C_i - C_j) (r_ij . grad_i W_ij) / (r_ij^2 + eta^2),
+// eta^2 = 0.01 h^2 (Morris's). The coefficient m_i m_j / (rho_i + rho_j) of
+// the pair (i, j) is symmetric and (C_i - C_j) antisymmetric, so
+// sum_i m_i dC_i/dt = 0: the food sum_i m_i C_i is conserved to round-off.
+// Only fluid-fluid pairs: a wall or coral particle carries no food and passes
+// none on (no flux through walls); uptake is the coral's (src/food.cpp).
+// The plain sum is low on a particle lattice (3.7 % at h = 1.3 dx, as the
+// Morris viscous sum: momentum.hpp); the pair term is scaled by one constant,
+// -d / sum_j V_j F_ij r_ij^4 / (r_ij^2 + eta^2) on the square lattice of
+// spacing dx, which keeps it symmetric (a particle-by-particle factor, as for
+// the viscosity, would not conserve the food).
+// The pair loop: compute_interactions() in src/physics.cpp; F_ij below is
+// grad_i W_ij = r_ij F_ij (kernel.hpp).
+#include <cmath>
+
+#include "coralsph/equations/momentum.hpp"
+#include "coralsph/kernel.hpp"
+#include "coralsph/vec.hpp"
+
+namespace coralsph {
+
+// -d / (the Laplacian moment on the square lattice of spacing dx, m): the
+// factor that makes the pair sum exact for a quadratic field on that lattice.
+inline double lattice_laplacian_scale(const WendlandKernel& kernel, double spacing) {
+  const double support = kernel.support_radius();
+  const int reach = static_cast<int>(std::ceil(support / spacing));
+  const double eta2 = morris_eta2(kernel.smoothing_length);
+  const double volume = std::pow(spacing, kDimension);
+  double moment = 0.0;
+  for (int a = -reach; a <= reach; ++a)
+    for (int b = -reach; b <= reach; ++b) {
+      const double r2 = (a * a + b * b) * spacing * spacing;
+      if (r2 == 0.0 || r2 >= support * support) continue;
+      moment += volume * kernel.gradient_factor(r2) * r2 * r2 / (r2 + eta2);
+    }
+  return -static_cast<double>(kDimension) / moment;
+}
+
+// One pair's share of dC_i/dt, 1/s: four_d = 4 D (m^2/s), m_fw = m_j F_ij.
+inline double food_diffusion_term(double four_d, double m_fw, double rho_i, double rho_j, double r2, double eta2,
+                                  double food_i, double food_j) {
+  return four_d * m_fw * r2 / ((rho_i + rho_j) * (r2 + eta2)) * (food_i - food_j);
+}
+
+}  // namespace coralsph
