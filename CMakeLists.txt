@@ -78,6 +78,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_mutation.cpp
     tests/unit/test_memory.cpp
     tests/unit/test_output_dir.cpp
+    tests/validation/test_food.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE
