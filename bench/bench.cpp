@@ -56,6 +56,7 @@ struct Options {
   std::string csv, json;
   bool smoke = false;
   bool transport = false;  // --scheme transport: extrapolated wall pressure + transport velocity
+  bool food = false;       // --food: the food field on (diffusion in the pair loop, a relaxation zone)
   bool sizes_given = false, steps_given = false, warmup_given = false, reps_given = false;
 };
 
@@ -96,6 +97,8 @@ void print_usage() {
       "  --json FILE     write the results as JSON\n"
       "  --scheme S      paper (default: dynamic boundary particles, the paper's scheme) or\n"
       "                  transport (extrapolated wall pressure + transport velocity, the cavity cases)\n"
+      "  --food          the food field on: its diffusion (D = nu) in the pair loop and a\n"
+      "                  relaxation zone over the left tenth of the box (docs/food.md)\n"
       "  --smoke         tiny run for ctest (~2000 particles, 10 steps, 1 rep, 1 thread);\n"
       "                  exit 0 when it ran and the throughput is positive and finite\n"
       "  --help          this text\n"
@@ -167,6 +170,8 @@ Options parse_options(int argc, char** argv) {
       const std::string scheme = next();
       if (scheme != "paper" && scheme != "transport") usage_error("--scheme: expected paper or transport, got '" + scheme + "'");
       o.transport = scheme == "transport";
+    } else if (arg == "--food") {
+      o.food = true;
     } else if (arg == "--csv") {
       o.csv = next();
     } else if (arg == "--json") {
@@ -206,7 +211,13 @@ int rows_for(long target) {
   return above < below ? rows + 1 : rows;
 }
 
-std::string shear_box_yaml(int rows, bool transport) {
+// The food block of --food: on, D = nu, a relaxation zone over the left tenth.
+std::string food_yaml(double width) {
+  return "food:\n  enabled: true\n  relaxation_zones: [{min: [0.0, 0.0], max: [" + std::to_string(0.1 * width) + ", " +
+         std::to_string(kHeight) + "]}]\n";
+}
+
+std::string shear_box_yaml(int rows, bool transport, bool food) {
   const double dx = kHeight / rows;
   const double width = kAspect * kHeight;
   const double margin = (kWallLayers + 1) * dx;
@@ -235,11 +246,12 @@ std::string shear_box_yaml(int rows, bool transport) {
                 "time:\n"
                 "  end: 1000.0\n"
                 "output:\n"
-                "  every: 1000.0\n",
+                "  every: 1000.0\n"
+                "%s",
                 rows, dx, -margin, width, kHeight + margin, width, kHeight, kLidSpeed / kHeight, width,
                 kWallLayers, kHeight, width, kHeight, kWallLayers, kLidSpeed,
                 transport ? "numerics: {wall_pressure: extrapolated, transport_velocity: {enabled: true}}\n" : "",
-                kLidSpeed);
+                kLidSpeed, food ? food_yaml(width).c_str() : "");
   return buf;
 }
 
@@ -372,7 +384,7 @@ bool seconds_per_step(SolverState& s, double& seconds) {
 // change in the machine's load hits all of them alike and the speed-up stays fair.
 bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const int rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport), "bench_shear");
+  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport, o.food), "bench_shear");
   omp_set_num_threads(o.threads.front());
 
   release_free_memory();
@@ -572,9 +584,9 @@ int main(int argc, char** argv) {
 #endif
   const Options o = parse_options(argc, argv);
   std::printf("coralsph_bench %s: periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
-              "%d hardware threads, %s scheme\n",
+              "%d hardware threads, %s scheme%s\n",
               CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(),
-              o.transport ? "transport-velocity" : "paper's");
+              o.transport ? "transport-velocity" : "paper's", o.food ? ", food on" : "");
   std::printf("warm-up %ld steps, %d repetition(s), %s steps per repetition; medians\n\n", o.warmup, o.reps,
               o.steps > 0 ? std::to_string(o.steps).c_str() : "auto");
   print_header();

@@ -19,7 +19,7 @@ has settled); its panel title reads "after the break-down (growth step N)".
 Usage:
     $PYTHON scripts/plot_colony.py RUN_DIR [--steps 10,20,40] [--output PNG]
         [--streamlines] [--zoom auto|full|x0,x1,y0,y1] [--vmax V|lid|p99]
-        [--color-by velocity|mean_speed] [--dpi 150]
+        [--color-by velocity|mean_speed|food] [--dpi 150]
 
     --steps   comma-separated growth steps; 'last' names the run's last one,
               'Nc' the colony after the break-down that followed growth
@@ -32,7 +32,9 @@ Usage:
               moving-wall speed, else the case's reference_speed, else p99) or
               'p99' (99th percentile of the fluid speed over the panels).
     --color-by velocity (default): instantaneous |velocity|; mean_speed: the
-              window-averaged speed that decided the growth step.
+              window-averaged speed that decided the growth step; food: the
+              food concentration C / C_inf (docs/food.md; colour limit 1,
+              the far field, unless --vmax gives a number).
     --streamlines  interpolate the fluid velocity onto a regular grid
               (scipy.interpolate.griddata, masked where the nearest particle
               is coral or wall) and draw matplotlib streamlines.
@@ -320,6 +322,11 @@ def parse_zoom(text: str, snaps: list[dict]) -> tuple[float, float, float, float
 # --------------------------------------------------------------- colour --
 
 def particle_speed(snap: dict, color_by: str = "velocity") -> np.ndarray:
+    """The value that colours the fluid: |v|, mean_speed or food (C / C_inf)."""
+    if color_by == "food":
+        if "food" not in snap:
+            raise ColonyPlotError(f"snapshot {snap['path']} has no food dataset (a run of an older version)")
+        return np.asarray(snap["food"], dtype=float)
     if color_by == "mean_speed":
         if "mean_speed" not in snap:
             raise ColonyPlotError(f"snapshot {snap['path']} has no mean_speed dataset")
@@ -346,6 +353,8 @@ def speed_limit(snaps: list[dict], vmax: str = "lid", color_by: str = "velocity"
         if v <= 0:
             raise ColonyPlotError("--vmax must be positive")
         return v
+    if color_by == "food":
+        return 1.0  # the far field
     if vmax == "lid":
         v = lid_speed(snaps[0])
         if v:
@@ -614,8 +623,8 @@ def legend_handles(snaps: list[dict], extent, streamlines: bool = False) -> list
 def speed_colorbar(fig, mappable, cax, snaps: list[dict], vmax: float,
                    color_by: str = "velocity"):
     """The fluid-speed colour bar on cax (extended when a panel exceeds vmax)."""
-    label = ("fluid speed |u| (m/s)" if color_by == "velocity"
-             else "window-averaged fluid speed (m/s)")
+    label = {"velocity": "fluid speed |u| (m/s)", "mean_speed": "window-averaged fluid speed (m/s)",
+             "food": "food C / C_inf"}[color_by]
     fastest = max(float(particle_speed(s, color_by)[s["kind"] == FLUID].max(initial=0.0))
                   for s in snaps)
     cb = fig.colorbar(mappable, cax=cax, extend="max" if fastest > 1.001 * vmax else "neither")
@@ -697,9 +706,9 @@ def main(argv=None) -> int:
                         help="auto (colony bounding box plus margin), full, or x0,x1,y0,y1 in m")
     parser.add_argument("--vmax", default="lid",
                         help="upper speed limit of the colour bar: m/s, lid (default) or p99")
-    parser.add_argument("--color-by", choices=("velocity", "mean_speed"), default="velocity",
-                        help="colour fluid by instantaneous |velocity| or by the window-averaged "
-                             "mean_speed")
+    parser.add_argument("--color-by", choices=("velocity", "mean_speed", "food"), default="velocity",
+                        help="colour fluid by instantaneous |velocity|, by the window-averaged "
+                             "mean_speed or by the food C / C_inf")
     parser.add_argument("--dpi", type=int, default=150)
     args = parser.parse_args(argv)
 

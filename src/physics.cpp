@@ -133,7 +133,7 @@ struct PairConstants {
   bool repel;          // Eq. 18 on
   bool renormalise;    // renormalised Morris operator
   double fx, fy;       // body force
-  double four_d;       // 4 D of the food's diffusion, m^2/s
+  double food_d;       // D of the food's diffusion (times the lattice factor), m^2/s
 };
 
 PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties& fluid,
@@ -149,7 +149,7 @@ PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties
   c.renormalise = fluid.renormalise_viscous_operator;
   c.fx = fluid.body_force[0];
   c.fy = fluid.body_force[1];
-  c.four_d = 4.0 * food_diffusivity;
+  c.food_d = food_diffusivity;
   return c;
 }
 
@@ -181,7 +181,7 @@ struct FluidParticle {
   TransportMotion motion;  // dv = 0 without the transport velocity
   double p_rho2;           // p / rho^2
   double wx, wy;           // viscous velocity
-  double food, rho;        // C and rho (0 without food)
+  double food;             // C (0 without food)
 };
 
 template <bool kTransport, bool kFood>
@@ -198,7 +198,6 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.wx = a.wx[i];
   p.wy = a.wy[i];
   p.food = kFood ? a.food[i] : 0.0;
-  p.rho = kFood ? a.density[i] : 0.0;
   return p;
 }
 
@@ -229,9 +228,13 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   const double v_fw = a.volume[j] * fw;
   add_concentration_gradient(v_fw, dx, dy, s.gcx, s.gcy);  // Eq. 10
   add_morris_term(v_fw, r2, c.eta2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
-  // Fluid-fluid pairs only: no food flux through walls and coral.
-  if (kFood && !a.boundary[j])
-    s.dfood += food_diffusion_term(c.four_d, m_fw, pi.rho, a.density[j], r2, c.eta2, pi.food, a.food[j]);
+  if (kFood) {
+    // Fluid-fluid pairs only: no food flux through walls and coral. The
+    // Morris factor is add_morris_term's (the compiler computes it once).
+    const double morris = v_fw * r2 / (r2 + c.eta2);
+    const double term = food_diffusion_term(c.food_d, morris, a.density[j], pi.motion.inv_rho, pi.food, a.food[j]);
+    s.dfood += a.boundary[j] ? 0.0 : term;
+  }
 }
 
 // Eq. 18 for a fluid particle at (bx, by) (shifted by the range's periodic

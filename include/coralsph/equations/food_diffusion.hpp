@@ -1,12 +1,15 @@
 #pragma once
 // Diffusion of the food concentration C (C / C_inf) carried by the fluid,
 // dC/dt = (1 / rho) div(rho D grad C), in the conservative pairwise form of
-// Cleary & Monaghan (1999, J. Comput. Phys. 148, Eq. 12 there) with a
-// uniform diffusivity D:
-//   dC_i/dt = sum_j 4 m_j D / (rho_i + rho_j) (C_i - C_j) (r_ij . grad_i W_ij) / (r_ij^2 + eta^2),
-// eta^2 = 0.01 h^2 (Morris's). The coefficient m_i m_j / (rho_i + rho_j) of
-// the pair (i, j) is symmetric and (C_i - C_j) antisymmetric, so
+// Cleary & Monaghan (1999, J. Comput. Phys. 148) with a uniform diffusivity D:
+//   dC_i/dt = sum_j D m_j (1/rho_i + 1/rho_j) (C_i - C_j) (r_ij . grad_i W_ij) / (r_ij^2 + eta^2),
+// eta^2 = 0.01 h^2 (Morris's); their 4 m_j / (rho_i + rho_j) is written
+// m_j (1/rho_i + 1/rho_j), equal to O((rho_i - rho_j)^2) and free of a
+// division per pair. The coefficient m_i m_j (1/rho_i + 1/rho_j) of the
+// pair (i, j) is symmetric and (C_i - C_j) antisymmetric, so
 // sum_i m_i dC_i/dt = 0: the food sum_i m_i C_i is conserved to round-off.
+// With the Morris term's V_j F_ij r^2 / (r^2 + eta^2) (momentum.hpp) the pair
+// term is D (1 + rho_j / rho_i) (Morris term) (C_i - C_j).
 // Only fluid-fluid pairs: a wall or coral particle carries no food and passes
 // none on (no flux through walls); uptake is the coral's (src/food.cpp).
 // The plain sum is low on a particle lattice (3.7 % at h = 1.3 dx, as the
@@ -41,10 +44,11 @@ inline double lattice_laplacian_scale(const WendlandKernel& kernel, double spaci
   return -static_cast<double>(kDimension) / moment;
 }
 
-// One pair's share of dC_i/dt, 1/s: four_d = 4 D (m^2/s), m_fw = m_j F_ij.
-inline double food_diffusion_term(double four_d, double m_fw, double rho_i, double rho_j, double r2, double eta2,
-                                  double food_i, double food_j) {
-  return four_d * m_fw * r2 / ((rho_i + rho_j) * (r2 + eta2)) * (food_i - food_j);
+// One pair's share of dC_i/dt, 1/s: d = D (times the lattice factor), m^2/s;
+// morris = V_j F_ij r^2 / (r^2 + eta^2) (momentum.hpp, add_morris_term).
+inline double food_diffusion_term(double d, double morris, double rho_j, double inv_rho_i, double food_i,
+                                  double food_j) {
+  return d * (1.0 + rho_j * inv_rho_i) * morris * (food_i - food_j);
 }
 
 }  // namespace coralsph
