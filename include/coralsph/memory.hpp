@@ -16,7 +16,9 @@ namespace coralsph {
 // 426 B; the same with 2 threads and on a restart. That is two particle sets
 // (the fields and the reorder scratch, 121 B each), the pair-loop fields, the
 // rates and the grid's per-particle arrays. 640 B is 1.5 x the largest: a
-// margin for the allocator and for options not measured.
+// margin for the allocator and for options not measured. The four food
+// fields (docs/food.md) add 32 B to each set, food on or off, and food on
+// 24 B more (two pair-loop arrays, one rate): 514 B at the largest.
 inline constexpr double kBytesPerParticle = 640.0;
 // The neighbour grid's per-cell arrays: cell_start and cursor, uint32 each.
 inline constexpr double kBytesPerCell = 8.0;

@@ -14,6 +14,7 @@
 #include "coralsph/food.hpp"
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/io.hpp"
+#include "coralsph/run.hpp"
 #include "coralsph/solver.hpp"
 #include "test_helpers.hpp"
 
@@ -281,4 +282,41 @@ TEST_CASE("food: a supply that never limits grows the same colony as no food", "
     coral += is_coral(off.particles.kind[i]);
   }
   CHECK(coral > 10);  // the colony grew
+}
+
+TEST_CASE("food: a growth run with food restarted in a flow phase equals the straight run", "[food][restart]") {
+  const std::vector<Override> food = {{"food.enabled", "true"}, {"food.uptake_rate", "0.02"},
+                                      {"food.relaxation_zones", "[{min: [0, 0], max: [0.2, 0.75]}]"}};
+  auto run = [&](const std::filesystem::path& dir, std::vector<Override> more, const std::string& restart) {
+    RunOptions o;
+    o.case_path = coralsph_test::source_path("tests/data/coral_tiny.yaml");
+    o.output_dir = dir.string();
+    o.overrides = food;
+    o.overrides.insert(o.overrides.end(), more.begin(), more.end());
+    o.quiet = true;
+    o.restart = restart;
+    return run_case(o);
+  };
+  const auto straight = coralsph_test::fresh_dir("food_straight"), split = coralsph_test::fresh_dir("food_split");
+  REQUIRE(run(straight, {}, "") == exit_ok);
+  REQUIRE(run(split, {{"time.end", "1.5"}}, "") == exit_ok);
+  REQUIRE(run(split, {}, "latest") == exit_ok);
+  SnapshotInfo ia, ib;
+  const ParticleSet a = read_snapshot(snapshot_files(straight.string()).back(), ia);
+  const ParticleSet b = read_snapshot(snapshot_files(split.string()).back(), ib);
+  REQUIRE(ia.step == ib.step);
+  REQUIRE(a.size() == b.size());
+  double eaten = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    REQUIRE(a.food[k] == b.food[k]);
+    REQUIRE(a.food_captured[k] == b.food_captured[k]);
+    REQUIRE(a.kind[k] == b.kind[k]);
+    REQUIRE(a.energetic_reserves[k] == b.energetic_reserves[k]);
+    REQUIRE(a.position[k] == b.position[k]);
+    if (is_fluid(a.kind[k])) eaten = std::max(eaten, 1.0 - a.food[k]);
+  }
+  CHECK(eaten > 0.01);  // the food did change
+  CHECK(coralsph_test::file_text(straight / "growth.csv") == coralsph_test::file_text(split / "growth.csv"));
+  std::filesystem::remove_all(straight);
+  std::filesystem::remove_all(split);
 }
