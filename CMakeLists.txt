@@ -114,6 +114,9 @@ if(CORALSPH_TESTS)
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(growth_rules_check_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
                        SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/yaml
+  add_test(NAME food_study_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_food_study.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(food_study_script PROPERTIES SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py
   add_test(NAME growth_study_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_growth_study.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   add_test(NAME cavity_convergence_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_convergence.py

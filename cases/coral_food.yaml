@@ -1,7 +1,7 @@
 # Food-limited growth (docs/food.md): two colonies in line along the flow in
 # the coral_quick channel (4 m x 1.5 m, periodic in x, eddy viscosity
 # 0.05 m^2/s, lid at 0.5 m/s, band 2-6 cm/s, theta = 0.5, ER0 = 3.1), with
-# food carried by the water. Minutes on two cores, like coral_quick.
+# food carried by the water. 25 growth steps, minutes on two cores.
 #
 # - Colonies: upstream seed at x = 0.8 m, downstream seed at x = 2.0 m, 1.2 m
 #   apart (about four widths of a coral_quick colony after 40 growth steps).
@@ -13,13 +13,14 @@
 # - Diffusivity: left out, the fluid's kinematic viscosity, 0.05 m^2/s
 #   (turbulent Schmidt number 1: the eddy viscosity stands for turbulent
 #   mixing, which mixes food as it mixes momentum).
-# - Uptake: k = 0.02 m/s. Reef uptake rate constants are 16-144 um/s (Thomas
-#   & Atkinson 1997), and Lophelia's prey capture falls with speed (Purser et
-#   al. 2010: 73 Artemia per polyp per hour at 2.5 cm/s, 20 at 5 cm/s). At
-#   those rates a colony of ~100 particles depletes the water by Q / D ~ 0.3 %
-#   against this channel's eddy diffusivity (docs/food.md): no competition
-#   at all. This case takes a food-poor water (k / D 400 x a reef's with this
-#   D) to ask what competition does when food does limit.
+# - Uptake: k = 0.05 m/s. Reef uptake rate constants are 16-144 um/s (Thomas
+#   & Atkinson 1997; the key's default is 50 um/s), and Lophelia's prey
+#   capture falls with speed (Purser et al. 2010: 73 Artemia per polyp per
+#   hour at 2.5 cm/s, 20 at 5 cm/s). At those rates a colony of ~100
+#   particles takes Q = 100 k dx ~ 1e-4 m^2/s and lowers the food around it
+#   by about Q / D ~ 0.3 % against this channel's eddy diffusivity
+#   (docs/food.md): no competition at all. This case takes a food-poor water,
+#   k 1000 x the default, to ask what competition does where food limits.
 # - growth_threshold 0.5: fluid grows only where the window-averaged food is
 #   at least half the far field's; a live coral particle is fed when it
 #   captured at least what water at half the far field's food gives it.

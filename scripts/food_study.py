@@ -50,7 +50,7 @@ def last_snapshot(run_dir: str) -> dict:
     files = sorted(glob.glob(os.path.join(run_dir, "snapshots", "snapshot_*.h5")))
     if not files:
         raise StudyError(f"{run_dir}: no snapshots")
-    return cio.read_snapshot(files[-1])
+    return cio.read_snapshot(files[-1], datasets=("kind", "position"))
 
 
 def colony_counts(snap: dict, split: float) -> dict:
