@@ -245,11 +245,12 @@ TEST_CASE("food: what the water loses the coral gains, to round-off; C stays >= 
 }
 
 TEST_CASE("food: a supply that never limits grows the same colony as no food", "[food][growth]") {
-  // coral_tiny with food on: uptake at the default k = 50 um/s cannot lower C
-  // near 1 below C_g = 0.5 in a window, so every growth and reserve decision
-  // is the band's alone, as without food (the flow does not see the food).
+  // coral_tiny with food on: uptake at k = 5 mm/s (100 x the default) lowers
+  // C by a few per cent, never to C_g = 0.5 in a window, so every growth and
+  // reserve decision is the band's alone, as without food (the flow does not
+  // see the food).
   auto run = [](bool food) {
-    std::vector<Override> o = {{"food.enabled", food ? "true" : "false"},
+    std::vector<Override> o = {{"food.enabled", food ? "true" : "false"}, {"food.uptake_rate", "0.005"},
                                {"food.relaxation_zones", "[{min: [0, 0], max: [0.2, 0.75]}]"}, {"growth.steps", "4"}};
     const CaseConfig c = load_case(coralsph_test::source_path("tests/data/coral_tiny.yaml"), o);
     ParticleSet initial = build_particles(c);
@@ -269,7 +270,7 @@ TEST_CASE("food: a supply that never limits grows the same colony as no food", "
   auto [off, off_min] = run(false);
   auto [on, on_min] = run(true);
   CHECK(off_min == 1.0);   // food off: never touched
-  CHECK(on_min < 1.0);     // food on: the coral did eat
+  CHECK(on_min < 0.995);   // food on: the coral did eat (min C 0.989)
   CHECK(on_min > 0.5);     // but never down to the threshold
   REQUIRE(off.particles.size() == on.particles.size());
   const auto at_off = index_by_id(off.particles), at_on = index_by_id(on.particles);
