@@ -13,14 +13,15 @@
 # - Diffusivity: left out, the fluid's kinematic viscosity, 0.05 m^2/s
 #   (turbulent Schmidt number 1: the eddy viscosity stands for turbulent
 #   mixing, which mixes food as it mixes momentum).
-# - Uptake: k = 0.05 m/s. Reef uptake rate constants are 16-144 um/s (Thomas
+# - Uptake: k = 0.2 m/s. Reef uptake rate constants are 16-144 um/s (Thomas
 #   & Atkinson 1997; the key's default is 50 um/s), and Lophelia's prey
 #   capture falls with speed (Purser et al. 2010: 73 Artemia per polyp per
 #   hour at 2.5 cm/s, 20 at 5 cm/s). At those rates a colony of ~100
 #   particles takes Q = 100 k dx ~ 1e-4 m^2/s and lowers the food around it
 #   by about Q / D ~ 0.3 % against this channel's eddy diffusivity
-#   (docs/food.md): no competition at all. This case takes a food-poor water,
-#   k 1000 x the default, to ask what competition does where food limits.
+#   (docs/food.md): no competition at all; at k = 0.05 m/s the colonies are
+#   still those without food (docs/food.md). This case takes a food-poor
+#   water, k 4000 x the default, in which the food does limit growth.
 # - growth_threshold 0.5: fluid grows only where the window-averaged food is
 #   at least half the far field's; a live coral particle is fed when it
 #   captured at least what water at half the far field's food gives it.
@@ -68,5 +69,5 @@ food:
   relaxation_zones:
     - {min: [0.0, 0.0], max: [0.3, 1.5]}
   relaxation_time: 0.5     # s
-  uptake_rate: 0.05        # m/s, capture velocity k (see above)
+  uptake_rate: 0.2         # m/s, capture velocity k (see above)
   growth_threshold: 0.5

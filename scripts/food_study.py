@@ -5,12 +5,15 @@ of cases/coral_food.yaml.
 
 Usage:
     $PYTHON scripts/food_study.py --pair DIR --lone DIR [--demand E=DIR ...]
+        [--pair-nofood DIR --lone-nofood DIR]
         [--demand-step N] [--split X] [--figures DIR] [--table FILE]
 
     --pair    sweep directory of the two-colony case (seeds as its runs)
     --lone    sweep directory of the lone downstream colony
     --demand  E=DIR: a sweep directory run with growth.energy_demand=E
               (repeatable; the pair's runs count as E = 1)
+    --pair-nofood, --lone-nofood  the same two cases with food.enabled=false
+              (the control: what the flow alone does to the downstream colony)
     --demand-step  growth step at which live/total is compared across E
               (default: the last step that every run reached)
     --split   x (m) between the colonies: coral at x < split is the upstream
@@ -74,10 +77,15 @@ def text(values) -> str:
     return f"{m:.1f} ± {s:.1f}"
 
 
-def colony_table(pair: list[dict], lone: list[dict]) -> str:
-    rows = [("upstream (pair)", [c["upstream"] for c in pair]),
-            ("downstream (pair)", [c["downstream"] for c in pair]),
-            ("downstream alone", [c["downstream"] for c in lone])]
+def colony_rows(pair: list[dict], lone: list[dict], label: str = "") -> list[tuple[str, list[dict]]]:
+    """The table rows of one pair / lone set: upstream, downstream and alone."""
+    return [(f"upstream (pair){label}", [c["upstream"] for c in pair]),
+            (f"downstream (pair){label}", [c["downstream"] for c in pair]),
+            (f"downstream alone{label}", [c["downstream"] for c in lone])]
+
+
+def colony_table(pair: list[dict], lone: list[dict], more_rows=()) -> str:
+    rows = colony_rows(pair, lone) + list(more_rows)
     lines = ["| colony | coral | live | live/total | runs |", "|---|---|---|---|---|"]
     for name, cs in rows:
         ratio = [c["live"] / c["coral"] if c["coral"] else float("nan") for c in cs]
@@ -141,6 +149,8 @@ def main(argv=None) -> int:
     p.add_argument("--pair", required=True)
     p.add_argument("--lone", required=True)
     p.add_argument("--demand", action="append", default=[], metavar="E=DIR")
+    p.add_argument("--pair-nofood", help="the pair's sweep directory with food.enabled=false (the control)")
+    p.add_argument("--lone-nofood", help="the lone colony's sweep directory with food.enabled=false")
     p.add_argument("--demand-step", type=int, help="growth step of the demand table (default: the last of all)")
     p.add_argument("--split", type=float, default=1.4)
     p.add_argument("--figures", default="docs/figures")
@@ -150,6 +160,11 @@ def main(argv=None) -> int:
         pair_runs, lone_runs = run_dirs(a.pair), run_dirs(a.lone)
         pair = [colony_counts(last_snapshot(r), a.split) for r in pair_runs]
         lone = [colony_counts(last_snapshot(r), a.split) for r in lone_runs]
+        control = []
+        if a.pair_nofood and a.lone_nofood:
+            counts = [[colony_counts(last_snapshot(r), a.split) for r in run_dirs(d)]
+                      for d in (a.pair_nofood, a.lone_nofood)]
+            control = colony_rows(counts[0], counts[1], ", no food")
         demands = {1.0: pair_runs}
         for item in a.demand:
             e, _, d = item.partition("=")
@@ -163,7 +178,7 @@ def main(argv=None) -> int:
         return 1
     steps = sorted({c["growth_step"] for c in pair + lone})
     out = (f"Colonies at growth step {', '.join(map(str, steps))} (mean ± half the range over the seeds):\n\n"
-           + colony_table(pair, lone) + "\n\n" + demand_table(step, rows) + "\n")
+           + colony_table(pair, lone, control) + "\n\n" + demand_table(step, rows) + "\n")
     if a.table:
         with open(a.table, "w") as f:
             f.write(out)
