@@ -227,11 +227,10 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   add_pressure_term(pi.p_rho2, a.p_rho2[j], m_fw, dx, dy, s.ax, s.ay);  // Eq. 4
   const double v_fw = a.volume[j] * fw;
   add_concentration_gradient(v_fw, dx, dy, s.gcx, s.gcy);  // Eq. 10
-  add_morris_term(v_fw, r2, c.eta2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
+  const double morris = morris_factor(v_fw, r2, c.eta2);  // one division, shared with the food
+  add_morris_pair(morris, r2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
   if (kFood) {
-    // Fluid-fluid pairs only: no food flux through walls and coral. The
-    // Morris factor is add_morris_term's (the compiler computes it once).
-    const double morris = v_fw * r2 / (r2 + c.eta2);
+    // Fluid-fluid pairs only: no food flux through walls and coral.
     const double term = food_diffusion_term(c.food_d, morris, a.density[j], pi.motion.inv_rho, pi.food, a.food[j]);
     s.dfood += a.boundary[j] ? 0.0 : term;
   }

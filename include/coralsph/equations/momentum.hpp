@@ -31,12 +31,20 @@ struct MorrisSum {
   double laplacian_moment = 0.0;
 };
 
-// Adds one pair: v_fw = V_j F_ij, (ux, uy) = v_i - v_j of the viscous velocity.
-inline void add_morris_term(double v_fw, double r2, double eta2, double ux, double uy, MorrisSum& s) {
-  const double morris = v_fw * r2 / (r2 + eta2);  // V_j r_ij.grad W / (r^2 + eta^2)
+// One pair's Morris factor V_j r_ij.grad W / (r^2 + eta^2); v_fw = V_j F_ij.
+inline double morris_factor(double v_fw, double r2, double eta2) { return v_fw * r2 / (r2 + eta2); }
+
+// Adds one pair of Morris factor `morris` (morris_factor): (ux, uy) = v_i - v_j
+// of the viscous velocity.
+inline void add_morris_pair(double morris, double r2, double ux, double uy, MorrisSum& s) {
   s.x += morris * ux;
   s.y += morris * uy;
   s.laplacian_moment += morris * r2;
+}
+
+// Adds one pair: v_fw = V_j F_ij, (ux, uy) = v_i - v_j of the viscous velocity.
+inline void add_morris_term(double v_fw, double r2, double eta2, double ux, double uy, MorrisSum& s) {
+  add_morris_pair(morris_factor(v_fw, r2, eta2), r2, ux, uy, s);
 }
 
 // The factor of the Morris sum: 2 mu / rho_i, renormalised by -D / moment
