@@ -212,7 +212,7 @@ ParticleSet coral_in_fluid(Domain& d) {
 }
 }  // namespace
 
-TEST_CASE("food: what the water loses the coral gains, to round-off; C stays >= 0", "[food]") {
+TEST_CASE("food: what the water loses the coral gains, to round-off, and C stays >= 0", "[food]") {
   Domain d;
   ParticleSet p = coral_in_fluid(d);
   const CellGrid g = coralsph_test::sorted_grid(p, d, 2.6 * kDx);
