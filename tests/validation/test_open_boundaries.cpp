@@ -255,3 +255,38 @@ TEST_CASE("A background pressure is added to the equation of state and held at t
   CHECK_THAT(channel_error("fluid:\n  density", "numerics: {wall_pressure: extrapolated}\nfluid:\n  background_pressure: 1.0\n  density"),
              Contains("numerics.wall_pressure") && Contains("background_pressure"));
 }
+
+TEST_CASE("The inflow carries food at the far-field concentration C = 1 into water that has less",
+          "[open][food]") {
+  CaseConfig c = load_case(coralsph_test::source_path(kChannel));
+  c.food.enabled = true;
+  c.food.diffusivity = 1e-3;  // m^2/s, nu: the default (Schmidt number 1)
+  SolverState s = channel(c);
+  std::uint64_t first_new_id = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    first_new_id = std::max<std::uint64_t>(first_new_id, s.particles.id[i] + 1);
+    if (is_fluid(s.particles.kind[i])) s.particles.food[i] = 0.25;  // depleted water in the channel
+  }
+  REQUIRE_FALSE(advance_to(s, 1.0).failed);
+  const ParticleSet& p = s.particles;
+  std::size_t entered = 0;
+  double entered_food = 0.0, lowest = 1.0, highest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == Kind::inflow_buffer) CHECK(p.food[i] == 1.0);  // the imposed supply
+    if (!is_fluid(p.kind[i])) continue;
+    lowest = std::min(lowest, p.food[i]);
+    highest = std::max(highest, p.food[i]);
+    if (p.id[i] >= first_new_id) {
+      ++entered;
+      entered_food += p.food[i];
+    }
+  }
+  // About 1 s x 0.1 m/s x 0.1 m of water entered: some 400 particles at dx = 5 mm.
+  REQUIRE(entered > 200);
+  // Diffusion mixes only the front between the two waters (sqrt(2 D t) = 0.045 m
+  // against the 0.1 m that entered): the entered water keeps most of its food.
+  CHECK(entered_food / static_cast<double>(entered) > 0.8);
+  // A conservative diffusion creates no extremes.
+  CHECK(lowest >= 0.25 - 1e-12);
+  CHECK(highest <= 1.0 + 1e-12);
+}
