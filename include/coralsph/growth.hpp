@@ -23,9 +23,11 @@
 // neighbourhood converts, and theta cannot change the colony. The defaults:
 //   - reserve_radius_ratio: the kernel support 2h (the case reader's default).
 //     The paper names no radius for line 17; "local" in SPH is the particle's
-//     neighbour list (Algorithm 1 line 2), and it is the only reading under
-//     which theta acts (relative reserves 0.66 -> 0.95, live coral +1.5 points
-//     at step 40 for theta 0 -> 0.9). The growth cut-off stays 1.5 dx (line 8).
+//     neighbour list (Algorithm 1 line 2), and it is the only radius under
+//     which theta acts. With death below zero (below), theta 0 -> 0.9 on
+//     coral_quick at step 40: relative reserves 0.66 -> 0.88, live/total
+//     26.5 -> 30.3 % (3 seeds, each +2.7 to +4.3 points). The growth cut-off
+//     stays 1.5 dx (line 8).
 //   - reserve_update: start_of_step. "Live coral" in both parts means live at
 //     the start of the step; coral grown in part 1 is not reserve-updated in
 //     its own step (it has not yet lived through a window). The local speed is
