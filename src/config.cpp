@@ -23,7 +23,8 @@ namespace coralsph {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The schema rows of name, particles, domain and geometry: what is simulated, one row a key.
+// The schema rows of name, particles, domain and the closed geometry (fluid
+// blocks and walls): what is simulated, one row a key.
 std::vector<KeySpec> input_keys() {
   using K = KeyType;
   return {
@@ -58,6 +59,13 @@ std::vector<KeySpec> input_keys() {
      "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
     {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
      "Extend the wall by layers*dx past both ends, to close corners", nullptr},
+  };
+}
+
+// The schema rows of the open and shaped geometry: inflow, outflow, seabed, obstacles.
+std::vector<KeySpec> open_geometry_keys() {
+  using K = KeyType;
+  return {
     {"geometry.inflow", K::section, "", "", 0, 0, false,
      "Inflow buffer zone on a vertical segment: buffer particles carry the profile into the domain", nullptr},
     {"geometry.inflow.side", K::choice, "", nullptr, 0, 0, false,
@@ -293,7 +301,8 @@ std::vector<KeySpec> output_keys() {
 const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
-    for (const auto& part : {input_keys(), fluid_and_solver_keys(), growth_keys(), food_keys(), output_keys()})
+    for (const auto& part :
+         {input_keys(), open_geometry_keys(), fluid_and_solver_keys(), growth_keys(), food_keys(), output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
   }();
