@@ -103,15 +103,7 @@ void accumulate_food(ParticleSet& p, double dt) {
 }
 
 void finish_food_average(ParticleSet& p, double window_duration) {
-  if (!(window_duration > 0.0))
-    throw std::invalid_argument("food: the averaging window must be longer than 0 s, got " +
-                                std::to_string(window_duration));
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i])) p.mean_food[i] = p.food_sum[i] / window_duration;
-    p.food_sum[i] = 0.0;
-  }
+  finish_fluid_window_average(p, &ParticleSet::food_sum, &ParticleSet::mean_food, window_duration, "food");
 }
 
 void start_food_window(ParticleSet& p) {

@@ -171,15 +171,8 @@ void accumulate_speed(ParticleSet& p, SpeedWindow& window, double dt) {
 }
 
 void finish_speed_average(ParticleSet& p, double window_duration) {
-  if (!(window_duration > 0.0))
-    throw std::invalid_argument("growth: the speed-averaging window must be longer than 0 s, got " +
-                                std::to_string(window_duration));
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i])) p.mean_speed[i] = p.speed_sum[i] / window_duration;
-    p.speed_sum[i] = 0.0;
-  }
+  finish_fluid_window_average(p, &ParticleSet::speed_sum, &ParticleSet::mean_speed, window_duration,
+                              "growth: the speed");
 }
 
 void finish_speed_average(ParticleSet& p, SpeedWindow& window) {

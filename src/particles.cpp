@@ -1,6 +1,8 @@
 #include "coralsph/particles.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace coralsph {
 
@@ -56,6 +58,22 @@ void permute(ParticleSet& p, const std::vector<std::uint32_t>& order, ParticleSe
 #pragma omp parallel
   for_each_field([&](const FieldInfo&, auto member) { gather_nowait(p.*member, order, s.*member); });
   std::swap(p, s);
+}
+
+void finish_fluid_window_average(ParticleSet& p, std::vector<double> ParticleSet::*sum_field,
+                                 std::vector<double> ParticleSet::*mean_field, double window_duration,
+                                 const char* what) {
+  if (!(window_duration > 0.0))
+    throw std::invalid_argument(std::string(what) + ": the averaging window must be longer than 0 s, got " +
+                                std::to_string(window_duration));
+  std::vector<double>& sum = p.*sum_field;
+  std::vector<double>& mean = p.*mean_field;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (is_fluid(p.kind[i])) mean[i] = sum[i] / window_duration;
+    sum[i] = 0.0;
+  }
 }
 
 std::vector<std::uint32_t> index_by_id(const ParticleSet& p) {

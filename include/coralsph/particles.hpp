@@ -130,6 +130,13 @@ T field_fill(const std::vector<T>& /*field*/, const FieldInfo& info) {
   else return static_cast<T>(info.fill);
 }
 
+// Ends an averaging window of a fluid field: mean[i] = sum[i] / window_duration
+// (s) for fluid particles, other particles' means left as they are, and every
+// sum restarts at 0. Throws std::invalid_argument unless window_duration > 0;
+// what names the field in the message (the growth window's speed, the food).
+void finish_fluid_window_average(ParticleSet& particles, std::vector<double> ParticleSet::*sum,
+                                 std::vector<double> ParticleSet::*mean, double window_duration, const char* what);
+
 // Reorders every field so that new[i] = old[order[i]]; scratch is reused storage.
 void permute(ParticleSet& particles, const std::vector<std::uint32_t>& order, ParticleSet& scratch);
 
