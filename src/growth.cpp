@@ -152,7 +152,11 @@ bool growth_conditions(const ParticleSet& p, std::size_t b, const GrowthRules& r
 
 bool optimal_conditions(double local_speed, double food_captured, const GrowthRules& rules) {
   if (!in_optimal_band(local_speed, rules)) return false;  // NaN (buried) is outside the band
-  return !rules.food || food_captured >= rules.energy_demand * rules.food_demand;
+  return !rules.food || captured_enough_food(food_captured, rules);
+}
+
+bool captured_enough_food(double food_captured, const GrowthRules& rules) {
+  return food_captured >= rules.energy_demand * rules.food_demand;
 }
 
 // ---------------------------------------------------------------------------
@@ -245,11 +249,9 @@ GrowthStepResult apply_growth_step(ParticleSet& p, const CellGrid& grid, double 
       ++result.newly_grown;
     }
     if (reserve_updated(start_kind[i], becomes_coral[i], rules)) {
-      // The captured food is read before a new coral particle's is zeroed above
-      // (reserve_update: after_growth): new coral has captured nothing.
-      const double captured = becomes_coral[i] ? 0.0 : p.food_captured[i];
-      p.energetic_reserves[i] =
-          updated_reserves(p.energetic_reserves[i], optimal_conditions(p.local_speed[i], captured, rules), rules);
+      // New coral (reserve_update: after_growth) had its captured food zeroed above.
+      const bool optimal = optimal_conditions(p.local_speed[i], p.food_captured[i], rules);
+      p.energetic_reserves[i] = updated_reserves(p.energetic_reserves[i], optimal, rules);
       if (dies(p.energetic_reserves[i], rules)) {
         p.kind[i] = Kind::dead_coral;
         ++result.newly_dead;

@@ -94,10 +94,9 @@ CollapseRelease release_framework(SolverState& state, const CollapseConfig& k, c
 void record_feeding(const ParticleSet& p, const GrowthRules& rules, GrowthEvent& event) {
   auto live = [&](std::size_t i) { return p.kind[i] == Kind::live_coral; };
   event.food_captured = deterministic_sum(p.size(), [&](std::size_t i) { return live(i) ? p.food_captured[i] : 0.0; });
-  const double need = rules.energy_demand * rules.food_demand;
   event.fed = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (live(i) && p.food_captured[i] >= need) ++event.fed;
+    if (live(i) && captured_enough_food(p.food_captured[i], rules)) ++event.fed;
 }
 
 // Sum of the coral particles' heights, m: what a break-down lowers.

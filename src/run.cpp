@@ -1,5 +1,6 @@
 #include "coralsph/run.hpp"
 
+#include <limits>
 #include <omp.h>
 
 #include <algorithm>
@@ -316,7 +317,7 @@ bool growth_loop_event(Run& r) {
   if (ev.growth_step_done) {
     const bool food = r.config.food.enabled;
     write_growth_row(r.growth_csv, {r.loop.growth_step, r.s.time, ev.metrics, ev.flow_steps, ev.forced,
-                                    ev.food_captured, food ? static_cast<double>(ev.fed) : ev.food_captured});
+                                    ev.food_captured, food ? static_cast<double>(ev.fed) : std::numeric_limits<double>::quiet_NaN()});
     r.log.line(growth_step_text(r.loop.growth_step, r.s.time, ev));
     write_output(r);
     written = true;

@@ -134,6 +134,9 @@ bool growth_conditions(const ParticleSet& particles, std::size_t b, const Growth
 // (Algorithm 1 line 18), food-aware: its local speed (m/s) in the band and,
 // with food on, what it captured (m^2) at least E * food_demand.
 bool optimal_conditions(double local_speed, double food_captured, const GrowthRules& rules);
+// The food half of it: the live coral captured at least the food its
+// energetic demand needs over the window (docs/food.md).
+bool captured_enough_food(double food_captured, const GrowthRules& rules);
 
 // Throws std::invalid_argument unless 0 <= min <= max (finite), both radius
 // ratios > 0 (finite), theta in [0, 1], ER0 > 0 (infinity allowed), E > 0
