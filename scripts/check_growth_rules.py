@@ -69,12 +69,13 @@ def growth_pairs(run_dir: str) -> list[tuple[dict, dict]]:
     files = cio.list_snapshots(run_dir)
     if not files:
         raise SystemExit(f"check_growth_rules: no snapshots in {run_dir}/snapshots")
-    snaps = [read(f) for f in files]
+    # The pairs are chosen from the attributes; only their snapshots are read whole.
     last_of, first_of = {}, {}
-    for s in snaps:
-        last_of[s["growth_step"]] = s
-        first_of.setdefault(s["growth_step"], s)
-    return [(last_of[n - 1], first_of[n]) for n in sorted(first_of) if n - 1 in last_of]
+    for f in files:
+        step = int(cio.read_snapshot_attributes(f, required=("growth_step",))["growth_step"])
+        last_of[step] = f
+        first_of.setdefault(step, f)
+    return [(read(last_of[n - 1]), read(first_of[n])) for n in sorted(first_of) if n - 1 in last_of]
 
 
 def in_band(speed, band):
