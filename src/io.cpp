@@ -274,15 +274,11 @@ ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
   return p;
 }
 
-double read_snapshot_time(const std::string& path) {
+SnapshotHeader read_snapshot_header(const std::string& path) {
   static H5Silence silence;
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
-  return read_attribute<double>(f.id(), "time", path);
-}
-
-std::size_t read_snapshot_count(const std::string& path) {
-  static H5Silence silence;
-  File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
+  SnapshotHeader h;
+  h.time = read_attribute<double>(f.id(), "time", path);
   const hid_t set = H5Dopen2(f.id(), "id", H5P_DEFAULT);
   if (set < 0) throw IoError(path + ": snapshot has no dataset 'id'");
   const hid_t space = H5Dget_space(set);
@@ -291,7 +287,8 @@ std::size_t read_snapshot_count(const std::string& path) {
   H5Sclose(space);
   H5Dclose(set);
   if (rank < 1) throw IoError(path + ": dataset 'id' has the wrong shape");
-  return static_cast<std::size_t>(dims[0]);
+  h.particles = static_cast<std::size_t>(dims[0]);
+  return h;
 }
 
 namespace {

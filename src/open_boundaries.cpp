@@ -138,16 +138,6 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
   }
 }
 
-void buffer_pair_velocities(const ParticleSet& p, PairFields& f) {
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!is_buffer(p.kind[i])) continue;
-    f.vx[i] = f.wx[i] = p.velocity[i][0];
-    f.vy[i] = f.wy[i] = p.velocity[i][1];
-  }
-}
-
 void move_buffer_particles(ParticleSet& p, double dt) {
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)

@@ -56,16 +56,20 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
     // (a belt: its surface slides but does not move). The prescribed wall
     // velocity acts through the viscous term (viscous_velocity). Otherwise the
     // ends of a cavity lid pump density without bound into their end particles.
+    // An open boundary's buffer particles move with the velocity their face
+    // gives them (imposed at an inflow, extrapolated at an outflow), and the
+    // viscous term sees that same velocity: they have no ghost velocity.
     const bool fluid = is_fluid(p.kind[i]);
-    f.vx[i] = fluid ? p.velocity[i][0] : 0.0;
-    f.vy[i] = fluid ? p.velocity[i][1] : 0.0;
-    f.wx[i] = viscous_velocity[i][0];
-    f.wy[i] = viscous_velocity[i][1];
+    const bool buffer = is_buffer(p.kind[i]);
+    f.vx[i] = fluid || buffer ? p.velocity[i][0] : 0.0;
+    f.vy[i] = fluid || buffer ? p.velocity[i][1] : 0.0;
+    f.wx[i] = buffer ? p.velocity[i][0] : viscous_velocity[i][0];
+    f.wy[i] = buffer ? p.velocity[i][1] : viscous_velocity[i][1];
     const double inv_rho = 1.0 / p.density[i];
     f.mass[i] = p.mass[i];
     f.volume[i] = p.mass[i] * inv_rho;
     f.p_over_rho2[i] = p.pressure[i] * inv_rho * inv_rho;
-    f.boundary[i] = fluid ? 0 : 1;
+    f.boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
   }
 }
 
@@ -307,8 +311,10 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
       rates.concentration_gradient[i].setZero();
       if (kTransport) rates.transport_correction[i].setZero();
       if (kFood) rates.food_rate[i] = 0.0;
-      // Extrapolated walls take their density from the fluid's pressure.
-      rates.density_rate[i] = boundary_continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
+      // Extrapolated walls take their density from the fluid's pressure, and
+      // buffer particles from their face (update_buffer_fields): no continuity.
+      const bool continuity = boundary_continuity && a.boundary[i] == kWallPair;
+      rates.density_rate[i] = continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
       continue;
     }
     max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
@@ -340,7 +346,7 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   const bool extrapolate = model.extrapolate_pressure;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i])) {
+    if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) {  // buffers: pack_pair_fields, update_buffer_fields
       viscous_velocity[i] = level[i];
       continue;
     }

@@ -207,7 +207,8 @@ std::vector<XdmfEntry> snapshot_series(const std::string& dir, std::size_t index
     if (series.size() > index) break;
     const std::string rel = "snapshots/" + fs::path(f).filename().string();
     if (rel != snapshot_name(series.size())) break;
-    series.push_back({rel, read_snapshot_time(f), read_snapshot_count(f)});
+    const SnapshotHeader h = read_snapshot_header(f);
+    series.push_back({rel, h.time, h.particles});
   }
   if (series.size() != index + 1)
     throw CaseError("--restart " + path + ": " + dir + "/snapshots does not hold the snapshots before it");

@@ -105,7 +105,6 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   const bool open = cfg.open.any();
   if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.open, s.time);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
-  if (open) buffer_pair_velocities(p, s.pair_fields);
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;

@@ -41,10 +41,13 @@ void write_snapshot(const std::string& path, const ParticleSet& particles, const
 // Reads a snapshot written by write_snapshot (particles in id order).
 ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info);
 
-// The time attribute alone, s (for rebuilding the XDMF index on a restart).
-double read_snapshot_time(const std::string& path);
-// Its particle count (open boundaries change it during a run).
-std::size_t read_snapshot_count(const std::string& path);
+// A snapshot's time and particle count alone, from one opening of the file
+// (for rebuilding the XDMF index on a restart; open boundaries change N).
+struct SnapshotHeader {
+  double time = 0.0;  // s
+  std::size_t particles = 0;
+};
+SnapshotHeader read_snapshot_header(const std::string& path);
 
 struct XdmfEntry {
   std::string file;  // relative to the XDMF file

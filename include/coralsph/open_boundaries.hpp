@@ -77,13 +77,12 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 
 // Before the pair loop (pressures current, grid sorted): the buffers'
 // velocity, density and pressure from the profile and the fluid near the
-// mirror points.
+// mirror points. The pair loop then sees a buffer particle move with that
+// velocity, in continuity and in the viscous term (pack_pair_fields), and
+// gives it no density rate, so what this sets holds until the next call
+// (the density smoothing before it reads these densities).
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                           const OpenBoundaries& open, double time);
-
-// After pack_pair_fields: the pair loop sees buffer particles move with their
-// velocity, in continuity and in the viscous term (not as a wall).
-void buffer_pair_velocities(const ParticleSet& particles, PairFields& fields);
 
 // After integration: buffer particles move with their velocity.
 void move_buffer_particles(ParticleSet& particles, double dt);

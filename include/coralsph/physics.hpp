@@ -70,9 +70,11 @@ struct PairFields {
   std::vector<double> dvx, dvy;      // transport velocity - velocity, m/s (filled only with it)
   std::vector<double> inverse_density;  // 1 / rho, m^3/kg (filled only with the transport velocity)
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
-  std::vector<std::uint8_t> boundary;  // 1 for walls and coral
+  std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   void resize(std::size_t n);
 };
+// PairFields::boundary: non-zero for every particle that is not fluid.
+constexpr std::uint8_t kFluidPair = 0, kWallPair = 1, kBufferPair = 2;
 
 void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity, PairFields& out);
 // The food's fields of the pair loop (food and density), after pack_pair_fields.

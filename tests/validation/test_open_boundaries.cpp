@@ -290,3 +290,35 @@ TEST_CASE("The inflow carries food at the far-field concentration C = 1 into wat
   CHECK(lowest >= 0.25 - 1e-12);
   CHECK(highest <= 1.0 + 1e-12);
 }
+
+TEST_CASE("Buffer particles keep the density their face gives them: no continuity, no wall treatment", "[open]") {
+  // update_buffer_fields sets a buffer particle's density (and its previous
+  // density) from its face; the pair loop must not integrate it as a wall's,
+  // or the density smoothing of the next step reads a wall's density there.
+  SolverState s = channel(load_case(coralsph_test::source_path(kChannel)));
+  for (int step = 0; step < 60; ++step) REQUIRE_FALSE(advance_step(s, 1.0).failed);
+  const ParticleSet& p = s.particles;
+  const double rho0 = s.settings.fluid.reference_density;
+  std::size_t inflow = 0, outflow = 0;
+  double inflow_min = 1e300, inflow_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!is_buffer(p.kind[i])) continue;
+    INFO("particle id " << p.id[i] << " at x = " << p.position[i][0]);
+    CHECK(p.density[i] == p.density_previous[i]);  // a zero rate through the step's update
+    if (p.kind[i] == Kind::outflow_buffer) {
+      ++outflow;
+      CHECK(p.density[i] == rho0);  // the do-nothing outflow: p = 0
+    } else {
+      ++inflow;
+      inflow_min = std::min(inflow_min, p.density[i]);
+      inflow_max = std::max(inflow_max, p.density[i]);
+    }
+  }
+  REQUIRE(inflow > 20);
+  REQUIRE(outflow > 20);
+  // The inflow's density is the fluid's near the face (zero pressure gradient):
+  // within the channel's 0.5 % compressibility of rho0, not rho0 exactly.
+  CHECK(inflow_min > 0.99 * rho0);
+  CHECK(inflow_max < 1.01 * rho0);
+  CHECK(inflow_max > inflow_min);
+}
