@@ -58,9 +58,6 @@ OpenBoundaries make_open_boundaries(const CaseConfig& c) {
   o.inflow_config = c.inflow;
   o.inflow = make_face(c.inflow, c.spacing);
   o.outflow = make_face(c.outflow, c.spacing);
-  o.reference_density = c.density;
-  o.pressure_constant = tait_pressure_constant(c.density, c.sound_speed);
-  o.background_pressure = c.background_pressure;
   return o;
 }
 
@@ -113,7 +110,7 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 }  // namespace
 
 void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
-                          const OpenBoundaries& o, double time) {
+                          const FluidProperties& fluid, const OpenBoundaries& o, double time) {
   const std::size_t n = p.size();
   const double ramp = inflow_ramp(o.inflow_config, time);
 #pragma omp parallel for schedule(dynamic, 256)
@@ -130,11 +127,11 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
     } else {
       // Velocity of zero gradient; the do-nothing pressure p = p_b (rho = rho0).
       if (a.weight > 0.0) p.velocity[i] = a.velocity / a.weight;
-      p.density[i] = o.reference_density;
+      p.density[i] = fluid.reference_density;
     }
     p.velocity_previous[i] = p.velocity[i];
     p.density_previous[i] = p.density[i];
-    p.pressure[i] = tait_pressure(p.density[i], o.reference_density, o.pressure_constant) + o.background_pressure;
+    p.pressure[i] = fluid.pressure(p.density[i]);
   }
 }
 

@@ -24,19 +24,14 @@ void pack_food_fields(const ParticleSet& p, PairFields& f) {
 }
 
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
-  const double rho0 = fluid.reference_density;
-  const double b = fluid.tait_pressure_constant();
+  // A local copy, so that the stores into pressure cannot alias the constants
+  // (p + 0.0 is p for every pressure Eq. 6 gives, so p_b = 0 costs an add, no bits).
+  const FluidProperties f = fluid;
   const std::size_t n = p.size();
   double* pressure = p.pressure.data();
   const double* density = p.density.data();
-  const double pb = fluid.background_pressure;
-  if (pb == 0.0) {
 #pragma omp parallel for simd schedule(static)
-    for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b);
-    return;
-  }
-#pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) pressure[i] = tait_pressure(density[i], rho0, b) + pb;
+  for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]);
 }
 
 void PairFields::resize(std::size_t n) {

@@ -103,7 +103,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
                   viscous_velocity);
   const bool open = cfg.open.any();
-  if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.open, s.time);
+  if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
   pack_pair_fields(p, viscous_velocity, s.pair_fields);
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);

@@ -54,9 +54,6 @@ struct OpenFace {
 struct OpenBoundaries {
   OpenBoundaryConfig inflow_config;
   OpenFace inflow, outflow;
-  double reference_density = 1000.0;  // kg/m^3, the outflow's density (p = 0)
-  double pressure_constant = 0.0;     // B of Eq. 7
-  double background_pressure = 0.0;   // p_b of Eq. 6, Pa: the outflow's pressure
   bool any() const { return inflow.enabled || outflow.enabled; }
 };
 
@@ -81,8 +78,9 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 // velocity, in continuity and in the viscous term (pack_pair_fields), and
 // gives it no density rate, so what this sets holds until the next call
 // (the density smoothing before it reads these densities).
+// The outflow holds rho0, so its pressure is the background pressure p_b.
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
-                          const OpenBoundaries& open, double time);
+                          const FluidProperties& fluid, const OpenBoundaries& open, double time);
 
 // After integration: buffer particles move with their velocity.
 void move_buffer_particles(ParticleSet& particles, double dt);

@@ -41,6 +41,10 @@ struct FluidProperties {
   double kinematic_viscosity() const { return dynamic_viscosity / reference_density; }
   // Eq. 7 with gamma = 7.
   double tait_pressure_constant() const { return coralsph::tait_pressure_constant(reference_density, sound_speed); }
+  // Eq. 6 plus the background pressure, Pa: every particle's pressure from its density.
+  double pressure(double density) const {
+    return tait_pressure(density, reference_density, tait_pressure_constant()) + background_pressure;
+  }
 };
 
 // Per-particle rates from one pass over the neighbours.
