@@ -79,11 +79,7 @@ std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
 double bed_height(const Seabed& bed, double x) {
   const std::vector<Vec>& p = bed.points;
   if (!bed.enabled || x < p.front()[0] || x > p.back()[0]) return std::numeric_limits<double>::quiet_NaN();
-  const auto hi = std::upper_bound(p.begin(), p.end(), x, [](double v, const Vec& q) { return v < q[0]; });
-  if (hi == p.end()) return p.back()[1];
-  const Vec& a = *(hi - 1);
-  const Vec& b = *hi;
-  return a[1] + (b[1] - a[1]) * (x - a[0]) / (b[0] - a[0]);
+  return interpolate_rows(p, x);
 }
 
 // The fluid block's points of column i below the seabed (y < z(x)): the
@@ -102,16 +98,6 @@ std::int64_t block_points_below_bed(const FluidBlock& b, const Seabed& bed, doub
   std::int64_t n = 0;
   for (std::int64_t i = 0; i < l.nx; ++i) n += points_below_bed(b, bed, i, l.ny, dx);
   return n;
-}
-
-double distance_to_polyline(const std::vector<Vec>& pts, const Vec& r) {
-  double d2 = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-    const Vec u = pts[k + 1] - pts[k];
-    const double t = std::clamp(u.dot(r - pts[k]) / u.squaredNorm(), 0.0, 1.0);
-    d2 = std::min(d2, (r - (pts[k] + t * u)).squaredNorm());
-  }
-  return std::sqrt(d2);
 }
 
 // The seabed's particles: the domain's lattice points below the line within

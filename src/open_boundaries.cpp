@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "coralsph/equations/equation_of_state.hpp"
+#include "coralsph/shapes.hpp"
 
 namespace coralsph {
 
@@ -23,12 +24,7 @@ double inflow_profile_speed(const OpenBoundaryConfig& b, double y) {
       const std::vector<Vec>& t = b.table;
       if (y <= t.front()[0]) u = t.front()[1];
       else if (y >= t.back()[0]) u = t.back()[1];
-      else {
-        const auto hi = std::upper_bound(t.begin(), t.end(), y, [](double v, const Vec& row) { return v < row[0]; });
-        const Vec& a = *(hi - 1);
-        const Vec& c = *hi;
-        u = a[1] + (c[1] - a[1]) * (y - a[0]) / (c[0] - a[0]);
-      }
+      else u = interpolate_rows(t, y);
       break;
     }
   }

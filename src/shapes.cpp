@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace coralsph {
@@ -9,13 +10,6 @@ namespace coralsph {
 namespace {
 double cross(const Vec& a, const Vec& b) { return a[0] * b[1] - a[1] * b[0]; }
 constexpr double kPi = 3.14159265358979323846;
-
-double distance_to_segment(const Vec& p, const Vec& a, const Vec& b) {
-  const Vec u = b - a;
-  const double l2 = u.squaredNorm();
-  const double t = l2 > 0.0 ? std::clamp(u.dot(p - a) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * u)).norm();
-}
 
 // Inside and not on an edge (within a relative 1e-9 of the polygon's size).
 bool strictly_inside(const std::vector<Vec>& poly, const Vec& p) {
@@ -31,6 +25,27 @@ bool strictly_inside(const std::vector<Vec>& poly, const Vec& p) {
   return true;
 }
 }  // namespace
+
+double distance_to_segment(const Vec& p, const Vec& a, const Vec& b) {
+  const Vec u = b - a;
+  const double l2 = u.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp(u.dot(p - a) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * u)).norm();
+}
+
+double distance_to_polyline(const std::vector<Vec>& points, const Vec& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) d = std::min(d, distance_to_segment(p, points[k], points[k + 1]));
+  return d;
+}
+
+double interpolate_rows(const std::vector<Vec>& rows, double x) {
+  const auto hi = std::upper_bound(rows.begin(), rows.end(), x, [](double v, const Vec& r) { return v < r[0]; });
+  if (hi == rows.end()) return rows.back()[1];
+  const Vec& a = *(hi - 1);
+  const Vec& b = *hi;
+  return a[1] + (b[1] - a[1]) * (x - a[0]) / (b[0] - a[0]);
+}
 
 bool point_in_polygon(const std::vector<Vec>& poly, const Vec& p) {
   bool in = false;

@@ -21,6 +21,15 @@ bool segments_cross(const Vec& a, const Vec& b, const Vec& c, const Vec& d);
 // edges share a corner and are not tested against each other.
 std::pair<int, int> first_self_crossing(const std::vector<Vec>& points, bool closed);
 
+// The distance from p to the segment ab, and to the nearest segment of an
+// open polyline (the seabed), m.
+double distance_to_segment(const Vec& p, const Vec& a, const Vec& b);
+double distance_to_polyline(const std::vector<Vec>& points, const Vec& p);
+
+// Piecewise-linear interpolation in rows (x, y) sorted by x, for x within
+// [rows.front()[0], rows.back()[0]] (a seabed's z(x), an inflow table's u(y)).
+double interpolate_rows(const std::vector<Vec>& rows, double x);
+
 // Signed area of the polygon, m^2 (positive counter-clockwise).
 double polygon_area(const std::vector<Vec>& polygon);
 
