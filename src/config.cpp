@@ -1174,8 +1174,6 @@ void validate_open_boundaries(const Section& root, const CaseConfig& c) {
   if (c.wall_repulsion)
     numerics.section("wall_repulsion").fail("enabled", "is not available with open boundaries (buffer particles are "
                                                        "not walls)");
-  if (c.transport_velocity)
-    numerics.section("transport_velocity").fail("enabled", "is not available with open boundaries");
   if (!c.growth.collapses.empty())
     root.section("growth").fail("collapse", "the break-down is not available with open boundaries");
 }

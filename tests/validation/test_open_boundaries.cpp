@@ -60,7 +60,12 @@ std::size_t fluid_between(const ParticleSet& p, double x0, double x1) {
 
 TEST_CASE("An inflow delivers its parabolic profile and flow rate downstream, and mass in = mass out",
           "[open][validation]") {
-  const CaseConfig c = load_case(coralsph_test::source_path(kChannel));
+  // The paper's scheme, and the transport velocity with extrapolated walls
+  // (what keeps a cylinder's wake filled: docs/open_boundaries.md).
+  const bool transport = GENERATE(false, true);
+  CAPTURE(transport);
+  CaseConfig c = load_case(coralsph_test::source_path(kChannel));
+  c.wall_pressure_extrapolated = c.transport_velocity = transport;
   const double dx = c.spacing;
   SolverState s = channel(c);
   const std::size_t n0 = s.particles.size(), fluid0 = fluid_between(s.particles, 0.0, 0.4);
