@@ -11,37 +11,18 @@ namespace coralsph {
 
 namespace fs = std::filesystem;
 
-namespace {
-// Keeps the header and the rows of times before t (a restart must not keep
-// rows of a future that is run again).
-void truncate_force_table(const std::string& path, double t) {
-  std::ifstream in(path);
-  std::string header, line, kept;
-  std::getline(in, header);
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (std::stod(line.substr(0, line.find(','))) < t) kept += line + "\n";
-  }
-  in.close();
-  std::ofstream out(path, std::ios::trunc);
-  out << header << "\n" << kept;
-}
-}  // namespace
-
 ForceTable open_force_table(const std::string& dir, const CaseConfig& c, bool continuing, double restart_time) {
   ForceTable t;
   t.path = (fs::path(dir) / kForceTableName).string();
   t.coefficients = c.force_reference_speed > 0.0 && c.force_reference_length > 0.0;
   if (t.coefficients)
     t.coefficient_scale = 2.0 / (c.density * c.force_reference_speed * c.force_reference_speed * c.force_reference_length);
-  const bool append = continuing && fs::exists(t.path);
-  if (append) truncate_force_table(t.path, restart_time);
-  t.out.open(t.path, append ? std::ios::app : std::ios::trunc);
-  if (!append)
-    t.out << "time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous" << (t.coefficients ? ",c_D,c_L" : "")
-          << "\n";
-  t.out.flush();
-  if (!t.out) throw IoError(t.path + ": cannot write");
+  // A restart keeps the rows of the times before it, not those of a future it runs again.
+  if (continuing)
+    keep_csv_rows(t.path, [restart_time](const std::string& time) { return std::stod(time) < restart_time; });
+  t.out = open_csv_table(t.path, continuing,
+                         std::string("time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous") +
+                             (t.coefficients ? ",c_D,c_L" : ""));
   return t;
 }
 

@@ -47,32 +47,15 @@ std::string growth_table_path(const std::string& dir) { return (fs::path(dir) / 
 GrowthTable open_growth_table(const std::string& dir, bool continuing) {
   GrowthTable table;
   table.dir = dir;
-  const std::string path = growth_table_path(dir);
-  const bool append = continuing && fs::exists(path);
-  table.out.open(path, append ? std::ios::app : std::ios::trunc);
-  if (!append) {
-    const char* separator = "";
-    for (const GrowthColumn& c : kGrowthColumns) table.out << std::exchange(separator, ",") << c.name;
-    table.out << "\n";
-  }
-  table.out.flush();
-  if (!table.out) throw IoError(path + ": cannot write");
+  std::string header;
+  const char* separator = "";
+  for (const GrowthColumn& c : kGrowthColumns) header += std::exchange(separator, ",") + std::string(c.name);
+  table.out = open_csv_table(growth_table_path(dir), continuing, header);
   return table;
 }
 
 void truncate_growth_table(const std::string& dir, std::uint64_t last) {
-  const std::string path = growth_table_path(dir);
-  std::ifstream in(path);
-  if (!in) return;
-  std::string header, line, kept;
-  std::getline(in, header);
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (std::stoull(line.substr(0, line.find(','))) <= last) kept += line + "\n";
-  }
-  in.close();
-  std::ofstream out(path, std::ios::trunc);
-  out << header << "\n" << kept;
+  keep_csv_rows(growth_table_path(dir), [last](const std::string& step) { return std::stoull(step) <= last; });
 }
 
 void write_growth_row(GrowthTable& table, const GrowthRow& row) {

@@ -152,6 +152,35 @@ void clear_run(const std::string& dir) {
   fs::remove(diagnostic_snapshot_path(dir), ec);
 }
 
+std::ofstream open_csv_table(const std::string& path, bool continuing, const std::string& header) {
+  const bool append = continuing && fs::exists(path);
+  std::ofstream out(path, append ? std::ios::app : std::ios::trunc);
+  if (!append) out << header << "\n";
+  out.flush();
+  if (!out) throw IoError(path + ": cannot write");
+  return out;
+}
+
+void keep_csv_rows(const std::string& path, const std::function<bool(const std::string& first_column)>& keep) {
+  std::ifstream in(path);
+  if (!in) return;
+  std::string header, line, kept;
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty() && keep(line.substr(0, line.find(',')))) kept += line + "\n";
+  in.close();
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << header << "\n" << kept;
+    out.flush();
+    if (!out) throw IoError(tmp + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw IoError(path + ": cannot replace it (" + ec.message() + ")");
+}
+
 void RunLog::line(const std::string& text) {
   out << "[" << utc_now_text() << "] " << text << "\n";
   out.flush();

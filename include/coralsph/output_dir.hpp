@@ -8,6 +8,7 @@
 // process ends in any way (SIGKILL included), so a lock file left behind never
 // blocks the next run; only a lock that a live process holds does.
 #include <fstream>
+#include <functional>
 #include <string>
 
 namespace coralsph {
@@ -52,6 +53,17 @@ bool holds_a_run(const std::string& dir);
 // XDMF index, growth.csv and run.log. The lock file stays, since this run
 // holds it (removing it would let another run lock a new file beside it).
 void clear_run(const std::string& dir);
+
+// A run's CSV table (growth.csv, forces.csv): opened for appending when a
+// restart continues it and the file exists, else anew with the header line.
+// Throws IoError when it cannot be written.
+std::ofstream open_csv_table(const std::string& path, bool continuing, const std::string& header);
+
+// A restart's cut of a CSV table: keeps the header and the rows whose first
+// column keep() accepts (those of the past the restart does not run again).
+// Atomic: the kept rows go to a temporary file renamed over the table, so a
+// crash leaves the old table or the new one. Nothing when it does not exist.
+void keep_csv_rows(const std::string& path, const std::function<bool(const std::string& first_column)>& keep);
 
 // DIR/run.log: every line stamped with the UTC time and flushed at once.
 struct RunLog {
