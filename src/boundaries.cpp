@@ -167,21 +167,47 @@ std::vector<Vec> obstacle_points(const Obstacle& o, const CaseConfig& c) {
   return o.shape == ObstacleShape::circle ? circle_points(o, c.spacing) : polygon_points(o, c);
 }
 
-std::vector<BodyIds> obstacle_ids(const CaseConfig& c) {
-  std::uint64_t next = 0;
+namespace {
+// How many particles build_particles makes of each part, in its order (fluid,
+// walls, seabed, obstacles, buffers), so that the ids of a part follow from
+// those before it. In double: exact up to 2^53 particles, far beyond any memory.
+struct BuildCounts {
+  double fluid = 0.0, walls = 0.0, seabed = 0.0, buffers = 0.0;
+  std::vector<double> obstacles;
+  double before_obstacles() const { return fluid + walls + seabed; }
+  double total() const {
+    double n = before_obstacles() + buffers;
+    for (double o : obstacles) n += o;
+    return n;
+  }
+};
+
+BuildCounts build_counts(const CaseConfig& c) {
+  BuildCounts n;
   for (const FluidBlock& b : c.fluid_blocks) {
     const BlockLattice l = block_lattice(b, c.spacing);
-    next += static_cast<std::uint64_t>(l.nx * l.ny);
-    for (const Obstacle& o : c.obstacles) next -= static_cast<std::uint64_t>(covered_points(b, o, c.spacing));
-    next -= static_cast<std::uint64_t>(block_points_below_bed(b, c.seabed, c.spacing));
+    n.fluid += static_cast<double>(l.nx) * static_cast<double>(l.ny);
+    for (const Obstacle& o : c.obstacles) n.fluid -= static_cast<double>(covered_points(b, o, c.spacing));
+    n.fluid -= static_cast<double>(block_points_below_bed(b, c.seabed, c.spacing));
   }
-  for (const WallRegion& w : c.walls) next += static_cast<std::uint64_t>(w.layers * wall_lattice(w, c.spacing).n);
-  next += seabed_points(c).size();
+  for (const WallRegion& w : c.walls)
+    n.walls += static_cast<double>(w.layers) * static_cast<double>(wall_lattice(w, c.spacing).n);
+  n.seabed = static_cast<double>(seabed_points(c).size());
+  for (const Obstacle& o : c.obstacles) n.obstacles.push_back(static_cast<double>(obstacle_points(o, c).size()));
+  for (const OpenBoundaryConfig* b : {&c.inflow, &c.outflow})
+    if (b->enabled) n.buffers += static_cast<double>(b->layers) * static_cast<double>(buffer_rows(*b, c.spacing));
+  return n;
+}
+}  // namespace
+
+std::vector<BodyIds> obstacle_ids(const CaseConfig& c) {
+  const BuildCounts n = build_counts(c);
+  auto next = static_cast<std::uint64_t>(n.before_obstacles());
   std::vector<BodyIds> out;
-  for (const Obstacle& o : c.obstacles) {
-    const std::uint64_t n = obstacle_points(o, c).size();
-    out.push_back({o.name, next, next + n});
-    next += n;
+  for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
+    const auto count = static_cast<std::uint64_t>(n.obstacles[k]);
+    out.push_back({c.obstacles[k].name, next, next + count});
+    next += count;
   }
   return out;
 }
@@ -195,19 +221,7 @@ Domain make_domain(const CaseConfig& c) {
 }
 
 std::uint64_t estimate_particle_count(const CaseConfig& c) {
-  // In double: exact up to 2^53 particles, far beyond any memory; saturates above 2^64.
-  double n = 0.0;
-  for (const FluidBlock& b : c.fluid_blocks) {
-    const BlockLattice l = block_lattice(b, c.spacing);
-    n += static_cast<double>(l.nx) * static_cast<double>(l.ny);
-    for (const Obstacle& o : c.obstacles) n -= static_cast<double>(covered_points(b, o, c.spacing));
-    n -= static_cast<double>(block_points_below_bed(b, c.seabed, c.spacing));
-  }
-  n += static_cast<double>(seabed_points(c).size());
-  for (const Obstacle& o : c.obstacles) n += static_cast<double>(obstacle_points(o, c).size());
-  for (const OpenBoundaryConfig* b : {&c.inflow, &c.outflow})
-    if (b->enabled) n += static_cast<double>(b->layers) * std::floor((b->to[1] - b->from[1]) / c.spacing + 1e-6);
-  for (const WallRegion& w : c.walls) n += static_cast<double>(w.layers) * static_cast<double>(wall_lattice(w, c.spacing).n);
+  const double n = build_counts(c).total();  // saturates above 2^64
   return n < 1.8e19 ? static_cast<std::uint64_t>(n) : std::numeric_limits<std::uint64_t>::max();
 }
 

@@ -57,6 +57,10 @@ OpenBoundaries make_open_boundaries(const CaseConfig& c) {
   return o;
 }
 
+int buffer_rows(const OpenBoundaryConfig& b, double dx) {
+  return static_cast<int>(std::floor((b.to[1] - b.from[1]) / dx + 1e-6));
+}
+
 void add_buffer_particles(const CaseConfig& c, ParticleSet& p) {
   const double dx = c.spacing;
   const double mass = c.density * std::pow(dx, kDimension);
@@ -65,7 +69,7 @@ void add_buffer_particles(const CaseConfig& c, ParticleSet& p) {
     if (!b.enabled) continue;
     const OpenFace f = make_face(b, dx);
     const Kind kind = which == 0 ? Kind::inflow_buffer : Kind::outflow_buffer;
-    const auto rows = static_cast<int>(std::floor((f.y_max - f.y_min) / dx + 1e-6));
+    const int rows = buffer_rows(b, dx);
     for (int k = 0; k < b.layers; ++k) {
       for (int j = 0; j < rows; ++j) {
         const Vec r(f.x + f.outward * (k + 0.5) * dx, f.y_min + (j + 0.5) * dx);

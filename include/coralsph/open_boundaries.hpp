@@ -68,6 +68,9 @@ struct OpenFlux {
 
 OpenBoundaries make_open_boundaries(const CaseConfig& config);
 
+// The rows of a buffer: particles per column along its face, dx apart.
+int buffer_rows(const OpenBoundaryConfig& boundary, double dx);
+
 // The buffers' initial particles (appended by build_particles after the
 // obstacles): the fluid lattice continued into the buffer, layers columns.
 void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
