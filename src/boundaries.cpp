@@ -130,7 +130,6 @@ std::vector<Vec> seabed_points(const CaseConfig& c) {
 // body's surface is smooth (a lattice staircase would make the benchmark's
 // drag depend on where the circle falls on the lattice).
 std::vector<Vec> circle_points(const Obstacle& o, double dx) {
-  constexpr double kPi = 3.14159265358979323846;
   std::vector<Vec> out;
   const double radius = 0.5 * o.diameter;
   for (int k = 0; radius - (k + 0.5) * dx > 0.0; ++k) {

@@ -32,7 +32,6 @@ double inflow_profile_speed(const OpenBoundaryConfig& b, double y) {
 }
 
 double inflow_ramp(const OpenBoundaryConfig& b, double t) {
-  constexpr double kPi = 3.14159265358979323846;
   return t < b.ramp_time ? 0.5 * (1.0 - std::cos(kPi * t / b.ramp_time)) : 1.0;
 }
 

@@ -9,7 +9,6 @@ namespace coralsph {
 
 namespace {
 double cross(const Vec& a, const Vec& b) { return a[0] * b[1] - a[1] * b[0]; }
-constexpr double kPi = 3.14159265358979323846;
 
 // Inside and not on an edge (within a relative 1e-9 of the polygon's size).
 bool strictly_inside(const std::vector<Vec>& poly, const Vec& p) {

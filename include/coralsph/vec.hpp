@@ -6,6 +6,7 @@
 namespace coralsph {
 
 constexpr int kDimension = 2;
+inline constexpr double kPi = 3.14159265358979323846;
 using Vec = Eigen::Matrix<double, kDimension, 1>;
 
 }  // namespace coralsph
