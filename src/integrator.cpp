@@ -16,6 +16,7 @@ void integrate_step(ParticleSet& p, const InteractionRates& rates, double dt, bo
     const Vec v = p.velocity[i];
     const Vec v_base = euler_step ? v : p.velocity_previous[i];
     p.velocity_previous[i] = v;
+    if (is_buffer(p.kind[i])) p.position[i] += dt * v;  // an open boundary's buffer: its face's velocity
     if (!is_fluid(p.kind[i])) continue;
     const Vec& a = rates.acceleration[i];
     p.position[i] += dt * (transport ? Vec(v + rates.transport_correction[i]) : v) + half_dt2 * a;

@@ -134,23 +134,17 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
   }
 }
 
-void move_buffer_particles(ParticleSet& p, double dt) {
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    if (is_buffer(p.kind[i])) p.position[i] += dt * p.velocity[i];
-}
-
-void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, ParticleSet& scratch) {
+void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, CrossingScratch& scratch,
+                      ParticleSet& compaction) {
   const std::size_t n = p.size();
   const double ramp = inflow_ramp(o.inflow_config, time);
-  std::vector<std::uint32_t> keep;
-  keep.reserve(n);
-  std::vector<std::uint32_t> entered;  // inflow buffer particles that became fluid
+  std::vector<std::uint32_t>& keep = scratch.keep;
+  std::vector<std::uint32_t>& entered = scratch.entered;  // inflow buffer particles that became fluid
+  keep.clear();
+  entered.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec& r = p.position[i];
     Kind& k = p.kind[i];
-    bool removed = false;
     if (k == Kind::inflow_buffer && !o.inflow.beyond(r)) {
       k = Kind::fluid;
       flux.mass_in += p.mass[i];
@@ -168,8 +162,7 @@ void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
       k = Kind::fluid;
       flux.mass_out -= p.mass[i];
     }
-    if (k == Kind::outflow_buffer && o.outflow.outward * (r[0] - o.outflow.x) > o.outflow.depth) removed = true;
-    if (removed) ++flux.removed;
+    if (k == Kind::outflow_buffer && o.outflow.past_buffer(r)) ++flux.removed;
     else keep.push_back(static_cast<std::uint32_t>(i));
   }
   // A new buffer particle behind each one that entered: the column stays full.
@@ -180,7 +173,7 @@ void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
     p.id[j] = flux.next_id++;
     keep.push_back(static_cast<std::uint32_t>(j));
   }
-  if (keep.size() != p.size()) permute(p, keep, scratch);
+  if (keep.size() != p.size()) permute(p, keep, compaction);
 }
 
 }  // namespace coralsph

@@ -122,7 +122,6 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   }
   dt = std::min(dt, max_dt);
   integrate_step(p, s.rates, dt, euler);
-  if (open) move_buffer_particles(p, dt);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
     relax_food(p, cfg.food.relaxation_zones, cfg.food.relaxation_time, dt);
@@ -135,7 +134,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   s.times.shifting += omp_get_wtime() - t3;
   if (open) {
     s.pair_ids = p.id;
-    cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.scratch);  // the particle count and order change here
+    cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch);  // the particle count and order change here
   }
 
   s.time += dt;

@@ -8,7 +8,9 @@ namespace coralsph {
 
 // Advances fluid positions, velocities and all densities by dt from the rates
 // of the current state. Boundary particles keep their position and prescribed
-// velocity; their density evolves (dynamic boundary particles).
+// velocity; their density evolves (dynamic boundary particles). The buffer
+// particles of open boundaries move with the velocity their face gave them,
+// r+ = r + dt v, at the density it gave them (a zero rate).
 //   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 //   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 // dv = rates.transport_correction (empty, dv = 0, without the transport velocity).

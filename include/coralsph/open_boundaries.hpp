@@ -48,6 +48,8 @@ struct OpenFace {
   double depth = 0.0;      // layers * dx, m
   // True when the point lies beyond the face (in the buffer or past it).
   bool beyond(const Vec& r) const { return outward * (r[0] - x) > 0.0; }
+  // True when it lies beyond the buffer too (an outflow particle there is removed).
+  bool past_buffer(const Vec& r) const { return outward * (r[0] - x) > depth; }
 };
 
 // The buffers (solver settings).
@@ -85,12 +87,14 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const OpenBoundaries& open, double time);
 
-// After integration: buffer particles move with their velocity.
-void move_buffer_particles(ParticleSet& particles, double dt);
+// The index lists cross_open_faces reuses from step to step (no allocation in the time loop).
+struct CrossingScratch {
+  std::vector<std::uint32_t> keep, entered;
+};
 
-// After the step: the crossings above. Changes the particle count; scratch is
-// reused storage for the compaction.
+// After the step: the crossings above. Changes the particle count; scratch and
+// compaction (a particle set) are reused storage.
 void cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
-                      ParticleSet& scratch);
+                      CrossingScratch& scratch, ParticleSet& compaction);
 
 }  // namespace coralsph

@@ -61,6 +61,7 @@ struct SolverState {
   // the end of a step reorder the particle set (body forces read the pair
   // fields after the step).
   std::vector<std::uint64_t> pair_ids;
+  CrossingScratch crossing;
   PhaseTimes times;
 };
 
