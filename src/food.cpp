@@ -99,7 +99,7 @@ void accumulate_food(ParticleSet& p, double dt) {
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
-    if (is_fluid(p.kind[i])) p.food_sum[i] += p.food[i] * dt;
+    if (in_growth_window(p.kind[i])) p.food_sum[i] += p.food[i] * dt;
 }
 
 void finish_food_average(ParticleSet& p, double window_duration) {

@@ -165,7 +165,7 @@ void accumulate_speed(ParticleSet& p, double dt) {
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i])) p.speed_sum[i] += p.velocity[i].norm() * dt;
+    if (in_growth_window(p.kind[i])) p.speed_sum[i] += p.velocity[i].norm() * dt;
   }
 }
 

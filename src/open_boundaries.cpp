@@ -171,6 +171,10 @@ void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
     const std::size_t j = p.size();
     p.push_back(r, p.velocity[i], p.density[i], p.mass[i], Kind::inflow_buffer);
     p.id[j] = flux.next_id++;
+    // The water upstream moved as the one it follows: the same window sums
+    // (in_growth_window), so that it enters with a mean over the whole window.
+    p.speed_sum[j] = p.speed_sum[i];
+    p.food_sum[j] = p.food_sum[i];
     keep.push_back(static_cast<std::uint32_t>(j));
   }
   if (keep.size() != p.size()) permute(p, keep, compaction);

@@ -75,8 +75,9 @@ struct FoodUptake {
 double take_up_food(ParticleSet& particles, const CellGrid& grid, const FoodUptake& uptake, double dt);
 
 // The window average of C for the growth rule, like the speed's (growth.hpp):
-// food_sum += C dt for fluid particles; then mean_food = food_sum / window and
-// food_sum = 0 (other kinds keep their mean_food).
+// food_sum += C dt for fluid and inflow-buffer particles (in_growth_window);
+// then mean_food = food_sum / window and food_sum = 0 (other kinds keep their
+// mean_food).
 void accumulate_food(ParticleSet& particles, double dt);
 void finish_food_average(ParticleSet& particles, double window_duration);
 // A new averaging window: what coral has captured is counted from now (food_captured = 0).

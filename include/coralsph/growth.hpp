@@ -157,7 +157,8 @@ struct SpeedWindow {
   double duration = 0.0;
 };
 
-// speed_sum += |v| dt for every fluid particle (m); dt in s.
+// speed_sum += |v| dt for every fluid and inflow-buffer particle (m; dt in s;
+// in_growth_window, particles.hpp).
 void accumulate_speed(ParticleSet& particles, double dt);
 // The same, and window.duration += dt.
 void accumulate_speed(ParticleSet& particles, SpeedWindow& window, double dt);

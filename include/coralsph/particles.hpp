@@ -24,6 +24,12 @@ enum class Kind : std::uint8_t {
 inline bool is_fluid(Kind k) { return k == Kind::fluid; }
 inline bool is_coral(Kind k) { return k == Kind::live_coral || k == Kind::dead_coral; }
 inline bool is_buffer(Kind k) { return k == Kind::inflow_buffer || k == Kind::outflow_buffer; }
+// The particles whose speed and food the growth window averages (speed_sum,
+// food_sum): the fluid, and the inflow buffer, whose particles are the water
+// upstream and may enter the domain during a window; averaged over the buffer
+// time too, a particle that entered has a mean over the whole window instead
+// of a partial sum divided by all of it.
+inline bool in_growth_window(Kind k) { return k == Kind::fluid || k == Kind::inflow_buffer; }
 
 // The particle set: one std::vector per field, each declared in the struct
 // and listed once in for_each_field below, which resize, push_back, permute,

@@ -327,3 +327,39 @@ TEST_CASE("Buffer particles keep the density their face gives them: no continuit
   CHECK(inflow_max < 1.01 * rho0);
   CHECK(inflow_max > inflow_min);
 }
+
+TEST_CASE("Water that enters during a growth window has a mean speed over the whole window", "[open][growth]") {
+  // The inflow buffer is the water upstream: its speed is averaged too, and a
+  // buffer particle that enters the domain mid-window brings its sums with it.
+  // Averaged only from its entry on but divided by the whole window, a
+  // particle that entered half-way would see half its speed, and the growth
+  // decisions near an inlet (the open-current coral case) would see slow water.
+  SolverState s = channel(load_case(coralsph_test::source_path(kChannel)));
+  REQUIRE_FALSE(advance_to(s, 0.3).failed);
+  const std::uint64_t first_new_id = s.open_flux.next_id;
+  std::set<std::uint64_t> buffer_at_start;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    if (s.particles.kind[i] == Kind::inflow_buffer) buffer_at_start.insert(s.particles.id[i]);
+  SpeedWindow window;
+  while (s.time < 0.8 - 1e-12) {
+    REQUIRE_FALSE(advance_step(s, 0.8 - s.time).failed);
+    accumulate_speed(s.particles, window, s.last_dt);
+  }
+  finish_speed_average(s.particles, window);
+  const ParticleSet& p = s.particles;
+  std::size_t entered = 0;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    // Fluid that was a buffer particle during part of the window, in the core
+    // of the channel (the parabola's u >= 0.75 U_max).
+    const double y = p.position[i][1];
+    if (!is_fluid(p.kind[i]) || y < 0.025 || y > 0.075) continue;
+    if (p.id[i] < first_new_id && buffer_at_start.count(p.id[i]) == 0) continue;  // fluid all the window
+    ++entered;
+    INFO("particle id " << p.id[i] << " at (" << p.position[i][0] << ", " << y << ")");
+    worst = std::max(worst, std::abs(p.mean_speed[i] / parabola(y) - 1.0));
+  }
+  INFO("entered " << entered << " worst |mean / u(y) - 1| " << worst);
+  REQUIRE(entered > 50);
+  CHECK(worst < 0.05);
+}
