@@ -222,6 +222,10 @@ std::vector<KeySpec> growth_keys() {
      "Least steps of a flow phase before averaging", nullptr},
     {"growth.steady_state.max_steps", K::integer, "steps", "20000", 1, 1e9, false,
      "Most steps of a flow phase; then averaging starts anyway (reported as forced)", nullptr},
+    {"growth.steady_state.spin_up_steps", K::integer, "steps", "0", 0, 1e9, false,
+     "Least steps of the first flow phase, in which the flow develops from its initial state (an open current "
+     "from rest); max_steps count after them",
+     nullptr},
     {"growth.averaging_steps", K::integer, "steps", "200", 1, 1e9, false,
      "Steps of the per-particle speed average before a growth step", nullptr},
     {"growth.collapse", K::section, "", "[]", 0, 0, false,
@@ -908,6 +912,7 @@ void read_steady_state(const Section& s, GrowthConfig& g) {
   g.steady_margin = s.number("margin");
   g.required_checks = s.integer("required_checks");
   g.min_steps = s.integer("min_steps");
+  g.spin_up_steps = s.integer("spin_up_steps");
   g.max_steps = s.integer("max_steps");
 }
 

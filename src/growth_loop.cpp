@@ -165,6 +165,9 @@ GrowthLoopState make_growth_loop(const GrowthConfig& c) {
   GrowthLoopState s;
   s.detector.tolerance = c.tolerance;
   s.detector.required_checks = c.required_checks;
+  // The first flow phase develops the flow from its initial state: it runs at
+  // least spin_up_steps, as a phase after a break-down its recovery_steps.
+  s.recovery_steps = static_cast<std::uint64_t>(c.spin_up_steps);
   return s;
 }
 
@@ -234,8 +237,9 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   const bool food = state.settings.food.enabled;
   if (food) take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
   if (!loop.averaging) {
-    // After a break-down the flow restarts from a stopped lid: the phase lasts
-    // at least recovery_steps, and at most that plus max_steps.
+    // After a break-down the flow restarts from a stopped lid, and the first
+    // phase from the initial state: the phase lasts at least recovery_steps
+    // (spin_up_steps for the first), and at most that plus max_steps.
     const std::uint64_t min_steps = std::max<std::uint64_t>(c.min_steps, loop.recovery_steps);
     const std::uint64_t max_steps = loop.recovery_steps + static_cast<std::uint64_t>(c.max_steps);
     if (loop.phase_steps % static_cast<std::uint64_t>(c.check_every) == 0) {

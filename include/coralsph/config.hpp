@@ -135,6 +135,7 @@ struct GrowthConfig {
   int required_checks = 3;
   int min_steps = 200;                    // per flow phase, before averaging
   int max_steps = 20000;                  // per flow phase: then averaging is forced
+  int spin_up_steps = 0;                  // least steps of the first flow phase (from the initial state)
   int averaging_steps = 200;              // steps of the per-particle speed average
   std::vector<CollapseConfig> collapses;  // in increasing after_step
 };

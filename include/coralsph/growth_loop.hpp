@@ -26,7 +26,7 @@ struct GrowthLoopState {
   SpeedWindow window;
   bool collapsing = false;              // in a break-down (after growth step growth_step)
   std::uint64_t collapse_steps = 0;     // time steps of the current break-down
-  std::uint64_t recovery_steps = 0;     // least steps of the current flow phase (after a break-down)
+  std::uint64_t recovery_steps = 0;     // least steps of the current flow phase (the first, or after a break-down)
   std::uint64_t last_collapse = 0;      // growth step after which the last break-down ended (0: none)
   double collapse_height_mark = 0.0;    // sum of coral heights at the last release, m
   std::uint64_t collapse_released = 0;  // particles of the last release

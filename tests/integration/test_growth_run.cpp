@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "coralsph/boundaries.hpp"
+#include "coralsph/growth_loop.hpp"
 #include "coralsph/io.hpp"
 #include "coralsph/run.hpp"
 #include "test_helpers.hpp"
@@ -114,4 +116,33 @@ TEST_CASE("A growth run keeps particles, fixes coral, only kills live coral and 
   CHECK(grown_total > 0);           // the colony did grow
   CHECK(rows.back().at("dead") > 0);  // and ER0 = 1.1 coral died
   fs::remove_all(dir);
+}
+
+TEST_CASE("The first flow phase lasts at least spin_up_steps, and only the first", "[growth]") {
+  // The flow phases' lengths (GrowthEvent::flow_steps) of coral_tiny's first
+  // two growth steps, with and without a spin-up longer than a phase's max_steps.
+  auto phases = [](const std::string& spin_up) {
+    const CaseConfig c = load_case(coralsph_test::source_path("tests/data/coral_tiny.yaml"),
+                                   {{"growth.steady_state.spin_up_steps", spin_up}, {"growth.steps", "2"}});
+    ParticleSet initial = build_particles(c);
+    place_colony_seeds(initial, c);
+    SolverState s = make_solver(make_solver_settings(c), std::move(initial));
+    GrowthLoopState loop = make_growth_loop(c.growth);
+    const CollapseContext ctx;
+    std::vector<std::uint64_t> flow_steps;
+    while (loop.growth_step < 2) {
+      REQUIRE_FALSE(advance_step(s, 1.0).failed);
+      const GrowthEvent e = after_flow_step(s, loop, c.growth, c.spacing, ctx);
+      if (e.growth_step_done) flow_steps.push_back(e.flow_steps);
+    }
+    return flow_steps;
+  };
+  const auto plain = phases("0"), spun = phases("500");
+  REQUIRE(plain.size() == 2);
+  REQUIRE(spun.size() == 2);
+  INFO("phases without a spin-up " << plain[0] << ", " << plain[1] << "; with 500 steps " << spun[0] << ", " << spun[1]);
+  CHECK(plain[0] < 300 + 30);          // max_steps + averaging_steps: the spin-up is longer than any phase
+  CHECK(spun[0] >= 500 + 30);          // the spin-up, then the window
+  CHECK(spun[0] <= 500 + 300 + 30);    // max_steps count after it
+  CHECK(spun[1] < 300 + 30);           // the second phase is an ordinary one
 }

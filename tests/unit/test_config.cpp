@@ -299,6 +299,7 @@ const Fields<GrowthConfig> growth_fields = {
     {"growth.steady_state.required_checks", [](const GrowthConfig& g) { return num(g.required_checks); }},
     {"growth.steady_state.min_steps", [](const GrowthConfig& g) { return num(g.min_steps); }},
     {"growth.steady_state.max_steps", [](const GrowthConfig& g) { return num(g.max_steps); }},
+    {"growth.steady_state.spin_up_steps", [](const GrowthConfig& g) { return num(g.spin_up_steps); }},
     {"growth.averaging_steps", [](const GrowthConfig& g) { return num(g.averaging_steps); }},
 };
 
