@@ -235,7 +235,10 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   }
   ++loop.phase_steps;
   const bool food = state.settings.food.enabled;
-  if (food) take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
+  if (food) {
+    refresh_grid(state);  // the open faces may have changed the set since the step's grid
+    take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
+  }
   if (!loop.averaging) {
     // After a break-down the flow restarts from a stopped lid, and the first
     // phase from the initial state: the phase lasts at least recovery_steps
@@ -263,6 +266,7 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   finish_speed_average(state.particles, loop.window);
   if (food) record_feeding(state.particles, rules, event);
   else event.food_captured = std::numeric_limits<double>::quiet_NaN();
+  refresh_grid(state);
   event.result = apply_growth_step(state.particles, state.grid, spacing, state.settings.kernel, rules);
   event.metrics = colony_metrics(state.particles, c.initial_reserves, spacing);
   event.growth_step_done = true;

@@ -134,7 +134,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
   }
 }
 
-void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, CrossingScratch& scratch,
+bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, CrossingScratch& scratch,
                       ParticleSet& compaction) {
   const std::size_t n = p.size();
   const double ramp = inflow_ramp(o.inflow_config, time);
@@ -165,6 +165,7 @@ void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
     if (k == Kind::outflow_buffer && o.outflow.past_buffer(r)) ++flux.removed;
     else keep.push_back(static_cast<std::uint32_t>(i));
   }
+  const bool removed = keep.size() != n;
   // A new buffer particle behind each one that entered: the column stays full.
   for (std::uint32_t i : entered) {
     const Vec r(p.position[i][0] + o.inflow.outward * o.inflow.depth, p.position[i][1]);
@@ -178,6 +179,7 @@ void cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
     keep.push_back(static_cast<std::uint32_t>(j));
   }
   if (keep.size() != p.size()) permute(p, keep, compaction);
+  return removed || !entered.empty();
 }
 
 }  // namespace coralsph

@@ -440,6 +440,10 @@ int run_and_report(Run& r) {
       print_error(exit_output_error, e.what());
       r.log.line("FAILED writing output: " + std::string(e.what()) + " (earlier snapshots are intact)");
       return exit_output_error;
+    } catch (const std::exception& e) {
+      // A defect of coralsph, not of the case: stop as on a failed step, with
+      // the failed state written for the report and the snapshots intact.
+      code = stop_on_failure(r, {true, "internal error (please report it): " + std::string(e.what())});
     }
   }
   report_end(r, code);

@@ -134,13 +134,22 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   s.times.shifting += omp_get_wtime() - t3;
   if (open) {
     s.pair_ids = p.id;
-    cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch);  // the particle count and order change here
+    // The particle count and order change here.
+    s.grid_stale = cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch);
   }
 
   s.time += dt;
   s.last_dt = dt;
   ++s.step;
   return check_particles(p, cfg.domain, s.time);
+}
+
+void refresh_grid(SolverState& s) {
+  if (!s.grid_stale) return;
+  wrap_periodic(s.particles.position, s.settings.domain);
+  sort_by_cell(s.particles.position, s.particles.id, s.grid);
+  permute(s.particles, s.grid.order, s.scratch);
+  s.grid_stale = false;
 }
 
 StepFailure advance_to(SolverState& s, double t) {

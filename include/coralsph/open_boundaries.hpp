@@ -93,8 +93,9 @@ struct CrossingScratch {
 };
 
 // After the step: the crossings above. Changes the particle count; scratch and
-// compaction (a particle set) are reused storage.
-void cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
+// compaction (a particle set) are reused storage. Returns whether a particle
+// was added or removed (the set's order then differs from the step's grid).
+bool cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
                       CrossingScratch& scratch, ParticleSet& compaction);
 
 }  // namespace coralsph

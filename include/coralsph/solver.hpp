@@ -62,6 +62,9 @@ struct SolverState {
   // fields after the step).
   std::vector<std::uint64_t> pair_ids;
   CrossingScratch crossing;
+  // The open faces added or removed particles after this step's grid was built:
+  // the grid does not match the particle set (refresh_grid).
+  bool grid_stale = false;
   PhaseTimes times;
 };
 
@@ -80,6 +83,12 @@ double next_time_step(const SolverState& state);
 
 // One time step of at most max_dt seconds.
 StepFailure advance_step(SolverState& state, double max_dt);
+
+// A grid that matches the particles as they are, for searches between steps
+// (the growth loop's), when the open faces made the step's grid stale: sorted
+// as at the start of a step. The order is a function of the positions and ids
+// (sort_by_cell), so the next step finds the order it would have made anyway.
+void refresh_grid(SolverState& state);
 
 // Steps until time t (the last step is shortened to land on t exactly).
 StepFailure advance_to(SolverState& state, double t);

@@ -363,3 +363,46 @@ TEST_CASE("Water that enters during a growth window has a mean speed over the wh
   REQUIRE(entered > 50);
   CHECK(worst < 0.05);
 }
+
+namespace {
+// Every particle lies in the cell the grid files it under.
+bool grid_matches(const ParticleSet& p, const CellGrid& g) {
+  if (g.cell_start.empty() || g.cell_start.back() != p.size()) return false;
+  for (std::size_t c = 0; c + 1 < g.cell_start.size(); ++c)
+    for (std::uint32_t i = g.cell_start[c]; i < g.cell_start[c + 1]; ++i) {
+      int cx, cy;
+      cell_of_point(g, p.position[i][0], p.position[i][1], cx, cy);
+      if (static_cast<std::size_t>(g.cell_index(cx, cy)) != c) return false;
+    }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("After particles cross an open face the grid is refreshed for the growth step, the flow unchanged",
+          "[open][growth]") {
+  // The growth step and the food uptake search neighbours between steps, in
+  // the step's grid; the crossings at the end of a step add and remove
+  // particles after it was built (a growth run with open boundaries stopped
+  // with "the cell grid does not match the particle set").
+  SolverState s = channel(load_case(coralsph_test::source_path(kChannel)));
+  int steps = 0;
+  while (!s.grid_stale) {
+    REQUIRE_FALSE(advance_step(s, 1.0).failed);
+    REQUIRE(++steps < 1000);
+  }
+  CHECK_FALSE(grid_matches(s.particles, s.grid));
+  SolverState refreshed = s;
+  refresh_grid(refreshed);
+  CHECK_FALSE(refreshed.grid_stale);
+  CHECK(grid_matches(refreshed.particles, refreshed.grid));
+  // The next step sorts the same particles into the same order either way.
+  for (int k = 0; k < 5; ++k) {
+    REQUIRE_FALSE(advance_step(s, 1.0).failed);
+    REQUIRE_FALSE(advance_step(refreshed, 1.0).failed);
+  }
+  REQUIRE(s.particles.size() == refreshed.particles.size());
+  CHECK(s.particles.id == refreshed.particles.id);
+  CHECK(s.particles.position == refreshed.particles.position);
+  CHECK(s.particles.velocity == refreshed.particles.velocity);
+  CHECK(s.particles.density == refreshed.particles.density);
+}
