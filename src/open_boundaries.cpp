@@ -124,8 +124,13 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
       p.velocity[i] = Vec(ramp * inflow_profile_speed(o.inflow_config, p.position[i][1]), 0.0);
       if (a.weight > 0.0) p.density[i] = a.density / a.weight;
     } else {
-      // Velocity of zero gradient; the do-nothing pressure p = p_b (rho = rho0).
-      if (a.weight > 0.0) p.velocity[i] = a.velocity / a.weight;
+      // Velocity of zero gradient, along x only: the flow leaves through the
+      // vertical face. With the fluid's vertical velocity too, a buffer
+      // particle beside a wall could drift into its layers (buffer particles
+      // feel no wall), come back into the domain there as fluid and be pressed
+      // out through the wall (coral_current's outflow corner). The do-nothing
+      // pressure p = p_b (rho = rho0).
+      if (a.weight > 0.0) p.velocity[i] = Vec(a.velocity[0] / a.weight, 0.0);
       p.density[i] = fluid.reference_density;
     }
     p.velocity_previous[i] = p.velocity[i];

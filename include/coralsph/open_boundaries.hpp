@@ -5,7 +5,8 @@
 // open face). Buffer particles are neighbours of the fluid like boundary
 // particles, but move: an inflow buffer carries the imposed profile u(y) and
 // takes its density from the fluid (zero gradient of pressure across the
-// face); an outflow buffer takes its velocity from the fluid (zero gradient)
+// face); an outflow buffer takes its velocity from the fluid (zero gradient,
+// its x component: the flow leaves along x)
 // and holds the pressure at p_b (do-nothing; p_b = fluid.background_pressure, 0 by default). Values "from the fluid" are the
 // kernel (Shepard) averages over the fluid around the mirror image of the
 // buffer particle in the face.

@@ -76,6 +76,7 @@ TEST_CASE("An inflow delivers its parabolic profile and flow rate downstream, an
   const double exact_rate = 2.0 / 3.0 * kUmax * kH;  // m^2/s
   std::vector<double> mean_u(20, 0.0);
   double mass_rate[2] = {0.0, 0.0};
+  double face_count[2] = {0.0, 0.0};  // mean fluid count within 8 dx of the inlet and of the outlet
   constexpr int kSamples = 12;
   for (int k = 1; k <= kSamples; ++k) {
     REQUIRE_FALSE(advance_to(s, 3.0 + 0.25 * k).failed);
@@ -87,14 +88,18 @@ TEST_CASE("An inflow delivers its parabolic profile and flow rate downstream, an
         for (std::size_t b = 0; b < u.size(); ++b) mean_u[b] += u[b] / kSamples;
     }
     // No void and no pile-up at the faces: 8 columns of 20 rows within 8 dx of
-    // each (a void one dx wide would take 20 of the 160).
+    // each. A void one dx wide would take 20 of the 160 (12.5 %) from every
+    // sample; the particle noise moves one sample's count by up to 8 (5 %):
+    // each sample within 8 %, and their mean (below) within 2 %.
     const std::size_t at_inlet = fluid_between(s.particles, 0.0, 8 * dx);
     const std::size_t at_outlet = fluid_between(s.particles, 0.4 - 8 * dx, 0.4);
     INFO("t = " << s.time << " s: " << at_inlet << " fluid particles in the 8 dx after the inlet, " << at_outlet
                 << " before the outlet, " << fluid_between(s.particles, 0.0, 0.4) << " in all (" << fluid0
                 << " at the start)");
-    CHECK(std::abs(static_cast<double>(at_inlet) / 160.0 - 1.0) < 0.05);
-    CHECK(std::abs(static_cast<double>(at_outlet) / 160.0 - 1.0) < 0.05);
+    CHECK(std::abs(static_cast<double>(at_inlet) / 160.0 - 1.0) < 0.08);
+    CHECK(std::abs(static_cast<double>(at_outlet) / 160.0 - 1.0) < 0.08);
+    face_count[0] += static_cast<double>(at_inlet) / kSamples;
+    face_count[1] += static_cast<double>(at_outlet) / kSamples;
     CHECK(std::abs(static_cast<double>(fluid_between(s.particles, 0.0, 0.4)) / fluid0 - 1.0) < 0.03);
   }
   const double in = s.open_flux.mass_in - in0, out = s.open_flux.mass_out - out0;
@@ -111,6 +116,8 @@ TEST_CASE("An inflow delivers its parabolic profile and flow rate downstream, an
   CHECK(std::abs(in / imposed - 1.0) < 0.01);
   for (double q : mass_rate) CHECK(std::abs(q / exact_rate - 1.0) < 0.01);
   CHECK(worst < 0.01 * kUmax);
+  INFO("mean fluid count within 8 dx of the inlet " << face_count[0] << ", of the outlet " << face_count[1] << " (160)");
+  for (double n : face_count) CHECK(std::abs(n / 160.0 - 1.0) < 0.02);
   // Ids stay unique, and the new ones are above every id the run started with.
   std::set<std::uint64_t> ids(s.particles.id.begin(), s.particles.id.end());
   CHECK(ids.size() == s.particles.size());
