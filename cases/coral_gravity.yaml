@@ -23,28 +23,28 @@
 #   about 600 particles re-collapsed as a block onto the water caught beneath
 #   it, compressed it by up to 50 % and pressed fluid particles through the
 #   seabed (the run stopped); coral_gravity_quick's smaller mound takes 3.
-# - recovery_steps 24000 (36 s, two e-folding times H^2 / (pi^2 nu) of the
-#   3 m channel's Couette flow): the stopped lid lets the flow decay during the
-#   ~10 s fall.
+# - recovery_steps 83000 (82 s, two e-folding times H^2 / (pi^2 nu) = 41 s of
+#   the 4.5 m channel's Couette flow): the stopped lid lets the flow decay
+#   during the ~10 s fall.
 name: coral_gravity
 particles:
   spacing: 0.025           # m (paper)
   smoothing_ratio: 1.3     # h = 1.3 dx
 domain:
   min: [0.0, -0.2]         # m
-  max: [16.0, 3.2]
+  max: [6.0, 4.7]
   periodic: [true, false]
 geometry:
   fluid:
-    - {min: [0.0, 0.0], max: [16.0, 3.0], velocity_gradient: [0.16666666666666666, 0.0]}   # u = y/6
+    - {min: [0.0, 0.0], max: [6.0, 4.5], velocity_gradient: [0.16666666666666666, 0.0]}   # u = y/6
   walls:
-    - {side: below, from: [0.0, 0.0], to: [16.0, 0.0], layers: 3}                        # seabed
-    - {side: above, from: [0.0, 3.0], to: [16.0, 3.0], layers: 3, velocity: [0.5, 0.0]}  # top layer
+    - {side: below, from: [0.0, 0.0], to: [6.0, 0.0], layers: 3}                        # seabed
+    - {side: above, from: [0.0, 4.5], to: [6.0, 4.5], layers: 3, velocity: [0.75, 0.0]}  # top layer
 fluid:
   density: 1025.0          # kg/m^3, sea water
   viscosity: 51.25         # Pa s: eddy viscosity nu = 0.05 m^2/s
-  reference_speed: 0.5     # m/s, the top layer
-  sound_speed_factor: 10   # c = 5 m/s
+  reference_speed: 0.75    # m/s, the top layer
+  sound_speed_factor: 10   # c = 7.5 m/s
 time:
   end: 10000.0             # s, a cap; the run ends after growth.steps
 output:
@@ -54,13 +54,8 @@ growth:
   steps: 120
   theta: 0.5
   initial_reserves: 3.1
-  # The reserve rules before the growth study (docs/growth_study.md), kept so that the
-  # published numbers of this case stay reproducible; the defaults are now a 2h (2.6 dx)
-  # radius and death below zero.
-  reserve_radius_ratio: 1.5
-  death: at_zero
   optimal_speed_band: [0.02, 0.06]   # m/s
-  seed_points: [[4.0, 0.0]]
+  seed_points: [[2.0, 0.0]]
   seed_height: 0.3         # m
   averaging_steps: 100
   steady_state:
@@ -75,7 +70,7 @@ growth:
       density_ratio: 2.0     # framework / water
       fall_speed: 0.2        # m/s
       load_capacity: 50      # coral particles per dead coral particle
-      max_steps: 40000       # time steps (60 s) at most
-      recovery_steps: 24000  # flow steps after it before the steady-state test counts
+      max_steps: 40000       # time steps (39 s) at most
+      recovery_steps: 83000  # flow steps after it before the steady-state test counts
       rounds: 0              # no breaking again after landing (see the comment above)
       pore_water_ratio: 0.9  # rubble rests 0.9 dx from water caught against a solid

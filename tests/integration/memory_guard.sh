@@ -6,7 +6,7 @@ set -u
 bin="$1"; src="$2"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0
-huge=("$src/cases/coral_B.yaml" --set particles.spacing=2e-4)  # 80 000 x 15 000 fluid particles, ~1 TB
+huge=("$src/cases/coral_B.yaml" --set particles.spacing=1.5e-4)  # 40 000 x 30 000 fluid particles, ~0.7 TB
 now() { date +%s%N; }
 # run_timed OUTFILE ARGS...: sets rc, ms and max_kb (peak RSS, when /usr/bin/time is there).
 run_timed() {
@@ -26,7 +26,7 @@ run_timed "$tmp/check.out" check "${huge[@]}"
 echo "check: exit $rc in $ms ms, peak RSS $max_kb kB"; cat "$tmp/check.out"
 [ "$rc" = 2 ] || { echo "FAIL: check of the huge case -> exit $rc (want 2)"; fail=1; }
 [ "$ms" -lt 1000 ] || { echo "FAIL: check took $ms ms (want < 1000)"; fail=1; }
-grep -q "estimate       1200480000 particles" "$tmp/check.out" || { echo "FAIL: no estimate printed"; fail=1; }
+grep -q "estimate       1200240000 particles" "$tmp/check.out" || { echo "FAIL: no estimate printed"; fail=1; }
 grep -q "\-\-ignore-memory-limit" "$tmp/check.out" || { echo "FAIL: the override is not named"; fail=1; }
 [ "$max_kb" -lt 300000 ] || { echo "FAIL: check used $max_kb kB: it built particles"; fail=1; }
 

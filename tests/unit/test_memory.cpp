@@ -41,15 +41,15 @@ TEST_CASE("the particle estimate is exact at other spacings too", "[memory]") {
 
 TEST_CASE("the memory estimate of a 1e9-particle case comes at once", "[memory]") {
   const auto t0 = std::chrono::steady_clock::now();
-  const CaseConfig c = load_case(coralsph_test::source_path("cases/coral_B.yaml"), {{"particles.spacing", "2e-4"}});
+  const CaseConfig c = load_case(coralsph_test::source_path("cases/coral_B.yaml"), {{"particles.spacing", "1.5e-4"}});
   const MemoryEstimate e = estimate_memory(c);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // 80 000 x 15 000 fluid + 2 walls x 3 layers x 80 000.
-  REQUIRE(e.particles == 80000ull * 15000 + 6 * 80000ull);
+  // 40 000 x 30 000 fluid + 2 walls x 3 layers x 40 000 (the 6 m x 4.5 m channel).
+  REQUIRE(e.particles == 40000ull * 30000 + 6 * 40000ull);
   REQUIRE(e.bytes >= kBytesPerParticle * 1.2e9);
   REQUIRE(seconds < 1.0);
   const std::string why = memory_refusal(c, e, 16e9);
-  REQUIRE_THAT(why, Catch::Contains("--ignore-memory-limit") && Catch::Contains("1200480000 particles") &&
+  REQUIRE_THAT(why, Catch::Contains("--ignore-memory-limit") && Catch::Contains("1200240000 particles") &&
                         Catch::Contains("14.9 GiB available"));
   REQUIRE(memory_refusal(c, e, 2.0 * e.bytes).empty());
 }
@@ -59,7 +59,7 @@ TEST_CASE("a run too large for the memory is refused with exit code 2 before any
   fs::remove_all(dir);
   RunOptions o;
   o.case_path = coralsph_test::source_path("cases/coral_B.yaml");
-  o.overrides = {{"particles.spacing", "2e-4"}};  // 1.2e9 particles, about 1 TB
+  o.overrides = {{"particles.spacing", "1.5e-4"}};  // 1.2e9 particles, about 0.7 TB
   o.output_dir = dir.string();
   o.quiet = true;
   const auto t0 = std::chrono::steady_clock::now();
