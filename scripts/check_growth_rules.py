@@ -14,6 +14,10 @@ after step n:
   - a particle dies exactly when its reserves reach the death test;
   - nothing else changes kind (dead stays dead, walls stay walls).
 
+With open boundaries the particle set changes between snapshots: the
+particles of both snapshots are compared (by id), and no coral may be among
+those that entered or left.
+
 Snapshots of a gravity break-down (phase 'collapse') are skipped: coral moves.
 
 Usage:
@@ -33,6 +37,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import coralsph_io as cio  # noqa: E402  (the one snapshot reader)
 
 FLUID, WALL, MOVING_WALL, LIVE, DEAD = cio.FLUID, cio.WALL, cio.MOVING_WALL, cio.LIVE_CORAL, cio.DEAD_CORAL
+INFLOW, OUTFLOW = cio.INFLOW_BUFFER, cio.OUTFLOW_BUFFER
 DATASETS = ("position", "kind", "id", "energetic_reserves", "mean_speed", "local_speed")
 # Reserves within this of zero are zero (kReserveRoundOff in include/coralsph/growth.hpp).
 RESERVE_ROUND_OFF = 1e-9
@@ -100,17 +105,33 @@ def near_live(position, live_before, candidates, radius, period):
     return ok
 
 
+def common_particles(before: dict, after: dict) -> tuple[dict, dict, list[str]]:
+    """The two snapshots restricted to the ids they share (all of them in a
+    closed domain), and a problem for each coral particle among the others
+    (coral never enters or leaves through an open face)."""
+    import numpy as np
+
+    if np.array_equal(before["id"], after["id"]):
+        return before, after, []
+    _, ib, ia = np.intersect1d(before["id"], after["id"], assume_unique=True, return_indices=True)
+    problems = []
+    for snap, keep, what in ((before, ib, "left"), (after, ia, "entered")):
+        others = np.setdiff1d(np.arange(len(snap["id"])), keep)
+        for i in others[np.isin(snap["kind"][others], (LIVE, DEAD))][:5]:
+            problems.append(f"step {after['growth_step']}: coral particle {snap['id'][i]} {what} the domain")
+    cut = lambda snap, k: {**snap, **{d: snap[d][k] for d in DATASETS}}  # noqa: E731
+    return cut(before, ib), cut(after, ia), problems
+
+
 def check_step(before: dict, after: dict, rules: dict) -> list[str]:
     import numpy as np
 
-    problems = []
+    before, after, problems = common_particles(before, after)
     n = after["growth_step"]
     kb, ka = before["kind"], after["kind"]
     band = rules["band"]
-    if not np.array_equal(before["id"], after["id"]):
-        return [f"step {n}: the particle ids differ between {before['path']} and {after['path']}"]
     local = after["local_speed"]
-    grown = np.flatnonzero((kb == FLUID) & (ka == LIVE))
+    grown = np.flatnonzero(np.isin(kb, (FLUID, INFLOW)) & (ka == LIVE))
     if len(grown):
         speeds_ok = in_band(after["mean_speed"][grown], band)
         near_ok = near_live(after["position"], kb == LIVE, grown, rules["growth_ratio"] * after["spacing"],
@@ -119,7 +140,11 @@ def check_step(before: dict, after: dict, rules: dict) -> list[str]:
             problems.append(f"step {n}: particle {after['id'][i]} became coral with mean_speed "
                             f"{after['mean_speed'][i]:.5g} m/s (band {band}) or away from live coral")
     allowed = {(FLUID, FLUID), (FLUID, LIVE), (LIVE, LIVE), (LIVE, DEAD), (DEAD, DEAD), (WALL, WALL),
-               (MOVING_WALL, MOVING_WALL)}
+               (MOVING_WALL, MOVING_WALL),
+               # open faces: water enters, crosses the domain (within a long
+               # flow phase), leaves and comes back; it may grow into coral
+               (INFLOW, INFLOW), (INFLOW, FLUID), (INFLOW, OUTFLOW), (INFLOW, LIVE), (FLUID, OUTFLOW),
+               (OUTFLOW, OUTFLOW), (OUTFLOW, FLUID)}
     if rules["reserve_update"] == "after_growth":
         allowed.add((FLUID, DEAD))
     for a, b in {(int(x), int(y)) for x, y in zip(kb, ka)} - allowed:
