@@ -142,6 +142,16 @@ def read_snapshot(path: str, datasets=None, required_attributes=()) -> dict:
     return snap
 
 
+def restart_values(snap: dict) -> dict[str, float]:
+    """The run loop's named numbers of a snapshot read with 'restart_state'
+    (restart.cpp: open_mass_in, growth_phase_steps, ...): {name: value}."""
+    names = snap["attrs"].get("restart_state_names", "")
+    if isinstance(names, bytes):
+        names = names.decode()
+    names = names.split(",") if isinstance(names, str) else list(names)
+    return dict(zip(names, snap["restart_state"].tolist()))
+
+
 def case_name(case_yaml: str) -> str | None:
     """The case's name from a case_yaml attribute (or a case file's text); None when it has none."""
     m = re.search(r"^name\s*:\s*(\S+)", str(case_yaml), re.M)

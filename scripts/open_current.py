@@ -27,14 +27,6 @@ import coralsph_io as cio
 KAPPA = 0.41  # von Karman's constant (include/coralsph/open_boundaries.hpp)
 
 
-def restart_values(snap: dict) -> dict[str, float]:
-    names = snap["attrs"].get("restart_state_names", "")
-    if isinstance(names, bytes):
-        names = names.decode()
-    names = names.split(",") if isinstance(names, str) else list(names)
-    return dict(zip(names, snap["restart_state"].tolist()))
-
-
 def inflow_log_law(case_yaml: str) -> tuple[float, float]:
     import yaml
 
@@ -87,7 +79,7 @@ def main(argv: list[str]) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
 
-    st = restart_values(last)
+    st = cio.restart_values(last)
     m_in, m_out = st.get("open_mass_in", math.nan), st.get("open_mass_out", math.nan)
     print(f"mass in {m_in:.6g} kg/m, out {m_out:.6g} kg/m over t = 0-{last['attrs']['time']:.4g} s: "
           f"out/in - 1 = {m_out / m_in - 1:+.2%}")

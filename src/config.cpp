@@ -172,7 +172,7 @@ std::vector<KeySpec> fluid_and_solver_keys() {
   };
 }
 
-// The schema rows of growth: the Goldilocks model and the break-down, one row a key.
+// The schema rows of growth: the Goldilocks model and its steady state, one row a key.
 std::vector<KeySpec> growth_keys() {
   using K = KeyType;
   return {
@@ -228,6 +228,13 @@ std::vector<KeySpec> growth_keys() {
      nullptr},
     {"growth.averaging_steps", K::integer, "steps", "200", 1, 1e9, false,
      "Steps of the per-particle speed average before a growth step", nullptr},
+  };
+}
+
+// The schema rows of growth.collapse: the gravity break-down (collapse.hpp).
+std::vector<KeySpec> collapse_keys() {
+  using K = KeyType;
+  return {
     {"growth.collapse", K::section, "", "[]", 0, 0, false,
      "List of gravity break-down steps (Section 3.6; README: the collapse mechanism)", nullptr},
     {"growth.collapse[].after_step", K::integer, "", nullptr, 1, 1e7, false,
@@ -306,7 +313,7 @@ const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
     for (const auto& part :
-         {input_keys(), open_geometry_keys(), fluid_and_solver_keys(), growth_keys(), food_keys(), output_keys()})
+         {input_keys(), open_geometry_keys(), fluid_and_solver_keys(), growth_keys(), collapse_keys(), food_keys(), output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
   }();

@@ -75,15 +75,23 @@ double next_time_step(const SolverState& s) {
   return l.min();
 }
 
+namespace {
+// The neighbour grid of the particles as they are: wrap, counting sort by
+// cell, reorder every field.
+void sort_into_grid(SolverState& s) {
+  wrap_periodic(s.particles.position, s.settings.domain);
+  sort_by_cell(s.particles.position, s.particles.id, s.grid);
+  permute(s.particles, s.grid.order, s.scratch);
+  s.grid_stale = false;
+}
+}  // namespace
+
 StepFailure advance_step(SolverState& s, double max_dt) {
   const SolverSettings& cfg = s.settings;
   ParticleSet& p = s.particles;
   double t0 = omp_get_wtime();
 
-  // Neighbour grid: wrap, counting sort by cell, reorder every field.
-  wrap_periodic(p.position, cfg.domain);
-  sort_by_cell(p.position, p.id, s.grid);
-  permute(p, s.grid.order, s.scratch);
+  sort_into_grid(s);
   double t1 = omp_get_wtime();
   s.times.neighbour_grid += t1 - t0;
 
@@ -145,11 +153,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
 }
 
 void refresh_grid(SolverState& s) {
-  if (!s.grid_stale) return;
-  wrap_periodic(s.particles.position, s.settings.domain);
-  sort_by_cell(s.particles.position, s.particles.id, s.grid);
-  permute(s.particles, s.grid.order, s.scratch);
-  s.grid_stale = false;
+  if (s.grid_stale) sort_into_grid(s);
 }
 
 StepFailure advance_to(SolverState& s, double t) {
