@@ -116,7 +116,10 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
-  if (transport) transport_velocity_correction(s.pair_fields, s.grid, cfg.kernel, cfg.background_pressure, s.last_dt);
+  if (transport) {
+    transport_velocity_correction(s.pair_fields, s.grid, cfg.kernel, cfg.background_pressure, s.last_dt);
+    if (open) clear_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
+  }
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, transport, s.rates,
                        food_diffusivity);
   double t2 = omp_get_wtime();
