@@ -68,47 +68,17 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
   }
 }
 
-void transport_velocity_correction(PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
-                                   double background_pressure, double dt) {
+void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
   const std::size_t n = f.x.size();
   f.dvx.resize(n);
   f.dvy.resize(n);
   f.inverse_density.resize(n);
-  double* inverse_density = f.inverse_density.data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) inverse_density[i] = f.volume[i] / f.mass[i];
-  const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double* x = f.x.data();
-  const double* y = f.y.data();
-  const double* mass = f.mass.data();
-#pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
-    if (f.boundary[i]) {
-      f.dvx[i] = f.dvy[i] = 0.0;
-      continue;
-    }
-    const double xi = x[i], yi = y[i];
-    const double inv_rho_i = inverse_density[i];
-    const double inv_rho2_i = inv_rho_i * inv_rho_i;
-    int cx, cy;
-    cell_of_point(grid, xi, yi, cx, cy);
-    double ax = 0.0, ay = 0.0;
-    for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-      const double bx = xi - sx, by = yi - sy;
-      for (std::uint32_t j = b; j < e; ++j) {
-        const double dx = bx - x[j], dy = by - y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= support2) continue;
-        const double fw = kernel.gradient_factor(r2);
-        // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
-        // away from where particles crowd.
-        const double t = background_pressure_term(background_pressure, mass[j], fw, inv_rho2_i, inverse_density[j]);
-        ax += t * dx;
-        ay += t * dy;
-      }
-    });
-    f.dvx[i] = dt * ax;
-    f.dvy[i] = dt * ay;
+    f.inverse_density[i] = f.volume[i] / f.mass[i];
+    const bool fluid = !f.boundary[i];
+    f.dvx[i] = fluid ? dt * background_acceleration[i][0] : 0.0;
+    f.dvy[i] = fluid ? dt * background_acceleration[i][1] : 0.0;
   }
 }
 
@@ -139,10 +109,11 @@ struct PairConstants {
   bool renormalise;    // renormalised Morris operator
   double fx, fy;       // body force
   double food_d;       // D of the food's diffusion (times the lattice factor), m^2/s
+  double background_pressure;  // p_b of the transport velocity, Pa
 };
 
 PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties& fluid,
-                             const WallRepulsion& repulsion, double food_diffusivity) {
+                             const WallRepulsion& repulsion, double food_diffusivity, double background_pressure) {
   PairConstants c;
   c.kernel = kernel;
   c.support2 = kernel.support_radius() * kernel.support_radius();
@@ -155,6 +126,7 @@ PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties
   c.fx = fluid.body_force[0];
   c.fy = fluid.body_force[1];
   c.food_d = food_diffusivity;
+  c.background_pressure = background_pressure;
   return c;
 }
 
@@ -213,6 +185,7 @@ struct FluidSums {
   double gcx = 0.0, gcy = 0.0;  // grad C, Eq. 10
   MorrisSum morris;             // Morris viscous sum
   double dfood = 0.0;           // dC/dt, equations/food_diffusion.hpp
+  double abx = 0.0, aby = 0.0;  // a_b of the transport velocity (the next step's)
 };
 
 // Every pair term of fluid particle i and neighbour j within the support, in
@@ -226,6 +199,12 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
     const TransportMotion mj{a.vx[j], a.vy[j], a.dvx[j], a.dvy[j], a.inverse_density[j]};
     s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
     add_transport_momentum_term(m_fw, pi.motion, mj, dx, dy, s.ax, s.ay);
+    // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
+    // away from where particles crowd.
+    const double t = background_pressure_term(c.background_pressure, a.mass[j], fw, pi.motion.inv_rho * pi.motion.inv_rho,
+                                              a.inverse_density[j]);
+    s.abx += t * dx;
+    s.aby += t * dy;
   } else {
     s.drho += continuity_term(m_fw, pi.motion.vx - a.vx[j], pi.motion.vy - a.vy[j], dx, dy);  // Eq. 3
   }
@@ -277,7 +256,10 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
   rates.density_rate[i] = s.drho;
   rates.acceleration[i] = Vec(s.ax, s.ay);
   rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
-  if (kTransport) rates.transport_correction[i] = Vec(pi.motion.dvx, pi.motion.dvy);
+  if (kTransport) {
+    rates.transport_correction[i] = Vec(pi.motion.dvx, pi.motion.dvy);
+    rates.background_acceleration[i] = Vec(s.abx, s.aby);
+  }
   if (kFood) rates.food_rate[i] = s.dfood;
   return s.ax * s.ax + s.ay * s.ay;
 }
@@ -288,15 +270,20 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
 template <bool kTransport, bool kFood>
 void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                  double food_diffusivity, InteractionRates& rates) {
+                  double food_diffusivity, double background_pressure, InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
-  if (kTransport) rates.transport_correction.resize(n);
-  else rates.transport_correction.clear();  // particles move with v
+  if (kTransport) {
+    rates.transport_correction.resize(n);
+    rates.background_acceleration.resize(n);
+  } else {
+    rates.transport_correction.clear();  // particles move with v
+    rates.background_acceleration.clear();
+  }
   if (kFood) rates.food_rate.resize(n);
   else rates.food_rate.clear();
   const PairArrays a = pair_arrays(f);
-  const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity);
+  const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity, background_pressure);
   const bool boundary_continuity = !model.extrapolate_pressure;
   double max_acc2 = 0.0;
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
@@ -304,7 +291,10 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
     if (a.boundary[i]) {
       rates.acceleration[i].setZero();
       rates.concentration_gradient[i].setZero();
-      if (kTransport) rates.transport_correction[i].setZero();
+      if (kTransport) {
+        rates.transport_correction[i].setZero();
+        rates.background_acceleration[i].setZero();
+      }
       if (kFood) rates.food_rate[i] = 0.0;
       // Extrapolated walls take their density from the fluid's pressure, and
       // buffer particles from their face (update_buffer_fields): no continuity.
@@ -320,13 +310,14 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
 
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          bool transport_velocity, InteractionRates& rates, double food_diffusivity) {
+                          double background_pressure, InteractionRates& rates, double food_diffusivity) {
+  const bool transport = background_pressure > 0.0;
   const bool food = food_diffusivity > 0.0;
-  const double d = food_diffusivity;
-  if (transport_velocity && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, rates);
-  else if (transport_velocity) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, rates);
-  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, rates);
-  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, rates);
+  const double d = food_diffusivity, pb = background_pressure;
+  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
+  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
+  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
+  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
 }
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,

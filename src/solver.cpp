@@ -117,11 +117,13 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
   if (transport) {
-    transport_velocity_correction(s.pair_fields, s.grid, cfg.kernel, cfg.background_pressure, s.last_dt);
+    pack_transport_fields(p.background_acceleration, s.last_dt, s.pair_fields);
     if (open) clear_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
   }
-  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model, transport, s.rates,
-                       food_diffusivity);
+  compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
+                       cfg.background_pressure, s.rates, food_diffusivity);
+  // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
+  if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;
 

@@ -55,6 +55,9 @@ struct ParticleSet {
   std::vector<double> food_captured;
   std::vector<Vec> velocity_previous;
   std::vector<double> density_previous;
+  // The transport velocity's a_b of the last pair loop (physics.hpp): the
+  // next step's correction dv = dt a_b (zero without the transport velocity).
+  std::vector<Vec> background_acceleration;
 
   std::size_t size() const { return position.size(); }
   // New entries hold each field's FieldInfo::fill.
@@ -116,6 +119,9 @@ constexpr void for_each_field(F&& f) {
   f(FieldInfo{"speed_sum", "m", kSnapshot | kRestart}, &ParticleSet::speed_sum);
   // The running sum of C dt over the averaging window (food).
   f(FieldInfo{"food_sum", "s", kSnapshot | kRestart | kOptional, 0.0}, &ParticleSet::food_sum);
+  // The transport velocity's a_b of the step before (absent before it: zero).
+  f(FieldInfo{"background_acceleration", "m/s^2", kSnapshot | kRestart | kOptional, 0.0},
+    &ParticleSet::background_acceleration);
 }
 
 // The element type of a field, from its pointer to member: Vec, double, Kind, std::uint64_t.

@@ -53,6 +53,7 @@ struct InteractionRates {
   std::vector<Vec> acceleration;            // dv/dt, m/s^2 (Eq. 4 + Eq. 18); zero for boundaries
   std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
   std::vector<Vec> transport_correction;    // transport velocity - velocity, m/s; empty without it
+  std::vector<Vec> background_acceleration; // a_b of the transport velocity, m/s^2; empty without it
   std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
   void resize(std::size_t n);
@@ -88,20 +89,25 @@ void pack_food_fields(const ParticleSet& particles, PairFields& out);
 // 241): particles move with v + dv, dv = dt a_b, where a_b is the symmetric
 // pressure term of Eq. 4 for a uniform background pressure p_b. It keeps the
 // particles evenly spaced without the momentum equation feeling p_b (which
-// damps the flow like a viscosity; docs/numerics.md). Fills fields.dvx/dvy
-// (zero for boundary particles); dt is the previous step's (dv = 0 on the first).
+// damps the flow like a viscosity; docs/numerics.md). The pair loop
+// (compute_interactions) sums a_b with the other pair terms, and the next
+// step moves with it: dv^n = dt^{n-1} a_b^{n-1}, a correction one step old,
+// instead of a neighbour pass of its own (docs/numerics.md: the cost and the
+// results). Fills fields.dvx/dvy = dt background_acceleration (zero for
+// boundary particles) and fields.inverse_density.
 // Pair term: equations/transport_velocity.hpp.
-void transport_velocity_correction(PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
-                                   double background_pressure, double dt);
+void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& fields);
 
 // One fused gather pass: continuity for all particles, momentum and the shifting
 // gradient for fluid particles (the pair terms: equations/continuity.hpp,
 // momentum.hpp, shifting.hpp, wall_repulsion.hpp, transport_velocity.hpp).
 // Results do not depend on the thread count.
-// With transport_velocity, fields.dvx/dvy hold the transport correction:
+// With a background_pressure p_b > 0 (the transport velocity;
+// pack_transport_fields first), fields.dvx/dvy hold the transport correction:
 // continuity follows the transport velocity, the momentum equation gains
-// div(rho v (v~ - v)) / rho, and rates.transport_correction carries dv to the
-// position update.
+// div(rho v (v~ - v)) / rho, rates.transport_correction carries dv to the
+// position update, and rates.background_acceleration gets a_b for the next
+// step (zero for boundary particles). With p_b = 0 both are empty.
 // The viscous term acts on fields.wx/wy: the base level of the coming update
 // (v^{n-1} for a Verlet step, v^n for an Euler step), so that the viscous part
 // is a stable forward step rather than a leapfrog step, which is unstable for
@@ -111,7 +117,7 @@ void transport_velocity_correction(PairFields& fields, const CellGrid& grid, con
 // particles, 0 for the others; with D = 0 it is empty and nothing is computed.
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          bool transport_velocity, InteractionRates& rates, double food_diffusivity = 0.0);
+                          double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0);
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees and, with model.extrapolate_pressure, the boundary particles'

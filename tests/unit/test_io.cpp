@@ -116,6 +116,7 @@ TEST_CASE("Every field is in a snapshot, and all but the restart state in the XD
   CHECK(std::isnan(t.p.mean_food[0]));
   CHECK(t.p.food_sum[0] == 0.0);
   CHECK(t.p.food_captured[0] == 0.0);
+  CHECK(t.p.background_acceleration[0] == Vec::Zero());
   write_snapshot(t.path, t.p, SnapshotInfo{});
   write_xdmf((t.dir / "run.xdmf").string(), {{"s.h5", 0.0, 2}});
   std::ifstream in((t.dir / "run.xdmf").string());
@@ -131,7 +132,7 @@ TEST_CASE("Every field is in a snapshot, and all but the restart state in the XD
     CHECK((xdmf.find(std::string("s.h5:/") + field.name + "<") != std::string::npos) == !(field.flags & kRestart));
   });
   H5Fclose(f);
-  CHECK(fields == 17);
+  CHECK(fields == 18);
   CHECK(xdmf.find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                   "     <DataItem Dimensions=\"2\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">s.h5:/kind<") !=
         std::string::npos);

@@ -20,7 +20,22 @@ void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel
                    InteractionRates& rates) {
   PairFields fields;
   pack_pair_fields(p, p.velocity, fields);
-  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, false, rates);
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, rates);
+}
+
+// The transport velocity's correction dv = dt a_b of a sorted particle set, as
+// the next step's pair loop gets it: a_b from one pair loop (dv = 0 in it),
+// then packed. Returns the packed fields (dvx, dvy).
+PairFields transport_correction(const ParticleSet& p, const CellGrid& g, const WendlandKernel& k,
+                                double background, double dt) {
+  FluidProperties f;
+  PairFields fields;
+  pack_pair_fields(p, p.velocity, fields);
+  pack_transport_fields(std::vector<Vec>(p.size(), Vec::Zero()), dt, fields);
+  InteractionRates rates;
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, background, rates);
+  pack_transport_fields(rates.background_acceleration, dt, fields);
+  return fields;
 }
 }  // namespace
 
@@ -90,11 +105,9 @@ TEST_CASE("Pressure forces and the transport-velocity terms conserve momentum", 
   CHECK(momentum_rate.norm() < 1e-12 * scale);
 
   // So does the transport velocity's div(rho v (v~ - v)) / rho, in the same symmetric form.
-  PairFields fields;
-  pack_pair_fields(p, p.velocity, fields);
-  transport_velocity_correction(fields, g, k, 1e5, 1e-4);
+  PairFields fields = transport_correction(p, g, k, 1e5, 1e-4);
   InteractionRates with;
-  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, true, with);
+  compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, 1e5, with);
   Vec extra_rate = Vec::Zero();
   double extra_scale = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -253,17 +266,13 @@ TEST_CASE("The transport-velocity correction vanishes on a uniform lattice and s
   const double scale = background * dt / (1000.0 * dx);
   {
     CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
-    PairFields fields;
-    pack_pair_fields(p, p.velocity, fields);
-    transport_velocity_correction(fields, g, k, background, dt);
+    const PairFields fields = transport_correction(p, g, k, background, dt);
     for (std::size_t i = 0; i < p.size(); ++i) REQUIRE(std::hypot(fields.dvx[i], fields.dvy[i]) < 1e-10 * scale);
   }
   // Particle 210 (row 10, column 10) moved 0.3 dx towards its right-hand neighbour, 211.
   p.position[index_of_id(p, 210)][0] += 0.3 * dx;
   CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
-  PairFields fields;
-  pack_pair_fields(p, p.velocity, fields);
-  transport_velocity_correction(fields, g, k, background, dt);
+  PairFields fields = transport_correction(p, g, k, background, dt);
   const std::size_t moved = index_of_id(p, 210), right = index_of_id(p, 211), left = index_of_id(p, 209);
   INFO("dv of the moved particle " << fields.dvx[moved] << ", " << fields.dvy[moved] << " m/s");
   CHECK(fields.dvx[moved] < -0.1 * scale);  // pushed back towards its lattice site
@@ -272,7 +281,7 @@ TEST_CASE("The transport-velocity correction vanishes on a uniform lattice and s
   CHECK(fields.dvx[left] > 0.05 * scale);   // the neighbour behind into the gap
   // Linear in p_b dt.
   std::vector<double> once = fields.dvx;
-  transport_velocity_correction(fields, g, k, 2.0 * background, dt);
+  fields = transport_correction(p, g, k, 2.0 * background, dt);
   for (std::size_t i = 0; i < p.size(); ++i) CHECK(fields.dvx[i] == Approx(2.0 * once[i]).margin(1e-14 * scale));
 }
 

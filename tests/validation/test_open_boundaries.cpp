@@ -126,11 +126,17 @@ TEST_CASE("An inflow delivers its parabolic profile and flow rate downstream, an
 }
 
 namespace {
-int run_channel(const std::filesystem::path& dir, const std::string& end, const std::string& restart = "") {
+// The transport velocity (the cavity's scheme) on the channel.
+const std::vector<Override> kTransport = {
+    {"numerics.wall_pressure", "extrapolated"}, {"numerics.transport_velocity.enabled", "true"}};
+
+int run_channel(const std::filesystem::path& dir, const std::string& end, const std::string& restart = "",
+                const std::vector<Override>& scheme = {}) {
   RunOptions o;
   o.case_path = coralsph_test::source_path(kChannel);
   o.output_dir = dir.string();
   o.overrides = {{"time.end", end}, {"output.every", "0.25"}};
+  o.overrides.insert(o.overrides.end(), scheme.begin(), scheme.end());
   o.quiet = true;
   o.restart = restart;
   return run_case(o);
@@ -166,6 +172,37 @@ TEST_CASE("A run with open boundaries restarted mid-way equals the straight run 
     CHECK(ia.state("open_next_id") == ib.state("open_next_id"));
   }
   CHECK(counts.size() > 1);  // the particle count changed during the run
+  fs::remove_all(straight);
+  fs::remove_all(split);
+}
+
+TEST_CASE("A transport-velocity run restarted mid-way equals the straight run bitwise", "[open][restart][transport]") {
+  // The transport velocity moves each step with the previous step's a_b
+  // (physics.hpp): it is restart state, or the first step after a restart
+  // moves without its correction.
+  namespace fs = std::filesystem;
+  const fs::path straight = coralsph_test::fresh_dir("tv_straight"), split = coralsph_test::fresh_dir("tv_split");
+  REQUIRE(run_channel(straight, "0.5", "", kTransport) == exit_ok);
+  REQUIRE(run_channel(split, "0.25", "", kTransport) == exit_ok);
+  REQUIRE(run_channel(split, "0.5", "latest", kTransport) == exit_ok);
+  const std::vector<std::string> a = snapshot_files(straight.string()), b = snapshot_files(split.string());
+  REQUIRE(a.size() == 3);
+  REQUIRE(b.size() == 3);
+  SnapshotInfo ia, ib;
+  const ParticleSet pa = read_snapshot(a.back(), ia), pb = read_snapshot(b.back(), ib);
+  REQUIRE(pa.size() == pb.size());
+  CHECK(ia.time == ib.time);
+  CHECK(pa.position == pb.position);
+  CHECK(pa.velocity == pb.velocity);
+  CHECK(pa.density == pb.density);
+  CHECK(pa.background_acceleration == pb.background_acceleration);
+  // The correction is on: a_b is non-zero in the fluid and zero elsewhere.
+  double largest = 0.0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    if (is_fluid(pa.kind[i])) largest = std::max(largest, pa.background_acceleration[i].norm());
+    else CHECK(pa.background_acceleration[i].norm() == 0.0);
+  }
+  CHECK(largest > 0.0);
   fs::remove_all(straight);
   fs::remove_all(split);
 }

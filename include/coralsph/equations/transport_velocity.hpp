@@ -7,9 +7,9 @@
 // continuity (Eq. 3) follows v~, and the momentum equation gains
 //   div(rho v (v~ - v)) / rho = sum_j m_j (v_i s_i + v_j s_j),
 //   s = (dv . grad_i W_ij) / rho,
-// in the symmetric form of the pressure term. The passes:
-// transport_velocity_correction() (dv) and compute_interactions() in
-// src/physics.cpp; docs/numerics.md has why and what it costs.
+// in the symmetric form of the pressure term. The pair loop,
+// compute_interactions() in src/physics.cpp, sums a_b for the next step's dv
+// (pack_transport_fields); docs/numerics.md has why and what it costs.
 #include "coralsph/equations/continuity.hpp"
 
 namespace coralsph {
