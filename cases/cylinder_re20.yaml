@@ -26,16 +26,23 @@ geometry:
     - {name: cylinder, shape: circle, centre: [0.2, 0.2], diameter: 0.1}
   inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.41], profile: parabolic, speed: 0.3}
   outflow: {side: right, from: [2.2, 0.0], to: [2.2, 0.41]}
+numerics:
+  # The transport velocity (Adami et al. 2013, as SPHinXsys runs this
+  # benchmark) with the wall pressure extrapolated from the fluid: with the
+  # paper's scheme a void opens in the wake at start-up, where the pressure
+  # falls below the outflow's, and c_D comes out 9 % high (docs/open_boundaries.md §4).
+  wall_pressure: extrapolated
+  transport_velocity:
+    enabled: true
 fluid:
   density: 1.0               # kg/m^3
   viscosity: 1.0e-3          # Pa s (nu = 1e-3 m^2/s)
   reference_speed: 0.5       # m/s, above the fastest flow beside the cylinder (about 0.45 m/s)
   sound_speed_factor: 10     # c = 5 m/s: density varies by about 1 %
 time:
-  end: 8.0                   # s; NOT steady yet: a start-up void in the wake is still
-                             # leaving the channel (docs/open_boundaries.md §4)
+  end: 8.0                   # s; c_D, dp and L_a as means over 4-8 s (scripts/cylinder.py --window 4)
 output:
-  every: 0.5                 # s
+  every: 0.25                # s: 16 snapshots for the means of dp and L_a over 4-8 s
   forces_every: 0.01         # s
   force_reference_speed: 0.2 # m/s, U_mean
   force_reference_length: 0.1  # m, D

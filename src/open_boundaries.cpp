@@ -139,14 +139,14 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
   }
 }
 
-void clear_transport_near_inflow(PairFields& f, const OpenBoundaries& o, double width) {
+void clamp_transport_near_inflow(PairFields& f, const OpenBoundaries& o, double width) {
   if (!o.inflow.enabled) return;
   const OpenFace& face = o.inflow;
   const std::size_t n = f.x.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (f.boundary[i]) continue;
-    if (-face.outward * (f.x[i] - face.x) < width) f.dvx[i] = f.dvy[i] = 0.0;
+    if (f.boundary[i] || -face.outward * (f.x[i] - face.x) >= width) continue;
+    if (-face.outward * f.dvx[i] < 0.0) f.dvx[i] = 0.0;  // only the part against the inflow
   }
 }
 

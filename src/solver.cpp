@@ -118,7 +118,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   const bool transport = cfg.background_pressure > 0.0;
   if (transport) {
     pack_transport_fields(p.background_acceleration, s.last_dt, s.pair_fields);
-    if (open) clear_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
+    if (open) clamp_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
   }
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
                        cfg.background_pressure, s.rates, food_diffusivity);

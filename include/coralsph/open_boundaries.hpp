@@ -88,14 +88,17 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const OpenBoundaries& open, double time);
 
-// With the transport velocity: no correction (dv = 0) for the fluid within
-// `width` (the kernel support) of the inflow face. There the arrangement is
-// the conveyor's lattice, which needs no correcting, and the buffer behind it
-// cannot give way: the correction pushes the crowd that forms where a wall
-// slows the entering water back through the face, and at D/dx = 20 the
-// corner's crowd then presses a particle through the wall
-// (docs/open_boundaries.md §3).
-void clear_transport_near_inflow(PairFields& fields, const OpenBoundaries& open, double width);
+// With the transport velocity: within `width` (the kernel support) of the
+// inflow face, the correction dv may not point back through the face (its x
+// component against the inflow is removed; the rest is kept). The correction
+// pushes particles away from where they crowd, and at the face the crowd
+// forms where a wall slows the entering water below the conveyor's speed,
+// against the buffer's lattice, which cannot give way: the push then points
+// back through the face, and at D/dx = 20 the corner's crowd pressed a
+// particle through the wall. Removing the whole correction there instead let
+// the wall corners of the inlet drain (the fluid count fell 6 %;
+// docs/open_boundaries.md §3).
+void clamp_transport_near_inflow(PairFields& fields, const OpenBoundaries& open, double width);
 
 // The index lists cross_open_faces reuses from step to step (no allocation in the time loop).
 struct CrossingScratch {

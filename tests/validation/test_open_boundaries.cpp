@@ -451,48 +451,50 @@ TEST_CASE("After particles cross an open face the grid is refreshed for the grow
   CHECK(s.particles.density == refreshed.particles.density);
 }
 
-TEST_CASE("The transport velocity's correction is off within the kernel support of an inflow face", "[open][transport]") {
-  // Fluid on a row across x = 0.00 ... 0.10 with dv = (1, 2) everywhere, and
-  // two boundary particles; the inflow face at x = 0.02 on the left
-  // (the buffer at x < 0.02), then the same on the right (buffer at x > 0.08).
+TEST_CASE("The transport velocity's correction never points back through an inflow face within 2h of it",
+          "[open][transport]") {
+  // Fluid on a row across x = 0.00 ... 0.10, dv = (+1, 2) on even and (-1, 2)
+  // on odd particles, two boundary particles; the inflow face at x = 0.02 on
+  // the left (the buffer at x < 0.02, the flow towards +x), then at x = 0.08
+  // on the right (the flow towards -x).
   for (const double outward : {-1.0, 1.0}) {
     PairFields f;
     const std::size_t n = 11;
     f.resize(n);
-    f.dvx.assign(n, 1.0);
+    f.dvx.resize(n);
     f.dvy.assign(n, 2.0);
     for (std::size_t i = 0; i < n; ++i) {
       f.x[i] = 0.01 * static_cast<double>(i);
       f.y[i] = 0.05;
-      f.boundary[i] = i == 3 || i == 4 ? kWallPair : kFluidPair;
+      f.dvx[i] = i % 2 == 0 ? 1.0 : -1.0;
+      f.boundary[i] = i == 4 || i == 5 ? kWallPair : kFluidPair;
     }
+    const std::vector<double> before = f.dvx;
     OpenBoundaries o;
     o.inflow.enabled = true;
     o.inflow.outward = outward;
     o.inflow.x = outward < 0.0 ? 0.02 : 0.08;
     const double width = 0.025;
-    clear_transport_near_inflow(f, o, width);
+    clamp_transport_near_inflow(f, o, width);
+    std::size_t clamped = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const double inside = -outward * (f.x[i] - o.inflow.x);  // distance into the domain
-      INFO("x = " << f.x[i] << ", outward " << outward);
-      const bool cleared = !f.boundary[i] && inside < width;
-      CHECK(f.dvx[i] == (cleared ? 0.0 : 1.0));
-      CHECK(f.dvy[i] == (cleared ? 0.0 : 2.0));
+      const bool against = -outward * before[i] < 0.0;       // points back through the face
+      INFO("x = " << f.x[i] << ", outward " << outward << ", dv " << before[i]);
+      const bool clamp = !f.boundary[i] && inside < width && against;
+      CHECK(f.dvx[i] == (clamp ? 0.0 : before[i]));
+      CHECK(f.dvy[i] == 2.0);  // along the face: kept
+      clamped += clamp;
     }
-    // Within the support: x = 0.02..0.04 (left) holds 0.02 (fluid) and 0.03, 0.04
-    // (boundary, untouched); 0.05 is beyond it.
-    if (outward < 0.0) {
-      CHECK(f.dvx[2] == 0.0);
-      CHECK(f.dvx[5] == 1.0);
-    }
+    CHECK(clamped == (outward < 0.0 ? 2u : 3u));  // left: x = 0.01, 0.03; right: 0.06, 0.08, 0.10
   }
   // Without an inflow nothing changes.
   PairFields f;
   f.resize(2);
-  f.dvx.assign(2, 1.0);
+  f.dvx.assign(2, -1.0);
   f.dvy.assign(2, 1.0);
   f.x[0] = f.x[1] = 0.0;
   f.boundary[0] = f.boundary[1] = kFluidPair;
-  clear_transport_near_inflow(f, OpenBoundaries{}, 1.0);
-  CHECK(f.dvx[0] == 1.0);
+  clamp_transport_near_inflow(f, OpenBoundaries{}, 1.0);
+  CHECK(f.dvx[0] == -1.0);
 }
