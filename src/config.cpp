@@ -95,6 +95,10 @@ std::vector<KeySpec> open_geometry_keys() {
     {"geometry.outflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
     {"geometry.outflow.layers", K::integer, "", "4", 1, 12, false,
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
+    {"geometry.outflow.non_reflecting", K::boolean, "", "false", 0, 0, false,
+     "Let plane sound waves leave: the buffer's pressure p_b + rho0 c (u_face - U_in), u_face the fluid's mean "
+     "outward speed at the face, U_in the inflow's mean speed (needs geometry.inflow); false: p = p_b",
+     nullptr},
     {"geometry.seabed", K::section, "", "", 0, 0, false,
      "A wall along a polyline (a bathymetry profile), its layers below it, the fluid above it", nullptr},
     {"geometry.seabed.file", K::string, "", nullptr, 0, 0, false,
@@ -838,7 +842,10 @@ OpenBoundaryConfig read_open_boundary(const Section& parent, const std::string& 
   b.from = s.vec2("from");
   b.to = s.vec2("to");
   b.layers = s.integer("layers");
-  if (key != "inflow") return b;
+  if (key != "inflow") {
+    b.non_reflecting = s.boolean("non_reflecting");
+    return b;
+  }
   b.profile = s.choice("profile", kProfiles);
   b.ramp_time = or_zero(s.number("ramp_time"));
   const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic;
@@ -1181,6 +1188,8 @@ void validate_open_boundaries(const Section& root, const CaseConfig& c) {
     validate_inflow(geometry.section("inflow"), c);
   }
   if (c.outflow.enabled) validate_open_boundary(geometry.section("outflow"), c.outflow, c);
+  if (c.outflow.non_reflecting && !c.inflow.enabled)
+    geometry.section("outflow").fail("non_reflecting", "needs geometry.inflow (its mean speed is the outflow's reference)");
   if (!c.inflow.enabled && !c.outflow.enabled) return;
   const Section numerics = root.section("numerics");
   if (c.wall_repulsion)

@@ -51,6 +51,15 @@ OpenFace make_face(const OpenBoundaryConfig& b, double dx) {
 OpenBoundaries make_open_boundaries(const CaseConfig& c) {
   OpenBoundaries o;
   o.inflow_config = c.inflow;
+  o.non_reflecting_outflow = c.outflow.enabled && c.outflow.non_reflecting;
+  if (o.non_reflecting_outflow) {
+    // The inflow's mean speed at its rows, as the outflow's face sees it (the
+    // same volume flux through a face of another height).
+    const int rows = buffer_rows(c.inflow, c.spacing);
+    double sum = 0.0;
+    for (int j = 0; j < rows; ++j) sum += std::abs(inflow_profile_speed(c.inflow, c.inflow.from[1] + (j + 0.5) * c.spacing));
+    o.inflow_mean_speed = sum * c.spacing / (c.outflow.to[1] - c.outflow.from[1]);
+  }
   o.inflow = make_face(c.inflow, c.spacing);
   o.outflow = make_face(c.outflow, c.spacing);
   return o;
@@ -108,10 +117,36 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 }
 }  // namespace
 
+double outflow_face_speed(const ParticleSet& p, const OpenFace& face, double width) {
+  const std::size_t n = p.size();
+  double sum = 0.0, count = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : sum, count)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec& r = p.position[i];
+    if (!is_fluid(p.kind[i]) || r[1] < face.y_min || r[1] > face.y_max) continue;
+    const double inside = -face.outward * (r[0] - face.x);
+    if (inside < 0.0 || inside >= width) continue;
+    sum += face.outward * p.velocity[i][0];
+    count += 1.0;
+  }
+  return count > 0.0 ? sum / count : 0.0;
+}
+
 void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const OpenBoundaries& o, double time) {
   const std::size_t n = p.size();
   const double ramp = inflow_ramp(o.inflow_config, time);
+  // The outflow's density: rho0 (p = p_b), or with non_reflecting the
+  // pressure of an outgoing plane wave, p_b + rho0 c (u_face - U_in): the
+  // characteristic p - rho0 c u that would come back in is held at its
+  // undisturbed value, so a plane sound wave leaves instead of standing
+  // between the inlet and the outlet (docs/open_boundaries.md §3).
+  double outflow_density = fluid.reference_density;
+  if (o.non_reflecting_outflow) {
+    const double u_face = outflow_face_speed(p, o.outflow, kernel.support_radius());
+    const double wave = fluid.reference_density * fluid.sound_speed * (u_face - ramp * o.inflow_mean_speed);
+    outflow_density = tait_density(wave, fluid.reference_density, fluid.tait_pressure_constant());
+  }
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const Kind k = p.kind[i];
@@ -131,7 +166,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
       // out through the wall (coral_current's outflow corner). The do-nothing
       // pressure p = p_b (rho = rho0).
       if (a.weight > 0.0) p.velocity[i] = Vec(a.velocity[0] / a.weight, 0.0);
-      p.density[i] = fluid.reference_density;
+      p.density[i] = outflow_density;
     }
     p.velocity_previous[i] = p.velocity[i];
     p.density_previous[i] = p.density[i];

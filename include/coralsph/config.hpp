@@ -85,6 +85,7 @@ struct OpenBoundaryConfig {
   double roughness_length = 0.0;    // log law: z0, m
   std::vector<Vec> table;           // table: (y, u) points in increasing y (from table_file)
   double ramp_time = 0.0;           // s; 0: the full profile from t = 0
+  bool non_reflecting = false;      // outflow: p = p_b + rho0 c (u_face - U_in) (open_boundaries.hpp)
 };
 
 // A fixed body in the flow, filled with dynamic boundary particles like the

@@ -57,6 +57,8 @@ struct OpenFace {
 struct OpenBoundaries {
   OpenBoundaryConfig inflow_config;
   OpenFace inflow, outflow;
+  bool non_reflecting_outflow = false;  // geometry.outflow.non_reflecting
+  double inflow_mean_speed = 0.0;       // m/s: the full inflow's flux / the outflow face's height
   bool any() const { return inflow.enabled || outflow.enabled; }
 };
 
@@ -84,7 +86,12 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 // velocity, in continuity and in the viscous term (pack_pair_fields), and
 // gives it no density rate, so what this sets holds until the next call
 // (the density smoothing before it reads these densities).
-// The outflow holds rho0, so its pressure is the background pressure p_b.
+// The outflow holds rho0, so its pressure is the background pressure p_b, or
+// with non_reflecting the pressure of an outgoing plane wave (below).
+// The mean outward speed of the fluid within width of an outflow face, m/s
+// (0 with no fluid there).
+double outflow_face_speed(const ParticleSet& particles, const OpenFace& face, double width);
+
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const OpenBoundaries& open, double time);
 

@@ -245,6 +245,13 @@ TEST_CASE("Bad open boundaries are refused with the key that is wrong", "[open][
              Contains("numerics.wall_repulsion.enabled") && Contains("open boundaries"));
   CHECK_THAT(channel_error("profile: parabolic", "profile: cubic"),
              Contains("geometry.inflow.profile") && Contains("uniform|parabolic|table|log_law"));
+  CHECK_THAT(channel_error("  inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.1], profile: parabolic, speed: 0.15}\n"
+                           "  outflow: {side: right, from: [0.4, 0.0], to: [0.4, 0.1]}",
+                           "  outflow: {side: right, from: [0.4, 0.0], to: [0.4, 0.1], non_reflecting: true}"),
+             Contains("geometry.outflow.non_reflecting") && Contains("needs geometry.inflow"));
+  CHECK_THAT(channel_error("{side: right, from: [0.4, 0.0], to: [0.4, 0.1]}",
+                           "{side: right, from: [0.4, 0.0], to: [0.4, 0.1], non_reflecting: maybe}"),
+             Contains("geometry.outflow.non_reflecting"));
 }
 
 TEST_CASE("The inflow profiles: uniform, parabolic, a table and the log law", "[open]") {
@@ -497,4 +504,44 @@ TEST_CASE("The transport velocity's correction never points back through an infl
   f.boundary[0] = f.boundary[1] = kFluidPair;
   clamp_transport_near_inflow(f, OpenBoundaries{}, 1.0);
   CHECK(f.dvx[0] == -1.0);
+}
+
+TEST_CASE("A non-reflecting outflow lets the start-up sound wave leave the channel", "[open][validation]") {
+  // The channel started at rest under the full inflow: the water hammer's
+  // wave runs between the inlet (velocity imposed) and the outlet. With p = 0
+  // held at the outlet it stands there (period 4 L / c = 0.53 s here) and
+  // decays only by viscosity; with non_reflecting it leaves through the
+  // outlet. The swing of the fluid's mean pressure over 0.6-2 s, sampled
+  // every 0.02 s, measures what is left.
+  auto swing = [](bool non_reflecting, double& mean_speed) {
+    CaseConfig c = load_case(coralsph_test::source_path(kChannel));
+    c.outflow.non_reflecting = non_reflecting;
+    SolverState s = make_solver(make_solver_settings(c), build_particles(c));  // at rest
+    std::vector<double> samples;
+    for (int k = 0; k <= 100; ++k) {
+      REQUIRE_FALSE(advance_to(s, 0.6 + 0.014 * k).failed);
+      double sum = 0.0, count = 0.0;
+      for (std::size_t i = 0; i < s.particles.size(); ++i)
+        if (is_fluid(s.particles.kind[i])) sum += s.particles.pressure[i], count += 1.0;
+      samples.push_back(sum / count);
+    }
+    double q = 0.0;
+    profile_at(s.particles, 0.25, 0.02, c.spacing, c.density, q);
+    mean_speed = q / kH;
+    const auto [lo, hi] = std::minmax_element(samples.begin(), samples.end());
+    return *hi - *lo;  // Pa
+  };
+  double u_reflecting = 0.0, u_open = 0.0;
+  const double reflecting = swing(false, u_reflecting), open = swing(true, u_open);
+  const double hammer = 1000.0 * 3.0 * 2.0 / 3.0 * kUmax;  // rho0 c U_mean, Pa: the wave's first amplitude
+  INFO("mean-pressure swing over 0.6-2 s: " << reflecting << " Pa held at p = 0, " << open << " Pa non-reflecting (rho0 c U = "
+                                           << hammer << " Pa); mean speed at x = 0.25 m: " << u_reflecting << ", " << u_open
+                                           << " m/s (U_mean " << 2.0 / 3.0 * kUmax << ")");
+  // Measured: 94.6 Pa held at p = 0, 3.6 Pa non-reflecting (26 times less).
+  CHECK(open < 0.1 * reflecting);
+  CHECK(reflecting > 0.1 * hammer);  // the wave is there to be removed
+  // Letting the wave out keeps the flow it carries: the flow rate at x = 0.25 m
+  // is the inflow's (measured +3.6 % at t = 2 s, still starting up; -5.4 %
+  // with the standing wave).
+  CHECK(u_open == Approx(2.0 / 3.0 * kUmax).epsilon(0.05));
 }
