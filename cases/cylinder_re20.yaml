@@ -25,7 +25,9 @@ geometry:
   obstacles:
     - {name: cylinder, shape: circle, centre: [0.2, 0.2], diameter: 0.1}
   inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.41], profile: parabolic, speed: 0.3}
-  outflow: {side: right, from: [2.2, 0.0], to: [2.2, 0.41]}
+  # non_reflecting: the start-up sound wave leaves through the outlet instead
+  # of standing between it and the inlet (it swung c_D by +-25 %).
+  outflow: {side: right, from: [2.2, 0.0], to: [2.2, 0.41], non_reflecting: true}
 numerics:
   # The transport velocity (Adami et al. 2013, as SPHinXsys runs this
   # benchmark) with the wall pressure extrapolated from the fluid: with the

@@ -120,24 +120,24 @@ class CylinderTest(unittest.TestCase):
 COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.04]", "domain.max=[2.25,0.45]",
           "geometry.walls.0.from=[-0.04,0.0]", "geometry.walls.0.to=[2.24,0.0]",
           "geometry.walls.1.from=[-0.04,0.41]", "geometry.walls.1.to=[2.24,0.41]",
-          "output.every=1", "time.end=5"]
+          "output.every=1", "time.end=3"]
 
 
 class CoarseRegressionTest(unittest.TestCase):
-    """cases/cylinder_re20.yaml (the transport velocity) at D/dx = 10 to t = 5 s:
-    c_D and c_L over 3-5 s, and the fluid's particle count, against limits
-    from the measured runs (docs/open_boundaries.md §4). The inlet's and
-    outlet's standing sound wave (period 4 L / c = 1.8 s) swings the 0.5-s
-    means of c_D between 4.7 and 6.9 at D/dx = 10, so the mean is over 2 s,
-    about one period: 5.68 over 3-5 s (5.58 and 5.62 before the inlet clamp), against the
-    reference 5.58. c_D in [4.9, 6.3] fails a body force without its viscous
-    part (about a third of the drag at Re = 20) or with a wrong sign. c_L
-    (0.0107) is below the noise (3-5 s means within +-0.23): |c_L| < 0.3. The
-    fluid count swings by up to 2.4 % below its start with the standing wave
-    (measured to 8 s); the start-up void of the paper's scheme takes 17 %,
-    and the transport velocity without its correction near the inlet 6 %:
-    within 3 %. dp and L_a are not checked: they need means over many
-    snapshots of the 4-8 s window."""
+    """cases/cylinder_re20.yaml (the transport velocity, the non-reflecting
+    outflow) at D/dx = 10 to t = 3 s: c_D and c_L over 2-3 s, and the fluid's
+    particle count, against limits from the measured runs
+    (docs/open_boundaries.md §4). Measured at D/dx = 10: c_D 5.70 over 2-3 s,
+    5.77 over 4-8 s, its 0.5-s means within 5.68-5.83 from t = 1 s; at
+    D/dx = 20 and 40 closer to the reference 5.58. c_D in [5.4, 6.0] fails a
+    body force without its viscous part (about a third of the drag at Re =
+    20) or with a wrong sign, the paper's scheme (its start-up void in the
+    wake gives 6.1), and the standing sound wave of an outlet that reflects
+    (1-s means of 4.5-6.3 at D/dx = 10). c_L (0.0107) is below the pressure
+    noise (0.5-s means within +-0.1): |c_L| < 0.15. The fluid count stays
+    within 0.5 % of its start (the void takes 17 %, the transport velocity's
+    correction removed near the inlet 6 %): within 2 %. dp and L_a are not
+    checked: they need means over many snapshots."""
 
     def test_coarse_run(self):
         if REAL_BINARY is None:
@@ -150,18 +150,18 @@ class CoarseRegressionTest(unittest.TestCase):
                 args += ["--set", s]
             done = subprocess.run(args, capture_output=True, text=True, timeout=900)
             self.assertEqual(done.returncode, 0, done.stderr)
-            drag, lift = cylinder.coefficients(tmp, 2.0, "cylinder")[:2]
+            drag, lift = cylinder.coefficients(tmp, 1.0, "cylinder")[:2]
             snapshots = sorted(os.listdir(os.path.join(tmp, "snapshots")))
             counts = [int(np.count_nonzero(cio.read_snapshot(os.path.join(tmp, "snapshots", name),
                                                              ("kind",))["kind"] == 0))
                       for name in (snapshots[0], snapshots[-1])]
         with self.subTest(quantity="drag_coefficient"):
-            self.assertGreaterEqual(drag, 4.9)
-            self.assertLessEqual(drag, 6.3)
+            self.assertGreaterEqual(drag, 5.4)
+            self.assertLessEqual(drag, 6.0)
         with self.subTest(quantity="lift_coefficient"):
-            self.assertLess(abs(lift), 0.3)
+            self.assertLess(abs(lift), 0.15)
         with self.subTest(quantity="fluid particles, end / start"):
-            self.assertLess(abs(counts[1] / counts[0] - 1.0), 0.03)
+            self.assertLess(abs(counts[1] / counts[0] - 1.0), 0.02)
         print(f"coarse cylinder: c_D {drag:.4f}, c_L {lift:.4f}, fluid {counts[0]} -> {counts[1]}", file=sys.stderr)
 
 
