@@ -128,8 +128,8 @@ class CoarseRegressionTest(unittest.TestCase):
     outflow) at D/dx = 10 to t = 3 s: c_D and c_L over 2-3 s, and the fluid's
     particle count, against limits from the measured runs
     (docs/open_boundaries.md §4). Measured at D/dx = 10: c_D 5.70 over 2-3 s,
-    5.77 over 4-8 s, its 0.5-s means within 5.68-5.83 from t = 1 s; at
-    D/dx = 20 and 40 closer to the reference 5.58. c_D in [5.4, 6.0] fails a
+    5.77 over 4-8 s, its 0.5-s means within 5.68-5.83 from t = 1 s; 5.74
+    over 2-4 s at D/dx = 20, against the reference 5.58. c_D in [5.4, 6.0] fails a
     body force without its viscous part (about a third of the drag at Re =
     20) or with a wrong sign, the paper's scheme (its start-up void in the
     wake gives 6.1), and the standing sound wave of an outlet that reflects
