@@ -425,6 +425,9 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
     covered.insert(key);
   }
   CHECK(num(OpenBoundaryConfig{}.layers) == schema_default(schema_key("geometry.inflow.layers")));
+  CHECK(flag(open.outflow.non_reflecting) == schema_key("geometry.outflow.non_reflecting").default_text);
+  CHECK(flag(OpenBoundaryConfig{}.non_reflecting) == schema_key("geometry.outflow.non_reflecting").default_text);
+  covered.insert("geometry.outflow.non_reflecting");
   // The seabed's layers, on a seabed given with its file alone.
   const CaseConfig bed = load_case(coralsph_test::source_path("tests/data/seabed_tank.yaml"));
   REQUIRE(bed.seabed.enabled);
