@@ -1119,6 +1119,15 @@ void validate_obstacle(const Section& s, std::size_t index, const CaseConfig& c)
       s.fail_here("the obstacle overlaps the layers of geometry.walls." + std::to_string(w) + " (" + pair(wlo) +
                   "-" + pair(whi) + ")");
   }
+  if (c.seabed.enabled) {
+    // The seabed and what lies below it, down to the domain's floor.
+    std::vector<Vec> bed = c.seabed.points;
+    bed.push_back(Vec(bed.back()[0], c.domain_min[1]));
+    bed.push_back(Vec(bed.front()[0], c.domain_min[1]));
+    if (polygons_overlap(outline, bed))
+      s.fail_here("the obstacle overlaps geometry.seabed (it reaches below the seabed's line); expected a body in "
+                  "the water above it");
+  }
   for (std::size_t k = 0; k < index; ++k) {
     if (c.obstacles[k].name == o.name) s.fail("name", "the name '" + o.name + "' is taken by geometry.obstacles." +
                                                           std::to_string(k) + "; expected a name of its own");

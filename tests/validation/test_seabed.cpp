@@ -89,3 +89,19 @@ TEST_CASE("A seabed that crosses itself, turns back or leaves the domain is refu
   CHECK_THAT(seabed_error("0,0.03\n"), Contains("geometry.seabed.file") && Contains("at least two rows"));
   CHECK_THAT(seabed_error("0,0.03\n0.3,abc\n"), Contains("expected two numbers x (m), z (m)"));
 }
+
+TEST_CASE("An obstacle that reaches below the seabed is refused; one above it is not", "[seabed][config]") {
+  using Catch::Matchers::Contains;
+  const std::string fluid = "  seabed: {file: seabed_mound.csv}\n";
+  // The mound: z = 0.03 m up to x = 0.1, its crest 0.07 m at x = 0.15.
+  auto error = [&](const std::string& obstacle) {
+    return coralsph_test::edited_case_error(kTank, fluid, fluid + "  obstacles:\n    - " + obstacle + "\n");
+  };
+  CHECK(error("{name: rock, shape: circle, centre: [0.05, 0.1], diameter: 0.02}") == "");
+  CHECK_THAT(error("{name: rock, shape: circle, centre: [0.05, 0.035], diameter: 0.02}"),
+             Contains("geometry.obstacles.0") && Contains("overlaps geometry.seabed"));
+  // On the mound's flank: above the flat bed's level, below the line there.
+  CHECK_THAT(error("{name: block, shape: polygon, vertices: [[0.12, 0.05], [0.14, 0.05], [0.14, 0.07], [0.12, 0.07]]}"),
+             Contains("geometry.obstacles.0") && Contains("overlaps geometry.seabed"));
+  CHECK(error("{name: block, shape: polygon, vertices: [[0.12, 0.1], [0.14, 0.1], [0.14, 0.12], [0.12, 0.12]]}") == "");
+}
