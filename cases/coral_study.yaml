@@ -17,6 +17,11 @@
 # undisturbed band lies 0.14-0.42 m above the seabed. Re = U H / nu = 35.
 # Seed: one column of coral 0.3 m high at x = 2 m (as coral_C: the single
 # seabed particle sits in water far below the band).
+# The lid still matters late: from growth step 85 the colony's top is within
+# 0.6-0.9 m of it, and live/total climbs to 15.5 % at step 100, where in a
+# channel 1 m deeper at the same shear it falls to 8.7 % (docs/growth_study.md,
+# Sensitivity): for statistics at step 100 use the deeper channel (its --set
+# lines are there).
 name: coral_study
 particles:
   spacing: 0.025           # m, as in the paper
