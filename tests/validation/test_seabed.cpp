@@ -90,7 +90,7 @@ TEST_CASE("A seabed that crosses itself, turns back or leaves the domain is refu
   CHECK_THAT(seabed_error("0,0.03\n0.3,abc\n"), Contains("expected two numbers x (m), z (m)"));
 }
 
-TEST_CASE("An obstacle that reaches below the seabed is refused; one above it is not", "[seabed][config]") {
+TEST_CASE("An obstacle that reaches below the seabed is refused, one above it is not", "[seabed][config]") {
   using Catch::Matchers::Contains;
   const std::string fluid = "  seabed: {file: seabed_mound.csv}\n";
   // The mound: z = 0.03 m up to x = 0.1, its crest 0.07 m at x = 0.15.
