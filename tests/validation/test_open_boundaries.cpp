@@ -130,6 +130,18 @@ namespace {
 const std::vector<Override> kTransport = {
     {"numerics.wall_pressure", "extrapolated"}, {"numerics.transport_velocity.enabled", "true"}};
 
+// Two snapshots of one moment, from a straight and a restarted run: the same bits.
+void check_same_state(const ParticleSet& pa, const SnapshotInfo& ia, const ParticleSet& pb, const SnapshotInfo& ib) {
+  REQUIRE(pa.size() == pb.size());
+  CHECK(ia.time == ib.time);
+  CHECK(pa.id == pb.id);
+  CHECK(pa.position == pb.position);
+  CHECK(pa.velocity == pb.velocity);
+  CHECK(pa.density == pb.density);
+  CHECK(pa.kind == pb.kind);
+  CHECK(pa.background_acceleration == pb.background_acceleration);
+}
+
 int run_channel(const std::filesystem::path& dir, const std::string& end, const std::string& restart = "",
                 const std::vector<Override>& scheme = {}) {
   RunOptions o;
@@ -159,13 +171,7 @@ TEST_CASE("A run with open boundaries restarted mid-way equals the straight run 
     SnapshotInfo ia, ib;
     const ParticleSet pa = read_snapshot(a[k], ia), pb = read_snapshot(b[k], ib);
     INFO("snapshot " << k << ": " << pa.size() << " and " << pb.size() << " particles");
-    REQUIRE(pa.size() == pb.size());
-    CHECK(ia.time == ib.time);
-    CHECK(pa.id == pb.id);
-    CHECK(pa.position == pb.position);
-    CHECK(pa.velocity == pb.velocity);
-    CHECK(pa.density == pb.density);
-    CHECK(pa.kind == pb.kind);
+    check_same_state(pa, ia, pb, ib);
     counts.insert(pa.size());
     // Each snapshot's entry in the XDMF index has its own particle count.
     CHECK(xdmf.find("Dimensions=\"" + std::to_string(pa.size()) + " 2\"") != std::string::npos);
@@ -190,12 +196,7 @@ TEST_CASE("A transport-velocity run restarted mid-way equals the straight run bi
   REQUIRE(b.size() == 3);
   SnapshotInfo ia, ib;
   const ParticleSet pa = read_snapshot(a.back(), ia), pb = read_snapshot(b.back(), ib);
-  REQUIRE(pa.size() == pb.size());
-  CHECK(ia.time == ib.time);
-  CHECK(pa.position == pb.position);
-  CHECK(pa.velocity == pb.velocity);
-  CHECK(pa.density == pb.density);
-  CHECK(pa.background_acceleration == pb.background_acceleration);
+  check_same_state(pa, ia, pb, ib);
   // The correction is on: a_b is non-zero in the fluid and zero elsewhere.
   double largest = 0.0;
   for (std::size_t i = 0; i < pa.size(); ++i) {
