@@ -52,14 +52,9 @@ OpenBoundaries make_open_boundaries(const CaseConfig& c) {
   OpenBoundaries o;
   o.inflow_config = c.inflow;
   o.non_reflecting_outflow = c.outflow.enabled && c.outflow.non_reflecting;
-  if (o.non_reflecting_outflow) {
-    // The inflow's mean speed at its rows, as the outflow's face sees it (the
-    // same volume flux through a face of another height).
-    const int rows = buffer_rows(c.inflow, c.spacing);
-    double sum = 0.0;
-    for (int j = 0; j < rows; ++j) sum += std::abs(inflow_profile_speed(c.inflow, c.inflow.from[1] + (j + 0.5) * c.spacing));
-    o.inflow_mean_speed = sum * c.spacing / (c.outflow.to[1] - c.outflow.from[1]);
-  }
+  // The inflow's flux as a mean speed through the outflow's face (of another height, perhaps).
+  if (o.non_reflecting_outflow)
+    o.inflow_mean_speed = inflow_volume_flux(c.inflow, c.spacing) / (c.outflow.to[1] - c.outflow.from[1]);
   o.inflow = make_face(c.inflow, c.spacing);
   o.outflow = make_face(c.outflow, c.spacing);
   return o;
@@ -67,6 +62,14 @@ OpenBoundaries make_open_boundaries(const CaseConfig& c) {
 
 int buffer_rows(const OpenBoundaryConfig& b, double dx) {
   return static_cast<int>(std::floor((b.to[1] - b.from[1]) / dx + 1e-6));
+}
+
+double buffer_row_y(const OpenBoundaryConfig& b, int row, double dx) { return b.from[1] + (row + 0.5) * dx; }
+
+double inflow_volume_flux(const OpenBoundaryConfig& b, double dx) {
+  double sum = 0.0;
+  for (int j = 0; j < buffer_rows(b, dx); ++j) sum += std::abs(inflow_profile_speed(b, buffer_row_y(b, j, dx)));
+  return sum * dx;
 }
 
 void add_buffer_particles(const CaseConfig& c, ParticleSet& p) {
@@ -80,7 +83,7 @@ void add_buffer_particles(const CaseConfig& c, ParticleSet& p) {
     const int rows = buffer_rows(b, dx);
     for (int k = 0; k < b.layers; ++k) {
       for (int j = 0; j < rows; ++j) {
-        const Vec r(f.x + f.outward * (k + 0.5) * dx, f.y_min + (j + 0.5) * dx);
+        const Vec r(f.x + f.outward * (k + 0.5) * dx, buffer_row_y(b, j, dx));
         const Vec v = which == 0 ? Vec(inflow_ramp(b, 0.0) * inflow_profile_speed(b, r[1]), 0.0) : Vec::Zero();
         p.push_back(r, v, c.density, mass, kind);
       }
@@ -117,17 +120,26 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 }
 }  // namespace
 
-double outflow_face_speed(const ParticleSet& p, const OpenFace& face, double width) {
-  const std::size_t n = p.size();
+double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width) {
+  // Only the cells that cover the strip, in cell order and on one thread, so
+  // that the sum is the same on any number of threads.
+  const double x_near = face.x - face.outward * width;
+  int cx0, cy0, cx1, cy1;
+  cell_of_point(grid, std::min(face.x, x_near), face.y_min, cx0, cy0);
+  cell_of_point(grid, std::max(face.x, x_near), face.y_max, cx1, cy1);
   double sum = 0.0, count = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : sum, count)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec& r = p.position[i];
-    if (!is_fluid(p.kind[i]) || r[1] < face.y_min || r[1] > face.y_max) continue;
-    const double inside = -face.outward * (r[0] - face.x);
-    if (inside < 0.0 || inside >= width) continue;
-    sum += face.outward * p.velocity[i][0];
-    count += 1.0;
+  for (int cy = cy0; cy <= cy1; ++cy) {
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      const int c = grid.cell_index(cx, cy);
+      for (std::uint32_t i = grid.cell_start[c]; i < grid.cell_start[c + 1]; ++i) {
+        const Vec& r = p.position[i];
+        if (!is_fluid(p.kind[i]) || r[1] < face.y_min || r[1] > face.y_max) continue;
+        const double inside = -face.outward * (r[0] - face.x);
+        if (inside < 0.0 || inside >= width) continue;
+        sum += face.outward * p.velocity[i][0];
+        count += 1.0;
+      }
+    }
   }
   return count > 0.0 ? sum / count : 0.0;
 }
@@ -143,7 +155,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
   // between the inlet and the outlet (docs/open_boundaries.md §3).
   double outflow_density = fluid.reference_density;
   if (o.non_reflecting_outflow) {
-    const double u_face = outflow_face_speed(p, o.outflow, kernel.support_radius());
+    const double u_face = outflow_face_speed(p, grid, o.outflow, kernel.support_radius());
     const double wave = fluid.reference_density * fluid.sound_speed * (u_face - ramp * o.inflow_mean_speed);
     outflow_density = tait_density(wave, fluid.reference_density, fluid.tait_pressure_constant());
   }

@@ -156,6 +156,7 @@ inline double boundary_density_rate(const PairArrays& a, const PairConstants& c,
 struct FluidParticle {
   double x, y;
   TransportMotion motion;  // dv = 0 without the transport velocity
+  double inv_rho2;         // 1 / rho^2 (the transport velocity's a_b)
   double p_rho2;           // p / rho^2
   double wx, wy;           // viscous velocity
   double food;             // C (0 without food)
@@ -171,6 +172,7 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.motion.dvx = kTransport ? a.dvx[i] : 0.0;
   p.motion.dvy = kTransport ? a.dvy[i] : 0.0;
   p.motion.inv_rho = kTransport ? a.inverse_density[i] : a.volume[i] / a.mass[i];
+  p.inv_rho2 = p.motion.inv_rho * p.motion.inv_rho;
   p.p_rho2 = a.p_rho2[i];
   p.wx = a.wx[i];
   p.wy = a.wy[i];
@@ -201,8 +203,7 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
     add_transport_momentum_term(m_fw, pi.motion, mj, dx, dy, s.ax, s.ay);
     // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
     // away from where particles crowd.
-    const double t = background_pressure_term(c.background_pressure, a.mass[j], fw, pi.motion.inv_rho * pi.motion.inv_rho,
-                                              a.inverse_density[j]);
+    const double t = background_pressure_term(c.background_pressure, a.mass[j], fw, pi.inv_rho2, a.inverse_density[j]);
     s.abx += t * dx;
     s.aby += t * dy;
   } else {

@@ -75,10 +75,19 @@ OpenBoundaries make_open_boundaries(const CaseConfig& config);
 
 // The rows of a buffer: particles per column along its face, dx apart.
 int buffer_rows(const OpenBoundaryConfig& boundary, double dx);
+// The y of a buffer row's particles, m (the rows sit half a spacing off the segment's ends).
+double buffer_row_y(const OpenBoundaryConfig& boundary, int row, double dx);
+// What the inflow's conveyor delivers at the full profile: dx sum_rows |u(y_row)|,
+// m^2/s per unit depth (its mass flux over rho0).
+double inflow_volume_flux(const OpenBoundaryConfig& inflow, double dx);
 
 // The buffers' initial particles (appended by build_particles after the
 // obstacles): the fluid lattice continued into the buffer, layers columns.
 void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
+
+// The mean outward speed of the fluid within width of an outflow face, m/s
+// (0 with no fluid there); the particles sorted into grid.
+double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, const OpenFace& face, double width);
 
 // Before the pair loop (pressures current, grid sorted): the buffers'
 // velocity, density and pressure from the profile and the fluid near the
@@ -87,11 +96,8 @@ void add_buffer_particles(const CaseConfig& config, ParticleSet& particles);
 // gives it no density rate, so what this sets holds until the next call
 // (the density smoothing before it reads these densities).
 // The outflow holds rho0, so its pressure is the background pressure p_b, or
-// with non_reflecting the pressure of an outgoing plane wave (below).
-// The mean outward speed of the fluid within width of an outflow face, m/s
-// (0 with no fluid there).
-double outflow_face_speed(const ParticleSet& particles, const OpenFace& face, double width);
-
+// with non_reflecting the pressure of an outgoing plane wave,
+// p_b + rho0 c (outflow_face_speed - U_in).
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const OpenBoundaries& open, double time);
 

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <set>
 
+#include <omp.h>
+
 #include "coralsph/boundaries.hpp"
 #include "coralsph/open_boundaries.hpp"
 #include "coralsph/io.hpp"
@@ -271,6 +273,12 @@ TEST_CASE("The inflow profiles: uniform, parabolic, a table and the log law", "[
   CHECK(inflow_profile_speed(b, 0.2) == Approx(0.2));
   CHECK(inflow_profile_speed(b, 0.1) == Approx(0.15));
   CHECK(inflow_profile_speed(b, 0.0) == 0.0);
+  // The conveyor's flux: the midpoint rule over 40 rows of the parabola,
+  // 2/3 U H (1 + 1 / (2 rows^2)) exactly.
+  CHECK(inflow_volume_flux(b, 0.01) == Approx(2.0 / 3.0 * 0.2 * 0.4 * (1.0 + 1.0 / 3200.0)).epsilon(1e-12));
+  b.side = WallSide::right;  // the same flux entering towards -x
+  CHECK(inflow_volume_flux(b, 0.01) == Approx(2.0 / 3.0 * 0.2 * 0.4 * (1.0 + 1.0 / 3200.0)).epsilon(1e-12));
+  b.side = WallSide::left;
   b.profile = InflowProfile::table;
   b.table = {Vec(0.0, 0.0), Vec(0.1, 0.1), Vec(0.4, 0.4)};
   CHECK(inflow_profile_speed(b, 0.05) == Approx(0.05));
@@ -545,4 +553,28 @@ TEST_CASE("A non-reflecting outflow lets the start-up sound wave leave the chann
   // is the inflow's (measured +3.6 % at t = 2 s, still starting up; -5.4 %
   // with the standing wave).
   CHECK(u_open == Approx(2.0 / 3.0 * kUmax).epsilon(0.05));
+}
+
+TEST_CASE("Open boundaries with the transport velocity and a non-reflecting outflow do not depend on the thread count",
+          "[open][threads]") {
+  // The outflow's face speed is a sum over the fluid at the face, and the
+  // inlet's clamp edits the correction: both must give the same bits on one
+  // thread and on two.
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    CaseConfig c = load_case(coralsph_test::source_path(kChannel));
+    c.outflow.non_reflecting = true;
+    c.wall_pressure_extrapolated = c.transport_velocity = true;
+    SolverState s = make_solver(make_solver_settings(c), build_particles(c));  // at rest: the wave leaves
+    REQUIRE_FALSE(advance_to(s, 0.3).failed);
+    return s;
+  };
+  const int threads0 = omp_get_max_threads();
+  const SolverState one = run(1), two = run(2);
+  omp_set_num_threads(threads0);
+  REQUIRE(one.time == two.time);
+  CHECK(one.particles.id == two.particles.id);
+  CHECK(one.particles.position == two.particles.position);
+  CHECK(one.particles.velocity == two.particles.velocity);
+  CHECK(one.particles.density == two.particles.density);
 }
