@@ -86,6 +86,7 @@ if(CORALSPH_TESTS)
     tests/validation/test_open_boundaries.cpp
     tests/validation/test_seabed.cpp
     tests/validation/test_food.cpp
+    tests/validation/test_energy.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE

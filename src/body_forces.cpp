@@ -1,23 +1,29 @@
 #include "coralsph/body_forces.hpp"
 
+#include <unordered_map>
+
 namespace coralsph {
 
 namespace {
-// The sums of one fluid particle over the particles of one body.
+// The sums of one fluid particle over the particles of one group (a body, or
+// a kind of neighbour for the energy budget).
 struct BodySums {
   double px = 0.0, py = 0.0;  // pressure (and repulsion) acceleration, m/s^2
   MorrisSum morris;           // the viscous sum before its factor
+  double tx = 0.0, ty = 0.0;  // the transport velocity's momentum term, m/s^2 (where it is on)
 };
 
-// The pair terms of fluid particle i with its neighbours: per body the sums
-// above, and over every neighbour the Morris moment that sets i's
-// renormalisation (as in the pair loop of src/physics.cpp).
-void fluid_body_sums(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel, double support2,
-                     double eta2, const WallRepulsion& repulsion, const std::vector<std::int32_t>& body_of,
-                     std::size_t i, std::vector<BodySums>& sums, double& moment) {
+// The pair terms of fluid particle i with its neighbours: per group (the
+// group of neighbour j is group_of[j], none where it is -1) the sums above,
+// and over every neighbour the Morris moment that sets i's renormalisation
+// (as in the pair loop of src/physics.cpp).
+void fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel, double support2,
+                      double eta2, const WallRepulsion& repulsion, const std::vector<std::int32_t>& group_of,
+                      std::size_t i, std::vector<BodySums>& sums, double& moment) {
   const double xi = f.x[i], yi = f.y[i];
   const double r02 = repulsion.cutoff * repulsion.cutoff;
   const bool repel = repulsion.enabled && repulsion.strength > 0.0;
+  const bool transport = f.dvx.size() == f.x.size();  // pack_transport_fields filled them
   int cx, cy;
   cell_of_point(grid, xi, yi, cx, cy);
   MorrisSum all;
@@ -30,15 +36,25 @@ void fluid_body_sums(const PairFields& f, const CellGrid& grid, const WendlandKe
       const double fw = kernel.gradient_factor(r2);
       const double v_fw = f.volume[j] * fw;
       add_morris_term(v_fw, r2, eta2, 0.0, 0.0, all);
-      const std::int32_t body = body_of[j];
-      if (body < 0) continue;
-      BodySums& s = sums[body];
+      const std::int32_t group = group_of[j];
+      if (group < 0) continue;
+      BodySums& s = sums[group];
       add_pressure_term(f.p_over_rho2[i], f.p_over_rho2[j], f.mass[j] * fw, dx, dy, s.px, s.py);  // Eq. 4
       add_morris_term(v_fw, r2, eta2, f.wx[i] - f.wx[j], f.wy[i] - f.wy[j], s.morris);
       if (repel && r2 < r02) add_wall_repulsion(repulsion.strength, r02, r2, dx, dy, s.px, s.py);  // Eq. 18
+      if (!transport) continue;
+      const TransportMotion mi{f.vx[i], f.vy[i], f.dvx[i], f.dvy[i], f.inverse_density[i]};
+      const TransportMotion mj{f.vx[j], f.vy[j], f.dvx[j], f.dvy[j], f.inverse_density[j]};
+      add_transport_momentum_term(f.mass[j] * fw, mi, mj, dx, dy, s.tx, s.ty);
     }
   });
   moment = all.laplacian_moment;
+}
+// The factor of fluid particle i's Morris sums (morris_scale) from its moment.
+double viscous_scale(double moment, double two_mu, const PairFields& f, std::size_t i, const FluidProperties& fluid) {
+  MorrisSum scale_sum;
+  scale_sum.laplacian_moment = moment;
+  return morris_scale(scale_sum, two_mu, f.volume[i] / f.mass[i], fluid.renormalise_viscous_operator);
 }
 }  // namespace
 
@@ -59,10 +75,8 @@ std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, co
       if (f.boundary[i]) continue;
       std::fill(sums.begin(), sums.end(), BodySums{});
       double moment = 0.0;
-      fluid_body_sums(f, grid, kernel, support2, eta2, repulsion, body_of, i, sums, moment);
-      MorrisSum scale_sum;
-      scale_sum.laplacian_moment = moment;
-      const double scale = morris_scale(scale_sum, two_mu, f.volume[i] / f.mass[i], fluid.renormalise_viscous_operator);
+      fluid_group_sums(f, grid, kernel, support2, eta2, repulsion, body_of, i, sums, moment);
+      const double scale = viscous_scale(moment, two_mu, f, i, fluid);
       for (std::size_t b = 0; b < bodies; ++b) {
         // The reaction on the body: minus what it does to fluid particle i.
         part[i * bodies + b].pressure = -f.mass[i] * Vec(sums[b].px, sums[b].py);
@@ -92,6 +106,75 @@ std::vector<BodyForce> last_step_body_forces(const SolverState& s, const std::ve
   const SolverSettings& cfg = s.settings;
   return body_forces(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, body_of_ids(ids, bodies),
                      bodies.size());
+}
+
+EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
+                           const FluidProperties& fluid, const WallRepulsion& repulsion,
+                           const std::vector<std::int32_t>& group_of) {
+  const std::size_t n = f.x.size();
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  const double eta2 = morris_eta2(kernel.smoothing_length);
+  const double two_mu = 2.0 * fluid.dynamic_viscosity;
+  const Vec g = fluid.body_force;
+  // Per fluid particle, so that the sums below run in a fixed order.
+  std::vector<EnergyBudget> part(n);
+#pragma omp parallel
+  {
+    std::vector<BodySums> sums(kEnergyGroups);
+#pragma omp for schedule(dynamic, 512)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (f.boundary[i]) continue;
+      std::fill(sums.begin(), sums.end(), BodySums{});
+      double moment = 0.0;
+      fluid_group_sums(f, grid, kernel, support2, eta2, repulsion, group_of, i, sums, moment);
+      const double scale = viscous_scale(moment, two_mu, f, i, fluid);
+      const double m = f.mass[i], vx = f.vx[i], vy = f.vy[i];
+      auto viscous_power = [&](int group) { return m * scale * (vx * sums[group].morris.x + vy * sums[group].morris.y); };
+      EnergyBudget& e = part[i];
+      e.kinetic_energy = 0.5 * m * (vx * vx + vy * vy);
+      e.fluid_viscous_power = viscous_power(kEnergyFluid);
+      e.wall_viscous_power = viscous_power(kEnergyFixedBoundary);
+      e.moving_wall_power = viscous_power(kEnergyMovingWall);
+      for (int group = 0; group < kEnergyGroups; ++group) {
+        e.pressure_power += m * (vx * sums[group].px + vy * sums[group].py);
+        e.transport_power += m * (vx * sums[group].tx + vy * sums[group].ty);
+      }
+      e.body_force_power = m * (vx * g[0] + vy * g[1]);
+    }
+  }
+  EnergyBudget out;
+  for (const EnergyBudget& e : part) {
+    out.kinetic_energy += e.kinetic_energy;
+    out.moving_wall_power += e.moving_wall_power;
+    out.wall_viscous_power += e.wall_viscous_power;
+    out.fluid_viscous_power += e.fluid_viscous_power;
+    out.pressure_power += e.pressure_power;
+    out.body_force_power += e.body_force_power;
+    out.transport_power += e.transport_power;
+  }
+  return out;
+}
+
+std::vector<std::int32_t> energy_groups(const std::vector<Kind>& kinds) {
+  std::vector<std::int32_t> group(kinds.size());
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    group[i] = is_fluid(kinds[i]) ? kEnergyFluid : (kinds[i] == Kind::moving_wall ? kEnergyMovingWall : kEnergyFixedBoundary);
+  return group;
+}
+
+EnergyBudget last_step_energy_budget(const SolverState& s) {
+  const SolverSettings& cfg = s.settings;
+  std::vector<Kind> kinds = s.particles.kind;
+  if (s.settings.open.any()) {  // the pair fields' order: that of pair_ids
+    std::unordered_map<std::uint64_t, Kind> kind_of;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) kind_of[s.particles.id[i]] = s.particles.kind[i];
+    kinds.resize(s.pair_ids.size());
+    for (std::size_t i = 0; i < s.pair_ids.size(); ++i) {
+      const auto it = kind_of.find(s.pair_ids[i]);
+      kinds[i] = it == kind_of.end() ? Kind::fluid : it->second;  // left through the outflow: was fluid
+    }
+  }
+  return energy_budget(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, energy_groups(kinds));
 }
 
 }  // namespace coralsph

@@ -303,6 +303,9 @@ std::vector<KeySpec> output_keys() {
     {"output.progress_every", K::number, "s", "2", 0, kInf, true, "Progress line interval in wall time", nullptr},
     {"output.forces_every", K::number, "s", "", 0, kInf, true,
      "Interval of the rows of forces.csv (the fluid's force on each obstacle); left out: no forces.csv", nullptr},
+    {"output.energy_every", K::number, "s", "", 0, kInf, true,
+     "Interval of the rows of energy.csv (the fluid's kinetic energy and the power of each force on it); left out: no energy.csv",
+     nullptr},
     {"output.force_reference_speed", K::number, "m/s", "", 0, kInf, true,
      "U of the coefficients c_D = 2 F_x / (rho U^2 L), c_L = 2 F_y / (rho U^2 L) in forces.csv", nullptr},
     {"output.force_reference_length", K::number, "m", "", 0, kInf, true,
@@ -986,6 +989,7 @@ void read_output(const Section& s, CaseConfig& c) {
   c.output_every = s.number("every");
   c.progress_every = s.number("progress_every");
   c.forces_every = or_zero(s.number("forces_every"));
+  c.energy_every = or_zero(s.number("energy_every"));
   c.force_reference_speed = or_zero(s.number("force_reference_speed"));
   c.force_reference_length = or_zero(s.number("force_reference_length"));
 }

@@ -11,18 +11,30 @@ namespace coralsph {
 
 namespace fs = std::filesystem;
 
+namespace {
+// Opens the table at path with its header: a restart (continuing) keeps the
+// rows of times before restart_time, not those of a future it runs again.
+std::ofstream open_time_table(const std::string& path, const std::string& header, bool continuing,
+                              double restart_time) {
+  if (continuing) keep_csv_rows(path, [restart_time](const std::string& time) { return std::stod(time) < restart_time; });
+  return open_csv_table(path, continuing, header);
+}
+
+void check_written(const std::ofstream& out, const std::string& path) {
+  if (!out) throw IoError(path + ": write failed (disk full?)");
+}
+}  // namespace
+
 ForceTable open_force_table(const std::string& dir, const CaseConfig& c, bool continuing, double restart_time) {
   ForceTable t;
   t.path = (fs::path(dir) / kForceTableName).string();
   t.coefficients = c.force_reference_speed > 0.0 && c.force_reference_length > 0.0;
   if (t.coefficients)
     t.coefficient_scale = 2.0 / (c.density * c.force_reference_speed * c.force_reference_speed * c.force_reference_length);
-  // A restart keeps the rows of the times before it, not those of a future it runs again.
-  if (continuing)
-    keep_csv_rows(t.path, [restart_time](const std::string& time) { return std::stod(time) < restart_time; });
-  t.out = open_csv_table(t.path, continuing,
-                         std::string("time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous") +
-                             (t.coefficients ? ",c_D,c_L" : ""));
+  t.out = open_time_table(t.path,
+                          std::string("time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous") +
+                              (t.coefficients ? ",c_D,c_L" : ""),
+                          continuing, restart_time);
   return t;
 }
 
@@ -43,10 +55,33 @@ void write_force_rows(ForceTable& t, double time, const std::vector<BodyIds>& bo
   }
   t.out << rows.str();
   t.out.flush();
-  if (!t.out) throw IoError(t.path + ": write failed (disk full?)");
+  check_written(t.out, t.path);
 }
 
-bool forces_due(double t0, double t1, double every) {
+EnergyTable open_energy_table(const std::string& dir, bool continuing, double restart_time) {
+  EnergyTable t;
+  t.path = (fs::path(dir) / kEnergyTableName).string();
+  t.out = open_time_table(t.path,
+                          "time,kinetic_energy,moving_wall_power,wall_viscous_power,fluid_viscous_power,"
+                          "pressure_power,body_force_power,transport_power",
+                          continuing, restart_time);
+  return t;
+}
+
+void write_energy_row(EnergyTable& t, double time, const EnergyBudget& e) {
+  std::ostringstream row;
+  row.precision(17);  // the time is read back exactly by a restart
+  row << time;
+  row.precision(10);
+  row << "," << e.kinetic_energy << "," << e.moving_wall_power << "," << e.wall_viscous_power << ","
+      << e.fluid_viscous_power << "," << e.pressure_power << "," << e.body_force_power << "," << e.transport_power
+      << "\n";
+  t.out << row.str();
+  t.out.flush();
+  check_written(t.out, t.path);
+}
+
+bool table_row_due(double t0, double t1, double every) {
   const double first = std::ceil(t0 / every - 1e-9) * every;  // the first multiple at or after t0
   return first < t1 * (1.0 - 1e-12);
 }

@@ -147,7 +147,8 @@ void clear_run(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string ext = e.path().extension().string();
     const std::string name = e.path().filename().string();
-    if (ext == ".xdmf" || name == kGrowthTableName || name == kForceTableName || name == kRunLogName) fs::remove(e.path(), ec);
+    if (ext == ".xdmf" || name == kGrowthTableName || name == kForceTableName || name == kEnergyTableName ||
+        name == kRunLogName) fs::remove(e.path(), ec);
   }
   fs::remove(diagnostic_snapshot_path(dir), ec);
 }

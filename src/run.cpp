@@ -89,6 +89,7 @@ struct Run {
   std::vector<XdmfEntry> series;  // the snapshots written, for the XDMF index
   GrowthTable growth_csv;
   ForceTable forces_csv;           // open when output.forces_every is set
+  EnergyTable energy_csv;          // open when output.energy_every is set
   std::vector<BodyIds> bodies;     // the obstacles' particle ids
   CollapseContext collapse;
   ProgressLine progress;
@@ -168,6 +169,7 @@ int start_state(Run& r) {
       r.bodies = obstacle_ids(r.config);
       r.forces_csv = open_force_table(r.dir, r.config, r.restarting, r.s.time);
     }
+    if (r.config.energy_every > 0.0) r.energy_csv = open_energy_table(r.dir, r.restarting, r.s.time);
   } catch (const CaseError& e) {
     print_error(exit_bad_input, e.what());
     r.log.line("REFUSED: " + std::string(e.what()));
@@ -214,9 +216,17 @@ void write_output(Run& r, bool ends_collapse = false) {
 void write_due_forces(Run& r) {
   if (r.config.forces_every <= 0.0) return;
   const double t = r.s.time - r.s.last_dt;
-  if (!forces_due(t, r.s.time, r.config.forces_every)) return;
+  if (!table_row_due(t, r.s.time, r.config.forces_every)) return;
   const std::vector<BodyForce> forces = last_step_body_forces(r.s, r.bodies);
   write_force_rows(r.forces_csv, t, r.bodies, forces);
+}
+
+// The row of energy.csv, when due, as write_due_forces.
+void write_due_energy(Run& r) {
+  if (r.config.energy_every <= 0.0) return;
+  const double t = r.s.time - r.s.last_dt;
+  if (!table_row_due(t, r.s.time, r.config.energy_every)) return;
+  write_energy_row(r.energy_csv, t, last_step_energy_budget(r.s));
 }
 
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).
@@ -389,6 +399,7 @@ int run_loop(Run& r) {
     const StepFailure failure = advance_step(r.s, target - r.s.time);
     if (failure.failed) return stop_on_failure(r, failure);
     write_due_forces(r);
+    write_due_energy(r);
     bool written = growth_loop_event(r);  // a break-down step, or the flow phase and a growth step
     written = write_due_output(r, target, written);
     if (stop_signal != 0) return stop_on_signal(r, written);

@@ -41,4 +41,35 @@ std::vector<std::int32_t> body_of_ids(const std::vector<std::uint64_t>& ids, con
 // after the pair loop; state.pair_ids holds the order).
 std::vector<BodyForce> last_step_body_forces(const SolverState& state, const std::vector<BodyIds>& bodies);
 
+// The fluid's energy budget at the start of one step, per metre of depth:
+// its kinetic energy and the power of each part of Eq. 4 on it, sum_i m_i v_i
+// . a_i over the fluid particles, split by the kind of neighbour. Over a
+// window, the change of the kinetic energy is the integral of the powers'
+// sum, up to the time integration's error and the density smoothing's and
+// the shifting's work (docs/cavity.md, the energy budget).
+struct EnergyBudget {
+  double kinetic_energy = 0.0;       // J/m
+  double moving_wall_power = 0.0;    // W/m: the moving walls' viscous force (a lid's work, less the dissipation beside it)
+  double wall_viscous_power = 0.0;   // W/m: the other boundaries' viscous force (dissipation at fixed walls; <= 0)
+  double fluid_viscous_power = 0.0;  // W/m: fluid-fluid viscous force, minus the dissipation in the fluid
+  double pressure_power = 0.0;       // W/m: the pressure terms of all pairs and the wall force (Eq. 18)
+  double body_force_power = 0.0;     // W/m: sum m v . F
+  double transport_power = 0.0;      // W/m: the transport velocity's momentum term (0 without it)
+};
+
+// The groups of neighbour that the budget tells apart.
+inline constexpr int kEnergyFluid = 0, kEnergyFixedBoundary = 1, kEnergyMovingWall = 2, kEnergyGroups = 3;
+
+// The budget from the pair fields and the cell grid of one step; group_of[j]
+// is the group of particle j (energy_groups). Does not depend on the thread count.
+EnergyBudget energy_budget(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
+                           const FluidProperties& fluid, const WallRepulsion& repulsion,
+                           const std::vector<std::int32_t>& group_of);
+
+// The group of each particle kind: fluid, moving wall, or another boundary.
+std::vector<std::int32_t> energy_groups(const std::vector<Kind>& kinds);
+
+// The budget of the last step of the solver (its pair fields, in their order).
+EnergyBudget last_step_energy_budget(const SolverState& state);
+
 }  // namespace coralsph

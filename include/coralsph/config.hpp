@@ -191,6 +191,7 @@ struct CaseConfig {
   double output_every = 0.0;     // s of simulated time
   double progress_every = 2.0;   // s of wall time
   double forces_every = 0.0;     // s of simulated time between rows of forces.csv; 0 = none
+  double energy_every = 0.0;     // s of simulated time between rows of energy.csv; 0 = none
   double force_reference_speed = 0.0;   // U of c_D = 2 F_x / (rho U^2 L), m/s; 0 = no coefficients
   double force_reference_length = 0.0;  // L, m
 };

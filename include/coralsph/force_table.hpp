@@ -1,4 +1,5 @@
 #pragma once
+// forces.csv and energy.csv, the diagnostics written as tables in time.
 // forces.csv: the force of the fluid on each obstacle (body_forces.hpp), one
 // row per body every output.forces_every seconds, N per metre of depth:
 //   time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous[,c_D,c_L]
@@ -33,6 +34,21 @@ void write_force_rows(ForceTable& table, double time, const std::vector<BodyIds>
 // True when the step from t0 to t1 writes rows: a multiple of every lies in
 // [t0, t1). A function of the step alone, so that a restart (which starts a
 // step at the snapshot's time) keeps the schedule without state.
-bool forces_due(double t0, double t1, double every);
+bool table_row_due(double t0, double t1, double every);
+
+// energy.csv: the fluid's energy budget (body_forces.hpp) every
+// output.energy_every seconds, one row:
+//   time,kinetic_energy,moving_wall_power,wall_viscous_power,fluid_viscous_power,pressure_power,body_force_power,transport_power
+// in J/m and W/m, at the start of the step whose pair loop gave it.
+struct EnergyTable {
+  std::string path;
+  std::ofstream out;
+};
+
+// Opens DIR/energy.csv as open_force_table does forces.csv.
+EnergyTable open_energy_table(const std::string& dir, bool continuing, double restart_time);
+
+// One row; flushes; throws IoError when the write fails.
+void write_energy_row(EnergyTable& table, double time, const EnergyBudget& budget);
 
 }  // namespace coralsph

@@ -19,6 +19,7 @@ inline constexpr const char* kLockFileName = ".coralsph.lock";
 inline constexpr const char* kRunLogName = "run.log";
 inline constexpr const char* kGrowthTableName = "growth.csv";
 inline constexpr const char* kForceTableName = "forces.csv";
+inline constexpr const char* kEnergyTableName = "energy.csv";
 // DIR/snapshots/diagnostic_failure.h5: the state of a failed time step (not one of the snapshots).
 std::string diagnostic_snapshot_path(const std::string& dir);
 

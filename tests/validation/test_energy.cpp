@@ -1,0 +1,96 @@
+// The fluid's energy budget (energy_budget, body_forces.hpp; energy.csv): in
+// a steady Couette flow the moving plate's power is the viscous dissipation
+// and the kinetic energy is the analytical one; energy.csv continues exactly
+// across a restart and does not depend on the thread count.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "coralsph/body_forces.hpp"
+#include "coralsph/run.hpp"
+#include "coralsph/solver.hpp"
+#include "test_helpers.hpp"
+
+using namespace coralsph;
+
+namespace {
+const char* kCouette = "cases/couette.yaml";
+}  // namespace
+
+TEST_CASE("In a steady Couette flow the plate's power is the viscous dissipation", "[energy][validation]") {
+  const CaseConfig c = load_case(coralsph_test::source_path(kCouette));
+  SolverState s = make_solver(c);
+  // t = 1 s is 2.5 viscous times H^2 / nu: the profile is linear within 0.1 %.
+  REQUIRE_FALSE(advance_to(s, 1.0).failed);
+  const EnergyBudget e = last_step_energy_budget(s);
+  const double mu = c.viscosity, rho = c.density;
+  const double u = 1.25e-5, gap = 1e-3, length = 1e-3;  // m/s, m, m (the case's plate speed, gap, period)
+  const double kinetic = rho * length * u * u * gap / 6.0;   // J/m: 1/2 rho L int (U y / H)^2 dy
+  const double dissipation = mu * u * u * length / gap;      // W/m: mu (U / H)^2 H L
+  const double viscous = e.moving_wall_power + e.wall_viscous_power + e.fluid_viscous_power;
+  INFO("kinetic " << e.kinetic_energy << " J/m (analytical " << kinetic << "); plate " << e.moving_wall_power
+                  << " W/m, fixed wall " << e.wall_viscous_power << ", fluid " << e.fluid_viscous_power
+                  << ", pressure " << e.pressure_power << "; analytical dissipation " << dissipation);
+  // Measured: kinetic -0.1 %, viscous sum 2e-4 of the plate's power, the
+  // dissipation 3.2 % below mu U^2 L / H (the no-slip planes of dynamic
+  // boundary particles lie about dx/2 beyond the walls' lines, so the SPH gap
+  // is wider than H by up to dx = H / 20).
+  CHECK(std::abs(e.kinetic_energy / kinetic - 1.0) < 0.01);
+  CHECK(std::abs(viscous) < 0.002 * e.moving_wall_power);
+  CHECK(std::abs(e.pressure_power) < 1e-3 * e.moving_wall_power);
+  CHECK(e.body_force_power == 0.0);
+  CHECK(e.transport_power == 0.0);  // the paper's scheme
+  CHECK(e.fluid_viscous_power < 0.0);
+  CHECK(e.wall_viscous_power < 0.0);
+  const double total_dissipation = -(e.wall_viscous_power + e.fluid_viscous_power);
+  CHECK(total_dissipation < dissipation);
+  CHECK(total_dissipation > 0.95 * dissipation);
+}
+
+namespace {
+int run_couette(const std::filesystem::path& dir, const std::string& end, int threads, const std::string& restart = "") {
+  RunOptions o;
+  o.case_path = coralsph_test::source_path(kCouette);
+  o.output_dir = dir.string();
+  o.overrides = {{"time.end", end}, {"output.every", "0.05"}, {"output.energy_every", "0.01"}};
+  o.quiet = true;
+  o.threads = threads;
+  o.restart = restart;
+  return run_case(o);
+}
+}  // namespace
+
+TEST_CASE("energy.csv has a row every energy_every, a restart continues it exactly, and threads do not change it",
+          "[energy][restart]") {
+  namespace fs = std::filesystem;
+  const fs::path straight = coralsph_test::fresh_dir("energy_straight"), split = coralsph_test::fresh_dir("energy_split"),
+                 two = coralsph_test::fresh_dir("energy_two_threads");
+  REQUIRE(run_couette(straight, "0.1", 1) == exit_ok);
+  const std::string table = coralsph_test::file_text(straight / "energy.csv");
+  std::istringstream lines(table);
+  std::string line;
+  std::getline(lines, line);
+  CHECK(line ==
+        "time,kinetic_energy,moving_wall_power,wall_viscous_power,fluid_viscous_power,pressure_power,body_force_power,transport_power");
+  int rows = 0;
+  double last_time = -1.0, last_kinetic = -1.0;
+  while (std::getline(lines, line)) {
+    std::istringstream row(line);
+    std::string time, kinetic;
+    std::getline(row, time, ',');
+    std::getline(row, kinetic, ',');
+    CHECK(std::stod(time) > last_time);
+    CHECK(std::stod(kinetic) >= last_kinetic);  // the plate spins the fluid up
+    last_time = std::stod(time);
+    last_kinetic = std::stod(kinetic);
+    ++rows;
+  }
+  CHECK(rows == 10);  // t = 0, 0.01, ..., 0.09
+  REQUIRE(run_couette(split, "0.05", 1) == exit_ok);
+  REQUIRE(run_couette(split, "0.1", 1, "latest") == exit_ok);
+  CHECK(coralsph_test::file_text(split / "energy.csv") == table);
+  REQUIRE(run_couette(two, "0.1", 2) == exit_ok);
+  CHECK(coralsph_test::file_text(two / "energy.csv") == table);
+  for (const fs::path& d : {straight, split, two}) fs::remove_all(d);
+}
