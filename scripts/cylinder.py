@@ -2,7 +2,7 @@
 """The Schaefer-Turek 2D-1 quantities of a cylinder run (cases/cylinder_re20.yaml)
 against the reference intervals (data/reference/schafer_turek_2d1.csv):
 
-    $PYTHON scripts/cylinder.py RUN_DIR [--window S] [--snapshots N]
+    $PYTHON scripts/cylinder.py RUN_DIR [--window S] [--snapshots N] [--since T]
                                 [--figure PNG] [--output CSV] [--body NAME]
 
 - c_D, c_L: the mean of forces.csv's c_D and c_L over the last --window
@@ -13,7 +13,10 @@ against the reference intervals (data/reference/schafer_turek_2d1.csv):
   fluid particles within 2h, which the fluid reaches from one side only), and
   the recirculation length L_a (from the back of the cylinder, x = 0.25 m, to
   where u_x on y = 0.2 m turns positive again; kernel (Shepard) averages of
-  the fluid), from the last --snapshots snapshots (default 1), averaged;
+  the fluid), from the last --snapshots snapshots (default 1) or those from
+  --since T on: dp averaged, L_a from the averaged centreline profile, with
+  the standard error of the mean dp printed (the weakly compressible
+  pressure's acoustic noise is of the order of dp itself in one snapshot);
 - --figure: the speed with streamlines around the cylinder.
 
 Prints one line per quantity (value, reference interval, error against the
@@ -99,11 +102,15 @@ def pressure_difference(snap, h):
     return float(front - back)
 
 
-def recirculation_length(snap, h, dx):
-    """From x = 0.25 m along y = 0.2 m: where u_x, negative behind the cylinder, turns positive; 0 without a wake."""
+def centreline_profile(snap, h, dx):
+    """u_x on y = 0.2 m from the back of the cylinder over 5 D (kernel averages of the fluid): xs, u."""
     pos, vel, _ = fluid_of(snap)
     xs = np.arange(BACK[0], BACK[0] + 5 * DIAMETER, dx / 4)
-    u = shepard(np.column_stack([xs, np.full_like(xs, BACK[1])]), pos, vel[:, 0], h)
+    return xs, shepard(np.column_stack([xs, np.full_like(xs, BACK[1])]), pos, vel[:, 0], h)
+
+
+def wake_end(xs, u):
+    """From x = 0.25 m: where u, negative behind the cylinder, turns positive; 0 without a wake."""
     negative = np.where(u < 0)[0]
     if len(negative) == 0:
         return 0.0
@@ -115,19 +122,27 @@ def recirculation_length(snap, h, dx):
     return float(x0 - BACK[0])
 
 
+def recirculation_length(snap, h, dx):
+    """The recirculation length of one snapshot (wake_end of its centreline profile)."""
+    return wake_end(*centreline_profile(snap, h, dx))
+
+
 def read_reference(path=REFERENCE):
     with open(path, newline="") as f:
         return {row["quantity"]: (float(row["lower"]), float(row["upper"])) for row in csv.DictReader(f)}
 
 
-def coefficients(run_dir, window, body):
+def coefficients(run_dir, window, body, since=None):
+    """Means of c_D and c_L over the last window s of forces.csv, or from time since on."""
     forces = cio.read_forces_csv(run_dir, body)
     if "c_D" not in forces:
         raise cio.OutputError(f"{run_dir}/forces.csv has no c_D, c_L (set output.force_reference_speed and _length)")
     t = np.array(forces["time"])
     if len(t) == 0:
         raise cio.OutputError(f"{run_dir}/forces.csv has no row for body '{body}'")
-    late = t >= t[-1] - window
+    late = t >= (t[-1] - window if since is None else since)
+    if not late.any():
+        raise cio.OutputError(f"{run_dir}/forces.csv has no row at or after t = {since} s")
     return float(np.mean(np.array(forces["c_D"])[late])), float(np.mean(np.array(forces["c_L"])[late]))
 
 
@@ -158,18 +173,33 @@ def figure(snap, path, h):
     plt.close(fig)
 
 
-def measure(run_dir, window=1.0, snapshots=1, body="cylinder"):
-    """{quantity: value} for the four reference quantities."""
-    paths = cio.list_snapshots(run_dir, required=True)[-snapshots:]
-    c_d, c_l = coefficients(run_dir, window, body)
-    dps, las = [], []
-    for path in paths:
+def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
+    """{quantity: value} for the four reference quantities, the last snapshot, and the spread of dp.
+
+    dp is the mean over the snapshots; L_a comes from the mean of their
+    centreline profiles (a single snapshot's acoustic noise can end the wake
+    early at a noisy point; the mean profile cannot). With since, the
+    snapshots and forces.csv rows from that time on replace --window and
+    --snapshots. The spread: the standard error of the mean dp over the
+    snapshots (NaN for one)."""
+    paths = cio.list_snapshots(run_dir, required=True)
+    c_d, c_l = coefficients(run_dir, window, body, since)
+    dps, profiles = [], []
+    for path in (paths if since is not None else paths[-snapshots:]):
+        if since is not None and cio.read_snapshot_attributes(path)["time"] < since - 1e-9:
+            continue
         snap = cio.read_snapshot(path, datasets=("position", "velocity", "pressure", "kind"))
         h, dx = snap["attrs"]["smoothing_length"], snap["attrs"]["spacing"]
         dps.append(pressure_difference(snap, h))
-        las.append(recirculation_length(snap, h, dx))
+        xs, u = centreline_profile(snap, h, dx)
+        profiles.append(u)
+    if not dps:
+        raise cio.OutputError(f"{run_dir}: no snapshot at or after t = {since} s")
+    spread = float(np.std(dps, ddof=1) / np.sqrt(len(dps))) if len(dps) > 1 else float("nan")
     return {"drag_coefficient": c_d, "lift_coefficient": c_l,
-            "pressure_difference": float(np.mean(dps)), "recirculation_length": float(np.mean(las))}, snap
+            "pressure_difference": float(np.mean(dps)),
+            "recirculation_length": wake_end(xs, np.mean(profiles, axis=0))}, snap, \
+        {"snapshots": len(dps), "dp_standard_error": spread}
 
 
 def main(argv=None):
@@ -177,13 +207,14 @@ def main(argv=None):
     ap.add_argument("run_dir")
     ap.add_argument("--window", type=float, default=1.0, help="s of forces.csv to average (the last)")
     ap.add_argument("--snapshots", type=int, default=1, help="last snapshots to average dp and L_a over")
+    ap.add_argument("--since", type=float, help="average forces.csv and the snapshots from this time (s) on")
     ap.add_argument("--body", default="cylinder")
     ap.add_argument("--figure")
     ap.add_argument("--output")
     ap.add_argument("--reference", default=REFERENCE)
     a = ap.parse_args(argv)
     try:
-        values, last = measure(a.run_dir, a.window, a.snapshots, a.body)
+        values, last, spread = measure(a.run_dir, a.window, a.snapshots, a.body, a.since)
         reference = read_reference(a.reference)
     except (cio.OutputError, OSError, KeyError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -194,6 +225,7 @@ def main(argv=None):
         err = v / (0.5 * (lo + hi)) - 1.0
         rows.append((q, v, lo, hi, err))
         print(f"{NAMES[q]:4s} {v:10.5g}   reference [{lo:g}, {hi:g}]   error {100 * err:+.1f} %")
+    print(f"({spread['snapshots']} snapshots; standard error of the mean dp {spread['dp_standard_error']:.2g})")
     if a.output:
         with open(a.output, "w", newline="") as f:
             w = csv.writer(f)

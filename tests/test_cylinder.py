@@ -86,7 +86,7 @@ class CylinderTest(unittest.TestCase):
         cls.tmp.cleanup()
 
     def test_quantities(self):
-        values, _ = cylinder.measure(self.run_dir, window=1.0)
+        values, _, _ = cylinder.measure(self.run_dir, window=1.0)
         # The mean over the last second of the cylinder's rows, not the transient or the other body.
         self.assertAlmostEqual(values["drag_coefficient"], 5.58, delta=0.01)
         self.assertAlmostEqual(values["lift_coefficient"], 0.0107, delta=2e-4)
