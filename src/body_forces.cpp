@@ -32,16 +32,19 @@ void fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandK
     for (std::uint32_t j = b; j < e; ++j) {
       const double dx = bx - f.x[j], dy = by - f.y[j];
       const double r2 = dx * dx + dy * dy;
-      if (r2 >= support2 || j == i) continue;
+      if (j == i) continue;
+      const std::int32_t group = group_of[j];
+      // Eq. 18: from boundary particles only, within r0 (which may reach past the support).
+      if (repel && group >= 0 && f.boundary[j] && r2 < r02)
+        add_wall_repulsion(repulsion.strength, r02, r2, dx, dy, sums[group].px, sums[group].py);
+      if (r2 >= support2) continue;
       const double fw = kernel.gradient_factor(r2);
       const double v_fw = f.volume[j] * fw;
       add_morris_term(v_fw, r2, eta2, 0.0, 0.0, all);
-      const std::int32_t group = group_of[j];
       if (group < 0) continue;
       BodySums& s = sums[group];
       add_pressure_term(f.p_over_rho2[i], f.p_over_rho2[j], f.mass[j] * fw, dx, dy, s.px, s.py);  // Eq. 4
       add_morris_term(v_fw, r2, eta2, f.wx[i] - f.wx[j], f.wy[i] - f.wy[j], s.morris);
-      if (repel && r2 < r02) add_wall_repulsion(repulsion.strength, r02, r2, dx, dy, s.px, s.py);  // Eq. 18
       if (!transport) continue;
       const TransportMotion mi{f.vx[i], f.vy[i], f.dvx[i], f.dvy[i], f.inverse_density[i]};
       const TransportMotion mj{f.vx[j], f.vy[j], f.dvx[j], f.dvy[j], f.inverse_density[j]};

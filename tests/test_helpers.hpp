@@ -10,6 +10,7 @@
 #include "coralsph/config.hpp"
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
+#include "coralsph/run.hpp"
 
 namespace coralsph_test {
 
@@ -46,6 +47,21 @@ inline std::string edited_case_error(const std::string& case_file, const std::st
     return e.what();
   }
   return "";
+}
+
+// A quiet run (run_case) of a case file of the source tree into dir, with
+// overrides, optionally continuing from a snapshot ("latest"), on threads
+// (0: OpenMP's default); returns the exit code.
+inline int run_quietly(const std::string& case_file, const std::filesystem::path& dir,
+                       std::vector<coralsph::Override> overrides, const std::string& restart = "", int threads = 0) {
+  coralsph::RunOptions o;
+  o.case_path = source_path(case_file);
+  o.output_dir = dir.string();
+  o.overrides = std::move(overrides);
+  o.quiet = true;
+  o.restart = restart;
+  o.threads = threads;
+  return coralsph::run_case(o);
 }
 
 // Sorts the particles by cell and returns the grid that goes with them.

@@ -20,13 +20,7 @@ fs::path fresh_dir(const std::string& name) { return coralsph_test::fresh_dir("r
 
 int run(const std::string& case_file, const fs::path& dir, std::vector<Override> overrides,
         const std::string& restart = "") {
-  RunOptions o;
-  o.case_path = coralsph_test::source_path(case_file);
-  o.output_dir = dir.string();
-  o.overrides = std::move(overrides);
-  o.quiet = true;
-  o.restart = restart;
-  return run_case(o);
+  return coralsph_test::run_quietly(case_file, dir, std::move(overrides), restart);
 }
 
 std::string last_snapshot(const fs::path& dir) {

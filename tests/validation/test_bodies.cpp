@@ -107,13 +107,7 @@ TEST_CASE("The fluid's force on a body at rest in a tank under gravity is its bu
 
 namespace {
 int run_tank(const std::filesystem::path& dir, const std::string& end, const std::string& restart = "") {
-  RunOptions o;
-  o.case_path = coralsph_test::source_path(kTank);
-  o.output_dir = dir.string();
-  o.overrides = {{"time.end", end}};
-  o.quiet = true;
-  o.restart = restart;
-  return run_case(o);
+  return coralsph_test::run_quietly(kTank, dir, {{"time.end", end}}, restart);
 }
 }  // namespace
 

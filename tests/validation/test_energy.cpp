@@ -50,14 +50,8 @@ TEST_CASE("In a steady Couette flow the plate's power is the viscous dissipation
 
 namespace {
 int run_couette(const std::filesystem::path& dir, const std::string& end, int threads, const std::string& restart = "") {
-  RunOptions o;
-  o.case_path = coralsph_test::source_path(kCouette);
-  o.output_dir = dir.string();
-  o.overrides = {{"time.end", end}, {"output.every", "0.05"}, {"output.energy_every", "0.01"}};
-  o.quiet = true;
-  o.threads = threads;
-  o.restart = restart;
-  return run_case(o);
+  return coralsph_test::run_quietly(kCouette, dir, {{"time.end", end}, {"output.every", "0.05"}, {"output.energy_every", "0.01"}},
+                                    restart, threads);
 }
 }  // namespace
 

@@ -146,14 +146,9 @@ void check_same_state(const ParticleSet& pa, const SnapshotInfo& ia, const Parti
 
 int run_channel(const std::filesystem::path& dir, const std::string& end, const std::string& restart = "",
                 const std::vector<Override>& scheme = {}) {
-  RunOptions o;
-  o.case_path = coralsph_test::source_path(kChannel);
-  o.output_dir = dir.string();
-  o.overrides = {{"time.end", end}, {"output.every", "0.25"}};
-  o.overrides.insert(o.overrides.end(), scheme.begin(), scheme.end());
-  o.quiet = true;
-  o.restart = restart;
-  return run_case(o);
+  std::vector<Override> overrides = {{"time.end", end}, {"output.every", "0.25"}};
+  overrides.insert(overrides.end(), scheme.begin(), scheme.end());
+  return coralsph_test::run_quietly(kChannel, dir, overrides, restart);
 }
 }  // namespace
 
