@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "coralsph/body_forces.hpp"
+#include "coralsph/equations/wall_repulsion.hpp"
 #include "coralsph/run.hpp"
 #include "coralsph/solver.hpp"
 #include "test_helpers.hpp"
@@ -87,4 +88,42 @@ TEST_CASE("energy.csv has a row every energy_every, a restart continues it exact
   REQUIRE(run_couette(two, "0.1", 2) == exit_ok);
   CHECK(coralsph_test::file_text(two / "energy.csv") == table);
   for (const fs::path& d : {straight, split, two}) fs::remove_all(d);
+}
+
+TEST_CASE("The energy budget's wall force is that of the boundary particles within r0 alone", "[energy]") {
+  const CaseConfig c = load_case(coralsph_test::source_path(kCouette));
+  SolverState s = make_solver(c);
+  REQUIRE_FALSE(advance_to(s, 0.05).failed);
+  const PairFields& f = s.pair_fields;
+  const std::vector<std::int32_t> groups = energy_groups(s.particles.kind);
+  WallRepulsion off = s.settings.repulsion, on = off;
+  off.enabled = false;
+  on.enabled = true;
+  on.strength = 1e-6;          // m^2/s^2
+  on.cutoff = 1.5 * c.spacing;  // the fluid's first layer, dx from the wall's first, feels it
+  const EnergyBudget without = energy_budget(f, s.grid, s.settings.kernel, s.settings.fluid, off, groups);
+  const EnergyBudget with = energy_budget(f, s.grid, s.settings.kernel, s.settings.fluid, on, groups);
+  // Eq. 18 by brute force: every fluid-boundary pair closer than r0, across the periodic x axis.
+  const double period = c.domain_max[0] - c.domain_min[0], r02 = on.cutoff * on.cutoff;
+  double power = 0.0;
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < f.x.size(); ++i) {
+    if (f.boundary[i]) continue;
+    for (std::size_t j = 0; j < f.x.size(); ++j) {
+      if (!f.boundary[j]) continue;
+      double dx = f.x[i] - f.x[j];
+      dx -= period * std::round(dx / period);
+      const double dy = f.y[i] - f.y[j], r2 = dx * dx + dy * dy;
+      if (r2 >= r02) continue;
+      double ax = 0.0, ay = 0.0;
+      add_wall_repulsion(on.strength, r02, r2, dx, dy, ax, ay);
+      power += f.mass[i] * (f.vx[i] * ax + f.vy[i] * ay);
+      ++pairs;
+    }
+  }
+  INFO(pairs << " fluid-wall pairs within r0; their power " << power << " W/m");
+  REQUIRE(pairs > 0);
+  CHECK(std::abs((with.pressure_power - without.pressure_power) - power) <=
+        1e-9 * (std::abs(power) + std::abs(without.pressure_power)));
+  CHECK(with.fluid_viscous_power == without.fluid_viscous_power);
 }
