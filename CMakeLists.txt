@@ -143,6 +143,10 @@ if(CORALSPH_TESTS)
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cavity_convergence_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
                        SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
+  add_test(NAME energy_budget_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_energy_budget.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(energy_budget_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       SKIP_RETURN_CODE 77)  # 77: a Python without numpy
   add_test(NAME cylinder_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cylinder.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(cylinder_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"

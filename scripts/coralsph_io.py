@@ -245,6 +245,30 @@ def read_growth_csv(path: str, required=("growth_step",)) -> dict[str, list[floa
 FORCE_COLUMNS = ("time", "body", "Fx", "Fy", "Fx_pressure", "Fy_pressure", "Fx_viscous", "Fy_viscous")
 
 
+ENERGY_COLUMNS = ("time", "kinetic_energy", "moving_wall_power", "wall_viscous_power", "fluid_viscous_power",
+                  "pressure_power", "body_force_power", "transport_power")
+
+
+def read_energy_csv(path: str) -> dict[str, list]:
+    """energy.csv (the file, or the run directory that holds it) as {column:
+    list of floats}, in the file's order. OutputError when the file is
+    missing, lacks the columns of ENERGY_COLUMNS, or has a malformed row."""
+    if os.path.isdir(path):
+        path = os.path.join(path, "energy.csv")
+    if not os.path.isfile(path):
+        raise OutputError(f"no energy.csv at {path} (run with output.energy_every)")
+    header, rows = _csv_table(path, ENERGY_COLUMNS)
+    columns: dict[str, list] = {name: [] for name in header}
+    for lineno, row in rows:
+        try:
+            values = [_number(cell) for cell in row]
+        except ValueError:
+            raise OutputError(f"{path}:{lineno}: a field is not a number") from None
+        for name, v in zip(header, values):
+            columns[name].append(v)
+    return columns
+
+
 def read_forces_csv(path: str, body: str | None = None) -> dict[str, list]:
     """forces.csv (the file, or the run directory that holds it) as {column:
     list}, 'body' as strings and the others as floats, in the file's order;
