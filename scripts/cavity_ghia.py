@@ -53,6 +53,10 @@ Usage:
                  ../shared/reference from the repository root, then
                  tests/data).
 
+The primary vortex centre: the minimum of the stream function psi (u = d
+psi / dy, psi = 0 on the floor) of the snapshots' mean field on a 100 x 100
+grid, refined by a quadratic fit, against Ghia's Table V.
+
 Output: a per-point table and the norms on stdout; errors give one line on
 stderr and exit status 1 (2 for a bad command line).
 
@@ -381,6 +385,40 @@ def velocity_grid(snaps: list[dict], scales: dict, n: int = 100):
     return xs, xs, acc[:, 0].reshape(n, n), acc[:, 1].reshape(n, n)
 
 
+# Ghia et al.'s primary vortex centre (x, y) / L (their Table V).
+GHIA_PRIMARY_VORTEX = {100: (0.6172, 0.7344), 400: (0.5547, 0.6055), 1000: (0.5313, 0.5625),
+                       3200: (0.5165, 0.5469), 5000: (0.5117, 0.5352), 7500: (0.5117, 0.5322),
+                       10000: (0.5117, 0.5333)}
+
+
+def stream_function(xs: np.ndarray, ys: np.ndarray, U: np.ndarray) -> np.ndarray:
+    """psi with u = d psi / dy and psi = 0 on the floor: the trapezoidal integral of
+    U (U[i, j] at (xs[j], ys[i]), a grid of cell centres) up each column from y = 0."""
+    dy = np.diff(np.concatenate([[0.0], ys]))
+    # From the floor (u = 0) to the first centre, then centre to centre.
+    first = 0.5 * U[0] * dy[0]
+    steps = 0.5 * (U[1:] + U[:-1]) * dy[1:, None]
+    return np.vstack([first, first + np.cumsum(steps, axis=0)])
+
+
+def primary_vortex_centre(xs: np.ndarray, ys: np.ndarray, U: np.ndarray) -> tuple[float, float, float]:
+    """Where the stream function has its minimum (the clockwise primary vortex
+    under a lid moving to +x), refined by a quadratic fit over the 3 x 3
+    points around the grid minimum: (x, y, psi_min), nondimensional."""
+    psi = stream_function(xs, ys, U)
+    i, j = np.unravel_index(int(np.argmin(psi)), psi.shape)
+    i = min(max(i, 1), len(ys) - 2)
+    j = min(max(j, 1), len(xs) - 2)
+    def vertex(f_minus, f_0, f_plus, c_minus, c_0, c_plus):
+        curvature = f_minus - 2.0 * f_0 + f_plus
+        if curvature <= 0.0:
+            return c_0
+        return c_0 + 0.5 * (c_plus - c_0) * (f_minus - f_plus) / curvature
+    x = vertex(psi[i, j - 1], psi[i, j], psi[i, j + 1], xs[j - 1], xs[j], xs[j + 1])
+    y = vertex(psi[i - 1, j], psi[i, j], psi[i + 1, j], ys[i - 1], ys[i], ys[i + 1])
+    return float(x), float(y), float(psi[i, j])
+
+
 # ------------------------------------------------------------ comparison ---
 
 def compare(coord: np.ndarray, ghia: np.ndarray, ours: np.ndarray, excluded_j: set[int],
@@ -429,6 +467,11 @@ def run_comparison(paths: list[str], re_flag: int | None, ghia_dir: str, keep_mi
     }
     for line, (coord, value, j) in ghia.items():
         result[line] = compare(coord, value, ours[line], {jj for ll, jj in misprints if ll == line}, j)
+    xs, ys, U, _ = velocity_grid(snaps, scales, 100)
+    x, y, psi = primary_vortex_centre(xs, ys, U)
+    gx, gy = GHIA_PRIMARY_VORTEX[re_number]
+    result["primary_vortex"] = {"x": x, "y": y, "psi": psi, "ghia_x": gx, "ghia_y": gy,
+                                "distance": float(math.hypot(x - gx, y - gy))}
     return snaps, scales, result
 
 
@@ -470,9 +513,12 @@ def report(result: dict, out=None) -> None:
           f"Re {result['re']} {which}; --keep-misprints to include.")
     elif result["keep_misprints"] and any(r == result["re"] for _, r in MISPRINTS):
         p("\n--keep-misprints: the probable misprints of the paper are in the norms.")
-    p("\nSUMMARY Re={re} u_max={u:.4f} u_rms={ur:.4f} v_max={v:.4f} v_rms={vr:.4f}".format(
+    pv = result["primary_vortex"]
+    p(f"\nprimary vortex centre (the stream function's minimum on a 100 x 100 grid): ({pv['x']:.4f}, {pv['y']:.4f}), "
+      f"psi = {pv['psi']:.4f} U L; Ghia ({pv['ghia_x']:.4f}, {pv['ghia_y']:.4f}); distance {pv['distance']:.4f} L")
+    p("\nSUMMARY Re={re} u_max={u:.4f} u_rms={ur:.4f} v_max={v:.4f} v_rms={vr:.4f} vortex_distance={d:.4f}".format(
         re=result["re"], u=result["u"]["max_abs"], ur=result["u"]["rms"],
-        v=result["v"]["max_abs"], vr=result["v"]["rms"]))
+        v=result["v"]["max_abs"], vr=result["v"]["rms"], d=pv["distance"]))
 
 
 def _title(result: dict, what: str) -> str:

@@ -336,6 +336,27 @@ class TestDeviation(Tmp):
         self.assertAlmostEqual(res["u"]["max_abs"], 0.86636 - 0.08, delta=0.01)
 
 
+class TestPrimaryVortex(unittest.TestCase):
+    """The stream function's minimum of a field with a known centre."""
+
+    def test_known_centre(self):
+        # psi = -f(x) g(y), f = x^2 (1-x)^2 (extremum at 0.5), g = y^3 (1-y)^2 (at 0.6); u = d psi / dy.
+        n = 100
+        xs = (np.arange(n) + 0.5) / n
+        X, Y = np.meshgrid(xs, xs)
+        f = X ** 2 * (1 - X) ** 2
+        dg = 3 * Y ** 2 * (1 - Y) ** 2 - 2 * Y ** 3 * (1 - Y)
+        x, y, psi = cavity_ghia.primary_vortex_centre(xs, xs, -f * dg)
+        self.assertAlmostEqual(x, 0.5, delta=1e-3)
+        self.assertAlmostEqual(y, 0.6, delta=1e-3)
+        # psi at the grid point next to the centre (0.005 away): within 0.1 % of the extremum.
+        self.assertAlmostEqual(psi, -(0.25 ** 2) * (0.6 ** 3 * 0.4 ** 2), delta=2e-6)
+
+    def test_ghia_table(self):
+        self.assertEqual(cavity_ghia.GHIA_PRIMARY_VORTEX[10000], (0.5117, 0.5333))
+        self.assertEqual(cavity_ghia.GHIA_PRIMARY_VORTEX[1000], (0.5313, 0.5625))
+
+
 class TestFigures(Tmp):
     def test_writes_both_figures(self):
         try:
