@@ -9,6 +9,7 @@
     case_name(case_yaml)            the case's name from the case_yaml attribute
     read_growth_csv(path)           growth.csv as {column: [float, ...]}
     read_forces_csv(path)           forces.csv as {column: [...]} ('body' as str)
+    read_energy_csv(path)           energy.csv as {column: [float, ...]}
     FLUID, WALL, MOVING_WALL, LIVE_CORAL, DEAD_CORAL
                                     the particle kinds (the uint8 dataset 'kind')
 
@@ -249,24 +250,34 @@ ENERGY_COLUMNS = ("time", "kinetic_energy", "moving_wall_power", "wall_viscous_p
                   "pressure_power", "body_force_power", "transport_power")
 
 
+def _time_table(path: str, name: str, required, text_columns=(), keep=None, hint="") -> dict[str, list]:
+    """A table of the run directory (or the file) path named name as {column:
+    list}, the text_columns as strings and the others as floats, the rows for
+    which keep(header, row) holds (all when None). OutputError when the file is
+    missing, lacks a required column, or has a malformed row."""
+    if os.path.isdir(path):
+        path = os.path.join(path, name)
+    if not os.path.isfile(path):
+        raise OutputError(f"no {name} at {path}{hint}")
+    header, rows = _csv_table(path, required)
+    columns: dict[str, list] = {column: [] for column in header}
+    for lineno, row in rows:
+        if keep is not None and not keep(header, row):
+            continue
+        try:
+            values = [cell if column in text_columns else _number(cell) for column, cell in zip(header, row)]
+        except ValueError:
+            raise OutputError(f"{path}:{lineno}: a field is not a number") from None
+        for column, v in zip(header, values):
+            columns[column].append(v)
+    return columns
+
+
 def read_energy_csv(path: str) -> dict[str, list]:
     """energy.csv (the file, or the run directory that holds it) as {column:
     list of floats}, in the file's order. OutputError when the file is
     missing, lacks the columns of ENERGY_COLUMNS, or has a malformed row."""
-    if os.path.isdir(path):
-        path = os.path.join(path, "energy.csv")
-    if not os.path.isfile(path):
-        raise OutputError(f"no energy.csv at {path} (run with output.energy_every)")
-    header, rows = _csv_table(path, ENERGY_COLUMNS)
-    columns: dict[str, list] = {name: [] for name in header}
-    for lineno, row in rows:
-        try:
-            values = [_number(cell) for cell in row]
-        except ValueError:
-            raise OutputError(f"{path}:{lineno}: a field is not a number") from None
-        for name, v in zip(header, values):
-            columns[name].append(v)
-    return columns
+    return _time_table(path, "energy.csv", ENERGY_COLUMNS, hint=" (run with output.energy_every)")
 
 
 def read_forces_csv(path: str, body: str | None = None) -> dict[str, list]:
@@ -274,19 +285,5 @@ def read_forces_csv(path: str, body: str | None = None) -> dict[str, list]:
     list}, 'body' as strings and the others as floats, in the file's order;
     only the rows of `body` when given. OutputError when the file is missing,
     lacks the columns of FORCE_COLUMNS, or has a malformed row."""
-    if os.path.isdir(path):
-        path = os.path.join(path, "forces.csv")
-    if not os.path.isfile(path):
-        raise OutputError(f"no forces.csv at {path}")
-    header, rows = _csv_table(path, FORCE_COLUMNS)
-    columns: dict[str, list] = {name: [] for name in header}
-    for lineno, row in rows:
-        if body is not None and row[header.index("body")] != body:
-            continue
-        try:
-            values = [cell if name == "body" else _number(cell) for name, cell in zip(header, row)]
-        except ValueError:
-            raise OutputError(f"{path}:{lineno}: a field is not a number") from None
-        for name, v in zip(header, values):
-            columns[name].append(v)
-    return columns
+    keep = None if body is None else (lambda header, row: row[header.index("body")] == body)
+    return _time_table(path, "forces.csv", FORCE_COLUMNS, text_columns=("body",), keep=keep)
