@@ -268,7 +268,7 @@ def analyse(n: int, directory: str, since: float, ghia_dir: str, until: float | 
         paths = [q for q in paths if cavity_ghia.snapshot_time(q) <= until * (1 + 1e-12)]
         if not paths:
             raise ConvergenceError(f"run {directory} (N = {n}): no snapshot with {since:g} <= t <= {until:g} s")
-    snaps, _, res = cavity_ghia.run_comparison(paths, None, ghia_dir, False)
+    snaps, _, res, _ = cavity_ghia.run_comparison(paths, None, ghia_dir, False)
     if abs(res["resolution"] - n) > 0.01 * n:
         raise ConvergenceError(f"run {directory} has L/dx = {res['resolution']:g}, not N = {n}")
     info = run_info(directory)

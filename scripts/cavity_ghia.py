@@ -54,8 +54,8 @@ Usage:
                  tests/data).
 
 The primary vortex centre: the minimum of the stream function psi (u = d
-psi / dy, psi = 0 on the floor) of the snapshots' mean field on a 100 x 100
-grid, refined by a quadratic fit, against Ghia's Table V.
+psi / dy, psi = 0 on the floor) of the snapshots' mean field on the --grid
+grid (the field figure's), refined by a quadratic fit, against Ghia's Table V.
 
 Output: a per-point table and the norms on stdout; errors give one line on
 stderr and exit status 1 (2 for a bad command line).
@@ -440,8 +440,10 @@ def compare(coord: np.ndarray, ghia: np.ndarray, ours: np.ndarray, excluded_j: s
             "points": points}
 
 
-def run_comparison(paths: list[str], re_flag: int | None, ghia_dir: str, keep_misprints: bool):
-    """Loads the snapshots and compares; returns (snaps, scales, result dict)."""
+def run_comparison(paths: list[str], re_flag: int | None, ghia_dir: str, keep_misprints: bool, grid: int = 100):
+    """Loads the snapshots and compares; returns (snaps, scales, result dict,
+    the mean field on a grid x grid grid (velocity_grid), which gives the
+    primary vortex centre and the field figure)."""
     snaps = [load_snapshot(p) for p in paths]
     first = snaps[0]
     for s in snaps[1:]:
@@ -467,12 +469,12 @@ def run_comparison(paths: list[str], re_flag: int | None, ghia_dir: str, keep_mi
     }
     for line, (coord, value, j) in ghia.items():
         result[line] = compare(coord, value, ours[line], {jj for ll, jj in misprints if ll == line}, j)
-    xs, ys, U, _ = velocity_grid(snaps, scales, 100)
-    x, y, psi = primary_vortex_centre(xs, ys, U)
+    field = velocity_grid(snaps, scales, grid)
+    x, y, psi = primary_vortex_centre(field[0], field[1], field[2])
     gx, gy = GHIA_PRIMARY_VORTEX[re_number]
     result["primary_vortex"] = {"x": x, "y": y, "psi": psi, "ghia_x": gx, "ghia_y": gy,
                                 "distance": float(math.hypot(x - gx, y - gy))}
-    return snaps, scales, result
+    return snaps, scales, result, field
 
 
 # ------------------------------------------------------------ reporting ---
@@ -514,7 +516,7 @@ def report(result: dict, out=None) -> None:
     elif result["keep_misprints"] and any(r == result["re"] for _, r in MISPRINTS):
         p("\n--keep-misprints: the probable misprints of the paper are in the norms.")
     pv = result["primary_vortex"]
-    p(f"\nprimary vortex centre (the stream function's minimum on a 100 x 100 grid): ({pv['x']:.4f}, {pv['y']:.4f}), "
+    p(f"\nprimary vortex centre (the stream function's minimum on the field's grid): ({pv['x']:.4f}, {pv['y']:.4f}), "
       f"psi = {pv['psi']:.4f} U L; Ghia ({pv['ghia_x']:.4f}, {pv['ghia_y']:.4f}); distance {pv['distance']:.4f} L")
     p("\nSUMMARY Re={re} u_max={u:.4f} u_rms={ur:.4f} v_max={v:.4f} v_rms={vr:.4f} vortex_distance={d:.4f}".format(
         re=result["re"], u=result["u"]["max_abs"], ur=result["u"]["rms"],
@@ -557,11 +559,12 @@ def plot_centrelines(result: dict, snaps: list[dict], scales: dict, n_line: int 
     return fig
 
 
-def plot_field(result: dict, snaps: list[dict], scales: dict, n: int = 100):
-    """Figure 2: speed |u| / U on a regular grid with streamlines."""
+def plot_field(result: dict, field):
+    """Figure 2: speed |u| / U on the regular grid of field (velocity_grid's) with streamlines."""
     import matplotlib.pyplot as plt
 
-    xs, ys, U, V = velocity_grid(snaps, scales, n)
+    xs, ys, U, V = field
+    n = len(xs)
     speed = np.hypot(U, V)
     fig, ax = plt.subplots(figsize=(6.6, 5.8), constrained_layout=True)
     mesh = ax.pcolormesh(np.linspace(0, 1, n + 1), np.linspace(0, 1, n + 1), np.ma.masked_invalid(speed),
@@ -618,7 +621,7 @@ def main(argv=None) -> int:
         inputs = args.average if args.average else [args.input]
         paths = select_snapshots(inputs, args.last, args.since, bool(args.average))
         ghia_dir = args.ghia_dir or default_ghia_dir()
-        snaps, scales, result = run_comparison(paths, args.re, ghia_dir, args.keep_misprints)
+        snaps, scales, result, field = run_comparison(paths, args.re, ghia_dir, args.keep_misprints, args.grid)
         report(result)
         figures = []
         if not args.no_plots:
@@ -633,7 +636,7 @@ def main(argv=None) -> int:
                 prefix = os.path.join(base, "cavity_ghia")
             os.makedirs(os.path.dirname(os.path.abspath(prefix)), exist_ok=True)
             for suffix, make in (("centrelines", lambda: plot_centrelines(result, snaps, scales)),
-                                 ("field", lambda: plot_field(result, snaps, scales, args.grid))):
+                                 ("field", lambda: plot_field(result, field))):
                 fig = make()
                 path = f"{prefix}_{suffix}.png"
                 fig.savefig(path, dpi=args.dpi)

@@ -122,11 +122,6 @@ def wake_end(xs, u):
     return float(x0 - BACK[0])
 
 
-def recirculation_length(snap, h, dx):
-    """The recirculation length of one snapshot (wake_end of its centreline profile)."""
-    return wake_end(*centreline_profile(snap, h, dx))
-
-
 def read_reference(path=REFERENCE):
     with open(path, newline="") as f:
         return {row["quantity"]: (float(row["lower"]), float(row["upper"])) for row in csv.DictReader(f)}

@@ -1,6 +1,6 @@
 #include "coralsph/body_forces.hpp"
 
-#include <unordered_map>
+#include <unordered_set>
 
 namespace coralsph {
 
@@ -19,11 +19,12 @@ struct BodySums {
 // (as in the pair loop of src/physics.cpp).
 void fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel, double support2,
                       double eta2, const WallRepulsion& repulsion, const std::vector<std::int32_t>& group_of,
-                      std::size_t i, std::vector<BodySums>& sums, double& moment) {
+                      bool transport_terms, std::size_t i, std::vector<BodySums>& sums, double& moment) {
   const double xi = f.x[i], yi = f.y[i];
   const double r02 = repulsion.cutoff * repulsion.cutoff;
   const bool repel = repulsion.enabled && repulsion.strength > 0.0;
-  const bool transport = f.dvx.size() == f.x.size();  // pack_transport_fields filled them
+  // The transport term where asked for and on (pack_transport_fields filled its fields).
+  const bool transport = transport_terms && f.dvx.size() == f.x.size();
   int cx, cy;
   cell_of_point(grid, xi, yi, cx, cy);
   MorrisSum all;
@@ -53,11 +54,32 @@ void fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandK
   });
   moment = all.laplacian_moment;
 }
-// The factor of fluid particle i's Morris sums (morris_scale) from its moment.
-double viscous_scale(double moment, double two_mu, const PairFields& f, std::size_t i, const FluidProperties& fluid) {
-  MorrisSum scale_sum;
-  scale_sum.laplacian_moment = moment;
-  return morris_scale(scale_sum, two_mu, f.volume[i] / f.mass[i], fluid.renormalise_viscous_operator);
+// Calls each(i, sums, scale) for every fluid particle i, in parallel: its
+// sums per group (fluid_group_sums, groups of them; the transport term only
+// with transport_terms: the body forces do not use it) and the factor of its
+// Morris sums (morris_scale, from the moment over all its neighbours).
+template <class Each>
+void for_each_fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
+                               const FluidProperties& fluid, const WallRepulsion& repulsion,
+                               const std::vector<std::int32_t>& group_of, std::size_t groups, bool transport_terms,
+                               Each&& each) {
+  const std::size_t n = f.x.size();
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  const double eta2 = morris_eta2(kernel.smoothing_length);
+  const double two_mu = 2.0 * fluid.dynamic_viscosity;
+#pragma omp parallel
+  {
+    std::vector<BodySums> sums(groups);
+#pragma omp for schedule(dynamic, 512)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (f.boundary[i]) continue;
+      std::fill(sums.begin(), sums.end(), BodySums{});
+      MorrisSum all;
+      fluid_group_sums(f, grid, kernel, support2, eta2, repulsion, group_of, transport_terms, i, sums,
+                       all.laplacian_moment);
+      each(i, sums, morris_scale(all, two_mu, f.volume[i] / f.mass[i], fluid.renormalise_viscous_operator));
+    }
+  }
 }
 }  // namespace
 
@@ -65,28 +87,17 @@ std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, co
                                    const FluidProperties& fluid, const WallRepulsion& repulsion,
                                    const std::vector<std::int32_t>& body_of, std::size_t bodies) {
   const std::size_t n = f.x.size();
-  const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double eta2 = morris_eta2(kernel.smoothing_length);
-  const double two_mu = 2.0 * fluid.dynamic_viscosity;
   // Per particle and body, so that the sum below runs in a fixed order.
   std::vector<BodyForce> part(n * bodies);
-#pragma omp parallel
-  {
-    std::vector<BodySums> sums(bodies);
-#pragma omp for schedule(dynamic, 512)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (f.boundary[i]) continue;
-      std::fill(sums.begin(), sums.end(), BodySums{});
-      double moment = 0.0;
-      fluid_group_sums(f, grid, kernel, support2, eta2, repulsion, body_of, i, sums, moment);
-      const double scale = viscous_scale(moment, two_mu, f, i, fluid);
-      for (std::size_t b = 0; b < bodies; ++b) {
-        // The reaction on the body: minus what it does to fluid particle i.
-        part[i * bodies + b].pressure = -f.mass[i] * Vec(sums[b].px, sums[b].py);
-        part[i * bodies + b].viscous = -f.mass[i] * scale * Vec(sums[b].morris.x, sums[b].morris.y);
-      }
-    }
-  }
+  for_each_fluid_group_sums(f, grid, kernel, fluid, repulsion, body_of, bodies, false,
+                            [&](std::size_t i, const std::vector<BodySums>& sums, double scale) {
+                              for (std::size_t b = 0; b < bodies; ++b) {
+                                // The reaction on the body: minus what it does to fluid particle i.
+                                part[i * bodies + b].pressure = -f.mass[i] * Vec(sums[b].px, sums[b].py);
+                                part[i * bodies + b].viscous =
+                                    -f.mass[i] * scale * Vec(sums[b].morris.x, sums[b].morris.y);
+                              }
+                            });
   std::vector<BodyForce> out(bodies);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t b = 0; b < bodies; ++b) {
@@ -111,73 +122,67 @@ std::vector<BodyForce> last_step_body_forces(const SolverState& s, const std::ve
                      bodies.size());
 }
 
+EnergyBudget& EnergyBudget::operator+=(const EnergyBudget& e) {
+  kinetic_energy += e.kinetic_energy;
+  moving_wall_power += e.moving_wall_power;
+  wall_viscous_power += e.wall_viscous_power;
+  fluid_viscous_power += e.fluid_viscous_power;
+  pressure_power += e.pressure_power;
+  body_force_power += e.body_force_power;
+  transport_power += e.transport_power;
+  return *this;
+}
+
 EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                            const FluidProperties& fluid, const WallRepulsion& repulsion,
                            const std::vector<std::int32_t>& group_of) {
-  const std::size_t n = f.x.size();
-  const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double eta2 = morris_eta2(kernel.smoothing_length);
-  const double two_mu = 2.0 * fluid.dynamic_viscosity;
   const Vec g = fluid.body_force;
-  // Per fluid particle, so that the sums below run in a fixed order.
-  std::vector<EnergyBudget> part(n);
-#pragma omp parallel
-  {
-    std::vector<BodySums> sums(kEnergyGroups);
-#pragma omp for schedule(dynamic, 512)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (f.boundary[i]) continue;
-      std::fill(sums.begin(), sums.end(), BodySums{});
-      double moment = 0.0;
-      fluid_group_sums(f, grid, kernel, support2, eta2, repulsion, group_of, i, sums, moment);
-      const double scale = viscous_scale(moment, two_mu, f, i, fluid);
-      const double m = f.mass[i], vx = f.vx[i], vy = f.vy[i];
-      auto viscous_power = [&](int group) { return m * scale * (vx * sums[group].morris.x + vy * sums[group].morris.y); };
-      EnergyBudget& e = part[i];
-      e.kinetic_energy = 0.5 * m * (vx * vx + vy * vy);
-      e.fluid_viscous_power = viscous_power(kEnergyFluid);
-      e.wall_viscous_power = viscous_power(kEnergyFixedBoundary);
-      e.moving_wall_power = viscous_power(kEnergyMovingWall);
-      for (int group = 0; group < kEnergyGroups; ++group) {
-        e.pressure_power += m * (vx * sums[group].px + vy * sums[group].py);
-        e.transport_power += m * (vx * sums[group].tx + vy * sums[group].ty);
-      }
-      e.body_force_power = m * (vx * g[0] + vy * g[1]);
-    }
-  }
+  // Per fluid particle, so that the sum below runs in a fixed order.
+  std::vector<EnergyBudget> part(f.x.size());
+  for_each_fluid_group_sums(
+      f, grid, kernel, fluid, repulsion, group_of, kEnergyGroups, true,
+      [&](std::size_t i, const std::vector<BodySums>& sums, double scale) {
+        const double m = f.mass[i], vx = f.vx[i], vy = f.vy[i];
+        auto viscous_power = [&](int group) { return m * scale * (vx * sums[group].morris.x + vy * sums[group].morris.y); };
+        EnergyBudget& e = part[i];
+        e.kinetic_energy = 0.5 * m * (vx * vx + vy * vy);
+        e.fluid_viscous_power = viscous_power(kEnergyFluid);
+        e.wall_viscous_power = viscous_power(kEnergyFixedBoundary);
+        e.moving_wall_power = viscous_power(kEnergyMovingWall);
+        for (const BodySums& group : sums) {
+          e.pressure_power += m * (vx * group.px + vy * group.py);
+          e.transport_power += m * (vx * group.tx + vy * group.ty);
+        }
+        e.body_force_power = m * (vx * g[0] + vy * g[1]);
+      });
   EnergyBudget out;
-  for (const EnergyBudget& e : part) {
-    out.kinetic_energy += e.kinetic_energy;
-    out.moving_wall_power += e.moving_wall_power;
-    out.wall_viscous_power += e.wall_viscous_power;
-    out.fluid_viscous_power += e.fluid_viscous_power;
-    out.pressure_power += e.pressure_power;
-    out.body_force_power += e.body_force_power;
-    out.transport_power += e.transport_power;
-  }
+  for (const EnergyBudget& e : part) out += e;
   return out;
 }
 
-std::vector<std::int32_t> energy_groups(const std::vector<Kind>& kinds) {
-  std::vector<std::int32_t> group(kinds.size());
-  for (std::size_t i = 0; i < kinds.size(); ++i)
-    group[i] = is_fluid(kinds[i]) ? kEnergyFluid : (kinds[i] == Kind::moving_wall ? kEnergyMovingWall : kEnergyFixedBoundary);
+std::vector<std::int32_t> energy_groups(const std::vector<std::uint8_t>& pair_kind, const std::vector<bool>& moving) {
+  std::vector<std::int32_t> group(pair_kind.size());
+  for (std::size_t i = 0; i < group.size(); ++i)
+    group[i] = pair_kind[i] == kFluidPair ? kEnergyFluid : (moving[i] ? kEnergyMovingWall : kEnergyFixedBoundary);
   return group;
 }
 
 EnergyBudget last_step_energy_budget(const SolverState& s) {
   const SolverSettings& cfg = s.settings;
-  std::vector<Kind> kinds = s.particles.kind;
-  if (s.settings.open.any()) {  // the pair fields' order: that of pair_ids
-    std::unordered_map<std::uint64_t, Kind> kind_of;
-    for (std::size_t i = 0; i < s.particles.size(); ++i) kind_of[s.particles.id[i]] = s.particles.kind[i];
-    kinds.resize(s.pair_ids.size());
-    for (std::size_t i = 0; i < s.pair_ids.size(); ++i) {
-      const auto it = kind_of.find(s.pair_ids[i]);
-      kinds[i] = it == kind_of.end() ? Kind::fluid : it->second;  // left through the outflow: was fluid
-    }
+  const ParticleSet& p = s.particles;
+  // Moving walls in the pair fields' order: that of the particle set, or with
+  // open boundaries (which reorder it after the pair loop) that of pair_ids.
+  std::vector<bool> moving(s.pair_fields.x.size());
+  if (s.settings.open.any()) {
+    std::unordered_set<std::uint64_t> moving_ids;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == Kind::moving_wall) moving_ids.insert(p.id[i]);
+    for (std::size_t i = 0; i < moving.size(); ++i) moving[i] = moving_ids.count(s.pair_ids[i]) > 0;
+  } else {
+    for (std::size_t i = 0; i < moving.size(); ++i) moving[i] = p.kind[i] == Kind::moving_wall;
   }
-  return energy_budget(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, energy_groups(kinds));
+  return energy_budget(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion,
+                       energy_groups(s.pair_fields.boundary, moving));
 }
 
 }  // namespace coralsph

@@ -210,23 +210,14 @@ void write_output(Run& r, bool ends_collapse = false) {
   r.s.times.output += omp_get_wtime() - t0;
 }
 
-// The rows of forces.csv, when due: the forces of the step just taken, from
-// its pair fields (in the particle order of that step's pair loop), at the
-// time that step started.
-void write_due_forces(Run& r) {
-  if (r.config.forces_every <= 0.0) return;
+// The rows of forces.csv and energy.csv, when due: the forces and the
+// budget of the step just taken, from its pair fields (in the particle order
+// of that step's pair loop), at the time that step started.
+void write_due_tables(Run& r) {
   const double t = r.s.time - r.s.last_dt;
-  if (!table_row_due(t, r.s.time, r.config.forces_every)) return;
-  const std::vector<BodyForce> forces = last_step_body_forces(r.s, r.bodies);
-  write_force_rows(r.forces_csv, t, r.bodies, forces);
-}
-
-// The row of energy.csv, when due, as write_due_forces.
-void write_due_energy(Run& r) {
-  if (r.config.energy_every <= 0.0) return;
-  const double t = r.s.time - r.s.last_dt;
-  if (!table_row_due(t, r.s.time, r.config.energy_every)) return;
-  write_energy_row(r.energy_csv, t, last_step_energy_budget(r.s));
+  auto due = [&](double every) { return every > 0.0 && table_row_due(t, r.s.time, every); };
+  if (due(r.config.forces_every)) write_force_rows(r.forces_csv, t, r.bodies, last_step_body_forces(r.s, r.bodies));
+  if (due(r.config.energy_every)) write_energy_row(r.energy_csv, t, last_step_energy_budget(r.s));
 }
 
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).
@@ -398,8 +389,7 @@ int run_loop(Run& r) {
     const double target = std::min(r.next_output, r.config.end_time);
     const StepFailure failure = advance_step(r.s, target - r.s.time);
     if (failure.failed) return stop_on_failure(r, failure);
-    write_due_forces(r);
-    write_due_energy(r);
+    write_due_tables(r);
     bool written = growth_loop_event(r);  // a break-down step, or the flow phase and a growth step
     written = write_due_output(r, target, written);
     if (stop_signal != 0) return stop_on_signal(r, written);

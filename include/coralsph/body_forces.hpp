@@ -55,6 +55,7 @@ struct EnergyBudget {
   double pressure_power = 0.0;       // W/m: the pressure terms of all pairs and the wall force (Eq. 18)
   double body_force_power = 0.0;     // W/m: sum m v . F
   double transport_power = 0.0;      // W/m: the transport velocity's momentum term (0 without it)
+  EnergyBudget& operator+=(const EnergyBudget& other);
 };
 
 // The groups of neighbour that the budget tells apart.
@@ -66,8 +67,9 @@ EnergyBudget energy_budget(const PairFields& fields, const CellGrid& grid, const
                            const FluidProperties& fluid, const WallRepulsion& repulsion,
                            const std::vector<std::int32_t>& group_of);
 
-// The group of each particle kind: fluid, moving wall, or another boundary.
-std::vector<std::int32_t> energy_groups(const std::vector<Kind>& kinds);
+// The group of each particle of the pair fields: fluid (pair_kind, the pair
+// fields' boundary flags), moving wall (moving), or another boundary.
+std::vector<std::int32_t> energy_groups(const std::vector<std::uint8_t>& pair_kind, const std::vector<bool>& moving);
 
 // The budget of the last step of the solver (its pair fields, in their order).
 EnergyBudget last_step_energy_budget(const SolverState& state);

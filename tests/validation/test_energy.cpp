@@ -95,7 +95,9 @@ TEST_CASE("The energy budget's wall force is that of the boundary particles with
   SolverState s = make_solver(c);
   REQUIRE_FALSE(advance_to(s, 0.05).failed);
   const PairFields& f = s.pair_fields;
-  const std::vector<std::int32_t> groups = energy_groups(s.particles.kind);
+  std::vector<bool> moving(f.x.size());
+  for (std::size_t i = 0; i < moving.size(); ++i) moving[i] = s.particles.kind[i] == Kind::moving_wall;
+  const std::vector<std::int32_t> groups = energy_groups(f.boundary, moving);
   WallRepulsion off = s.settings.repulsion, on = off;
   off.enabled = false;
   on.enabled = true;
