@@ -42,6 +42,7 @@ add_library(coralsph_core
   src/body_forces.cpp
   src/force_table.cpp
   src/open_boundaries.cpp
+  src/initial_flow.cpp
 )
 target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
@@ -87,6 +88,7 @@ if(CORALSPH_TESTS)
     tests/validation/test_seabed.cpp
     tests/validation/test_food.cpp
     tests/validation/test_energy.cpp
+    tests/validation/test_initial_flow.cpp
   )
   target_link_libraries(coralsph_tests PRIVATE coralsph_core Catch2::Catch2)
   target_compile_definitions(coralsph_tests PRIVATE

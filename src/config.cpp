@@ -48,6 +48,9 @@ std::vector<KeySpec> input_keys() {
      "Initial velocity at the block's lower-left corner", nullptr},
     {"geometry.fluid[].velocity_gradient", K::vec2, "1/s", "[0, 0]", -kInf, kInf, false,
      "Linear initial profile: u_x += g[0] (y - min_y), u_y += g[1] (x - min_x)", nullptr},
+    {"geometry.initial_flow", K::string, "", "", 0, 0, false,
+     "A snapshot of a run of this geometry, at any resolution, whose velocity and density, interpolated, are the "
+     "fluid's initial state instead of the blocks' (grid sequencing); relative to the case file", nullptr},
     {"geometry.walls", K::section, "", "[]", 0, 0, false, "List of walls of dynamic boundary particles", nullptr},
     {"geometry.walls[].side", K::choice, "", nullptr, 0, 0, false,
      "Side of the face on which the layers lie", "below|above|left|right"},
@@ -885,6 +888,13 @@ void read_geometry(const Section& s, CaseConfig& c) {
   }
   c.inflow = read_open_boundary(s, "inflow", c.source_path);
   c.outflow = read_open_boundary(s, "outflow", c.source_path);
+  if (s.given("initial_flow")) {
+    const std::filesystem::path path =
+        std::filesystem::path(c.source_path).parent_path() / s.text("initial_flow");
+    if (!std::filesystem::is_regular_file(path))
+      s.fail("initial_flow", "expected a snapshot file, cannot open " + path.string());
+    c.initial_flow = path.string();
+  }
 }
 
 void read_fluid(const Section& s, CaseConfig& c) {

@@ -15,6 +15,7 @@
 #include "coralsph/force_table.hpp"
 #include "coralsph/growth_loop.hpp"
 #include "coralsph/growth_table.hpp"
+#include "coralsph/initial_flow.hpp"
 #include "coralsph/io.hpp"
 #include "coralsph/memory.hpp"
 #include "coralsph/output_dir.hpp"
@@ -139,12 +140,33 @@ int open_output(Run& r) {
   return exit_ok;
 }
 
+// The fluid's initial velocity and density from geometry.initial_flow's
+// snapshot. Throws CaseError when the snapshot leaves fluid uncovered.
+void map_flow_from_snapshot(Run& r, const SolverSettings& settings, ParticleSet& initial) {
+  const std::string& path = r.config.initial_flow;
+  MappedFlowSource source;
+  try {
+    source = read_mapped_flow_source(path);
+  } catch (const IoError& e) {
+    throw CaseError(r.config.source_path + ": geometry.initial_flow: expected a coralsph snapshot: " + e.what());
+  }
+  const std::size_t uncovered = map_initial_flow(source, settings.domain, initial);
+  if (uncovered > 0)
+    throw CaseError(r.config.source_path + ": geometry.initial_flow: " + path + " has no fluid particle within 2h of " +
+                    std::to_string(uncovered) + " of this case's fluid particles: expected a snapshot of a run of " +
+                    "this geometry");
+  r.log.line("initial flow interpolated from " + path + " (" + std::to_string(source.particles.size()) +
+             " particles, h = " + std::to_string(source.smoothing_length) + " m)");
+}
+
 void start_new(Run& r) {
   r.loop = make_growth_loop(r.config.growth);
   r.next_output = r.config.output_every;
+  const SolverSettings settings = make_solver_settings(r.config);
   ParticleSet initial = build_particles(r.config);
+  if (!r.config.initial_flow.empty()) map_flow_from_snapshot(r, settings, initial);
   if (r.growing()) place_colony_seeds(initial, r.config);
-  r.s = make_solver(make_solver_settings(r.config), std::move(initial));
+  r.s = make_solver(settings, std::move(initial));
 }
 
 void resume(Run& r) {

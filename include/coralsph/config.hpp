@@ -160,6 +160,7 @@ struct CaseConfig {
   std::vector<Obstacle> obstacles;
   Seabed seabed;
   OpenBoundaryConfig inflow, outflow;
+  std::string initial_flow;  // a snapshot whose flow is the initial state (resolved path); "" = the blocks'
 
   double density = 1000.0;          // rho0, kg/m^3
   double viscosity = 0.0;           // mu, Pa s
