@@ -57,6 +57,7 @@ struct Options {
   bool smoke = false;
   bool transport = false;  // --scheme transport: extrapolated wall pressure + transport velocity
   bool food = false;       // --food: the food field on (diffusion in the pair loop, a relaxation zone)
+  std::string skin;        // --skin: numerics.neighbour_skin (empty: the case default)
   bool sizes_given = false, steps_given = false, warmup_given = false, reps_given = false;
 };
 
@@ -97,6 +98,7 @@ void print_usage() {
       "  --json FILE     write the results as JSON\n"
       "  --scheme S      paper (default: dynamic boundary particles, the paper's scheme) or\n"
       "                  transport (extrapolated wall pressure + transport velocity, the cavity cases)\n"
+      "  --skin S        the neighbour grid's skin / h (numerics.neighbour_skin; 0: sorted every step)\n"
       "  --food          the food field on: its diffusion (D = nu) in the pair loop and a\n"
       "                  relaxation zone over the left tenth of the box (docs/food.md)\n"
       "  --smoke         tiny run for ctest (~2000 particles, 10 steps, 1 rep, 1 thread);\n"
@@ -172,6 +174,12 @@ Options parse_options(int argc, char** argv) {
       o.transport = scheme == "transport";
     } else if (arg == "--food") {
       o.food = true;
+    } else if (arg == "--skin") {
+      o.skin = next();
+      char* end = nullptr;
+      const double v = std::strtod(o.skin.c_str(), &end);
+      if (o.skin.empty() || *end != '\0' || !(v >= 0.0 && v <= 1.0))
+        usage_error("--skin: expected a number in [0, 1], got '" + o.skin + "'");
     } else if (arg == "--csv") {
       o.csv = next();
     } else if (arg == "--json") {
@@ -217,7 +225,11 @@ std::string food_yaml(double width) {
          std::to_string(kHeight) + "]}]\n";
 }
 
-std::string shear_box_yaml(int rows, bool transport, bool food) {
+std::string shear_box_yaml(int rows, bool transport, bool food, const std::string& skin) {
+  std::string numerics;
+  if (transport) numerics += "wall_pressure: extrapolated, transport_velocity: {enabled: true}";
+  if (!skin.empty()) numerics += (numerics.empty() ? "" : ", ") + std::string("neighbour_skin: ") + skin;
+  if (!numerics.empty()) numerics = "numerics: {" + numerics + "}\n";
   const double dx = kHeight / rows;
   const double width = kAspect * kHeight;
   const double margin = (kWallLayers + 1) * dx;
@@ -250,7 +262,7 @@ std::string shear_box_yaml(int rows, bool transport, bool food) {
                 "%s",
                 rows, dx, -margin, width, kHeight + margin, width, kHeight, kLidSpeed / kHeight, width,
                 kWallLayers, kHeight, width, kHeight, kWallLayers, kLidSpeed,
-                transport ? "numerics: {wall_pressure: extrapolated, transport_velocity: {enabled: true}}\n" : "",
+                numerics.c_str(),
                 kLidSpeed, food ? food_yaml(width).c_str() : "");
   return buf;
 }
@@ -384,7 +396,7 @@ bool seconds_per_step(SolverState& s, double& seconds) {
 // change in the machine's load hits all of them alike and the speed-up stays fair.
 bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const int rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport, o.food), "bench_shear");
+  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport, o.food, o.skin), "bench_shear");
   omp_set_num_threads(o.threads.front());
 
   release_free_memory();

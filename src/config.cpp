@@ -140,6 +140,10 @@ std::vector<KeySpec> fluid_and_solver_keys() {
      "p_b added to the equation of state (Eq. 6): keeps the pressure positive where the flow's own is below the "
      "reference (a wake), against the tensile instability; dynamic wall pressure only", nullptr},
     {"numerics", K::section, "", "{}", 0, 0, false, "Solver settings", nullptr},
+    {"numerics.neighbour_skin", K::number, "", "0.2", 0, 1, false,
+     "Skin of the neighbour grid / h: the particles are re-sorted into cells only once one has moved half the "
+     "skin since the last sort (cells of (2h + skin) / 3); 0: cells of h, re-sorted every step",
+     nullptr},
     {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
      nullptr},
     {"numerics.density_smoothing", K::section, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
@@ -915,6 +919,7 @@ void read_numerics(const Section& s, CaseConfig& c) {
   c.smoothing_period = smoothing.integer("period");
   c.shifting_coefficient = s.section("shifting").number("coefficient");
   c.viscous_renormalisation = s.boolean("viscous_renormalisation");
+  c.neighbour_skin_ratio = s.number("neighbour_skin");
   c.wall_pressure_extrapolated = s.choice<bool>("wall_pressure", {{"dynamic", false}, {"extrapolated", true}});
   const Section transport = s.section("transport_velocity");
   c.transport_velocity = transport.boolean("enabled");

@@ -29,6 +29,19 @@ CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach) 
   return g;
 }
 
+CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, double skin) {
+  if (!(skin > 0.0)) return cell_grid_shape(domain, support_radius, 2);
+  CellGrid g = cell_grid_shape(domain, support_radius + skin, 3);
+  g.slack = 0.5 * skin;
+  return g;
+}
+
+CellGrid make_neighbour_grid(const Domain& domain, double support_radius, double skin) {
+  CellGrid g = neighbour_grid_shape(domain, support_radius, skin);
+  g.cell_start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
+  return g;
+}
+
 void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& g) {
   const std::size_t n = position.size();
   const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];

@@ -123,10 +123,11 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width) {
   // Only the cells that cover the strip, in cell order and on one thread, so
   // that the sum is the same on any number of threads.
-  const double x_near = face.x - face.outward * width;
+  // The strip widened by the grid's slack: a particle may be that far from its cell.
+  const double x_near = face.x - face.outward * width, slack = grid.slack;
   int cx0, cy0, cx1, cy1;
-  cell_of_point(grid, std::min(face.x, x_near), face.y_min, cx0, cy0);
-  cell_of_point(grid, std::max(face.x, x_near), face.y_max, cx1, cy1);
+  cell_of_point(grid, std::min(face.x, x_near) - slack, face.y_min - slack, cx0, cy0);
+  cell_of_point(grid, std::max(face.x, x_near) + slack, face.y_max + slack, cx1, cy1);
   double sum = 0.0, count = 0.0;
   for (int cy = cy0; cy <= cy1; ++cy) {
     for (int cx = cx0; cx <= cx1; ++cx) {

@@ -30,6 +30,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
                               : 0.0;
   s.domain = make_domain(c);
   s.euler_every = c.euler_every;
+  s.neighbour_skin = c.neighbour_skin_ratio * c.smoothing_length();
   s.smoothing_coefficient = c.smoothing_coefficient;
   s.smoothing_period = c.smoothing_period;
   s.shifting_coefficient = c.shifting_coefficient;
@@ -46,11 +47,53 @@ double diffusion_limit_coefficient(const SolverSettings& s) {
   return s.food.enabled ? std::max(nu, s.food.diffusivity) : nu;
 }
 
+namespace {
+// The neighbour grid of the particles as they are: wrap, counting sort by
+// cell, reorder every field, and remember where each particle was sorted.
+void sort_into_grid(SolverState& s) {
+  wrap_periodic(s.particles.position, s.settings.domain);
+  sort_by_cell(s.particles.position, s.particles.id, s.grid);
+  permute(s.particles, s.grid.order, s.scratch);
+  if (s.grid.slack > 0.0) s.particles.grid_position = s.particles.position;
+  s.grid_stale = false;
+  ++s.grid_sorts;
+}
+
+// Whether the grid must be sorted again: the set changed, the grid has no
+// skin, or a particle has moved more than the slack (half the skin) since the
+// last sort, or was never sorted (NaN). Then a neighbour could lie outside the
+// block of cells. (The largest displacement is the same on any thread count.)
+bool grid_outdated(const SolverState& s) {
+  if (s.grid_stale || !(s.grid.slack > 0.0)) return true;
+  const ParticleSet& p = s.particles;
+  const double slack2 = s.grid.slack * s.grid.slack;
+  const std::size_t n = p.size();
+  if (p.grid_position.size() != n) return true;
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved)
+  for (std::size_t i = 0; i < n; ++i) moved = moved || !((p.position[i] - p.grid_position[i]).squaredNorm() <= slack2);
+  return moved;
+}
+
+// A particle set read from a snapshot (in id order) put back into the order
+// and cells of the run's last sort, from the positions at that sort, so that
+// a restart sums in the order of the run it continues. Left unsorted (the
+// first step sorts) when the snapshot has no such positions.
+void restore_grid_order(SolverState& s) {
+  const ParticleSet& p = s.particles;
+  if (!(s.grid.slack > 0.0)) return;
+  for (const Vec& r : p.grid_position)
+    if (!r.allFinite()) return;
+  sort_by_cell(p.grid_position, p.id, s.grid);
+  permute(s.particles, s.grid.order, s.scratch);
+}
+}  // namespace
+
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
   SolverState s;
   s.settings = settings;
   s.particles = std::move(particles);
-  s.grid = make_cell_grid(settings.domain, settings.kernel.support_radius());
+  s.grid = make_neighbour_grid(settings.domain, settings.kernel.support_radius(), settings.neighbour_skin);
   if (s.settings.dt_floor <= 0.0) {
     // Default floor: a millionth of the time step the case starts with.
     const TimeStepLimits l = time_step_limits(settings.kernel.smoothing_length, settings.fluid.sound_speed,
@@ -59,6 +102,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
     s.settings.dt_floor = 1e-6 * (settings.fixed_dt > 0 ? settings.fixed_dt : l.min());
   }
   update_pressure(s.particles, s.settings.fluid);
+  restore_grid_order(s);
   for (std::uint64_t id : s.particles.id) s.open_flux.next_id = std::max(s.open_flux.next_id, id + 1);
   return s;
 }
@@ -75,23 +119,13 @@ double next_time_step(const SolverState& s) {
   return l.min();
 }
 
-namespace {
-// The neighbour grid of the particles as they are: wrap, counting sort by
-// cell, reorder every field.
-void sort_into_grid(SolverState& s) {
-  wrap_periodic(s.particles.position, s.settings.domain);
-  sort_by_cell(s.particles.position, s.particles.id, s.grid);
-  permute(s.particles, s.grid.order, s.scratch);
-  s.grid_stale = false;
-}
-}  // namespace
 
 StepFailure advance_step(SolverState& s, double max_dt) {
   const SolverSettings& cfg = s.settings;
   ParticleSet& p = s.particles;
   double t0 = omp_get_wtime();
 
-  sort_into_grid(s);
+  if (grid_outdated(s)) sort_into_grid(s);
   double t1 = omp_get_wtime();
   s.times.neighbour_grid += t1 - t0;
 
@@ -158,7 +192,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
 }
 
 void refresh_grid(SolverState& s) {
-  if (s.grid_stale) sort_into_grid(s);
+  if (grid_outdated(s)) sort_into_grid(s);
 }
 
 StepFailure advance_to(SolverState& s, double t) {

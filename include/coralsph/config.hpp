@@ -170,6 +170,7 @@ struct CaseConfig {
   double background_pressure = 0.0;  // p_b added to Eq. 6, Pa
 
   int euler_every = 50;
+  double neighbour_skin_ratio = 0.2;    // skin of the neighbour grid / h
   double smoothing_coefficient = 0.05;  // epsilon of Eq. 5
   int smoothing_period = 20;            // steps
   double shifting_coefficient = 2.0;    // A of Eq. 9

@@ -23,6 +23,11 @@ struct CellGrid {
   std::array<int, kDimension> cells{};
   std::array<bool, kDimension> periodic{};
   int reach = 1;                          // cells visited on each side: cell_size * reach >= support
+  // How far a particle may be from the cell it was sorted into, m: half the
+  // skin of the solver's grid (make_neighbour_grid), 0 for a grid sorted
+  // before each use. Searches that scan cells for points in a region widen
+  // it by this much.
+  double slack = 0.0;
   Vec period = Vec::Zero();               // domain length along each periodic axis
   std::vector<std::uint32_t> cell_start;  // particles of cell c: [cell_start[c], cell_start[c+1])
   std::vector<std::uint32_t> cell_of;     // scratch: cell index per particle (before reordering)
@@ -41,6 +46,16 @@ CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach =
 // The same grid without its storage (cells, sizes, reach): what the memory
 // estimate sizes before anything is allocated.
 CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach = 2);
+
+// The solver's neighbour grid. With a skin > 0 (m): cells of at least
+// (support + skin) / 3, a 7 x 7 block, which finds every neighbour within the
+// support while no particle has moved more than skin / 2 since it was sorted
+// into its cell (slack), so that the particles need re-sorting only then (the
+// sort and the reordering of every field cost a fifth of a step; the larger
+// block about as many candidates as the 5 x 5 block of cells of the support's
+// half at skin 0.2 h). Skin 0: make_cell_grid's 5 x 5 block, sorted every step.
+CellGrid make_neighbour_grid(const Domain& domain, double support_radius, double skin);
+CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, double skin);
 
 // Sorts the particles by cell, and by id within a cell. Fills grid.order
 // (new index -> old index) and grid.cell_start for the reordered set.

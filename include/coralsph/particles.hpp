@@ -58,6 +58,11 @@ struct ParticleSet {
   // The transport velocity's a_b of the last pair loop (physics.hpp): the
   // next step's correction dv = dt a_b (zero without the transport velocity).
   std::vector<Vec> background_acceleration;
+  // Where the particle was when the solver last sorted the particles into the
+  // neighbour grid's cells (NaN before the first sort): the cells stay valid
+  // until one has moved half the grid's skin from here (solver.cpp), and a
+  // restart sorts by these positions to continue in the same order.
+  std::vector<Vec> grid_position;
 
   std::size_t size() const { return position.size(); }
   // New entries hold each field's FieldInfo::fill.
@@ -122,6 +127,8 @@ constexpr void for_each_field(F&& f) {
   // The transport velocity's a_b of the step before (absent before it: zero).
   f(FieldInfo{"background_acceleration", "m/s^2", kSnapshot | kRestart | kOptional, 0.0},
     &ParticleSet::background_acceleration);
+  // The position at the neighbour grid's last sort (absent before it: NaN, sort again).
+  f(FieldInfo{"grid_position", "m", kSnapshot | kRestart | kOptional, nan}, &ParticleSet::grid_position);
 }
 
 // The element type of a field, from its pointer to member: Vec, double, Kind, std::uint64_t.

@@ -29,6 +29,7 @@ struct SolverSettings {
   Domain domain;
   // The defaults are the case schema's (tests/unit/test_config.cpp checks them).
   int euler_every = 50;
+  double neighbour_skin = 0.0;  // m: the grid is re-sorted once a particle has moved skin / 2 (neighbours.hpp)
   double smoothing_coefficient = 0.05;
   int smoothing_period = 20;
   double shifting_coefficient = 2.0;
@@ -65,6 +66,7 @@ struct SolverState {
   // The open faces added or removed particles after this step's grid was built:
   // the grid does not match the particle set (refresh_grid).
   bool grid_stale = false;
+  std::uint64_t grid_sorts = 0;  // sorts into the neighbour grid so far (fewer than steps with a skin)
   PhaseTimes times;
 };
 

@@ -246,6 +246,7 @@ const Fields<CaseConfig> case_fields = {
     {"fluid.body_force", [](const CaseConfig& c) { return pair_text(c.body_force); }},
     {"fluid.background_pressure", [](const CaseConfig& c) { return num(c.background_pressure); }},
     {"numerics.euler_every", [](const CaseConfig& c) { return num(c.euler_every); }},
+    {"numerics.neighbour_skin", [](const CaseConfig& c) { return num(c.neighbour_skin_ratio); }},
     {"numerics.density_smoothing.coefficient", [](const CaseConfig& c) { return num(c.smoothing_coefficient); }},
     {"numerics.density_smoothing.period", [](const CaseConfig& c) { return num(c.smoothing_period); }},
     {"numerics.shifting.coefficient", [](const CaseConfig& c) { return num(c.shifting_coefficient); }},

@@ -45,6 +45,63 @@ TEST_CASE("Cell-linked list finds exactly the brute-force neighbours", "[neighbo
   SECTION("periodic in x and y") { compare_with_brute_force(true, true); }
 }
 
+namespace {
+// The solver's grid with a skin (make_neighbour_grid), sorted, then every
+// particle moved by up to `moved` (m) in a random direction without sorting
+// again; returns how many of the brute-force neighbour pairs at the new
+// positions the grid's search misses.
+std::size_t missed_after_moving(bool periodic, double skin, double moved) {
+  Domain d;
+  d.min = Vec(0.0, 0.0);
+  d.max = Vec(1.3, 1.1);
+  d.periodic = {periodic, periodic};
+  const double support = 0.13;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(0.0, 1.3), uy(0.0, 1.1), angle(0.0, 2.0 * M_PI), fraction(0.0, 1.0);
+  ParticleSet p;
+  for (int i = 0; i < 2000; ++i) p.push_back(Vec(ux(rng), uy(rng)), Vec::Zero(), 1000, 1, Kind::fluid);
+  CellGrid g = make_neighbour_grid(d, support, skin);
+  REQUIRE(g.reach == 3);
+  REQUIRE(g.slack == Approx(0.5 * skin));
+  wrap_periodic(p.position, d);
+  sort_by_cell(p.position, p.id, g);
+  ParticleSet scratch;
+  permute(p, g.order, scratch);
+  for (Vec& r : p.position) {
+    const double a = angle(rng), len = moved * std::sqrt(fraction(rng));
+    const Vec moved_to = r + len * Vec(std::cos(a), std::sin(a));
+    // On a wall-bounded axis a particle stays inside the domain (a run stops otherwise).
+    if (periodic || (moved_to.array() > d.min.array()).all() && (moved_to.array() < d.max.array()).all()) r = moved_to;
+  }
+  const auto reference = brute_force_neighbours(p.position, d, support);
+  std::size_t missed = 0, pairs = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::vector<std::uint32_t> found;
+    for_each_neighbour(g, p.position, i, support * support, [&](std::uint32_t j, const Vec&, double) { found.push_back(j); });
+    std::sort(found.begin(), found.end());
+    std::vector<std::uint32_t> lost;
+    std::set_difference(reference[i].begin(), reference[i].end(), found.begin(), found.end(), std::back_inserter(lost));
+    missed += lost.size();
+    pairs += reference[i].size();
+    CHECK(found.size() + lost.size() == reference[i].size());  // nothing found that is not a neighbour
+  }
+  CHECK(pairs > 2000 * 4);
+  return missed;
+}
+}  // namespace
+
+TEST_CASE("The grid with a skin finds every neighbour until a particle has moved half the skin", "[neighbours]") {
+  const double skin = 0.2 * 0.065;  // 0.2 h, h = support / 2
+  SECTION("walls on all sides") {
+    CHECK(missed_after_moving(false, skin, 0.5 * skin * (1.0 - 1e-9)) == 0);
+    CHECK(missed_after_moving(false, skin, 3.0 * skin) > 0);  // the test can tell
+  }
+  SECTION("periodic in x and y, particles moved across the periodic edges unwrapped") {
+    CHECK(missed_after_moving(true, skin, 0.5 * skin * (1.0 - 1e-9)) == 0);
+    CHECK(missed_after_moving(true, skin, 3.0 * skin) > 0);
+  }
+}
+
 TEST_CASE("Sorting by cell is a permutation that groups cells contiguously", "[neighbours]") {
   Domain d;
   d.min = Vec(0, 0);

@@ -60,6 +60,33 @@ TEST_CASE("Poiseuille flow at 20 particles across matches Eq. 15 within the pape
   check_against_series("cases/poiseuille.yaml", kF * kL * kL / (8 * kNu), 0.027, poiseuille_exact);
 }
 
+TEST_CASE("The neighbour grid's skin sorts less often and leaves the flow as it was", "[validation][neighbours]") {
+  // Poiseuille at 20 across to t = 0.1 s, with the default skin (0.2 h) and without (sorted every step).
+  const auto run = [](const std::string& skin) {
+    SolverState s = make_solver(
+        load_case(coralsph_test::source_path("cases/poiseuille.yaml"), {{"numerics.neighbour_skin", skin}}));
+    REQUIRE_FALSE(advance_to(s, 0.1).failed);
+    return s;
+  };
+  const SolverState with = run("0.2"), without = run("0");
+  REQUIRE(with.step == without.step);
+  INFO(with.step << " steps: " << with.grid_sorts << " sorts with the skin, " << without.grid_sorts << " without");
+  CHECK(without.grid_sorts == without.step);
+  CHECK(with.grid_sorts * 10 < with.step);
+  const double steady_max = kF * kL * kL / (8 * kNu);
+  const double e_with = profile_error(with.particles, with.time, steady_max, poiseuille_exact);
+  const double e_without = profile_error(without.particles, without.time, steady_max, poiseuille_exact);
+  INFO("error " << 100 * e_with << " % with the skin, " << 100 * e_without << " % without");
+  CHECK(e_with < 0.027);
+  // Only the order of the sums differs: the two runs agree to round-off.
+  double largest = 0.0;
+  const std::vector<std::uint32_t> a = index_by_id(with.particles), b = index_by_id(without.particles);
+  for (std::size_t k = 0; k < a.size(); ++k)
+    largest = std::max(largest, (with.particles.velocity[a[k]] - without.particles.velocity[b[k]]).norm());
+  INFO("largest velocity difference " << largest / steady_max << " of the steady maximum");
+  CHECK(largest < 1e-9 * steady_max);
+}
+
 TEST_CASE("Couette flow at 20 particles across matches Eq. 16 within the paper's 2.2 %", "[validation]") {
   check_against_series("cases/couette.yaml", kV0, 0.022, couette_exact);
 }
