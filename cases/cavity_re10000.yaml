@@ -1,8 +1,9 @@
 # Lid-driven cavity at Re = 10000, the paper's Table 5 (Section 3.3): a 1 m
-# square, lid at 1 m/s, rho = 1000, h = 1.3 dx, three layers of dynamic
-# boundary particles on every wall, Re = U L / nu with nu = 1e-4 m^2/s.
+# square, lid at 1 m/s, rho = 1000, h = 1.3 dx, three layers of boundary
+# particles on every wall, Re = U L / nu with nu = 1e-4 m^2/s.
 # Resolution 100 x 100 (dx = 0.01 m); the paper needed 220 x 220 to match
-# Ghia et al. (1982): `--set particles.spacing=0.004545` for that.
+# Ghia et al. (1982): `--set particles.spacing=0.004545` for that. One core
+# runs about 5 s of simulated time a minute at 100 x 100.
 # Speed of sound 10 m/s (Mach 0.1) instead of the paper's 100 m/s, which
 # would make the run ten times longer (the acoustic time-step limit); use
 # `--set fluid.sound_speed=100` for the paper's value.
@@ -27,22 +28,25 @@ numerics:
   # docs/numerics.md).
   shifting:
     coefficient: 0
-  # The paper adds the Lennard-Jones force of Eq. 18 (p1 = 12, p2 = 6, r0 = dx,
-  # D = 120 dx g) between fluid and wall particles so that no fluid escapes.
+  # The wall treatment found by the energy budget (docs/cavity.md, issue 17):
+  # boundary particles with the pressure extrapolated from the fluid (Adami et
+  # al. 2012) and no Lennard-Jones force. The paper's scheme (dynamic boundary
+  # particles with Eq. 18: `--set numerics.wall_pressure=dynamic --set
+  # numerics.wall_repulsion.enabled=true`) spins up four times slower, and the
+  # Re = 1000 case's transport velocity feeds 3.5 times the lid's power into
+  # the flow at this Re (together with Eq. 18: 160 J/m by t = 25 s). With
+  # these walls the kinetic energy comes from the lid alone, the budget closes
+  # within 2 %, and no fluid particle leaves the cavity.
+  wall_pressure: extrapolated
   wall_repulsion:
-    enabled: true
-  # The Re = 1000 case's transport velocity (with the extrapolated wall
-  # pressure) is not used here: together with this Lennard-Jones force it
-  # feeds energy into the flow (100 x 100: kinetic energy 160 J/m by t = 25 s,
-  # particles at twice the lid's speed), and without the force the vortex
-  # spins up no faster than with the paper's scheme (5.5 J/m at t = 10 s).
-  # README, cavity.
+    enabled: false
 fluid:
   density: 1000.0          # kg/m^3
   viscosity: 0.1           # Pa s: nu = 1e-4 m^2/s, Re = 10000
   reference_speed: 1.0     # m/s, the lid
   sound_speed: 10.0        # m/s (Mach 0.1)
 time:
-  end: 100.0               # s; Re = 10000 is far from steady by then (Ghia used a steady solver)
+  end: 240.0               # s; 100 x 100 is nearly steady by then (dKE/dt 0.05 % of KE a second)
 output:
   every: 5.0
+  energy_every: 0.0113     # s: energy.csv (scripts/energy_budget.py), every 38 steps

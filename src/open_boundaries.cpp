@@ -194,7 +194,7 @@ void clamp_transport_near_inflow(PairFields& f, const OpenBoundaries& o, double 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (f.boundary[i] || -face.outward * (f.x[i] - face.x) >= width) continue;
-    if (-face.outward * f.dvx[i] < 0.0) f.dvx[i] = 0.0;  // only the part against the inflow
+    if (-face.outward * f.dvx[i] < 0.0) f.set_transport_correction(i, 0.0, f.dvy[i]);  // only the part against the inflow
   }
 }
 

@@ -68,17 +68,20 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
   }
 }
 
+void PairFields::resize_transport(std::size_t n) {
+  for (auto* v : {&dvx, &dvy, &tx, &ty, &qx, &qy, &inverse_density2}) v->resize(n);
+}
+
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
   const std::size_t n = f.x.size();
-  f.dvx.resize(n);
-  f.dvy.resize(n);
-  f.inverse_density.resize(n);
+  f.resize_transport(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    f.inverse_density[i] = f.volume[i] / f.mass[i];
+    const double inv_rho = f.volume[i] / f.mass[i];
+    f.inverse_density2[i] = inv_rho * inv_rho;
     const bool fluid = !f.boundary[i];
-    f.dvx[i] = fluid ? dt * background_acceleration[i][0] : 0.0;
-    f.dvy[i] = fluid ? dt * background_acceleration[i][1] : 0.0;
+    f.set_transport_correction(i, fluid ? dt * background_acceleration[i][0] : 0.0,
+                               fluid ? dt * background_acceleration[i][1] : 0.0);
   }
 }
 
@@ -86,14 +89,15 @@ namespace {
 // The packed fields of the pair loop as plain arrays.
 struct PairArrays {
   const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
-  const double *dvx, *dvy, *inverse_density;  // filled only with the transport velocity
+  const double *dvx, *dvy, *tx, *ty, *qx, *qy, *inverse_density2;  // filled only with the transport velocity
   const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
 };
 
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
-          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.inverse_density.data(),
+          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.tx.data(), f.ty.data(),
+          f.qx.data(), f.qy.data(), f.inverse_density2.data(),
           f.food.data(), f.density.data(), f.boundary.data()};
 }
 
@@ -155,7 +159,8 @@ inline double boundary_density_rate(const PairArrays& a, const PairConstants& c,
 // A fluid particle i as its pair terms see it.
 struct FluidParticle {
   double x, y;
-  TransportMotion motion;  // dv = 0 without the transport velocity
+  TransportMotion motion;  // v~ = v without the transport velocity
+  double inv_rho;          // 1 / rho
   double inv_rho2;         // 1 / rho^2 (the transport velocity's a_b)
   double p_rho2;           // p / rho^2
   double wx, wy;           // viscous velocity
@@ -169,10 +174,12 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.y = a.y[i];
   p.motion.vx = a.vx[i];
   p.motion.vy = a.vy[i];
-  p.motion.dvx = kTransport ? a.dvx[i] : 0.0;
-  p.motion.dvy = kTransport ? a.dvy[i] : 0.0;
-  p.motion.inv_rho = kTransport ? a.inverse_density[i] : a.volume[i] / a.mass[i];
-  p.inv_rho2 = p.motion.inv_rho * p.motion.inv_rho;
+  p.motion.tx = kTransport ? a.tx[i] : a.vx[i];
+  p.motion.ty = kTransport ? a.ty[i] : a.vy[i];
+  p.motion.qx = kTransport ? a.qx[i] : 0.0;
+  p.motion.qy = kTransport ? a.qy[i] : 0.0;
+  p.inv_rho = a.volume[i] / a.mass[i];
+  p.inv_rho2 = kTransport ? a.inverse_density2[i] : p.inv_rho * p.inv_rho;
   p.p_rho2 = a.p_rho2[i];
   p.wx = a.wx[i];
   p.wy = a.wy[i];
@@ -187,7 +194,8 @@ struct FluidSums {
   double gcx = 0.0, gcy = 0.0;  // grad C, Eq. 10
   MorrisSum morris;             // Morris viscous sum
   double dfood = 0.0;           // dC/dt, equations/food_diffusion.hpp
-  double abx = 0.0, aby = 0.0;  // a_b of the transport velocity (the next step's)
+  double mx = 0.0, my = 0.0;    // the transport terms' moment sum_j m_j F_ij r_ij
+  double bx = 0.0, by = 0.0;    // the neighbours' part of a_b / -p_b (the next step's)
 };
 
 // Every pair term of fluid particle i and neighbour j within the support, in
@@ -198,14 +206,13 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   const double fw = c.kernel.gradient_factor(r2);
   const double m_fw = a.mass[j] * fw;
   if (kTransport) {
-    const TransportMotion mj{a.vx[j], a.vy[j], a.dvx[j], a.dvy[j], a.inverse_density[j]};
+    const TransportMotion mj{a.vx[j], a.vy[j], a.tx[j], a.ty[j], a.qx[j], a.qy[j]};
     s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
-    add_transport_momentum_term(m_fw, pi.motion, mj, dx, dy, s.ax, s.ay);
+    add_transport_moment(m_fw, dx, dy, s.mx, s.my);
+    add_transport_momentum_neighbour(m_fw, mj, dx, dy, s.ax, s.ay);
     // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
     // away from where particles crowd.
-    const double t = background_pressure_term(c.background_pressure, a.mass[j], fw, pi.inv_rho2, a.inverse_density[j]);
-    s.abx += t * dx;
-    s.aby += t * dy;
+    add_background_pressure_neighbour(m_fw, a.inverse_density2[j], dx, dy, s.bx, s.by);
   } else {
     s.drho += continuity_term(m_fw, pi.motion.vx - a.vx[j], pi.motion.vy - a.vy[j], dx, dy);  // Eq. 3
   }
@@ -216,7 +223,7 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   add_morris_pair(morris, r2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
   if (kFood) {
     // Fluid-fluid pairs only: no food flux through walls and coral.
-    const double term = food_diffusion_term(c.food_d, morris, a.density[j], pi.motion.inv_rho, pi.food, a.food[j]);
+    const double term = food_diffusion_term(c.food_d, morris, a.density[j], pi.inv_rho, pi.food, a.food[j]);
     s.dfood += a.boundary[j] ? 0.0 : term;
   }
 }
@@ -252,14 +259,16 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
     }
     if (c.repel) add_wall_repulsion_range(a, c, bx, by, b, e, s.ax, s.ay);
   });
-  const double viscous_scale = morris_scale(s.morris, c.two_mu, pi.motion.inv_rho, c.renormalise);
+  if (kTransport) add_transport_momentum_own(pi.motion, s.mx, s.my, s.ax, s.ay);
+  const double viscous_scale = morris_scale(s.morris, c.two_mu, pi.inv_rho, c.renormalise);
   add_viscous_and_body_force(s.morris, viscous_scale, c.fx, c.fy, s.ax, s.ay);
   rates.density_rate[i] = s.drho;
   rates.acceleration[i] = Vec(s.ax, s.ay);
   rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
   if (kTransport) {
-    rates.transport_correction[i] = Vec(pi.motion.dvx, pi.motion.dvy);
-    rates.background_acceleration[i] = Vec(s.abx, s.aby);
+    rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
+    rates.background_acceleration[i] =
+        background_acceleration_of(c.background_pressure, pi.inv_rho2, s.mx, s.my, s.bx, s.by);
   }
   if (kFood) rates.food_rate[i] = s.dfood;
   return s.ax * s.ax + s.ay * s.ay;

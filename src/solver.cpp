@@ -183,6 +183,9 @@ StepFailure advance_step(SolverState& s, double max_dt) {
     s.pair_ids = p.id;
     // The particle count and order change here.
     s.grid_stale = cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch);
+    // Carried by the particles too, so that a snapshot of this state restarts
+    // with the sort the next step makes (restore_grid_order, grid_outdated).
+    if (s.grid_stale && !p.grid_position.empty()) p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
   }
 
   s.time += dt;

@@ -72,11 +72,25 @@ struct PairFields {
   std::vector<double> mass;          // kg
   std::vector<double> volume;        // m / rho, m^2
   std::vector<double> p_over_rho2;   // p / rho^2
-  std::vector<double> dvx, dvy;      // transport velocity - velocity, m/s (filled only with it)
-  std::vector<double> inverse_density;  // 1 / rho, m^3/kg (filled only with the transport velocity)
+  // Filled only with the transport velocity (pack_transport_fields):
+  std::vector<double> dvx, dvy;      // dv = transport velocity - velocity, m/s
+  std::vector<double> tx, ty;        // the transport velocity v + dv, m/s (continuity)
+  std::vector<double> qx, qy;        // dv / rho (the momentum's transport term)
+  std::vector<double> inverse_density2;  // 1 / rho^2 (a_b)
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   void resize(std::size_t n);
+  void resize_transport(std::size_t n);  // the transport velocity's fields
+  // Sets particle i's dv and what follows from it (tx, ty, qx, qy).
+  void set_transport_correction(std::size_t i, double dv_x, double dv_y) {
+    const double inv_rho = volume[i] / mass[i];
+    dvx[i] = dv_x;
+    dvy[i] = dv_y;
+    tx[i] = vx[i] + dv_x;
+    ty[i] = vy[i] + dv_y;
+    qx[i] = dv_x * inv_rho;
+    qy[i] = dv_y * inv_rho;
+  }
 };
 // PairFields::boundary: non-zero for every particle that is not fluid.
 constexpr std::uint8_t kFluidPair = 0, kWallPair = 1, kBufferPair = 2;
@@ -94,7 +108,7 @@ void pack_food_fields(const ParticleSet& particles, PairFields& out);
 // step moves with it: dv^n = dt^{n-1} a_b^{n-1}, a correction one step old,
 // instead of a neighbour pass of its own (docs/numerics.md: the cost and the
 // results). Fills fields.dvx/dvy = dt background_acceleration (zero for
-// boundary particles) and fields.inverse_density.
+// boundary particles), the transport velocity, dv / rho and 1 / rho^2.
 // Pair term: equations/transport_velocity.hpp.
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& fields);
 

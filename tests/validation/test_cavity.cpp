@@ -108,8 +108,10 @@ TEST_CASE("Lid-driven cavity at Re = 100 matches Ghia et al. within 0.05 of the 
 TEST_CASE("Lid-driven cavity at Re = 1000, 50 x 50, with the transport velocity: a strong, ordered vortex",
           "[validation][cavity]") {
   // cases/cavity_re1000.yaml (extrapolated wall pressure, transport velocity)
-  // at 50 x 50. Measured with this scheme at t = 25-35 s: max deviation from
-  // Ghia 0.10 (u) / 0.08-0.09 (v), kinetic energy 37-42 J/m, closest pair 0.74 dx.
+  // at 50 x 50, the profiles averaged over t = 25-35 s every second (three
+  // samples 5 s apart scattered by 0.02 between builds that differ in the
+  // last bits). Measured with this scheme: max deviation from Ghia 0.08-0.10
+  // (u) / 0.08-0.11 (v), kinetic energy 37-42 J/m, closest pair 0.74 dx.
   // The paper's scheme (dynamic boundary particles) gives 0.17 / 0.16 and
   // 28 J/m, the extrapolated wall pressure without the transport velocity
   // 0.16 / 0.12, 29 J/m and a closest pair of 0.48 dx; so do these bounds.
@@ -117,7 +119,7 @@ TEST_CASE("Lid-driven cavity at Re = 1000, 50 x 50, with the transport velocity:
   SolverState s = make_solver(load_case(coralsph_test::source_path("cases/cavity_re1000.yaml"),
                                         {{"particles.spacing", "0.02"}}));
   const std::size_t n0 = s.particles.size();
-  const Deviation dev = centreline_deviation(s, "Re1000", 25.0, 5.0, 3);
+  const Deviation dev = centreline_deviation(s, "Re1000", 25.0, 1.0, 11);
   const double kinetic_energy = fluid_kinetic_energy(s.particles);
   INFO("max deviation: u " << dev.u << ", v " << dev.v << "; kinetic energy " << kinetic_energy << " J/m");
   CHECK(s.particles.size() == n0);

@@ -472,9 +472,9 @@ TEST_CASE("The transport velocity's correction never points back through an infl
     PairFields f;
     const std::size_t n = 11;
     f.resize(n);
-    f.dvx.resize(n);
-    f.dvy.assign(n, 2.0);
+    f.resize_transport(n);
     for (std::size_t i = 0; i < n; ++i) {
+      f.dvy[i] = 2.0;
       f.x[i] = 0.01 * static_cast<double>(i);
       f.y[i] = 0.05;
       f.dvx[i] = i % 2 == 0 ? 1.0 : -1.0;

@@ -11,34 +11,73 @@
 // compute_interactions() in src/physics.cpp, sums a_b for the next step's dv
 // (pack_transport_fields); docs/numerics.md has why and what it costs.
 #include "coralsph/equations/continuity.hpp"
+#include "coralsph/vec.hpp"
 
 namespace coralsph {
 
-// One pair's term of a_b / (r_ij F_ij): fw = F_ij, inv_rho2_i = 1 / rho_i^2.
-inline double background_pressure_term(double background_pressure, double m_j, double fw, double inv_rho2_i,
-                                       double inv_rho_j) {
-  return -background_pressure * m_j * fw * (inv_rho2_i + inv_rho_j * inv_rho_j);
+// The pair loop sums i's own factors once per particle instead of once per
+// pair: with M = sum_j m_j F_ij r_ij (transport_moment),
+//   a_b,i = -p_b (M / rho_i^2 + sum_j m_j F_ij r_ij / rho_j^2),
+//   sum_j m_j F_ij (v_i s_i + v_j s_j) = v_i (dv_i . M) / rho_i + sum_j m_j F_ij s_j v_j.
+
+// Adds one pair to M; m_fw = m_j F_ij.
+inline void add_transport_moment(double m_fw, double dx, double dy, double& mx, double& my) {
+  mx += m_fw * dx;
+  my += m_fw * dy;
 }
 
-// What the transport terms need of one particle.
+// Adds neighbour j's part of a_b / -p_b: m_fw r_ij / rho_j^2.
+inline void add_background_pressure_neighbour(double m_fw, double inv_rho2_j, double dx, double dy, double& bx,
+                                              double& by) {
+  const double t = m_fw * inv_rho2_j;
+  bx += t * dx;
+  by += t * dy;
+}
+
+// a_b from the sums: -p_b (M / rho_i^2 + (bx, by)).
+inline Vec background_acceleration_of(double background_pressure, double inv_rho2_i, double mx, double my, double bx,
+                                      double by) {
+  return Vec(-background_pressure * (inv_rho2_i * mx + bx), -background_pressure * (inv_rho2_i * my + by));
+}
+
+// What the transport terms need of one particle, precomputed per particle
+// (pack_transport_fields) so that the pair terms take no sums or quotients
+// of their own.
 struct TransportMotion {
-  double vx, vy;    // v, m/s
-  double dvx, dvy;  // v~ - v, m/s
-  double inv_rho;   // 1 / rho, m^3/kg
+  double vx, vy;  // v, m/s
+  double tx, ty;  // the transport velocity v~ = v + dv, m/s
+  double qx, qy;  // dv / rho, m^4/(kg s)
 };
 
 // Eq. 3 with the transport velocities; m_fw = m_j F_ij.
 inline double transport_continuity_term(double m_fw, const TransportMotion& i, const TransportMotion& j, double dx,
                                         double dy) {
-  return continuity_term(m_fw, i.vx + i.dvx - j.vx - j.dvx, i.vy + i.dvy - j.vy - j.dvy, dx, dy);
+  return continuity_term(m_fw, i.tx - j.tx, i.ty - j.ty, dx, dy);
 }
 
-// Adds one pair's div(rho v (v~ - v)) / rho to (ax, ay); m_fw = m_j F_ij.
+// Adds neighbour j's part of div(rho v (v~ - v)) / rho, m_fw s_j v_j, to (ax, ay).
+inline void add_transport_momentum_neighbour(double m_fw, const TransportMotion& j, double dx, double dy, double& ax,
+                                             double& ay) {
+  const double w = m_fw * (j.qx * dx + j.qy * dy);
+  ax += w * j.vx;
+  ay += w * j.vy;
+}
+
+// Adds i's own part, v_i (dv_i . M) / rho_i, from the moment M = (mx, my).
+inline void add_transport_momentum_own(const TransportMotion& i, double mx, double my, double& ax, double& ay) {
+  const double s = i.qx * mx + i.qy * my;
+  ax += i.vx * s;
+  ay += i.vy * s;
+}
+
+// Adds one pair's whole div(rho v (v~ - v)) / rho to (ax, ay), for sums that
+// are not per particle (the energy budget's groups of neighbours).
 inline void add_transport_momentum_term(double m_fw, const TransportMotion& i, const TransportMotion& j, double dx,
                                         double dy, double& ax, double& ay) {
-  const double si = (i.dvx * dx + i.dvy * dy) * i.inv_rho, sj = (j.dvx * dx + j.dvy * dy) * j.inv_rho;
-  ax += m_fw * (i.vx * si + j.vx * sj);
-  ay += m_fw * (i.vy * si + j.vy * sj);
+  double mx = 0.0, my = 0.0;
+  add_transport_moment(m_fw, dx, dy, mx, my);
+  add_transport_momentum_neighbour(m_fw, j, dx, dy, ax, ay);
+  add_transport_momentum_own(i, mx, my, ax, ay);
 }
 
 }  // namespace coralsph
