@@ -69,7 +69,9 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
 }
 
 void PairFields::resize_transport(std::size_t n) {
-  for (auto* v : {&dvx, &dvy, &tx, &ty, &qx, &qy, &inverse_density2}) v->resize(n);
+  dvx.resize(n);
+  dvy.resize(n);
+  transport.resize(n);
 }
 
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
@@ -77,8 +79,6 @@ void pack_transport_fields(const std::vector<Vec>& background_acceleration, doub
   f.resize_transport(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv_rho = f.volume[i] / f.mass[i];
-    f.inverse_density2[i] = inv_rho * inv_rho;
     const bool fluid = !f.boundary[i];
     f.set_transport_correction(i, fluid ? dt * background_acceleration[i][0] : 0.0,
                                fluid ? dt * background_acceleration[i][1] : 0.0);
@@ -89,15 +89,15 @@ namespace {
 // The packed fields of the pair loop as plain arrays.
 struct PairArrays {
   const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
-  const double *dvx, *dvy, *tx, *ty, *qx, *qy, *inverse_density2;  // filled only with the transport velocity
+  const double *dvx, *dvy;         // filled only with the transport velocity
+  const TransportRow* transport;   // filled only with the transport velocity
   const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
 };
 
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
-          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.tx.data(), f.ty.data(),
-          f.qx.data(), f.qy.data(), f.inverse_density2.data(),
+          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.transport.data(),
           f.food.data(), f.density.data(), f.boundary.data()};
 }
 
@@ -174,12 +174,12 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.y = a.y[i];
   p.motion.vx = a.vx[i];
   p.motion.vy = a.vy[i];
-  p.motion.tx = kTransport ? a.tx[i] : a.vx[i];
-  p.motion.ty = kTransport ? a.ty[i] : a.vy[i];
-  p.motion.qx = kTransport ? a.qx[i] : 0.0;
-  p.motion.qy = kTransport ? a.qy[i] : 0.0;
+  p.motion.tx = kTransport ? a.transport[i].tx : a.vx[i];
+  p.motion.ty = kTransport ? a.transport[i].ty : a.vy[i];
+  p.motion.qx = kTransport ? a.transport[i].qx : 0.0;
+  p.motion.qy = kTransport ? a.transport[i].qy : 0.0;
   p.inv_rho = a.volume[i] / a.mass[i];
-  p.inv_rho2 = kTransport ? a.inverse_density2[i] : p.inv_rho * p.inv_rho;
+  p.inv_rho2 = kTransport ? a.transport[i].inv_rho2 : p.inv_rho * p.inv_rho;
   p.p_rho2 = a.p_rho2[i];
   p.wx = a.wx[i];
   p.wy = a.wy[i];
@@ -206,13 +206,14 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   const double fw = c.kernel.gradient_factor(r2);
   const double m_fw = a.mass[j] * fw;
   if (kTransport) {
-    const TransportMotion mj{a.vx[j], a.vy[j], a.tx[j], a.ty[j], a.qx[j], a.qy[j]};
+    const TransportRow& row = a.transport[j];
+    const TransportMotion mj{a.vx[j], a.vy[j], row.tx, row.ty, row.qx, row.qy};
     s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
     add_transport_moment(m_fw, dx, dy, s.mx, s.my);
     add_transport_momentum_neighbour(m_fw, mj, dx, dy, s.ax, s.ay);
     // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
     // away from where particles crowd.
-    add_background_pressure_neighbour(m_fw, a.inverse_density2[j], dx, dy, s.bx, s.by);
+    add_background_pressure_neighbour(m_fw, row.inv_rho2, dx, dy, s.bx, s.by);
   } else {
     s.drho += continuity_term(m_fw, pi.motion.vx - a.vx[j], pi.motion.vy - a.vy[j], dx, dy);  // Eq. 3
   }
