@@ -28,10 +28,11 @@ void check_grid(const ParticleSet& particles, const CellGrid& grid, double spaci
     throw std::invalid_argument("growth: the cell grid does not match the particle set (sort_by_cell + permute first)");
   const double radius = widest_cutoff(spacing, rules);
   for (int d = 0; d < kDimension; ++d) {
-    if (grid.cell_size[d] * grid.reach - 2.0 * grid.slack < radius)
+    // The skin's slack on both particles' sides is not reach (neighbours.hpp).
+    const double reach = grid.cell_size[d] * grid.reach - 2.0 * grid.slack;
+    if (reach < radius)
       throw std::invalid_argument("growth: the cut-off " + std::to_string(radius) +
-                                  " m exceeds the neighbour grid's reach " + std::to_string(grid.cell_size[d] * grid.reach) +
-                                  " m");
+                                  " m exceeds the neighbour grid's reach " + std::to_string(reach) + " m");
   }
 }
 

@@ -23,10 +23,16 @@ CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach)
   return g;
 }
 
-CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach) {
-  CellGrid g = cell_grid_shape(domain, support_radius, reach);
+namespace {
+// A grid shape with its per-cell storage.
+CellGrid with_cells(CellGrid g) {
   g.cell_start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
   return g;
+}
+}  // namespace
+
+CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach) {
+  return with_cells(cell_grid_shape(domain, support_radius, reach));
 }
 
 CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, double skin) {
@@ -37,9 +43,7 @@ CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, doubl
 }
 
 CellGrid make_neighbour_grid(const Domain& domain, double support_radius, double skin) {
-  CellGrid g = neighbour_grid_shape(domain, support_radius, skin);
-  g.cell_start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
-  return g;
+  return with_cells(neighbour_grid_shape(domain, support_radius, skin));
 }
 
 void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& g) {

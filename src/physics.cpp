@@ -159,9 +159,8 @@ inline double boundary_density_rate(const PairArrays& a, const PairConstants& c,
 // A fluid particle i as its pair terms see it.
 struct FluidParticle {
   double x, y;
-  TransportMotion motion;  // v~ = v without the transport velocity
+  TransportMotion motion;  // its row zero without the transport velocity
   double inv_rho;          // 1 / rho
-  double inv_rho2;         // 1 / rho^2 (the transport velocity's a_b)
   double p_rho2;           // p / rho^2
   double wx, wy;           // viscous velocity
   double food;             // C (0 without food)
@@ -174,12 +173,8 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.y = a.y[i];
   p.motion.vx = a.vx[i];
   p.motion.vy = a.vy[i];
-  p.motion.tx = kTransport ? a.transport[i].tx : a.vx[i];
-  p.motion.ty = kTransport ? a.transport[i].ty : a.vy[i];
-  p.motion.qx = kTransport ? a.transport[i].qx : 0.0;
-  p.motion.qy = kTransport ? a.transport[i].qy : 0.0;
+  p.motion.row = kTransport ? a.transport[i] : TransportRow{};
   p.inv_rho = a.volume[i] / a.mass[i];
-  p.inv_rho2 = kTransport ? a.transport[i].inv_rho2 : p.inv_rho * p.inv_rho;
   p.p_rho2 = a.p_rho2[i];
   p.wx = a.wx[i];
   p.wy = a.wy[i];
@@ -206,14 +201,13 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   const double fw = c.kernel.gradient_factor(r2);
   const double m_fw = a.mass[j] * fw;
   if (kTransport) {
-    const TransportRow& row = a.transport[j];
-    const TransportMotion mj{a.vx[j], a.vy[j], row.tx, row.ty, row.qx, row.qy};
+    const TransportMotion mj{a.vx[j], a.vy[j], a.transport[j]};
     s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
     add_transport_moment(m_fw, dx, dy, s.mx, s.my);
     add_transport_momentum_neighbour(m_fw, mj, dx, dy, s.ax, s.ay);
     // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
     // away from where particles crowd.
-    add_background_pressure_neighbour(m_fw, row.inv_rho2, dx, dy, s.bx, s.by);
+    add_background_pressure_neighbour(m_fw, mj.row.inv_rho2, dx, dy, s.bx, s.by);
   } else {
     s.drho += continuity_term(m_fw, pi.motion.vx - a.vx[j], pi.motion.vy - a.vy[j], dx, dy);  // Eq. 3
   }
@@ -269,7 +263,7 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
   if (kTransport) {
     rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
     rates.background_acceleration[i] =
-        background_acceleration_of(c.background_pressure, pi.inv_rho2, s.mx, s.my, s.bx, s.by);
+        background_acceleration_of(c.background_pressure, pi.motion.row.inv_rho2, s.mx, s.my, s.bx, s.by);
   }
   if (kFood) rates.food_rate[i] = s.dfood;
   return s.ax * s.ax + s.ay * s.ay;

@@ -30,7 +30,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
                               : 0.0;
   s.domain = make_domain(c);
   s.euler_every = c.euler_every;
-  s.neighbour_skin = c.neighbour_skin_ratio * c.smoothing_length();
+  s.neighbour_skin = c.neighbour_skin();
   s.smoothing_coefficient = c.smoothing_coefficient;
   s.smoothing_period = c.smoothing_period;
   s.shifting_coefficient = c.shifting_coefficient;
@@ -55,24 +55,7 @@ void sort_into_grid(SolverState& s) {
   sort_by_cell(s.particles.position, s.particles.id, s.grid);
   permute(s.particles, s.grid.order, s.scratch);
   if (s.grid.slack > 0.0) s.particles.grid_position = s.particles.position;
-  s.grid_stale = false;
   ++s.grid_sorts;
-}
-
-// Whether the grid must be sorted again: the set changed, the grid has no
-// skin, or a particle has moved more than the slack (half the skin) since the
-// last sort, or was never sorted (NaN). Then a neighbour could lie outside the
-// block of cells. (The largest displacement is the same on any thread count.)
-bool grid_outdated(const SolverState& s) {
-  if (s.grid_stale || !(s.grid.slack > 0.0)) return true;
-  const ParticleSet& p = s.particles;
-  const double slack2 = s.grid.slack * s.grid.slack;
-  const std::size_t n = p.size();
-  if (p.grid_position.size() != n) return true;
-  bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved)
-  for (std::size_t i = 0; i < n; ++i) moved = moved || !((p.position[i] - p.grid_position[i]).squaredNorm() <= slack2);
-  return moved;
 }
 
 // A particle set read from a snapshot (in id order) put back into the order
@@ -182,16 +165,27 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   if (open) {
     s.pair_ids = p.id;
     // The particle count and order change here.
-    s.grid_stale = cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch);
-    // Carried by the particles too, so that a snapshot of this state restarts
-    // with the sort the next step makes (restore_grid_order, grid_outdated).
-    if (s.grid_stale && !p.grid_position.empty()) p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
+    // The set changed: marked in the particles (grid_outdated), so that the
+    // next step sorts, and so does a restart from a snapshot of this state.
+    if (cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch) && p.size() > 0)
+      p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
   }
 
   s.time += dt;
   s.last_dt = dt;
   ++s.step;
   return check_particles(p, cfg.domain, s.time);
+}
+
+bool grid_outdated(const SolverState& s) {
+  if (!(s.grid.slack > 0.0)) return true;
+  const ParticleSet& p = s.particles;
+  const double slack2 = s.grid.slack * s.grid.slack;
+  const std::size_t n = p.size();
+  bool moved = false;  // the largest displacement is the same on any thread count
+#pragma omp parallel for schedule(static) reduction(|| : moved)
+  for (std::size_t i = 0; i < n; ++i) moved = moved || !((p.position[i] - p.grid_position[i]).squaredNorm() <= slack2);
+  return moved;
 }
 
 void refresh_grid(SolverState& s) {

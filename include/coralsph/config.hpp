@@ -151,6 +151,7 @@ struct CaseConfig {
   double jitter = 0.0;           // initial fluid displacement, fraction of dx
   std::uint32_t seed = 0;        // of the jitter
   double smoothing_length() const { return smoothing_ratio * spacing; }
+  double neighbour_skin() const { return neighbour_skin_ratio * smoothing_length(); }  // m
 
   Vec domain_min = Vec::Zero(), domain_max = Vec::Zero();  // m
   std::array<bool, kDimension> periodic{};

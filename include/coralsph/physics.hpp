@@ -62,15 +62,6 @@ struct InteractionRates {
 // p = tait_pressure(rho) + p_b for every particle (Eq. 6, equations/equation_of_state.hpp).
 void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 
-// What the transport velocity's pair terms read of a neighbour, in one row
-// per particle: one memory stream instead of five, which keeps the pair loop
-// at large N in the cache (640 000 particles: 4-5 % faster than five arrays).
-struct TransportRow {
-  double tx, ty;    // the transport velocity v + dv, m/s (continuity)
-  double qx, qy;    // dv / rho (the momentum's transport term)
-  double inv_rho2;  // 1 / rho^2 (a_b)
-};
-
 // The hot per-particle fields of the pair loop, packed contiguously in cell
 // order (structure of arrays) with the per-particle quotients precomputed, so
 // that the pair loop does one division per pair.

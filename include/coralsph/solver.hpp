@@ -63,9 +63,6 @@ struct SolverState {
   // fields after the step).
   std::vector<std::uint64_t> pair_ids;
   CrossingScratch crossing;
-  // The open faces added or removed particles after this step's grid was built:
-  // the grid does not match the particle set (refresh_grid).
-  bool grid_stale = false;
   std::uint64_t grid_sorts = 0;  // sorts into the neighbour grid so far (fewer than steps with a skin)
   PhaseTimes times;
 };
@@ -86,9 +83,16 @@ double next_time_step(const SolverState& state);
 // One time step of at most max_dt seconds.
 StepFailure advance_step(SolverState& state, double max_dt);
 
+// Whether the neighbour grid must be sorted again before it is searched: it
+// has no skin, a particle has moved more than half the skin since the last
+// sort, or the open faces changed the set since (a particle's grid_position
+// is NaN: new particles have no sort position, and the crossings mark the set
+// in grid_position itself, so that a snapshot carries it to a restart).
+bool grid_outdated(const SolverState& state);
+
 // A grid that matches the particles as they are, for searches between steps
-// (the growth loop's), when the open faces made the step's grid stale: sorted
-// as at the start of a step. The order is a function of the positions and ids
+// (the growth loop's), sorted as at the start of a step when grid_outdated.
+// The order is a function of the positions at the sort and the ids
 // (sort_by_cell), so the next step finds the order it would have made anyway.
 void refresh_grid(SolverState& state);
 

@@ -440,15 +440,18 @@ TEST_CASE("After particles cross an open face the grid is refreshed for the grow
   // particles after it was built (a growth run with open boundaries stopped
   // with "the cell grid does not match the particle set").
   SolverState s = channel(load_case(coralsph_test::source_path(kChannel)));
+  // Step until particles cross a face (a particle enters or leaves the set).
   int steps = 0;
-  while (!s.grid_stale) {
+  const OpenFlux start = s.open_flux;
+  while (s.open_flux.next_id == start.next_id && s.open_flux.removed == start.removed) {
     REQUIRE_FALSE(advance_step(s, 1.0).failed);
     REQUIRE(++steps < 1000);
   }
+  CHECK(grid_outdated(s));
   CHECK_FALSE(grid_matches(s.particles, s.grid));
   SolverState refreshed = s;
   refresh_grid(refreshed);
-  CHECK_FALSE(refreshed.grid_stale);
+  CHECK_FALSE(grid_outdated(refreshed));
   CHECK(grid_matches(refreshed.particles, refreshed.grid));
   // The next step sorts the same particles into the same order either way.
   for (int k = 0; k < 5; ++k) {

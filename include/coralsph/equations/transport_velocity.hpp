@@ -40,32 +40,40 @@ inline Vec background_acceleration_of(double background_pressure, double inv_rho
   return Vec(-background_pressure * (inv_rho2_i * mx + bx), -background_pressure * (inv_rho2_i * my + by));
 }
 
-// What the transport terms need of one particle, precomputed per particle
-// (pack_transport_fields) so that the pair terms take no sums or quotients
-// of their own.
+// What the transport terms read of a particle beyond its velocity,
+// precomputed once a step (pack_transport_fields) so that the pair terms take
+// no sums or quotients of their own, in one row per particle: one memory
+// stream for the pair loop instead of five, which keeps it in the cache at
+// large N (640 000 particles: 4-5 % faster than five arrays).
+struct TransportRow {
+  double tx, ty;    // the transport velocity v~ = v + dv, m/s (continuity)
+  double qx, qy;    // dv / rho, m^4/(kg s) (the momentum's transport term)
+  double inv_rho2;  // 1 / rho^2 (a_b)
+};
+
+// A particle as the transport terms see it.
 struct TransportMotion {
   double vx, vy;  // v, m/s
-  double tx, ty;  // the transport velocity v~ = v + dv, m/s
-  double qx, qy;  // dv / rho, m^4/(kg s)
+  TransportRow row;
 };
 
 // Eq. 3 with the transport velocities; m_fw = m_j F_ij.
 inline double transport_continuity_term(double m_fw, const TransportMotion& i, const TransportMotion& j, double dx,
                                         double dy) {
-  return continuity_term(m_fw, i.tx - j.tx, i.ty - j.ty, dx, dy);
+  return continuity_term(m_fw, i.row.tx - j.row.tx, i.row.ty - j.row.ty, dx, dy);
 }
 
 // Adds neighbour j's part of div(rho v (v~ - v)) / rho, m_fw s_j v_j, to (ax, ay).
 inline void add_transport_momentum_neighbour(double m_fw, const TransportMotion& j, double dx, double dy, double& ax,
                                              double& ay) {
-  const double w = m_fw * (j.qx * dx + j.qy * dy);
+  const double w = m_fw * (j.row.qx * dx + j.row.qy * dy);
   ax += w * j.vx;
   ay += w * j.vy;
 }
 
 // Adds i's own part, v_i (dv_i . M) / rho_i, from the moment M = (mx, my).
 inline void add_transport_momentum_own(const TransportMotion& i, double mx, double my, double& ax, double& ay) {
-  const double s = i.qx * mx + i.qy * my;
+  const double s = i.row.qx * mx + i.row.qy * my;
   ax += i.vx * s;
   ay += i.vy * s;
 }
