@@ -338,7 +338,6 @@ PhaseTimes difference(const PhaseTimes& a, const PhaseTimes& b) {
   d.neighbour_grid = a.neighbour_grid - b.neighbour_grid;
   d.interactions = a.interactions - b.interactions;
   d.integration = a.integration - b.integration;
-  d.shifting = a.shifting - b.shifting;
   d.smoothing = a.smoothing - b.smoothing;
   d.output = a.output - b.output;
   return d;
@@ -348,7 +347,6 @@ void accumulate(PhaseTimes& sum, const PhaseTimes& d) {
   sum.neighbour_grid += d.neighbour_grid;
   sum.interactions += d.interactions;
   sum.integration += d.integration;
-  sum.shifting += d.shifting;
   sum.smoothing += d.smoothing;
   sum.output += d.output;
 }
@@ -481,18 +479,18 @@ double share(double part, double total) { return total > 0 ? 100.0 * part / tota
 double other_seconds(const Result& r) { return std::max(0.0, r.timed_seconds - r.phases.total()); }
 
 void print_header() {
-  std::printf("%9s %3s %6s %9s %12s %12s %6s %8s %8s | %5s %5s %5s %5s %5s %5s %5s %5s\n", "particles", "thr", "steps",
-              "s/block", "part-step/s", "pairs/s", "nbrs", "peakB/p", "rssB/p", "grid%", "intr%", "intg%", "shft%",
-              "smth%", "out%", "oth%", "load");
+  std::printf("%9s %3s %6s %9s %12s %12s %6s %8s %8s | %5s %5s %5s %5s %5s %5s %5s\n", "particles", "thr", "steps",
+              "s/block", "part-step/s", "pairs/s", "nbrs", "peakB/p", "rssB/p", "grid%", "intr%", "intg%", "smth%",
+              "out%", "oth%", "load");
 }
 
 void print_row(const Result& r) {
   const double T = r.timed_seconds;
-  std::printf("%9zu %3d %6ld %9.3f %12.4g %12.4g %6.2f %8.0f %8.0f | %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f %5.2f\n",
+  std::printf("%9zu %3d %6ld %9.3f %12.4g %12.4g %6.2f %8.0f %8.0f | %5.1f %5.1f %5.1f %5.1f %5.1f %5.1f %5.2f\n",
               r.particles, r.threads, r.steps, r.median_seconds, r.particle_steps_per_s, r.pairs_per_s,
               r.neighbours_per_particle, r.peak_bytes_per_particle, r.resident_bytes_per_particle,
               share(r.phases.neighbour_grid, T), share(r.phases.interactions, T), share(r.phases.integration, T),
-              share(r.phases.shifting, T), share(r.phases.smoothing, T), share(r.phases.output, T),
+              share(r.phases.smoothing, T), share(r.phases.output, T),
               share(other_seconds(r), T), r.load_average);
   std::fflush(stdout);
 }
@@ -520,7 +518,7 @@ bool write_csv(const std::string& path, const std::vector<Result>& results) {
   if (!out) return false;
   out << "requested,particles,fluid_rows,threads,steps,reps,median_block_s,particle_steps_per_s,pairs_per_s,"
          "neighbours_per_particle,peak_bytes_per_particle,resident_bytes_per_particle,dt_s,"
-         "share_neighbour_grid,share_interactions,share_integration,share_shifting,share_smoothing,"
+         "share_neighbour_grid,share_interactions,share_integration,share_smoothing,"
          "share_output,share_other,load_average\n";
   out.precision(8);
   for (const Result& r : results) {
@@ -530,7 +528,7 @@ bool write_csv(const std::string& path, const std::vector<Result>& results) {
         << r.neighbours_per_particle << ',' << r.peak_bytes_per_particle << ',' << r.resident_bytes_per_particle
         << ',' << r.dt << ',' << share(r.phases.neighbour_grid, T) / 100 << ','
         << share(r.phases.interactions, T) / 100 << ',' << share(r.phases.integration, T) / 100 << ','
-        << share(r.phases.shifting, T) / 100 << ',' << share(r.phases.smoothing, T) / 100 << ','
+        << share(r.phases.smoothing, T) / 100 << ','
         << share(r.phases.output, T) / 100 << ',' << share(other_seconds(r), T) / 100 << ','
         << r.load_average << '\n';
   }
@@ -570,7 +568,6 @@ bool write_json(const std::string& path, const std::vector<Result>& results) {
         << "\"neighbour_grid\": " << json_number(share(r.phases.neighbour_grid, T) / 100)
         << ", \"interactions\": " << json_number(share(r.phases.interactions, T) / 100)
         << ", \"integration\": " << json_number(share(r.phases.integration, T) / 100)
-        << ", \"shifting\": " << json_number(share(r.phases.shifting, T) / 100)
         << ", \"smoothing\": " << json_number(share(r.phases.smoothing, T) / 100)
         << ", \"output\": " << json_number(share(r.phases.output, T) / 100)
         << ", \"other\": " << json_number(share(other_seconds(r), T) / 100) << "}"

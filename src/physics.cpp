@@ -39,11 +39,14 @@ void PairFields::resize(std::size_t n) {
   boundary.resize(n);
 }
 
-void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velocity, PairFields& f) {
+double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, const std::vector<Vec>& viscous_velocity,
+                        PairFields& f) {
   const std::size_t n = p.size();
   f.resize(n);
-#pragma omp parallel for schedule(static)
+  double max_speed2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_speed2)
   for (std::size_t i = 0; i < n; ++i) {
+    max_speed2 = std::max(max_speed2, p.velocity[i].squaredNorm());
     f.x[i] = p.position[i][0];
     f.y[i] = p.position[i][1];
     // Continuity sees how particles really move: boundary particles keep their
@@ -58,14 +61,16 @@ void pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& viscous_velo
     const bool buffer = is_buffer(p.kind[i]);
     f.vx[i] = fluid || buffer ? p.velocity[i][0] : 0.0;
     f.vy[i] = fluid || buffer ? p.velocity[i][1] : 0.0;
-    f.wx[i] = buffer ? p.velocity[i][0] : viscous_velocity[i][0];
-    f.wy[i] = buffer ? p.velocity[i][1] : viscous_velocity[i][1];
+    const Vec& w = buffer ? p.velocity[i] : (fluid ? level[i] : viscous_velocity[i]);
+    f.wx[i] = w[0];
+    f.wy[i] = w[1];
     const double inv_rho = 1.0 / p.density[i];
     f.mass[i] = p.mass[i];
     f.volume[i] = p.mass[i] * inv_rho;
     f.p_over_rho2[i] = p.pressure[i] * inv_rho * inv_rho;
     f.boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
   }
+  return std::sqrt(max_speed2);
 }
 
 void PairFields::resize_transport(std::size_t n) {
@@ -337,10 +342,8 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   const bool extrapolate = model.extrapolate_pressure;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) {  // buffers: pack_pair_fields, update_buffer_fields
-      viscous_velocity[i] = level[i];
-      continue;
-    }
+    // Fluid: level itself; buffers: pack_pair_fields, update_buffer_fields.
+    if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) continue;
     WallFluidSums sums;
     for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
       if (!is_fluid(p.kind[j])) return;
@@ -380,14 +383,6 @@ void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& 
   for (std::size_t i = 0; i < n; ++i) {
     p.density_previous[i] += scratch[i] - p.density[i];
     p.density[i] = scratch[i];
-  }
-}
-
-void apply_shifting(ParticleSet& p, const std::vector<Vec>& grad_c, double a, double h, double dt) {
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (is_fluid(p.kind[i])) shift_particle(p.position[i], p.velocity[i], grad_c[i], a, h, dt);  // Eq. 8-9
   }
 }
 

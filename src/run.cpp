@@ -444,7 +444,7 @@ void report_end(Run& r, int code) {
   end << ending_text(r, code) << r.s.time << " s after " << r.s.step << " steps in " << wall << " s wall ("
       << (wall > 0 ? (r.s.step - r.step0) * r.s.particles.size() / wall : 0.0) << " particle-steps/s); phases: grid "
       << t.neighbour_grid << " s, interactions " << t.interactions << " s, integration " << t.integration
-      << " s, shifting " << t.shifting << " s, smoothing " << t.smoothing << " s, output " << t.output << " s";
+      << " s (with shifting), smoothing " << t.smoothing << " s, output " << t.output << " s";
   r.log.line(end.str());
   if (!r.options.quiet) std::fprintf(stderr, "%s\n", end.str().c_str());
 }

@@ -94,13 +94,18 @@ SolverState make_solver(const CaseConfig& config) {
   return make_solver(make_solver_settings(config), build_particles(config));
 }
 
-double next_time_step(const SolverState& s) {
+namespace {
+// The time step of the state's settings and rates at this max |v|, m/s.
+double time_step_at(const SolverState& s, double max_speed) {
   if (s.settings.fixed_dt > 0.0) return s.settings.fixed_dt;
-  const TimeStepLimits l =
-      time_step_limits(s.settings.kernel.smoothing_length, s.settings.fluid.sound_speed, max_speed(s.particles),
-                       diffusion_limit_coefficient(s.settings), s.rates.max_acceleration);
+  const TimeStepLimits l = time_step_limits(s.settings.kernel.smoothing_length, s.settings.fluid.sound_speed,
+                                            max_speed, diffusion_limit_coefficient(s.settings),
+                                            s.rates.max_acceleration);
   return l.min();
 }
+}  // namespace
+
+double next_time_step(const SolverState& s) { return time_step_at(s, max_speed(s.particles)); }
 
 
 StepFailure advance_step(SolverState& s, double max_dt) {
@@ -125,11 +130,11 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   // The reorder's scratch set is idle until the next step: its velocity array
   // holds the viscous velocity field (saves 16 bytes per particle).
   std::vector<Vec>& viscous_velocity = s.scratch.velocity;
-  boundary_fields(p, euler ? p.velocity : p.velocity_previous, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model,
-                  viscous_velocity);
+  const std::vector<Vec>& level = euler ? p.velocity : p.velocity_previous;
+  boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity);
   const bool open = cfg.open.any();
   if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
-  pack_pair_fields(p, viscous_velocity, s.pair_fields);
+  const double speed = pack_pair_fields(p, level, viscous_velocity, s.pair_fields);  // max |v|, m/s
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
@@ -144,24 +149,19 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   double t2 = omp_get_wtime();
   s.times.interactions += t2 - t1;
 
-  double dt = next_time_step(s);
+  double dt = time_step_at(s, speed);
   if (dt < cfg.dt_floor && dt < max_dt) {
     std::ostringstream m;
     m << "time step collapsed to " << dt << " s (floor " << cfg.dt_floor << " s) at t = " << s.time << " s";
     return {true, m.str()};
   }
   dt = std::min(dt, max_dt);
-  integrate_step(p, s.rates, dt, euler);
+  const StepMotion motion{dt, euler, cfg.shifting_coefficient, cfg.kernel.smoothing_length};
+  std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
     relax_food(p, cfg.food.relaxation_zones, cfg.food.relaxation_time, dt);
   }
-  double t3 = omp_get_wtime();
-  s.times.integration += t3 - t2;
-
-  if (cfg.shifting_coefficient > 0.0)
-    apply_shifting(p, s.rates.concentration_gradient, cfg.shifting_coefficient, cfg.kernel.smoothing_length, dt);
-  s.times.shifting += omp_get_wtime() - t3;
   if (open) {
     s.pair_ids = p.id;
     // The particle count and order change here.
@@ -169,12 +169,14 @@ StepFailure advance_step(SolverState& s, double max_dt) {
     // next step sorts, and so does a restart from a snapshot of this state.
     if (cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch) && p.size() > 0)
       p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
+    first_bad = first_bad_particle(p, cfg.domain);
   }
+  s.times.integration += omp_get_wtime() - t2;
 
   s.time += dt;
   s.last_dt = dt;
   ++s.step;
-  return check_particles(p, cfg.domain, s.time);
+  return first_bad == p.size() ? StepFailure{} : particle_failure(p, first_bad, cfg.domain, s.time);
 }
 
 bool grid_outdated(const SolverState& s) {
@@ -200,20 +202,21 @@ StepFailure advance_to(SolverState& s, double t) {
   return {};
 }
 
-StepFailure check_particles(const ParticleSet& p, const Domain& domain, double time) {
+std::size_t first_bad_particle(const ParticleSet& p, const Domain& domain) {
   const std::size_t n = p.size();
   std::size_t first_bad = n;
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
-  for (std::size_t i = 0; i < n; ++i) {
-    bool ok = std::isfinite(p.position[i][0]) && std::isfinite(p.position[i][1]) &&
-              std::isfinite(p.velocity[i][0]) && std::isfinite(p.velocity[i][1]) && std::isfinite(p.density[i]) &&
-              p.density[i] > 0.0;
-    for (int a = 0; a < kDimension && ok; ++a)
-      if (!domain.periodic[a]) ok = p.position[i][a] >= domain.min[a] && p.position[i][a] <= domain.max[a];
-    if (!ok) first_bad = std::min(first_bad, i);
-  }
-  if (first_bad == n) return {};
-  const std::size_t i = first_bad;
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_bad_particle(p, i, domain)) first_bad = std::min(first_bad, i);
+  return first_bad;
+}
+
+StepFailure check_particles(const ParticleSet& p, const Domain& domain, double time) {
+  const std::size_t i = first_bad_particle(p, domain);
+  return i == p.size() ? StepFailure{} : particle_failure(p, i, domain, time);
+}
+
+StepFailure particle_failure(const ParticleSet& p, std::size_t i, const Domain& domain, double time) {
   std::ostringstream m;
   m.precision(6);
   m << "particle id " << p.id[i] << " ";

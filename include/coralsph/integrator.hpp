@@ -1,10 +1,25 @@
 #pragma once
 // Verlet time integration (Monaghan 1994) with an Euler step every N steps to
-// keep odd and even steps coupled (paper Section 2.1).
+// keep odd and even steps coupled (paper Section 2.1), Skillen-Lind shifting
+// (Eq. 8-9) and the check of every particle, in one pass over the particles
+// (each pass over the whole set streams it from memory: three passes cost
+// more than the arithmetic they do).
+#include <cmath>
+#include <cstddef>
+
+#include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
 #include "coralsph/physics.hpp"
 
 namespace coralsph {
+
+// What one step of integrate_step does besides the update itself.
+struct StepMotion {
+  double dt = 0.0;                   // s
+  bool euler_step = false;           // an Euler step instead of a Verlet step
+  double shifting_coefficient = 0.0; // A of Eq. 9; 0: no shifting
+  double smoothing_length = 0.0;     // h, m (Eq. 9)
+};
 
 // Advances fluid positions, velocities and all densities by dt from the rates
 // of the current state. Boundary particles keep their position and prescribed
@@ -14,7 +29,24 @@ namespace coralsph {
 //   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 //   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 // dv = rates.transport_correction (empty, dv = 0, without the transport velocity).
+// Then a fluid particle shifts by dr = -A h |v+| dt grad C (Eq. 8-9, rates.
+// concentration_gradient; equations/shifting.hpp). (Taylor corrections of the
+// shifted particle's velocity and density were tried and did not change the
+// cavity results; docs/numerics.md.)
 // The state before the step becomes the "previous" state.
-void integrate_step(ParticleSet& particles, const InteractionRates& rates, double dt, bool euler_step);
+// Returns the first particle that is_bad_particle after the step (the size
+// of the set if none): the check_particles of the moved set.
+std::size_t integrate_step(ParticleSet& particles, const InteractionRates& rates, const StepMotion& motion,
+                           const Domain& domain);
+
+// A particle with a NaN or Inf in its position, velocity or density, a
+// density <= 0, or a position outside the domain on a non-periodic axis.
+inline bool is_bad_particle(const ParticleSet& p, std::size_t i, const Domain& domain) {
+  bool ok = std::isfinite(p.position[i][0]) && std::isfinite(p.position[i][1]) && std::isfinite(p.velocity[i][0]) &&
+            std::isfinite(p.velocity[i][1]) && std::isfinite(p.density[i]) && p.density[i] > 0.0;
+  for (int a = 0; a < kDimension && ok; ++a)
+    if (!domain.periodic[a]) ok = p.position[i][a] >= domain.min[a] && p.position[i][a] <= domain.max[a];
+  return !ok;
+}
 
 }  // namespace coralsph

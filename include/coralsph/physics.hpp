@@ -90,7 +90,12 @@ struct PairFields {
 // PairFields::boundary: non-zero for every particle that is not fluid.
 constexpr std::uint8_t kFluidPair = 0, kWallPair = 1, kBufferPair = 2;
 
-void pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& viscous_velocity, PairFields& out);
+// Fills out from the particles: level is the velocity the viscous term sees
+// for fluid particles (v^n or v^{n-1}, boundary_fields), viscous_velocity
+// the wall particles' (boundary_fields). Returns max_speed(particles): this
+// pass reads every velocity anyway, and a pass of its own streams them again.
+double pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& level,
+                        const std::vector<Vec>& viscous_velocity, PairFields& out);
 // The food's fields of the pair loop (food and density), after pack_pair_fields.
 void pack_food_fields(const ParticleSet& particles, PairFields& out);
 
@@ -130,8 +135,9 @@ void compute_interactions(const PairFields& fields, const CellGrid& grid, const 
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees and, with model.extrapolate_pressure, the boundary particles'
-// pressure and density (fluid pressures must be current). Fluid particles carry
-// level[i] (v^n or v^{n-1}); a boundary particle the no-slip ghost velocity
+// pressure and density (fluid pressures must be current). Fluid particles see
+// level[i] (v^n or v^{n-1}; their entries of viscous_velocity are left as
+// they are: pack_pair_fields takes level); a boundary particle the no-slip ghost velocity
 // 2 v_wall - v~, v~ the kernel (Shepard) average of level over its fluid
 // neighbours (Adami, Hu & Adams 2012). Plain zero-velocity dynamic boundaries
 // put the effective wall about 0.7 dx too far out (docs/numerics.md).
@@ -147,14 +153,7 @@ void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, cons
 void smooth_density(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                     double coefficient, std::vector<double>& scratch);
 
-// Skillen-Lind shifting, Eq. 8-9: dr = -A h |v| dt grad C, fluid particles only.
-// (Taylor corrections of the shifted particle's velocity and density were
-// tried and did not change the cavity results; docs/numerics.md.)
-// Formula: equations/shifting.hpp.
-void apply_shifting(ParticleSet& particles, const std::vector<Vec>& concentration_gradient,
-                    double shifting_coefficient, double smoothing_length, double dt);
-
-// Max |v| over fluid and moving particles, m/s.
+// Max |v| over all particles (fluid, moving walls, buffers), m/s.
 double max_speed(const ParticleSet& particles);
 
 }  // namespace coralsph

@@ -1,6 +1,7 @@
 #pragma once
 // The solver loop: one time step is neighbour grid -> density smoothing ->
-// equation of state -> interactions -> time step -> integration (-> food) -> shifting.
+// equation of state -> interactions -> time step -> integration with shifting
+// and the particle check (-> food).
 #include <algorithm>
 #include <cstdint>
 #include <string>
@@ -18,8 +19,9 @@ namespace coralsph {
 
 // Wall-clock seconds spent in each phase (for the benchmark and the log).
 struct PhaseTimes {
-  double neighbour_grid = 0, interactions = 0, integration = 0, shifting = 0, smoothing = 0, output = 0;
-  double total() const { return neighbour_grid + interactions + integration + shifting + smoothing + output; }
+  double neighbour_grid = 0, interactions = 0, smoothing = 0, output = 0;
+  double integration = 0;  // with the shifting, the particle check and the open faces' crossings
+  double total() const { return neighbour_grid + interactions + integration + smoothing + output; }
 };
 
 struct SolverSettings {
@@ -99,8 +101,13 @@ void refresh_grid(SolverState& state);
 // Steps until time t (the last step is shortened to land on t exactly).
 StepFailure advance_to(SolverState& state, double t);
 
-// NaN/Inf in any field, or a particle outside the domain on a non-periodic axis.
+// NaN/Inf in any field, or a particle outside the domain on a non-periodic
+// axis (is_bad_particle, integrator.hpp): the failure that names the first.
 StepFailure check_particles(const ParticleSet& particles, const Domain& domain, double time);
+// The first particle that is_bad_particle (the size of the set if none).
+std::size_t first_bad_particle(const ParticleSet& particles, const Domain& domain);
+// The failure of bad particle i at the given time, with what is wrong with it.
+StepFailure particle_failure(const ParticleSet& particles, std::size_t i, const Domain& domain, double time);
 
 // sum_i term(i) for i < n in a fixed blocked order: the same result for any
 // thread count (an OpenMP reduction's order depends on it).

@@ -19,7 +19,7 @@ namespace {
 void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel& k, const FluidProperties& f,
                    InteractionRates& rates) {
   PairFields fields;
-  pack_pair_fields(p, p.velocity, fields);
+  pack_pair_fields(p, p.velocity, p.velocity, fields);
   compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, rates);
 }
 
@@ -30,7 +30,7 @@ PairFields transport_correction(const ParticleSet& p, const CellGrid& g, const W
                                 double background, double dt) {
   FluidProperties f;
   PairFields fields;
-  pack_pair_fields(p, p.velocity, fields);
+  pack_pair_fields(p, p.velocity, p.velocity, fields);
   pack_transport_fields(std::vector<Vec>(p.size(), Vec::Zero()), dt, fields);
   InteractionRates rates;
   compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, background, rates);

@@ -2,8 +2,8 @@
 // Skillen-Lind particle shifting, the paper's Eq. 8-10: fluid particles move
 // by dr = -D grad C (Eq. 8), D = A h |v| dt (Eq. 9), with the concentration
 // gradient grad C_i = sum_j V_j grad_i W_ij (Eq. 10) summed in the fused pair
-// loop. The passes: compute_interactions() (Eq. 10) and apply_shifting()
-// (Eq. 8-9) in src/physics.cpp.
+// loop. The passes: compute_interactions() (Eq. 10, src/physics.cpp) and
+// integrate_step() (Eq. 8-9, src/integrator.cpp).
 #include "coralsph/vec.hpp"
 
 namespace coralsph {
