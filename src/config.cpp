@@ -156,6 +156,10 @@ std::vector<KeySpec> fluid_and_solver_keys() {
      nullptr},
     {"numerics.viscous_renormalisation", K::boolean, "", "true", 0, 0, false,
      "Scale the Morris operator to be exact for quadratic fields (docs/numerics.md)", nullptr},
+    {"numerics.pair_precision", K::choice, "", "mixed", 0, 0, false,
+     "Arithmetic of the paper's scheme's pair terms: mixed (single precision over 8 particles at once, sums in "
+     "double; docs/numerics.md) or double (as the transport velocity, the food and Eq. 18 always are)",
+     "mixed|double"},
     {"numerics.wall_pressure", K::choice, "", "dynamic", 0, 0, false,
      "Boundary particles' pressure: dynamic (continuity, the paper) or extrapolated from the fluid "
      "(Adami et al. 2012; docs/numerics.md)",
@@ -921,6 +925,7 @@ void read_numerics(const Section& s, CaseConfig& c) {
   c.viscous_renormalisation = s.boolean("viscous_renormalisation");
   c.neighbour_skin_ratio = s.number("neighbour_skin");
   c.wall_pressure_extrapolated = s.choice<bool>("wall_pressure", {{"dynamic", false}, {"extrapolated", true}});
+  c.mixed_precision_pairs = s.choice<bool>("pair_precision", {{"mixed", true}, {"double", false}});
   const Section transport = s.section("transport_velocity");
   c.transport_velocity = transport.boolean("enabled");
   c.background_pressure_ratio = transport.number("background_pressure_ratio");

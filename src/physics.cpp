@@ -274,13 +274,198 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
   return s.ax * s.ax + s.ay * s.ay;
 }
 
+// The mixed-precision pair loop of the paper's scheme (compute_interactions):
+// kLanes fluid particles at once, consecutive in one row of cells, each
+// neighbour j against all of them in single precision (the group is the
+// vector, j is broadcast: no gathers), positions relative to the group's
+// first particle. The block of cells around the group holds about 12 times
+// a particle's neighbours per lane; 8 lanes of float (one 256-bit vector)
+// measured faster than 4 or 16 on an AVX-512 CPU (docs/performance.md).
+constexpr int kLanes = 8;
+
+// The group's particles as the lanes hold them; an unused lane (no particle,
+// or a boundary particle) sits far away, beyond every candidate's support.
+struct LaneParticles {
+  alignas(32) float x[kLanes], y[kLanes];  // m, relative to the group's origin
+  alignas(32) float vx[kLanes], vy[kLanes], wx[kLanes], wy[kLanes], p_rho2[kLanes];
+};
+
+// The constants of the lanes' pair terms (PairConstants in float).
+struct LaneConstants {
+  float support2, half_inv_h, grad_factor, eta2;
+};
+
+// Neighbour j as the lanes see it: its position relative to the group's
+// origin (ox, oy) (the origin minus the range's periodic shift).
+struct LaneNeighbour {
+  float x, y, vx, vy, wx, wy, mass, volume, p_rho2;
+};
+
+inline LaneNeighbour lane_neighbour(const PairArrays& a, std::uint32_t j, double ox, double oy) {
+  return {static_cast<float>(a.x[j] - ox), static_cast<float>(a.y[j] - oy), static_cast<float>(a.vx[j]),
+          static_cast<float>(a.vy[j]), static_cast<float>(a.wx[j]), static_cast<float>(a.wy[j]),
+          static_cast<float>(a.mass[j]), static_cast<float>(a.volume[j]), static_cast<float>(a.p_rho2[j])};
+}
+
+// One lane's pair terms with neighbour n: add_fluid_pair's for the paper's
+// scheme, in float, with zero weight beyond the support (no branch). Plain
+// scalars in and out: GCC vectorises the lane loop only so.
+__attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, float vxi, float vyi, float wxi,
+                                                         float wyi, float p_rho2_i, const LaneNeighbour& n,
+                                                         const LaneConstants& k, float& drho, float& ax, float& ay,
+                                                         float& gcx, float& gcy, float& mx, float& my, float& lap) {
+  const float dx = xi - n.x, dy = yi - n.y;
+  const float r2 = dx * dx + dy * dy;
+  const float ratio = r2 / (r2 + k.eta2);  // Morris's factor: beside the square root, not after it
+  const float t = 1.0f - std::sqrt(r2) * k.half_inv_h;
+  const float fw = ((r2 < k.support2 ? k.grad_factor : 0.0f) * t) * (t * t);  // kernel.hpp
+  const float m_fw = n.mass * fw, v_fw = n.volume * fw;
+  drho += m_fw * ((vxi - n.vx) * dx + (vyi - n.vy) * dy);  // Eq. 3
+  const float pressure = -(p_rho2_i + n.p_rho2) * m_fw;     // Eq. 4
+  ax += pressure * dx;
+  ay += pressure * dy;
+  gcx += v_fw * dx;  // Eq. 10
+  gcy += v_fw * dy;
+  const float morris = v_fw * ratio;
+  mx += morris * (wxi - n.wx);
+  my += morris * (wyi - n.wy);
+  lap += morris * r2;
+}
+
+// The lanes' terms with the candidates [b, e) of one cell row, summed in
+// float, added to the double sums (drho, ax, ay, gcx, gcy, Morris x, y and
+// moment). Everything the lane loop reads is a local: through the structs
+// GCC does not vectorise it.
+inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const LaneConstants& constants,
+                         std::uint32_t b, std::uint32_t e, double ox, double oy, double (&sums)[8][kLanes]) {
+  alignas(32) float drho[kLanes] = {}, ax[kLanes] = {}, ay[kLanes] = {}, gcx[kLanes] = {}, gcy[kLanes] = {};
+  alignas(32) float mx[kLanes] = {}, my[kLanes] = {}, lap[kLanes] = {};
+  const float *x = p.x, *y = p.y, *vx = p.vx, *vy = p.vy, *wx = p.wx, *wy = p.wy, *pr = p.p_rho2;
+  const LaneConstants k = constants;
+  std::uint32_t j = b;
+  for (; j + 1 < e; j += 2) {  // two neighbours a pass: two independent chains for the scheduler
+    const LaneNeighbour n0 = lane_neighbour(a, j, ox, oy), n1 = lane_neighbour(a, j + 1, ox, oy);
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l) {
+      add_lane_pair(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l], gcx[l], gcy[l],
+                    mx[l], my[l], lap[l]);
+      add_lane_pair(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n1, k, drho[l], ax[l], ay[l], gcx[l], gcy[l],
+                    mx[l], my[l], lap[l]);
+    }
+  }
+  if (j < e) {
+    const LaneNeighbour n0 = lane_neighbour(a, j, ox, oy);
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l)
+      add_lane_pair(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l], gcx[l], gcy[l],
+                    mx[l], my[l], lap[l]);
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    sums[0][l] += drho[l];
+    sums[1][l] += ax[l];
+    sums[2][l] += ay[l];
+    sums[3][l] += gcx[l];
+    sums[4][l] += gcy[l];
+    sums[5][l] += mx[l];
+    sums[6][l] += my[l];
+    sums[7][l] += lap[l];
+  }
+}
+
+// The rates of the fluid particles of group [i0, i0 + count) (count <=
+// kLanes) in mixed precision. Returns false, writing nothing, where the
+// group's block does not fit the grid (a short periodic axis).
+inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i0,
+                              int count, InteractionRates& rates, double& max_acc2) {
+  LaneParticles p;
+  const double x0 = a.x[i0], y0 = a.y[i0];
+  int cx0 = grid.cells[0], cx1 = -1, cy0 = grid.cells[1], cy1 = -1;
+  for (int l = 0; l < kLanes; ++l) {
+    const std::size_t i = i0 + static_cast<std::size_t>(l);
+    const bool used = l < count && !a.boundary[i];
+    p.x[l] = used ? static_cast<float>(a.x[i] - x0) : 1e15f;
+    p.y[l] = used ? static_cast<float>(a.y[i] - y0) : 1e15f;
+    p.vx[l] = used ? static_cast<float>(a.vx[i]) : 0.0f;
+    p.vy[l] = used ? static_cast<float>(a.vy[i]) : 0.0f;
+    p.wx[l] = used ? static_cast<float>(a.wx[i]) : 0.0f;
+    p.wy[l] = used ? static_cast<float>(a.wy[i]) : 0.0f;
+    p.p_rho2[l] = used ? static_cast<float>(a.p_rho2[i]) : 0.0f;
+    if (!used) continue;
+    int cx, cy;
+    cell_of_point(grid, a.x[i], a.y[i], cx, cy);  // the block around each lane's current cell
+    cx0 = std::min(cx0, cx);
+    cx1 = std::max(cx1, cx);
+    cy0 = std::min(cy0, cy);
+    cy1 = std::max(cy1, cy);
+  }
+  if (cx1 < 0) return true;  // no fluid in the group
+  const LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
+                        static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2)};
+  double sums[8][kLanes] = {};  // drho, ax, ay, gcx, gcy, Morris x, y, moment
+  const bool fits = for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx,
+                                                                        double sy) {
+    add_lane_row(a, p, k, b, e, x0 - sx, y0 - sy, sums);
+  });
+  if (!fits) return false;
+  for (int l = 0; l < count; ++l) {
+    const std::size_t i = i0 + static_cast<std::size_t>(l);
+    if (a.boundary[i]) continue;
+    MorrisSum morris;
+    morris.x = sums[5][l];
+    morris.y = sums[6][l];
+    morris.laplacian_moment = sums[7][l];
+    double ax = sums[1][l], ay = sums[2][l];
+    const double viscous_scale = morris_scale(morris, c.two_mu, a.volume[i] / a.mass[i], c.renormalise);
+    add_viscous_and_body_force(morris, viscous_scale, c.fx, c.fy, ax, ay);
+    rates.density_rate[i] = sums[0][l];
+    rates.acceleration[i] = Vec(ax, ay);
+    rates.concentration_gradient[i] = Vec(sums[3][l], sums[4][l]);
+    max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
+  }
+  return true;
+}
+
+// The rates of boundary particle i: continuity alone (dynamic boundary
+// particles), or nothing.
+template <bool kTransport, bool kFood>
+inline void boundary_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
+                           bool boundary_continuity, InteractionRates& rates) {
+  rates.acceleration[i].setZero();
+  rates.concentration_gradient[i].setZero();
+  if (kTransport) {
+    rates.transport_correction[i].setZero();
+    rates.background_acceleration[i].setZero();
+  }
+  if (kFood) rates.food_rate[i] = 0.0;
+  // Extrapolated walls take their density from the fluid's pressure, and
+  // buffer particles from their face (update_buffer_fields): no continuity.
+  const bool continuity = boundary_continuity && a.boundary[i] == kWallPair;
+  rates.density_rate[i] = continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
+}
+
+// The lane groups of a sorted grid: runs of at most kLanes consecutive
+// particles within one row of cells; group k is [begin[k], begin[k + 1]).
+// A function of the grid alone, so the sums do not depend on the thread count.
+void make_lane_groups(const CellGrid& grid, std::size_t n, std::vector<std::uint32_t>& begin) {
+  begin.clear();
+  const int nx = grid.cells[0];
+  for (int cy = 0; cy < grid.cells[1]; ++cy) {
+    const std::uint32_t b = grid.cell_start[grid.cell_index(0, cy)];
+    const std::uint32_t e = grid.cell_start[grid.cell_index(nx - 1, cy) + 1];
+    for (std::uint32_t g = b; g < e; g += kLanes) begin.push_back(g);
+  }
+  begin.push_back(static_cast<std::uint32_t>(n));
+}
+
 // The one fused pair loop of compute_interactions; kTransport adds the
 // transport-velocity terms, kFood the food's diffusion (templates, so that
-// the paper's scheme pays nothing for them).
+// the paper's scheme pays nothing for them). With mixed precision the
+// paper's scheme runs over lane groups (fluid_group_rates).
 template <bool kTransport, bool kFood>
 void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                  double food_diffusivity, double background_pressure, InteractionRates& rates) {
+                  double food_diffusivity, double background_pressure, bool mixed_precision,
+                  InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
   if (kTransport) {
@@ -296,23 +481,26 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity, background_pressure);
   const bool boundary_continuity = !model.extrapolate_pressure;
   double max_acc2 = 0.0;
-#pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (a.boundary[i]) {
-      rates.acceleration[i].setZero();
-      rates.concentration_gradient[i].setZero();
-      if (kTransport) {
-        rates.transport_correction[i].setZero();
-        rates.background_acceleration[i].setZero();
+  if (mixed_precision && !kTransport && !kFood && !c.repel) {
+    std::vector<std::uint32_t>& groups = rates.lane_groups;
+    make_lane_groups(grid, n, groups);
+    const std::size_t count = groups.size() - 1;
+#pragma omp parallel for schedule(dynamic, 64) reduction(max : max_acc2)
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t b = groups[k], e = groups[k + 1];
+      // A group whose block would wrap a short periodic axis onto itself: in double, particle by particle.
+      const bool lanes_done = fluid_group_rates(a, c, grid, b, static_cast<int>(e - b), rates, max_acc2);
+      for (std::uint32_t i = b; i < e; ++i) {
+        if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
+        else if (!lanes_done) max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
       }
-      if (kFood) rates.food_rate[i] = 0.0;
-      // Extrapolated walls take their density from the fluid's pressure, and
-      // buffer particles from their face (update_buffer_fields): no continuity.
-      const bool continuity = boundary_continuity && a.boundary[i] == kWallPair;
-      rates.density_rate[i] = continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
-      continue;
     }
-    max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
+  } else {
+#pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
+      else max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
+    }
   }
   rates.max_acceleration = std::sqrt(max_acc2);
 }
@@ -320,14 +508,16 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
 
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          double background_pressure, InteractionRates& rates, double food_diffusivity) {
+                          double background_pressure, InteractionRates& rates, double food_diffusivity,
+                          bool mixed_precision) {
   const bool transport = background_pressure > 0.0;
   const bool food = food_diffusivity > 0.0;
   const double d = food_diffusivity, pb = background_pressure;
-  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
-  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
-  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
-  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, rates);
+  const bool m = mixed_precision;
+  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
+  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
+  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
+  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
 }
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,

@@ -25,6 +25,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.repulsion.strength = c.wall_repulsion_strength;
   s.repulsion.cutoff = c.wall_repulsion_cutoff;
   s.boundary_model.extrapolate_pressure = c.wall_pressure_extrapolated;
+  s.mixed_precision_pairs = c.mixed_precision_pairs;
   s.background_pressure = c.transport_velocity
                               ? c.background_pressure_ratio * c.density * c.sound_speed * c.sound_speed
                               : 0.0;
@@ -143,7 +144,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
     if (open) clamp_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
   }
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
-                       cfg.background_pressure, s.rates, food_diffusivity);
+                       cfg.background_pressure, s.rates, food_diffusivity, cfg.mixed_precision_pairs);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
   double t2 = omp_get_wtime();

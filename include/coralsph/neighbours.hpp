@@ -113,6 +113,45 @@ inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f
   }
 }
 
+// The same for the union of the blocks around the cells [cx0, cx1] x [cy0,
+// cy1]: each cell of the rectangle widened by reach is visited once, rows in
+// increasing y, cells of a row in increasing x, so a particle of the
+// rectangle meets its neighbours in the order for_each_neighbour_range gives
+// them (with more candidates between). Returns false, visiting nothing, when
+// the widened rectangle is wider than a periodic axis (a cell would come twice).
+template <class F>
+inline bool for_each_block_range(const CellGrid& grid, int cx0, int cx1, int cy0, int cy1, F&& f) {
+  const int nx = grid.cells[0], ny_cells = grid.cells[1], reach = grid.reach;
+  if ((grid.periodic[0] && cx1 - cx0 + 2 * reach >= nx) || (grid.periodic[1] && cy1 - cy0 + 2 * reach >= ny_cells))
+    return false;
+  for (int oy = cy0 - reach; oy <= cy1 + reach; ++oy) {
+    int ny = oy;
+    double shift_y = 0.0;
+    if (ny < 0 || ny >= ny_cells) {
+      if (!grid.periodic[1]) continue;
+      shift_y = ny < 0 ? -grid.period[1] : grid.period[1];
+      ny = ny < 0 ? ny + ny_cells : ny - ny_cells;
+    }
+    if (cx0 >= reach && cx1 + reach < nx) {
+      f(grid.cell_start[grid.cell_index(cx0 - reach, ny)], grid.cell_start[grid.cell_index(cx1 + reach, ny) + 1], 0.0,
+        shift_y);
+      continue;
+    }
+    for (int x = cx0 - reach; x <= cx1 + reach; ++x) {
+      int c = x;
+      double shift_x = 0.0;
+      if (c < 0 || c >= nx) {
+        if (!grid.periodic[0]) continue;
+        shift_x = c < 0 ? -grid.period[0] : grid.period[0];
+        c = c < 0 ? c + nx : c - nx;
+      }
+      const int k = grid.cell_index(c, ny);
+      f(grid.cell_start[k], grid.cell_start[k + 1], shift_x, shift_y);
+    }
+  }
+  return true;
+}
+
 // Calls f(j, r_ij, r2) for every particle j != i with |r_ij| < support, where
 // r_ij = r_i - r_j taken across periodic boundaries. Positions must be in the
 // order that sort_by_cell produced.

@@ -56,6 +56,7 @@ struct InteractionRates {
   std::vector<Vec> background_acceleration; // a_b of the transport velocity, m/s^2; empty without it
   std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
+  std::vector<std::uint32_t> lane_groups;   // workspace of the mixed-precision pair loop
   void resize(std::size_t n);
 };
 
@@ -129,9 +130,18 @@ void pack_transport_fields(const std::vector<Vec>& background_acceleration, doub
 // With food_diffusivity D > 0 (m^2/s; pack_food_fields first), rates.food_rate
 // gets dC/dt of the food's diffusion (equations/food_diffusion.hpp) for fluid
 // particles, 0 for the others; with D = 0 it is empty and nothing is computed.
+// With mixed_precision (numerics.pair_precision: mixed) the paper's scheme
+// (no transport velocity, no food, no Eq. 18) evaluates its pair terms in
+// single precision for 8 fluid particles at once, the consecutive particles
+// of one row of cells, each neighbour j against all 8 (SIMD over i: no
+// gathers), with positions relative to the group's first particle, the sums
+// of each cell row in float and the rows summed in double (docs/numerics.md:
+// what it costs in accuracy and gains in speed). Boundary particles and the
+// other schemes are always double.
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                          double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0);
+                          double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0,
+                          bool mixed_precision = false);
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees and, with model.extrapolate_pressure, the boundary particles'

@@ -36,6 +36,7 @@ struct SolverSettings {
   int smoothing_period = 20;
   double shifting_coefficient = 2.0;
   BoundaryModel boundary_model;
+  bool mixed_precision_pairs = true;  // numerics.pair_precision (compute_interactions)
   double background_pressure = 0.0;  // p_b of the transport velocity, Pa; 0 = particles move with v
   double fixed_dt = 0.0;
   double dt_floor = 0.0;

@@ -253,6 +253,8 @@ const Fields<CaseConfig> case_fields = {
     {"numerics.viscous_renormalisation", [](const CaseConfig& c) { return flag(c.viscous_renormalisation); }},
     {"numerics.wall_pressure",
      [](const CaseConfig& c) { return std::string(c.wall_pressure_extrapolated ? "extrapolated" : "dynamic"); }},
+    {"numerics.pair_precision",
+     [](const CaseConfig& c) { return std::string(c.mixed_precision_pairs ? "mixed" : "double"); }},
     {"numerics.transport_velocity.enabled", [](const CaseConfig& c) { return flag(c.transport_velocity); }},
     {"numerics.transport_velocity.background_pressure_ratio",
      [](const CaseConfig& c) { return num(c.background_pressure_ratio); }},
@@ -340,6 +342,8 @@ const Fields<SolverSettings> solver_fields = {
        return std::string(s.boundary_model.extrapolate_pressure ? "extrapolated" : "dynamic");
      }},
     {"numerics.wall_repulsion.enabled", [](const SolverSettings& s) { return flag(s.repulsion.enabled); }},
+    {"numerics.pair_precision",
+     [](const SolverSettings& s) { return std::string(s.mixed_precision_pairs ? "mixed" : "double"); }},
 };
 
 // Keys the config keeps only through what they set: true when the parsed case

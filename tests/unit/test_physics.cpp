@@ -216,10 +216,12 @@ TEST_CASE("Total mass is conserved and the fluid stays weakly compressible", "[p
 }
 
 TEST_CASE("Results do not depend on the thread count (bitwise)", "[physics][threads]") {
-  auto run = [](int threads) {
+  const std::string precision = GENERATE(as<std::string>{}, "mixed", "double");
+  INFO("numerics.pair_precision: " << precision);
+  auto run = [&](int threads) {
     omp_set_num_threads(threads);
     CaseConfig c = load_case(coralsph_test::source_path("cases/couette.yaml"),
-                             {{"numerics.density_smoothing.period", "3"}});
+                             {{"numerics.density_smoothing.period", "3"}, {"numerics.pair_precision", precision}});
     SolverState s = make_solver(c);
     for (int i = 0; i < 120; ++i) REQUIRE_FALSE(advance_step(s, 1.0).failed);
     return s;
@@ -236,6 +238,69 @@ TEST_CASE("Results do not depend on the thread count (bitwise)", "[physics][thre
     REQUIRE(one.particles.density[a[k]] == two.particles.density[b[k]]);
   }
   CHECK(max_speed(one.particles) > 0.0);
+}
+
+namespace {
+// A disordered fluid over three wall layers, periodic in x (width nx spacings):
+// jittered positions, random velocities of order 1 m/s, densities within 1 %
+// of rho0, so that every pair term of the paper's scheme is of order one.
+ParticleSet disordered_fluid_over_wall(int nx, int ny, double dx, Domain& d, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  d.min = Vec(0.0, -4 * dx);
+  d.max = Vec(nx * dx, (ny + 1) * dx);
+  d.periodic = {true, false};
+  ParticleSet p;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const Vec r((i + 0.5 + 0.2 * u(rng)) * dx, (j + 0.5 + 0.2 * u(rng)) * dx);
+      p.push_back(r, Vec(u(rng), u(rng)), 1000.0 * (1.0 + 0.01 * u(rng)), 1000.0 * dx * dx, Kind::fluid);
+    }
+    for (int layer = 0; layer < 3; ++layer)
+      p.push_back(Vec((i + 0.5) * dx, -(layer + 0.5) * dx), Vec::Zero(), 1000.0, 1000.0 * dx * dx, Kind::wall);
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("The mixed-precision pair loop agrees with the double one to single-precision round-off",
+          "[physics][precision]") {
+  // 40 spacings wide, and 9: 6 cells across, so that most groups' blocks
+  // wrap the periodic axis, some onto themselves (those fall back to double).
+  const int nx = GENERATE(40, 9);
+  INFO(nx << " spacings wide");
+  std::mt19937 rng(7);
+  Domain d;
+  const double dx = 0.01;
+  ParticleSet p = disordered_fluid_over_wall(nx, 20, dx, d, rng);
+  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
+  FluidProperties f;
+  f.sound_speed = 10.0;
+  f.dynamic_viscosity = 0.5;  // a viscous term as large as the pressure term
+  f.body_force = Vec(0.3, -1.0);
+  CellGrid grid = coralsph_test::sorted_grid(p, d, k.support_radius());
+  update_pressure(p, f);
+  PairFields fields;
+  pack_pair_fields(p, p.velocity, p.velocity, fields);
+  InteractionRates exact, mixed;
+  compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, exact, 0.0, false);
+  compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, mixed, 0.0, true);
+  double scale_rho = 0.0, scale_a = 0.0, scale_c = 0.0, err_rho = 0.0, err_a = 0.0, err_c = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    scale_rho = std::max(scale_rho, std::abs(exact.density_rate[i]));
+    scale_a = std::max(scale_a, exact.acceleration[i].norm());
+    scale_c = std::max(scale_c, exact.concentration_gradient[i].norm());
+    err_rho = std::max(err_rho, std::abs(mixed.density_rate[i] - exact.density_rate[i]));
+    err_a = std::max(err_a, (mixed.acceleration[i] - exact.acceleration[i]).norm());
+    err_c = std::max(err_c, (mixed.concentration_gradient[i] - exact.concentration_gradient[i]).norm());
+  }
+  INFO("largest differences: d rho/dt " << err_rho / scale_rho << ", dv/dt " << err_a / scale_a << ", grad C "
+                                        << err_c / scale_c << " of their largest values");
+  // Single precision carries 6e-8; a pair term lost or doubled would be O(1).
+  CHECK(err_rho < 1e-5 * scale_rho);
+  CHECK(err_a < 1e-5 * scale_a);
+  CHECK(err_c < 1e-5 * scale_c);
+  CHECK(mixed.max_acceleration == Approx(exact.max_acceleration).epsilon(1e-5));
+  CHECK(err_a > 0.0);  // the lanes did run
 }
 
 namespace {

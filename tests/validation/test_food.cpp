@@ -248,9 +248,10 @@ TEST_CASE("food: a supply that never limits grows the same colony as no food", "
   // coral_tiny with food on: uptake at k = 5 mm/s (100 x the default) lowers
   // C by a few per cent, never to C_g = 0.5 in a window, so every growth and
   // reserve decision is the band's alone, as without food (the flow does not
-  // see the food).
+  // see the food). In double precision: with food the pair loop always is.
   auto run = [](bool food) {
     std::vector<Override> o = {{"food.enabled", food ? "true" : "false"}, {"food.uptake_rate", "0.005"},
+                               {"numerics.pair_precision", "double"},
                                {"food.relaxation_zones", "[{min: [0, 0], max: [0.2, 0.75]}]"}, {"growth.steps", "4"}};
     const CaseConfig c = load_case(coralsph_test::source_path("tests/data/coral_tiny.yaml"), o);
     ParticleSet initial = build_particles(c);

@@ -61,10 +61,12 @@ TEST_CASE("Poiseuille flow at 20 particles across matches Eq. 15 within the pape
 }
 
 TEST_CASE("The neighbour grid's skin sorts less often and leaves the flow as it was", "[validation][neighbours]") {
-  // Poiseuille at 20 across to t = 0.1 s, with the default skin (0.2 h) and without (sorted every step).
+  // Poiseuille at 20 across to t = 0.1 s, with the default skin (0.2 h) and
+  // without (sorted every step), in double precision: the mixed-precision
+  // pair loop groups particles by cell rows, which the skin changes.
   const auto run = [](const std::string& skin) {
-    SolverState s = make_solver(
-        load_case(coralsph_test::source_path("cases/poiseuille.yaml"), {{"numerics.neighbour_skin", skin}}));
+    SolverState s = make_solver(load_case(coralsph_test::source_path("cases/poiseuille.yaml"),
+                                          {{"numerics.neighbour_skin", skin}, {"numerics.pair_precision", "double"}}));
     REQUIRE_FALSE(advance_to(s, 0.1).failed);
     return s;
   };
