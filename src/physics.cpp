@@ -40,9 +40,11 @@ void PairFields::resize(std::size_t n) {
 }
 
 double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, const std::vector<Vec>& viscous_velocity,
-                        PairFields& f) {
+                        PairFields& f, bool single_precision_rows) {
   const std::size_t n = p.size();
   f.resize(n);
+  if (single_precision_rows) f.single.resize(n);
+  else f.single.clear();
   double max_speed2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed2)
   for (std::size_t i = 0; i < n; ++i) {
@@ -69,6 +71,11 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
     f.volume[i] = p.mass[i] * inv_rho;
     f.p_over_rho2[i] = p.pressure[i] * inv_rho * inv_rho;
     f.boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
+    if (single_precision_rows)
+      f.single[i] = {static_cast<float>(f.vx[i]),     static_cast<float>(f.vy[i]),
+                     static_cast<float>(f.wx[i]),     static_cast<float>(f.wy[i]),
+                     static_cast<float>(f.mass[i]),   static_cast<float>(f.volume[i]),
+                     static_cast<float>(f.p_over_rho2[i]), 0.0f};
   }
   return std::sqrt(max_speed2);
 }
@@ -98,12 +105,13 @@ struct PairArrays {
   const TransportRow* transport;   // filled only with the transport velocity
   const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
+  const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
 };
 
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
           f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.transport.data(),
-          f.food.data(), f.density.data(), f.boundary.data()};
+          f.food.data(), f.density.data(), f.boundary.data(), f.single.data()};
 }
 
 // The constants of the pair loop.
@@ -302,9 +310,9 @@ struct LaneNeighbour {
 };
 
 inline LaneNeighbour lane_neighbour(const PairArrays& a, std::uint32_t j, double ox, double oy) {
-  return {static_cast<float>(a.x[j] - ox), static_cast<float>(a.y[j] - oy), static_cast<float>(a.vx[j]),
-          static_cast<float>(a.vy[j]), static_cast<float>(a.wx[j]), static_cast<float>(a.wy[j]),
-          static_cast<float>(a.mass[j]), static_cast<float>(a.volume[j]), static_cast<float>(a.p_rho2[j])};
+  const PairFields::SingleRow& r = a.single[j];
+  return {static_cast<float>(a.x[j] - ox), static_cast<float>(a.y[j] - oy), r.vx, r.vy, r.wx, r.wy, r.mass,
+          r.volume, r.p_rho2};
 }
 
 // One lane's pair terms with neighbour n: add_fluid_pair's for the paper's
@@ -481,7 +489,8 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity, background_pressure);
   const bool boundary_continuity = !model.extrapolate_pressure;
   double max_acc2 = 0.0;
-  if (mixed_precision && !kTransport && !kFood && !c.repel) {
+  // Without the single-precision rows (pack_pair_fields) the double loop.
+  if (mixed_precision_loop(mixed_precision, background_pressure, food_diffusivity, repulsion) && f.single.size() == n) {
     std::vector<std::uint32_t>& groups = rates.lane_groups;
     make_lane_groups(grid, n, groups);
     const std::size_t count = groups.size() - 1;

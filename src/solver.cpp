@@ -135,8 +135,10 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity);
   const bool open = cfg.open.any();
   if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
-  const double speed = pack_pair_fields(p, level, viscous_velocity, s.pair_fields);  // max |v|, m/s
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
+  const bool single_rows =
+      mixed_precision_loop(cfg.mixed_precision_pairs, cfg.background_pressure, food_diffusivity, cfg.repulsion);
+  const double speed = pack_pair_fields(p, level, viscous_velocity, s.pair_fields, single_rows);  // max |v|, m/s
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   const bool transport = cfg.background_pressure > 0.0;
   if (transport) {

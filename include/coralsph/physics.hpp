@@ -78,6 +78,12 @@ struct PairFields {
   std::vector<TransportRow> transport;  // v + dv, dv / rho, 1 / rho^2
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
+  // The neighbour fields of the mixed-precision pair loop in single precision,
+  // one 32-byte row per particle (filled only with single_precision_rows).
+  struct SingleRow {
+    float vx, vy, wx, wy, mass, volume, p_rho2, unused;
+  };
+  std::vector<SingleRow> single;
   void resize(std::size_t n);
   void resize_transport(std::size_t n);  // the transport velocity's fields
   // Sets particle i's dv and its transport row.
@@ -95,8 +101,17 @@ constexpr std::uint8_t kFluidPair = 0, kWallPair = 1, kBufferPair = 2;
 // for fluid particles (v^n or v^{n-1}, boundary_fields), viscous_velocity
 // the wall particles' (boundary_fields). Returns max_speed(particles): this
 // pass reads every velocity anyway, and a pass of its own streams them again.
+// Whether compute_interactions runs the mixed-precision loop with these
+// arguments (it needs pack_pair_fields' single-precision rows then).
+inline bool mixed_precision_loop(bool mixed_precision, double background_pressure, double food_diffusivity,
+                                 const WallRepulsion& repulsion) {
+  return mixed_precision && !(background_pressure > 0.0) && !(food_diffusivity > 0.0) &&
+         !(repulsion.enabled && repulsion.strength > 0.0);
+}
+
 double pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& level,
-                        const std::vector<Vec>& viscous_velocity, PairFields& out);
+                        const std::vector<Vec>& viscous_velocity, PairFields& out,
+                        bool single_precision_rows = false);
 // The food's fields of the pair loop (food and density), after pack_pair_fields.
 void pack_food_fields(const ParticleSet& particles, PairFields& out);
 

@@ -280,7 +280,7 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
   CellGrid grid = coralsph_test::sorted_grid(p, d, k.support_radius());
   update_pressure(p, f);
   PairFields fields;
-  pack_pair_fields(p, p.velocity, p.velocity, fields);
+  pack_pair_fields(p, p.velocity, p.velocity, fields, true);
   InteractionRates exact, mixed;
   compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, exact, 0.0, false);
   compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, mixed, 0.0, true);
