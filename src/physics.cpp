@@ -39,12 +39,33 @@ void PairFields::resize(std::size_t n) {
   boundary.resize(n);
 }
 
+namespace {
+// The transport fields sized to the packed set (and their single-precision
+// rows where the pair fields have them).
+void resize_transport_fields(PairFields& f) {
+  const std::size_t n = f.x.size();
+  f.resize_transport(n);
+  if (f.single.size() == n) f.single_transport.resize(n);
+  else f.single_transport.clear();
+}
+
+// Particle i's dv = dt a_b (zero for boundary particles) and its transport rows.
+inline void pack_transport_correction(const std::vector<Vec>& background_acceleration, double dt, std::size_t i,
+                                      PairFields& f) {
+  const bool fluid = !f.boundary[i];
+  f.set_transport_correction(i, fluid ? dt * background_acceleration[i][0] : 0.0,
+                             fluid ? dt * background_acceleration[i][1] : 0.0);
+}
+}  // namespace
+
 double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, const std::vector<Vec>& viscous_velocity,
-                        PairFields& f, bool single_precision_rows) {
+                        PairFields& f, bool single_precision_rows, const std::vector<Vec>* background_acceleration,
+                        double dt) {
   const std::size_t n = p.size();
   f.resize(n);
   if (single_precision_rows) f.single.resize(n);
   else f.single.clear();
+  if (background_acceleration) resize_transport_fields(f);
   double max_speed2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed2)
   for (std::size_t i = 0; i < n; ++i) {
@@ -76,6 +97,7 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
                      static_cast<float>(f.wx[i]),     static_cast<float>(f.wy[i]),
                      static_cast<float>(f.mass[i]),   static_cast<float>(f.volume[i]),
                      static_cast<float>(f.p_over_rho2[i]), 0.0f};
+    if (background_acceleration) pack_transport_correction(*background_acceleration, dt, i, f);
   }
   return std::sqrt(max_speed2);
 }
@@ -88,13 +110,9 @@ void PairFields::resize_transport(std::size_t n) {
 
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
   const std::size_t n = f.x.size();
-  f.resize_transport(n);
+  resize_transport_fields(f);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool fluid = !f.boundary[i];
-    f.set_transport_correction(i, fluid ? dt * background_acceleration[i][0] : 0.0,
-                               fluid ? dt * background_acceleration[i][1] : 0.0);
-  }
+  for (std::size_t i = 0; i < n; ++i) pack_transport_correction(background_acceleration, dt, i, f);
 }
 
 namespace {
@@ -106,12 +124,13 @@ struct PairArrays {
   const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
   const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
+  const PairFields::SingleTransportRow* single_transport;  // the same, with the transport velocity
 };
 
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
           f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.transport.data(),
-          f.food.data(), f.density.data(), f.boundary.data(), f.single.data()};
+          f.food.data(), f.density.data(), f.boundary.data(), f.single.data(), f.single_transport.data()};
 }
 
 // The constants of the pair loop.
@@ -282,17 +301,19 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
   return s.ax * s.ax + s.ay * s.ay;
 }
 
-// The mixed-precision pair loop of the paper's scheme (compute_interactions):
-// kLanes fluid particles at once, consecutive in one row of cells, each
-// neighbour j against all of them in single precision (the group is the
-// vector, j is broadcast: no gathers), positions relative to the group's
-// first particle. The block of cells around the group holds about 12 times
-// a particle's neighbours per lane; 8 lanes of float (one 256-bit vector)
-// measured faster than 4 or 16 on an AVX-512 CPU (docs/performance.md).
+// The mixed-precision pair loop (compute_interactions) of the paper's scheme
+// and of the transport velocity: kLanes fluid particles at once, consecutive
+// in one row of cells, each neighbour j against all of them in single
+// precision (the group is the vector, j is broadcast: no gathers), positions
+// relative to the group's first particle. The block of cells around the group
+// holds about 12 times a particle's neighbours per lane; 8 lanes of float
+// (one 256-bit vector) measured faster than 4 or 16 on an AVX-512 CPU
+// (docs/performance.md).
 constexpr int kLanes = 8;
 
 // The group's particles as the lanes hold them; an unused lane (no particle,
 // or a boundary particle) sits far away, beyond every candidate's support.
+// vx, vy: the velocity continuity sees (the transport velocity with it).
 struct LaneParticles {
   alignas(32) float x[kLanes], y[kLanes];  // m, relative to the group's origin
   alignas(32) float vx[kLanes], vy[kLanes], wx[kLanes], wy[kLanes], p_rho2[kLanes];
@@ -304,69 +325,97 @@ struct LaneConstants {
 };
 
 // Neighbour j as the lanes see it: its position relative to the group's
-// origin (ox, oy) (the origin minus the range's periodic shift).
+// origin (ox, oy) (the origin minus the range's periodic shift), its single
+// row, and with the transport velocity its transport row.
 struct LaneNeighbour {
-  float x, y, vx, vy, wx, wy, mass, volume, p_rho2;
+  float x, y;
+  PairFields::SingleRow row;
+  PairFields::SingleTransportRow transport;
 };
 
+template <bool kTransport>
 inline LaneNeighbour lane_neighbour(const PairArrays& a, std::uint32_t j, double ox, double oy) {
-  const PairFields::SingleRow& r = a.single[j];
-  return {static_cast<float>(a.x[j] - ox), static_cast<float>(a.y[j] - oy), r.vx, r.vy, r.wx, r.wy, r.mass,
-          r.volume, r.p_rho2};
+  LaneNeighbour n;
+  n.x = static_cast<float>(a.x[j] - ox);
+  n.y = static_cast<float>(a.y[j] - oy);
+  n.row = a.single[j];
+  if (kTransport) n.transport = a.single_transport[j];
+  return n;
 }
 
-// One lane's pair terms with neighbour n: add_fluid_pair's for the paper's
-// scheme, in float, with zero weight beyond the support (no branch). Plain
-// scalars in and out: GCC vectorises the lane loop only so.
+// One lane's pair terms with neighbour n: add_fluid_pair's in float, with
+// zero weight beyond the support (no branch). Plain scalars in and out: GCC
+// vectorises the lane loop only so. t*: the transport velocity's sums, the
+// moment M and the neighbours' part of a_b / -p_b (transport_velocity.hpp).
+template <bool kTransport>
 __attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, float vxi, float vyi, float wxi,
                                                          float wyi, float p_rho2_i, const LaneNeighbour& n,
                                                          const LaneConstants& k, float& drho, float& ax, float& ay,
-                                                         float& gcx, float& gcy, float& mx, float& my, float& lap) {
+                                                         float& gcx, float& gcy, float& mx, float& my, float& lap,
+                                                         float& tmx, float& tmy, float& tbx, float& tby) {
   const float dx = xi - n.x, dy = yi - n.y;
   const float r2 = dx * dx + dy * dy;
   const float ratio = r2 / (r2 + k.eta2);  // Morris's factor: beside the square root, not after it
   const float t = 1.0f - std::sqrt(r2) * k.half_inv_h;
   const float fw = ((r2 < k.support2 ? k.grad_factor : 0.0f) * t) * (t * t);  // kernel.hpp
-  const float m_fw = n.mass * fw, v_fw = n.volume * fw;
-  drho += m_fw * ((vxi - n.vx) * dx + (vyi - n.vy) * dy);  // Eq. 3
-  const float pressure = -(p_rho2_i + n.p_rho2) * m_fw;     // Eq. 4
+  const float m_fw = n.row.mass * fw, v_fw = n.row.volume * fw;
+  drho += m_fw * ((vxi - n.row.vx) * dx + (vyi - n.row.vy) * dy);  // Eq. 3 (with v~ for the transport velocity)
+  if (kTransport) {
+    tmx += m_fw * dx;  // add_transport_moment
+    tmy += m_fw * dy;
+    const float w = m_fw * (n.transport.qx * dx + n.transport.qy * dy);  // add_transport_momentum_neighbour
+    ax += w * n.transport.vx;
+    ay += w * n.transport.vy;
+    const float b = m_fw * n.transport.inv_rho2;  // add_background_pressure_neighbour
+    tbx += b * dx;
+    tby += b * dy;
+  }
+  const float pressure = -(p_rho2_i + n.row.p_rho2) * m_fw;  // Eq. 4
   ax += pressure * dx;
   ay += pressure * dy;
   gcx += v_fw * dx;  // Eq. 10
   gcy += v_fw * dy;
   const float morris = v_fw * ratio;
-  mx += morris * (wxi - n.wx);
-  my += morris * (wyi - n.wy);
+  mx += morris * (wxi - n.row.wx);
+  my += morris * (wyi - n.row.wy);
   lap += morris * r2;
 }
 
+// The number of sums of a lane: drho, ax, ay, gcx, gcy, Morris x, y and
+// moment, and with the transport velocity M and the neighbours' part of a_b.
+template <bool kTransport>
+constexpr int kLaneSums = kTransport ? 12 : 8;
+
 // The lanes' terms with the candidates [b, e) of one cell row, summed in
-// float, added to the double sums (drho, ax, ay, gcx, gcy, Morris x, y and
-// moment). Everything the lane loop reads is a local: through the structs
-// GCC does not vectorise it.
+// float, added to the double sums. Everything the lane loop reads is a
+// local: through the structs GCC does not vectorise it.
+template <bool kTransport>
 inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const LaneConstants& constants,
-                         std::uint32_t b, std::uint32_t e, double ox, double oy, double (&sums)[8][kLanes]) {
+                         std::uint32_t b, std::uint32_t e, double ox, double oy,
+                         double (&sums)[kLaneSums<kTransport>][kLanes]) {
   alignas(32) float drho[kLanes] = {}, ax[kLanes] = {}, ay[kLanes] = {}, gcx[kLanes] = {}, gcy[kLanes] = {};
   alignas(32) float mx[kLanes] = {}, my[kLanes] = {}, lap[kLanes] = {};
+  alignas(32) float tmx[kLanes] = {}, tmy[kLanes] = {}, tbx[kLanes] = {}, tby[kLanes] = {};
   const float *x = p.x, *y = p.y, *vx = p.vx, *vy = p.vy, *wx = p.wx, *wy = p.wy, *pr = p.p_rho2;
   const LaneConstants k = constants;
   std::uint32_t j = b;
   for (; j + 1 < e; j += 2) {  // two neighbours a pass: two independent chains for the scheduler
-    const LaneNeighbour n0 = lane_neighbour(a, j, ox, oy), n1 = lane_neighbour(a, j + 1, ox, oy);
+    const LaneNeighbour n0 = lane_neighbour<kTransport>(a, j, ox, oy);
+    const LaneNeighbour n1 = lane_neighbour<kTransport>(a, j + 1, ox, oy);
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l) {
-      add_lane_pair(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l], gcx[l], gcy[l],
-                    mx[l], my[l], lap[l]);
-      add_lane_pair(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n1, k, drho[l], ax[l], ay[l], gcx[l], gcy[l],
-                    mx[l], my[l], lap[l]);
+      add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
+                                gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
+      add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n1, k, drho[l], ax[l], ay[l],
+                                gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
     }
   }
   if (j < e) {
-    const LaneNeighbour n0 = lane_neighbour(a, j, ox, oy);
+    const LaneNeighbour n0 = lane_neighbour<kTransport>(a, j, ox, oy);
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l)
-      add_lane_pair(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l], gcx[l], gcy[l],
-                    mx[l], my[l], lap[l]);
+      add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
+                                gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
   }
   for (int l = 0; l < kLanes; ++l) {
     sums[0][l] += drho[l];
@@ -377,12 +426,19 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
     sums[5][l] += mx[l];
     sums[6][l] += my[l];
     sums[7][l] += lap[l];
+    if (kTransport) {
+      sums[8][l] += tmx[l];
+      sums[9][l] += tmy[l];
+      sums[10][l] += tbx[l];
+      sums[11][l] += tby[l];
+    }
   }
 }
 
 // The rates of the fluid particles of group [i0, i0 + count) (count <=
 // kLanes) in mixed precision. Returns false, writing nothing, where the
 // group's block does not fit the grid (a short periodic axis).
+template <bool kTransport>
 inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i0,
                               int count, InteractionRates& rates, double& max_acc2) {
   LaneParticles p;
@@ -393,11 +449,11 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     const bool used = l < count && !a.boundary[i];
     p.x[l] = used ? static_cast<float>(a.x[i] - x0) : 1e15f;
     p.y[l] = used ? static_cast<float>(a.y[i] - y0) : 1e15f;
-    p.vx[l] = used ? static_cast<float>(a.vx[i]) : 0.0f;
-    p.vy[l] = used ? static_cast<float>(a.vy[i]) : 0.0f;
-    p.wx[l] = used ? static_cast<float>(a.wx[i]) : 0.0f;
-    p.wy[l] = used ? static_cast<float>(a.wy[i]) : 0.0f;
-    p.p_rho2[l] = used ? static_cast<float>(a.p_rho2[i]) : 0.0f;
+    p.vx[l] = used ? a.single[i].vx : 0.0f;
+    p.vy[l] = used ? a.single[i].vy : 0.0f;
+    p.wx[l] = used ? a.single[i].wx : 0.0f;
+    p.wy[l] = used ? a.single[i].wy : 0.0f;
+    p.p_rho2[l] = used ? a.single[i].p_rho2 : 0.0f;
     if (!used) continue;
     int cx, cy;
     cell_of_point(grid, a.x[i], a.y[i], cx, cy);  // the block around each lane's current cell
@@ -409,10 +465,10 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   if (cx1 < 0) return true;  // no fluid in the group
   const LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
                         static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2)};
-  double sums[8][kLanes] = {};  // drho, ax, ay, gcx, gcy, Morris x, y, moment
+  double sums[kLaneSums<kTransport>][kLanes] = {};
   const bool fits = for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx,
                                                                         double sy) {
-    add_lane_row(a, p, k, b, e, x0 - sx, y0 - sy, sums);
+    add_lane_row<kTransport>(a, p, k, b, e, x0 - sx, y0 - sy, sums);
   });
   if (!fits) return false;
   for (int l = 0; l < count; ++l) {
@@ -423,6 +479,13 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     morris.y = sums[6][l];
     morris.laplacian_moment = sums[7][l];
     double ax = sums[1][l], ay = sums[2][l];
+    if (kTransport) {
+      const TransportMotion own{a.vx[i], a.vy[i], a.transport[i]};
+      add_transport_momentum_own(own, sums[8][l], sums[9][l], ax, ay);
+      rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
+      rates.background_acceleration[i] = background_acceleration_of(
+          c.background_pressure, own.row.inv_rho2, sums[8][l], sums[9][l], sums[10][l], sums[11][l]);
+    }
     const double viscous_scale = morris_scale(morris, c.two_mu, a.volume[i] / a.mass[i], c.renormalise);
     add_viscous_and_body_force(morris, viscous_scale, c.fx, c.fy, ax, ay);
     rates.density_rate[i] = sums[0][l];
@@ -489,8 +552,9 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity, background_pressure);
   const bool boundary_continuity = !model.extrapolate_pressure;
   double max_acc2 = 0.0;
-  // Without the single-precision rows (pack_pair_fields) the double loop.
-  if (mixed_precision_loop(mixed_precision, background_pressure, food_diffusivity, repulsion) && f.single.size() == n) {
+  // Without the single-precision rows (pack_pair_fields, pack_transport_fields) the double loop.
+  const bool rows = f.single.size() == n && (!kTransport || f.single_transport.size() == n);
+  if (mixed_precision_loop(mixed_precision, food_diffusivity, repulsion) && rows) {
     std::vector<std::uint32_t>& groups = rates.lane_groups;
     make_lane_groups(grid, n, groups);
     const std::size_t count = groups.size() - 1;
@@ -498,7 +562,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
     for (std::size_t k = 0; k < count; ++k) {
       const std::uint32_t b = groups[k], e = groups[k + 1];
       // A group whose block would wrap a short periodic axis onto itself: in double, particle by particle.
-      const bool lanes_done = fluid_group_rates(a, c, grid, b, static_cast<int>(e - b), rates, max_acc2);
+      const bool lanes_done = fluid_group_rates<kTransport>(a, c, grid, b, static_cast<int>(e - b), rates, max_acc2);
       for (std::uint32_t i = b; i < e; ++i) {
         if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
         else if (!lanes_done) max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));

@@ -137,14 +137,12 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
   const bool single_rows =
-      mixed_precision_loop(cfg.mixed_precision_pairs, cfg.background_pressure, food_diffusivity, cfg.repulsion);
-  const double speed = pack_pair_fields(p, level, viscous_velocity, s.pair_fields, single_rows);  // max |v|, m/s
-  if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
+      mixed_precision_loop(cfg.mixed_precision_pairs, food_diffusivity, cfg.repulsion);
   const bool transport = cfg.background_pressure > 0.0;
-  if (transport) {
-    pack_transport_fields(p.background_acceleration, s.last_dt, s.pair_fields);
-    if (open) clamp_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
-  }
+  const double speed = pack_pair_fields(p, level, viscous_velocity, s.pair_fields, single_rows,
+                                        transport ? &p.background_acceleration : nullptr, s.last_dt);  // max |v|, m/s
+  if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
+  if (transport && open) clamp_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
                        cfg.background_pressure, s.rates, food_diffusivity, cfg.mixed_precision_pairs);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.

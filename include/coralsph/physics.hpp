@@ -80,18 +80,32 @@ struct PairFields {
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   // The neighbour fields of the mixed-precision pair loop in single precision,
   // one 32-byte row per particle (filled only with single_precision_rows).
+  // vx, vy: the velocity continuity sees (pack_transport_fields puts the
+  // transport velocity there).
   struct SingleRow {
     float vx, vy, wx, wy, mass, volume, p_rho2, unused;
   };
   std::vector<SingleRow> single;
+  // The transport velocity's, with the single rows: v, dv / rho, 1 / rho^2.
+  struct SingleTransportRow {
+    float vx, vy, qx, qy, inv_rho2, unused[3];
+  };
+  std::vector<SingleTransportRow> single_transport;
   void resize(std::size_t n);
   void resize_transport(std::size_t n);  // the transport velocity's fields
-  // Sets particle i's dv and its transport row.
+  // Sets particle i's dv and its transport row (and its single-precision
+  // rows, where the mixed-precision loop has them).
   void set_transport_correction(std::size_t i, double dv_x, double dv_y) {
     const double inv_rho = volume[i] / mass[i];
     dvx[i] = dv_x;
     dvy[i] = dv_y;
-    transport[i] = {vx[i] + dv_x, vy[i] + dv_y, dv_x * inv_rho, dv_y * inv_rho, inv_rho * inv_rho};
+    const TransportRow& r = transport[i] = {vx[i] + dv_x, vy[i] + dv_y, dv_x * inv_rho, dv_y * inv_rho,
+                                            inv_rho * inv_rho};
+    if (single_transport.empty()) return;
+    single[i].vx = static_cast<float>(r.tx);  // continuity follows v~
+    single[i].vy = static_cast<float>(r.ty);
+    single_transport[i] = {static_cast<float>(vx[i]), static_cast<float>(vy[i]), static_cast<float>(r.qx),
+                           static_cast<float>(r.qy), static_cast<float>(r.inv_rho2), {0.0f, 0.0f, 0.0f}};
   }
 };
 // PairFields::boundary: non-zero for every particle that is not fluid.
@@ -103,15 +117,17 @@ constexpr std::uint8_t kFluidPair = 0, kWallPair = 1, kBufferPair = 2;
 // pass reads every velocity anyway, and a pass of its own streams them again.
 // Whether compute_interactions runs the mixed-precision loop with these
 // arguments (it needs pack_pair_fields' single-precision rows then).
-inline bool mixed_precision_loop(bool mixed_precision, double background_pressure, double food_diffusivity,
-                                 const WallRepulsion& repulsion) {
-  return mixed_precision && !(background_pressure > 0.0) && !(food_diffusivity > 0.0) &&
-         !(repulsion.enabled && repulsion.strength > 0.0);
+inline bool mixed_precision_loop(bool mixed_precision, double food_diffusivity, const WallRepulsion& repulsion) {
+  return mixed_precision && !(food_diffusivity > 0.0) && !(repulsion.enabled && repulsion.strength > 0.0);
 }
 
+// With background_acceleration (the transport velocity's a_b of the last
+// step) it packs the transport fields too, as pack_transport_fields(*
+// background_acceleration, dt) would, in the same pass.
 double pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& level,
                         const std::vector<Vec>& viscous_velocity, PairFields& out,
-                        bool single_precision_rows = false);
+                        bool single_precision_rows = false,
+                        const std::vector<Vec>* background_acceleration = nullptr, double dt = 0.0);
 // The food's fields of the pair loop (food and density), after pack_pair_fields.
 void pack_food_fields(const ParticleSet& particles, PairFields& out);
 

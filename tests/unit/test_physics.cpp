@@ -267,7 +267,8 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
   // 40 spacings wide, and 9: 6 cells across, so that most groups' blocks
   // wrap the periodic axis, some onto themselves (those fall back to double).
   const int nx = GENERATE(40, 9);
-  INFO(nx << " spacings wide");
+  const bool transport = GENERATE(false, true);
+  INFO(nx << " spacings wide" << (transport ? ", the transport velocity" : ", the paper's scheme"));
   std::mt19937 rng(7);
   Domain d;
   const double dx = 0.01;
@@ -281,11 +282,26 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
   update_pressure(p, f);
   PairFields fields;
   pack_pair_fields(p, p.velocity, p.velocity, fields, true);
+  // With the transport velocity: a correction dv of order 0.1 m/s and p_b of
+  // the order of the pressure, so that its terms matter.
+  const double background = transport ? 1e4 : 0.0;
+  if (transport) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<Vec> a_b(p.size());
+    for (Vec& v : a_b) v = Vec(u(rng), u(rng)) * 100.0;
+    pack_transport_fields(a_b, 1e-3, fields);
+  }
   InteractionRates exact, mixed;
-  compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, exact, 0.0, false);
-  compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, 0.0, mixed, 0.0, true);
+  compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, background, exact, 0.0, false);
+  compute_interactions(fields, grid, k, f, WallRepulsion{}, BoundaryModel{}, background, mixed, 0.0, true);
   double scale_rho = 0.0, scale_a = 0.0, scale_c = 0.0, err_rho = 0.0, err_a = 0.0, err_c = 0.0;
+  double scale_b = 0.0, err_b = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (transport) {
+      scale_b = std::max(scale_b, exact.background_acceleration[i].norm());
+      err_b = std::max(err_b, (mixed.background_acceleration[i] - exact.background_acceleration[i]).norm());
+      REQUIRE(mixed.transport_correction[i] == exact.transport_correction[i]);
+    }
     scale_rho = std::max(scale_rho, std::abs(exact.density_rate[i]));
     scale_a = std::max(scale_a, exact.acceleration[i].norm());
     scale_c = std::max(scale_c, exact.concentration_gradient[i].norm());
@@ -299,6 +315,10 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
   CHECK(err_rho < 1e-5 * scale_rho);
   CHECK(err_a < 1e-5 * scale_a);
   CHECK(err_c < 1e-5 * scale_c);
+  if (transport) {
+    INFO("a_b: " << err_b / scale_b << " of its largest value");
+    CHECK(err_b < 1e-5 * scale_b);
+  }
   CHECK(mixed.max_acceleration == Approx(exact.max_acceleration).epsilon(1e-5));
   CHECK(err_a > 0.0);  // the lanes did run
 }
