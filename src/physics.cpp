@@ -381,21 +381,18 @@ __attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, flo
   lap += morris * r2;
 }
 
-// The number of sums of a lane: drho, ax, ay, gcx, gcy, Morris x, y and
-// moment, and with the transport velocity M and the neighbours' part of a_b.
-template <bool kTransport>
-constexpr int kLaneSums = kTransport ? 12 : 8;
+// The sums of a lane: drho, ax, ay, gcx, gcy, Morris x, y and moment, and
+// the transport velocity's M and neighbours' part of a_b (zero without it).
+constexpr int kLaneSums = 12;
 
-// The lanes' terms with the candidates [b, e) of one cell row, summed in
-// float, added to the double sums. Everything the lane loop reads is a
-// local: through the structs GCC does not vectorise it.
+// Adds the lanes' terms with the candidates [b, e) of one cell row to the
+// lanes' sums (float). Everything the lane loop reads is a local: through
+// the structs GCC does not vectorise it.
 template <bool kTransport>
 inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const LaneConstants& constants,
-                         std::uint32_t b, std::uint32_t e, double ox, double oy,
-                         double (&sums)[kLaneSums<kTransport>][kLanes]) {
-  alignas(32) float drho[kLanes] = {}, ax[kLanes] = {}, ay[kLanes] = {}, gcx[kLanes] = {}, gcy[kLanes] = {};
-  alignas(32) float mx[kLanes] = {}, my[kLanes] = {}, lap[kLanes] = {};
-  alignas(32) float tmx[kLanes] = {}, tmy[kLanes] = {}, tbx[kLanes] = {}, tby[kLanes] = {};
+                         std::uint32_t b, std::uint32_t e, double ox, double oy, float (&sums)[kLaneSums][kLanes]) {
+  float *drho = sums[0], *ax = sums[1], *ay = sums[2], *gcx = sums[3], *gcy = sums[4];
+  float *mx = sums[5], *my = sums[6], *lap = sums[7], *tmx = sums[8], *tmy = sums[9], *tbx = sums[10], *tby = sums[11];
   const float *x = p.x, *y = p.y, *vx = p.vx, *vy = p.vy, *wx = p.wx, *wy = p.wy, *pr = p.p_rho2;
   const LaneConstants k = constants;
   std::uint32_t j = b;
@@ -416,22 +413,6 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
     for (int l = 0; l < kLanes; ++l)
       add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
                                 gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
-  }
-  for (int l = 0; l < kLanes; ++l) {
-    sums[0][l] += drho[l];
-    sums[1][l] += ax[l];
-    sums[2][l] += ay[l];
-    sums[3][l] += gcx[l];
-    sums[4][l] += gcy[l];
-    sums[5][l] += mx[l];
-    sums[6][l] += my[l];
-    sums[7][l] += lap[l];
-    if (kTransport) {
-      sums[8][l] += tmx[l];
-      sums[9][l] += tmy[l];
-      sums[10][l] += tbx[l];
-      sums[11][l] += tby[l];
-    }
   }
 }
 
@@ -465,7 +446,10 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   if (cx1 < 0) return true;  // no fluid in the group
   const LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
                         static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2)};
-  double sums[kLaneSums<kTransport>][kLanes] = {};
+  // The sums in float over the whole block (summing each cell row's in
+  // double cost 16 % of the paper's scheme's speed and changed nothing
+  // measurable: docs/numerics.md); the per-particle terms below in double.
+  alignas(32) float sums[kLaneSums][kLanes] = {};
   const bool fits = for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx,
                                                                         double sy) {
     add_lane_row<kTransport>(a, p, k, b, e, x0 - sx, y0 - sy, sums);

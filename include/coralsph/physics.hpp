@@ -161,14 +161,17 @@ void pack_transport_fields(const std::vector<Vec>& background_acceleration, doub
 // With food_diffusivity D > 0 (m^2/s; pack_food_fields first), rates.food_rate
 // gets dC/dt of the food's diffusion (equations/food_diffusion.hpp) for fluid
 // particles, 0 for the others; with D = 0 it is empty and nothing is computed.
-// With mixed_precision (numerics.pair_precision: mixed) the paper's scheme
-// (no transport velocity, no food, no Eq. 18) evaluates its pair terms in
+// With mixed_precision (numerics.pair_precision: mixed; pack_pair_fields'
+// single-precision rows first) the paper's scheme and the transport velocity
+// (without food and Eq. 18: mixed_precision_loop) evaluate their pair terms in
 // single precision for 8 fluid particles at once, the consecutive particles
 // of one row of cells, each neighbour j against all 8 (SIMD over i: no
-// gathers), with positions relative to the group's first particle, the sums
-// of each cell row in float and the rows summed in double (docs/numerics.md:
-// what it costs in accuracy and gains in speed). Boundary particles and the
-// other schemes are always double.
+// gathers), with positions relative to the group's first particle (dr in
+// float from a double difference), the sums over the neighbours in float and
+// the per-particle terms (viscous scale, body force, the transport
+// velocity's own terms) in double (docs/numerics.md: what it costs in
+// accuracy and gains in speed). Boundary particles, food and Eq. 18 are
+// always double.
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                           double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0,
