@@ -366,7 +366,7 @@ __attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, flo
     const float w = m_fw * (n.transport.qx * dx + n.transport.qy * dy);  // add_transport_momentum_neighbour
     ax += w * n.transport.vx;
     ay += w * n.transport.vy;
-    const float b = m_fw * n.transport.inv_rho2;  // add_background_pressure_neighbour
+    const float b = m_fw * n.row.inv_rho2;  // add_background_pressure_neighbour
     tbx += b * dx;
     tby += b * dy;
   }

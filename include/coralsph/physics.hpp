@@ -83,12 +83,14 @@ struct PairFields {
   // vx, vy: the velocity continuity sees (pack_transport_fields puts the
   // transport velocity there).
   struct SingleRow {
-    float vx, vy, wx, wy, mass, volume, p_rho2, unused;
+    float vx, vy, wx, wy, mass, volume, p_rho2;
+    float inv_rho2;  // 1 / rho^2, for the transport velocity's a_b (filled only with it)
   };
   std::vector<SingleRow> single;
-  // The transport velocity's, with the single rows: v, dv / rho, 1 / rho^2.
+  // The transport velocity's, with the single rows: v and dv / rho (16
+  // bytes: with 1 / rho^2 in the single row the neighbour is 48 bytes).
   struct SingleTransportRow {
-    float vx, vy, qx, qy, inv_rho2, unused[3];
+    float vx, vy, qx, qy;
   };
   std::vector<SingleTransportRow> single_transport;
   void resize(std::size_t n);
@@ -104,8 +106,9 @@ struct PairFields {
     if (single_transport.empty()) return;
     single[i].vx = static_cast<float>(r.tx);  // continuity follows v~
     single[i].vy = static_cast<float>(r.ty);
+    single[i].inv_rho2 = static_cast<float>(r.inv_rho2);
     single_transport[i] = {static_cast<float>(vx[i]), static_cast<float>(vy[i]), static_cast<float>(r.qx),
-                           static_cast<float>(r.qy), static_cast<float>(r.inv_rho2), {0.0f, 0.0f, 0.0f}};
+                           static_cast<float>(r.qy)};
   }
 };
 // PairFields::boundary: non-zero for every particle that is not fluid.
