@@ -450,11 +450,10 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   // double cost 16 % of the paper's scheme's speed and changed nothing
   // measurable: docs/numerics.md); the per-particle terms below in double.
   alignas(32) float sums[kLaneSums][kLanes] = {};
-  const bool fits = for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx,
-                                                                        double sy) {
+  if (!block_fits(grid, cx0, cx1, cy0, cy1)) return false;
+  for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
     add_lane_row<kTransport>(a, p, k, b, e, x0 - sx, y0 - sy, sums);
   });
-  if (!fits) return false;
   for (int l = 0; l < count; ++l) {
     const std::size_t i = i0 + static_cast<std::size_t>(l);
     if (a.boundary[i]) continue;

@@ -80,50 +80,18 @@ inline void cell_of_point(const CellGrid& grid, double x, double y, int& cx, int
 }
 
 // Calls f(begin, end, shift_x, shift_y) for the contiguous index ranges that
-// hold the block of (2 reach + 1)^2 cells around cell (cx, cy). The cells of a
-// row are adjacent in memory after sort_by_cell, so an interior row is one range.
-// The image of a particle j in a range sits at r_j + shift.
+// hold the union of the blocks of (2 reach + 1)^2 cells around the cells
+// [cx0, cx1] x [cy0, cy1]. The cells of a row are adjacent in memory after
+// sort_by_cell, so an interior row is one range. The image of a particle j
+// in a range sits at r_j + shift. Rows come in increasing y and the cells of
+// a row in increasing x, so a particle of the rectangle meets its neighbours
+// in the order for_each_neighbour_range gives them (with more candidates
+// between). On a periodic axis a cell comes once per image the widened
+// rectangle reaches (the rectangle must not reach beyond one period on
+// either side); block_fits says whether each comes once.
 template <class F>
-inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f) {
+inline void for_each_block_range(const CellGrid& grid, int cx0, int cx1, int cy0, int cy1, F&& f) {
   const int nx = grid.cells[0], ny_cells = grid.cells[1], reach = grid.reach;
-  for (int oy = -reach; oy <= reach; ++oy) {
-    int ny = cy + oy;
-    double shift_y = 0.0;
-    if (ny < 0 || ny >= ny_cells) {
-      if (!grid.periodic[1]) continue;
-      shift_y = ny < 0 ? -grid.period[1] : grid.period[1];
-      ny = ny < 0 ? ny + ny_cells : ny - ny_cells;
-    }
-    if (cx >= reach && cx + reach < nx) {
-      f(grid.cell_start[grid.cell_index(cx - reach, ny)], grid.cell_start[grid.cell_index(cx + reach, ny) + 1], 0.0,
-        shift_y);
-      continue;
-    }
-    for (int ox = -reach; ox <= reach; ++ox) {
-      int x = cx + ox;
-      double shift_x = 0.0;
-      if (x < 0 || x >= nx) {
-        if (!grid.periodic[0]) continue;
-        shift_x = x < 0 ? -grid.period[0] : grid.period[0];
-        x = x < 0 ? x + nx : x - nx;
-      }
-      const int c = grid.cell_index(x, ny);
-      f(grid.cell_start[c], grid.cell_start[c + 1], shift_x, shift_y);
-    }
-  }
-}
-
-// The same for the union of the blocks around the cells [cx0, cx1] x [cy0,
-// cy1]: each cell of the rectangle widened by reach is visited once, rows in
-// increasing y, cells of a row in increasing x, so a particle of the
-// rectangle meets its neighbours in the order for_each_neighbour_range gives
-// them (with more candidates between). Returns false, visiting nothing, when
-// the widened rectangle is wider than a periodic axis (a cell would come twice).
-template <class F>
-inline bool for_each_block_range(const CellGrid& grid, int cx0, int cx1, int cy0, int cy1, F&& f) {
-  const int nx = grid.cells[0], ny_cells = grid.cells[1], reach = grid.reach;
-  if ((grid.periodic[0] && cx1 - cx0 + 2 * reach >= nx) || (grid.periodic[1] && cy1 - cy0 + 2 * reach >= ny_cells))
-    return false;
   for (int oy = cy0 - reach; oy <= cy1 + reach; ++oy) {
     int ny = oy;
     double shift_y = 0.0;
@@ -149,7 +117,19 @@ inline bool for_each_block_range(const CellGrid& grid, int cx0, int cx1, int cy0
       f(grid.cell_start[k], grid.cell_start[k + 1], shift_x, shift_y);
     }
   }
-  return true;
+}
+
+// Whether for_each_block_range visits each cell once for this rectangle:
+// it is narrower than each periodic axis once widened by reach.
+inline bool block_fits(const CellGrid& grid, int cx0, int cx1, int cy0, int cy1) {
+  return !(grid.periodic[0] && cx1 - cx0 + 2 * grid.reach >= grid.cells[0]) &&
+         !(grid.periodic[1] && cy1 - cy0 + 2 * grid.reach >= grid.cells[1]);
+}
+
+// The block around one cell (cx, cy).
+template <class F>
+inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f) {
+  for_each_block_range(grid, cx, cx, cy, cy, f);
 }
 
 // Calls f(j, r_ij, r2) for every particle j != i with |r_ij| < support, where
