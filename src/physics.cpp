@@ -424,12 +424,15 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
                               int count, InteractionRates& rates, double& max_acc2) {
   LaneParticles p;
   const double x0 = a.x[i0], y0 = a.y[i0];
+  // An unused lane 10^4 supports away: beyond every candidate, with its
+  // kernel terms finite in float (1 - r / 2h about -10^4).
+  const float far = static_cast<float>(2e4 * c.kernel.smoothing_length);
   int cx0 = grid.cells[0], cx1 = -1, cy0 = grid.cells[1], cy1 = -1;
   for (int l = 0; l < kLanes; ++l) {
     const std::size_t i = i0 + static_cast<std::size_t>(l);
     const bool used = l < count && !a.boundary[i];
-    p.x[l] = used ? static_cast<float>(a.x[i] - x0) : 1e15f;
-    p.y[l] = used ? static_cast<float>(a.y[i] - y0) : 1e15f;
+    p.x[l] = used ? static_cast<float>(a.x[i] - x0) : far;
+    p.y[l] = used ? static_cast<float>(a.y[i] - y0) : far;
     p.vx[l] = used ? a.single[i].vx : 0.0f;
     p.vy[l] = used ? a.single[i].vy : 0.0f;
     p.wx[l] = used ? a.single[i].wx : 0.0f;
