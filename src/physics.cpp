@@ -305,10 +305,10 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
 // and of the transport velocity: kLanes fluid particles at once, consecutive
 // in one row of cells, each neighbour j against all of them in single
 // precision (the group is the vector, j is broadcast: no gathers), positions
-// relative to the group's first particle. The block of cells around the group
-// holds about 12 times a particle's neighbours per lane; 8 lanes of float
-// (one 256-bit vector) measured faster than 4 or 16 on an AVX-512 CPU
-// (docs/performance.md).
+// relative to the group's first particle. The union of the group's blocks
+// holds about 96 candidates, five times a lane's 20 neighbours, and still
+// beats the scalar loop; 8 lanes of float (one 256-bit vector) measured
+// faster than 4 or 16 on an AVX-512 CPU (docs/performance.md).
 constexpr int kLanes = 8;
 
 // The group's particles as the lanes hold them; an unused lane (no particle,
