@@ -18,7 +18,10 @@ namespace coralsph {
 // rates and the grid's per-particle arrays. 640 B is 1.5 x the largest: a
 // margin for the allocator and for options not measured. The four food
 // fields (docs/food.md) add 32 B to each set, food on or off, and food on
-// 24 B more (two pair-loop arrays, one rate): 514 B at the largest.
+// 24 B more (two pair-loop arrays, one rate): 514 B at the largest. The
+// mixed-precision pair loop's single rows add 32 B (48 B with the transport
+// velocity; food runs have none): 474 B for the transport velocity, 1.35
+// times under the estimate.
 inline constexpr double kBytesPerParticle = 640.0;
 // The neighbour grid's per-cell arrays: cell_start and cursor, uint32 each.
 inline constexpr double kBytesPerCell = 8.0;
