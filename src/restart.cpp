@@ -279,8 +279,12 @@ std::string restart_incompatibility(const std::string& snapshot_yaml, const std:
   std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
   std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(only_b));
   if (only_a.empty() && only_b.empty()) return "";
-  if (!only_b.empty() && !only_a.empty())
-    return "the case has '" + only_b.front() + "' where the snapshot's case has '" + only_a.front() + "'";
+  // A key whose value changed first, so the message names one key's two values.
+  const auto key_of = [](const std::string& line) { return line.substr(0, line.find(" = ")); };
+  for (const std::string& in_case : only_b)
+    for (const std::string& in_snapshot : only_a)
+      if (key_of(in_case) == key_of(in_snapshot))
+        return "the case has '" + in_case + "' where the snapshot's case has '" + in_snapshot + "'";
   if (!only_b.empty()) return "the case has '" + only_b.front() + "', which the snapshot's case does not";
   return "the snapshot's case has '" + only_a.front() + "', which the case does not";
 }

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "coralsph/io.hpp"
+#include "coralsph/restart.hpp"
 #include "coralsph/run.hpp"
 #include "test_helpers.hpp"
 
@@ -115,6 +116,18 @@ TEST_CASE("A restart with a case that breaks continuity is refused", "[restart]"
   // A new run never overwrites an old one unless asked.
   CHECK(run("cases/couette.yaml", dir, {{"time.end", "0.0225"}}) == exit_output_error);
   fs::remove_all(dir);
+}
+
+TEST_CASE("A refused restart names the key that differs with both of its values", "[restart]") {
+  const std::string snapshot = "particles: {spacing: 0.005}\ngeometry: {initial_flow: a.h5}\n";
+  // The changed spacing is named with its two values, not beside the key only one case has.
+  CHECK(restart_incompatibility(snapshot, "particles: {spacing: 0.01}\n") ==
+        "the case has 'particles.spacing = 0.01' where the snapshot's case has 'particles.spacing = 0.005'");
+  CHECK(restart_incompatibility(snapshot, "particles: {spacing: 0.005}\n") ==
+        "the snapshot's case has 'geometry.initial_flow = a.h5', which the case does not");
+  CHECK(restart_incompatibility(snapshot, snapshot + "fluid: {viscosity: 0.1}\n") ==
+        "the case has 'fluid.viscosity = 0.1', which the snapshot's case does not");
+  CHECK(restart_incompatibility(snapshot, snapshot + "time: {end: 9}\n").empty());
 }
 
 TEST_CASE("A diverging case stops with a message and keeps a valid last snapshot", "[restart][failure]") {
