@@ -40,15 +40,6 @@ void PairFields::resize(std::size_t n) {
 }
 
 namespace {
-// The transport fields sized to the packed set (and their single-precision
-// rows where the pair fields have them).
-void resize_transport_fields(PairFields& f) {
-  const std::size_t n = f.x.size();
-  f.resize_transport(n);
-  if (f.single.size() == n) f.single_transport.resize(n);
-  else f.single_transport.clear();
-}
-
 // Particle i's dv = dt a_b (zero for boundary particles) and its transport rows.
 inline void pack_transport_correction(const std::vector<Vec>& background_acceleration, double dt, std::size_t i,
                                       PairFields& f) {
@@ -65,7 +56,7 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
   f.resize(n);
   if (single_precision_rows) f.single.resize(n);
   else f.single.clear();
-  if (background_acceleration) resize_transport_fields(f);
+  if (background_acceleration) f.resize_transport(n);
   double max_speed2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed2)
   for (std::size_t i = 0; i < n; ++i) {
@@ -106,11 +97,13 @@ void PairFields::resize_transport(std::size_t n) {
   dvx.resize(n);
   dvy.resize(n);
   transport.resize(n);
+  if (single.size() == n) single_transport.resize(n);  // the mixed-precision loop's rows
+  else single_transport.clear();
 }
 
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
   const std::size_t n = f.x.size();
-  resize_transport_fields(f);
+  f.resize_transport(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) pack_transport_correction(background_acceleration, dt, i, f);
 }
@@ -268,6 +261,27 @@ inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c
   }
 }
 
+// Fluid particle i's per-particle terms on its neighbour sums s (i's own
+// transport term, the viscous scale and body force, a_b) and its rates;
+// returns |dv/dt|^2. The one tail of both pair loops.
+template <bool kTransport, bool kFood>
+inline double store_fluid_rates(const PairArrays& a, const PairConstants& c, std::size_t i,
+                                const TransportMotion& own, double inv_rho, FluidSums& s, InteractionRates& rates) {
+  if (kTransport) add_transport_momentum_own(own, s.mx, s.my, s.ax, s.ay);
+  const double viscous_scale = morris_scale(s.morris, c.two_mu, inv_rho, c.renormalise);
+  add_viscous_and_body_force(s.morris, viscous_scale, c.fx, c.fy, s.ax, s.ay);
+  rates.density_rate[i] = s.drho;
+  rates.acceleration[i] = Vec(s.ax, s.ay);
+  rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
+  if (kTransport) {
+    rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
+    rates.background_acceleration[i] =
+        background_acceleration_of(c.background_pressure, own.row.inv_rho2, s.mx, s.my, s.bx, s.by);
+  }
+  if (kFood) rates.food_rate[i] = s.dfood;
+  return s.ax * s.ax + s.ay * s.ay;
+}
+
 // The rates of fluid particle i; returns |dv/dt|^2.
 template <bool kTransport, bool kFood>
 inline double fluid_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
@@ -286,19 +300,7 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
     }
     if (c.repel) add_wall_repulsion_range(a, c, bx, by, b, e, s.ax, s.ay);
   });
-  if (kTransport) add_transport_momentum_own(pi.motion, s.mx, s.my, s.ax, s.ay);
-  const double viscous_scale = morris_scale(s.morris, c.two_mu, pi.inv_rho, c.renormalise);
-  add_viscous_and_body_force(s.morris, viscous_scale, c.fx, c.fy, s.ax, s.ay);
-  rates.density_rate[i] = s.drho;
-  rates.acceleration[i] = Vec(s.ax, s.ay);
-  rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
-  if (kTransport) {
-    rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
-    rates.background_acceleration[i] =
-        background_acceleration_of(c.background_pressure, pi.motion.row.inv_rho2, s.mx, s.my, s.bx, s.by);
-  }
-  if (kFood) rates.food_rate[i] = s.dfood;
-  return s.ax * s.ax + s.ay * s.ay;
+  return store_fluid_rates<kTransport, kFood>(a, c, i, pi.motion, pi.inv_rho, s, rates);
 }
 
 // The mixed-precision pair loop (compute_interactions) of the paper's scheme
@@ -460,24 +462,21 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   for (int l = 0; l < count; ++l) {
     const std::size_t i = i0 + static_cast<std::size_t>(l);
     if (a.boundary[i]) continue;
-    MorrisSum morris;
-    morris.x = sums[5][l];
-    morris.y = sums[6][l];
-    morris.laplacian_moment = sums[7][l];
-    double ax = sums[1][l], ay = sums[2][l];
-    if (kTransport) {
-      const TransportMotion own{a.vx[i], a.vy[i], a.transport[i]};
-      add_transport_momentum_own(own, sums[8][l], sums[9][l], ax, ay);
-      rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
-      rates.background_acceleration[i] = background_acceleration_of(
-          c.background_pressure, own.row.inv_rho2, sums[8][l], sums[9][l], sums[10][l], sums[11][l]);
-    }
-    const double viscous_scale = morris_scale(morris, c.two_mu, a.volume[i] / a.mass[i], c.renormalise);
-    add_viscous_and_body_force(morris, viscous_scale, c.fx, c.fy, ax, ay);
-    rates.density_rate[i] = sums[0][l];
-    rates.acceleration[i] = Vec(ax, ay);
-    rates.concentration_gradient[i] = Vec(sums[3][l], sums[4][l]);
-    max_acc2 = std::max(max_acc2, ax * ax + ay * ay);
+    FluidSums f;
+    f.drho = sums[0][l];
+    f.ax = sums[1][l];
+    f.ay = sums[2][l];
+    f.gcx = sums[3][l];
+    f.gcy = sums[4][l];
+    f.morris.x = sums[5][l];
+    f.morris.y = sums[6][l];
+    f.morris.laplacian_moment = sums[7][l];
+    f.mx = sums[8][l];
+    f.my = sums[9][l];
+    f.bx = sums[10][l];
+    f.by = sums[11][l];
+    const TransportMotion own{a.vx[i], a.vy[i], kTransport ? a.transport[i] : TransportRow{}};
+    max_acc2 = std::max(max_acc2, store_fluid_rates<kTransport, false>(a, c, i, own, a.volume[i] / a.mass[i], f, rates));
   }
   return true;
 }
