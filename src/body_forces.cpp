@@ -47,7 +47,7 @@ void fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandK
       add_pressure_term(f.p_over_rho2[i], f.p_over_rho2[j], f.mass[j] * fw, dx, dy, s.px, s.py);  // Eq. 4
       add_morris_term(v_fw, r2, eta2, f.wx[i] - f.wx[j], f.wy[i] - f.wy[j], s.morris);
       if (!transport) continue;
-      const TransportMotion mi{f.vx[i], f.vy[i], f.transport[i]}, mj{f.vx[j], f.vy[j], f.transport[j]};
+      const TransportMotion mi{f.vx[i], f.vy[i], f.transport_row(i)}, mj{f.vx[j], f.vy[j], f.transport_row(j)};
       add_transport_momentum_term(f.mass[j] * fw, mi, mj, dx, dy, s.tx, s.ty);
     }
   });

@@ -56,13 +56,25 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
   f.resize(n);
   if (single_precision_rows) f.single.resize(n);
   else f.single.clear();
-  if (background_acceleration) f.resize_transport(n);
+  const bool transport = background_acceleration != nullptr;
+  if (transport) f.resize_transport(n);
+  // Every field written once, from locals: the stores through f's vectors
+  // (one of them of bytes, which may alias anything) kept the compiler from
+  // holding the values in registers, and this pass is bound by its stores.
+  double *x = f.x.data(), *y = f.y.data(), *vx = f.vx.data(), *vy = f.vy.data(), *wx = f.wx.data();
+  double *wy = f.wy.data(), *mass = f.mass.data(), *volume = f.volume.data(), *p_rho2 = f.p_over_rho2.data();
+  std::uint8_t* boundary = f.boundary.data();
+  PairFields::SingleRow* single = single_precision_rows ? f.single.data() : nullptr;
+  double *dvx = transport ? f.dvx.data() : nullptr, *dvy = transport ? f.dvy.data() : nullptr;
+  TransportRow* rows = transport && !single ? f.transport.data() : nullptr;
+  PairFields::SingleTransportRow* single_transport = transport && single ? f.single_transport.data() : nullptr;
   double max_speed2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed2)
   for (std::size_t i = 0; i < n; ++i) {
-    max_speed2 = std::max(max_speed2, p.velocity[i].squaredNorm());
-    f.x[i] = p.position[i][0];
-    f.y[i] = p.position[i][1];
+    const Vec v = p.velocity[i];
+    max_speed2 = std::max(max_speed2, v.squaredNorm());
+    x[i] = p.position[i][0];
+    y[i] = p.position[i][1];
     // Continuity sees how particles really move: boundary particles keep their
     // positions, so their kinematic velocity is zero even on a moving wall
     // (a belt: its surface slides but does not move). The prescribed wall
@@ -73,22 +85,36 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
     // viscous term sees that same velocity: they have no ghost velocity.
     const bool fluid = is_fluid(p.kind[i]);
     const bool buffer = is_buffer(p.kind[i]);
-    f.vx[i] = fluid || buffer ? p.velocity[i][0] : 0.0;
-    f.vy[i] = fluid || buffer ? p.velocity[i][1] : 0.0;
-    const Vec& w = buffer ? p.velocity[i] : (fluid ? level[i] : viscous_velocity[i]);
-    f.wx[i] = w[0];
-    f.wy[i] = w[1];
+    const double v_x = fluid || buffer ? v[0] : 0.0, v_y = fluid || buffer ? v[1] : 0.0;
+    vx[i] = v_x;
+    vy[i] = v_y;
+    const Vec w = buffer ? v : (fluid ? level[i] : viscous_velocity[i]);
+    wx[i] = w[0];
+    wy[i] = w[1];
     const double inv_rho = 1.0 / p.density[i];
-    f.mass[i] = p.mass[i];
-    f.volume[i] = p.mass[i] * inv_rho;
-    f.p_over_rho2[i] = p.pressure[i] * inv_rho * inv_rho;
-    f.boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
-    if (single_precision_rows)
-      f.single[i] = {static_cast<float>(f.vx[i]),     static_cast<float>(f.vy[i]),
-                     static_cast<float>(f.wx[i]),     static_cast<float>(f.wy[i]),
-                     static_cast<float>(f.mass[i]),   static_cast<float>(f.volume[i]),
-                     static_cast<float>(f.p_over_rho2[i]), 0.0f};
-    if (background_acceleration) pack_transport_correction(*background_acceleration, dt, i, f);
+    const double m = p.mass[i], vol = m * inv_rho, p_r2 = p.pressure[i] * inv_rho * inv_rho;
+    mass[i] = m;
+    volume[i] = vol;
+    p_rho2[i] = p_r2;
+    boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
+    // dv = dt a_b of the last step (zero for boundary particles): PairFields::set_transport_correction.
+    const double dv_x = transport && fluid ? dt * (*background_acceleration)[i][0] : 0.0;
+    const double dv_y = transport && fluid ? dt * (*background_acceleration)[i][1] : 0.0;
+    const TransportRow r = transport ? transport_row(v_x, v_y, dv_x, dv_y, vol / m) : TransportRow{};
+    if (transport) {
+      dvx[i] = dv_x;
+      dvy[i] = dv_y;
+    }
+    if (rows) rows[i] = r;
+    if (!single) continue;
+    // Continuity follows v~ with the transport velocity.
+    single[i] = {static_cast<float>(transport ? r.tx : v_x), static_cast<float>(transport ? r.ty : v_y),
+                 static_cast<float>(w[0]),                    static_cast<float>(w[1]),
+                 static_cast<float>(m),                       static_cast<float>(vol),
+                 static_cast<float>(p_r2),                    transport ? static_cast<float>(r.inv_rho2) : 0.0f};
+    if (single_transport)
+      single_transport[i] = {static_cast<float>(v_x), static_cast<float>(v_y), static_cast<float>(r.qx),
+                             static_cast<float>(r.qy)};
   }
   return std::sqrt(max_speed2);
 }
@@ -96,9 +122,13 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
 void PairFields::resize_transport(std::size_t n) {
   dvx.resize(n);
   dvy.resize(n);
-  transport.resize(n);
-  if (single.size() == n) single_transport.resize(n);  // the mixed-precision loop's rows
-  else single_transport.clear();
+  if (single.size() == n) {  // the mixed-precision loop's rows
+    single_transport.resize(n);
+    transport.clear();
+  } else {
+    single_transport.clear();
+    transport.resize(n);
+  }
 }
 
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
@@ -113,7 +143,7 @@ namespace {
 struct PairArrays {
   const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
   const double *dvx, *dvy;         // filled only with the transport velocity
-  const TransportRow* transport;   // filled only with the transport velocity
+  const TransportRow* transport;   // packed only for the double loop, else null (transport_row)
   const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
   const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
@@ -122,8 +152,14 @@ struct PairArrays {
 
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
-          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(), f.transport.data(),
+          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(),
+          f.transport.empty() ? nullptr : f.transport.data(),
           f.food.data(), f.density.data(), f.boundary.data(), f.single.data(), f.single_transport.data()};
+}
+
+// PairFields::transport_row on the arrays.
+inline TransportRow transport_row(const PairArrays& a, std::size_t i) {
+  return a.transport ? a.transport[i] : coralsph::transport_row(a.vx[i], a.vy[i], a.dvx[i], a.dvy[i], a.volume[i] / a.mass[i]);
 }
 
 // The constants of the pair loop.
@@ -198,7 +234,7 @@ inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   p.y = a.y[i];
   p.motion.vx = a.vx[i];
   p.motion.vy = a.vy[i];
-  p.motion.row = kTransport ? a.transport[i] : TransportRow{};
+  p.motion.row = kTransport ? transport_row(a, i) : TransportRow{};
   p.inv_rho = a.volume[i] / a.mass[i];
   p.p_rho2 = a.p_rho2[i];
   p.wx = a.wx[i];
@@ -226,7 +262,7 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   const double fw = c.kernel.gradient_factor(r2);
   const double m_fw = a.mass[j] * fw;
   if (kTransport) {
-    const TransportMotion mj{a.vx[j], a.vy[j], a.transport[j]};
+    const TransportMotion mj{a.vx[j], a.vy[j], transport_row(a, j)};
     s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
     add_transport_moment(m_fw, dx, dy, s.mx, s.my);
     add_transport_momentum_neighbour(m_fw, mj, dx, dy, s.ax, s.ay);
@@ -475,7 +511,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     f.my = sums[9][l];
     f.bx = sums[10][l];
     f.by = sums[11][l];
-    const TransportMotion own{a.vx[i], a.vy[i], kTransport ? a.transport[i] : TransportRow{}};
+    const TransportMotion own{a.vx[i], a.vy[i], kTransport ? transport_row(a, i) : TransportRow{}};
     max_acc2 = std::max(max_acc2, store_fluid_rates<kTransport, false>(a, c, i, own, a.volume[i] / a.mass[i], f, rates));
   }
   return true;

@@ -75,7 +75,9 @@ struct PairFields {
   std::vector<double> p_over_rho2;   // p / rho^2
   // Filled only with the transport velocity (pack_transport_fields):
   std::vector<double> dvx, dvy;      // dv = transport velocity - velocity, m/s
-  std::vector<TransportRow> transport;  // v + dv, dv / rho, 1 / rho^2
+  // v + dv, dv / rho, 1 / rho^2: packed only for the double loop (without
+  // the single-precision rows); transport_row(i) either way.
+  std::vector<TransportRow> transport;
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   // The neighbour fields of the mixed-precision pair loop in single precision,
@@ -95,15 +97,23 @@ struct PairFields {
   std::vector<SingleTransportRow> single_transport;
   void resize(std::size_t n);
   void resize_transport(std::size_t n);  // the transport velocity's fields
-  // Sets particle i's dv and its transport row (and its single-precision
-  // rows, where the mixed-precision loop has them).
+  // Particle i's transport row: packed, or from dv (the mixed-precision loop
+  // reads it for its own particle and rare fallbacks only, so writing 40
+  // bytes per particle each step for it cost more than these five operations).
+  TransportRow transport_row(std::size_t i) const {
+    return transport.empty() ? coralsph::transport_row(vx[i], vy[i], dvx[i], dvy[i], volume[i] / mass[i])
+                             : transport[i];
+  }
+  // Sets particle i's dv and its transport rows: the double one or the
+  // single-precision ones of the mixed-precision loop.
   void set_transport_correction(std::size_t i, double dv_x, double dv_y) {
-    const double inv_rho = volume[i] / mass[i];
     dvx[i] = dv_x;
     dvy[i] = dv_y;
-    const TransportRow& r = transport[i] = {vx[i] + dv_x, vy[i] + dv_y, dv_x * inv_rho, dv_y * inv_rho,
-                                            inv_rho * inv_rho};
-    if (single_transport.empty()) return;
+    const TransportRow r = coralsph::transport_row(vx[i], vy[i], dv_x, dv_y, volume[i] / mass[i]);
+    if (single_transport.empty()) {
+      transport[i] = r;
+      return;
+    }
     single[i].vx = static_cast<float>(r.tx);  // continuity follows v~
     single[i].vy = static_cast<float>(r.ty);
     single[i].inv_rho2 = static_cast<float>(r.inv_rho2);

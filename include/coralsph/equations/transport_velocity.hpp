@@ -51,6 +51,11 @@ struct TransportRow {
   double inv_rho2;  // 1 / rho^2 (a_b)
 };
 
+// Particle i's row from its velocity v, its dv and 1 / rho.
+inline TransportRow transport_row(double vx, double vy, double dv_x, double dv_y, double inv_rho) {
+  return {vx + dv_x, vy + dv_y, dv_x * inv_rho, dv_y * inv_rho, inv_rho * inv_rho};
+}
+
 // A particle as the transport terms see it.
 struct TransportMotion {
   double vx, vy;  // v, m/s
