@@ -301,7 +301,7 @@ inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c
 // transport term, the viscous scale and body force, a_b) and its rates;
 // returns |dv/dt|^2. The one tail of both pair loops.
 template <bool kTransport, bool kFood>
-inline double store_fluid_rates(const PairArrays& a, const PairConstants& c, std::size_t i,
+inline double store_fluid_rates(const PairConstants& c, std::size_t i,
                                 const TransportMotion& own, double inv_rho, FluidSums& s, InteractionRates& rates) {
   if (kTransport) add_transport_momentum_own(own, s.mx, s.my, s.ax, s.ay);
   const double viscous_scale = morris_scale(s.morris, c.two_mu, inv_rho, c.renormalise);
@@ -310,7 +310,6 @@ inline double store_fluid_rates(const PairArrays& a, const PairConstants& c, std
   rates.acceleration[i] = Vec(s.ax, s.ay);
   rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
   if (kTransport) {
-    rates.transport_correction[i] = Vec(a.dvx[i], a.dvy[i]);
     rates.background_acceleration[i] =
         background_acceleration_of(c.background_pressure, own.row.inv_rho2, s.mx, s.my, s.bx, s.by);
   }
@@ -336,7 +335,7 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
     }
     if (c.repel) add_wall_repulsion_range(a, c, bx, by, b, e, s.ax, s.ay);
   });
-  return store_fluid_rates<kTransport, kFood>(a, c, i, pi.motion, pi.inv_rho, s, rates);
+  return store_fluid_rates<kTransport, kFood>(c, i, pi.motion, pi.inv_rho, s, rates);
 }
 
 // The mixed-precision pair loop (compute_interactions) of the paper's scheme
@@ -408,9 +407,17 @@ __attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, flo
     tbx += b * dx;
     tby += b * dy;
   }
-  const float pressure = -(p_rho2_i + n.row.p_rho2) * m_fw;  // Eq. 4
-  ax += pressure * dx;
-  ay += pressure * dy;
+  if (kTransport) {
+    // Eq. 4 without i's own p_i / rho_i^2, which multiplies the moment M
+    // (fluid_group_rates adds it): one operation less a pair.
+    const float pressure = n.row.p_rho2 * m_fw;
+    ax -= pressure * dx;
+    ay -= pressure * dy;
+  } else {
+    const float pressure = -(p_rho2_i + n.row.p_rho2) * m_fw;  // Eq. 4
+    ax += pressure * dx;
+    ay += pressure * dy;
+  }
   gcx += v_fw * dx;  // Eq. 10
   gcy += v_fw * dy;
   const float morris = v_fw * ratio;
@@ -511,8 +518,12 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     f.my = sums[9][l];
     f.bx = sums[10][l];
     f.by = sums[11][l];
+    if (kTransport) {  // i's own part of Eq. 4: -p_i / rho_i^2 M (add_lane_pair)
+      f.ax -= a.p_rho2[i] * f.mx;
+      f.ay -= a.p_rho2[i] * f.my;
+    }
     const TransportMotion own{a.vx[i], a.vy[i], kTransport ? transport_row(a, i) : TransportRow{}};
-    max_acc2 = std::max(max_acc2, store_fluid_rates<kTransport, false>(a, c, i, own, a.volume[i] / a.mass[i], f, rates));
+    max_acc2 = std::max(max_acc2, store_fluid_rates<kTransport, false>(c, i, own, a.volume[i] / a.mass[i], f, rates));
   }
   return true;
 }
@@ -525,7 +536,6 @@ inline void boundary_rates(const PairArrays& a, const PairConstants& c, const Ce
   rates.acceleration[i].setZero();
   rates.concentration_gradient[i].setZero();
   if (kTransport) {
-    rates.transport_correction[i].setZero();
     rates.background_acceleration[i].setZero();
   }
   if (kFood) rates.food_rate[i] = 0.0;
@@ -560,13 +570,8 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
                   InteractionRates& rates) {
   const std::size_t n = f.x.size();
   rates.resize(n);
-  if (kTransport) {
-    rates.transport_correction.resize(n);
-    rates.background_acceleration.resize(n);
-  } else {
-    rates.transport_correction.clear();  // particles move with v
-    rates.background_acceleration.clear();
-  }
+  if (kTransport) rates.background_acceleration.resize(n);
+  else rates.background_acceleration.clear();
   if (kFood) rates.food_rate.resize(n);
   else rates.food_rate.clear();
   const PairArrays a = pair_arrays(f);

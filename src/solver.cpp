@@ -157,7 +157,9 @@ StepFailure advance_step(SolverState& s, double max_dt) {
     return {true, m.str()};
   }
   dt = std::min(dt, max_dt);
-  const StepMotion motion{dt, euler, cfg.shifting_coefficient, cfg.kernel.smoothing_length};
+  const double* dvx = transport ? s.pair_fields.dvx.data() : nullptr;
+  const double* dvy = transport ? s.pair_fields.dvy.data() : nullptr;
+  const StepMotion motion{dt, euler, cfg.shifting_coefficient, cfg.kernel.smoothing_length, dvx, dvy};
   std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion

@@ -19,6 +19,10 @@ struct StepMotion {
   bool euler_step = false;           // an Euler step instead of a Verlet step
   double shifting_coefficient = 0.0; // A of Eq. 9; 0: no shifting
   double smoothing_length = 0.0;     // h, m (Eq. 9)
+  // dv = transport velocity - velocity, m/s, per particle (PairFields::dvx,
+  // dvy, packed for this step); null without the transport velocity.
+  const double* transport_dvx = nullptr;
+  const double* transport_dvy = nullptr;
 };
 
 // Advances fluid positions, velocities and all densities by dt from the rates
@@ -28,7 +32,7 @@ struct StepMotion {
 // r+ = r + dt v, at the density it gave them (a zero rate).
 //   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 //   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
-// dv = rates.transport_correction (empty, dv = 0, without the transport velocity).
+// dv = motion.transport_dvx, dvy (null: dv = 0, without the transport velocity).
 // Then a fluid particle shifts by dr = -A h |v+| dt grad C (Eq. 8-9, rates.
 // concentration_gradient; equations/shifting.hpp). (Taylor corrections of the
 // shifted particle's velocity and density were tried and did not change the

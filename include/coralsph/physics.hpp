@@ -52,7 +52,6 @@ struct InteractionRates {
   std::vector<double> density_rate;         // d rho / dt, kg/m^3/s (Eq. 3)
   std::vector<Vec> acceleration;            // dv/dt, m/s^2 (Eq. 4 + Eq. 18); zero for boundaries
   std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
-  std::vector<Vec> transport_correction;    // transport velocity - velocity, m/s; empty without it
   std::vector<Vec> background_acceleration; // a_b of the transport velocity, m/s^2; empty without it
   std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
@@ -164,9 +163,9 @@ void pack_transport_fields(const std::vector<Vec>& background_acceleration, doub
 // With a background_pressure p_b > 0 (the transport velocity;
 // pack_transport_fields first), fields.dvx/dvy hold the transport correction:
 // continuity follows the transport velocity, the momentum equation gains
-// div(rho v (v~ - v)) / rho, rates.transport_correction carries dv to the
-// position update, and rates.background_acceleration gets a_b for the next
-// step (zero for boundary particles). With p_b = 0 both are empty.
+// div(rho v (v~ - v)) / rho (the position update takes dv from fields too:
+// StepMotion), and rates.background_acceleration gets a_b for the next step
+// (zero for boundary particles). With p_b = 0 it is empty.
 // The viscous term acts on fields.wx/wy: the base level of the coming update
 // (v^{n-1} for a Verlet step, v^n for an Euler step), so that the viscous part
 // is a stable forward step rather than a leapfrog step, which is unstable for

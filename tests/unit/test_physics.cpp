@@ -114,9 +114,7 @@ TEST_CASE("Pressure forces and the transport-velocity terms conserve momentum", 
     const Vec extra = with.acceleration[i] - rates.acceleration[i];
     extra_rate += p.mass[i] * extra;
     extra_scale += p.mass[i] * extra.norm();
-    CHECK(with.transport_correction[i][0] == fields.dvx[i]);
   }
-  CHECK(rates.transport_correction.empty());  // without it particles move with v
   REQUIRE(extra_scale > 0.0);
   CHECK(extra_rate.norm() < 1e-12 * extra_scale);
 }
@@ -300,7 +298,6 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
     if (transport) {
       scale_b = std::max(scale_b, exact.background_acceleration[i].norm());
       err_b = std::max(err_b, (mixed.background_acceleration[i] - exact.background_acceleration[i]).norm());
-      REQUIRE(mixed.transport_correction[i] == exact.transport_correction[i]);
     }
     scale_rho = std::max(scale_rho, std::abs(exact.density_rate[i]));
     scale_a = std::max(scale_a, exact.acceleration[i].norm());
