@@ -6,10 +6,11 @@
 
 namespace coralsph {
 
-void InteractionRates::resize(std::size_t n) {
+void InteractionRates::resize(std::size_t n, bool with_concentration_gradient) {
   density_rate.resize(n);
   acceleration.resize(n);
-  concentration_gradient.resize(n);
+  if (with_concentration_gradient) concentration_gradient.resize(n);
+  else concentration_gradient.clear();
 }
 
 void pack_food_fields(const ParticleSet& p, PairFields& f) {
@@ -308,7 +309,7 @@ inline double store_fluid_rates(const PairConstants& c, std::size_t i,
   add_viscous_and_body_force(s.morris, viscous_scale, c.fx, c.fy, s.ax, s.ay);
   rates.density_rate[i] = s.drho;
   rates.acceleration[i] = Vec(s.ax, s.ay);
-  rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
+  if (!rates.concentration_gradient.empty()) rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
   if (kTransport) {
     rates.background_acceleration[i] =
         background_acceleration_of(c.background_pressure, own.row.inv_rho2, s.mx, s.my, s.bx, s.by);
@@ -384,7 +385,7 @@ inline LaneNeighbour lane_neighbour(const PairArrays& a, std::uint32_t j, double
 // zero weight beyond the support (no branch). Plain scalars in and out: GCC
 // vectorises the lane loop only so. t*: the transport velocity's sums, the
 // moment M and the neighbours' part of a_b / -p_b (transport_velocity.hpp).
-template <bool kTransport>
+template <bool kTransport, bool kGradient>
 __attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, float vxi, float vyi, float wxi,
                                                          float wyi, float p_rho2_i, const LaneNeighbour& n,
                                                          const LaneConstants& k, float& drho, float& ax, float& ay,
@@ -418,8 +419,10 @@ __attribute__((always_inline)) inline void add_lane_pair(float xi, float yi, flo
     ax += pressure * dx;
     ay += pressure * dy;
   }
-  gcx += v_fw * dx;  // Eq. 10
-  gcy += v_fw * dy;
+  if (kGradient) {
+    gcx += v_fw * dx;  // Eq. 10
+    gcy += v_fw * dy;
+  }
   const float morris = v_fw * ratio;
   mx += morris * (wxi - n.row.wx);
   my += morris * (wyi - n.row.wy);
@@ -433,7 +436,7 @@ constexpr int kLaneSums = 12;
 // Adds the lanes' terms with the candidates [b, e) of one cell row to the
 // lanes' sums (float). Everything the lane loop reads is a local: through
 // the structs GCC does not vectorise it.
-template <bool kTransport>
+template <bool kTransport, bool kGradient>
 inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const LaneConstants& constants,
                          std::uint32_t b, std::uint32_t e, double ox, double oy, float (&sums)[kLaneSums][kLanes]) {
   float *drho = sums[0], *ax = sums[1], *ay = sums[2], *gcx = sums[3], *gcy = sums[4];
@@ -446,9 +449,9 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
     const LaneNeighbour n1 = lane_neighbour<kTransport>(a, j + 1, ox, oy);
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l) {
-      add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
+      add_lane_pair<kTransport, kGradient>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
                                 gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
-      add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n1, k, drho[l], ax[l], ay[l],
+      add_lane_pair<kTransport, kGradient>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n1, k, drho[l], ax[l], ay[l],
                                 gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
     }
   }
@@ -456,7 +459,7 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
     const LaneNeighbour n0 = lane_neighbour<kTransport>(a, j, ox, oy);
 #pragma omp simd
     for (int l = 0; l < kLanes; ++l)
-      add_lane_pair<kTransport>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
+      add_lane_pair<kTransport, kGradient>(x[l], y[l], vx[l], vy[l], wx[l], wy[l], pr[l], n0, k, drho[l], ax[l], ay[l],
                                 gcx[l], gcy[l], mx[l], my[l], lap[l], tmx[l], tmy[l], tbx[l], tby[l]);
   }
 }
@@ -464,7 +467,7 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
 // The rates of the fluid particles of group [i0, i0 + count) (count <=
 // kLanes) in mixed precision. Returns false, writing nothing, where the
 // group's block does not fit the grid (a short periodic axis).
-template <bool kTransport>
+template <bool kTransport, bool kGradient>
 inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i0,
                               int count, InteractionRates& rates, double& max_acc2) {
   LaneParticles p;
@@ -500,7 +503,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   alignas(32) float sums[kLaneSums][kLanes] = {};
   if (!block_fits(grid, cx0, cx1, cy0, cy1)) return false;
   for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-    add_lane_row<kTransport>(a, p, k, b, e, x0 - sx, y0 - sy, sums);
+    add_lane_row<kTransport, kGradient>(a, p, k, b, e, x0 - sx, y0 - sy, sums);
   });
   for (int l = 0; l < count; ++l) {
     const std::size_t i = i0 + static_cast<std::size_t>(l);
@@ -534,7 +537,7 @@ template <bool kTransport, bool kFood>
 inline void boundary_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
                            bool boundary_continuity, InteractionRates& rates) {
   rates.acceleration[i].setZero();
-  rates.concentration_gradient[i].setZero();
+  if (!rates.concentration_gradient.empty()) rates.concentration_gradient[i].setZero();
   if (kTransport) {
     rates.background_acceleration[i].setZero();
   }
@@ -566,10 +569,10 @@ void make_lane_groups(const CellGrid& grid, std::size_t n, std::vector<std::uint
 template <bool kTransport, bool kFood>
 void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
-                  double food_diffusivity, double background_pressure, bool mixed_precision,
+                  double food_diffusivity, double background_pressure, bool mixed_precision, bool gradient,
                   InteractionRates& rates) {
   const std::size_t n = f.x.size();
-  rates.resize(n);
+  rates.resize(n, gradient);
   if (kTransport) rates.background_acceleration.resize(n);
   else rates.background_acceleration.clear();
   if (kFood) rates.food_rate.resize(n);
@@ -588,7 +591,9 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
     for (std::size_t k = 0; k < count; ++k) {
       const std::uint32_t b = groups[k], e = groups[k + 1];
       // A group whose block would wrap a short periodic axis onto itself: in double, particle by particle.
-      const bool lanes_done = fluid_group_rates<kTransport>(a, c, grid, b, static_cast<int>(e - b), rates, max_acc2);
+      const int count = static_cast<int>(e - b);
+      const bool lanes_done = gradient ? fluid_group_rates<kTransport, true>(a, c, grid, b, count, rates, max_acc2)
+                                       : fluid_group_rates<kTransport, false>(a, c, grid, b, count, rates, max_acc2);
       for (std::uint32_t i = b; i < e; ++i) {
         if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
         else if (!lanes_done) max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
@@ -608,15 +613,15 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                           double background_pressure, InteractionRates& rates, double food_diffusivity,
-                          bool mixed_precision) {
+                          bool mixed_precision, bool concentration_gradient) {
   const bool transport = background_pressure > 0.0;
   const bool food = food_diffusivity > 0.0;
   const double d = food_diffusivity, pb = background_pressure;
-  const bool m = mixed_precision;
-  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
-  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
-  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
-  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, rates);
+  const bool m = mixed_precision, g = concentration_gradient;
+  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
+  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
+  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
+  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
 }
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,

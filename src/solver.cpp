@@ -144,7 +144,8 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   if (transport && open) clamp_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
-                       cfg.background_pressure, s.rates, food_diffusivity, cfg.mixed_precision_pairs);
+                       cfg.background_pressure, s.rates, food_diffusivity, cfg.mixed_precision_pairs,
+                       cfg.shifting_coefficient > 0.0);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
   double t2 = omp_get_wtime();

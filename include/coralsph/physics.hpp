@@ -56,7 +56,7 @@ struct InteractionRates {
   std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
   std::vector<std::uint32_t> lane_groups;   // workspace of the mixed-precision pair loop
-  void resize(std::size_t n);
+  void resize(std::size_t n, bool with_concentration_gradient = true);
 };
 
 // p = tait_pressure(rho) + p_b for every particle (Eq. 6, equations/equation_of_state.hpp).
@@ -184,10 +184,12 @@ void pack_transport_fields(const std::vector<Vec>& background_acceleration, doub
 // velocity's own terms) in double (docs/numerics.md: what it costs in
 // accuracy and gains in speed). Boundary particles, food and Eq. 18 are
 // always double.
+// Without concentration_gradient (no shifting: it is Eq. 8's alone)
+// rates.concentration_gradient is empty and grad C is not summed.
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                           double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0,
-                          bool mixed_precision = false);
+                          bool mixed_precision = false, bool concentration_gradient = true);
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees and, with model.extrapolate_pressure, the boundary particles'
