@@ -160,7 +160,8 @@ PairArrays pair_arrays(const PairFields& f) {
 
 // PairFields::transport_row on the arrays.
 inline TransportRow transport_row(const PairArrays& a, std::size_t i) {
-  return a.transport ? a.transport[i] : coralsph::transport_row(a.vx[i], a.vy[i], a.dvx[i], a.dvy[i], a.volume[i] / a.mass[i]);
+  if (a.transport) return a.transport[i];
+  return coralsph::transport_row(a.vx[i], a.vy[i], a.dvx[i], a.dvy[i], a.volume[i] / a.mass[i]);
 }
 
 // The constants of the pair loop.
