@@ -6,7 +6,9 @@
 # runs about 5 s of simulated time a minute at 100 x 100.
 # Speed of sound 10 m/s (Mach 0.1) instead of the paper's 100 m/s, which
 # would make the run ten times longer (the acoustic time-step limit); use
-# `--set fluid.sound_speed=100` for the paper's value.
+# `--set fluid.sound_speed=100` for the paper's value. The numerical
+# dissipation grows with c here (c = 20 m/s: the vortex decays; c = 7 m/s,
+# below the c >= 10 U this code enforces: 10-20 % stronger; docs/cavity.md).
 name: cavity_re10000
 particles:
   spacing: 0.01            # m, 100 particles across (the paper: 220)
