@@ -42,13 +42,22 @@ numerics:
   wall_pressure: extrapolated
   wall_repulsion:
     enabled: false
+  # The transport velocity with a tenth of the Re = 1000 case's background
+  # pressure (session 7): it orders the particles without heating the flow
+  # (its pressure and transport terms are sinks), and the developed 100 x 100
+  # vortex is closer to Ghia's: 0.178 / 0.186 of the lid speed over
+  # 100-150 s against 0.191 / 0.202 without it (docs/cavity.md). `--set
+  # numerics.transport_velocity.enabled=false` for the run without it.
+  transport_velocity:
+    enabled: true
+    background_pressure_ratio: 0.1
 fluid:
   density: 1000.0          # kg/m^3
   viscosity: 0.1           # Pa s: nu = 1e-4 m^2/s, Re = 10000
   reference_speed: 1.0     # m/s, the lid
   sound_speed: 10.0        # m/s (Mach 0.1)
 time:
-  end: 240.0               # s; 100 x 100 is nearly steady by then (dKE/dt 0.05 % of KE a second)
+  end: 240.0               # s; 100 x 100 is steady from about 100 s (dKE/dt below 0.1 % of KE a second)
 output:
   every: 5.0
   energy_every: 0.0113     # s: energy.csv (scripts/energy_budget.py), every 38 steps
