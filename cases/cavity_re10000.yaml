@@ -42,15 +42,16 @@ numerics:
   wall_pressure: extrapolated
   wall_repulsion:
     enabled: false
-  # The transport velocity with a tenth of the Re = 1000 case's background
+  # The transport velocity with a fifth of the Re = 1000 case's background
   # pressure (session 7): it orders the particles without heating the flow
-  # (its pressure and transport terms are sinks), and the developed 100 x 100
-  # vortex is closer to Ghia's: 0.178 / 0.186 of the lid speed over
-  # 100-150 s against 0.191 / 0.202 without it (docs/cavity.md). `--set
+  # (its pressure and transport terms are sinks up to 0.2; from 0.3 on the
+  # transport term feeds the flow), and the developed 100 x 100 vortex is
+  # closer to Ghia's: 0.169 / 0.185 of the lid speed over 100-150 s against
+  # 0.191 / 0.202 without it (docs/cavity.md). `--set
   # numerics.transport_velocity.enabled=false` for the run without it.
   transport_velocity:
     enabled: true
-    background_pressure_ratio: 0.1
+    background_pressure_ratio: 0.2
 fluid:
   density: 1000.0          # kg/m^3
   viscosity: 0.1           # Pa s: nu = 1e-4 m^2/s, Re = 10000
