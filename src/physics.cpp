@@ -40,16 +40,6 @@ void PairFields::resize(std::size_t n) {
   boundary.resize(n);
 }
 
-namespace {
-// Particle i's dv = dt a_b (zero for boundary particles) and its transport rows.
-inline void pack_transport_correction(const std::vector<Vec>& background_acceleration, double dt, std::size_t i,
-                                      PairFields& f) {
-  const bool fluid = !f.boundary[i];
-  f.set_transport_correction(i, fluid ? dt * background_acceleration[i][0] : 0.0,
-                             fluid ? dt * background_acceleration[i][1] : 0.0);
-}
-}  // namespace
-
 double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, const std::vector<Vec>& viscous_velocity,
                         PairFields& f, bool single_precision_rows, const std::vector<Vec>* background_acceleration,
                         double dt) {
@@ -67,7 +57,6 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
   std::uint8_t* boundary = f.boundary.data();
   PairFields::SingleRow* single = single_precision_rows ? f.single.data() : nullptr;
   double *dvx = transport ? f.dvx.data() : nullptr, *dvy = transport ? f.dvy.data() : nullptr;
-  TransportRow* rows = transport && !single ? f.transport.data() : nullptr;
   PairFields::SingleTransportRow* single_transport = transport && single ? f.single_transport.data() : nullptr;
   double max_speed2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed2)
@@ -98,24 +87,19 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
     volume[i] = vol;
     p_rho2[i] = p_r2;
     boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
-    // dv = dt a_b of the last step (zero for boundary particles): PairFields::set_transport_correction.
-    const double dv_x = transport && fluid ? dt * (*background_acceleration)[i][0] : 0.0;
-    const double dv_y = transport && fluid ? dt * (*background_acceleration)[i][1] : 0.0;
-    const TransportRow r = transport ? transport_row(v_x, v_y, dv_x, dv_y, vol / m) : TransportRow{};
+    const Vec dv = transport ? transport_correction_of((*background_acceleration)[i], dt, fluid) : Vec::Zero();
     if (transport) {
-      dvx[i] = dv_x;
-      dvy[i] = dv_y;
+      dvx[i] = dv[0];
+      dvy[i] = dv[1];
     }
-    if (rows) rows[i] = r;
     if (!single) continue;
-    // Continuity follows v~ with the transport velocity.
-    single[i] = {static_cast<float>(transport ? r.tx : v_x), static_cast<float>(transport ? r.ty : v_y),
-                 static_cast<float>(w[0]),                    static_cast<float>(w[1]),
-                 static_cast<float>(m),                       static_cast<float>(vol),
-                 static_cast<float>(p_r2),                    transport ? static_cast<float>(r.inv_rho2) : 0.0f};
-    if (single_transport)
-      single_transport[i] = {static_cast<float>(v_x), static_cast<float>(v_y), static_cast<float>(r.qx),
-                             static_cast<float>(r.qy)};
+    PairFields::SingleRow row{static_cast<float>(v_x), static_cast<float>(v_y), static_cast<float>(w[0]),
+                              static_cast<float>(w[1]),  static_cast<float>(m),   static_cast<float>(vol),
+                              static_cast<float>(p_r2),  0.0f};
+    if (single_transport)  // built in the local row: the stored one is written once
+      PairFields::set_single_transport_fields(v_x, v_y, transport_row(v_x, v_y, dv[0], dv[1], vol / m), row,
+                                              single_transport[i]);
+    single[i] = row;
   }
   return std::sqrt(max_speed2);
 }
@@ -123,20 +107,18 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
 void PairFields::resize_transport(std::size_t n) {
   dvx.resize(n);
   dvy.resize(n);
-  if (single.size() == n) {  // the mixed-precision loop's rows
-    single_transport.resize(n);
-    transport.clear();
-  } else {
-    single_transport.clear();
-    transport.resize(n);
-  }
+  if (single.size() == n) single_transport.resize(n);  // the mixed-precision loop's rows
+  else single_transport.clear();
 }
 
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
   const std::size_t n = f.x.size();
   f.resize_transport(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) pack_transport_correction(background_acceleration, dt, i, f);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec dv = transport_correction_of(background_acceleration[i], dt, !f.boundary[i]);
+    f.set_transport_correction(i, dv[0], dv[1]);
+  }
 }
 
 namespace {
@@ -144,7 +126,6 @@ namespace {
 struct PairArrays {
   const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
   const double *dvx, *dvy;         // filled only with the transport velocity
-  const TransportRow* transport;   // packed only for the double loop, else null (transport_row)
   const double *food, *density;               // filled only with food
   const std::uint8_t* boundary;
   const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
@@ -154,13 +135,11 @@ struct PairArrays {
 PairArrays pair_arrays(const PairFields& f) {
   return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
           f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(),
-          f.transport.empty() ? nullptr : f.transport.data(),
           f.food.data(), f.density.data(), f.boundary.data(), f.single.data(), f.single_transport.data()};
 }
 
 // PairFields::transport_row on the arrays.
 inline TransportRow transport_row(const PairArrays& a, std::size_t i) {
-  if (a.transport) return a.transport[i];
   return coralsph::transport_row(a.vx[i], a.vy[i], a.dvx[i], a.dvy[i], a.volume[i] / a.mass[i]);
 }
 

@@ -74,9 +74,6 @@ struct PairFields {
   std::vector<double> p_over_rho2;   // p / rho^2
   // Filled only with the transport velocity (pack_transport_fields):
   std::vector<double> dvx, dvy;      // dv = transport velocity - velocity, m/s
-  // v + dv, dv / rho, 1 / rho^2: packed only for the double loop (without
-  // the single-precision rows); transport_row(i) either way.
-  std::vector<TransportRow> transport;
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   // The neighbour fields of the mixed-precision pair loop in single precision,
@@ -96,30 +93,35 @@ struct PairFields {
   std::vector<SingleTransportRow> single_transport;
   void resize(std::size_t n);
   void resize_transport(std::size_t n);  // the transport velocity's fields
-  // Particle i's transport row: packed, or from dv (the mixed-precision loop
-  // reads it for its own particle and rare fallbacks only, so writing 40
-  // bytes per particle each step for it cost more than these five operations).
+  // Particle i's transport row, from its v, dv and 1 / rho.
   TransportRow transport_row(std::size_t i) const {
-    return transport.empty() ? coralsph::transport_row(vx[i], vy[i], dvx[i], dvy[i], volume[i] / mass[i])
-                             : transport[i];
+    return coralsph::transport_row(vx[i], vy[i], dvx[i], dvy[i], volume[i] / mass[i]);
   }
-  // Sets particle i's dv and its transport rows: the double one or the
-  // single-precision ones of the mixed-precision loop.
+  // Sets particle i's dv (and its single-precision rows, where the
+  // mixed-precision loop has them).
   void set_transport_correction(std::size_t i, double dv_x, double dv_y) {
     dvx[i] = dv_x;
     dvy[i] = dv_y;
-    const TransportRow r = coralsph::transport_row(vx[i], vy[i], dv_x, dv_y, volume[i] / mass[i]);
-    if (single_transport.empty()) {
-      transport[i] = r;
-      return;
-    }
-    single[i].vx = static_cast<float>(r.tx);  // continuity follows v~
-    single[i].vy = static_cast<float>(r.ty);
-    single[i].inv_rho2 = static_cast<float>(r.inv_rho2);
-    single_transport[i] = {static_cast<float>(vx[i]), static_cast<float>(vy[i]), static_cast<float>(r.qx),
-                           static_cast<float>(r.qy)};
+    if (single_transport.empty()) return;
+    set_single_transport_fields(vx[i], vy[i], transport_row(i), single[i], single_transport[i]);
+  }
+  // The transport velocity's fields of a particle's single-precision rows,
+  // from its velocity v and transport row r: continuity follows v~.
+  static void set_single_transport_fields(double v_x, double v_y, const TransportRow& r, SingleRow& row,
+                                          SingleTransportRow& transport_fields) {
+    row.vx = static_cast<float>(r.tx);
+    row.vy = static_cast<float>(r.ty);
+    row.inv_rho2 = static_cast<float>(r.inv_rho2);
+    transport_fields = {static_cast<float>(v_x), static_cast<float>(v_y), static_cast<float>(r.qx),
+                        static_cast<float>(r.qy)};
   }
 };
+
+// dv = dt a_b of the last step for a fluid particle, zero for any other
+// (pack_pair_fields, pack_transport_fields).
+inline Vec transport_correction_of(const Vec& background_acceleration, double dt, bool fluid) {
+  return fluid ? Vec(dt * background_acceleration) : Vec::Zero();
+}
 // PairFields::boundary: non-zero for every particle that is not fluid.
 constexpr std::uint8_t kFluidPair = 0, kWallPair = 1, kBufferPair = 2;
 

@@ -7,6 +7,7 @@
 
 #include "coralsph/boundaries.hpp"
 #include "coralsph/config.hpp"
+#include "coralsph/integrator.hpp"
 #include "coralsph/io.hpp"
 #include "coralsph/physics.hpp"
 #include "coralsph/solver.hpp"
@@ -412,4 +413,36 @@ TEST_CASE("Extrapolated wall pressure reproduces a hydrostatic column (Adami et 
     ++checked;
   }
   CHECK(checked == 2 * nx);
+}
+
+TEST_CASE("The position update moves fluid with v + dv and keeps walls in place", "[physics][integrator]") {
+  // r+ = r + dt (v + dv) + dt^2 a / 2 for fluid (integrator.hpp), dv from
+  // StepMotion (the packed transport correction); walls keep their position.
+  ParticleSet p;
+  p.push_back(Vec(0.1, 0.2), Vec(1.0, -2.0), 1000.0, 1.0, Kind::fluid);
+  p.push_back(Vec(0.3, 0.4), Vec(0.5, 0.0), 1000.0, 1.0, Kind::wall);
+  InteractionRates rates;
+  rates.resize(p.size(), false);
+  rates.density_rate = {1.0, 2.0};
+  rates.acceleration = {Vec(4.0, 6.0), Vec::Zero()};
+  const std::vector<double> dvx = {0.25, 7.0}, dvy = {-0.5, 7.0};
+  Domain domain;
+  domain.min = Vec(-1.0, -1.0);
+  domain.max = Vec(1.0, 1.0);
+  const double dt = 0.01;
+  for (const bool transport : {false, true}) {
+    ParticleSet q = p;
+    StepMotion motion{dt, true, 0.0, 0.01};  // an Euler step, no shifting
+    if (transport) {
+      motion.transport_dvx = dvx.data();
+      motion.transport_dvy = dvy.data();
+    }
+    REQUIRE(integrate_step(q, rates, motion, domain) == q.size());
+    const Vec drift = transport ? Vec(0.25, -0.5) : Vec::Zero();
+    const Vec expected = Vec(0.1, 0.2) + dt * (Vec(1.0, -2.0) + drift) + 0.5 * dt * dt * Vec(4.0, 6.0);
+    CHECK((q.position[0] - expected).norm() < 1e-15);
+    CHECK((q.velocity[0] - (Vec(1.0, -2.0) + dt * Vec(4.0, 6.0))).norm() < 1e-15);
+    CHECK(q.position[1] == Vec(0.3, 0.4));  // a wall does not move, whatever dv says
+    CHECK(q.density[1] == Approx(1000.0 + dt * 2.0));
+  }
 }

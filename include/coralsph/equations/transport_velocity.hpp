@@ -40,11 +40,11 @@ inline Vec background_acceleration_of(double background_pressure, double inv_rho
   return Vec(-background_pressure * (inv_rho2_i * mx + bx), -background_pressure * (inv_rho2_i * my + by));
 }
 
-// What the transport terms read of a particle beyond its velocity,
-// precomputed once a step (pack_transport_fields) so that the pair terms take
-// no sums or quotients of their own, in one row per particle: one memory
-// stream for the pair loop instead of five, which keeps it in the cache at
-// large N (640 000 particles: 4-5 % faster than five arrays).
+// What the transport terms read of a particle beyond its velocity, from its
+// v, dv and 1 / rho (transport_row). The mixed-precision loop packs it in
+// float once a step (PairFields::single, single_transport); the double loop
+// computes it per pair (docs/numerics.md: a packed double row of its own was
+// 3-4 % faster there, and a second representation of the same fields).
 struct TransportRow {
   double tx, ty;    // the transport velocity v~ = v + dv, m/s (continuity)
   double qx, qy;    // dv / rho, m^4/(kg s) (the momentum's transport term)
