@@ -6,8 +6,9 @@
 # power (docs/cavity.md, "A wider kernel"). Resolution 100 x 100 (dx = 0.01
 # m); the paper needed 220 x 220 to match Ghia et al. (1982). 200 x 200
 # (`--set particles.spacing=0.005 --set output.energy_every=0.00777`) gives
-# a max deviation from Ghia of 0.029 / 0.063 of the lid speed (u / v, mean of t =
-# 200-250 s), 100 x 100 0.097 / 0.098 (docs/cavity.md). Two threads run
+# a max deviation from Ghia of 0.027 / 0.048 of the lid speed (u / v, mean of t =
+# 310-340 s, with the linear ghost velocity below; 0.029 / 0.063 with the
+# mirror), 100 x 100 0.097 / 0.098 with the mirror (docs/cavity.md). Two threads run
 # about 15 s of simulated time a minute at 100 x 100; the 200 x 200 run
 # starts faster from a coarse run's developed flow: `--set
 # geometry.initial_flow=<a 50 x 50 run's snapshot>` (about 25 s of wall clock a
@@ -49,6 +50,12 @@ numerics:
   # these walls the kinetic energy comes from the lid alone, the budget closes
   # within 2 %, and no fluid particle leaves the cavity.
   wall_pressure: extrapolated
+  # The walls' ghost velocity extrapolated to each layer's depth (session 10):
+  # the mirror 2 v_wall - v~ misses a shear by up to two spacings' worth at
+  # h = 1.8 dx, and at 200 x 200 held the wall jet's peak to 0.063 of the
+  # lid speed from Ghia's (0.048 with this; docs/cavity.md, "The linear ghost
+  # velocity"). `--set numerics.wall_velocity=mirror` for the run without it.
+  wall_velocity: linear
   wall_repulsion:
     enabled: false
   # The transport velocity with a fifth of the Re = 1000 case's background

@@ -16,6 +16,10 @@ Usage:
     $PYTHON scripts/convergence.py [--resolutions 20,50,100] [--binary build/coralsph]
         [--output out/convergence] [--threads N] [--end-time T]
         [--figures docs/figures] [--profile-resolution 20] [--throughput 100]
+        [--set KEY=VALUE ...]
+
+    --set KEY=VALUE  passed to every run of the study (coralsph's --set; repeat
+                     for several), e.g. --set numerics.wall_velocity=linear.
 
 Outputs (in --output): <flow>_N<N>/ (one coralsph run each), convergence.csv,
 convergence.md, errors_vs_time.csv; figures (in --figures):
@@ -82,6 +86,8 @@ def parse_args(argv=None):
                    help="folder with paper_*_convergence.csv (default: data/reference in the repo, "
                         "then ../shared/reference beside it)")
     p.add_argument("--terms", type=int, default=analytic.DEFAULT_TERMS, help="series terms (default 200)")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="coralsph --set for every run of the study (repeatable)")
     p.add_argument("--no-run", action="store_true", help="only analyse runs that already exist")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     p.add_argument("--throughput", type=int, default=None, metavar="N",
@@ -379,7 +385,7 @@ def main(argv=None):
                 print(f"{flow} N={n}: no finished run in {d} (--no-run), skipped")
             else:
                 print(f"{flow} N={n}: running", flush=True)
-                run_case(a.binary, flow, n, d, a.threads, a.end_time)
+                run_case(a.binary, flow, n, d, a.threads, a.end_time, a.sets)
 
     # 2. Errors.
     paper = load_paper(find_paper_dir(a.paper_dir))

@@ -39,7 +39,8 @@ DIMENSION = 2
 # The particle datasets of N x DIMENSION values; the others hold N values,
 # except restart_state (the run loop's named numbers). The fields themselves
 # are declared in for_each_field (include/coralsph/particles.hpp).
-VECTOR_DATASETS = ("position", "velocity", "velocity_previous", "background_acceleration", "grid_position")
+VECTOR_DATASETS = ("position", "velocity", "velocity_previous", "background_acceleration", "grid_position",
+                   "wall_face")
 NON_PARTICLE_DATASETS = ("restart_state",)
 # In every snapshot; read_snapshot requires them when it reads all datasets.
 REQUIRED_DATASETS = ("position", "velocity", "kind")

@@ -166,6 +166,10 @@ std::vector<KeySpec> fluid_and_solver_keys() {
      "Boundary particles' pressure: dynamic (continuity, the paper) or extrapolated from the fluid "
      "(Adami et al. 2012; docs/numerics.md)",
      "dynamic|extrapolated"},
+    {"numerics.wall_velocity", K::choice, "", "mirror", 0, 0, false,
+     "Walls' ghost velocity in the viscous term: mirror (2 v_wall - the fluid's mean, Adami et al. 2012) or "
+     "linear (the fluid's mean extrapolated along the wall's normal to each layer's depth; docs/numerics.md)",
+     "mirror|linear"},
     {"numerics.transport_velocity", K::section, "", "{}", 0, 0, false,
      "Transport-velocity formulation (Adami et al. 2013; docs/numerics.md)", nullptr},
     {"numerics.transport_velocity.enabled", K::boolean, "", "false", 0, 0, false,
@@ -927,6 +931,7 @@ void read_numerics(const Section& s, CaseConfig& c) {
   c.viscous_renormalisation = s.boolean("viscous_renormalisation");
   c.neighbour_skin_ratio = s.number("neighbour_skin");
   c.wall_pressure_extrapolated = s.choice<bool>("wall_pressure", {{"dynamic", false}, {"extrapolated", true}});
+  c.wall_velocity_linear = s.choice<bool>("wall_velocity", {{"mirror", false}, {"linear", true}});
   c.mixed_precision_pairs = s.choice<bool>("pair_precision", {{"mixed", true}, {"double", false}});
   const Section transport = s.section("transport_velocity");
   c.transport_velocity = transport.boolean("enabled");

@@ -614,6 +614,10 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   const double b = fluid.tait_pressure_constant();
   const Vec g = fluid.body_force;
   const bool extrapolate = model.extrapolate_pressure;
+  const bool linear = model.linear_ghost_velocity;
+  // 0.1 h (0.13-0.18 dx at h = 1.3-1.8 dx): below the first fluid row's 0.5 dx,
+  // so that it acts only where fluid has strayed to the face.
+  const double min_height = 0.1 * kernel.smoothing_length;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     // Fluid: level itself; buffers: pack_pair_fields, update_buffer_fields.
@@ -623,10 +627,12 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
       if (!is_fluid(p.kind[j])) return;
       const double w = kernel.value(std::sqrt(r2));
       add_ghost_velocity_neighbour(sums, w, level[j]);
+      if (linear) add_ghost_offset_neighbour(sums, w, rij);
       if (!extrapolate) return;
       add_wall_pressure_neighbour(sums, w, p.pressure[j], p.density[j], rij);
     });
-    viscous_velocity[i] = ghost_velocity(sums, p.velocity[i]);
+    viscous_velocity[i] = linear ? linear_ghost_velocity(sums, p.velocity[i], p.wall_face[i], min_height)
+                                 : ghost_velocity(sums, p.velocity[i]);
     if (!extrapolate) continue;
     const double pw = extrapolated_wall_pressure(sums, g, b);
     p.pressure[i] = pw;

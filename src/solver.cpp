@@ -25,6 +25,7 @@ SolverSettings make_solver_settings(const CaseConfig& c) {
   s.repulsion.strength = c.wall_repulsion_strength;
   s.repulsion.cutoff = c.wall_repulsion_cutoff;
   s.boundary_model.extrapolate_pressure = c.wall_pressure_extrapolated;
+  s.boundary_model.linear_ghost_velocity = c.wall_velocity_linear;
   s.mixed_precision_pairs = c.mixed_precision_pairs;
   s.background_pressure = c.transport_velocity
                               ? c.background_pressure_ratio * c.density * c.sound_speed * c.sound_speed

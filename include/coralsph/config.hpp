@@ -177,6 +177,7 @@ struct CaseConfig {
   double shifting_coefficient = 2.0;    // A of Eq. 9
   bool viscous_renormalisation = true;
   bool wall_pressure_extrapolated = false;  // Adami et al. 2012 instead of dynamic boundary particles
+  bool wall_velocity_linear = false;        // numerics.wall_velocity: linear (wall_boundary_fields.hpp)
   bool mixed_precision_pairs = true;        // numerics.pair_precision: mixed (physics.hpp, compute_interactions)
   bool transport_velocity = false;          // Adami et al. 2013
   double background_pressure_ratio = 1.0;   // p_b / (rho0 c^2)

@@ -58,6 +58,11 @@ struct ParticleSet {
   // The transport velocity's a_b of the last pair loop (physics.hpp): the
   // next step's correction dv = dt a_b (zero without the transport velocity).
   std::vector<Vec> background_acceleration;
+  // A wall particle's way to its wall's face: the face's inward normal times
+  // the particle's depth below it, m (build_particles); zero for any other
+  // particle, which has no plane face (fluid, coral, seabed, bodies, buffers,
+  // a wall's extended ends). numerics.wall_velocity: linear reads it.
+  std::vector<Vec> wall_face;
   // Where the particle was when the solver last sorted the particles into the
   // neighbour grid's cells (NaN before the first sort): the cells stay valid
   // until one has moved half the grid's skin from here (solver.cpp), and a
@@ -127,6 +132,9 @@ constexpr void for_each_field(F&& f) {
   // The transport velocity's a_b of the step before (absent before it: zero).
   f(FieldInfo{"background_acceleration", "m/s^2", kSnapshot | kRestart | kOptional, 0.0},
     &ParticleSet::background_acceleration);
+  // The wall particles' way to their face (absent before it: zero, the
+  // mirror ghost velocity of numerics.wall_velocity for every particle).
+  f(FieldInfo{"wall_face", "m", kSnapshot | kRestart | kOptional, 0.0}, &ParticleSet::wall_face);
   // The position at the neighbour grid's last sort (absent before it: NaN, sort again).
   f(FieldInfo{"grid_position", "m", kSnapshot | kRestart | kOptional, nan}, &ParticleSet::grid_position);
 }

@@ -57,6 +57,17 @@ TEST_CASE("The shipped validation cases are valid and build the expected particl
   for (Kind k : p.kind) (k == Kind::fluid ? fluid : wall)++;
   CHECK(fluid == 20 * 20);
   CHECK(wall == 2 * 3 * 20);
+  // Each wall particle knows the way to its face: the inward normal times its depth.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (is_fluid(p.kind[i])) {
+      CHECK(p.wall_face[i] == Vec::Zero());
+      continue;
+    }
+    const double y = p.position[i][1], face = y < 0.0 ? 0.0 : 1e-3;  // the channel's walls at y = 0 and L
+    INFO("wall particle at y = " << y);
+    CHECK(p.wall_face[i][0] == 0.0);
+    CHECK(p.wall_face[i][1] == Approx(face - y).epsilon(1e-12));
+  }
   // Resolution follows the spacing alone.
   const CaseConfig fine = load_case(coralsph_test::source_path("cases/poiseuille.yaml"),
                                     {{"particles.spacing", "2e-5"}});
@@ -130,6 +141,8 @@ TEST_CASE("Every class of bad input is refused with the file, the key and what w
                   {"numerics.transport_velocity.enabled", "numerics.wall_pressure: extrapolated"});
     require_error(error_of(couette_text(), {{"numerics.wall_pressure", "ghost"}}),
                   {"numerics.wall_pressure", "dynamic|extrapolated", "ghost"});
+    require_error(error_of(couette_text(), {{"numerics.wall_velocity", "quadratic"}}),
+                  {"numerics.wall_velocity", "mirror|linear", "quadratic"});
     CHECK(error_of(couette_text(), {{"numerics.wall_pressure", "extrapolated"},
                                     {"numerics.transport_velocity.enabled", "true"}}) == "");
   }
@@ -269,6 +282,8 @@ const Fields<CaseConfig> case_fields = {
     {"numerics.viscous_renormalisation", [](const CaseConfig& c) { return flag(c.viscous_renormalisation); }},
     {"numerics.wall_pressure",
      [](const CaseConfig& c) { return std::string(c.wall_pressure_extrapolated ? "extrapolated" : "dynamic"); }},
+    {"numerics.wall_velocity",
+     [](const CaseConfig& c) { return std::string(c.wall_velocity_linear ? "linear" : "mirror"); }},
     {"numerics.pair_precision",
      [](const CaseConfig& c) { return std::string(c.mixed_precision_pairs ? "mixed" : "double"); }},
     {"numerics.transport_velocity.enabled", [](const CaseConfig& c) { return flag(c.transport_velocity); }},
@@ -357,6 +372,8 @@ const Fields<SolverSettings> solver_fields = {
      [](const SolverSettings& s) {
        return std::string(s.boundary_model.extrapolate_pressure ? "extrapolated" : "dynamic");
      }},
+    {"numerics.wall_velocity",
+     [](const SolverSettings& s) { return std::string(s.boundary_model.linear_ghost_velocity ? "linear" : "mirror"); }},
     {"numerics.wall_repulsion.enabled", [](const SolverSettings& s) { return flag(s.repulsion.enabled); }},
     {"numerics.pair_precision",
      [](const SolverSettings& s) { return std::string(s.mixed_precision_pairs ? "mixed" : "double"); }},

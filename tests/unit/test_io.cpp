@@ -132,7 +132,7 @@ TEST_CASE("Every field is in a snapshot, and all but the restart state in the XD
     CHECK((xdmf.find(std::string("s.h5:/") + field.name + "<") != std::string::npos) == !(field.flags & kRestart));
   });
   H5Fclose(f);
-  CHECK(fields == 19);
+  CHECK(fields == 20);
   CHECK(xdmf.find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                   "     <DataItem Dimensions=\"2\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">s.h5:/kind<") !=
         std::string::npos);

@@ -415,6 +415,63 @@ TEST_CASE("Extrapolated wall pressure reproduces a hydrostatic column (Adami et 
   CHECK(checked == 2 * nx);
 }
 
+TEST_CASE("The linear ghost velocity continues a shear flow exactly into every wall layer the fluid reaches",
+          "[physics][boundaries]") {
+  // Fluid above a four-layer moving wall (face at y = 0, wall speed U),
+  // periodic along x, in the shear flow u = U + gamma y. The exact no-slip
+  // continuation below the face is U - gamma d at depth d: the linear ghost
+  // velocity gives it on every layer; the mirror 2 U - v~ on none (its v~ is
+  // the fluid's mean, at the mean height of the particle's fluid neighbours).
+  Domain d;
+  const double dx = 0.01, rho0 = 1000.0, wall_speed = 0.5, gamma = 20.0;  // m, kg/m^3, m/s, 1/s
+  const int nx = 20, ny = 12, layers = 4;
+  d.min = Vec(0, -(layers + 1) * dx);
+  d.max = Vec(nx * dx, (ny + 1) * dx);
+  d.periodic = {true, false};
+  ParticleSet p;
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const double y = (j + 0.5) * dx;
+      p.push_back(Vec((i + 0.5) * dx, y), Vec(wall_speed + gamma * y, 0.0), rho0, rho0 * dx * dx, Kind::fluid);
+    }
+    for (int layer = 0; layer < layers; ++layer) {
+      p.push_back(Vec((i + 0.5) * dx, -(layer + 0.5) * dx), Vec(wall_speed, 0.0), rho0, rho0 * dx * dx,
+                  Kind::moving_wall);
+      p.wall_face.back() = Vec(0.0, (layer + 0.5) * dx);
+    }
+  }
+  const WendlandKernel k = make_wendland_kernel(1.8 * dx);
+  FluidProperties f;
+  f.sound_speed = 20.0;
+  CellGrid grid = coralsph_test::sorted_grid(p, d, k.support_radius());
+  std::vector<Vec> linear, mirror;
+  BoundaryModel model;
+  boundary_fields(p, p.velocity, grid, k, f, model, mirror);
+  model.linear_ghost_velocity = true;
+  boundary_fields(p, p.velocity, grid, k, f, model, linear);
+  int reached = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (is_fluid(p.kind[i])) continue;  // the viscous term reads the fluid's own velocity
+    const double depth = -p.position[i][1];
+    INFO("wall particle at depth " << depth / dx << " dx");
+    if (depth > 3.0 * dx) {  // the fourth layer: 4 dx from the first fluid row, beyond 2h = 3.6 dx
+      CHECK(linear[i] == Vec(wall_speed, 0.0));
+      continue;
+    }
+    const double exact = wall_speed - gamma * depth;
+    CHECK(linear[i][0] == Approx(exact).margin(1e-12));
+    CHECK(linear[i][1] == 0.0);
+    CHECK(std::abs(mirror[i][0] - exact) > 0.1 * gamma * dx);  // the mirror misses by a tenth of a spacing's shear or more
+    ++reached;
+  }
+  CHECK(reached == 3 * nx);
+  // A boundary particle without a plane face (coral, bodies) keeps the mirror.
+  for (std::size_t i = 0; i < p.size(); ++i) p.wall_face[i] = Vec::Zero();
+  boundary_fields(p, p.velocity, grid, k, f, model, linear);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!is_fluid(p.kind[i])) CHECK(linear[i] == mirror[i]);
+}
+
 TEST_CASE("The position update moves fluid with v + dv and keeps walls in place", "[physics][integrator]") {
   // r+ = r + dt (v + dv) + dt^2 a / 2 for fluid (integrator.hpp), dv from
   // StepMotion (the packed transport correction); walls keep their position.

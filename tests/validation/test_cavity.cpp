@@ -1,5 +1,6 @@
 // Lid-driven cavity against Ghia, Ghia & Shin (1982), Tables I and II, at Re =
-// 100 and 1000, and the kernel width of the Re = 10000 case by its energy budget.
+// 100 and 1000, and the kernel width and the ghost velocity of the Re = 10000 case
+// by its energy budget.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
@@ -162,27 +163,38 @@ SpinUp re10000_spin_up(std::vector<Override> overrides) {
 }
 }  // namespace
 
-TEST_CASE("Lid-driven cavity at Re = 10000: the case's wide kernel dissipates less than h = 1.3 dx",
+TEST_CASE("Lid-driven cavity at Re = 10000: the case's wide kernel dissipates less than h = 1.3 dx and its linear "
+          "ghost velocity spins the vortex up faster than the mirror",
           "[validation][cavity][energy]") {
-  // The decision of cases/cavity_re10000.yaml (docs/cavity.md, "A wider
-  // kernel"): at h = 1.3 dx the particle-scale noise of 21 neighbours takes
-  // out most of the lid's power; at the case's 1.8 dx (41 neighbours, four
-  // wall layers) the lid puts in less and the vortex still spins up faster.
-  // Measured at 50 x 50, t = 15-20 s (energy.csv of full runs): fluid
-  // viscous power -0.27 against -0.45 W/m (ratio 0.61), lid 1.34 against
-  // 1.78 W/m (0.75), kinetic energy 5.78 against 5.18 J/m (1.12); developed
-  // (t = 100-150 s) 18.3 against 11.4 J/m.
-  const SpinUp wide = re10000_spin_up({});
-  const SpinUp thin = re10000_spin_up({{"particles.smoothing_ratio", "1.3"},
+  // The two decisions of cases/cavity_re10000.yaml (docs/cavity.md), at
+  // 50 x 50, t = 15-20 s (energy.csv of full runs).
+  // 1. "A wider kernel" (measured with the mirror ghost velocity, as here):
+  // at h = 1.3 dx the particle-scale noise of 21 neighbours takes out most of
+  // the lid's power; at the case's 1.8 dx (41 neighbours, four wall layers)
+  // the lid puts in less and the vortex still spins up faster. Fluid viscous
+  // power -0.27 against -0.45 W/m (ratio 0.61), lid 1.34 against 1.78 W/m
+  // (0.75), kinetic energy 5.78 against 5.18 J/m (1.12); developed (t =
+  // 100-150 s) 18.3 against 11.4 J/m.
+  // 2. "The linear ghost velocity": the case as shipped against the mirror:
+  // lid 1.58 against 1.34 W/m (1.18), kinetic energy 6.54 against 5.78 J/m
+  // (1.13); at 200 x 200 it brought the v centreline from 0.063 to 0.048 of
+  // the lid speed from Ghia's.
+  const SpinUp shipped = re10000_spin_up({});
+  const SpinUp wide = re10000_spin_up({{"numerics.wall_velocity", "mirror"}});
+  const SpinUp thin = re10000_spin_up({{"numerics.wall_velocity", "mirror"},
+                                       {"particles.smoothing_ratio", "1.3"},
                                        {"geometry.walls.0.layers", "3"},
                                        {"geometry.walls.1.layers", "3"},
                                        {"geometry.walls.2.layers", "3"},
                                        {"geometry.walls.3.layers", "3"}});
-  INFO("h = 1.8 dx: KE " << wide.kinetic << " J/m, lid " << wide.lid << " W/m, fluid viscous " << wide.fluid_viscous
-                         << "; h = 1.3 dx: KE " << thin.kinetic << ", lid " << thin.lid << ", fluid viscous "
-                         << thin.fluid_viscous);
+  INFO("the case (h = 1.8 dx, linear): KE " << shipped.kinetic << " J/m, lid " << shipped.lid << " W/m; mirror: h = 1.8 dx: KE "
+                                           << wide.kinetic << " J/m, lid " << wide.lid << " W/m, fluid viscous "
+                                           << wide.fluid_viscous << "; h = 1.3 dx: KE " << thin.kinetic << ", lid "
+                                           << thin.lid << ", fluid viscous " << thin.fluid_viscous);
   REQUIRE(thin.fluid_viscous < 0.0);
   CHECK(wide.fluid_viscous / thin.fluid_viscous < 0.75);
   CHECK(wide.lid < 0.85 * thin.lid);
   CHECK(wide.kinetic > 1.08 * thin.kinetic);
+  CHECK(shipped.lid > 1.1 * wide.lid);
+  CHECK(shipped.kinetic > 1.08 * wide.kinetic);
 }

@@ -11,6 +11,7 @@ using namespace coralsph;
 
 namespace {
 constexpr double kL = 1e-3, kNu = 1e-6, kF = 1e-4, kV0 = 1.25e-5;
+using Overrides = std::vector<Override>;
 
 double poiseuille_exact(double y, double t) {  // Eq. 15
   double u = kF / (2 * kNu) * y * (kL - y);
@@ -36,6 +37,18 @@ double profile_error(const ParticleSet& p, double t, double steady_max, Exact ex
   for (std::size_t i = 0; i < p.size(); ++i)
     if (is_fluid(p.kind[i]))
       worst = std::max(worst, std::abs(p.velocity[i][0] - exact(p.position[i][1], t)) / steady_max);
+  return worst;
+}
+
+// The largest profile_error over Morris's times, the case with overrides.
+template <class Exact>
+double series_error(const std::string& case_file, const Overrides& overrides, double steady_max, Exact exact) {
+  SolverState s = make_solver(load_case(coralsph_test::source_path(case_file), overrides));
+  double worst = 0.0;
+  for (double t : {0.0225, 0.045, 0.1125, 0.225, 0.45, 1.0}) {
+    REQUIRE_FALSE(advance_to(s, t).failed);
+    worst = std::max(worst, profile_error(s.particles, s.time, steady_max, exact));
+  }
   return worst;
 }
 
@@ -91,4 +104,33 @@ TEST_CASE("The neighbour grid's skin sorts less often and leaves the flow as it 
 
 TEST_CASE("Couette flow at 20 particles across matches Eq. 16 within the paper's 2.2 %", "[validation]") {
   check_against_series("cases/couette.yaml", kV0, 0.022, couette_exact);
+}
+
+TEST_CASE("The linear ghost velocity cuts the walls' error of Poiseuille and Couette flow", "[validation][boundaries]") {
+  // numerics.wall_velocity: linear against the mirror (docs/numerics.md):
+  // Poiseuille at 20 across with h = 1.3 dx (3 layers) and 1.8 dx (4 layers),
+  // Couette at 50 across with 1.8 dx (at 20 across its error is the start's
+  // transient, not the wall's). Measured: 0.31 / 0.48 %, 0.56 / 0.95 % and
+  // 0.059 / 0.13 % (convergence.py, every snapshot).
+  const double poiseuille_max = kF * kL * kL / (8 * kNu);
+  const Overrides wide = {{"particles.smoothing_ratio", "1.8"},
+                          {"geometry.walls.0.layers", "4"},
+                          {"geometry.walls.1.layers", "4"}};
+  const auto with = [](Overrides o, const char* velocity) {
+    o.push_back({"numerics.wall_velocity", velocity});
+    return o;
+  };
+  for (const Overrides& kernel : {Overrides{}, wide}) {
+    const double linear = series_error("cases/poiseuille.yaml", with(kernel, "linear"), poiseuille_max, poiseuille_exact);
+    const double mirror = series_error("cases/poiseuille.yaml", with(kernel, "mirror"), poiseuille_max, poiseuille_exact);
+    INFO("Poiseuille, " << (kernel.empty() ? "h = 1.3 dx" : "h = 1.8 dx") << ": linear " << 100 * linear
+                        << " %, mirror " << 100 * mirror << " %");
+    CHECK(linear < 0.75 * mirror);
+  }
+  Overrides fine = wide;
+  fine.push_back({"particles.spacing", "2e-5"});
+  const double linear = series_error("cases/couette.yaml", with(fine, "linear"), kV0, couette_exact);
+  const double mirror = series_error("cases/couette.yaml", with(fine, "mirror"), kV0, couette_exact);
+  INFO("Couette, 50 across, h = 1.8 dx: linear " << 100 * linear << " %, mirror " << 100 * mirror << " %");
+  CHECK(linear < 0.6 * mirror);
 }

@@ -5,6 +5,11 @@
 // - the no-slip ghost velocity that the Morris viscous term sees (Adami, Hu &
 //   Adams 2012): 2 v_wall - v~, v~ = sum_f W v_f / sum_f W (docs/numerics.md:
 //   plain zero-velocity dynamic boundaries put the wall 0.7 dx too far out);
+//   with BoundaryModel::linear_ghost_velocity, on a wall particle at depth d
+//   below a plane face, v~ extrapolated linearly through v_wall at the face:
+//     v_wall - (d / d~) (v~ - v_wall),  d~ = sum_f W n . (r_f - r_face) / sum_f W,
+//   the fluid's mean height above the face; exact for a linear shear at every
+//   layer, where the mirror is exact for none but the one at d = d~;
 // - with BoundaryModel::extrapolate_pressure, the wall pressure (Adami et al.
 //   2012, Eq. 27, walls that do not accelerate)
 //     p_w = (sum_f p_f W + g . sum_f rho_f r_wf W) / sum_f W,
@@ -25,6 +30,10 @@ struct BoundaryModel {
   // pressure is extrapolated from the fluid around it (Adami et al. 2012,
   // Eq. 27) and its density follows from Eq. 6 (docs/numerics.md).
   bool extrapolate_pressure = false;
+  // false: the mirror 2 v_wall - v~ on every boundary particle. true: the
+  // linear extrapolation on wall particles with a plane face
+  // (ParticleSet::wall_face), the mirror elsewhere (coral, seabed, bodies).
+  bool linear_ghost_velocity = false;
 };
 
 // The kernel-weighted sums over one boundary particle's fluid neighbours.
@@ -33,6 +42,7 @@ struct WallFluidSums {
   Vec density_offset = Vec::Zero();  // sum_f rho_f (r_w - r_f) W
   double pressure = 0.0;             // sum_f p_f W
   double weight = 0.0;               // sum_f W
+  Vec offset = Vec::Zero();          // sum_f (r_f - r_w) W (linear_ghost_velocity)
 };
 
 // Adds fluid neighbour f's velocity (v^n or v^{n-1}) with weight w = W_wf.
@@ -40,6 +50,9 @@ inline void add_ghost_velocity_neighbour(WallFluidSums& s, double w, const Vec& 
   s.velocity += w * velocity;
   s.weight += w;
 }
+
+// Adds fluid neighbour f's offset r_wf = r_w - r_f for the linear ghost velocity.
+inline void add_ghost_offset_neighbour(WallFluidSums& s, double w, const Vec& r_wf) { s.offset -= w * r_wf; }
 
 // Adds fluid neighbour f's pressure and density; r_wf = r_w - r_f.
 inline void add_wall_pressure_neighbour(WallFluidSums& s, double w, double pressure, double density, const Vec& r_wf) {
@@ -50,6 +63,20 @@ inline void add_wall_pressure_neighbour(WallFluidSums& s, double w, double press
 // 2 v_wall - v~; the wall's own velocity where no fluid is near.
 inline Vec ghost_velocity(const WallFluidSums& s, const Vec& wall_velocity) {
   return s.weight > 0.0 ? Vec(2.0 * wall_velocity - s.velocity / s.weight) : wall_velocity;
+}
+
+// The linear ghost velocity of a wall particle whose face lies wall_face away
+// (ParticleSet::wall_face: the inward normal n times the depth d), the
+// mirror where it has none or no fluid is near. The fluid's mean height d~
+// is kept at least min_height: a fluid particle that strays to the face
+// would otherwise make d / d~, and the ghost velocity, unbounded.
+inline Vec linear_ghost_velocity(const WallFluidSums& s, const Vec& wall_velocity, const Vec& wall_face,
+                                 double min_height) {
+  const double depth = wall_face.norm();
+  if (!(s.weight > 0.0) || depth == 0.0) return ghost_velocity(s, wall_velocity);
+  const Vec normal = wall_face / depth;
+  const double height = std::max(normal.dot(s.offset) / s.weight - depth, min_height);
+  return wall_velocity - (depth / height) * (s.velocity / s.weight - wall_velocity);
 }
 
 // Eq. 27 of Adami et al. (2012) for the body force g, kept above -B (B the
