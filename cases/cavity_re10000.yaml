@@ -8,7 +8,7 @@
 # (`--set particles.spacing=0.005 --set output.energy_every=0.00777`) gives
 # a max deviation from Ghia of 0.027 / 0.048 of the lid speed (u / v, mean of t =
 # 310-340 s, with the linear ghost velocity below; 0.029 / 0.063 with the
-# mirror), 100 x 100 0.097 / 0.098 with the mirror (docs/cavity.md). Two threads run
+# mirror), 100 x 100 0.097 / 0.102 (mirror 0.097 / 0.098; docs/cavity.md). Two threads run
 # about 15 s of simulated time a minute at 100 x 100; the 200 x 200 run
 # starts faster from a coarse run's developed flow: `--set
 # geometry.initial_flow=<a 50 x 50 run's snapshot>` (about 25 s of wall clock a
