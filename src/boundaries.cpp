@@ -258,10 +258,10 @@ ParticleSet build_particles(const CaseConfig& c) {
         r[l.along] = l.start + (i + 0.5) * dx;
         r[l.across] = w.from[l.across] + l.sign * (k + 0.5) * dx;
         p.push_back(r, w.velocity, c.density, mass, kind);
-        // Beside the face, not beyond its ends (extend_ends): there the nearest face is another wall's.
-        const double a = r[l.along];
-        const bool beside = a > std::min(w.from[l.along], w.to[l.along]) && a < std::max(w.from[l.along], w.to[l.along]);
-        if (beside) p.wall_face.back()[l.across] = -l.sign * (k + 0.5) * dx;
+        // Beside the face (from < to along it: validate_wall), not beyond its
+        // ends (extend_ends): there the nearest face is another wall's.
+        if (r[l.along] > w.from[l.along] && r[l.along] < w.to[l.along])
+          p.wall_face.back()[l.across] = -l.sign * (k + 0.5) * dx;
       }
     }
   }

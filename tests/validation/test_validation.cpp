@@ -40,24 +40,30 @@ double profile_error(const ParticleSet& p, double t, double steady_max, Exact ex
   return worst;
 }
 
-// The largest profile_error over Morris's times, the case with overrides.
-template <class Exact>
-double series_error(const std::string& case_file, const Overrides& overrides, double steady_max, Exact exact) {
+// Runs the case (with overrides) to each of Morris's times, early transient
+// to steady state, and calls at(state, t) there.
+template <class At>
+void at_morris_times(const std::string& case_file, const Overrides& overrides, At at) {
   SolverState s = make_solver(load_case(coralsph_test::source_path(case_file), overrides));
-  double worst = 0.0;
   for (double t : {0.0225, 0.045, 0.1125, 0.225, 0.45, 1.0}) {
     REQUIRE_FALSE(advance_to(s, t).failed);
-    worst = std::max(worst, profile_error(s.particles, s.time, steady_max, exact));
+    at(s, t);
   }
+}
+
+// The largest profile_error over Morris's times.
+template <class Exact>
+double series_error(const std::string& case_file, const Overrides& overrides, double steady_max, Exact exact) {
+  double worst = 0.0;
+  at_morris_times(case_file, overrides, [&](const SolverState& s, double) {
+    worst = std::max(worst, profile_error(s.particles, s.time, steady_max, exact));
+  });
   return worst;
 }
 
 template <class Exact>
 void check_against_series(const std::string& case_file, double steady_max, double limit, Exact exact) {
-  SolverState s = make_solver(load_case(coralsph_test::source_path(case_file)));
-  // Morris's times: early transient to steady state.
-  for (double t : {0.0225, 0.045, 0.1125, 0.225, 0.45, 1.0}) {
-    REQUIRE_FALSE(advance_to(s, t).failed);
+  at_morris_times(case_file, {}, [&](const SolverState& s, double t) {
     const double e = profile_error(s.particles, s.time, steady_max, exact);
     INFO(case_file << " t = " << t << " s: error " << 100 * e << " %");
     CHECK(e < limit);
@@ -65,7 +71,7 @@ void check_against_series(const std::string& case_file, double steady_max, doubl
     double vy = 0.0;
     for (std::size_t i = 0; i < s.particles.size(); ++i) vy = std::max(vy, std::abs(s.particles.velocity[i][1]));
     CHECK(vy < 1e-3 * steady_max);
-  }
+  });
 }
 }  // namespace
 

@@ -42,7 +42,7 @@ struct WallFluidSums {
   Vec density_offset = Vec::Zero();  // sum_f rho_f (r_w - r_f) W
   double pressure = 0.0;             // sum_f p_f W
   double weight = 0.0;               // sum_f W
-  Vec offset = Vec::Zero();          // sum_f (r_f - r_w) W (linear_ghost_velocity)
+  Vec offset = Vec::Zero();          // sum_f (r_w - r_f) W (linear_ghost_velocity)
 };
 
 // Adds fluid neighbour f's velocity (v^n or v^{n-1}) with weight w = W_wf.
@@ -52,7 +52,7 @@ inline void add_ghost_velocity_neighbour(WallFluidSums& s, double w, const Vec& 
 }
 
 // Adds fluid neighbour f's offset r_wf = r_w - r_f for the linear ghost velocity.
-inline void add_ghost_offset_neighbour(WallFluidSums& s, double w, const Vec& r_wf) { s.offset -= w * r_wf; }
+inline void add_ghost_offset_neighbour(WallFluidSums& s, double w, const Vec& r_wf) { s.offset += w * r_wf; }
 
 // Adds fluid neighbour f's pressure and density; r_wf = r_w - r_f.
 inline void add_wall_pressure_neighbour(WallFluidSums& s, double w, double pressure, double density, const Vec& r_wf) {
@@ -75,7 +75,7 @@ inline Vec linear_ghost_velocity(const WallFluidSums& s, const Vec& wall_velocit
   const double depth = wall_face.norm();
   if (!(s.weight > 0.0) || depth == 0.0) return ghost_velocity(s, wall_velocity);
   const Vec normal = wall_face / depth;
-  const double height = std::max(normal.dot(s.offset) / s.weight - depth, min_height);
+  const double height = std::max(-normal.dot(s.offset) / s.weight - depth, min_height);  // n . (r_f - r_w) - d
   return wall_velocity - (depth / height) * (s.velocity / s.weight - wall_velocity);
 }
 
