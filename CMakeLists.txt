@@ -110,6 +110,7 @@ if(CORALSPH_TESTS)
   # oversubscribed OpenMP barriers are slow. The thread-count test sets its own.
   catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
+  add_test(NAME bench_schemes COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/bench_schemes.sh $<TARGET_FILE:coralsph_bench>)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   add_test(NAME output_lock COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/output_lock.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   add_test(NAME memory_guard COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/memory_guard.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
@@ -129,7 +130,7 @@ if(CORALSPH_TESTS)
                        SKIP_RETURN_CODE 77)  # 77: a Python without numpy/h5py/matplotlib
   add_test(NAME cavity_ghia_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_cavity_ghia.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli_errors output_lock memory_guard bench_smoke sweep_script cavity_ghia_script
+  set_tests_properties(cli_errors output_lock memory_guard bench_smoke bench_schemes sweep_script cavity_ghia_script
                        PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   set_tests_properties(cavity_ghia_script PROPERTIES SKIP_RETURN_CODE 77)  # a Python without numpy/h5py
   add_test(NAME growth_rules_check_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_growth_rules_check.py

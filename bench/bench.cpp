@@ -56,6 +56,10 @@ struct Options {
   std::string csv, json;
   bool smoke = false;
   bool transport = false;  // --scheme transport: extrapolated wall pressure + transport velocity
+  // --shifting on|off: Skillen-Lind shifting (Eq. 8-10); -1: the scheme's own,
+  // on for the paper's (the coral cases), off for the transport velocity's (the
+  // cavity cases, whose background pressure regularises the particles instead).
+  int shifting = -1;
   bool food = false;       // --food: the food field on (diffusion in the pair loop, a relaxation zone)
   std::string skin;        // --skin: numerics.neighbour_skin (empty: the case default)
   bool sizes_given = false, steps_given = false, warmup_given = false, reps_given = false;
@@ -98,6 +102,8 @@ void print_usage() {
       "  --json FILE     write the results as JSON\n"
       "  --scheme S      paper (default: dynamic boundary particles, the paper's scheme) or\n"
       "                  transport (extrapolated wall pressure + transport velocity, the cavity cases)\n"
+      "  --shifting S    on or off: particle shifting (Eq. 8-10, A = 2); default: the scheme's own,\n"
+      "                  on for paper (the coral cases), off for transport (the cavity cases)\n"
       "  --skin S        the neighbour grid's skin / h (numerics.neighbour_skin; 0: sorted every step)\n"
       "  --food          the food field on: its diffusion (D = nu) in the pair loop and a\n"
       "                  relaxation zone over the left tenth of the box (docs/food.md)\n"
@@ -172,6 +178,10 @@ Options parse_options(int argc, char** argv) {
       const std::string scheme = next();
       if (scheme != "paper" && scheme != "transport") usage_error("--scheme: expected paper or transport, got '" + scheme + "'");
       o.transport = scheme == "transport";
+    } else if (arg == "--shifting") {
+      const std::string v = next();
+      if (v != "on" && v != "off") usage_error("--shifting: expected on or off, got '" + v + "'");
+      o.shifting = v == "on" ? 1 : 0;
     } else if (arg == "--food") {
       o.food = true;
     } else if (arg == "--skin") {
@@ -225,9 +235,13 @@ std::string food_yaml(double width) {
          std::to_string(kHeight) + "]}]\n";
 }
 
-std::string shear_box_yaml(int rows, bool transport, bool food, const std::string& skin) {
+// Whether the run shifts particles: --shifting, or the scheme's own.
+bool shifting_on(const Options& o) { return o.shifting < 0 ? !o.transport : o.shifting == 1; }
+
+std::string shear_box_yaml(int rows, bool transport, bool shifting, bool food, const std::string& skin) {
   std::string numerics;
   if (transport) numerics += "wall_pressure: extrapolated, transport_velocity: {enabled: true}";
+  if (!shifting) numerics += (numerics.empty() ? "" : ", ") + std::string("shifting: {coefficient: 0}");
   if (!skin.empty()) numerics += (numerics.empty() ? "" : ", ") + std::string("neighbour_skin: ") + skin;
   if (!numerics.empty()) numerics = "numerics: {" + numerics + "}\n";
   const double dx = kHeight / rows;
@@ -394,7 +408,7 @@ bool seconds_per_step(SolverState& s, double& seconds) {
 // change in the machine's load hits all of them alike and the speed-up stays fair.
 bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const int rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport, o.food, o.skin), "bench_shear");
+  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport, shifting_on(o), o.food, o.skin), "bench_shear");
   omp_set_num_threads(o.threads.front());
 
   release_free_memory();
@@ -544,7 +558,7 @@ std::string json_number(double v) {
   return s.str();
 }
 
-bool write_json(const std::string& path, const std::vector<Result>& results) {
+bool write_json(const std::string& path, const Options& o, const std::vector<Result>& results) {
   std::ofstream out(path);
   if (!out) return false;
   char date[64];
@@ -552,6 +566,8 @@ bool write_json(const std::string& path, const std::vector<Result>& results) {
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   out << "{\n  \"benchmark\": \"coralsph periodic shear box\",\n  \"version\": \"" CORALSPH_VERSION "\",\n"
       << "  \"date\": \"" << date << "\",\n  \"hardware_threads\": " << omp_get_num_procs() << ",\n"
+      << "  \"scheme\": \"" << (o.transport ? "transport" : "paper") << "\", \"shifting\": "
+      << (shifting_on(o) ? "true" : "false") << ", \"food\": " << (o.food ? "true" : "false") << ",\n"
       << "  \"results\": [\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Result& r = results[k];
@@ -593,9 +609,9 @@ int main(int argc, char** argv) {
 #endif
   const Options o = parse_options(argc, argv);
   std::printf("coralsph_bench %s: periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
-              "%d hardware threads, %s scheme%s\n",
+              "%d hardware threads, %s scheme, shifting %s%s\n",
               CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(),
-              o.transport ? "transport-velocity" : "paper's", o.food ? ", food on" : "");
+              o.transport ? "transport-velocity" : "paper's", shifting_on(o) ? "on" : "off", o.food ? ", food on" : "");
   std::printf("warm-up %ld steps, %d repetition(s), %s steps per repetition; medians\n\n", o.warmup, o.reps,
               o.steps > 0 ? std::to_string(o.steps).c_str() : "auto");
   print_header();
@@ -633,7 +649,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "coralsph_bench: cannot write %s\n", o.csv.c_str());
     code = 1;
   }
-  if (!o.json.empty() && !write_json(o.json, results)) {
+  if (!o.json.empty() && !write_json(o.json, o, results)) {
     std::fprintf(stderr, "coralsph_bench: cannot write %s\n", o.json.c_str());
     code = 1;
   }
