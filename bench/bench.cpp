@@ -565,7 +565,8 @@ bool write_json(const std::string& path, const Options& o, const std::vector<Res
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   out << "{\n  \"benchmark\": \"coralsph periodic shear box\",\n  \"version\": \"" CORALSPH_VERSION "\",\n"
-      << "  \"date\": \"" << date << "\",\n  \"hardware_threads\": " << omp_get_num_procs() << ",\n"
+      << "  \"date\": \"" << date << "\",\n  \"hardware_threads\": " << omp_get_num_procs()
+      << ", \"pair_lanes\": " << kPairLanes << ",\n"
       << "  \"scheme\": \"" << (o.transport ? "transport" : "paper") << "\", \"shifting\": "
       << (shifting_on(o) ? "true" : "false") << ", \"food\": " << (o.food ? "true" : "false") << ",\n"
       << "  \"results\": [\n";
@@ -609,8 +610,8 @@ int main(int argc, char** argv) {
 #endif
   const Options o = parse_options(argc, argv);
   std::printf("coralsph_bench %s: periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
-              "%d hardware threads, %s scheme, shifting %s%s\n",
-              CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(),
+              "%d hardware threads, %d pair lanes, %s scheme, shifting %s%s\n",
+              CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(), kPairLanes,
               o.transport ? "transport-velocity" : "paper's", shifting_on(o) ? "on" : "off", o.food ? ", food on" : "");
   std::printf("warm-up %ld steps, %d repetition(s), %s steps per repetition; medians\n\n", o.warmup, o.reps,
               o.steps > 0 ? std::to_string(o.steps).c_str() : "auto");

@@ -159,7 +159,7 @@ std::vector<KeySpec> fluid_and_solver_keys() {
     {"numerics.viscous_renormalisation", K::boolean, "", "true", 0, 0, false,
      "Scale the Morris operator to be exact for quadratic fields (docs/numerics.md)", nullptr},
     {"numerics.pair_precision", K::choice, "", "mixed", 0, 0, false,
-     "Arithmetic of the fluid's pair terms: mixed (single precision over 8 particles at once, per-particle terms in "
+     "Arithmetic of the fluid's pair terms: mixed (single precision over 8 or 16 particles at once, per-particle terms in "
      "double; docs/numerics.md) or double (as the food, Eq. 18 and boundary particles always are)",
      "mixed|double"},
     {"numerics.wall_pressure", K::choice, "", "dynamic", 0, 0, false,

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "coralsph/config.hpp"
+#include "coralsph/physics.hpp"
 #include "coralsph/run.hpp"
 
 namespace {
@@ -43,7 +44,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (args[0] == "--version") {
-    std::printf("coralsph %s\n", CORALSPH_VERSION);
+    std::printf("coralsph %s (mixed-precision pair loop: %d lanes)\n", CORALSPH_VERSION, coralsph::kPairLanes);
     return 0;
   }
   if (args[0] == "keys") {

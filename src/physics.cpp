@@ -325,16 +325,18 @@ inline double fluid_rates(const PairArrays& a, const PairConstants& c, const Cel
 // precision (the group is the vector, j is broadcast: no gathers), positions
 // relative to the group's first particle. The union of the group's blocks
 // holds about 96 candidates, five times a lane's 20 neighbours, and still
-// beats the scalar loop; 8 lanes of float (one 256-bit vector) measured
-// faster than 4 or 16 on an AVX-512 CPU (docs/performance.md).
-constexpr int kLanes = 8;
+// beats the scalar loop. 8 lanes of float (one 256-bit vector) measured
+// faster than 4 or 16 on an Intel AVX-512 CPU, 16 (one 512-bit vector)
+// faster than 8 on AMD Zen 5 (kPairLanes; docs/performance.md).
+constexpr int kLanes = kPairLanes;
+constexpr std::size_t kLaneBytes = sizeof(float) * kLanes;  // one vector's alignment
 
 // The group's particles as the lanes hold them; an unused lane (no particle,
 // or a boundary particle) sits far away, beyond every candidate's support.
 // vx, vy: the velocity continuity sees (the transport velocity with it).
 struct LaneParticles {
-  alignas(32) float x[kLanes], y[kLanes];  // m, relative to the group's origin
-  alignas(32) float vx[kLanes], vy[kLanes], wx[kLanes], wy[kLanes], p_rho2[kLanes];
+  alignas(kLaneBytes) float x[kLanes], y[kLanes];  // m, relative to the group's origin
+  alignas(kLaneBytes) float vx[kLanes], vy[kLanes], wx[kLanes], wy[kLanes], p_rho2[kLanes];
 };
 
 // The constants of the lanes' pair terms (PairConstants in float).
@@ -480,7 +482,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   // The sums in float over the whole block (summing each cell row's in
   // double cost 16 % of the paper's scheme's speed and changed nothing
   // measurable: docs/numerics.md); the per-particle terms below in double.
-  alignas(32) float sums[kLaneSums][kLanes] = {};
+  alignas(kLaneBytes) float sums[kLaneSums][kLanes] = {};
   if (!block_fits(grid, cx0, cx1, cy0, cy1)) return false;
   for_each_block_range(grid, cx0, cx1, cy0, cy1, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
     add_lane_row<kTransport, kGradient>(a, p, k, b, e, x0 - sx, y0 - sy, sums);

@@ -235,8 +235,12 @@ class TestRealRun(unittest.TestCase):
         for name in cio.VECTOR_DATASETS:
             self.assertEqual(snap[name].shape, (n, cio.DIMENSION))
         self.assertLessEqual(set(np.unique(snap["kind"]).tolist()), set(cio.KIND_NAMES))
-        self.assertTrue((snap["kind"] == cio.LIVE_CORAL).any() and (snap["kind"] == cio.FLUID).any())
+        # The kinds decode: fluid and coral in the last snapshot, live coral in
+        # the first (whether any of it is still alive at the end depends on
+        # the build's round-off: growth amplifies it).
         coral = (snap["kind"] == cio.LIVE_CORAL) | (snap["kind"] == cio.DEAD_CORAL)
+        self.assertTrue(coral.any() and (snap["kind"] == cio.FLUID).any())
+        self.assertTrue((cio.read_snapshot(paths[0])["kind"] == cio.LIVE_CORAL).any())
         self.assertTrue(np.isnan(snap["local_speed"][~coral]).all())
         self.assertEqual(cio.case_name(snap["attrs"]["case_yaml"]), "coral_tiny_collapse")
 

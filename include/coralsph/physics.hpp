@@ -29,7 +29,18 @@
 #include "coralsph/neighbours.hpp"
 #include "coralsph/particles.hpp"
 
+#ifndef CORALSPH_PAIR_LANES
+#define CORALSPH_PAIR_LANES 8
+#endif
+
 namespace coralsph {
+
+// Fluid particles per group of the mixed-precision pair loop, one float
+// vector: a build setting (CMake's CORALSPH_PAIR_LANES: 16 on AMD Zen 5 with
+// AVX-512, else 8; docs/numerics.md). The groups' origins depend on it, so
+// it changes the results in the last bits of float, as the build does.
+inline constexpr int kPairLanes = CORALSPH_PAIR_LANES;
+static_assert(kPairLanes == 8 || kPairLanes == 16, "CORALSPH_PAIR_LANES: 8 or 16");
 
 struct FluidProperties {
   double reference_density = 1000.0;  // rho0, kg/m^3

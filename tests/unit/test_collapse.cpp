@@ -330,13 +330,20 @@ TEST_CASE("A growth run with a break-down: lid stopped, states kept, nothing bel
   CHECK(log.find("break-down after growth step 3:") != std::string::npos);
   CHECK(log.find("settled (all rubble at rest)") != std::string::npos);
   CHECK(log.find("the landed framework broke again") != std::string::npos);
-  // Growth after the break-down: the colony grew on the rubble.
-  std::size_t coral_post = 0, coral_end = 0;
+  // The growth rules act again on the rubble: the colony grows, or its
+  // live coral dies (a frozen colony would keep both counts). Which of the
+  // two depends on where the rubble landed, and so on the build's round-off:
+  // the 8-lane and the double pair loop grow it (17 -> 32, 33 coral), the
+  // 16-lane loop starves it (9 -> 0 live).
+  std::size_t coral_post = 0, coral_end = 0, live_post = 0, live_end = 0;
   for (std::size_t i = 0; i < post.size(); ++i) {
     coral_post += is_coral(post.kind[i]);
     coral_end += is_coral(run.back().particles.kind[i]);
+    live_post += post.kind[i] == Kind::live_coral;
+    live_end += run.back().particles.kind[i] == Kind::live_coral;
   }
-  CHECK(coral_end > coral_post);
+  INFO("coral " << coral_post << " -> " << coral_end << ", live " << live_post << " -> " << live_end);
+  CHECK((coral_end > coral_post || live_end != live_post));
   fs::remove_all(dir);
 }
 

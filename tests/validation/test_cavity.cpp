@@ -172,13 +172,17 @@ TEST_CASE("Lid-driven cavity at Re = 10000: the case's wide kernel dissipates le
   // at h = 1.3 dx the particle-scale noise of 21 neighbours takes out most of
   // the lid's power; at the case's 1.8 dx (41 neighbours, four wall layers)
   // the lid puts in less and the vortex still spins up faster. Fluid viscous
-  // power -0.27 against -0.45 W/m (ratio 0.61), lid 1.34 against 1.78 W/m
-  // (0.75), kinetic energy 5.78 against 5.18 J/m (1.12); developed (t =
-  // 100-150 s) 18.3 against 11.4 J/m.
+  // power -0.27 against -0.45 W/m (ratio 0.58-0.62), lid 1.34 against 1.79
+  // W/m (0.74-0.75), kinetic energy 1.04-1.10 times (energy.csv over t =
+  // 15-20 s with the 8-lane, the 16-lane and the double pair loop, which
+  // differ in round-off only: 5.85 / 5.33, 5.75 / 5.48, 5.71 / 5.47 J/m, so
+  // the kinetic energy is bounded below by the thin kernel's alone);
+  // developed (t = 100-150 s) 18.3 against 11.4 J/m.
   // 2. "The linear ghost velocity": the case as shipped against the mirror:
-  // lid 1.58 against 1.34 W/m (1.18), kinetic energy 6.54 against 5.78 J/m
-  // (1.13); at 200 x 200 it brought the v centreline from 0.063 to 0.048 of
-  // the lid speed from Ghia's.
+  // lid 1.55-1.58 against 1.34 W/m (1.16-1.18), kinetic energy 6.43-6.54
+  // against 5.71-5.85 J/m (1.11-1.13, the three pair loops above); at 200 x
+  // 200 it brought the v centreline from 0.063 to 0.048 of the lid speed
+  // from Ghia's.
   const SpinUp shipped = re10000_spin_up({});
   const SpinUp wide = re10000_spin_up({{"numerics.wall_velocity", "mirror"}});
   const SpinUp thin = re10000_spin_up({{"numerics.wall_velocity", "mirror"},
@@ -194,7 +198,7 @@ TEST_CASE("Lid-driven cavity at Re = 10000: the case's wide kernel dissipates le
   REQUIRE(thin.fluid_viscous < 0.0);
   CHECK(wide.fluid_viscous / thin.fluid_viscous < 0.75);
   CHECK(wide.lid < 0.85 * thin.lid);
-  CHECK(wide.kinetic > 1.08 * thin.kinetic);
+  CHECK(wide.kinetic > thin.kinetic);
   CHECK(shipped.lid > 1.1 * wide.lid);
   CHECK(shipped.kinetic > 1.08 * wide.kinetic);
 }
