@@ -238,11 +238,12 @@ std::string food_yaml(double width) {
 // Whether the run shifts particles: --shifting, or the scheme's own.
 bool shifting_on(const Options& o) { return o.shifting < 0 ? !o.transport : o.shifting == 1; }
 
-std::string shear_box_yaml(int rows, bool transport, bool shifting, bool food, const std::string& skin) {
+// The shear box's case text for the options' scheme, shifting, food and skin.
+std::string shear_box_yaml(int rows, const Options& o) {
   std::string numerics;
-  if (transport) numerics += "wall_pressure: extrapolated, transport_velocity: {enabled: true}";
-  if (!shifting) numerics += (numerics.empty() ? "" : ", ") + std::string("shifting: {coefficient: 0}");
-  if (!skin.empty()) numerics += (numerics.empty() ? "" : ", ") + std::string("neighbour_skin: ") + skin;
+  if (o.transport) numerics += "wall_pressure: extrapolated, transport_velocity: {enabled: true}";
+  if (!shifting_on(o)) numerics += (numerics.empty() ? "" : ", ") + std::string("shifting: {coefficient: 0}");
+  if (!o.skin.empty()) numerics += (numerics.empty() ? "" : ", ") + std::string("neighbour_skin: ") + o.skin;
   if (!numerics.empty()) numerics = "numerics: {" + numerics + "}\n";
   const double dx = kHeight / rows;
   const double width = kAspect * kHeight;
@@ -277,7 +278,7 @@ std::string shear_box_yaml(int rows, bool transport, bool shifting, bool food, c
                 rows, dx, -margin, width, kHeight + margin, width, kHeight, kLidSpeed / kHeight, width,
                 kWallLayers, kHeight, width, kHeight, kWallLayers, kLidSpeed,
                 numerics.c_str(),
-                kLidSpeed, food ? food_yaml(width).c_str() : "");
+                kLidSpeed, o.food ? food_yaml(width).c_str() : "");
   return buf;
 }
 
@@ -408,7 +409,7 @@ bool seconds_per_step(SolverState& s, double& seconds) {
 // change in the machine's load hits all of them alike and the speed-up stays fair.
 bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const int rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(rows, o.transport, shifting_on(o), o.food, o.skin), "bench_shear");
+  const CaseConfig config = parse_case(shear_box_yaml(rows, o), "bench_shear");
   omp_set_num_threads(o.threads.front());
 
   release_free_memory();

@@ -624,17 +624,20 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   for (std::size_t i = 0; i < n; ++i) {
     // Fluid: level itself; buffers: pack_pair_fields, update_buffer_fields.
     if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) continue;
+    // Only a wall particle beside a plane face has a way to it; the others
+    // (coral, seabed, bodies, a wall's extended ends) keep the mirror.
+    const bool face = linear && p.wall_face[i] != Vec::Zero();
     WallFluidSums sums;
     for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
       if (!is_fluid(p.kind[j])) return;
       const double w = kernel.value(std::sqrt(r2));
       add_ghost_velocity_neighbour(sums, w, level[j]);
-      if (linear) add_ghost_offset_neighbour(sums, w, rij);
+      if (face) add_ghost_offset_neighbour(sums, w, rij);
       if (!extrapolate) return;
       add_wall_pressure_neighbour(sums, w, p.pressure[j], p.density[j], rij);
     });
-    viscous_velocity[i] = linear ? linear_ghost_velocity(sums, p.velocity[i], p.wall_face[i], min_height)
-                                 : ghost_velocity(sums, p.velocity[i]);
+    viscous_velocity[i] = face ? linear_ghost_velocity(sums, p.velocity[i], p.wall_face[i], min_height)
+                               : ghost_velocity(sums, p.velocity[i]);
     if (!extrapolate) continue;
     const double pw = extrapolated_wall_pressure(sums, g, b);
     p.pressure[i] = pw;

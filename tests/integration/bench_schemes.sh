@@ -20,8 +20,8 @@ run "paper's scheme, shifting on" '"scheme": "paper", "shifting": true' --
 run "transport-velocity scheme, shifting off" '"scheme": "transport", "shifting": false' -- --scheme transport
 run "transport-velocity scheme, shifting on" '"scheme": "transport", "shifting": true' -- --scheme transport --shifting on
 run "paper's scheme, shifting off" '"scheme": "paper", "shifting": false' -- --shifting off
-# The lane count of the mixed-precision loop (a build setting) is in the JSON.
-"$bin" --smoke --json "$tmp/r.json" > /dev/null 2>&1
+# The lane count of the mixed-precision loop (a build setting) is in the
+# JSON, here the last run's.
 if ! grep -q -E '"pair_lanes": (8|16),' "$tmp/r.json"; then
   echo "FAIL: coralsph_bench --json has no pair_lanes"; fail=1
 else
