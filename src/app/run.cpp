@@ -137,18 +137,22 @@ void map_flow_from_snapshot(Run& r, const SolverSettings& settings, ParticleSet&
              " particles, h = " + std::to_string(source.smoothing_length) + " m)");
 }
 
-// A growth run with gravity break-downs: it needs the particle set as built.
-bool breaks_down(const Run& r) { return r.growing() && !r.config.growth.collapses.empty(); }
+// A growth run with gravity break-downs or a varying current: it needs the
+// particle set as built (the anchors, the walls' prescribed velocity).
+bool needs_wall_context(const Run& r) {
+  return r.growing() && (!r.config.growth.collapses.empty() || driving_varies(r.config.growth));
+}
 
 void start_new(Run& r) {
   r.loop = make_growth_loop(r.config.growth);
   r.next_output = r.config.output_every;
   const SolverSettings settings = make_solver_settings(r.config);
-  if (breaks_down(r)) r.collapse = make_collapse_context(r.initial);  // as built, before the seeds
+  if (needs_wall_context(r)) r.collapse = make_collapse_context(r.initial);  // as built, before the seeds
   ParticleSet initial = std::move(r.initial);
   if (!r.config.initial_flow.empty()) map_flow_from_snapshot(r, settings, initial);
   if (r.growing()) place_colony_seeds(initial, r.config);
   r.s = make_solver(settings, std::move(initial));
+  if (r.growing()) apply_driving_factor(r.s, r.loop, r.config.growth, r.collapse, 1.0);
 }
 
 // What a restart continues from: the snapshot --restart names, or, when that
@@ -234,8 +238,11 @@ int start_state(Run& r) {
   } catch (const std::length_error&) {
     return refuse_out_of_memory(r);
   }
-  // A restart has no particle set as built: it builds one for the break-down's anchors.
-  if (r.restarting && breaks_down(r)) r.collapse = make_collapse_context(build_particles(r.config));
+  // A restart has no particle set as built: it builds one for the anchors and the walls' velocity.
+  if (r.restarting && needs_wall_context(r)) {
+    r.collapse = make_collapse_context(build_particles(r.config));
+    apply_driving_factor(r.s, r.loop, r.config.growth, r.collapse, driving_factor(r.config.growth, r.loop.growth_step));
+  }
   return exit_ok;
 }
 
@@ -299,6 +306,9 @@ bool growth_loop_event(Run& r) {
     write_growth_row(r.growth_csv, {r.loop.growth_step, r.s.time, years, ev.metrics, ev.flow_steps, ev.forced,
                                     ev.food_captured, food ? static_cast<double>(ev.fed) : std::numeric_limits<double>::quiet_NaN()});
     r.log.line(growth_step_text(r.loop.growth_step, r.s.time, ev));
+    if (driving_varies(r.config.growth))
+      r.log.line("  current until the next growth step: " +
+                 std::to_string(driving_factor(r.config.growth, r.loop.growth_step)) + " x the walls' velocity");
     write_output(r);
     written = true;
   }

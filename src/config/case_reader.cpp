@@ -113,7 +113,8 @@ void apply_override(YAML::Node& root, const Override& o, const std::string& file
   const bool whole_item = !parts.empty() && is_index(parts.back()) && find_spec(spec_path) == nullptr &&
                           find_spec(spec_path.substr(0, spec_path.size() - 2)) != nullptr &&
                           (find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::section ||
-                           find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::vec2_list);
+                           (find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::vec2_list ||
+                            find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::number_list));
   if (parts.empty() || (find_spec(spec_path) == nullptr && !whole_item))
     throw CaseError(file + ": --set " + o.path + ": unknown key (see `coralsph keys` for the case keys)");
   YAML::Node value;

@@ -140,6 +140,17 @@ class CaseReader {
     return out;
   }
 
+  // A non-empty list of numbers, each within the key's range.
+  std::vector<double> number_list(const Value& v) const {
+    const YAML::Node& n = v.node;
+    const std::string unit = v.spec.unit[0] ? std::string(" in ") + v.spec.unit : "";
+    if (!n.IsSequence() || n.size() == 0)
+      fail(n, v.shown, "expected a non-empty list of numbers " + range_text(v.spec) + unit + ", got " + show(n));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(to_number(n[i], v.shown + "." + std::to_string(i), v.spec));
+    return out;
+  }
+
   std::array<bool, 2> bool2(const Value& v) const {
     const YAML::Node& n = v.node;
     if (!n.IsSequence() || n.size() != 2)
@@ -212,6 +223,7 @@ class Section {
   std::string text(const std::string& key) const { return reader_->text(value(key)); }
   Vec vec2(const std::string& key) const { return reader_->vec2(value(key)); }
   std::vector<Vec> vec2_list(const std::string& key) const { return reader_->vec2_list(value(key)); }
+  std::vector<double> number_list(const std::string& key) const { return reader_->number_list(value(key)); }
   std::array<bool, 2> bool2(const std::string& key) const { return reader_->bool2(value(key)); }
   template <class E>
   E choice(const std::string& key, Options<E> options) const {

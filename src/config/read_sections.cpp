@@ -235,6 +235,7 @@ void read_growth(const Section& s, GrowthSettings& g) {
   g.speed_window = s.choice<SpeedWindowSpan>(
       "speed_window", {{"steady", SpeedWindowSpan::steady}, {"whole_interval", SpeedWindowSpan::whole_interval}});
   g.extension_rate = s.number("extension_rate");
+  g.driving_factors = s.number_list("driving_factors");
   for (const Section& k : s.list("collapse")) g.collapses.push_back(read_collapse(k, g.rules.neighbour_radius_ratio));
 }
 

@@ -246,6 +246,11 @@ std::vector<KeySpec> growth_run_keys() {
      "Linear extension rate of the colony front (Gass & Roberts 2006: 26 +- 5 mm/yr); one growth step lasts "
      "particles.spacing / extension_rate years (growth.csv: years)",
      nullptr},
+    {"growth.driving_factors", K::number_list, "", "[1]", 0, 100, true,
+     "Factors of the moving walls' prescribed velocity, one a growth interval, cycled: the flow phase before "
+     "growth step n + 1 drives the walls at driving_factors[n mod length] times their velocity (a current "
+     "that varies between growth steps; [1]: a steady current)",
+     nullptr},
     {"growth.seed_points", K::vec2_list, "m", "[]", -kInf, kInf, false,
      "Seed points on the seabed face, e.g. [[2.0, 0.0]]", nullptr},
     {"growth.seed_height", K::number, "m", "0", 0, kInf, false,
@@ -381,6 +386,7 @@ std::string schema_markdown() {
       case KeyType::section: return "section";
       case KeyType::choice: return "choice";
       case KeyType::vec2_list: return "list of [x, y]";
+      case KeyType::number_list: return "list of numbers";
     }
     return "";
   };
@@ -392,7 +398,7 @@ std::string schema_markdown() {
   };
   for (const KeySpec& k : case_schema()) {
     std::string allowed;
-    if (k.type == KeyType::number || k.type == KeyType::integer) {
+    if (k.type == KeyType::number || k.type == KeyType::integer || k.type == KeyType::number_list) {
       if (!(std::isinf(k.min) && std::isinf(k.max)))
         allowed = (k.min_open ? "(" : "[") + num(k.min) + ", " + num(k.max) + (std::isinf(k.max) ? ")" : "]");
     } else if (k.type == KeyType::choice) {

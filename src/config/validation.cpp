@@ -353,6 +353,10 @@ void validate_growth(const Section& growth, const CaseConfig& c) {
   if (g.max_steps < g.min_steps)
     growth.section("steady_state")
         .fail("max_steps", "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
+  const bool moving_walls = std::any_of(c.walls.begin(), c.walls.end(), [](const WallRegion& w) { return w.velocity.norm() > 0.0; });
+  if (g.enabled && driving_varies(g) && !moving_walls)
+    growth.fail("driving_factors", "expected [1] in a case without moving walls (geometry.walls[].velocity): the "
+                                   "factors scale the moving walls' velocity");
   const std::vector<Section> collapses = growth.list("collapse");
   for (std::size_t i = 0; i < collapses.size(); ++i)
     validate_collapse(collapses[i], g.collapses[i], i > 0 ? &g.collapses[i - 1] : nullptr, c);

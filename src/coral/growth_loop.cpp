@@ -44,11 +44,12 @@ CollapseContext make_collapse_context(const ParticleSet& p) {
 
 namespace {
 
-// Moving walls at rest (during a break-down) or at their prescribed velocity.
-void set_moving_walls(ParticleSet& p, const CollapseContext& ctx, bool moving) {
+// Moving walls at rest (factor 0, during a break-down) or at factor times
+// their prescribed velocity.
+void set_moving_walls(ParticleSet& p, const CollapseContext& ctx, double factor) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::moving_wall) {
-      p.velocity[i] = moving ? ctx.wall_velocity_by_id.at(p.id[i]) : Vec::Zero();
+      p.velocity[i] = factor != 0.0 ? Vec(factor * ctx.wall_velocity_by_id.at(p.id[i])) : Vec::Zero();
       p.velocity_previous[i] = p.velocity[i];
     }
 }
@@ -88,12 +89,12 @@ CollapseEvent start_collapse(SolverState& state, GrowthLoopState& loop, const Co
   loop.collapse_height_mark = coral_height_sum(state.particles);
   e.release = release_framework(state, k, spacing, ctx);
   loop.collapse_released = e.release.released;
-  set_moving_walls(state.particles, ctx, false);
+  set_moving_walls(state.particles, ctx, 0.0);
   return e;
 }
 
 CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const CollapseSettings& k, double spacing,
-                            const CollapseContext& ctx) {
+                            const CollapseContext& ctx, double driving) {
   CollapseEvent e;
   ParticleSet& p = state.particles;
   const SettleStepResult r = settle_step(p, state.settings.domain, spacing, k, state.last_dt);
@@ -119,7 +120,7 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
   }
   if (e.ended == CollapseEnd::none) return e;
   e.steps = loop.collapse_steps;
-  set_moving_walls(p, ctx, true);
+  set_moving_walls(p, ctx, driving);
   loop.collapsing = false;
   loop.last_collapse = loop.growth_step;
   loop.collapse_steps = 0;
@@ -138,6 +139,31 @@ void accumulate_window(SolverState& state, GrowthLoopState& loop, bool food, boo
 }
 
 }  // namespace
+
+double driving_factor(const GrowthSettings& c, std::uint64_t growth_step) {
+  return c.driving_factors[growth_step % c.driving_factors.size()];
+}
+
+bool driving_varies(const GrowthSettings& c) {
+  return !(c.driving_factors.size() == 1 && c.driving_factors[0] == 1.0);
+}
+
+void apply_driving_factor(SolverState& state, const GrowthLoopState& loop, const GrowthSettings& c,
+                          const CollapseContext& walls, double from) {
+  if (!driving_varies(c) || loop.collapsing) return;
+  const double to = driving_factor(c, loop.growth_step);
+  set_moving_walls(state.particles, walls, to);
+  if (to == from) return;
+  // The current changes slowly against the flow's settling time (a tide against
+  // seconds of settling), so the flow starts from the last one scaled: at the
+  // colony's Reynolds numbers (about 15) that is close to the new steady state.
+  ParticleSet& p = state.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i])) {
+      p.velocity[i] *= to / from;
+      p.velocity_previous[i] *= to / from;
+    }
+}
 
 GrowthLoopState make_growth_loop(const GrowthSettings& c) {
   GrowthLoopState s;
@@ -179,7 +205,7 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   if (loop.collapsing) {
     const CollapseSettings* k = collapse_after(c, loop.growth_step);
     if (k == nullptr) throw std::logic_error("collapse state without a break-down after this growth step");
-    event.collapse = collapse_step(state, loop, *k, spacing, ctx);
+    event.collapse = collapse_step(state, loop, *k, spacing, ctx, driving_factor(c, loop.growth_step));
     return event;
   }
   ++loop.phase_steps;
@@ -229,6 +255,9 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   loop.averaging_done = 0;
   loop.recovery_steps = 0;
   reset(loop.detector);
+  // The next interval's current (a break-down due now stops the walls first
+  // and restarts them at this factor).
+  apply_driving_factor(state, loop, c, ctx, driving_factor(c, loop.growth_step - 1));
   return event;
 }
 

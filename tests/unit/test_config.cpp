@@ -252,6 +252,11 @@ std::string schema_default(const KeySpec& k) {
       for (const YAML::Node& e : n) list.push_back(vec(e));
       return points(list);
     }
+    case KeyType::number_list: {
+      std::string list;
+      for (const YAML::Node& e : n) list += (list.empty() ? "" : ",") + num(e.as<double>());
+      return list;
+    }
     case KeyType::string:
     case KeyType::choice: return n.as<std::string>();
     case KeyType::section: break;

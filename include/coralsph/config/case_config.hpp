@@ -27,7 +27,7 @@ struct CaseError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class KeyType { number, integer, boolean, string, vec2, bool2, section, choice, vec2_list };
+enum class KeyType { number, integer, boolean, string, vec2, bool2, section, choice, vec2_list, number_list };
 
 struct KeySpec {
   const char* path;         // dotted; list items as "geometry.fluid[].min"

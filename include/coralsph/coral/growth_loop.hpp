@@ -49,6 +49,10 @@ struct GrowthSettings {
   // advances about one dx per growth step (docs/colony_measures.md), so a
   // step lasts spacing / extension_rate years.
   double extension_rate = 0.026;
+  // The current between growth steps (growth.driving_factors): the flow phase
+  // before growth step n + 1 drives the moving walls at
+  // driving_factors[n mod size] times their prescribed velocity; {1}: steady.
+  std::vector<double> driving_factors{1.0};
   std::vector<CollapseSettings> collapses;  // in increasing after_step
 };
 
@@ -69,7 +73,14 @@ struct GrowthLoopState {
   std::uint64_t collapse_rounds = 0;    // rounds of breaking again after landing (step 5 in coral/collapse.hpp)
 };
 
-// What a break-down needs of the initial particle set, by particle id.
+// The factor of the moving walls' velocity in the flow phase after
+// `growth_step` growth steps (GrowthSettings::driving_factors).
+double driving_factor(const GrowthSettings& settings, std::uint64_t growth_step);
+// Whether the current varies between growth steps (driving_factors is not {1}).
+bool driving_varies(const GrowthSettings& settings);
+
+// What a break-down, or a current that varies between growth steps, needs of
+// the initial particle set, by particle id.
 struct CollapseContext {
   std::vector<std::uint8_t> anchored_by_id;  // built as a wall particle: coral there is seabed
   std::vector<Vec> wall_velocity_by_id;      // prescribed velocity of the moving walls, m/s
@@ -118,6 +129,13 @@ double mean_fluid_speed(const ParticleSet& particles, const Vec& lo, const Vec& 
 // A global mean would dilute the colony's wake in a large domain and call the
 // flow steady while it is still adjusting to the last growth step.
 double colony_flow_speed(const ParticleSet& particles, double margin);
+
+// When the current varies: sets the moving walls to
+// driving_factor(settings, loop.growth_step) times their prescribed velocity
+// and scales the fluid's velocity by that factor over `from`, the factor the
+// flow was driven at (1 at the start of a new run, the same at a restart).
+void apply_driving_factor(SolverState& state, const GrowthLoopState& loop, const GrowthSettings& settings,
+                          const CollapseContext& walls, double from);
 
 // Call before every time step: after a growth step listed in growth.collapse
 // (and its snapshot), starts the break-down: releases the unsupported
