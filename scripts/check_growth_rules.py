@@ -12,7 +12,10 @@ after step n:
   - every reserve change is +theta or -1, +theta exactly when the particle's
     local_speed lies in the band (NaN: buried, sub-optimal);
   - a particle dies exactly when its reserves reach the death test;
-  - nothing else changes kind (dead stays dead, walls stay walls).
+  - nothing else changes kind (dead stays dead, walls stay walls);
+  - with growth.driving_factors, the moving walls of the flow phase after
+    step n move at driving_factors[n mod length] times a velocity of the
+    case's walls (in the snapshot written right after step n).
 
 With open boundaries the particle set changes between snapshots: the
 particles of both snapshots are compared (by id), and no coral may be among
@@ -40,7 +43,7 @@ import coralsph_io as cio  # noqa: E402  (the one snapshot reader)
 
 FLUID, WALL, MOVING_WALL, LIVE, DEAD = cio.FLUID, cio.WALL, cio.MOVING_WALL, cio.LIVE_CORAL, cio.DEAD_CORAL
 INFLOW, OUTFLOW = cio.INFLOW_BUFFER, cio.OUTFLOW_BUFFER
-DATASETS = ("position", "kind", "id", "energetic_reserves", "mean_speed", "local_speed")
+DATASETS = ("position", "velocity", "kind", "id", "energetic_reserves", "mean_speed", "local_speed")
 # Reserves within this of zero are zero (kReserveRoundOff in include/coralsph/coral/growth.hpp).
 RESERVE_ROUND_OFF = 1e-9
 
@@ -72,6 +75,9 @@ def rules_of(case_yaml: str) -> dict:
         "local_speed": (g.get("local_speed", "mean"), g.get("local_speed_solids", "exclude")),
         "reserve_ratio": g.get("reserve_radius_ratio"),
         "smoothing_ratio": float((case.get("particles", {}) or {}).get("smoothing_ratio", 1.3)),
+        "driving_factors": [float(f) for f in g.get("driving_factors", [1.0])],
+        "wall_velocities": [[float(v) for v in w["velocity"]] for w in ((case.get("geometry", {}) or {}).get("walls")
+                                                                       or []) if "velocity" in w],
         "period": [float(d["max"][k]) - float(d["min"][k]) if (d.get("periodic") or [False, False])[k] else 0.0
                    for k in range(2)],
     }
@@ -190,6 +196,28 @@ def check_window(snap: dict, rules: dict) -> list[str]:
             f"{int(attrs['growth_phase_steps'])} phase steps (speed_window {rules['speed_window']})"]
 
 
+def check_current(snap: dict, rules: dict) -> list[str]:
+    """growth.driving_factors: the moving walls of the flow phase after growth
+    step n at driving_factors[n mod length] times one of the case's wall
+    velocities (none to check in a break-down: the walls stand still)."""
+    import numpy as np
+
+    factors = rules["driving_factors"]
+    walls = snap["kind"] == MOVING_WALL
+    if snap["phase"] == "collapse" or factors == [1.0] or not walls.any():
+        return []
+    n = int(snap["growth_step"])
+    factor = factors[n % len(factors)]
+    velocity = snap["velocity"][walls]
+    ok = np.zeros(len(velocity), dtype=bool)
+    for v in rules["wall_velocities"]:
+        ok |= np.all(np.isclose(velocity, factor * np.asarray(v), rtol=1e-12, atol=0), axis=1)
+    if ok.all():
+        return []
+    return [f"step {n}: {int(np.sum(~ok))} moving wall particles not at {factor:g} x the case's wall velocity "
+            f"(driving_factors {factors}), e.g. {velocity[~ok][0].tolist()} m/s"]
+
+
 def common_particles(before: dict, after: dict) -> tuple[dict, dict, list[str]]:
     """The two snapshots restricted to the ids they share (all of them in a
     closed domain), and a problem for each coral particle among the others
@@ -276,6 +304,7 @@ def check_run(run_dir: str) -> tuple[int, int, list[str]]:
             continue
         rules = rules_of(after["case_yaml"])
         problems += check_window(before, rules)
+        problems += check_current(after, rules)
         problems += check_step(before, after, rules)
         steps += 1
         updates += int(np.sum(before["kind"] == LIVE))

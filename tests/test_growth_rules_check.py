@@ -102,6 +102,21 @@ class GrowthRulesFromSnapshots(unittest_main.TempDirTestCase):
         self.assertEqual(len(cgr.check_window(settling, rules)), 1)
         self.assertEqual(cgr.check_window(settling, cgr.rules_of("growth: {}")), [])
 
+    def test_a_varying_current_holds_and_a_wrong_wall_speed_is_caught(self):
+        run = self.run_case("current", "growth.driving_factors=[1,0.3,2]")
+        steps, _, problems = cgr.check_run(run)
+        self.assertEqual(problems, [])
+        self.assertGreaterEqual(steps, 5)
+        bad = shutil.copytree(run, self.path("current_copy"))
+        with h5py.File(self.snapshot_after(bad, 2), "r+") as h:
+            kind, velocity = h["kind"][()], h["velocity"][()]
+            walls = np.flatnonzero(kind == cgr.MOVING_WALL)
+            self.assertGreater(len(walls), 0)
+            velocity[walls] *= 1.0 / 2.0  # the steady current, not step 2's factor 2
+            h["velocity"][...] = velocity
+        _, _, problems = cgr.check_run(bad)
+        self.assertTrue(any("moving wall particles not at 2" in p for p in problems), problems)
+
     def test_a_wrong_reserve_change_is_caught(self):
         run = self.run_case("corrupt")
         bad = shutil.copytree(run, self.path("corrupt_copy"))
