@@ -246,10 +246,10 @@ std::vector<KeySpec> growth_run_keys() {
      "Linear extension rate of the colony front (Gass & Roberts 2006: 26 +- 5 mm/yr); one growth step lasts "
      "particles.spacing / extension_rate years (growth.csv: years)",
      nullptr},
-    {"growth.driving_factors", K::number_list, "", "[1]", 0, 100, true,
+    {"growth.driving_factors", K::number_list, "", "[1]", -100, 100, false,
      "Factors of the moving walls' prescribed velocity, one a growth interval, cycled: the flow phase before "
      "growth step n + 1 drives the walls at driving_factors[n mod length] times their velocity (a current "
-     "that varies between growth steps; [1]: a steady current)",
+     "that varies between growth steps, negative: reversed; non-zero; [1]: a steady current)",
      nullptr},
     {"growth.seed_points", K::vec2_list, "m", "[]", -kInf, kInf, false,
      "Seed points on the seabed face, e.g. [[2.0, 0.0]]", nullptr},

@@ -354,6 +354,11 @@ void validate_growth(const Section& growth, const CaseConfig& c) {
     growth.section("steady_state")
         .fail("max_steps", "expected max_steps >= min_steps (" + std::to_string(g.min_steps) + ")");
   const bool moving_walls = std::any_of(c.walls.begin(), c.walls.end(), [](const WallRegion& w) { return w.velocity.norm() > 0.0; });
+  for (std::size_t i = 0; i < g.driving_factors.size(); ++i)
+    if (g.driving_factors[i] == 0.0)
+      growth.reader().fail(growth.at("driving_factors"), growth.path("driving_factors") + "." + std::to_string(i),
+                           "expected a non-zero factor in [-100, 100] (a still current never reaches a steady "
+                           "state to grow in), got 0");
   if (g.enabled && driving_varies(g) && !moving_walls)
     growth.fail("driving_factors", "expected [1] in a case without moving walls (geometry.walls[].velocity): the "
                                    "factors scale the moving walls' velocity");

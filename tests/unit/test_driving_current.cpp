@@ -48,7 +48,7 @@ TEST_CASE("driving factors cycle over the growth intervals", "[growth][current]"
 TEST_CASE("each flow phase drives the walls at its interval's factor, from the last flow scaled",
           "[growth][current]") {
   const CaseConfig c = load_case(coralsph_test::source_path(kTiny),
-                                 {{"growth.driving_factors", "[0.5, 2, 1]"}, {"growth.steps", "3"}});
+                                 {{"growth.driving_factors", "[0.5, -2, 1]"}, {"growth.steps", "3"}});
   ParticleSet initial = build_particles(c);
   const CollapseContext walls = make_collapse_context(initial);
   place_colony_seeds(initial, c);
@@ -66,7 +66,7 @@ TEST_CASE("each flow phase drives the walls at its interval's factor, from the l
   check_walls(0.5);
   for (std::size_t i = 0; i < s.particles.size(); ++i)
     if (is_fluid(s.particles.kind[i])) REQUIRE(s.particles.velocity[i] == Vec(0.5 * built[i]));
-  const double factors[] = {0.5, 2.0, 1.0};
+  const double factors[] = {0.5, -2.0, 1.0};
   while (loop.growth_step < 3) {
     REQUIRE_FALSE(advance_step(s, 1.0).failed);
     const std::vector<Vec> before = s.particles.velocity;
@@ -125,7 +125,9 @@ TEST_CASE("driving factors are checked against the case", "[growth][current][con
   const std::string zero = error_of(tiny, {{"growth.driving_factors", "[1, 0]"}});
   CHECK(zero.find("case.yaml") != std::string::npos);
   CHECK(zero.find("growth.driving_factors.1") != std::string::npos);
-  CHECK(zero.find("(0, 100]") != std::string::npos);
+  CHECK(zero.find("non-zero") != std::string::npos);
+  CHECK(error_of(tiny, {{"growth.driving_factors", "[1, -1]"}}).empty());
+  CHECK(error_of(tiny, {{"growth.driving_factors", "[1, 101]"}}).find("[-100, 100]") != std::string::npos);
   CHECK(error_of(tiny, {{"growth.driving_factors", "[]"}}).find("non-empty list") != std::string::npos);
   CHECK(error_of(tiny, {{"growth.driving_factors", "0.5"}}).find("growth.driving_factors") != std::string::npos);
   const std::string still = error_of(tiny, {{"growth.driving_factors", "[1, 0.3]"},
