@@ -77,6 +77,20 @@ VARIANTS: dict[str, tuple[list[str], str]] = {
     "whole_one_after": (["growth.speed_window=whole_interval", "growth.conversions_per_coral=one",
                          "growth.reserve_update=after_growth"],
                         "Algorithm 1 read line by line: whole interval, one conversion per coral, reserves after growth"),
+    # A current that varies between growth steps (growth.driving_factors), on the shipped rules.
+    "slack2": (["growth.driving_factors=[1,1,1,1,1,1,0.3,0.3]"],
+               "a slack current (0.3 x) over 2 of every 8 growth intervals"),
+    "slack3": (["growth.driving_factors=[1,1,1,1,1,0.3,0.3,0.3]"],
+               "a slack current (0.3 x) over 3 of every 8 growth intervals"),
+    "slack3_12": (["growth.driving_factors=[1,1,1,1,1,1,1,1,1,0.3,0.3,0.3]"],
+                  "a slack current (0.3 x) over 3 of every 12 growth intervals"),
+    "surge2": (["growth.driving_factors=[1,1,1,1,1,1,2,2]"], "a surge (2 x) over 2 of every 8 growth intervals"),
+    "surge5": (["growth.driving_factors=[1,1,1,1,1,1,5,5]"], "a surge (5 x) over 2 of every 8 growth intervals"),
+    "storm": (["growth.driving_factors=[1,1,1,1,1,0.3,0.3,0.3,1,1,1,1,1,4,4]"],
+              "a slack (0.3 x, 3 intervals) and a surge (4 x, 2 intervals) in every 15"),
+    "rev4": (["growth.driving_factors=[1,1,1,1,-1,-1,-1,-1]"], "the current reversed every 4 growth intervals"),
+    "rev8": (["growth.driving_factors=[1,1,1,1,1,1,1,1,-1,-1,-1,-1,-1,-1,-1,-1]"],
+             "the current reversed every 8 growth intervals"),
 }
 
 
