@@ -23,8 +23,14 @@ those that entered or left.
 
 Snapshots of a gravity break-down (phase 'collapse') are skipped: coral moves.
 
+--dead-front also counts, for every growth step, the dead-only front: fluid
+that stays fluid although its window-averaged speed lies in the band,
+because the only coral within the growth cut-off is dead (before the step).
+Those are the growth events the death rule removed; a run with ER0 = inf
+would have grown them, so a run whose count stays 0 grows A's colony.
+
 Usage:
-    $PYTHON scripts/check_growth_rules.py RUN_DIR [--quiet]
+    $PYTHON scripts/check_growth_rules.py RUN_DIR [--quiet] [--dead-front]
 
 Exit status 0 when every step passes, 1 with the first violations listed,
 2 for bad arguments. Needs numpy, h5py and yaml (Debian: python3-numpy,
@@ -293,6 +299,28 @@ def check_step(before: dict, after: dict, rules: dict) -> list[str]:
     return problems
 
 
+def dead_front(before: dict, after: dict, rules: dict) -> int:
+    """In-band fluid after the step within the growth cut-off of coral dead
+    before it and of no coral live before it."""
+    import numpy as np
+
+    before, after, _ = common_particles(before, after)
+    still = np.flatnonzero((before["kind"] == FLUID) & (after["kind"] == FLUID))
+    band = still[in_band(after["mean_speed"][still], rules["band"])]
+    if len(band) == 0 or not np.any(before["kind"] == DEAD):
+        return 0
+    radius = rules["growth_ratio"] * after["spacing"]
+    near_dead = near_live(after["position"], before["kind"] == DEAD, band, radius, rules["period"])
+    near_alive = near_live(after["position"], before["kind"] == LIVE, band, radius, rules["period"])
+    return int(np.sum(near_dead & ~near_alive))
+
+
+def dead_front_run(run_dir: str) -> list[tuple[int, int]]:
+    """(growth step, dead-only front) for every growth step outside a break-down."""
+    return [(int(a["growth_step"]), dead_front(b, a, rules_of(a["case_yaml"])))
+            for b, a in growth_pairs(run_dir) if "collapse" not in (b["phase"], a["phase"])]
+
+
 def check_run(run_dir: str) -> tuple[int, int, list[str]]:
     """(growth steps checked, reserve updates checked, problems)."""
     import numpy as np
@@ -315,6 +343,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("run_dir")
     p.add_argument("--quiet", action="store_true")
+    p.add_argument("--dead-front", action="store_true",
+                   help="also print each growth step's in-band fluid next to dead coral only")
     a = p.parse_args(argv)
     if not os.path.isdir(a.run_dir):
         print(f"check_growth_rules: {a.run_dir}: not a directory", file=sys.stderr)
@@ -325,6 +355,10 @@ def main(argv=None) -> int:
         return 1
     for line in problems[:20]:
         print(line)
+    if a.dead_front:
+        counts = dead_front_run(a.run_dir)
+        print("dead-only front (growth step: in-band fluid particles): " +
+              ", ".join(f"{n}: {c}" for n, c in counts if c) + f"; total {sum(c for _, c in counts)}")
     if not a.quiet or problems:
         print(f"check_growth_rules: {steps} growth steps, {updates} reserve updates checked, "
               f"{len(problems)} violations")

@@ -168,6 +168,26 @@ class GrowthRulesFromSnapshots(unittest_main.TempDirTestCase):
         _, _, problems = cgr.common_particles(lost, after)
         self.assertTrue(any("coral particle 4 left" in p for p in problems), problems)
 
+    def test_the_dead_only_front_counts_in_band_water_next_to_dead_coral_alone(self):
+        dx = 0.025
+        F, L, D = cgr.FLUID, cgr.LIVE, cgr.DEAD
+        # x in dx: dead coral at 0, live coral at 10; fluid at 1 (next to the
+        # dead coral only), 11 (next to the live one), 1.2 below the band, 3 beyond the cut-off.
+        xs = [0, 10, 1, 11, 1.2, 3]
+        kinds = [D, L, F, F, F, F]
+        speeds = [np.nan, np.nan, 0.04, 0.04, 0.01, 0.04]
+
+        def snap():
+            s = {d: np.zeros(len(xs)) for d in cgr.DATASETS}
+            s.update(position=np.array([[x * dx, 0.0] for x in xs]), id=np.arange(len(xs)),
+                     kind=np.array(kinds, dtype=np.uint8), mean_speed=np.array(speeds), spacing=dx, growth_step=4)
+            return s
+
+        rules = cgr.rules_of("growth: {}")
+        self.assertEqual(cgr.dead_front(snap(), snap(), rules), 1)
+        kinds[0] = L  # the same water next to live coral is no dead-only front
+        self.assertEqual(cgr.dead_front(snap(), snap(), rules), 0)
+
 
 if __name__ == "__main__":
     sys.exit(unittest_main.main(sys.modules[__name__]))
