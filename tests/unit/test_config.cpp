@@ -325,6 +325,12 @@ const Fields<GrowthSettings> growth_fields = {
        return std::string(g.speed_window == SpeedWindowSpan::whole_interval ? "whole_interval" : "steady");
      }},
     {"growth.extension_rate", [](const GrowthSettings& g) { return num(g.extension_rate); }},
+    {"growth.driving_factors",
+     [](const GrowthSettings& g) {
+       std::string list;
+       for (double f : g.driving_factors) list += (list.empty() ? "" : ",") + num(f);
+       return list;
+     }},
 };
 
 const Fields<GrowthRules> growth_rule_fields = {
