@@ -18,61 +18,6 @@ find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 
-add_library(coralsph_core
-  src/core/kernel.cpp
-  src/core/particles.cpp
-  src/core/neighbours.cpp
-  src/fluid/interactions.cpp
-  src/fluid/pair_fields.cpp
-  src/fluid/pair_loop_double.cpp
-  src/fluid/pair_loop_lanes.cpp
-  src/fluid/boundary_fields.cpp
-  src/fluid/density_and_pressure.cpp
-  src/coral/food.cpp
-  src/fluid/food_transport.cpp
-  src/fluid/integrator.cpp
-  src/setup/particle_builder.cpp
-  src/setup/geometry_check.cpp
-  src/config/case_config.cpp
-  src/config/case_reader.cpp
-  src/config/csv_table.cpp
-  src/config/read_sections.cpp
-  src/config/schema.cpp
-  src/config/step_limits.cpp
-  src/config/validation.cpp
-  src/output/snapshots.cpp
-  src/fluid/solver.cpp
-  src/app/progress.cpp
-  src/app/run.cpp
-  src/app/run_common.cpp
-  src/app/run_outputs.cpp
-  src/app/check.cpp
-  src/setup/restart.cpp
-  src/coral/collapse.cpp
-  src/coral/collapse_settle.cpp
-  src/coral/member_grid.cpp
-  src/coral/growth.cpp
-  src/coral/colony.cpp
-  src/coral/flow_phase.cpp
-  src/coral/growth_loop.cpp
-  src/output/growth_table.cpp
-  src/setup/memory_estimate.cpp
-  src/output/output_dir.cpp
-  src/core/shapes.cpp
-  src/fluid/forces_on_bodies.cpp
-  src/output/force_table.cpp
-  src/fluid/open_boundaries.cpp
-  src/setup/initial_flow.cpp
-  src/setup/solver_setup.cpp
-)
-target_include_directories(coralsph_core PUBLIC include ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(coralsph_core PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(coralsph_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES} yaml-cpp)
-# No errno from sqrt: lets the pair loops vectorise (we never read errno).
-target_compile_options(coralsph_core PUBLIC -Wall -Wextra -fno-math-errno)
-if(CORALSPH_NATIVE)
-  target_compile_options(coralsph_core PUBLIC -march=native)
-endif()
 # The mixed-precision pair loop's lanes (kPairLanes, include/coralsph/fluid/interactions.hpp):
 # 8 floats (256-bit vectors), or 16 (512-bit) on AMD Zen 5 (family 26 with
 # AVX-512), whose 512-bit units suit them; Intel's AVX-512 does not gain
@@ -96,11 +41,92 @@ else()
   message(FATAL_ERROR "CORALSPH_PAIR_LANES: expected auto, 8 or 16, got '${CORALSPH_PAIR_LANES}'")
 endif()
 message(STATUS "coralsph: the mixed-precision pair loop runs ${coralsph_lanes} lanes (CORALSPH_PAIR_LANES=${CORALSPH_PAIR_LANES})")
-target_compile_definitions(coralsph_core PUBLIC CORALSPH_PAIR_LANES=${coralsph_lanes})
-if(CORALSPH_SANITIZE)
-  target_compile_options(coralsph_core PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  target_link_options(coralsph_core PUBLIC -fsanitize=address,undefined)
-endif()
+
+# The solver (core/ and fluid/, docs/model.md §2), compiled once per
+# dimension from the same sources: coralsph_solver (2D), which every other
+# layer builds on, and coralsph_solver_3d. CORALSPH_DIMENSION (core/vec.hpp)
+# is the one difference; each build's names live in their own inline
+# namespace, so that a binary may link both.
+set(CORALSPH_SOLVER_SOURCES
+  src/core/kernel.cpp
+  src/core/particles.cpp
+  src/core/neighbours.cpp
+  src/fluid/interactions.cpp
+  src/fluid/pair_fields.cpp
+  src/fluid/pair_loop_double.cpp
+  src/fluid/pair_loop_lanes.cpp
+  src/fluid/boundary_fields.cpp
+  src/fluid/density_and_pressure.cpp
+  src/fluid/food_transport.cpp
+  src/fluid/integrator.cpp
+  src/fluid/solver.cpp
+  src/core/shapes.cpp
+  src/fluid/forces_on_bodies.cpp
+  src/fluid/open_boundaries.cpp
+)
+
+# The compile settings every coralsph library shares.
+function(coralsph_compile_settings target)
+  target_include_directories(${target} PUBLIC include)
+  target_compile_definitions(${target} PUBLIC CORALSPH_VERSION="${PROJECT_VERSION}" CORALSPH_PAIR_LANES=${coralsph_lanes})
+  # No errno from sqrt: lets the pair loops vectorise (we never read errno).
+  target_compile_options(${target} PUBLIC -Wall -Wextra -fno-math-errno)
+  if(CORALSPH_NATIVE)
+    target_compile_options(${target} PUBLIC -march=native)
+  endif()
+  if(CORALSPH_SANITIZE)
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+foreach(dimension 2 3)
+  set(target coralsph_solver)
+  if(dimension EQUAL 3)
+    set(target coralsph_solver_3d)
+  endif()
+  add_library(${target} ${CORALSPH_SOLVER_SOURCES})
+  coralsph_compile_settings(${target})
+  target_compile_definitions(${target} PUBLIC CORALSPH_DIMENSION=${dimension})
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+endforeach()
+
+# The layers above the solver (coral/, output/, config/, setup/, app/), 2D.
+add_library(coralsph_core
+  src/coral/food.cpp
+  src/setup/particle_builder.cpp
+  src/setup/geometry_check.cpp
+  src/config/case_config.cpp
+  src/config/case_reader.cpp
+  src/config/csv_table.cpp
+  src/config/read_sections.cpp
+  src/config/schema.cpp
+  src/config/step_limits.cpp
+  src/config/validation.cpp
+  src/output/snapshots.cpp
+  src/app/progress.cpp
+  src/app/run.cpp
+  src/app/run_common.cpp
+  src/app/run_outputs.cpp
+  src/app/check.cpp
+  src/setup/restart.cpp
+  src/coral/collapse.cpp
+  src/coral/collapse_settle.cpp
+  src/coral/member_grid.cpp
+  src/coral/growth.cpp
+  src/coral/colony.cpp
+  src/coral/flow_phase.cpp
+  src/coral/growth_loop.cpp
+  src/output/growth_table.cpp
+  src/setup/memory_estimate.cpp
+  src/output/output_dir.cpp
+  src/output/force_table.cpp
+  src/setup/initial_flow.cpp
+  src/setup/solver_setup.cpp
+)
+coralsph_compile_settings(coralsph_core)
+target_include_directories(coralsph_core PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(coralsph_core PUBLIC coralsph_solver ${HDF5_C_LIBRARIES} yaml-cpp)
 
 add_executable(coralsph src/app/main.cpp)
 target_link_libraries(coralsph PRIVATE coralsph_core)

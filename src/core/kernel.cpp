@@ -3,6 +3,7 @@
 #include <cmath>
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 WendlandKernel make_wendland_kernel(double smoothing_length) {
   WendlandKernel k;
@@ -15,4 +16,5 @@ WendlandKernel make_wendland_kernel(double smoothing_length) {
   return k;
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

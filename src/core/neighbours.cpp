@@ -4,6 +4,7 @@
 #include <cmath>
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach) {
   CellGrid g;
@@ -29,7 +30,7 @@ CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach)
 namespace {
 // A grid shape with its per-cell storage.
 CellGrid with_cells(CellGrid g) {
-  g.cell_start.assign(static_cast<std::size_t>(g.cells[0]) * g.cells[1] + 1, 0);
+  g.cell_start.assign(g.cell_count() + 1, 0);
   return g;
 }
 }  // namespace
@@ -51,15 +52,13 @@ CellGrid make_neighbour_grid(const Domain& domain, double support_radius, double
 
 void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& g) {
   const std::size_t n = position.size();
-  const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
+  const std::size_t ncell = g.cell_count();
   g.cell_of.resize(n);
   g.order.resize(n);
   g.cursor.resize(ncell);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    int cx, cy;
-    cell_of_point(g, position[i][0], position[i][1], cx, cy);
-    g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(cx, cy));
+    g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(cell_of_point(g, position[i])));
   }
   // Counting sort, stable: the order within a cell is the previous order.
   std::fill(g.cell_start.begin(), g.cell_start.end(), 0u);
@@ -89,14 +88,12 @@ std::vector<std::uint32_t> sort_members_by_cell(const std::vector<Vec>& position
                                                 const std::vector<std::uint64_t>& id,
                                                 const std::vector<std::uint32_t>& members, CellGrid& g) {
   const std::size_t n = members.size();
-  const std::size_t ncell = static_cast<std::size_t>(g.cells[0]) * g.cells[1];
+  const std::size_t ncell = g.cell_count();
   g.cell_of.resize(n);
   g.cursor.resize(ncell);
   g.cell_start.assign(ncell + 1, 0u);
   for (std::size_t k = 0; k < n; ++k) {
-    int cx, cy;
-    cell_of_point(g, position[members[k]][0], position[members[k]][1], cx, cy);
-    g.cell_of[k] = static_cast<std::uint32_t>(g.cell_index(cx, cy));
+    g.cell_of[k] = static_cast<std::uint32_t>(g.cell_index(cell_of_point(g, position[members[k]])));
     ++g.cell_start[g.cell_of[k] + 1];
   }
   for (std::size_t c = 0; c < ncell; ++c) g.cell_start[c + 1] += g.cell_start[c];
@@ -140,4 +137,5 @@ void wrap_periodic(std::vector<Vec>& position, const Domain& domain) {
   }
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

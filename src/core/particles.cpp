@@ -5,6 +5,7 @@
 #include <string>
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 namespace {
 constexpr std::size_t field_count() {
@@ -90,4 +91,5 @@ std::vector<std::uint32_t> index_by_id(const ParticleSet& p) {
   return index;
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -3,6 +3,7 @@
 #include <cmath>
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
@@ -44,4 +45,5 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   }
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -5,6 +5,7 @@
 #include "coralsph/fluid/equations/density_smoothing.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   // A local copy, so that the stores into pressure cannot alias the constants
@@ -42,4 +43,5 @@ void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& 
   }
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

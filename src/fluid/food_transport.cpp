@@ -7,6 +7,7 @@
 #include "coralsph/core/deterministic_sum.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 void integrate_food(ParticleSet& p, const std::vector<double>& food_rate, double dt) {
   if (food_rate.empty()) return;
@@ -18,7 +19,9 @@ void integrate_food(ParticleSet& p, const std::vector<double>& food_rate, double
 
 namespace {
 bool inside_box(const Vec& r, const Box& b) {
-  return r[0] >= b.min[0] && r[0] <= b.max[0] && r[1] >= b.min[1] && r[1] <= b.max[1];
+  bool inside = true;
+  for (int d = 0; d < kDimension; ++d) inside = inside && r[d] >= b.min[d] && r[d] <= b.max[d];
+  return inside;
 }
 }  // namespace
 
@@ -45,4 +48,5 @@ double fluid_food(const ParticleSet& p, double reference_density) {
   });
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -3,15 +3,27 @@
 #include <unordered_set>
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 namespace {
 // The sums of one fluid particle over the particles of one group (a body, or
 // a kind of neighbour for the energy budget).
 struct BodySums {
-  double px = 0.0, py = 0.0;  // pressure (and repulsion) acceleration, m/s^2
-  MorrisSum morris;           // the viscous sum before its factor
-  double tx = 0.0, ty = 0.0;  // the transport velocity's momentum term, m/s^2 (where it is on)
+  Components pressure{};   // pressure (and repulsion) acceleration, m/s^2
+  MorrisSum morris;        // the viscous sum before its factor
+  Components transport{};  // the transport velocity's momentum term, m/s^2 (where it is on)
 };
+
+Vec vec_of(const Components& c) {
+  Vec v;
+  for (int d = 0; d < kDimension; ++d) v[d] = c[d];
+  return v;
+}
+Components components_at(const std::array<std::vector<double>, kDimension>& c, std::size_t i) {
+  Components out;
+  for (int d = 0; d < kDimension; ++d) out[d] = c[d][i];
+  return out;
+}
 
 // The pair terms of fluid particle i with its neighbours: per group (the
 // group of neighbour j is group_of[j], none where it is -1) the sums above,
@@ -20,35 +32,37 @@ struct BodySums {
 void fluid_group_sums(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel, double support2,
                       double eta2, const WallRepulsion& repulsion, const std::vector<std::int32_t>& group_of,
                       bool transport_terms, std::size_t i, std::vector<BodySums>& sums, double& moment) {
-  const double xi = f.x[i], yi = f.y[i];
+  const Components ri = components_at(f.r, i), wi = components_at(f.w, i);
   const double r02 = repulsion.cutoff * repulsion.cutoff;
   const bool repel = repulsion.enabled && repulsion.strength > 0.0;
   // The transport term where asked for and on (pack_transport_fields filled its fields).
-  const bool transport = transport_terms && f.dvx.size() == f.x.size();
-  int cx, cy;
-  cell_of_point(grid, xi, yi, cx, cy);
+  const bool transport = transport_terms && f.dv[0].size() == f.size();
   MorrisSum all;
-  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-    const double bx = xi - sx, by = yi - sy;
+  for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t b, std::uint32_t e, const Vec& shift) {
     for (std::uint32_t j = b; j < e; ++j) {
-      const double dx = bx - f.x[j], dy = by - f.y[j];
-      const double r2 = dx * dx + dy * dy;
+      Components d;
+      for (int k = 0; k < kDimension; ++k) d[k] = (ri[k] - shift[k]) - f.r[k][j];
+      double r2 = d[0] * d[0];
+      for (int k = 1; k < kDimension; ++k) r2 += d[k] * d[k];
       if (j == i) continue;
       const std::int32_t group = group_of[j];
       // Eq. 18: from boundary particles only, within r0 (which may reach past the support).
       if (repel && group >= 0 && f.boundary[j] && r2 < r02)
-        add_wall_repulsion(repulsion.strength, r02, r2, dx, dy, sums[group].px, sums[group].py);
+        add_wall_repulsion(repulsion.strength, r02, r2, d, sums[group].pressure);
       if (r2 >= support2) continue;
       const double fw = kernel.gradient_factor(r2);
       const double v_fw = f.volume[j] * fw;
-      add_morris_term(v_fw, r2, eta2, 0.0, 0.0, all);
+      add_morris_term(v_fw, r2, eta2, Components{}, all);
       if (group < 0) continue;
       BodySums& s = sums[group];
-      add_pressure_term(f.p_over_rho2[i], f.p_over_rho2[j], f.mass[j] * fw, dx, dy, s.px, s.py);  // Eq. 4
-      add_morris_term(v_fw, r2, eta2, f.wx[i] - f.wx[j], f.wy[i] - f.wy[j], s.morris);
+      add_pressure_term(f.p_over_rho2[i], f.p_over_rho2[j], f.mass[j] * fw, d, s.pressure);  // Eq. 4
+      Components u;
+      for (int k = 0; k < kDimension; ++k) u[k] = wi[k] - f.w[k][j];
+      add_morris_term(v_fw, r2, eta2, u, s.morris);
       if (!transport) continue;
-      const TransportMotion mi{f.vx[i], f.vy[i], f.transport_row(i)}, mj{f.vx[j], f.vy[j], f.transport_row(j)};
-      add_transport_momentum_term(f.mass[j] * fw, mi, mj, dx, dy, s.tx, s.ty);
+      const TransportMotion mi{components_at(f.v, i), f.transport_row(i)};
+      const TransportMotion mj{components_at(f.v, j), f.transport_row(j)};
+      add_transport_momentum_term(f.mass[j] * fw, mi, mj, d, s.transport);
     }
   });
   moment = all.laplacian_moment;
@@ -62,7 +76,7 @@ void for_each_fluid_group_sums(const PairFields& f, const CellGrid& grid, const 
                                const FluidProperties& fluid, const WallRepulsion& repulsion,
                                const std::vector<std::int32_t>& group_of, std::size_t groups, bool transport_terms,
                                Each&& each) {
-  const std::size_t n = f.x.size();
+  const std::size_t n = f.size();
   const double support2 = kernel.support_radius() * kernel.support_radius();
   const double eta2 = morris_eta2(kernel.smoothing_length);
   const double two_mu = 2.0 * fluid.dynamic_viscosity;
@@ -85,16 +99,15 @@ void for_each_fluid_group_sums(const PairFields& f, const CellGrid& grid, const 
 std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                                    const FluidProperties& fluid, const WallRepulsion& repulsion,
                                    const std::vector<std::int32_t>& body_of, std::size_t bodies) {
-  const std::size_t n = f.x.size();
+  const std::size_t n = f.size();
   // Per particle and body, so that the sum below runs in a fixed order.
   std::vector<BodyForce> part(n * bodies);
   for_each_fluid_group_sums(f, grid, kernel, fluid, repulsion, body_of, bodies, false,
                             [&](std::size_t i, const std::vector<BodySums>& sums, double scale) {
                               for (std::size_t b = 0; b < bodies; ++b) {
                                 // The reaction on the body: minus what it does to fluid particle i.
-                                part[i * bodies + b].pressure = -f.mass[i] * Vec(sums[b].px, sums[b].py);
-                                part[i * bodies + b].viscous =
-                                    -f.mass[i] * scale * Vec(sums[b].morris.x, sums[b].morris.y);
+                                part[i * bodies + b].pressure = -f.mass[i] * vec_of(sums[b].pressure);
+                                part[i * bodies + b].viscous = -f.mass[i] * scale * vec_of(sums[b].morris.sum);
                               }
                             });
   std::vector<BodyForce> out(bodies);
@@ -131,23 +144,26 @@ EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const Wend
                            const std::vector<std::int32_t>& group_of) {
   const Vec g = fluid.body_force;
   // Per fluid particle, so that the sum below runs in a fixed order.
-  std::vector<EnergyBudget> part(f.x.size());
+  std::vector<EnergyBudget> part(f.size());
   for_each_fluid_group_sums(
       f, grid, kernel, fluid, repulsion, group_of, kEnergyGroups, true,
       [&](std::size_t i, const std::vector<BodySums>& sums, double scale) {
-        const double m = f.mass[i], vx = f.vx[i], vy = f.vy[i];
-        auto viscous_power = [&](int group) { return m * scale * (vx * sums[group].morris.x + vy * sums[group].morris.y); };
-        auto pressure_power = [&](int group) { return m * (vx * sums[group].px + vy * sums[group].py); };
+        const double m = f.mass[i];
+        const Components v = components_at(f.v, i);
+        auto viscous_power = [&](int group) { return m * scale * dot(v, sums[group].morris.sum); };
+        auto pressure_power = [&](int group) { return m * dot(v, sums[group].pressure); };
         EnergyBudget& e = part[i];
-        e.kinetic_energy = 0.5 * m * (vx * vx + vy * vy);
+        e.kinetic_energy = 0.5 * m * dot(v, v);
         e.fluid_viscous_power = viscous_power(kEnergyFluid);
         e.wall_viscous_power = viscous_power(kEnergyFixedBoundary);
         e.moving_wall_power = viscous_power(kEnergyMovingWall);
         e.wall_pressure_power = pressure_power(kEnergyFixedBoundary);
         e.moving_wall_pressure_power = pressure_power(kEnergyMovingWall);
         e.pressure_power = pressure_power(kEnergyFluid) + e.wall_pressure_power + e.moving_wall_pressure_power;
-        for (const BodySums& group : sums) e.transport_power += m * (vx * group.tx + vy * group.ty);
-        e.body_force_power = m * (vx * g[0] + vy * g[1]);
+        Components gc;
+        for (int d = 0; d < kDimension; ++d) gc[d] = g[d];
+        for (const BodySums& group : sums) e.transport_power += m * dot(v, group.transport);
+        e.body_force_power = m * dot(v, gc);
       });
   EnergyBudget out;
   for (const EnergyBudget& e : part) out += e;
@@ -166,7 +182,7 @@ EnergyBudget last_step_energy_budget(const SolverState& s) {
   const ParticleSet& p = s.particles;
   // Moving walls in the pair fields' order: that of the particle set, or with
   // open boundaries (which reorder it after the pair loop) that of pair_ids.
-  std::vector<bool> moving(s.pair_fields.x.size());
+  std::vector<bool> moving(s.pair_fields.size());
   if (s.settings.open.any()) {
     std::unordered_set<std::uint64_t> moving_ids;
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -179,4 +195,5 @@ EnergyBudget last_step_energy_budget(const SolverState& s) {
                        energy_groups(s.pair_fields.boundary, moving));
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -5,6 +5,16 @@
 #include "coralsph/fluid/equations/shifting.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
+
+namespace {
+// Particle i's dv of this step.
+Vec transport_correction(const StepMotion& motion, std::size_t i) {
+  Vec dv;
+  for (int d = 0; d < kDimension; ++d) dv[d] = motion.transport_dv[d][i];
+  return dv;
+}
+}  // namespace
 
 std::size_t integrate_step(ParticleSet& p, const InteractionRates& rates, const StepMotion& motion,
                            const Domain& domain) {
@@ -12,8 +22,7 @@ std::size_t integrate_step(ParticleSet& p, const InteractionRates& rates, const 
   const double dt = motion.dt;
   const bool euler_step = motion.euler_step;
   const double half_dt2 = 0.5 * dt * dt;
-  const double *dvx = motion.transport_dvx, *dvy = motion.transport_dvy;
-  const bool transport = dvx != nullptr;
+  const bool transport = motion.transport_dv[0] != nullptr;
   const bool shift = motion.shifting_coefficient > 0.0;
   std::size_t first_bad = n;
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
@@ -29,7 +38,7 @@ std::size_t integrate_step(ParticleSet& p, const InteractionRates& rates, const 
     if (is_buffer(p.kind[i])) p.position[i] += dt * v;  // an open boundary's buffer: its face's velocity
     if (is_fluid(p.kind[i])) {
       const Vec& a = rates.acceleration[i];
-      p.position[i] += dt * (transport ? Vec(v + Vec(dvx[i], dvy[i])) : v) + half_dt2 * a;
+      p.position[i] += dt * (transport ? Vec(v + transport_correction(motion, i)) : v) + half_dt2 * a;
       p.velocity[i] = v_base + (euler_step ? dt : 2.0 * dt) * a;
       if (shift)
         shift_particle(p.position[i], p.velocity[i], rates.concentration_gradient[i], motion.shifting_coefficient,
@@ -40,4 +49,5 @@ std::size_t integrate_step(ParticleSet& p, const InteractionRates& rates, const 
   return first_bad;
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -6,6 +6,7 @@
 #include "coralsph/fluid/detail/pair_terms.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 void InteractionRates::resize(std::size_t n, bool with_concentration_gradient) {
   density_rate.resize(n);
@@ -18,9 +19,22 @@ namespace {
 using namespace detail;
 
 PairArrays pair_arrays(const PairFields& f) {
-  return {f.x.data(), f.y.data(), f.vx.data(), f.vy.data(), f.wx.data(), f.wy.data(), f.mass.data(),
-          f.volume.data(), f.p_over_rho2.data(), f.dvx.data(), f.dvy.data(),
-          f.food.data(), f.density.data(), f.boundary.data(), f.single.data(), f.single_transport.data()};
+  PairArrays a;
+  for (int d = 0; d < kDimension; ++d) {
+    a.r[d] = f.r[d].data();
+    a.v[d] = f.v[d].data();
+    a.w[d] = f.w[d].data();
+    a.dv[d] = f.dv[d].data();
+  }
+  a.mass = f.mass.data();
+  a.volume = f.volume.data();
+  a.p_rho2 = f.p_over_rho2.data();
+  a.food = f.food.data();
+  a.density = f.density.data();
+  a.boundary = f.boundary.data();
+  a.single = f.single.data();
+  a.single_transport = f.single_transport.data();
+  return a;
 }
 
 PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties& fluid,
@@ -34,8 +48,7 @@ PairConstants pair_constants(const WendlandKernel& kernel, const FluidProperties
   c.lj_strength = repulsion.strength;
   c.repel = repulsion.enabled && repulsion.strength > 0.0;
   c.renormalise = fluid.renormalise_viscous_operator;
-  c.fx = fluid.body_force[0];
-  c.fy = fluid.body_force[1];
+  for (int d = 0; d < kDimension; ++d) c.f[d] = fluid.body_force[d];
   c.food_d = food_diffusivity;
   c.background_pressure = background_pressure;
   return c;
@@ -51,7 +64,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                   double food_diffusivity, double background_pressure, bool mixed_precision, bool gradient,
                   InteractionRates& rates) {
-  const std::size_t n = f.x.size();
+  const std::size_t n = f.size();
   rates.resize(n, gradient);
   if (kTransport) rates.background_acceleration.resize(n);
   else rates.background_acceleration.clear();
@@ -84,4 +97,5 @@ void compute_interactions(const PairFields& fields, const CellGrid& grid, const 
   else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -7,9 +7,10 @@
 #include "coralsph/core/shapes.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
-  const double y0 = b.from[1], y1 = b.to[1];
+  const double y0 = b.from[kUp], y1 = b.to[kUp];
   const double sign = b.side == WallSide::left ? 1.0 : -1.0;  // into the domain
   double u = 0.0;
   switch (b.profile) {
@@ -21,7 +22,7 @@ double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
       break;
     }
     case InflowProfile::table: {
-      const std::vector<Vec>& t = b.table;
+      const std::vector<PlaneVec>& t = b.table;
       if (y <= t.front()[0]) u = t.front()[1];
       else if (y >= t.back()[0]) u = t.back()[1];
       else u = interpolate_rows(t, y);
@@ -41,8 +42,8 @@ OpenFace make_face(const OpenBoundarySettings& b, double dx) {
   f.enabled = b.enabled;
   f.x = b.from[0];
   f.outward = b.side == WallSide::right ? 1.0 : -1.0;
-  f.y_min = b.from[1];
-  f.y_max = b.to[1];
+  f.up_min = b.from[kUp];
+  f.up_max = b.to[kUp];
   f.depth = b.layers * dx;
   return f;
 }
@@ -55,17 +56,17 @@ OpenBoundaries make_open_boundaries(const OpenBoundarySettings& inflow, const Op
   o.non_reflecting_outflow = outflow.enabled && outflow.non_reflecting;
   // The inflow's flux as a mean speed through the outflow's face (of another height, perhaps).
   if (o.non_reflecting_outflow)
-    o.inflow_mean_speed = inflow_volume_flux(inflow, dx) / (outflow.to[1] - outflow.from[1]);
+    o.inflow_mean_speed = inflow_volume_flux(inflow, dx) / (outflow.to[kUp] - outflow.from[kUp]);
   o.inflow = make_face(inflow, dx);
   o.outflow = make_face(outflow, dx);
   return o;
 }
 
 int buffer_rows(const OpenBoundarySettings& b, double dx) {
-  return static_cast<int>(std::floor((b.to[1] - b.from[1]) / dx + 1e-6));
+  return static_cast<int>(std::floor((b.to[kUp] - b.from[kUp]) / dx + 1e-6));
 }
 
-double buffer_row_y(const OpenBoundarySettings& b, int row, double dx) { return b.from[1] + (row + 0.5) * dx; }
+double buffer_row_y(const OpenBoundarySettings& b, int row, double dx) { return b.from[kUp] + (row + 0.5) * dx; }
 
 double inflow_volume_flux(const OpenBoundarySettings& b, double dx) {
   double sum = 0.0;
@@ -82,17 +83,37 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
     const OpenFace f = make_face(b, dx);
     const Kind kind = which == 0 ? Kind::inflow_buffer : Kind::outflow_buffer;
     const int rows = buffer_rows(b, dx);
+    // In 3D the face's rows along the lateral axis too, the lattice's, from from[1] to to[1].
+    const int lateral = kDimension == 3 ? static_cast<int>(std::floor((b.to[1] - b.from[1]) / dx + 1e-6)) : 1;
     for (int k = 0; k < b.layers; ++k) {
-      for (int j = 0; j < rows; ++j) {
-        const Vec r(f.x + f.outward * (k + 0.5) * dx, buffer_row_y(b, j, dx));
-        const Vec v = which == 0 ? Vec(inflow_ramp(b, 0.0) * inflow_profile_speed(b, r[1]), 0.0) : Vec::Zero();
-        p.push_back(r, v, density, mass, kind);
+      for (int m = 0; m < lateral; ++m) {
+        for (int j = 0; j < rows; ++j) {
+          Vec r = Vec::Zero();
+          r[0] = f.x + f.outward * (k + 0.5) * dx;
+          if constexpr (kDimension == 3) r[1] = b.from[1] + (m + 0.5) * dx;
+          r[kUp] = buffer_row_y(b, j, dx);
+          Vec v = Vec::Zero();
+          if (which == 0) v[0] = inflow_ramp(b, 0.0) * inflow_profile_speed(b, r[kUp]);
+          p.push_back(r, v, density, mass, kind);
+        }
       }
     }
   }
 }
 
 namespace {
+// Calls f(cell) for every cell of the box lo..hi (inclusive), x fastest: in cell order.
+template <class F>
+void for_each_cell_in_box(const Cell& lo, const Cell& hi, F&& f) {
+  Cell c = lo;
+  while (true) {
+    f(static_cast<const Cell&>(c));
+    int d = 0;
+    while (d < kDimension && ++c[d] > hi[d]) c[d] = lo[d], ++d;
+    if (d == kDimension) return;
+  }
+}
+
 // Shepard averages of the fluid's density and velocity around point.
 struct FluidAverage {
   double weight = 0.0, density = 0.0;
@@ -103,12 +124,10 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
                            const Vec& point) {
   const double support2 = kernel.support_radius() * kernel.support_radius();
   FluidAverage a;
-  int cx, cy;
-  cell_of_point(grid, point[0], point[1], cx, cy);
-  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
+  for_each_neighbour_range(grid, cell_of_point(grid, point), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
     for (std::uint32_t j = b; j < e; ++j) {
       if (!is_fluid(p.kind[j])) continue;
-      const Vec d(point[0] - sx - p.position[j][0], point[1] - sy - p.position[j][1]);
+      const Vec d = (point - s) - p.position[j];
       const double r2 = d.squaredNorm();
       if (r2 >= support2) continue;
       const double w = kernel.value(std::sqrt(r2));
@@ -126,23 +145,28 @@ double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const Open
   // that the sum is the same on any number of threads.
   // The strip widened by the grid's slack: a particle may be that far from its cell.
   const double x_near = face.x - face.outward * width, slack = grid.slack;
-  int cx0, cy0, cx1, cy1;
-  cell_of_point(grid, std::min(face.x, x_near) - slack, face.y_min - slack, cx0, cy0);
-  cell_of_point(grid, std::max(face.x, x_near) + slack, face.y_max + slack, cx1, cy1);
-  double sum = 0.0, count = 0.0;
-  for (int cy = cy0; cy <= cy1; ++cy) {
-    for (int cx = cx0; cx <= cx1; ++cx) {
-      const int c = grid.cell_index(cx, cy);
-      for (std::uint32_t i = grid.cell_start[c]; i < grid.cell_start[c + 1]; ++i) {
-        const Vec& r = p.position[i];
-        if (!is_fluid(p.kind[i]) || r[1] < face.y_min || r[1] > face.y_max) continue;
-        const double inside = -face.outward * (r[0] - face.x);
-        if (inside < 0.0 || inside >= width) continue;
-        sum += face.outward * p.velocity[i][0];
-        count += 1.0;
-      }
-    }
+  Vec corner_lo = grid.origin, corner_hi = grid.origin;
+  corner_lo[0] = std::min(face.x, x_near) - slack;
+  corner_lo[kUp] = face.up_min - slack;
+  corner_hi[0] = std::max(face.x, x_near) + slack;
+  corner_hi[kUp] = face.up_max + slack;
+  Cell lo = cell_of_point(grid, corner_lo), hi = cell_of_point(grid, corner_hi);
+  if constexpr (kDimension == 3) {  // the strip spans the lateral axis
+    lo[1] = 0;
+    hi[1] = grid.cells[1] - 1;
   }
+  double sum = 0.0, count = 0.0;
+  for_each_cell_in_box(lo, hi, [&](const Cell& cell) {
+    const int c = grid.cell_index(cell);
+    for (std::uint32_t i = grid.cell_start[c]; i < grid.cell_start[c + 1]; ++i) {
+      const Vec& r = p.position[i];
+      if (!is_fluid(p.kind[i]) || r[kUp] < face.up_min || r[kUp] > face.up_max) continue;
+      const double inside = -face.outward * (r[0] - face.x);
+      if (inside < 0.0 || inside >= width) continue;
+      sum += face.outward * p.velocity[i][0];
+      count += 1.0;
+    }
+  });
   return count > 0.0 ? sum / count : 0.0;
 }
 
@@ -166,11 +190,13 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
     const Kind k = p.kind[i];
     if (!is_buffer(k)) continue;
     const OpenFace& f = k == Kind::inflow_buffer ? o.inflow : o.outflow;
-    const Vec mirror(2.0 * f.x - p.position[i][0], p.position[i][1]);
+    Vec mirror = p.position[i];
+    mirror[0] = 2.0 * f.x - mirror[0];
     const FluidAverage a = fluid_average(p, grid, kernel, mirror);
     if (k == Kind::inflow_buffer) {
       // Imposed velocity; pressure of zero gradient across the face.
-      p.velocity[i] = Vec(ramp * inflow_profile_speed(o.inflow_config, p.position[i][1]), 0.0);
+      p.velocity[i] = Vec::Zero();
+      p.velocity[i][0] = ramp * inflow_profile_speed(o.inflow_config, p.position[i][kUp]);
       if (a.weight > 0.0) p.density[i] = a.density / a.weight;
     } else {
       // Velocity of zero gradient, along x only: the flow leaves through the
@@ -179,7 +205,10 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
       // feel no wall), come back into the domain there as fluid and be pressed
       // out through the wall (coral_current's outflow corner). The do-nothing
       // pressure p = p_b (rho = rho0).
-      if (a.weight > 0.0) p.velocity[i] = Vec(a.velocity[0] / a.weight, 0.0);
+      if (a.weight > 0.0) {
+        p.velocity[i] = Vec::Zero();
+        p.velocity[i][0] = a.velocity[0] / a.weight;
+      }
       p.density[i] = outflow_density;
     }
     p.velocity_previous[i] = p.velocity[i];
@@ -191,11 +220,15 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
 void clamp_transport_near_inflow(PairFields& f, const OpenBoundaries& o, double width) {
   if (!o.inflow.enabled) return;
   const OpenFace& face = o.inflow;
-  const std::size_t n = f.x.size();
+  const std::size_t n = f.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    if (f.boundary[i] || -face.outward * (f.x[i] - face.x) >= width) continue;
-    if (-face.outward * f.dvx[i] < 0.0) f.set_transport_correction(i, 0.0, f.dvy[i]);  // only the part against the inflow
+    if (f.boundary[i] || -face.outward * (f.r[0][i] - face.x) >= width) continue;
+    if (-face.outward * f.dv[0][i] < 0.0) {  // only the part against the inflow
+      Vec dv = f.transport_correction(i);
+      dv[0] = 0.0;
+      f.set_transport_correction(i, dv);
+    }
   }
 }
 
@@ -218,7 +251,7 @@ bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
       // Pushed back behind the inflow face, which admits no outflow (u >= 0
       // into the domain, validated): mirrored back in with the imposed speed.
       p.position[i][0] = 2.0 * o.inflow.x - r[0];
-      p.velocity[i][0] = ramp * inflow_profile_speed(o.inflow_config, r[1]);
+      p.velocity[i][0] = ramp * inflow_profile_speed(o.inflow_config, r[kUp]);
       ++flux.reflected;
     } else if (k == Kind::fluid && o.outflow.enabled && o.outflow.beyond(r)) {
       k = Kind::outflow_buffer;
@@ -233,7 +266,8 @@ bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
   const bool removed = keep.size() != n;
   // A new buffer particle behind each one that entered: the column stays full.
   for (std::uint32_t i : entered) {
-    const Vec r(p.position[i][0] + o.inflow.outward * o.inflow.depth, p.position[i][1]);
+    Vec r = p.position[i];
+    r[0] += o.inflow.outward * o.inflow.depth;
     const std::size_t j = p.size();
     p.push_back(r, p.velocity[i], p.density[i], p.mass[i], Kind::inflow_buffer);
     p.id[j] = flux.next_id++;
@@ -247,4 +281,5 @@ bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
   return removed || !entered.empty();
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

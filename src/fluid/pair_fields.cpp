@@ -5,21 +5,23 @@
 #include <cstdint>
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 void PairFields::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &vx, &vy, &wx, &wy, &mass, &volume, &p_over_rho2}) v->resize(n);
+  for (int d = 0; d < kDimension; ++d)
+    for (auto* c : {&r[d], &v[d], &w[d]}) c->resize(n);
+  for (auto* c : {&mass, &volume, &p_over_rho2}) c->resize(n);
   boundary.resize(n);
 }
 
 void PairFields::resize_transport(std::size_t n) {
-  dvx.resize(n);
-  dvy.resize(n);
+  for (int d = 0; d < kDimension; ++d) dv[d].resize(n);
   if (single.size() == n) single_transport.resize(n);  // the mixed-precision loop's rows
   else single_transport.clear();
 }
 
 // Continuity sees how particles really move: boundary particles keep their
-// positions, so their kinematic velocity (vx, vy) is zero even on a moving
+// positions, so their kinematic velocity (v) is zero even on a moving
 // wall (a belt: its surface slides but does not move). The prescribed wall
 // velocity acts through the viscous term (viscous_velocity). Otherwise the
 // ends of a cavity lid pump density without bound into their end particles.
@@ -38,27 +40,31 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
   // Every field written once, from locals: the stores through f's vectors
   // (one of them of bytes, which may alias anything) kept the compiler from
   // holding the values in registers, and this pass is bound by its stores.
-  double *x = f.x.data(), *y = f.y.data(), *vx = f.vx.data(), *vy = f.vy.data(), *wx = f.wx.data();
-  double *wy = f.wy.data(), *mass = f.mass.data(), *volume = f.volume.data(), *p_rho2 = f.p_over_rho2.data();
+  double *r[kDimension], *vel[kDimension], *wv[kDimension], *dvs[kDimension];
+  for (int d = 0; d < kDimension; ++d) {
+    r[d] = f.r[d].data();
+    vel[d] = f.v[d].data();
+    wv[d] = f.w[d].data();
+    dvs[d] = transport ? f.dv[d].data() : nullptr;
+  }
+  double *mass = f.mass.data(), *volume = f.volume.data(), *p_rho2 = f.p_over_rho2.data();
   std::uint8_t* boundary = f.boundary.data();
   PairFields::SingleRow* single = single_precision_rows ? f.single.data() : nullptr;
-  double *dvx = transport ? f.dvx.data() : nullptr, *dvy = transport ? f.dvy.data() : nullptr;
   PairFields::SingleTransportRow* single_transport = transport && single ? f.single_transport.data() : nullptr;
   double max_speed2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_speed2)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec v = p.velocity[i];
     max_speed2 = std::max(max_speed2, v.squaredNorm());
-    x[i] = p.position[i][0];
-    y[i] = p.position[i][1];
     const bool fluid = is_fluid(p.kind[i]);
     const bool buffer = is_buffer(p.kind[i]);
-    const double v_x = fluid || buffer ? v[0] : 0.0, v_y = fluid || buffer ? v[1] : 0.0;
-    vx[i] = v_x;
-    vy[i] = v_y;
+    const Vec moving = fluid || buffer ? v : Vec::Zero();
     const Vec w = buffer ? v : (fluid ? level[i] : viscous_velocity[i]);
-    wx[i] = w[0];
-    wy[i] = w[1];
+    for (int d = 0; d < kDimension; ++d) {
+      r[d][i] = p.position[i][d];
+      vel[d][i] = moving[d];
+      wv[d][i] = w[d];
+    }
     const double inv_rho = 1.0 / p.density[i];
     const double m = p.mass[i], vol = m * inv_rho, p_r2 = p.pressure[i] * inv_rho * inv_rho;
     mass[i] = m;
@@ -66,30 +72,31 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
     p_rho2[i] = p_r2;
     boundary[i] = fluid ? kFluidPair : (buffer ? kBufferPair : kWallPair);
     const Vec dv = transport ? transport_correction_of((*background_acceleration)[i], dt, fluid) : Vec::Zero();
-    if (transport) {
-      dvx[i] = dv[0];
-      dvy[i] = dv[1];
-    }
+    if (transport)
+      for (int d = 0; d < kDimension; ++d) dvs[d][i] = dv[d];
     if (!single) continue;
-    PairFields::SingleRow row{static_cast<float>(v_x), static_cast<float>(v_y), static_cast<float>(w[0]),
-                              static_cast<float>(w[1]),  static_cast<float>(m),   static_cast<float>(vol),
-                              static_cast<float>(p_r2),  0.0f};
+    PairFields::SingleRow row;
+    for (int d = 0; d < kDimension; ++d) {
+      row.v[d] = static_cast<float>(moving[d]);
+      row.w[d] = static_cast<float>(w[d]);
+    }
+    row.mass = static_cast<float>(m);
+    row.volume = static_cast<float>(vol);
+    row.p_rho2 = static_cast<float>(p_r2);
+    row.inv_rho2 = 0.0f;
     if (single_transport)  // built in the local row: the stored one is written once
-      PairFields::set_single_transport_fields(v_x, v_y, transport_row(v_x, v_y, dv[0], dv[1], vol / m), row,
-                                              single_transport[i]);
+      PairFields::set_single_transport_fields(moving, transport_row(moving, dv, vol / m), row, single_transport[i]);
     single[i] = row;
   }
   return std::sqrt(max_speed2);
 }
 
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& f) {
-  const std::size_t n = f.x.size();
+  const std::size_t n = f.size();
   f.resize_transport(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec dv = transport_correction_of(background_acceleration[i], dt, !f.boundary[i]);
-    f.set_transport_correction(i, dv[0], dv[1]);
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    f.set_transport_correction(i, transport_correction_of(background_acceleration[i], dt, !f.boundary[i]));
 }
 
 void pack_food_fields(const ParticleSet& p, PairFields& f) {
@@ -111,4 +118,5 @@ double max_speed(const ParticleSet& p) {
   return std::sqrt(m2);
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -6,7 +6,9 @@
 
 #include "coralsph/fluid/detail/pair_terms.hpp"
 
-namespace coralsph::detail {
+namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
+namespace detail {
 
 template <bool kTransport, bool kFood>
 double double_pair_loop(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t n,
@@ -29,4 +31,6 @@ template double double_pair_loop<true, false>(const PairArrays&, const PairConst
 template double double_pair_loop<true, true>(const PairArrays&, const PairConstants&, const CellGrid&,
                                              std::size_t, bool, InteractionRates&);
 
-}  // namespace coralsph::detail
+}  // namespace detail
+}  // namespace CORALSPH_DIM_NAMESPACE
+}  // namespace coralsph

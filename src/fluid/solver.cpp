@@ -10,6 +10,7 @@
 #include "coralsph/fluid/integrator.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 double diffusion_limit_coefficient(const SolverSettings& s) {
   const double nu = s.fluid.kinematic_viscosity();
@@ -129,9 +130,9 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
   const SolverSettings& cfg = s.settings;
   ParticleSet& p = s.particles;
   const bool transport = cfg.background_pressure > 0.0;
-  const double* dvx = transport ? s.pair_fields.dvx.data() : nullptr;
-  const double* dvy = transport ? s.pair_fields.dvy.data() : nullptr;
-  const StepMotion motion{dt, euler, cfg.numerics.shifting_coefficient, cfg.kernel.smoothing_length, dvx, dvy};
+  StepMotion motion{dt, euler, cfg.numerics.shifting_coefficient, cfg.kernel.smoothing_length};
+  if (transport)
+    for (int d = 0; d < kDimension; ++d) motion.transport_dv[d] = s.pair_fields.dv[d].data();
   std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
@@ -218,12 +219,18 @@ StepFailure particle_failure(const ParticleSet& p, std::size_t i, const Domain& 
   std::ostringstream m;
   m.precision(6);
   m << "particle id " << p.id[i] << " ";
+  const auto text = [](const Vec& v) {
+    std::ostringstream s;
+    s.precision(6);
+    for (int d = 0; d < kDimension; ++d) s << (d ? ", " : "(") << v[d];
+    s << ")";
+    return s.str();
+  };
   if (!std::isfinite(p.density[i]) || p.density[i] <= 0.0) m << "has density " << p.density[i] << " kg/m^3";
-  else if (!p.velocity[i].allFinite()) m << "has velocity (" << p.velocity[i][0] << ", " << p.velocity[i][1] << ") m/s";
-  else if (!p.position[i].allFinite()) m << "has position (" << p.position[i][0] << ", " << p.position[i][1] << ")";
+  else if (!p.velocity[i].allFinite()) m << "has velocity " << text(p.velocity[i]) << " m/s";
+  else if (!p.position[i].allFinite()) m << "has position " << text(p.position[i]);
   else
-    m << "left the domain at (" << p.position[i][0] << ", " << p.position[i][1] << ") m, domain ("
-      << domain.min[0] << ", " << domain.min[1] << ")-(" << domain.max[0] << ", " << domain.max[1] << ")";
+    m << "left the domain at " << text(p.position[i]) << " m, domain " << text(domain.min) << "-" << text(domain.max);
   m << " at t = " << time << " s";
   return {true, m.str()};
 }
@@ -238,4 +245,5 @@ double total_mass(const ParticleSet& p) {
   return deterministic_sum(p.size(), [&](std::size_t i) { return p.mass[i]; });
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

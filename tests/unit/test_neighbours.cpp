@@ -118,7 +118,7 @@ TEST_CASE("Sorting by cell is a permutation that groups cells contiguously", "[n
     for (std::uint32_t i = g.cell_start[c]; i < g.cell_start[c + 1]; ++i) {
       const int cx = std::min(static_cast<int>(p.position[i][0] / g.cell_size[0]), g.cells[0] - 1);
       const int cy = std::min(static_cast<int>(p.position[i][1] / g.cell_size[1]), g.cells[1] - 1);
-      REQUIRE(g.cell_index(cx, cy) == c);
+      REQUIRE(g.cell_index({cx, cy}) == c);
     }
 }
 

@@ -27,7 +27,7 @@ void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel
 
 // The transport velocity's correction dv = dt a_b of a sorted particle set, as
 // the next step's pair loop gets it: a_b from one pair loop (dv = 0 in it),
-// then packed. Returns the packed fields (dvx, dvy).
+// then packed. Returns the packed fields (dv).
 PairFields transport_correction(const ParticleSet& p, const CellGrid& g, const WendlandKernel& k,
                                 double background, double dt) {
   FluidProperties f;
@@ -346,22 +346,22 @@ TEST_CASE("The transport-velocity correction vanishes on a uniform lattice and s
   {
     CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
     const PairFields fields = transport_correction(p, g, k, background, dt);
-    for (std::size_t i = 0; i < p.size(); ++i) REQUIRE(std::hypot(fields.dvx[i], fields.dvy[i]) < 1e-10 * scale);
+    for (std::size_t i = 0; i < p.size(); ++i) REQUIRE(std::hypot(fields.dv[0][i], fields.dv[1][i]) < 1e-10 * scale);
   }
   // Particle 210 (row 10, column 10) moved 0.3 dx towards its right-hand neighbour, 211.
   p.position[index_of_id(p, 210)][0] += 0.3 * dx;
   CellGrid g = coralsph_test::sorted_grid(p, d, k.support_radius());
   PairFields fields = transport_correction(p, g, k, background, dt);
   const std::size_t moved = index_of_id(p, 210), right = index_of_id(p, 211), left = index_of_id(p, 209);
-  INFO("dv of the moved particle " << fields.dvx[moved] << ", " << fields.dvy[moved] << " m/s");
-  CHECK(fields.dvx[moved] < -0.1 * scale);  // pushed back towards its lattice site
-  CHECK(std::abs(fields.dvy[moved]) < 1e-10 * scale);
-  CHECK(fields.dvx[right] > 0.05 * scale);  // the crowded neighbour away from it
-  CHECK(fields.dvx[left] > 0.05 * scale);   // the neighbour behind into the gap
+  INFO("dv of the moved particle " << fields.dv[0][moved] << ", " << fields.dv[1][moved] << " m/s");
+  CHECK(fields.dv[0][moved] < -0.1 * scale);  // pushed back towards its lattice site
+  CHECK(std::abs(fields.dv[1][moved]) < 1e-10 * scale);
+  CHECK(fields.dv[0][right] > 0.05 * scale);  // the crowded neighbour away from it
+  CHECK(fields.dv[0][left] > 0.05 * scale);   // the neighbour behind into the gap
   // Linear in p_b dt.
-  std::vector<double> once = fields.dvx;
+  std::vector<double> once = fields.dv[0];
   fields = transport_correction(p, g, k, 2.0 * background, dt);
-  for (std::size_t i = 0; i < p.size(); ++i) CHECK(fields.dvx[i] == Approx(2.0 * once[i]).margin(1e-14 * scale));
+  for (std::size_t i = 0; i < p.size(); ++i) CHECK(fields.dv[0][i] == Approx(2.0 * once[i]).margin(1e-14 * scale));
 }
 
 TEST_CASE("Extrapolated wall pressure reproduces a hydrostatic column (Adami et al. 2012, Eq. 27)",
@@ -487,8 +487,8 @@ TEST_CASE("The position update moves fluid with v + dv and keeps walls in place"
     ParticleSet q = p;
     StepMotion motion{dt, true, 0.0, 0.01};  // an Euler step, no shifting
     if (transport) {
-      motion.transport_dvx = dvx.data();
-      motion.transport_dvy = dvy.data();
+      motion.transport_dv[0] = dvx.data();
+      motion.transport_dv[1] = dvy.data();
     }
     REQUIRE(integrate_step(q, rates, motion, domain) == q.size());
     const Vec drift = transport ? Vec(0.25, -0.5) : Vec::Zero();

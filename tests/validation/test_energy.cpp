@@ -108,7 +108,7 @@ TEST_CASE("The energy budget's wall force is that of the boundary particles with
   SolverState s = make_solver(c);
   REQUIRE_FALSE(advance_to(s, 0.05).failed);
   const PairFields& f = s.pair_fields;
-  std::vector<bool> moving(f.x.size());
+  std::vector<bool> moving(f.size());
   for (std::size_t i = 0; i < moving.size(); ++i) moving[i] = s.particles.kind[i] == Kind::moving_wall;
   const std::vector<std::int32_t> groups = energy_groups(f.boundary, moving);
   WallRepulsion off = s.settings.repulsion, on = off;
@@ -122,17 +122,17 @@ TEST_CASE("The energy budget's wall force is that of the boundary particles with
   const double period = c.domain_max[0] - c.domain_min[0], r02 = on.cutoff * on.cutoff;
   double power = 0.0;
   std::size_t pairs = 0;
-  for (std::size_t i = 0; i < f.x.size(); ++i) {
+  for (std::size_t i = 0; i < f.size(); ++i) {
     if (f.boundary[i]) continue;
-    for (std::size_t j = 0; j < f.x.size(); ++j) {
+    for (std::size_t j = 0; j < f.size(); ++j) {
       if (!f.boundary[j]) continue;
-      double dx = f.x[i] - f.x[j];
+      double dx = f.r[0][i] - f.r[0][j];
       dx -= period * std::round(dx / period);
-      const double dy = f.y[i] - f.y[j], r2 = dx * dx + dy * dy;
+      const double dy = f.r[1][i] - f.r[1][j], r2 = dx * dx + dy * dy;
       if (r2 >= r02) continue;
-      double ax = 0.0, ay = 0.0;
-      add_wall_repulsion(on.strength, r02, r2, dx, dy, ax, ay);
-      power += f.mass[i] * (f.vx[i] * ax + f.vy[i] * ay);
+      Components a{};
+      add_wall_repulsion(on.strength, r02, r2, {dx, dy}, a);
+      power += f.mass[i] * (f.v[0][i] * a[0] + f.v[1][i] * a[1]);
       ++pairs;
     }
   }

@@ -418,9 +418,7 @@ bool grid_matches(const ParticleSet& p, const CellGrid& g) {
   if (g.cell_start.empty() || g.cell_start.back() != p.size()) return false;
   for (std::size_t c = 0; c + 1 < g.cell_start.size(); ++c)
     for (std::uint32_t i = g.cell_start[c]; i < g.cell_start[c + 1]; ++i) {
-      int cx, cy;
-      cell_of_point(g, p.position[i][0], p.position[i][1], cx, cy);
-      if (static_cast<std::size_t>(g.cell_index(cx, cy)) != c) return false;
+      if (static_cast<std::size_t>(g.cell_index(cell_of_point(g, p.position[i]))) != c) return false;
     }
   return true;
 }
@@ -470,13 +468,13 @@ TEST_CASE("The transport velocity's correction never points back through an infl
     f.resize(n);
     f.resize_transport(n);
     for (std::size_t i = 0; i < n; ++i) {
-      f.dvy[i] = 2.0;
-      f.x[i] = 0.01 * static_cast<double>(i);
-      f.y[i] = 0.05;
-      f.dvx[i] = i % 2 == 0 ? 1.0 : -1.0;
+      f.dv[1][i] = 2.0;
+      f.r[0][i] = 0.01 * static_cast<double>(i);
+      f.r[1][i] = 0.05;
+      f.dv[0][i] = i % 2 == 0 ? 1.0 : -1.0;
       f.boundary[i] = i == 4 || i == 5 ? kWallPair : kFluidPair;
     }
-    const std::vector<double> before = f.dvx;
+    const std::vector<double> before = f.dv[0];
     OpenBoundaries o;
     o.inflow.enabled = true;
     o.inflow.outward = outward;
@@ -485,12 +483,12 @@ TEST_CASE("The transport velocity's correction never points back through an infl
     clamp_transport_near_inflow(f, o, width);
     std::size_t clamped = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double inside = -outward * (f.x[i] - o.inflow.x);  // distance into the domain
+      const double inside = -outward * (f.r[0][i] - o.inflow.x);  // distance into the domain
       const bool against = -outward * before[i] < 0.0;       // points back through the face
-      INFO("x = " << f.x[i] << ", outward " << outward << ", dv " << before[i]);
+      INFO("x = " << f.r[0][i] << ", outward " << outward << ", dv " << before[i]);
       const bool clamp = !f.boundary[i] && inside < width && against;
-      CHECK(f.dvx[i] == (clamp ? 0.0 : before[i]));
-      CHECK(f.dvy[i] == 2.0);  // along the face: kept
+      CHECK(f.dv[0][i] == (clamp ? 0.0 : before[i]));
+      CHECK(f.dv[1][i] == 2.0);  // along the face: kept
       clamped += clamp;
     }
     CHECK(clamped == (outward < 0.0 ? 2u : 3u));  // left: x = 0.01, 0.03; right: 0.06, 0.08, 0.10
@@ -498,12 +496,12 @@ TEST_CASE("The transport velocity's correction never points back through an infl
   // Without an inflow nothing changes.
   PairFields f;
   f.resize(2);
-  f.dvx.assign(2, -1.0);
-  f.dvy.assign(2, 1.0);
-  f.x[0] = f.x[1] = 0.0;
+  f.dv[0].assign(2, -1.0);
+  f.dv[1].assign(2, 1.0);
+  f.r[0][0] = f.r[0][1] = 0.0;
   f.boundary[0] = f.boundary[1] = kFluidPair;
   clamp_transport_near_inflow(f, OpenBoundaries{}, 1.0);
-  CHECK(f.dvx[0] == -1.0);
+  CHECK(f.dv[0][0] == -1.0);
 }
 
 TEST_CASE("A non-reflecting outflow lets the start-up sound wave leave the channel", "[open][validation]") {

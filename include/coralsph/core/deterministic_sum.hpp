@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cstddef>
 #include <vector>
+#include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // sum_i term(i) for i < n in a fixed blocked order: the same result for any
 // thread count (an OpenMP reduction's order depends on it).
@@ -25,4 +27,5 @@ double deterministic_sum(std::size_t n, F&& term) {
   return total;
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

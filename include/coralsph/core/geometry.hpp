@@ -9,6 +9,7 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 enum class WallSide { below, above, left, right };
 
@@ -30,7 +31,7 @@ struct WallRegion {
 // domain's lattice within layers * dx below it; the fluid above it.
 struct Seabed {
   bool enabled = false;
-  std::vector<Vec> points;  // (x, z), m, x increasing
+  std::vector<PlaneVec> points;  // (x, z), m, x increasing
   int layers = 3;
 };
 
@@ -41,9 +42,10 @@ enum class ObstacleShape { circle, polygon };
 struct Obstacle {
   std::string name;
   ObstacleShape shape = ObstacleShape::circle;
-  Vec centre = Vec::Zero();   // circle, m
+  PlaneVec centre = PlaneVec::Zero();  // circle, m (in the vertical plane x, up)
   double diameter = 0.0;      // circle, m
-  std::vector<Vec> vertices;  // polygon, m, in order (either sense)
+  std::vector<PlaneVec> vertices;     // polygon, m, in order (either sense)
 };
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

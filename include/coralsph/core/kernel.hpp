@@ -6,6 +6,7 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 struct WendlandKernel {
   double smoothing_length;  // h, m
@@ -34,4 +35,5 @@ struct WendlandKernel {
 
 WendlandKernel make_wendland_kernel(double smoothing_length);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

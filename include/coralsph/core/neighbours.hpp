@@ -1,7 +1,7 @@
 #pragma once
 // Cell-linked list with cells of at least the kernel support (2h). Particles are
 // reordered by cell so that the particles of one cell are contiguous in memory;
-// loops then gather over the 3x3 block of cells around each particle.
+// loops then gather over the block of cells around each particle (3 x 3, or 3 x 3 x 3 in 3D, at reach 1).
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -9,6 +9,7 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 struct Domain {
   Vec min = Vec::Zero();  // m
@@ -16,6 +17,9 @@ struct Domain {
   std::array<bool, kDimension> periodic{};
   Vec length() const { return max - min; }
 };
+
+// A cell's integer coordinates, one per axis.
+using Cell = std::array<int, kDimension>;
 
 struct CellGrid {
   Vec origin = Vec::Zero();
@@ -34,13 +38,24 @@ struct CellGrid {
   std::vector<std::uint32_t> order;       // scratch: the reordering permutation
   std::vector<std::uint32_t> cursor;      // scratch: per-cell write position
 
-  int cell_index(int cx, int cy) const { return cy * cells[0] + cx; }
+  // Cells are numbered with x fastest, then y (then z): a row of cells along
+  // x is contiguous in memory after sort_by_cell.
+  int cell_index(const Cell& c) const {
+    int k = c[kDimension - 1];
+    for (int d = kDimension - 2; d >= 0; --d) k = k * cells[d] + c[d];
+    return k;
+  }
+  std::size_t cell_count() const {
+    std::size_t n = 1;
+    for (int d = 0; d < kDimension; ++d) n *= static_cast<std::size_t>(cells[d]);
+    return n;
+  }
 };
 
 // Sets up the grid geometry for a domain and a support radius, with cells of
 // at least support/reach (reach cells on each side cover the support). Half
-// the support (reach 2, a 5x5 block of cells) tests 30 % fewer candidate pairs
-// than the classic 3x3 block of cells of the support. Periodic axes need at
+// the support (reach 2, a block of 5 x 5 cells, 5 x 5 x 5 in 3D) tests 30 % fewer candidate pairs
+// than the classic block of 3 cells a side of cells of the support. Periodic axes need at
 // least 2 reach + 1 cells so that the block never visits one cell twice.
 CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach = 2);
 // The same grid without its storage (cells, sizes, reach): what the memory
@@ -48,12 +63,12 @@ CellGrid make_cell_grid(const Domain& domain, double support_radius, int reach =
 CellGrid cell_grid_shape(const Domain& domain, double support_radius, int reach = 2);
 
 // The solver's neighbour grid. With a skin > 0 (m): cells of at least
-// (support + skin) / 3, a 7 x 7 block, which finds every neighbour within the
+// (support + skin) / 3, a block of 7 cells a side, which finds every neighbour within the
 // support while no particle has moved more than skin / 2 since it was sorted
 // into its cell (slack), so that the particles need re-sorting only then (the
 // sort and the reordering of every field cost a fifth of a step; the larger
-// block about as many candidates as the 5 x 5 block of cells of the support's
-// half at skin 0.2 h). Skin 0: make_cell_grid's 5 x 5 block, sorted every step.
+// block about as many candidates as the block of 5 cells a side of the support's
+// half at skin 0.2 h). Skin 0: make_cell_grid's block of 5 a side, sorted every step.
 CellGrid make_neighbour_grid(const Domain& domain, double support_radius, double skin);
 CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, double skin);
 
@@ -71,65 +86,96 @@ std::vector<std::uint32_t> sort_members_by_cell(const std::vector<Vec>& position
                                                 const std::vector<std::uint64_t>& id,
                                                 const std::vector<std::uint32_t>& members, CellGrid& grid);
 
-// The cell of a point, clamped into the grid.
-inline void cell_of_point(const CellGrid& grid, double x, double y, int& cx, int& cy) {
-  cx = static_cast<int>((x - grid.origin[0]) / grid.cell_size[0]);
-  cy = static_cast<int>((y - grid.origin[1]) / grid.cell_size[1]);
-  cx = cx < 0 ? 0 : (cx >= grid.cells[0] ? grid.cells[0] - 1 : cx);
-  cy = cy < 0 ? 0 : (cy >= grid.cells[1] ? grid.cells[1] - 1 : cy);
+// The cell of a point (anything with p[d], m), clamped into the grid.
+template <class Point>
+inline Cell cell_of_point(const CellGrid& grid, const Point& p) {
+  Cell c;
+  for (int d = 0; d < kDimension; ++d) {
+    const int k = static_cast<int>((p[d] - grid.origin[d]) / grid.cell_size[d]);
+    c[d] = k < 0 ? 0 : (k >= grid.cells[d] ? grid.cells[d] - 1 : k);
+  }
+  return c;
 }
 
-// Calls f(begin, end, shift_x, shift_y) for the contiguous index ranges that
-// hold the union of the blocks of (2 reach + 1)^2 cells around the cells
-// [cx0, cx1] x [cy0, cy1]. The cells of a row are adjacent in memory after
-// sort_by_cell, so an interior row is one range. The image of a particle j
-// in a range sits at r_j + shift. Rows come in increasing y and the cells of
-// a row in increasing x, so a particle of the rectangle meets its neighbours
-// in the order for_each_neighbour_range gives them (with more candidates
-// between). On a periodic axis a cell comes once per image the widened
-// rectangle reaches (the rectangle must not reach beyond one period on
-// either side); block_fits says whether each comes once.
-template <class F>
-inline void for_each_block_range(const CellGrid& grid, int cx0, int cx1, int cy0, int cy1, F&& f) {
-  const int nx = grid.cells[0], ny_cells = grid.cells[1], reach = grid.reach;
-  for (int oy = cy0 - reach; oy <= cy1 + reach; ++oy) {
-    int ny = oy;
-    double shift_y = 0.0;
-    if (ny < 0 || ny >= ny_cells) {
-      if (!grid.periodic[1]) continue;
-      shift_y = ny < 0 ? -grid.period[1] : grid.period[1];
-      ny = ny < 0 ? ny + ny_cells : ny - ny_cells;
-    }
-    if (cx0 >= reach && cx1 + reach < nx) {
-      f(grid.cell_start[grid.cell_index(cx0 - reach, ny)], grid.cell_start[grid.cell_index(cx1 + reach, ny) + 1], 0.0,
-        shift_y);
-      continue;
-    }
-    for (int x = cx0 - reach; x <= cx1 + reach; ++x) {
-      int c = x;
-      double shift_x = 0.0;
-      if (c < 0 || c >= nx) {
-        if (!grid.periodic[0]) continue;
-        shift_x = c < 0 ? -grid.period[0] : grid.period[0];
-        c = c < 0 ? c + nx : c - nx;
+namespace detail {
+// The rows along x of for_each_block_range: axes kAxis..1 of the widened
+// block in increasing order (the outer axis outermost), each row's cell and
+// periodic shift in row and shift.
+template <int kAxis, class F>
+inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell& hi, Cell& row, Vec& shift, F& f) {
+  if constexpr (kAxis == 0) {
+    f();
+  } else {
+    const int n = grid.cells[kAxis], reach = grid.reach;
+    for (int o = lo[kAxis] - reach; o <= hi[kAxis] + reach; ++o) {
+      int c = o;
+      double s = 0.0;
+      if (c < 0 || c >= n) {
+        if (!grid.periodic[kAxis]) continue;
+        s = c < 0 ? -grid.period[kAxis] : grid.period[kAxis];
+        c = c < 0 ? c + n : c - n;
       }
-      const int k = grid.cell_index(c, ny);
-      f(grid.cell_start[k], grid.cell_start[k + 1], shift_x, shift_y);
+      row[kAxis] = c;
+      shift[kAxis] = s;
+      for_each_block_row<kAxis - 1>(grid, lo, hi, row, shift, f);
     }
   }
 }
+}  // namespace detail
 
-// Whether for_each_block_range visits each cell once for this rectangle:
-// it is narrower than each periodic axis once widened by reach.
-inline bool block_fits(const CellGrid& grid, int cx0, int cx1, int cy0, int cy1) {
-  return !(grid.periodic[0] && cx1 - cx0 + 2 * grid.reach >= grid.cells[0]) &&
-         !(grid.periodic[1] && cy1 - cy0 + 2 * grid.reach >= grid.cells[1]);
+// Calls f(begin, end, shift) for the contiguous index ranges that hold the
+// union of the blocks of (2 reach + 1)^D cells around the cells lo..hi (per
+// axis, inclusive). The cells of a row along x are adjacent in memory after
+// sort_by_cell, so an interior row is one range. The image of a particle j in
+// a range sits at r_j + shift. Rows come in increasing cell index (z, then
+// y, then x), so a particle of the box meets its neighbours in the order
+// for_each_neighbour_range gives them (with more candidates between). On a
+// periodic axis a cell comes once per image the widened box reaches (the box
+// must not reach beyond one period on either side); block_fits says whether
+// each comes once.
+template <class F>
+inline void for_each_block_range(const CellGrid& grid, const Cell& lo, const Cell& hi, F&& f) {
+  const int nx = grid.cells[0], reach = grid.reach;
+  Cell row = lo;
+  Vec shift = Vec::Zero();
+  auto each_row = [&]() {
+    if (lo[0] >= reach && hi[0] + reach < nx) {
+      Cell first = row, last = row;
+      first[0] = lo[0] - reach;
+      last[0] = hi[0] + reach;
+      f(grid.cell_start[grid.cell_index(first)], grid.cell_start[grid.cell_index(last) + 1],
+        static_cast<const Vec&>(shift));
+      return;
+    }
+    for (int x = lo[0] - reach; x <= hi[0] + reach; ++x) {
+      int c = x;
+      shift[0] = 0.0;
+      if (c < 0 || c >= nx) {
+        if (!grid.periodic[0]) continue;
+        shift[0] = c < 0 ? -grid.period[0] : grid.period[0];
+        c = c < 0 ? c + nx : c - nx;
+      }
+      row[0] = c;
+      const int k = grid.cell_index(row);
+      f(grid.cell_start[k], grid.cell_start[k + 1], static_cast<const Vec&>(shift));
+    }
+    shift[0] = 0.0;
+  };
+  detail::for_each_block_row<kDimension - 1>(grid, lo, hi, row, shift, each_row);
 }
 
-// The block around one cell (cx, cy).
+// Whether for_each_block_range visits each cell once for this box: it is
+// narrower than each periodic axis once widened by reach.
+inline bool block_fits(const CellGrid& grid, const Cell& lo, const Cell& hi) {
+  for (int d = 0; d < kDimension; ++d)
+    if (grid.periodic[d] && hi[d] - lo[d] + 2 * grid.reach >= grid.cells[d]) return false;
+  return true;
+}
+
+// The block around one cell.
 template <class F>
-inline void for_each_neighbour_range(const CellGrid& grid, int cx, int cy, F&& f) {
-  for_each_block_range(grid, cx, cx, cy, cy, f);
+inline void for_each_neighbour_range(const CellGrid& grid, const Cell& cell, F&& f) {
+  for_each_block_range(grid, cell, cell, f);
 }
 
 // Calls f(j, r_ij, r2) for every particle j != i with |r_ij| < support, where
@@ -139,15 +185,13 @@ template <class F>
 inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& position, std::size_t i,
                                double support2, F&& f) {
   const Vec ri = position[i];
-  int cx, cy;
-  cell_of_point(grid, ri[0], ri[1], cx, cy);
-  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t begin, std::uint32_t end, double sx, double sy) {
-    const double bx = ri[0] - sx, by = ri[1] - sy;
+  for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t begin, std::uint32_t end, const Vec& s) {
+    const Vec base = ri - s;
     for (std::uint32_t j = begin; j < end; ++j) {
-      const double dx = bx - position[j][0];
-      const double dy = by - position[j][1];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 < support2 && j != i) f(j, Vec(dx, dy), r2);
+      const Vec d = base - position[j];
+      double r2 = d[0] * d[0];
+      for (int a = 1; a < kDimension; ++a) r2 += d[a] * d[a];
+      if (r2 < support2 && j != i) f(j, static_cast<const Vec&>(d), r2);
     }
   });
 }
@@ -161,10 +205,8 @@ inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& pos
 template <class F>
 inline void for_each_member_near(const CellGrid& grid, const std::vector<std::uint32_t>& sorted,
                                  const std::vector<Vec>& position, const Vec& point, F&& f) {
-  int cx, cy;
-  cell_of_point(grid, point[0], point[1], cx, cy);
-  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t begin, std::uint32_t end, double sx, double sy) {
-    const Vec base(point[0] - sx, point[1] - sy);
+  for_each_neighbour_range(grid, cell_of_point(grid, point), [&](std::uint32_t begin, std::uint32_t end, const Vec& s) {
+    const Vec base = point - s;
     for (std::uint32_t k = begin; k < end; ++k) {
       const std::uint32_t j = sorted[k];
       f(static_cast<std::size_t>(j), Vec(base - position[j]));
@@ -179,4 +221,5 @@ std::vector<std::vector<std::uint32_t>> brute_force_neighbours(const std::vector
 // Wraps positions on periodic axes back into [min, max).
 void wrap_periodic(std::vector<Vec>& position, const Domain& domain);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -8,6 +8,7 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Stored as uint8 in snapshots (docs/input_output.md).
 // Buffer particles of the open boundaries (fluid/open_boundaries.hpp) are 5 and 6.
@@ -172,4 +173,5 @@ void permute(ParticleSet& particles, const std::vector<std::uint32_t>& order, Pa
 // unique; with open boundaries they are not 0..N-1: removed ids are not reused.)
 std::vector<std::uint32_t> index_by_id(const ParticleSet& particles);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

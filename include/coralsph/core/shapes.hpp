@@ -1,5 +1,5 @@
 #pragma once
-// Plane geometry of the bodies in the flow (geometry.obstacles): which points
+// Plane geometry (PlaneVec: the vertical plane x, up) of the bodies in the flow (geometry.obstacles): which points
 // an obstacle covers, its outline as a polygon, and the crossing tests that
 // the case validation uses (an obstacle overlapping a wall or another one, a
 // polygon crossing itself). Pure functions of points, no particles.
@@ -9,45 +9,47 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // True when p lies inside the closed polygon (even-odd rule; a point on an edge may go either way).
-bool point_in_polygon(const std::vector<Vec>& polygon, const Vec& p);
+bool point_in_polygon(const std::vector<PlaneVec>& polygon, const PlaneVec& p);
 
 // True when the open segments ab and cd cross at one point inside both (touching ends do not count).
-bool segments_cross(const Vec& a, const Vec& b, const Vec& c, const Vec& d);
+bool segments_cross(const PlaneVec& a, const PlaneVec& b, const PlaneVec& c, const PlaneVec& d);
 
 // The first pair of edges (i, j), i < j, of the polyline that cross (closed:
 // the polygon with its closing edge); {-1, -1} when none do. Neighbouring
 // edges share a corner and are not tested against each other.
-std::pair<int, int> first_self_crossing(const std::vector<Vec>& points, bool closed);
+std::pair<int, int> first_self_crossing(const std::vector<PlaneVec>& points, bool closed);
 
 // The distance from p to the segment ab, and to the nearest segment of an
 // open polyline (the seabed), m.
-double distance_to_segment(const Vec& p, const Vec& a, const Vec& b);
-double distance_to_polyline(const std::vector<Vec>& points, const Vec& p);
+double distance_to_segment(const PlaneVec& p, const PlaneVec& a, const PlaneVec& b);
+double distance_to_polyline(const std::vector<PlaneVec>& points, const PlaneVec& p);
 
 // Piecewise-linear interpolation in rows (x, y) sorted by x, for x within
 // [rows.front()[0], rows.back()[0]] (a seabed's z(x), an inflow table's u(y)).
-double interpolate_rows(const std::vector<Vec>& rows, double x);
+double interpolate_rows(const std::vector<PlaneVec>& rows, double x);
 
 // Signed area of the polygon, m^2 (positive counter-clockwise).
-double polygon_area(const std::vector<Vec>& polygon);
+double polygon_area(const std::vector<PlaneVec>& polygon);
 
 // True when p lies inside the obstacle (a circle: |p - c| < D/2).
-bool inside_obstacle(const Obstacle& o, const Vec& p);
+bool inside_obstacle(const Obstacle& o, const PlaneVec& p);
 
 // The obstacle's outline: its vertices, or for a circle a regular 72-gon
 // around it (for the overlap tests of the validation).
-std::vector<Vec> obstacle_outline(const Obstacle& o);
+std::vector<PlaneVec> obstacle_outline(const Obstacle& o);
 
 // Its bounding box.
-void obstacle_box(const Obstacle& o, Vec& lo, Vec& hi);
+void obstacle_box(const Obstacle& o, PlaneVec& lo, PlaneVec& hi);
 
 // True when two polygons share an area: a corner of one strictly inside the
 // other, or edges that cross.
-bool polygons_overlap(const std::vector<Vec>& a, const std::vector<Vec>& b);
+bool polygons_overlap(const std::vector<PlaneVec>& a, const std::vector<PlaneVec>& b);
 
 // The rectangle lo-hi as a polygon.
-std::vector<Vec> rectangle(const Vec& lo, const Vec& hi);
+std::vector<PlaneVec> rectangle(const PlaneVec& lo, const PlaneVec& hi);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -11,6 +11,7 @@
 #include "coralsph/fluid/fluid_properties.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // One pass over boundary particles: the velocity field that the Morris viscous
 // term sees and, with model.extrapolate_pressure, the boundary particles'
@@ -24,4 +25,5 @@ void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, cons
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
                      std::vector<Vec>& viscous_velocity);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -9,6 +9,7 @@
 #include "coralsph/fluid/fluid_properties.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // p = tait_pressure(rho) + p_b for every particle (Eq. 6, fluid/equations/equation_of_state.hpp).
 void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
@@ -20,4 +21,5 @@ void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 void smooth_density(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                     double coefficient, std::vector<double>& scratch);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

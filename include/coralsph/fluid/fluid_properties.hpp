@@ -5,6 +5,7 @@
 #include "coralsph/fluid/equations/equation_of_state.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 struct FluidProperties {
   double reference_density = 1000.0;  // rho0, kg/m^3
@@ -22,4 +23,5 @@ struct FluidProperties {
   }
 };
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

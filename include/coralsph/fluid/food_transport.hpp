@@ -9,6 +9,7 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // An axis-aligned box of the domain, m.
 struct Box {
@@ -43,4 +44,5 @@ void relax_food(ParticleSet& particles, const std::vector<Box>& zones, double re
 // summation order.
 double fluid_food(const ParticleSet& particles, double reference_density);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

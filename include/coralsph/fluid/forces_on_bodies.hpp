@@ -19,6 +19,7 @@
 #include "coralsph/fluid/solver.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // A body's particles by id, [first, end) (setup/particle_builder.hpp,
 // obstacle_ids, gives them in build order).
@@ -107,4 +108,5 @@ std::vector<std::int32_t> energy_groups(const std::vector<std::uint8_t>& pair_ki
 // The budget of the last step of the solver (its pair fields, in their order).
 EnergyBudget last_step_energy_budget(const SolverState& state);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -12,6 +12,7 @@
 #include "coralsph/fluid/interactions.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // What one step of integrate_step does besides the update itself.
 struct StepMotion {
@@ -19,10 +20,9 @@ struct StepMotion {
   bool euler_step = false;           // an Euler step instead of a Verlet step
   double shifting_coefficient = 0.0; // A of Eq. 9; 0: no shifting
   double smoothing_length = 0.0;     // h, m (Eq. 9)
-  // dv = transport velocity - velocity, m/s, per particle (PairFields::dvx,
-  // dvy, packed for this step); null without the transport velocity.
-  const double* transport_dvx = nullptr;
-  const double* transport_dvy = nullptr;
+  // dv = transport velocity - velocity, m/s, per particle and axis
+  // (PairFields::dv, packed for this step); null without the transport velocity.
+  const double* transport_dv[kDimension] = {};
 };
 
 // Advances fluid positions, velocities and all densities by dt from the rates
@@ -32,7 +32,7 @@ struct StepMotion {
 // r+ = r + dt v, at the density it gave them (a zero rate).
 //   Verlet: v+ = v- + 2 dt a,  rho+ = rho- + 2 dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
 //   Euler:  v+ = v  +   dt a,  rho+ = rho  +   dt Drho,  r+ = r + dt (v + dv) + dt^2 a / 2
-// dv = motion.transport_dvx, dvy (null: dv = 0, without the transport velocity).
+// dv = motion.transport_dv (null: dv = 0, without the transport velocity).
 // Then a fluid particle shifts by dr = -A h |v+| dt grad C (Eq. 8-9, rates.
 // concentration_gradient; fluid/equations/shifting.hpp). (Taylor corrections of the
 // shifted particle's velocity and density were tried and did not change the
@@ -46,11 +46,14 @@ std::size_t integrate_step(ParticleSet& particles, const InteractionRates& rates
 // A particle with a NaN or Inf in its position, velocity or density, a
 // density <= 0, or a position outside the domain on a non-periodic axis.
 inline bool is_bad_particle(const ParticleSet& p, std::size_t i, const Domain& domain) {
-  bool ok = std::isfinite(p.position[i][0]) && std::isfinite(p.position[i][1]) && std::isfinite(p.velocity[i][0]) &&
-            std::isfinite(p.velocity[i][1]) && std::isfinite(p.density[i]) && p.density[i] > 0.0;
+  bool ok = true;
+  for (int a = 0; a < kDimension; ++a) ok = ok && std::isfinite(p.position[i][a]);
+  for (int a = 0; a < kDimension; ++a) ok = ok && std::isfinite(p.velocity[i][a]);
+  ok = ok && std::isfinite(p.density[i]) && p.density[i] > 0.0;
   for (int a = 0; a < kDimension && ok; ++a)
     if (!domain.periodic[a]) ok = p.position[i][a] >= domain.min[a] && p.position[i][a] <= domain.max[a];
   return !ok;
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

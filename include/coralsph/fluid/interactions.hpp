@@ -46,6 +46,7 @@
 #endif
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Fluid particles per group of the mixed-precision pair loop, one float
 // vector: a build setting (CMake's CORALSPH_PAIR_LANES: 16 on AMD Zen 5 with
@@ -107,4 +108,5 @@ void compute_interactions(const PairFields& fields, const CellGrid& grid, const 
                           double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0,
                           bool mixed_precision = false, bool concentration_gradient = true);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

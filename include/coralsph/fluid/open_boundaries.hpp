@@ -29,6 +29,7 @@
 #include "coralsph/fluid/interactions.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 enum class InflowProfile { uniform, parabolic, table, log_law };
 
@@ -44,7 +45,7 @@ struct OpenBoundarySettings {
   double speed = 0.0;               // uniform: u; parabolic: u at the middle of the segment
   double friction_velocity = 0.0;   // log law: u*, m/s
   double roughness_length = 0.0;    // log law: z0, m
-  std::vector<Vec> table;           // table: (y, u) points in increasing y (from table_file)
+  std::vector<PlaneVec> table;      // table: (height, u) points in increasing height (from table_file)
   double ramp_time = 0.0;           // s; 0: the full profile from t = 0
   bool non_reflecting = false;      // outflow: p = p_b + rho0 c (u_face - U_in) (fluid/open_boundaries.hpp)
 };
@@ -52,8 +53,9 @@ struct OpenBoundarySettings {
 // von Karman's constant of the log law.
 inline constexpr double kVonKarman = 0.41;
 
-// The inflow's u(y) along x, m/s (positive into the domain for a buffer on
-// the left of its face, so the sign follows the side).
+// The inflow's u(y) along x, m/s, y the height (axis kUp: y in 2D, z in 3D;
+// positive into the domain for a buffer on the left of its face, so the
+// sign follows the side).
 double inflow_profile_speed(const OpenBoundarySettings& inflow, double y);
 
 // The factor of the profile at time t: (1 - cos(pi t / ramp_time)) / 2 until ramp_time, then 1.
@@ -64,7 +66,7 @@ struct OpenFace {
   bool enabled = false;
   double x = 0.0;          // the face, m
   double outward = -1.0;   // +1: the buffer lies at x > face (right), -1: at x < face (left)
-  double y_min = 0.0, y_max = 0.0;
+  double up_min = 0.0, up_max = 0.0;  // the face's extent along the vertical (kUp), m
   double depth = 0.0;      // layers * dx, m
   // True when the point lies beyond the face (in the buffer or past it).
   bool beyond(const Vec& r) const { return outward * (r[0] - x) > 0.0; }
@@ -103,7 +105,9 @@ double buffer_row_y(const OpenBoundarySettings& boundary, int row, double dx);
 double inflow_volume_flux(const OpenBoundarySettings& inflow, double dx);
 
 // The buffers' initial particles (appended by build_particles after the
-// obstacles): the fluid lattice continued into the buffer, layers columns.
+// obstacles): the fluid lattice continued into the buffer, layers columns
+// (in 3D: layers planes, the face's rows along the lateral y from
+// from[1] to to[1] too).
 // dx in m, rho0 in kg/m^3.
 void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundarySettings& outflow, double spacing,
                           double density, ParticleSet& particles);
@@ -146,4 +150,5 @@ struct CrossingScratch {
 bool cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
                       CrossingScratch& scratch, ParticleSet& compaction);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -1,6 +1,7 @@
 #pragma once
 // The packed per-particle fields that the pair loop reads
 // (src/fluid/pair_fields.cpp; the loop: fluid/interactions.hpp).
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -9,59 +10,72 @@
 #include "coralsph/fluid/equations/transport_velocity.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // The hot per-particle fields of the pair loop, packed contiguously in cell
 // order (structure of arrays) with the per-particle quotients precomputed, so
 // that the pair loop does one division per pair.
 struct PairFields {
-  std::vector<double> x, y;          // position, m
-  std::vector<double> vx, vy;        // velocity, m/s (continuity)
-  std::vector<double> wx, wy;        // velocity seen by the viscous term, m/s
+  std::array<std::vector<double>, kDimension> r;  // position, m, per axis
+  std::array<std::vector<double>, kDimension> v;  // velocity, m/s (continuity)
+  std::array<std::vector<double>, kDimension> w;  // velocity seen by the viscous term, m/s
   std::vector<double> mass;          // kg
-  std::vector<double> volume;        // m / rho, m^2
+  std::vector<double> volume;        // m / rho, m^D
   std::vector<double> p_over_rho2;   // p / rho^2
   // Filled only with the transport velocity (pack_transport_fields):
-  std::vector<double> dvx, dvy;      // dv = transport velocity - velocity, m/s
+  std::array<std::vector<double>, kDimension> dv;  // dv = transport velocity - velocity, m/s
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   // The neighbour fields of the mixed-precision pair loop in single precision,
-  // one 32-byte row per particle (filled only with single_precision_rows).
-  // vx, vy: the velocity continuity sees (pack_transport_fields puts the
-  // transport velocity there).
+  // one row per particle, 32 bytes in 2D, 40 in 3D (filled only with
+  // single_precision_rows). v: the velocity continuity sees
+  // (pack_transport_fields puts the transport velocity there).
   struct SingleRow {
-    float vx, vy, wx, wy, mass, volume, p_rho2;
+    float v[kDimension], w[kDimension], mass, volume, p_rho2;
     float inv_rho2;  // 1 / rho^2, for the transport velocity's a_b (filled only with it)
   };
   std::vector<SingleRow> single;
   // The transport velocity's, with the single rows: v and dv / rho (16
-  // bytes: with 1 / rho^2 in the single row the neighbour is 48 bytes).
+  // bytes in 2D: with 1 / rho^2 in the single row the neighbour is 48 bytes).
   struct SingleTransportRow {
-    float vx, vy, qx, qy;
+    float v[kDimension], q[kDimension];
   };
   std::vector<SingleTransportRow> single_transport;
+  std::size_t size() const { return mass.size(); }
   void resize(std::size_t n);
   void resize_transport(std::size_t n);  // the transport velocity's fields
+  // Particle i's position, velocity and dv as vectors.
+  Vec position(std::size_t i) const { return component_vec(r, i); }
+  Vec velocity(std::size_t i) const { return component_vec(v, i); }
+  Vec transport_correction(std::size_t i) const { return component_vec(dv, i); }
   // Particle i's transport row, from its v, dv and 1 / rho.
   TransportRow transport_row(std::size_t i) const {
-    return coralsph::transport_row(vx[i], vy[i], dvx[i], dvy[i], volume[i] / mass[i]);
+    return coralsph::transport_row(velocity(i), transport_correction(i), volume[i] / mass[i]);
   }
   // Sets particle i's dv (and its single-precision rows, where the
   // mixed-precision loop has them).
-  void set_transport_correction(std::size_t i, double dv_x, double dv_y) {
-    dvx[i] = dv_x;
-    dvy[i] = dv_y;
+  void set_transport_correction(std::size_t i, const Vec& correction) {
+    for (int d = 0; d < kDimension; ++d) dv[d][i] = correction[d];
     if (single_transport.empty()) return;
-    set_single_transport_fields(vx[i], vy[i], transport_row(i), single[i], single_transport[i]);
+    set_single_transport_fields(velocity(i), transport_row(i), single[i], single_transport[i]);
   }
   // The transport velocity's fields of a particle's single-precision rows,
-  // from its velocity v and transport row r: continuity follows v~.
-  static void set_single_transport_fields(double v_x, double v_y, const TransportRow& r, SingleRow& row,
+  // from its velocity and transport row t: continuity follows v~.
+  static void set_single_transport_fields(const Vec& velocity, const TransportRow& t, SingleRow& row,
                                           SingleTransportRow& transport_fields) {
-    row.vx = static_cast<float>(r.tx);
-    row.vy = static_cast<float>(r.ty);
-    row.inv_rho2 = static_cast<float>(r.inv_rho2);
-    transport_fields = {static_cast<float>(v_x), static_cast<float>(v_y), static_cast<float>(r.qx),
-                        static_cast<float>(r.qy)};
+    for (int d = 0; d < kDimension; ++d) {
+      row.v[d] = static_cast<float>(t.t[d]);
+      transport_fields.v[d] = static_cast<float>(velocity[d]);
+      transport_fields.q[d] = static_cast<float>(t.q[d]);
+    }
+    row.inv_rho2 = static_cast<float>(t.inv_rho2);
+  }
+
+ private:
+  static Vec component_vec(const std::array<std::vector<double>, kDimension>& c, std::size_t i) {
+    Vec out;
+    for (int d = 0; d < kDimension; ++d) out[d] = c[d][i];
+    return out;
   }
 };
 
@@ -97,7 +111,7 @@ void pack_food_fields(const ParticleSet& particles, PairFields& out);
 // (compute_interactions) sums a_b with the other pair terms, and the next
 // step moves with it: dv^n = dt^{n-1} a_b^{n-1}, a correction one step old,
 // instead of a neighbour pass of its own (docs/numerics.md: the cost and the
-// results). Fills fields.dvx/dvy = dt background_acceleration (zero for
+// results). Fills fields.dv = dt background_acceleration (zero for
 // boundary particles), the transport velocity, dv / rho and 1 / rho^2.
 // Pair term: fluid/equations/transport_velocity.hpp.
 void pack_transport_fields(const std::vector<Vec>& background_acceleration, double dt, PairFields& fields);
@@ -105,4 +119,5 @@ void pack_transport_fields(const std::vector<Vec>& background_acceleration, doub
 // Max |v| over all particles (fluid, moving walls, buffers), m/s.
 double max_speed(const ParticleSet& particles);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -16,6 +16,7 @@
 #include "coralsph/fluid/interactions.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Wall-clock seconds spent in each phase (for the benchmark and the log).
 struct PhaseTimes {
@@ -118,4 +119,5 @@ StepFailure particle_failure(const ParticleSet& particles, std::size_t i, const 
 double fluid_kinetic_energy(const ParticleSet& particles);
 double total_mass(const ParticleSet& particles);
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

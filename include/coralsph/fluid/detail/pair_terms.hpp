@@ -9,21 +9,35 @@
 
 #include "coralsph/fluid/interactions.hpp"
 
-namespace coralsph::detail {
+namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
+namespace detail {
 
-// The packed fields of the pair loop as plain arrays.
+// The packed fields of the pair loop as plain arrays (r, v, w, dv per axis).
 struct PairArrays {
-  const double *x, *y, *vx, *vy, *wx, *wy, *mass, *volume, *p_rho2;
-  const double *dvx, *dvy;         // filled only with the transport velocity
-  const double *food, *density;               // filled only with food
+  const double *r[kDimension], *v[kDimension], *w[kDimension], *mass, *volume, *p_rho2;
+  const double* dv[kDimension];    // filled only with the transport velocity
+  const double *food, *density;    // filled only with food
   const std::uint8_t* boundary;
   const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
   const PairFields::SingleTransportRow* single_transport;  // the same, with the transport velocity
 };
 
+// Component k of particle i's entry of the per-axis arrays c.
+inline Components components_of(const double* const (&c)[kDimension], std::size_t i) {
+  Components out;
+  for (int k = 0; k < kDimension; ++k) out[k] = c[k][i];
+  return out;
+}
+inline Vec vec_of(const double* const (&c)[kDimension], std::size_t i) {
+  Vec out;
+  for (int k = 0; k < kDimension; ++k) out[k] = c[k][i];
+  return out;
+}
+
 // PairFields::transport_row on the arrays.
 inline TransportRow transport_row(const PairArrays& a, std::size_t i) {
-  return coralsph::transport_row(a.vx[i], a.vy[i], a.dvx[i], a.dvy[i], a.volume[i] / a.mass[i]);
+  return coralsph::transport_row(vec_of(a.v, i), vec_of(a.dv, i), a.volume[i] / a.mass[i]);
 }
 
 // The constants of the pair loop.
@@ -36,28 +50,43 @@ struct PairConstants {
   double lj_strength;  // D of Eq. 18
   bool repel;          // Eq. 18 on
   bool renormalise;    // renormalised Morris operator
-  double fx, fy;       // body force
+  Components f;        // body force
   double food_d;       // D of the food's diffusion (times the lattice factor), m^2/s
   double background_pressure;  // p_b of the transport velocity, Pa
 };
+
+// r_ij = base - r_j (base: r_i minus the range's periodic shift) and |r_ij|^2.
+inline double pair_offset(const PairArrays& a, const Components& base, std::uint32_t j, Components& d) {
+  for (int k = 0; k < kDimension; ++k) d[k] = base[k] - a.r[k][j];
+  double r2 = d[0] * d[0];
+  for (int k = 1; k < kDimension; ++k) r2 += d[k] * d[k];
+  return r2;
+}
+
+// r_i minus a range's periodic shift.
+inline Components shifted(const Components& ri, const Vec& shift) {
+  Components out;
+  for (int k = 0; k < kDimension; ++k) out[k] = ri[k] - shift[k];
+  return out;
+}
 
 // Continuity of a dynamic boundary particle (Crespo et al. 2007), summed over
 // its fluid neighbours as in DualSPHysics: boundary-boundary pairs would let a
 // moving lid shear the density of the fixed wall beneath its ends.
 inline double boundary_density_rate(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
                                     std::size_t i) {
-  const double xi = a.x[i], yi = a.y[i], vxi = a.vx[i], vyi = a.vy[i];
-  int cx, cy;
-  cell_of_point(grid, xi, yi, cx, cy);
+  const Components ri = components_of(a.r, i), vi = components_of(a.v, i);
   double drho = 0.0;
-  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-    const double bx = xi - sx, by = yi - sy;
+  for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
+    const Components base = shifted(ri, s);
     for (std::uint32_t j = b; j < e; ++j) {
-      const double dx = bx - a.x[j], dy = by - a.y[j];
-      const double r2 = dx * dx + dy * dy;
+      Components d;
+      const double r2 = pair_offset(a, base, j, d);
       if (r2 >= c.support2 || a.boundary[j]) continue;  // the self pair is a boundary pair too
       const double fw = c.kernel.gradient_factor(r2);
-      drho += continuity_term(a.mass[j] * fw, vxi - a.vx[j], vyi - a.vy[j], dx, dy);  // Eq. 3
+      Components u;
+      for (int k = 0; k < kDimension; ++k) u[k] = vi[k] - a.v[k][j];
+      drho += continuity_term(a.mass[j] * fw, u, d);  // Eq. 3
     }
   });
   return drho;
@@ -65,64 +94,65 @@ inline double boundary_density_rate(const PairArrays& a, const PairConstants& c,
 
 // A fluid particle i as its pair terms see it.
 struct FluidParticle {
-  double x, y;
+  Components r;
   TransportMotion motion;  // its row zero without the transport velocity
   double inv_rho;          // 1 / rho
   double p_rho2;           // p / rho^2
-  double wx, wy;           // viscous velocity
+  Components w;            // viscous velocity
   double food;             // C (0 without food)
 };
 
 template <bool kTransport, bool kFood>
 inline FluidParticle fluid_particle(const PairArrays& a, std::size_t i) {
   FluidParticle p;
-  p.x = a.x[i];
-  p.y = a.y[i];
-  p.motion.vx = a.vx[i];
-  p.motion.vy = a.vy[i];
+  p.r = components_of(a.r, i);
+  p.motion.v = components_of(a.v, i);
   p.motion.row = kTransport ? transport_row(a, i) : TransportRow{};
   p.inv_rho = a.volume[i] / a.mass[i];
   p.p_rho2 = a.p_rho2[i];
-  p.wx = a.wx[i];
-  p.wy = a.wy[i];
+  p.w = components_of(a.w, i);
   p.food = kFood ? a.food[i] : 0.0;
   return p;
 }
 
 // The sums over the neighbours of one fluid particle.
 struct FluidSums {
-  double drho = 0.0;            // Eq. 3
-  double ax = 0.0, ay = 0.0;    // pressure (Eq. 4), transport term, wall repulsion (Eq. 18)
-  double gcx = 0.0, gcy = 0.0;  // grad C, Eq. 10
-  MorrisSum morris;             // Morris viscous sum
-  double dfood = 0.0;           // dC/dt, fluid/equations/food_diffusion.hpp
-  double mx = 0.0, my = 0.0;    // the transport terms' moment sum_j m_j F_ij r_ij
-  double bx = 0.0, by = 0.0;    // the neighbours' part of a_b / -p_b (the next step's)
+  double drho = 0.0;    // Eq. 3
+  Components a{};       // pressure (Eq. 4), transport term, wall repulsion (Eq. 18)
+  Components gc{};      // grad C, Eq. 10
+  MorrisSum morris;     // Morris viscous sum
+  double dfood = 0.0;   // dC/dt, fluid/equations/food_diffusion.hpp
+  Components m{};       // the transport terms' moment sum_j m_j F_ij r_ij
+  Components b{};       // the neighbours' part of a_b / -p_b (the next step's)
 };
 
 // Every pair term of fluid particle i and neighbour j within the support, in
 // a fixed order: the sums' rounding, and so the results' last bits, follow it.
 template <bool kTransport, bool kFood>
 inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const FluidParticle& pi, std::uint32_t j,
-                           double dx, double dy, double r2, FluidSums& s) {
+                           const Components& d, double r2, FluidSums& s) {
   const double fw = c.kernel.gradient_factor(r2);
   const double m_fw = a.mass[j] * fw;
   if (kTransport) {
-    const TransportMotion mj{a.vx[j], a.vy[j], transport_row(a, j)};
-    s.drho += transport_continuity_term(m_fw, pi.motion, mj, dx, dy);
-    add_transport_moment(m_fw, dx, dy, s.mx, s.my);
-    add_transport_momentum_neighbour(m_fw, mj, dx, dy, s.ax, s.ay);
+    const TransportMotion mj{components_of(a.v, j), transport_row(a, j)};
+    s.drho += transport_continuity_term(m_fw, pi.motion, mj, d);
+    add_transport_moment(m_fw, d, s.m);
+    add_transport_momentum_neighbour(m_fw, mj, d, s.a);
     // Eq. 4's pressure term for p_b: zero on a uniform arrangement, pointing
     // away from where particles crowd.
-    add_background_pressure_neighbour(m_fw, mj.row.inv_rho2, dx, dy, s.bx, s.by);
+    add_background_pressure_neighbour(m_fw, mj.row.inv_rho2, d, s.b);
   } else {
-    s.drho += continuity_term(m_fw, pi.motion.vx - a.vx[j], pi.motion.vy - a.vy[j], dx, dy);  // Eq. 3
+    Components u;
+    for (int k = 0; k < kDimension; ++k) u[k] = pi.motion.v[k] - a.v[k][j];
+    s.drho += continuity_term(m_fw, u, d);  // Eq. 3
   }
-  add_pressure_term(pi.p_rho2, a.p_rho2[j], m_fw, dx, dy, s.ax, s.ay);  // Eq. 4
+  add_pressure_term(pi.p_rho2, a.p_rho2[j], m_fw, d, s.a);  // Eq. 4
   const double v_fw = a.volume[j] * fw;
-  add_concentration_gradient(v_fw, dx, dy, s.gcx, s.gcy);  // Eq. 10
+  add_concentration_gradient(v_fw, d, s.gc);  // Eq. 10
   const double morris = morris_factor(v_fw, r2, c.eta2);  // one division, shared with the food
-  add_morris_pair(morris, r2, pi.wx - a.wx[j], pi.wy - a.wy[j], s.morris);
+  Components u;
+  for (int k = 0; k < kDimension; ++k) u[k] = pi.w[k] - a.w[k][j];
+  add_morris_pair(morris, r2, u, s.morris);
   if (kFood) {
     // Fluid-fluid pairs only: no food flux through walls and coral.
     const double term = food_diffusion_term(c.food_d, morris, a.density[j], pi.inv_rho, pi.food, a.food[j]);
@@ -130,16 +160,16 @@ inline void add_fluid_pair(const PairArrays& a, const PairConstants& c, const Fl
   }
 }
 
-// Eq. 18 for a fluid particle at (bx, by) (shifted by the range's periodic
+// Eq. 18 for a fluid particle at base (shifted by the range's periodic
 // image) and the boundary particles of the range [b, e).
-inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c, double bx, double by,
-                                     std::uint32_t b, std::uint32_t e, double& ax, double& ay) {
+inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c, const Components& base,
+                                     std::uint32_t b, std::uint32_t e, Components& acc) {
   for (std::uint32_t j = b; j < e; ++j) {
     if (!a.boundary[j]) continue;
-    const double dx = bx - a.x[j], dy = by - a.y[j];
-    const double r2 = dx * dx + dy * dy;
+    Components d;
+    const double r2 = pair_offset(a, base, j, d);
     if (r2 >= c.r02) continue;
-    add_wall_repulsion(c.lj_strength, c.r02, r2, dx, dy, ax, ay);
+    add_wall_repulsion(c.lj_strength, c.r02, r2, d, acc);
   }
 }
 
@@ -149,18 +179,23 @@ inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c
 template <bool kTransport, bool kFood>
 inline double store_fluid_rates(const PairConstants& c, std::size_t i,
                                 const TransportMotion& own, double inv_rho, FluidSums& s, InteractionRates& rates) {
-  if (kTransport) add_transport_momentum_own(own, s.mx, s.my, s.ax, s.ay);
+  if (kTransport) add_transport_momentum_own(own, s.m, s.a);
   const double viscous_scale = morris_scale(s.morris, c.two_mu, inv_rho, c.renormalise);
-  add_viscous_and_body_force(s.morris, viscous_scale, c.fx, c.fy, s.ax, s.ay);
+  add_viscous_and_body_force(s.morris, viscous_scale, c.f, s.a);
   rates.density_rate[i] = s.drho;
-  rates.acceleration[i] = Vec(s.ax, s.ay);
-  if (!rates.concentration_gradient.empty()) rates.concentration_gradient[i] = Vec(s.gcx, s.gcy);
+  Vec acc, gc;
+  for (int k = 0; k < kDimension; ++k) {
+    acc[k] = s.a[k];
+    gc[k] = s.gc[k];
+  }
+  rates.acceleration[i] = acc;
+  if (!rates.concentration_gradient.empty()) rates.concentration_gradient[i] = gc;
   if (kTransport) {
     rates.background_acceleration[i] =
-        background_acceleration_of(c.background_pressure, own.row.inv_rho2, s.mx, s.my, s.bx, s.by);
+        background_acceleration_of(c.background_pressure, own.row.inv_rho2, s.m, s.b);
   }
   if (kFood) rates.food_rate[i] = s.dfood;
-  return s.ax * s.ax + s.ay * s.ay;
+  return dot(s.a, s.a);
 }
 
 // The rates of fluid particle i; returns |dv/dt|^2.
@@ -168,18 +203,16 @@ template <bool kTransport, bool kFood>
 inline double fluid_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
                           InteractionRates& rates) {
   const FluidParticle pi = fluid_particle<kTransport, kFood>(a, i);
-  int cx, cy;
-  cell_of_point(grid, pi.x, pi.y, cx, cy);
   FluidSums s;
-  for_each_neighbour_range(grid, cx, cy, [&](std::uint32_t b, std::uint32_t e, double sx, double sy) {
-    const double bx = pi.x - sx, by = pi.y - sy;
+  for_each_neighbour_range(grid, cell_of_point(grid, pi.r), [&](std::uint32_t b, std::uint32_t e, const Vec& sh) {
+    const Components base = shifted(pi.r, sh);
     for (std::uint32_t j = b; j < e; ++j) {
-      const double dx = bx - a.x[j], dy = by - a.y[j];
-      const double r2 = dx * dx + dy * dy;
+      Components d;
+      const double r2 = pair_offset(a, base, j, d);
       if (r2 >= c.support2) continue;  // the self pair adds nothing: every term carries r_ij
-      add_fluid_pair<kTransport, kFood>(a, c, pi, j, dx, dy, r2, s);
+      add_fluid_pair<kTransport, kFood>(a, c, pi, j, d, r2, s);
     }
-    if (c.repel) add_wall_repulsion_range(a, c, bx, by, b, e, s.ax, s.ay);
+    if (c.repel) add_wall_repulsion_range(a, c, base, b, e, s.a);
   });
   return store_fluid_rates<kTransport, kFood>(c, i, pi.motion, pi.inv_rho, s, rates);
 }
@@ -215,4 +248,6 @@ template <bool kTransport, bool kFood>
 double lane_pair_loop(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t n,
                       bool boundary_continuity, bool gradient, InteractionRates& rates);
 
-}  // namespace coralsph::detail
+}  // namespace detail
+}  // namespace CORALSPH_DIM_NAMESPACE
+}  // namespace coralsph

@@ -4,12 +4,14 @@
 // over their fluid neighbours (Crespo et al. 2007; DualSPHysics). The pair
 // loop: compute_interactions() in src/fluid/interactions.cpp; with the transport velocity
 // v_i - v_j is the transport velocities' difference (transport_velocity.hpp).
+#include "coralsph/core/vec.hpp"
+
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // One pair's term of Eq. 3: m_fw = m_j F_ij (grad_i W_ij = r_ij F_ij, the
-// kernel's gradient_factor), (ux, uy) = v_i - v_j, (dx, dy) = r_ij.
-inline double continuity_term(double m_fw, double ux, double uy, double dx, double dy) {
-  return m_fw * (ux * dx + uy * dy);
-}
+// kernel's gradient_factor), u = v_i - v_j, d = r_ij.
+inline double continuity_term(double m_fw, const Components& u, const Components& d) { return m_fw * dot(u, d); }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -4,8 +4,10 @@
 // pressure is extrapolated from the fluid: wall_boundary_fields.hpp).
 // The pass: update_pressure() in src/fluid/density_and_pressure.cpp.
 #include <cmath>
+#include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Eq. 7: B = rho0 c^2 / gamma, gamma = 7.
 inline double tait_pressure_constant(double reference_density, double sound_speed) {
@@ -25,4 +27,5 @@ inline double tait_density(double pressure, double reference_density, double pre
   return reference_density * std::pow(pressure / pressure_constant + 1.0, 1.0 / 7.0);
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -26,8 +26,9 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
-// -d / (the Laplacian moment on the square lattice of spacing dx, m): the
+// -D / (the Laplacian moment on the square (cubic) lattice of spacing dx, m): the
 // factor that makes the pair sum exact for a quadratic field on that lattice.
 inline double lattice_laplacian_scale(const WendlandKernel& kernel, double spacing) {
   const double support = kernel.support_radius();
@@ -35,12 +36,14 @@ inline double lattice_laplacian_scale(const WendlandKernel& kernel, double spaci
   const double eta2 = morris_eta2(kernel.smoothing_length);
   const double volume = std::pow(spacing, kDimension);
   double moment = 0.0;
-  for (int a = -reach; a <= reach; ++a)
-    for (int b = -reach; b <= reach; ++b) {
-      const double r2 = (a * a + b * b) * spacing * spacing;
-      if (r2 == 0.0 || r2 >= support * support) continue;
-      moment += volume * kernel.gradient_factor(r2) * r2 * r2 / (r2 + eta2);
-    }
+  const int reach_z = kDimension == 3 ? reach : 0;  // the cubic lattice's third axis in 3D
+  for (int c = -reach_z; c <= reach_z; ++c)
+    for (int a = -reach; a <= reach; ++a)
+      for (int b = -reach; b <= reach; ++b) {
+        const double r2 = (a * a + b * b + c * c) * spacing * spacing;
+        if (r2 == 0.0 || r2 >= support * support) continue;
+        moment += volume * kernel.gradient_factor(r2) * r2 * r2 / (r2 + eta2);
+      }
   return -static_cast<double>(kDimension) / moment;
 }
 
@@ -51,4 +54,5 @@ inline double food_diffusion_term(double d, double morris, double rho_j, double 
   return d * (1.0 + rho_j * inv_rho_i) * morris * (food_i - food_j);
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

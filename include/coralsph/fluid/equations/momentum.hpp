@@ -11,13 +11,13 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Adds one pair's pressure term; m_fw = m_j F_ij, p_rho2 = p / rho^2.
-inline void add_pressure_term(double p_rho2_i, double p_rho2_j, double m_fw, double dx, double dy, double& ax,
-                              double& ay) {
+// d = r_ij; adds to the acceleration a.
+inline void add_pressure_term(double p_rho2_i, double p_rho2_j, double m_fw, const Components& d, Components& a) {
   const double pressure_term = -(p_rho2_i + p_rho2_j) * m_fw;
-  ax += pressure_term * dx;
-  ay += pressure_term * dy;
+  for (int k = 0; k < kDimension; ++k) a[k] += pressure_term * d[k];
 }
 
 // Morris's eta^2 = 0.01 h^2, m^2.
@@ -25,26 +25,25 @@ inline double morris_eta2(double smoothing_length) { return 0.01 * smoothing_len
 
 // The Morris sum over the neighbours of one particle, before its factor
 // 2 mu / rho_i, and the moment sum_j V_j F_ij r^4 / (r^2 + eta^2), which is
-// -D for an operator exact on quadratic fields (the renormalisation).
+// -D for an operator exact on quadratic fields (the renormalisation; D the dimension).
 struct MorrisSum {
-  double x = 0.0, y = 0.0;
+  Components sum{};  // sum_j V_j F_ij r^2 / (r^2 + eta^2) (v_i - v_j), per axis
   double laplacian_moment = 0.0;
 };
 
 // One pair's Morris factor V_j r_ij.grad W / (r^2 + eta^2); v_fw = V_j F_ij.
 inline double morris_factor(double v_fw, double r2, double eta2) { return v_fw * r2 / (r2 + eta2); }
 
-// Adds one pair of Morris factor `morris` (morris_factor): (ux, uy) = v_i - v_j
+// Adds one pair of Morris factor `morris` (morris_factor): u = v_i - v_j
 // of the viscous velocity.
-inline void add_morris_pair(double morris, double r2, double ux, double uy, MorrisSum& s) {
-  s.x += morris * ux;
-  s.y += morris * uy;
+inline void add_morris_pair(double morris, double r2, const Components& u, MorrisSum& s) {
+  for (int k = 0; k < kDimension; ++k) s.sum[k] += morris * u[k];
   s.laplacian_moment += morris * r2;
 }
 
-// Adds one pair: v_fw = V_j F_ij, (ux, uy) = v_i - v_j of the viscous velocity.
-inline void add_morris_term(double v_fw, double r2, double eta2, double ux, double uy, MorrisSum& s) {
-  add_morris_pair(morris_factor(v_fw, r2, eta2), r2, ux, uy, s);
+// Adds one pair: v_fw = V_j F_ij, u = v_i - v_j of the viscous velocity.
+inline void add_morris_term(double v_fw, double r2, double eta2, const Components& u, MorrisSum& s) {
+  add_morris_pair(morris_factor(v_fw, r2, eta2), r2, u, s);
 }
 
 // The factor of the Morris sum: 2 mu / rho_i, renormalised by -D / moment
@@ -55,11 +54,10 @@ inline double morris_scale(const MorrisSum& s, double two_mu, double inv_rho_i, 
   return scale;
 }
 
-// Adds the viscous acceleration and the body force (fx, fy) to (ax, ay).
-inline void add_viscous_and_body_force(const MorrisSum& s, double scale, double fx, double fy, double& ax,
-                                       double& ay) {
-  ax += scale * s.x + fx;
-  ay += scale * s.y + fy;
+// Adds the viscous acceleration and the body force f to the acceleration a.
+inline void add_viscous_and_body_force(const MorrisSum& s, double scale, const Components& f, Components& a) {
+  for (int k = 0; k < kDimension; ++k) a[k] += scale * s.sum[k] + f[k];
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -7,11 +7,12 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Adds one pair's term of Eq. 10; v_fw = V_j F_ij (grad_i W_ij = r_ij F_ij).
-inline void add_concentration_gradient(double v_fw, double dx, double dy, double& gcx, double& gcy) {
-  gcx += v_fw * dx;
-  gcy += v_fw * dy;
+// d = r_ij.
+inline void add_concentration_gradient(double v_fw, const Components& d, Components& gc) {
+  for (int k = 0; k < kDimension; ++k) gc[k] += v_fw * d[k];
 }
 
 // Eq. 8-9 for one fluid particle: A = shifting coefficient, h, dt.
@@ -21,4 +22,5 @@ inline void shift_particle(Vec& position, const Vec& velocity, const Vec& concen
   position -= diffusion * concentration_gradient;         // Eq. 8
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

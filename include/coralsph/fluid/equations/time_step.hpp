@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 struct TimeStepLimits {
   double acoustic;  // 0.25 h / (c + |v|max), CFL
@@ -27,4 +29,5 @@ inline TimeStepLimits time_step_limits(double h, double c, double vmax, double n
   return l;
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

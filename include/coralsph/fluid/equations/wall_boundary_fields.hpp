@@ -21,6 +21,7 @@
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // How boundary particles enter the fluid's pressure (numerics.wall_pressure).
 // (In the viscous term they always carry the ghost velocity.)
@@ -86,4 +87,5 @@ inline double extrapolated_wall_pressure(const WallFluidSums& s, const Vec& g, d
   return std::max(pw, -0.999 * pressure_constant);
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -4,7 +4,10 @@
 // particles closer than r0 away with
 //   f_ij = D [(r0 / r)^12 - (r0 / r)^6] r_ij / r^2.
 // The pair loop: compute_interactions() in src/fluid/interactions.cpp.
+#include "coralsph/core/vec.hpp"
+
 namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
 
 // The option (case keys numerics.wall_repulsion.*).
 struct WallRepulsion {
@@ -14,12 +17,13 @@ struct WallRepulsion {
 };
 
 // Adds Eq. 18 for one fluid-boundary pair with r^2 = r2 < r0^2 = r02.
-inline void add_wall_repulsion(double strength, double r02, double r2, double dx, double dy, double& ax, double& ay) {
+// d = r_ij; adds to the acceleration a.
+inline void add_wall_repulsion(double strength, double r02, double r2, const Components& d, Components& a) {
   const double s2 = r02 / r2;
   const double s6 = s2 * s2 * s2;
   const double lj = strength * (s6 * s6 - s6) / r2;
-  ax += lj * dx;
-  ay += lj * dy;
+  for (int k = 0; k < kDimension; ++k) a[k] += lj * d[k];
 }
 
+}  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph
