@@ -133,6 +133,9 @@ target_link_libraries(coralsph PRIVATE coralsph_core)
 
 add_executable(coralsph_bench bench/bench.cpp)
 target_link_libraries(coralsph_bench PRIVATE coralsph_core)
+# The same benchmark in 3D (on the 3D solver alone: the case layers are 2D).
+add_executable(coralsph_bench_3d bench/bench.cpp)
+target_link_libraries(coralsph_bench_3d PRIVATE coralsph_solver_3d)
 
 if(CORALSPH_TESTS)
   enable_testing()
@@ -184,7 +187,27 @@ if(CORALSPH_TESTS)
   # One OpenMP thread per test: ctest -j2 runs two at once on two cores, and
   # oversubscribed OpenMP barriers are slow. The thread-count test sets its own.
   catch_discover_tests(coralsph_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # The 3D solver's tests (tests/solver_3d/): kernel, neighbour grid, pair
+  # terms and flows on hand-built lattices (tests/lattice.hpp, no case file),
+  # against the 2D solver where it is comparable (reference_2d.cpp, built in
+  # 2D: each solver's names live in their dimension's namespace).
+  add_library(coralsph_reference_2d STATIC tests/solver_3d/reference_2d.cpp)
+  target_include_directories(coralsph_reference_2d PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(coralsph_reference_2d PRIVATE coralsph_solver)
+  add_executable(coralsph_tests_3d
+    tests/main.cpp
+    tests/solver_3d/test_kernel_3d.cpp
+    tests/solver_3d/test_neighbours_3d.cpp
+    tests/solver_3d/test_physics_3d.cpp
+    tests/solver_3d/test_flows_3d.cpp
+  )
+  target_link_libraries(coralsph_tests_3d PRIVATE coralsph_solver_3d coralsph_reference_2d Catch2::Catch2)
+  target_include_directories(coralsph_tests_3d PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  catch_discover_tests(coralsph_tests_3d PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)
+  add_test(NAME bench_smoke_3d COMMAND coralsph_bench --dimensions 3 --smoke)
+  set_tests_properties(bench_smoke_3d PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                       PASS_REGULAR_EXPRESSION "3D periodic shear box.*smoke: ok")
   add_test(NAME bench_schemes COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/bench_schemes.sh $<TARGET_FILE:coralsph_bench>)
   add_test(NAME cli_errors COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/cli_errors.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})
   add_test(NAME output_lock COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/output_lock.sh $<TARGET_FILE:coralsph> ${CMAKE_SOURCE_DIR})

@@ -2,11 +2,14 @@
 //
 // A periodic shear-flow box: fluid between a bottom wall at rest and a top wall
 // moving at 1 m/s (three layers of dynamic boundary particles each), periodic
-// in x, started from the steady linear Couette profile. Every part of the
-// solver is on: continuity, Tait pressure, Morris viscosity with ghost no-slip
-// walls, density smoothing (default period), shifting, Verlet with an Euler
-// step every 50. The case is a YAML string given to parse_case, so it is
-// exactly what `coralsph run` would run.
+// in x (and y in 3D), started from the steady linear Couette profile. Every
+// part of the solver is on: continuity, Tait pressure, Morris viscosity with
+// ghost no-slip walls, density smoothing (default period), shifting, Verlet
+// with an Euler step every 50. One source for both dimensions: coralsph_bench
+// (2D) runs a YAML string given to parse_case, so it is exactly what
+// `coralsph run` would run; coralsph_bench_3d, whose case layers are 2D only,
+// builds the same box, a cube, on the lattice itself with the same settings
+// (shear_box_3d). `--dimensions 2|3` runs the other binary beside this one.
 //
 // For each size: build the state, take the warm-up steps, then time --reps
 // blocks of N steps at each thread count (interleaved) and report the median.
@@ -14,6 +17,7 @@
 //   coralsph_bench [--sizes 10000,40000,160000,640000] [--threads 1,2]
 //                  [--steps N] [--warmup N] [--reps R] [--csv FILE] [--json FILE]
 //   coralsph_bench --smoke     (ctest: ~2000 particles, a few steps, exit 0 if sane)
+//   coralsph_bench --dimensions 3 [options]   (runs coralsph_bench_3d beside it)
 #include <omp.h>
 #include <sys/resource.h>
 #ifdef __GLIBC__
@@ -33,10 +37,15 @@
 #include <string>
 #include <vector>
 
-#include "coralsph/config/case_config.hpp"
+#include <unistd.h>
+
 #include "coralsph/core/neighbours.hpp"
 #include "coralsph/fluid/solver.hpp"
+#if CORALSPH_DIMENSION == 2
+// The case layers (config/, setup/) are built in 2D only.
+#include "coralsph/config/case_config.hpp"
 #include "coralsph/setup/solver_setup.hpp"
+#endif
 
 using namespace coralsph;
 
@@ -108,11 +117,13 @@ void print_usage() {
       "  --skin S        the neighbour grid's skin / h (numerics.neighbour_skin; 0: sorted every step)\n"
       "  --food          the food field on: its diffusion (D = nu) in the pair loop and a\n"
       "                  relaxation zone over the left tenth of the box (docs/food.md)\n"
+      "  --dimensions D  2 or 3: run the benchmark of that dimension (coralsph_bench or\n"
+      "                  coralsph_bench_3d, beside this binary); this one is %dD\n"
       "  --smoke         tiny run for ctest (~2000 particles, 10 steps, 1 rep, 1 thread);\n"
       "                  exit 0 when it ran and the throughput is positive and finite\n"
       "  --help          this text\n"
       "exit status: 0 ok, 1 a step failed or a result is not sane, 2 bad options\n",
-      omp_get_max_threads(), kTargetSeconds);
+      omp_get_max_threads(), kTargetSeconds, kDimension);
 }
 
 long parse_integer(const std::string& text, const std::string& option, long min, long max) {
@@ -227,10 +238,13 @@ Options parse_options(int argc, char** argv) {
 
 // --- the case ---------------------------------------------------------------
 
-// Particles of a box with `rows` fluid rows: rows x columns fluid plus the two walls.
+// Particles of a box with `rows` fluid rows: rows x columns (x columns in 3D)
+// fluid plus the two walls.
 std::size_t particle_count(int rows) {
   const long columns = std::lround(kAspect * rows);
-  return static_cast<std::size_t>(columns) * (rows + 2 * kWallLayers);
+  std::size_t n = static_cast<std::size_t>(rows + 2 * kWallLayers);
+  for (int d = 0; d < kDimension - 1; ++d) n *= static_cast<std::size_t>(columns);
+  return n;
 }
 
 // The number of fluid rows whose total particle count is nearest the target.
@@ -242,14 +256,15 @@ int rows_for(long target) {
   return above < below ? rows + 1 : rows;
 }
 
+// Whether the run shifts particles: --shifting, or the scheme's own.
+bool shifting_on(const Options& o) { return o.shifting < 0 ? !o.transport : o.shifting == 1; }
+
+#if CORALSPH_DIMENSION == 2
 // The food block of --food: on, D = nu, a relaxation zone over the left tenth.
 std::string food_yaml(double width) {
   return "food:\n  enabled: true\n  relaxation_zones: [{min: [0.0, 0.0], max: [" + std::to_string(0.1 * width) + ", " +
          std::to_string(kHeight) + "]}]\n";
 }
-
-// Whether the run shifts particles: --shifting, or the scheme's own.
-bool shifting_on(const Options& o) { return o.shifting < 0 ? !o.transport : o.shifting == 1; }
 
 // The shear box's case text for the options' scheme, shifting, food and skin.
 std::string shear_box_yaml(int rows, const Options& o) {
@@ -294,6 +309,76 @@ std::string shear_box_yaml(int rows, const Options& o) {
                 kLidSpeed, o.food ? food_yaml(width).c_str() : "");
   return buf;
 }
+
+// The 2D box: the case, parsed before the memory is measured, and its solver.
+using BoxCase = CaseConfig;
+BoxCase box_case(int rows, const Options& o) { return parse_case(shear_box_yaml(rows, o), "bench_shear"); }
+SolverState box_solver(const BoxCase& c) { return make_solver(c); }
+#else
+// The 3D box: the 2D case's settings (make_solver_settings of its YAML, the
+// schema's defaults) and particles (build_particles: the lattice at
+// (i + 1/2) dx, three wall layers below and above), by hand, a cube periodic
+// in x and y.
+struct BoxCase {
+  SolverSettings settings;
+  int rows = 0;
+};
+
+BoxCase box_case(int rows, const Options& o) {
+  BoxCase c;
+  c.rows = rows;
+  SolverSettings& s = c.settings;
+  const double dx = kHeight / rows, width = kAspect * kHeight, margin = (kWallLayers + 1) * dx;
+  s.kernel = make_wendland_kernel(1.3 * dx);
+  s.fluid.reference_density = 1000.0;
+  s.fluid.dynamic_viscosity = 1.0;   // Pa s: nu = 1e-3 m^2/s
+  s.fluid.sound_speed = 10.0 * kLidSpeed;  // the time step is acoustic-limited
+  s.neighbour_skin = (o.skin.empty() ? 0.2 : std::strtod(o.skin.c_str(), nullptr)) * s.kernel.smoothing_length;
+  for (int d = 0; d < kDimension; ++d) {
+    s.domain.min[d] = d == kUp ? -margin : 0.0;
+    s.domain.max[d] = d == kUp ? kHeight + margin : width;
+    s.domain.periodic[d] = d != kUp;
+  }
+  if (!shifting_on(o)) s.numerics.shifting_coefficient = 0.0;
+  if (o.transport) {  // numerics.wall_pressure: extrapolated, transport_velocity (p_b = rho0 c^2)
+    s.boundary_model.extrapolate_pressure = true;
+    s.background_pressure = s.fluid.reference_density * s.fluid.sound_speed * s.fluid.sound_speed;
+  }
+  if (o.food) {  // D = nu, a relaxation zone over the left tenth
+    s.food.enabled = true;
+    s.food.diffusivity = s.fluid.kinematic_viscosity();
+    Box zone;
+    zone.max = Vec::Constant(width);
+    zone.max[0] = 0.1 * width;
+    zone.max[kUp] = kHeight;
+    s.food.relaxation_zones.push_back(zone);
+    s.food.diffusion_scale = lattice_laplacian_scale(s.kernel, dx);
+  }
+  return c;
+}
+
+// The fluid on the lattice with the linear profile u = lid z / H, then the
+// wall below and the lid above.
+ParticleSet shear_box_particles(int rows) {
+  const double dx = kHeight / rows, rho0 = 1000.0, mass = rho0 * dx * dx * dx;
+  const int columns = static_cast<int>(std::lround(kAspect * rows));
+  ParticleSet p;
+  for (int part = 0; part < 3; ++part) {  // fluid, wall below, lid
+    const int layers = part == 0 ? rows : kWallLayers;
+    for (int k = 0; k < layers; ++k)
+      for (int j = 0; j < columns; ++j)
+        for (int i = 0; i < columns; ++i) {
+          const double z = part == 0 ? (k + 0.5) * dx : (part == 1 ? -(k + 0.5) * dx : kHeight + (k + 0.5) * dx);
+          const Vec r((i + 0.5) * dx, (j + 0.5) * dx, z);
+          const double u = part == 0 ? kLidSpeed * z / kHeight : (part == 2 ? kLidSpeed : 0.0);
+          p.push_back(r, Vec(u, 0.0, 0.0), rho0, mass, part == 0 ? Kind::fluid : (part == 1 ? Kind::wall : Kind::moving_wall));
+        }
+  }
+  return p;
+}
+
+SolverState box_solver(const BoxCase& c) { return make_solver(c.settings, shear_box_particles(c.rows)); }
+#endif
 
 // --- memory -------------------------------------------------------------------
 
@@ -495,7 +580,7 @@ void summarise(const BlockTimes& b, int reps, double n, const SolverState& s, Re
 // change in the machine's load hits all of them alike and the speed-up stays fair.
 bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const int rows = rows_for(requested);
-  const CaseConfig config = parse_case(shear_box_yaml(rows, o), "bench_shear");
+  const BoxCase box = box_case(rows, o);
   omp_set_num_threads(o.threads.front());
 
   release_free_memory();
@@ -503,7 +588,7 @@ bool run_size(const Options& o, long requested, std::vector<Result>& out) {
   const bool hwm_reset = reset_peak_rss();
   const long long maxrss0 = max_rss_bytes();
 
-  SolverState s = make_solver(config);
+  SolverState s = box_solver(box);
   const double n = static_cast<double>(s.particles.size());
   if (!take_steps(s, o.warmup, "warm-up")) return false;
 
@@ -517,7 +602,7 @@ bool run_size(const Options& o, long requested, std::vector<Result>& out) {
                           : (max_rss_bytes() - maxrss0) / n;  // ru_maxrss only grows: honest for rising sizes
 
   const std::size_t first = out.size();
-  if (!add_results(o, requested, rows, resident, peak, config.numerics.smoothing_period, s, out)) return false;
+  if (!add_results(o, requested, rows, resident, peak, s.settings.numerics.smoothing_period, s, out)) return false;
   const std::size_t count = o.threads.size();
   BlockTimes blocks;
   if (!time_blocks(o, s, &out[first], count, blocks)) return false;
@@ -605,7 +690,7 @@ bool write_json(const std::string& path, const Options& o, const std::vector<Res
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   out << "{\n  \"benchmark\": \"coralsph periodic shear box\",\n  \"version\": \"" CORALSPH_VERSION "\",\n"
       << "  \"date\": \"" << date << "\",\n  \"hardware_threads\": " << omp_get_num_procs()
-      << ", \"pair_lanes\": " << kPairLanes << ",\n"
+      << ", \"pair_lanes\": " << kPairLanes << ", \"dimensions\": " << kDimension << ",\n"
       << "  \"scheme\": \"" << (o.transport ? "transport" : "paper") << "\", \"shifting\": "
       << (shifting_on(o) ? "true" : "false") << ", \"food\": " << (o.food ? "true" : "false") << ",\n"
       << "  \"results\": [\n";
@@ -641,16 +726,58 @@ bool sane(const Result& r) {
 
 }  // namespace
 
+// --dimensions D: the options without it and D (0 where it is not given).
+int requested_dimensions(int argc, char** argv, std::vector<char*>& rest) {
+  int dimensions = 0;
+  rest.assign(argv, argv + argc);
+  for (std::size_t i = 1; i < rest.size(); ++i) {
+    std::string arg = rest[i], value;
+    if (arg.rfind("--dimensions=", 0) == 0) {
+      value = arg.substr(13);
+      rest.erase(rest.begin() + static_cast<long>(i));
+    } else if (arg == "--dimensions") {
+      if (i + 1 >= rest.size()) usage_error("--dimensions needs a value");
+      value = rest[i + 1];
+      rest.erase(rest.begin() + static_cast<long>(i), rest.begin() + static_cast<long>(i) + 2);
+    } else {
+      continue;
+    }
+    if (value != "2" && value != "3") usage_error("--dimensions: expected 2 or 3, got '" + value + "'");
+    dimensions = value[0] - '0';
+    --i;
+  }
+  rest.push_back(nullptr);
+  return dimensions;
+}
+
+// Runs the benchmark of the other dimension, beside this binary, with the options rest.
+[[noreturn]] void exec_other_dimension(const char* self, int dimensions, std::vector<char*>& rest) {
+  std::string path = self;
+  const std::size_t slash = path.rfind('/');
+  path = (slash == std::string::npos ? std::string() : path.substr(0, slash + 1)) +
+         (dimensions == 3 ? "coralsph_bench_3d" : "coralsph_bench");
+  rest[0] = const_cast<char*>(path.c_str());
+  execv(path.c_str(), rest.data());
+  std::fprintf(stderr, "coralsph_bench: --dimensions %d: cannot run %s: %s\n", dimensions, path.c_str(),
+               std::strerror(errno));
+  std::exit(2);
+}
+
 int main(int argc, char** argv) {
+  std::vector<char*> rest;
+  const int dimensions = requested_dimensions(argc, argv, rest);
+  if (dimensions != 0 && dimensions != kDimension) exec_other_dimension(argv[0], dimensions, rest);
+  argc = static_cast<int>(rest.size()) - 1;
+  argv = rest.data();
 #ifdef __GLIBC__
   // Large arrays straight from mmap, so that a freed state goes back to the
   // system and the next size's RSS increase is its own.
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 #endif
   const Options o = parse_options(argc, argv);
-  std::printf("coralsph_bench %s: periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
+  std::printf("coralsph_bench %s: %dD periodic shear box, lid %g m/s, c = 10 m/s, aspect %g:1, %d wall layers, "
               "%d hardware threads, %d pair lanes, %s scheme, shifting %s%s\n",
-              CORALSPH_VERSION, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(), kPairLanes,
+              CORALSPH_VERSION, kDimension, kLidSpeed, kAspect, kWallLayers, omp_get_num_procs(), kPairLanes,
               o.transport ? "transport-velocity" : "paper's", shifting_on(o) ? "on" : "off", o.food ? ", food on" : "");
   std::printf("warm-up %ld steps, %d repetition(s), %s steps per repetition; medians\n\n", o.warmup, o.reps,
               o.steps > 0 ? std::to_string(o.steps).c_str() : "auto");
@@ -662,12 +789,16 @@ int main(int argc, char** argv) {
   for (long size : o.sizes) {
     const std::size_t first = results.size();
     bool ok = false;
+#if CORALSPH_DIMENSION == 2
     try {
       ok = run_size(o, size, results);
     } catch (const CaseError& e) {
       std::fprintf(stderr, "coralsph_bench: the benchmark case was refused: %s\n", e.what());
       return 1;
     }
+#else
+    ok = run_size(o, size, results);
+#endif
     if (!ok) return 1;
     for (std::size_t k = first; k < results.size(); ++k) {
       print_row(results[k]);

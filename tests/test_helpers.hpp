@@ -16,6 +16,7 @@
 #include "coralsph/core/particles.hpp"
 #include "coralsph/app/run.hpp"
 #include "coralsph/output/snapshots.hpp"
+#include "lattice.hpp"
 
 namespace coralsph_test {
 
@@ -67,16 +68,6 @@ inline int run_quietly(const std::string& case_file, const std::filesystem::path
   o.restart = restart;
   o.threads = threads;
   return coralsph::run_case(o);
-}
-
-// Sorts the particles by cell and returns the grid that goes with them.
-inline coralsph::CellGrid sorted_grid(coralsph::ParticleSet& p, const coralsph::Domain& d, double support) {
-  coralsph::CellGrid g = coralsph::make_cell_grid(d, support);
-  coralsph::wrap_periodic(p.position, d);
-  coralsph::sort_by_cell(p.position, p.id, g);
-  coralsph::ParticleSet scratch;
-  coralsph::permute(p, g.order, scratch);
-  return g;
 }
 
 namespace detail {

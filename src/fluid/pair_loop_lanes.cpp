@@ -129,10 +129,14 @@ inline void add_lane_neighbours(const LaneParticles& p, const LaneNeighbour& n0,
       pi.w[q] = p.w[q][l];
     }
     pi.p_rho2 = p.p_rho2[l];
+    // Unrolled before the lane loop is vectorised: 17 sums in 3D are more
+    // than GCC unrolls by itself, and it then vectorises these copies instead.
     float s[kLaneSums];
+#pragma GCC unroll 32
     for (int q = 0; q < kLaneSums; ++q) s[q] = sums[q][l];
     add_lane_pair<kTransport, kGradient>(pi, n0, k, s);
     if (kTwo) add_lane_pair<kTransport, kGradient>(pi, n1, k, s);
+#pragma GCC unroll 32
     for (int q = 0; q < kLaneSums; ++q) sums[q][l] = s[q];
   }
 }
