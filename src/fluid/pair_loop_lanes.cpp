@@ -24,6 +24,40 @@ namespace {
 constexpr int kLanes = kPairLanes;
 constexpr std::size_t kLaneBytes = sizeof(float) * kLanes;  // one vector's alignment
 
+// A lane group: at most kLanes particles in runs of consecutive ones, one
+// run in 2D (within one row of cells), in 3D one in each row of a tile of
+// 2 x 2 rows (along y and z) over the same cells along x: a compact group,
+// whose union of blocks holds 1.6 times fewer candidates than a run of the
+// same particles along one row (the lanes evaluate every candidate).
+constexpr int kLaneRuns = kDimension == 3 ? 4 : 1;
+struct LaneGroup {
+  std::uint32_t begin[kLaneRuns], end[kLaneRuns];
+  template <class F>
+  void for_each_particle(F&& f) const {
+    for (int k = 0; k < kLaneRuns; ++k)
+      for (std::uint32_t i = begin[k]; i < end[k]; ++i) f(i);
+  }
+};
+
+// The groups as InteractionRates::lane_groups stores them: 2 kLaneRuns
+// numbers each (its reused storage: no allocation in the time loop).
+constexpr std::size_t kGroupWords = 2 * kLaneRuns;
+void push_group(const LaneGroup& g, std::vector<std::uint32_t>& out) {
+  for (int k = 0; k < kLaneRuns; ++k) {
+    out.push_back(g.begin[k]);
+    out.push_back(g.end[k]);
+  }
+}
+LaneGroup group_at(const std::vector<std::uint32_t>& groups, std::size_t index) {
+  LaneGroup g;
+  const std::uint32_t* w = groups.data() + index * kGroupWords;
+  for (int k = 0; k < kLaneRuns; ++k) {
+    g.begin[k] = w[2 * k];
+    g.end[k] = w[2 * k + 1];
+  }
+  return g;
+}
+
 // The group's particles as the lanes hold them; an unused lane (no particle,
 // or a boundary particle) sits far away, beyond every candidate's support.
 // v: the velocity continuity sees (the transport velocity with it).
@@ -160,16 +194,18 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
   }
 }
 
-// The rates of the fluid particles of group [i0, i0 + count) (count <=
-// kLanes) in mixed precision. Returns false, writing nothing, where the
+// The rates of the fluid particles of group g in mixed precision. Returns false, writing nothing, where the
 // group's block does not fit the grid (a short periodic axis). The sums over
 // the block in float (per-row sums in double cost speed and gain no accuracy
 // that shows: docs/numerics.md), the per-particle terms in double.
 template <bool kTransport, bool kGradient>
-inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i0,
-                              int count, InteractionRates& rates, double& max_acc2) {
+inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, const LaneGroup& g,
+                              InteractionRates& rates, double& max_acc2) {
   LaneParticles p;
-  const Components r0 = components_of(a.r, i0);
+  std::uint32_t index[kLanes];  // lane l holds particle index[l], l < count
+  int count = 0;
+  g.for_each_particle([&](std::uint32_t i) { index[count++] = i; });
+  const Components r0 = components_of(a.r, index[0]);
   // An unused lane 10^4 supports away: beyond every candidate, with its
   // kernel terms finite in float (1 - r / 2h about -10^4).
   const float far = static_cast<float>(2e4 * c.kernel.smoothing_length);
@@ -179,7 +215,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     hi[d] = -1;
   }
   for (int l = 0; l < kLanes; ++l) {
-    const std::size_t i = i0 + static_cast<std::size_t>(l);
+    const std::size_t i = l < count ? index[l] : index[0];
     const bool used = l < count && !a.boundary[i];
     for (int d = 0; d < kDimension; ++d) {
       p.r[d][l] = used ? static_cast<float>(a.r[d][i] - r0[d]) : far;
@@ -203,7 +239,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     add_lane_row<kTransport, kGradient>(a, p, k, b, e, shifted(r0, s), sums);
   });
   for (int l = 0; l < count; ++l) {
-    const std::size_t i = i0 + static_cast<std::size_t>(l);
+    const std::size_t i = index[l];
     if (a.boundary[i]) continue;
     FluidSums f;
     f.drho = sums[kSumDrho][l];
@@ -224,18 +260,67 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   return true;
 }
 
-// The lane groups of a sorted grid: runs of at most kLanes consecutive
-// particles within one row of cells along x; group k is [begin[k], begin[k + 1]).
-// A function of the grid alone, so the sums do not depend on the thread count.
-void make_lane_groups(const CellGrid& grid, std::size_t n, std::vector<std::uint32_t>& begin) {
-  begin.clear();
-  const std::size_t nx = static_cast<std::size_t>(grid.cells[0]), rows = grid.cell_count() / nx;
-  for (std::size_t row = 0; row < rows; ++row) {
-    const std::uint32_t b = grid.cell_start[row * nx];
-    const std::uint32_t e = grid.cell_start[row * nx + nx];
-    for (std::uint32_t g = b; g < e; g += kLanes) begin.push_back(g);
+// Appends the groups of kLanes consecutive particles of [b, e) (the last one shorter).
+void add_run_groups(std::uint32_t b, std::uint32_t e, std::vector<std::uint32_t>& groups) {
+  for (std::uint32_t s = b; s < e; s += kLanes) {
+    LaneGroup g{};
+    g.begin[0] = s;
+    g.end[0] = std::min<std::uint32_t>(s + kLanes, e);
+    push_group(g, groups);
   }
-  begin.push_back(static_cast<std::uint32_t>(n));
+}
+
+// The 3D groups of the tile of rows (y0, y0 + 1) x (z0, z0 + 1): the cells
+// along x taken in order, as many as hold at most kLanes particles in the
+// tile's rows together; a column of cells that alone holds more is split
+// into runs of each row.
+void add_tile_groups(const CellGrid& grid, int y0, int z0, std::vector<std::uint32_t>& groups) {
+  int rows[4], count = 0;
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy)
+      if (y0 + dy < grid.cells[1] && z0 + dz < grid.cells[kUp]) rows[count++] = (z0 + dz) * grid.cells[1] + y0 + dy;
+  const int nx = grid.cells[0];
+  const auto start = [&](int row, int x) { return grid.cell_start[static_cast<std::size_t>(row) * nx + x]; };
+  for (int x = 0; x < nx;) {
+    std::uint32_t total = 0;
+    int xe = x;
+    for (; xe < nx; ++xe) {
+      std::uint32_t column = 0;
+      for (int r = 0; r < count; ++r) column += start(rows[r], xe + 1) - start(rows[r], xe);
+      if (total + column > static_cast<std::uint32_t>(kLanes)) break;
+      total += column;
+    }
+    if (xe == x) {  // one crowded column: its rows' runs
+      for (int r = 0; r < count; ++r) add_run_groups(start(rows[r], x), start(rows[r], x + 1), groups);
+      ++x;
+      continue;
+    }
+    if (total > 0) {
+      LaneGroup g{};
+      for (int r = 0; r < count; ++r) {
+        g.begin[r] = start(rows[r], x);
+        g.end[r] = start(rows[r], xe);
+      }
+      push_group(g, groups);
+    }
+    x = xe;
+  }
+}
+
+// The lane groups of a sorted grid (LaneGroup): in 2D runs of at most
+// kLanes consecutive particles within one row of cells, in 3D the tiles'
+// groups. A function of the grid alone, so the sums do not depend on the
+// thread count. Stored as push_group does.
+void make_lane_groups(const CellGrid& grid, std::vector<std::uint32_t>& groups) {
+  groups.clear();
+  const std::size_t nx = static_cast<std::size_t>(grid.cells[0]);
+  if constexpr (kDimension == 2) {
+    for (std::size_t row = 0; row < static_cast<std::size_t>(grid.cells[1]); ++row)
+      add_run_groups(grid.cell_start[row * nx], grid.cell_start[row * nx + nx], groups);
+  } else {
+    for (int z0 = 0; z0 < grid.cells[kUp]; z0 += 2)
+      for (int y0 = 0; y0 < grid.cells[1]; y0 += 2) add_tile_groups(grid, y0, z0, groups);
+  }
 }
 }  // namespace
 
@@ -243,20 +328,20 @@ template <bool kTransport, bool kFood>
 double lane_pair_loop(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t n,
                       bool boundary_continuity, bool gradient, InteractionRates& rates) {
   double max_acc2 = 0.0;
+  (void)n;  // the groups cover every particle of the sorted grid
   std::vector<std::uint32_t>& groups = rates.lane_groups;
-  make_lane_groups(grid, n, groups);
-  const std::size_t count = groups.size() - 1;
+  make_lane_groups(grid, groups);
+  const std::size_t count = groups.size() / kGroupWords;
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : max_acc2)
   for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t b = groups[k], e = groups[k + 1];
+    const LaneGroup g = group_at(groups, k);
     // A group whose block would wrap a short periodic axis onto itself: in double, particle by particle.
-    const int size = static_cast<int>(e - b);
-    const bool lanes_done = gradient ? fluid_group_rates<kTransport, true>(a, c, grid, b, size, rates, max_acc2)
-                                     : fluid_group_rates<kTransport, false>(a, c, grid, b, size, rates, max_acc2);
-    for (std::uint32_t i = b; i < e; ++i) {
+    const bool lanes_done = gradient ? fluid_group_rates<kTransport, true>(a, c, grid, g, rates, max_acc2)
+                                     : fluid_group_rates<kTransport, false>(a, c, grid, g, rates, max_acc2);
+    g.for_each_particle([&](std::uint32_t i) {
       if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
       else if (!lanes_done) max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
-    }
+    });
   }
   return max_acc2;
 }

@@ -63,7 +63,7 @@ struct InteractionRates {
   std::vector<Vec> background_acceleration; // a_b of the transport velocity, m/s^2; empty without it
   std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
-  std::vector<std::uint32_t> lane_groups;   // workspace of the mixed-precision pair loop
+  std::vector<std::uint32_t> lane_groups;   // workspace of the mixed-precision pair loop: its groups
   void resize(std::size_t n, bool with_concentration_gradient = true);
 };
 
