@@ -186,12 +186,15 @@ inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& pos
                                double support2, F&& f) {
   const Vec ri = position[i];
   for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t begin, std::uint32_t end, const Vec& s) {
-    const Vec base = ri - s;
+    // Plain components: the vector r_ij is built only for the neighbours
+    // (an Eigen expression per candidate is slower in this hot loop).
+    Components base;
+    for (int a = 0; a < kDimension; ++a) base[a] = ri[a] - s[a];
     for (std::uint32_t j = begin; j < end; ++j) {
-      const Vec d = base - position[j];
-      double r2 = d[0] * d[0];
-      for (int a = 1; a < kDimension; ++a) r2 += d[a] * d[a];
-      if (r2 < support2 && j != i) f(j, static_cast<const Vec&>(d), r2);
+      Components d;
+      for (int a = 0; a < kDimension; ++a) d[a] = base[a] - position[j][a];
+      const double r2 = dot(d, d);
+      if (r2 < support2 && j != i) f(j, Vec(Eigen::Map<const Vec>(d.data())), r2);
     }
   });
 }
