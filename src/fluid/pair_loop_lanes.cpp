@@ -15,10 +15,11 @@ namespace {
 
 // The mixed-precision pair loop (compute_interactions) of the paper's scheme
 // and of the transport velocity: kLanes fluid particles at once, consecutive
-// in one row of cells, each neighbour j against all of them in single
-// precision (the group is the vector, j is broadcast: no gathers), positions
-// relative to the group's first particle. The union of the group's blocks
-// holds about five times a lane's neighbours as candidates, a price the
+// in one row of cells (2D) or in the rows of a tile (3D: LaneGroup), each
+// neighbour j against all of them in single precision (the group is the
+// vector, j is broadcast: no gathers), positions relative to the group's
+// first particle. The union of the group's blocks holds about five times a
+// lane's neighbours as candidates in 2D (eight in 3D), a price the
 // vectors more than pay back; the lane count suits the CPU's vector width
 // (kPairLanes; the timings in docs/performance.md).
 constexpr int kLanes = kPairLanes;

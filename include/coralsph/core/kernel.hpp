@@ -10,7 +10,7 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 
 struct WendlandKernel {
   double smoothing_length;  // h, m
-  double alpha;             // alpha_D / h^D: 7/(4 pi h^2) in 2D
+  double alpha;             // alpha_D / h^D: 7/(4 pi h^2) in 2D, 21/(16 pi h^3) in 3D
   double grad_factor;       // -5 alpha / h^2, so that grad W = r_ij * grad_factor * (1 - q/2)^3
   double half_inv_h;        // 1 / (2h), 1/m: (1 - q/2) = 1 - r / (2h)
   double support_radius() const { return 2.0 * smoothing_length; }

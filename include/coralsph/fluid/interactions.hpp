@@ -78,12 +78,12 @@ inline bool mixed_precision_loop(bool mixed_precision, double food_diffusivity, 
 // momentum.hpp, shifting.hpp, wall_repulsion.hpp, transport_velocity.hpp).
 // Results do not depend on the thread count.
 // With a background_pressure p_b > 0 (the transport velocity;
-// pack_transport_fields first), fields.dvx/dvy hold the transport correction:
+// pack_transport_fields first), fields.dv holds the transport correction:
 // continuity follows the transport velocity, the momentum equation gains
 // div(rho v (v~ - v)) / rho (the position update takes dv from fields too:
 // StepMotion), and rates.background_acceleration gets a_b for the next step
 // (zero for boundary particles). With p_b = 0 it is empty.
-// The viscous term acts on fields.wx/wy: the base level of the coming update
+// The viscous term acts on fields.w: the base level of the coming update
 // (v^{n-1} for a Verlet step, v^n for an Euler step), so that the viscous part
 // is a stable forward step rather than a leapfrog step, which is unstable for
 // diffusion at the 0.125 h^2/nu limit (docs/numerics.md).
@@ -94,7 +94,8 @@ inline bool mixed_precision_loop(bool mixed_precision, double food_diffusivity, 
 // single-precision rows first) the paper's scheme and the transport velocity
 // (without food and Eq. 18: mixed_precision_loop) evaluate their pair terms in
 // single precision for kPairLanes fluid particles at once, the consecutive
-// particles of one row of cells, each neighbour j against all of them (SIMD
+// particles of one row of cells (in 3D of a tile of 2 x 2 rows), each
+// neighbour j against all of them (SIMD
 // over i: no gathers), with positions relative to the group's first particle (dr in
 // float from a double difference), the sums over the neighbours in float and
 // the per-particle terms (viscous scale, body force, the transport
