@@ -91,14 +91,20 @@ foreach(dimension 2 3)
   target_link_libraries(${target} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 endforeach()
 
-# The layers above the solver (coral/, output/, config/, setup/, app/), 2D.
-add_library(coralsph_core
+# The layers above the solver (coral/, output/, config/, setup/, app/), also
+# once per dimension from the same sources: coralsph_core (2D) on
+# coralsph_solver and coralsph_core_3d on coralsph_solver_3d (the solver's
+# CORALSPH_DIMENSION comes with it). The executables coralsph and
+# coralsph-3d are the same main.cpp; coralsph runs coralsph-3d, next to it,
+# for a case with `dimensions: 3` (src/app/main.cpp).
+set(CORALSPH_CORE_SOURCES
   src/coral/food.cpp
   src/setup/particle_builder.cpp
   src/setup/geometry_check.cpp
   src/config/case_config.cpp
   src/config/case_reader.cpp
   src/config/csv_table.cpp
+  src/config/dimensions.cpp
   src/config/read_sections.cpp
   src/config/schema.cpp
   src/config/step_limits.cpp
@@ -124,12 +130,22 @@ add_library(coralsph_core
   src/setup/initial_flow.cpp
   src/setup/solver_setup.cpp
 )
-coralsph_compile_settings(coralsph_core)
-target_include_directories(coralsph_core PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(coralsph_core PUBLIC coralsph_solver ${HDF5_C_LIBRARIES} yaml-cpp)
-
-add_executable(coralsph src/app/main.cpp)
-target_link_libraries(coralsph PRIVATE coralsph_core)
+foreach(dimension 2 3)
+  set(target coralsph_core)
+  set(solver coralsph_solver)
+  set(program coralsph)
+  if(dimension EQUAL 3)
+    set(target coralsph_core_3d)
+    set(solver coralsph_solver_3d)
+    set(program coralsph-3d)
+  endif()
+  add_library(${target} ${CORALSPH_CORE_SOURCES})
+  coralsph_compile_settings(${target})
+  target_include_directories(${target} PUBLIC ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(${target} PUBLIC ${solver} ${HDF5_C_LIBRARIES} yaml-cpp)
+  add_executable(${program} src/app/main.cpp)
+  target_link_libraries(${program} PRIVATE ${target})
+endforeach()
 
 add_executable(coralsph_bench bench/bench.cpp)
 target_link_libraries(coralsph_bench PRIVATE coralsph_core)

@@ -35,8 +35,10 @@ KIND_NAMES = {FLUID: "fluid", WALL: "wall", MOVING_WALL: "moving wall",
               LIVE_CORAL: "live coral", DEAD_CORAL: "dead coral",
               INFLOW_BUFFER: "inflow buffer", OUTFLOW_BUFFER: "outflow buffer"}
 
-DIMENSION = 2
-# The particle datasets of N x DIMENSION values; the others hold N values,
+DIMENSION = 2     # a 2D run's columns; a 3D run's snapshots (dimensions: 3) hold 3
+DIMENSIONS = (2, 3)
+# The particle datasets of N x D values (D: the run's dimension, the columns
+# of 'position'); the others hold N values,
 # except restart_state (the run loop's named numbers). The fields themselves
 # are declared in for_each_field (include/coralsph/core/particles.hpp).
 VECTOR_DATASETS = ("position", "velocity", "velocity_previous", "background_acceleration", "grid_position",
@@ -107,7 +109,8 @@ def read_snapshot(path: str, datasets=None, required_attributes=()) -> dict:
     REQUIRED_DATASETS are required). Particles are in id order, as
     written; 'kind' is uint8; a missing local_speed (older snapshots) is NaN.
     Each particle dataset must have the rows of the others, and position,
-    velocity and velocity_previous DIMENSION columns. OutputError when the file
+    velocity and velocity_previous D columns, D = 2 or 3 (the run's dimension,
+    dimensions(snap)). OutputError when the file
     cannot be read, lacks a dataset or a required attribute, or has a dataset
     of the wrong shape.
     """
@@ -130,8 +133,13 @@ def read_snapshot(path: str, datasets=None, required_attributes=()) -> dict:
         raise OutputError(f"cannot read snapshot {path}: {exc}") from exc
     particle = [n for n in snap if n not in NON_PARTICLE_DATASETS]
     rows = len(snap["position"]) if "position" in snap else (len(snap[particle[0]]) if particle else 0)
+    vectors = [snap[n] for n in particle if n in VECTOR_DATASETS and snap[n].ndim == 2]
+    columns = snap["position"].shape[-1] if "position" in snap and snap["position"].ndim == 2 else (
+        vectors[0].shape[1] if vectors else DIMENSION)
+    if columns not in DIMENSIONS:
+        raise OutputError(f"snapshot {path}: {columns} columns of vectors, not 2 or 3")
     for name in particle:
-        want = (rows, DIMENSION) if name in VECTOR_DATASETS else (rows,)
+        want = (rows, columns) if name in VECTOR_DATASETS else (rows,)
         if snap[name].shape != want:
             raise OutputError(f"snapshot {path}: dataset '{name}' has shape {snap[name].shape}, not {want}")
     for name in OPTIONAL_DATASETS:
@@ -142,6 +150,11 @@ def read_snapshot(path: str, datasets=None, required_attributes=()) -> dict:
     snap["attrs"] = attrs
     snap["path"] = path
     return snap
+
+
+def dimensions(snap: dict) -> int:
+    """The run's dimension, 2 or 3: the columns of a snapshot's position."""
+    return int(snap["position"].shape[1]) if "position" in snap else DIMENSION
 
 
 def restart_values(snap: dict) -> dict[str, float]:

@@ -1,6 +1,12 @@
 // coralsph command line: parses arguments and dispatches; no physics here.
+// The same file is coralsph (2D) and coralsph-3d (CMakeLists.txt); coralsph
+// hands a case that declares `dimensions: 3` to coralsph-3d beside it.
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -19,6 +25,8 @@ const char* kUsage =
     "       coralsph keys            print every case key with its unit, default and range\n"
     "       coralsph --help | --version\n"
     "\n"
+    "A case with `dimensions: 3` runs in coralsph-3d, the 3D build beside coralsph\n"
+    "(coralsph starts it with the same arguments; `coralsph-3d keys`: the 3D keys).\n"
     "Runs a weakly compressible SPH case (Wendland kernel, Verlet/Euler, density\n"
     "smoothing, Skillen-Lind shifting, dynamic boundaries) and writes HDF5 snapshots,\n"
     "an XDMF index and run.log into DIR (default out/<case name>/).\n"
@@ -49,6 +57,21 @@ int dispatch(const std::string& command, const coralsph::RunOptions& o) {
   return coralsph::exit_bad_input;
 }
 
+// The 2D program runs a 3D case (`dimensions: 3`) with coralsph-3d, found
+// next to its own executable, with the same arguments; only returns when it
+// cannot start it.
+int run_in_3d(char** argv) {
+  std::vector<char> self(4096);
+  const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
+  std::string program = n > 0 ? std::string(self.data(), static_cast<std::size_t>(n)) : std::string(argv[0]);
+  program = program.substr(0, program.find_last_of('/') + 1) + "coralsph-3d";
+  argv[0] = program.data();
+  execv(program.c_str(), argv);
+  std::fprintf(stderr, "error: the case declares dimensions: 3, and the 3D program %s cannot be started: %s\n",
+               program.c_str(), std::strerror(errno));
+  return coralsph::exit_bad_input;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -61,7 +84,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (args[0] == "--version") {
-    std::printf("coralsph %s (mixed-precision pair loop: %d lanes)\n", CORALSPH_VERSION, coralsph::kPairLanes);
+    std::printf("coralsph%s %s (mixed-precision pair loop: %d lanes)\n", coralsph::kDimension == 3 ? "-3d" : "",
+                CORALSPH_VERSION, coralsph::kPairLanes);
     return 0;
   }
   if (args[0] == "keys") {
@@ -105,5 +129,6 @@ int main(int argc, char** argv) {
     return usage_error(e.what());
   }
   if (o.case_path.empty()) return usage_error("no case file given");
+  if (coralsph::kDimension == 2 && coralsph::declared_dimensions(o.case_path, o.overrides) == 3) return run_in_3d(argv);
   return dispatch(command, o);
 }

@@ -113,7 +113,7 @@ void apply_override(YAML::Node& root, const Override& o, const std::string& file
   const bool whole_item = !parts.empty() && is_index(parts.back()) && find_spec(spec_path) == nullptr &&
                           find_spec(spec_path.substr(0, spec_path.size() - 2)) != nullptr &&
                           (find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::section ||
-                           (find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::vec2_list ||
+                           (find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::vector_list ||
                             find_spec(spec_path.substr(0, spec_path.size() - 2))->type == KeyType::number_list));
   if (parts.empty() || (find_spec(spec_path) == nullptr && !whole_item))
     throw CaseError(file + ": --set " + o.path + ": unknown key (see `coralsph keys` for the case keys)");
@@ -146,16 +146,6 @@ void apply_override(YAML::Node& root, const Override& o, const std::string& file
   }
 }
 
-bool inside(const Vec& p, const Vec& lo, const Vec& hi) {
-  const double tol = 1e-12 * std::max(1.0, (hi - lo).norm());
-  return p[0] >= lo[0] - tol && p[1] >= lo[1] - tol && p[0] <= hi[0] + tol && p[1] <= hi[1] + tol;
-}
-
-std::string pair(const Vec& v) {
-  std::ostringstream s;
-  s << "[" << v[0] << ", " << v[1] << "]";
-  return s.str();
-}
 
 // The case text as YAML: parsed, not empty, a map.
 YAML::Node load_yaml(const std::string& text, const std::string& file) {

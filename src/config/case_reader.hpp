@@ -5,6 +5,7 @@
 // (overrides, reading, validation) that the config's files share.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <initializer_list>
@@ -112,31 +113,19 @@ class CaseReader {
     return n.Scalar();
   }
 
-  Vec vec2(const Value& v) const {
-    const YAML::Node& n = v.node;
-    const char* unit = v.spec.unit;
-    if (!n.IsSequence() || n.size() != 2)
-      fail(n, v.shown, std::string("expected a pair [x, y]") + (unit[0] ? std::string(" in ") + unit : "") +
-                           ", got " + show(n));
-    Vec x;
-    for (int d = 0; d < 2; ++d) {
-      x[d] = to_number(n[d], v.shown, v.spec);
-      if (std::isinf(x[d])) fail(n, v.shown, "expected finite numbers, got " + show(n));
-    }
-    return x;
-  }
+  // A point or vector of the case's space: kDimension finite numbers.
+  Vec vector(const Value& v) const { return numbers<kDimension>(v.node, v.shown, v.spec, true); }
+  // Two numbers in any dimension (a range [min, max]).
+  PlaneVec pair(const Value& v) const { return numbers<2>(v.node, v.shown, v.spec, true); }
 
-  std::vector<Vec> vec2_list(const Value& v) const {
+  std::vector<Vec> vector_list(const Value& v) const {
     const YAML::Node& n = v.node;
     if (!n.IsSequence())
-      fail(n, v.shown, "expected a list of pairs [[x, y], ...] in " + std::string(v.spec.unit) + ", got " + show(n));
+      fail(n, v.shown, std::string("expected a list of ") + (kDimension == 2 ? "pairs [[x, y], ...]" : "vectors [[x, y, z], ...]") +
+                           " in " + v.spec.unit + ", got " + show(n));
     std::vector<Vec> out;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const YAML::Node e = n[i];
-      const std::string s = v.shown + "." + std::to_string(i);
-      if (!e.IsSequence() || e.size() != 2) fail(e, s, "expected a pair [x, y], got " + show(e));
-      out.push_back(Vec(to_number(e[0], s, v.spec), to_number(e[1], s, v.spec)));
-    }
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(numbers<kDimension>(n[i], v.shown + "." + std::to_string(i), v.spec, false));
     return out;
   }
 
@@ -151,11 +140,15 @@ class CaseReader {
     return out;
   }
 
-  std::array<bool, 2> bool2(const Value& v) const {
+  std::array<bool, kDimension> bools(const Value& v) const {
     const YAML::Node& n = v.node;
-    if (!n.IsSequence() || n.size() != 2)
-      fail(n, v.shown, "expected a pair [true|false, true|false], got " + show(n));
-    return {to_bool(n[0], v.shown), to_bool(n[1], v.shown)};
+    if (!n.IsSequence() || n.size() != kDimension)
+      fail(n, v.shown, std::string(kDimension == 2 ? "expected a pair [true|false, true|false]"
+                                                   : "expected three [true|false, true|false, true|false]") +
+                           ", got " + show(n) + dimension_hint(n));
+    std::array<bool, kDimension> out{};
+    for (int d = 0; d < kDimension; ++d) out[d] = to_bool(n[d], v.shown);
+    return out;
   }
 
  private:
@@ -192,6 +185,32 @@ class CaseReader {
     fail(n, shown, "expected true or false, got " + show(n));
   }
 
+  // D numbers (finite where `finite`; a list item's message names no unit).
+  template <int D>
+  Eigen::Matrix<double, D, 1> numbers(const YAML::Node& n, const std::string& shown, const KeySpec& k,
+                                      bool finite) const {
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(D)) {
+      const char* what = D == 2 ? "a pair [x, y]" : "a vector [x, y, z]";
+      if (k.type == KeyType::pair) what = "a pair [min, max]";
+      const bool unit = finite && k.unit[0];
+      fail(n, shown, std::string("expected ") + what + (unit ? std::string(" in ") + k.unit : "") + ", got " +
+                         show(n) + (k.type == KeyType::pair ? "" : dimension_hint(n)));
+    }
+    Eigen::Matrix<double, D, 1> x;
+    for (int d = 0; d < D; ++d) x[d] = to_number(n[d], shown, k);
+    for (int d = 0; d < D && finite; ++d)
+      if (std::isinf(x[d])) fail(n, shown, "expected finite numbers, got " + show(n));
+    return x;
+  }
+
+  // Why a vector of the other dimension's length is refused.
+  static std::string dimension_hint(const YAML::Node& n) {
+    if (!n.IsSequence()) return "";
+    if (kDimension == 2 && n.size() == 3) return " (three numbers are a 3D case's: it declares dimensions: 3)";
+    if (kDimension == 3 && n.size() == 2) return " (this case declares dimensions: 3: its vectors take three numbers)";
+    return "";
+  }
+
   std::string file_;
   std::vector<std::string> overridden_;
 };
@@ -221,10 +240,11 @@ class Section {
   int integer(const std::string& key) const { return reader_->integer(value(key)); }
   bool boolean(const std::string& key) const { return reader_->boolean(value(key)); }
   std::string text(const std::string& key) const { return reader_->text(value(key)); }
-  Vec vec2(const std::string& key) const { return reader_->vec2(value(key)); }
-  std::vector<Vec> vec2_list(const std::string& key) const { return reader_->vec2_list(value(key)); }
+  Vec vector(const std::string& key) const { return reader_->vector(value(key)); }
+  PlaneVec pair(const std::string& key) const { return reader_->pair(value(key)); }
+  std::vector<Vec> vector_list(const std::string& key) const { return reader_->vector_list(value(key)); }
   std::vector<double> number_list(const std::string& key) const { return reader_->number_list(value(key)); }
-  std::array<bool, 2> bool2(const std::string& key) const { return reader_->bool2(value(key)); }
+  std::array<bool, kDimension> bools(const std::string& key) const { return reader_->bools(value(key)); }
   template <class E>
   E choice(const std::string& key, Options<E> options) const {
     const std::string name = text(key);
@@ -297,14 +317,29 @@ YAML::Node load_yaml(const std::string& text, const std::string& file);
 // Sets the value that a --set names, creating the sections on its way.
 void apply_override(YAML::Node& root, const Override& o, const std::string& file);
 
-// p within the box lo-hi, to round-off.
-bool inside(const Vec& p, const Vec& lo, const Vec& hi);
-// "[x, y]".
-std::string pair(const Vec& v);
+// p within the box lo-hi, to round-off (a Vec, or a PlaneVec of the vertical plane).
+template <class V>
+bool inside(const V& p, const V& lo, const V& hi) {
+  const double tol = 1e-12 * std::max(1.0, (hi - lo).norm());
+  for (int d = 0; d < V::RowsAtCompileTime; ++d)
+    if (!(p[d] >= lo[d] - tol && p[d] <= hi[d] + tol)) return false;
+  return true;
+}
+// "[x, y]" ("[x, y, z]" for a 3D Vec).
+template <class V>
+std::string pair(const V& v) {
+  std::ostringstream s;
+  s << "[";
+  for (int d = 0; d < V::RowsAtCompileTime; ++d) s << (d ? ", " : "") << v[d];
+  s << "]";
+  return s.str();
+}
 
 // The wall sides by name (validate_wall names the side back).
-inline const Options<WallSide> kWallSides = {
-    {"below", WallSide::below}, {"above", WallSide::above}, {"left", WallSide::left}, {"right", WallSide::right}};
+// (front and back only in 3D: the schema's choices of 2D leave them out).
+inline const Options<WallSide> kWallSides = {{"below", WallSide::below}, {"above", WallSide::above},
+                                             {"left", WallSide::left},   {"right", WallSide::right},
+                                             {"front", WallSide::front}, {"back", WallSide::back}};
 
 template <class E>
 const char* option_name(Options<E> options, E value) {
@@ -321,7 +356,7 @@ constexpr std::size_t kTableMaxRows = 1000000;
 // The rows of a two-column CSV with a header line (an inflow table's y, u; a
 // seabed's x, z), read from `key`'s file, relative to the case file; with
 // increasing, the first column must increase (csv_table.cpp).
-std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
+std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
                                  const std::string& columns, bool increasing);
 
 // The most time steps a case may need: beyond any machine (four months at
@@ -331,10 +366,15 @@ std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const
 // and is left to the memory estimate.
 constexpr double kMaxSteps = 1e12;
 
+// The case's `dimensions` into c, refused unless this build's (dimensions.cpp).
+void check_dimensions(const Section& root, CaseConfig& c);
 // Every key of the case into c, one function a section (read_sections.cpp).
 void read_case(const Section& root, CaseConfig& c);
 // The checks that relate keys to one another, once every key is read (validation.cpp).
 void validate(const Section& root, const CaseConfig& c);
+// The case's `dimensions` against this build's, and what a 3D case does not
+// hold yet (dimensions.cpp).
+void validate_dimension_features(const Section& root, const CaseConfig& c);
 // The step count that the time step and the run's length give (step_limits.cpp).
 void validate_step_count(const Section& root, const CaseConfig& c);
 // The output and check intervals against the run (step_limits.cpp).

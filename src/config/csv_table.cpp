@@ -80,7 +80,7 @@ std::string table_text(const Section& s, const std::string& key, const std::file
 
 }  // namespace
 
-std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
+std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
                                  const std::string& columns, bool increasing) {
   const std::filesystem::path path = std::filesystem::path(case_path).parent_path() / s.text(key);
   const std::string text = table_text(s, key, path);
@@ -88,7 +88,7 @@ std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const
     s.fail(key, path.string() + ":" + std::to_string(line) + (column ? ":" + std::to_string(column) : "") + ": " +
                     what);
   };
-  std::vector<Vec> rows;
+  std::vector<PlaneVec> rows;
   bool header = false;
   std::size_t n = 0;
   for (std::size_t pos = 0; pos < text.size();) {
@@ -111,7 +111,7 @@ std::vector<Vec> read_pair_table(const Section& s, const std::string& key, const
       header = true;
       continue;
     }
-    Vec row;
+    PlaneVec row;
     for (int d = 0; d < 2; ++d) {
       const Field& f = fields[d];
       if (!decimal_number(f.text))

@@ -20,27 +20,27 @@ void read_particles(const Section& s, CaseConfig& c) {
 }
 
 void read_domain(const Section& s, CaseConfig& c) {
-  c.domain_min = s.vec2("min");
-  c.domain_max = s.vec2("max");
-  c.periodic = s.bool2("periodic");
+  c.domain_min = s.vector("min");
+  c.domain_max = s.vector("max");
+  c.periodic = s.bools("periodic");
 }
 
 FluidBlock read_fluid_block(const Section& s) {
   FluidBlock b;
-  b.min = s.vec2("min");
-  b.max = s.vec2("max");
-  b.velocity = s.vec2("velocity");
-  b.velocity_gradient = s.vec2("velocity_gradient");
+  b.min = s.vector("min");
+  b.max = s.vector("max");
+  b.velocity = s.vector("velocity");
+  b.velocity_gradient = s.vector("velocity_gradient");
   return b;
 }
 
 WallRegion read_wall(const Section& s) {
   WallRegion w;
   w.side = s.choice("side", kWallSides);
-  w.from = s.vec2("from");
-  w.to = s.vec2("to");
+  w.from = s.vector("from");
+  w.to = s.vector("to");
   w.layers = s.integer("layers");
-  w.velocity = s.vec2("velocity");
+  w.velocity = s.vector("velocity");
   w.extend_ends = s.boolean("extend_ends");
   return w;
 }
@@ -55,6 +55,9 @@ Obstacle read_obstacle(const Section& s) {
   if (o.name.find_first_of(",\n\"") != std::string::npos)
     s.fail("name", "expected a name without commas or quotes (it is a column of forces.csv), got '" + o.name + "'");
   o.shape = s.choice("shape", kObstacleShapes);
+  if (kDimension == 3)
+    s.fail("shape", std::string("a ") + (o.shape == ObstacleShape::polygon ? "polygon" : "circle") +
+                        " obstacle is 2D only (a body of the vertical plane); a 3D case takes no geometry.obstacles");
   const bool circle = o.shape == ObstacleShape::circle;
   for (const char* key : {"centre", "diameter", "vertices"}) {
     const bool needed = (std::string(key) == "vertices") != circle;
@@ -64,10 +67,10 @@ Obstacle read_obstacle(const Section& s) {
       s.fail(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle takes no " + key);
   }
   if (circle) {
-    o.centre = s.vec2("centre");
+    o.centre = plane_of(s.vector("centre"));
     o.diameter = s.number("diameter");
   } else {
-    o.vertices = s.vec2_list("vertices");
+    for (const Vec& v : s.vector_list("vertices")) o.vertices.push_back(plane_of(v));
   }
   return o;
 }
@@ -85,8 +88,8 @@ OpenBoundarySettings read_open_boundary(const Section& parent, const std::string
   if (!b.enabled) return b;
   const Section s = parent.section(key);
   b.side = s.choice("side", kBufferSides);
-  b.from = s.vec2("from");
-  b.to = s.vec2("to");
+  b.from = s.vector("from");
+  b.to = s.vector("to");
   b.layers = s.integer("layers");
   if (key != "inflow") {
     b.non_reflecting = s.boolean("non_reflecting");
@@ -140,7 +143,7 @@ void read_geometry(const Section& s, CaseConfig& c) {
 void read_fluid(const Section& s, CaseConfig& c) {
   c.fluid.reference_density = s.number("density");
   c.fluid.dynamic_viscosity = s.number("viscosity");
-  c.fluid.body_force = s.vec2("body_force");
+  c.fluid.body_force = s.vector("body_force");
   c.reference_speed = s.number("reference_speed");
   const double given = s.number("sound_speed");
   const double factor = s.number("sound_speed_factor");
@@ -209,7 +212,7 @@ void read_growth_rules(const Section& s, GrowthRules& r) {
   r.theta = s.number("theta");
   r.energy_demand = s.number("energy_demand");
   r.initial_reserves = s.number("initial_reserves");
-  const Vec band = s.vec2("optimal_speed_band");
+  const PlaneVec band = s.pair("optimal_speed_band");
   r.optimal_speed_band = {band[0], band[1]};
   r.neighbour_radius_ratio = s.number("neighbour_radius_ratio");
   r.reserve_radius_ratio = s.number("reserve_radius_ratio");
@@ -228,7 +231,7 @@ void read_growth(const Section& s, GrowthSettings& g) {
   g.enabled = s.boolean("enabled");
   g.steps = s.integer("steps");
   read_growth_rules(s, g.rules);
-  g.seed_points = s.vec2_list("seed_points");
+  g.seed_points = s.vector_list("seed_points");
   g.seed_height = s.number("seed_height");
   read_steady_state(s.section("steady_state"), g);
   g.averaging_steps = s.integer("averaging_steps");
@@ -245,7 +248,7 @@ void read_food(const Section& s, CaseConfig& c) {
   const double diffusivity = s.number("diffusivity");
   // Left out: the fluid's kinematic viscosity (the coral cases' eddy viscosity: Schmidt number 1).
   f.diffusivity = std::isnan(diffusivity) ? c.fluid.dynamic_viscosity / c.fluid.reference_density : diffusivity;
-  for (const Section& z : s.list("relaxation_zones")) f.relaxation_zones.push_back({z.vec2("min"), z.vec2("max")});
+  for (const Section& z : s.list("relaxation_zones")) f.relaxation_zones.push_back({z.vector("min"), z.vector("max")});
   f.relaxation_time = s.number("relaxation_time");
   f.uptake_rate = s.number("uptake_rate");
   f.growth_threshold = s.number("growth_threshold");
@@ -271,6 +274,7 @@ void read_case(const Section& root, CaseConfig& c) {
       c.name == "..")
     root.fail("name", "expected a name of 1 to 200 characters without '/' or control characters, got '" +
                           c.name.substr(0, 60) + (c.name.size() > 60 ? "...'" : "'"));
+  check_dimensions(root, c);
   read_particles(root.section("particles"), c);
   read_domain(root.section("domain"), c);
   read_geometry(root.section("geometry"), c);

@@ -11,6 +11,10 @@ namespace coralsph {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// What differs between the 2D and the 3D schema: the zero vector, the
+// periodic axes, the wall sides and the texts that name the axes.
+constexpr bool k3D = kDimension == 3;
+constexpr const char* kZero = k3D ? "[0, 0, 0]" : "[0, 0]";
 
 // The schema rows of name, particles, domain and the closed geometry (fluid
 // blocks and walls): what is simulated, one row a key.
@@ -18,6 +22,9 @@ std::vector<KeySpec> input_keys() {
   using K = KeyType;
   return {
     {"name", K::string, "", nullptr, 0, 0, false, "Case name; the default output directory is out/<name>/", nullptr},
+    {"dimensions", K::integer, "", "2", 2, 3, false,
+     "2 or 3: a 3D case's vector keys take three numbers [x, y, z] (z up, y across the flow); coralsph runs it "
+     "with coralsph-3d", nullptr},
     {"particles", K::section, "", nullptr, 0, 0, false, "Particle lattice", nullptr},
     {"particles.spacing", K::number, "m", nullptr, 0, kInf, true, "Initial particle spacing dx", nullptr},
     {"particles.smoothing_ratio", K::number, "", "1.3", 1.0, 2.5, false, "Smoothing length h / dx", nullptr},
@@ -25,30 +32,36 @@ std::vector<KeySpec> input_keys() {
      "Random displacement of the initial fluid positions, fraction of dx (ensembles)", nullptr},
     {"particles.seed", K::integer, "", "0", 0, 4294967295.0, false, "Seed of the jitter's random numbers", nullptr},
     {"domain", K::section, "", nullptr, 0, 0, false, "Bounding box of the simulation", nullptr},
-    {"domain.min", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower-left corner", nullptr},
-    {"domain.max", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper-right corner", nullptr},
-    {"domain.periodic", K::bool2, "", "[false, false]", 0, 0, false,
-     "Periodic along x and y; a periodic length must hold at least 3 cells of 2h", nullptr},
+    {"domain.min", K::vector, "m", nullptr, -kInf, kInf, false, "Lower-left corner", nullptr},
+    {"domain.max", K::vector, "m", nullptr, -kInf, kInf, false, "Upper-right corner", nullptr},
+    {"domain.periodic", K::bools, "", k3D ? "[false, false, false]" : "[false, false]", 0, 0, false,
+     k3D ? "Periodic along x, y and z; a periodic length must hold at least 3 cells of 2h"
+         : "Periodic along x and y; a periodic length must hold at least 3 cells of 2h", nullptr},
     {"geometry", K::section, "", nullptr, 0, 0, false, "Regions filled on the lattice of spacing dx", nullptr},
     {"geometry.fluid", K::section, "", nullptr, 0, 0, false, "List of fluid blocks (at least one)", nullptr},
-    {"geometry.fluid[].min", K::vec2, "m", nullptr, -kInf, kInf, false, "Block lower-left corner", nullptr},
-    {"geometry.fluid[].max", K::vec2, "m", nullptr, -kInf, kInf, false, "Block upper-right corner", nullptr},
-    {"geometry.fluid[].velocity", K::vec2, "m/s", "[0, 0]", -kInf, kInf, false,
+    {"geometry.fluid[].min", K::vector, "m", nullptr, -kInf, kInf, false, "Block lower-left corner", nullptr},
+    {"geometry.fluid[].max", K::vector, "m", nullptr, -kInf, kInf, false, "Block upper-right corner", nullptr},
+    {"geometry.fluid[].velocity", K::vector, "m/s", kZero, -kInf, kInf, false,
      "Initial velocity at the block's lower-left corner", nullptr},
-    {"geometry.fluid[].velocity_gradient", K::vec2, "1/s", "[0, 0]", -kInf, kInf, false,
-     "Linear initial profile: u_x += g[0] (y - min_y), u_y += g[1] (x - min_x)", nullptr},
+    {"geometry.fluid[].velocity_gradient", K::vector, "1/s", kZero, -kInf, kInf, false,
+     k3D ? "Linear initial profile: u_x += g[0] (z - min_z), u_y += g[1] (z - min_z), u_z += g[2] (x - min_x)"
+         : "Linear initial profile: u_x += g[0] (y - min_y), u_y += g[1] (x - min_x)", nullptr},
     {"geometry.initial_flow", K::string, "", "", 0, 0, false,
      "A snapshot of a run of this geometry, at any resolution, whose velocity and density, interpolated, are the "
      "fluid's initial state instead of the blocks' (grid sequencing); relative to the case file", nullptr},
     {"geometry.walls", K::section, "", "[]", 0, 0, false, "List of walls of dynamic boundary particles", nullptr},
     {"geometry.walls[].side", K::choice, "", nullptr, 0, 0, false,
-     "Side of the face on which the layers lie", "below|above|left|right"},
-    {"geometry.walls[].from", K::vec2, "m", nullptr, -kInf, kInf, false, "Start of the wall's face", nullptr},
-    {"geometry.walls[].to", K::vec2, "m", nullptr, -kInf, kInf, false,
-     "End of the wall's face (same y as from for below/above, same x for left/right)", nullptr},
+     k3D ? "Side of the face on which the layers lie: below/above across z, left/right across x, front/back across y"
+         : "Side of the face on which the layers lie", k3D ? "below|above|left|right|front|back" : "below|above|left|right"},
+    {"geometry.walls[].from", K::vector, "m", nullptr, -kInf, kInf, false,
+     k3D ? "A corner of the wall's face, a rectangle in the face's plane" : "Start of the wall's face", nullptr},
+    {"geometry.walls[].to", K::vector, "m", nullptr, -kInf, kInf, false,
+     k3D ? "The opposite corner, larger along the face (same z as from for below/above, same x for left/right, same "
+           "y for front/back)"
+         : "End of the wall's face (same y as from for below/above, same x for left/right)", nullptr},
     {"geometry.walls[].layers", K::integer, "", "3", 1, 12, false,
      "Layers of boundary particles (at least the kernel support 2h / dx)", nullptr},
-    {"geometry.walls[].velocity", K::vec2, "m/s", "[0, 0]", -kInf, kInf, false,
+    {"geometry.walls[].velocity", K::vector, "m/s", kZero, -kInf, kInf, false,
      "Prescribed velocity; non-zero makes a moving wall (lid, plate)", nullptr},
     {"geometry.walls[].extend_ends", K::boolean, "", "false", 0, 0, false,
      "Extend the wall by layers*dx past both ends, to close corners", nullptr},
@@ -63,8 +76,8 @@ std::vector<KeySpec> open_geometry_keys() {
      "Inflow buffer zone on a vertical segment: buffer particles carry the profile into the domain", nullptr},
     {"geometry.inflow.side", K::choice, "", nullptr, 0, 0, false,
      "Side of the segment on which the buffer lies (the flow enters towards the other)", "left|right"},
-    {"geometry.inflow.from", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
-    {"geometry.inflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.inflow.from", K::vector, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
+    {"geometry.inflow.to", K::vector, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
     {"geometry.inflow.layers", K::integer, "", "4", 1, 12, false,
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
     {"geometry.inflow.profile", K::choice, "", nullptr, 0, 0, false,
@@ -84,8 +97,8 @@ std::vector<KeySpec> open_geometry_keys() {
      "Outflow buffer zone on a vertical segment: velocity from the fluid (zero gradient), pressure 0", nullptr},
     {"geometry.outflow.side", K::choice, "", nullptr, 0, 0, false,
      "Side of the segment on which the buffer lies (the flow leaves towards it)", "left|right"},
-    {"geometry.outflow.from", K::vec2, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
-    {"geometry.outflow.to", K::vec2, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.outflow.from", K::vector, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
+    {"geometry.outflow.to", K::vector, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
     {"geometry.outflow.layers", K::integer, "", "4", 1, 12, false,
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
     {"geometry.outflow.non_reflecting", K::boolean, "", "false", 0, 0, false,
@@ -106,9 +119,9 @@ std::vector<KeySpec> open_geometry_keys() {
     {"geometry.obstacles[].name", K::string, "", nullptr, 0, 0, false, "The body's name in forces.csv", nullptr},
     {"geometry.obstacles[].shape", K::choice, "", nullptr, 0, 0, false,
      "circle (centre, diameter) or polygon (vertices)", "circle|polygon"},
-    {"geometry.obstacles[].centre", K::vec2, "m", "", -kInf, kInf, false, "Circle: its centre", nullptr},
+    {"geometry.obstacles[].centre", K::vector, "m", "", -kInf, kInf, false, "Circle: its centre", nullptr},
     {"geometry.obstacles[].diameter", K::number, "m", "", 0, kInf, true, "Circle: its diameter", nullptr},
-    {"geometry.obstacles[].vertices", K::vec2_list, "m", "", -kInf, kInf, false,
+    {"geometry.obstacles[].vertices", K::vector_list, "m", "", -kInf, kInf, false,
      "Polygon: at least 3 corners in order, not crossing itself", nullptr},
   };
 }
@@ -121,7 +134,7 @@ std::vector<KeySpec> fluid_keys() {
     {"fluid.density", K::number, "kg/m^3", "1000", 0, kInf, true, "Reference density rho0", nullptr},
     {"fluid.viscosity", K::number, "Pa s", nullptr, 0, kInf, false, "Dynamic viscosity mu (Morris, Eq. 4)",
      nullptr},
-    {"fluid.body_force", K::vec2, "m/s^2", "[0, 0]", -kInf, kInf, false, "Body force per unit mass F (Eq. 4)",
+    {"fluid.body_force", K::vector, "m/s^2", kZero, -kInf, kInf, false, "Body force per unit mass F (Eq. 4)",
      nullptr},
     {"fluid.reference_speed", K::number, "m/s", nullptr, 0, kInf, true,
      "Expected maximum flow speed (sets c and is checked against it)", nullptr},
@@ -204,7 +217,7 @@ std::vector<KeySpec> growth_rule_keys() {
      nullptr},
     {"growth.initial_reserves", K::number, "", ".inf", 0, kInf, true,
      "ER0 of new coral (.inf: no death, case A)", nullptr, true},
-    {"growth.optimal_speed_band", K::vec2, "m/s", "[0.02, 0.06]", 0, kInf, false,
+    {"growth.optimal_speed_band", K::pair, "m/s", "[0.02, 0.06]", 0, kInf, false,
      "Goldilocks band [min, max] of the window-averaged speed", nullptr},
     {"growth.neighbour_radius_ratio", K::number, "", "1.5", 0, 1.99, true,
      "Growth cut-off / dx (Algorithm 1 line 8: 1.5)", nullptr},
@@ -251,8 +264,9 @@ std::vector<KeySpec> growth_run_keys() {
      "growth step n + 1 drives the walls at driving_factors[n mod length] times their velocity (a current "
      "that varies between growth steps, negative: reversed; non-zero; [1]: a steady current)",
      nullptr},
-    {"growth.seed_points", K::vec2_list, "m", "[]", -kInf, kInf, false,
-     "Seed points on the seabed face, e.g. [[2.0, 0.0]]", nullptr},
+    {"growth.seed_points", K::vector_list, "m", "[]", -kInf, kInf, false,
+     k3D ? "Seed points on the seabed face, e.g. [[0.5, 0.25, 0.0]]" : "Seed points on the seabed face, e.g. [[2.0, 0.0]]",
+     nullptr},
     {"growth.seed_height", K::number, "m", "0", 0, kInf, false,
      "Fluid up to this height above a seed point starts as live coral", nullptr},
     {"growth.steady_state", K::section, "", "{}", 0, 0, false, "When the flow counts as steady", nullptr},
@@ -321,8 +335,8 @@ std::vector<KeySpec> food_keys() {
      nullptr},
     {"food.relaxation_zones", K::section, "", "[]", 0, 0, false,
      "List of boxes in which C relaxes to 1 (the upstream supply of a periodic channel)", nullptr},
-    {"food.relaxation_zones[].min", K::vec2, "m", nullptr, -kInf, kInf, false, "Box lower-left corner", nullptr},
-    {"food.relaxation_zones[].max", K::vec2, "m", nullptr, -kInf, kInf, false, "Box upper-right corner", nullptr},
+    {"food.relaxation_zones[].min", K::vector, "m", nullptr, -kInf, kInf, false, "Box lower-left corner", nullptr},
+    {"food.relaxation_zones[].max", K::vector, "m", nullptr, -kInf, kInf, false, "Box upper-right corner", nullptr},
     {"food.relaxation_time", K::number, "s", "0.5", 0, kInf, true,
      "Time scale tau of the relaxation: C -> 1 + (C - 1) exp(-dt / tau)", nullptr},
     {"food.uptake_rate", K::number, "m/s", "5e-5", 0, kInf, false,
@@ -381,11 +395,12 @@ std::string schema_markdown() {
       case KeyType::integer: return "integer";
       case KeyType::boolean: return "bool";
       case KeyType::string: return "string";
-      case KeyType::vec2: return "[x, y]";
-      case KeyType::bool2: return "[bool, bool]";
+      case KeyType::vector: return kDimension == 2 ? "[x, y]" : "[x, y, z]";
+      case KeyType::bools: return kDimension == 2 ? "[bool, bool]" : "[bool, bool, bool]";
+      case KeyType::pair: return kDimension == 2 ? "[x, y]" : "[min, max]";
       case KeyType::section: return "section";
       case KeyType::choice: return "choice";
-      case KeyType::vec2_list: return "list of [x, y]";
+      case KeyType::vector_list: return kDimension == 2 ? "list of [x, y]" : "list of [x, y, z]";
       case KeyType::number_list: return "list of numbers";
     }
     return "";

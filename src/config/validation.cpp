@@ -11,18 +11,25 @@ namespace coralsph::case_file {
 
 namespace {
 
+// b above a on every axis.
+bool all_above(const Vec& b, const Vec& a) {
+  for (int d = 0; d < kDimension; ++d)
+    if (!(b[d] > a[d])) return false;
+  return true;
+}
+
 std::string domain_text(const CaseConfig& c) { return pair(c.domain_min) + "-" + pair(c.domain_max); }
 
 void validate_domain(const Section& root, const CaseConfig& c) {
   const Section domain = root.section("domain");
-  if (!(c.domain_max[0] > c.domain_min[0] && c.domain_max[1] > c.domain_min[1]))
+  if (!all_above(c.domain_max, c.domain_min))
     domain.fail("max", "expected a corner above and to the right of domain.min " + pair(c.domain_min) + ", got " +
                            pair(c.domain_max));
   const double h = c.smoothing_length();
-  for (int d = 0; d < 2; ++d) {
+  for (int d = 0; d < kDimension; ++d) {
     const double len = c.domain_max[d] - c.domain_min[d];
     if (c.periodic[d] && len < 3.0 * 2.0 * h * (1.0 - 1e-9))
-      domain.fail("periodic", std::string("a periodic length along ") + (d == 0 ? "x" : "y") +
+      domain.fail("periodic", std::string("a periodic length along ") + axis_name(d) +
                                   " must be at least 3 kernel supports (6h = " + std::to_string(6 * h) + " m), got " +
                                   std::to_string(len) + " m");
     if (len / c.spacing > 1e5)
@@ -42,7 +49,7 @@ bool boxes_overlap(const Vec& lo_a, const Vec& hi_a, const Vec& lo_b, const Vec&
 // coincident pairs only after building them all).
 void validate_fluid_block(const Section& s, std::size_t index, const CaseConfig& c) {
   const FluidBlock& b = c.fluid_blocks[index];
-  if (!(b.max[0] > b.min[0] && b.max[1] > b.min[1])) s.fail("max", "expected a corner above and to the right of min");
+  if (!all_above(b.max, b.min)) s.fail("max", "expected a corner above and to the right of min");
   if (!inside(b.min, c.domain_min, c.domain_max) || !inside(b.max, c.domain_min, c.domain_max))
     s.fail_here("the block " + pair(b.min) + "-" + pair(b.max) + " is outside the domain " + domain_text(c));
   for (std::size_t k = 0; k < index; ++k) {
@@ -67,15 +74,14 @@ void require_layers_cover_support(const Section& s, int layers, const CaseConfig
 
 // The box lo-hi that a wall's layers fill.
 void wall_box(const WallRegion& w, double dx, Vec& lo, Vec& hi) {
-  const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
-  const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
+  const int across = wall_across(w.side);
   const double thick = w.layers * dx;
   const double ext = w.extend_ends ? thick : 0.0;
   lo = w.from;
   hi = w.to;
-  lo[along] -= ext;
-  hi[along] += ext;
-  if (w.side == WallSide::below || w.side == WallSide::left) lo[across] -= thick;
+  for (int d = 0; d < kDimension; ++d)
+    if (d != across) lo[d] -= ext, hi[d] += ext;
+  if (wall_sign(w.side) < 0.0) lo[across] -= thick;
   else hi[across] += thick;
 }
 
@@ -83,8 +89,10 @@ void wall_box(const WallRegion& w, double dx, Vec& lo, Vec& hi) {
 void buffer_box(const OpenBoundarySettings& b, double dx, Vec& lo, Vec& hi) {
   const double depth = b.layers * dx;
   const double far = b.from[0] + (b.side == WallSide::right ? depth : -depth);
-  lo = Vec(std::min(b.from[0], far), b.from[1]);
-  hi = Vec(std::max(b.from[0], far), b.to[1]);
+  lo = b.from;
+  hi = b.to;
+  lo[0] = std::min(b.from[0], far);
+  hi[0] = std::max(b.from[0], far);
 }
 
 // What to change when layers (a number of particles, a thickness that
@@ -93,14 +101,14 @@ void buffer_box(const OpenBoundarySettings& b, double dx, Vec& lo, Vec& hi) {
 std::string room_hint(const CaseConfig& c) {
   Vec need_lo = c.domain_min, need_hi = c.domain_max, lo, hi;
   auto hold = [&](const Vec& a, const Vec& b) {
-    for (int d = 0; d < 2; ++d)
+    for (int d = 0; d < kDimension; ++d)
       if (!c.periodic[d]) need_lo[d] = std::min(need_lo[d], a[d]), need_hi[d] = std::max(need_hi[d], b[d]);
   };
   for (const WallRegion& w : c.walls) wall_box(w, c.spacing, lo, hi), hold(lo, hi);
   for (const OpenBoundarySettings* b : {&c.inflow, &c.outflow})
     if (b->enabled) buffer_box(*b, c.spacing, lo, hi), hold(lo, hi);
-  for (const Vec& p : c.seabed.enabled ? c.seabed.points : std::vector<Vec>{})
-    hold(p - Vec(0.0, c.seabed.layers * c.spacing), p);
+  for (const PlaneVec& p : c.seabed.enabled ? c.seabed.points : std::vector<PlaneVec>{})
+    hold(from_plane(p) - from_plane(0.0, c.seabed.layers * c.spacing), from_plane(p));
   return "; at particles.spacing = " + std::to_string(c.spacing) + " m the layers need a domain of at least " +
          pair(need_lo) + "-" + pair(need_hi) + " (domain.min, domain.max)";
 }
@@ -109,16 +117,21 @@ std::string room_hint(const CaseConfig& c) {
 // wall's particles lie in the domain.
 void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
   require_layers_cover_support(s, w.layers, c);
-  const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
-  const int along = horizontal ? 0 : 1, across = horizontal ? 1 : 0;
-  if (w.from[across] != w.to[across] || !(w.to[along] > w.from[along]))
-    s.fail("to", std::string("a '") + option_name(kWallSides, w.side) + "' wall runs along " +
-                     (horizontal ? "x" : "y") + ": expected 'to' with the same " + (horizontal ? "y" : "x") +
-                     " as 'from' and a larger " + (horizontal ? "x" : "y") + ", got from " + pair(w.from) + " to " +
-                     pair(w.to));
+  const int across = wall_across(w.side);
+  std::string along;
+  bool larger = true;
+  for (int d = 0; d < kDimension; ++d)
+    if (d != across) {
+      along += std::string(along.empty() ? "" : " and ") + axis_name(d);
+      larger = larger && w.to[d] > w.from[d];
+    }
+  if (w.from[across] != w.to[across] || !larger)
+    s.fail("to", std::string("a '") + option_name(kWallSides, w.side) + "' wall runs along " + along +
+                     ": expected 'to' with the same " + axis_name(across) + " as 'from' and a larger " + along +
+                     ", got from " + pair(w.from) + " to " + pair(w.to));
   Vec lo, hi;
   wall_box(w, c.spacing, lo, hi);
-  for (int d = 0; d < 2; ++d) {
+  for (int d = 0; d < kDimension; ++d) {
     if (c.periodic[d]) continue;
     if (lo[d] < c.domain_min[d] - 1e-12 || hi[d] > c.domain_max[d] + 1e-12)
       s.fail_here("the wall's " + std::to_string(w.layers) + " layers span " + pair(lo) + "-" + pair(hi) +
@@ -134,7 +147,7 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
 constexpr std::size_t kCrossingTestPoints = 5000;
 
 void validate_seabed(const Section& s, const CaseConfig& c) {
-  const std::vector<Vec>& pts = c.seabed.points;
+  const std::vector<PlaneVec>& pts = c.seabed.points;
   std::size_t turn = 0;
   for (std::size_t i = 1; i < pts.size() && turn == 0; ++i)
     if (!(pts[i][0] > pts[i - 1][0])) turn = i;
@@ -150,7 +163,7 @@ void validate_seabed(const Section& s, const CaseConfig& c) {
   require_layers_cover_support(s, c.seabed.layers, c);
   const double thick = c.seabed.layers * c.spacing;
   for (std::size_t i = 0; i < pts.size(); ++i)
-    if (!inside(pts[i], c.domain_min, c.domain_max) || pts[i][1] - thick < c.domain_min[1] - 1e-12)
+    if (!inside(pts[i], plane_of(c.domain_min), plane_of(c.domain_max)) || pts[i][1] - thick < c.domain_min[kUp] - 1e-12)
       s.fail("file", "the seabed's point " + std::to_string(i) + " " + pair(pts[i]) + " with its " +
                          std::to_string(c.seabed.layers) + " layers leaves the domain " + domain_text(c) +
                          room_hint(c));
@@ -173,23 +186,24 @@ void validate_obstacle(const Section& s, std::size_t index, const CaseConfig& c)
     s.fail("diameter", "expected at least the spacing dx = " + std::to_string(c.spacing) + " m, got " +
                            std::to_string(o.diameter));
   }
-  Vec lo, hi;
+  PlaneVec lo, hi;
   obstacle_box(o, lo, hi);
-  if (!inside(lo, c.domain_min, c.domain_max) || !inside(hi, c.domain_min, c.domain_max))
+  const PlaneVec dlo = plane_of(c.domain_min), dhi = plane_of(c.domain_max);
+  if (!inside(lo, dlo, dhi) || !inside(hi, dlo, dhi))
     s.fail_here("the obstacle spans " + pair(lo) + "-" + pair(hi) + ", outside the domain " + domain_text(c));
-  const std::vector<Vec> outline = obstacle_outline(o);
+  const std::vector<PlaneVec> outline = obstacle_outline(o);
   for (std::size_t w = 0; w < c.walls.size(); ++w) {
     Vec wlo, whi;
     wall_box(c.walls[w], c.spacing, wlo, whi);
-    if (polygons_overlap(outline, rectangle(wlo, whi)))
+    if (polygons_overlap(outline, rectangle(plane_of(wlo), plane_of(whi))))
       s.fail_here("the obstacle overlaps the layers of geometry.walls." + std::to_string(w) + " (" + pair(wlo) +
                   "-" + pair(whi) + ")");
   }
   if (c.seabed.enabled) {
     // The seabed and what lies below it, down to the domain's floor.
-    std::vector<Vec> bed = c.seabed.points;
-    bed.push_back(Vec(bed.back()[0], c.domain_min[1]));
-    bed.push_back(Vec(bed.front()[0], c.domain_min[1]));
+    std::vector<PlaneVec> bed = c.seabed.points;
+    bed.push_back(PlaneVec(bed.back()[0], c.domain_min[kUp]));
+    bed.push_back(PlaneVec(bed.front()[0], c.domain_min[kUp]));
     if (polygons_overlap(outline, bed))
       s.fail_here("the obstacle overlaps geometry.seabed (it reaches below the seabed's line); expected a body in "
                   "the water above it");
@@ -214,7 +228,7 @@ void validate_geometry(const Section& geometry, const CaseConfig& c) {
 // An open face is a vertical segment on an axis that is not periodic; its
 // buffer lies in the domain, covers the kernel support and holds no fluid block.
 void validate_open_boundary(const Section& s, const OpenBoundarySettings& b, const CaseConfig& c) {
-  if (b.from[0] != b.to[0] || !(b.to[1] > b.from[1]))
+  if (b.from[0] != b.to[0] || !(b.to[kUp] > b.from[kUp]))
     s.fail("to", "an open face is vertical: expected 'to' with the same x as 'from' and a larger y, got from " +
                      pair(b.from) + " to " + pair(b.to));
   if (c.periodic[0]) s.fail_here("an open boundary on x needs domain.periodic false along x");
@@ -226,7 +240,8 @@ void validate_open_boundary(const Section& s, const OpenBoundarySettings& b, con
                 ", outside the domain " + domain_text(c) + room_hint(c));
   for (std::size_t i = 0; i < c.fluid_blocks.size(); ++i) {
     const FluidBlock& f = c.fluid_blocks[i];
-    if (f.min[0] < hi[0] - 1e-12 && f.max[0] > lo[0] + 1e-12 && f.min[1] < hi[1] - 1e-12 && f.max[1] > lo[1] + 1e-12)
+    if (f.min[0] < hi[0] - 1e-12 && f.max[0] > lo[0] + 1e-12 && f.min[kUp] < hi[kUp] - 1e-12 &&
+        f.max[kUp] > lo[kUp] + 1e-12)
       s.fail_here("the buffer " + pair(lo) + "-" + pair(hi) + " overlaps geometry.fluid." + std::to_string(i) +
                   "; expected the fluid on the other side of the face");
   }
@@ -235,13 +250,14 @@ void validate_open_boundary(const Section& s, const OpenBoundarySettings& b, con
 // The inflow's profile is defined along its whole face and within the expected speeds.
 void validate_inflow(const Section& s, const CaseConfig& c) {
   const OpenBoundarySettings& b = c.inflow;
-  if (b.profile == InflowProfile::table && (b.table.front()[0] > b.from[1] + 1e-12 || b.table.back()[0] < b.to[1] - 1e-12))
+  if (b.profile == InflowProfile::table &&
+      (b.table.front()[0] > b.from[kUp] + 1e-12 || b.table.back()[0] < b.to[kUp] - 1e-12))
     s.fail("table_file", "the table's y from " + std::to_string(b.table.front()[0]) + " to " +
                              std::to_string(b.table.back()[0]) + " m does not cover the face from " +
-                             std::to_string(b.from[1]) + " to " + std::to_string(b.to[1]) + " m");
+                             std::to_string(b.from[kUp]) + " to " + std::to_string(b.to[kUp]) + " m");
   double fastest = 0.0, slowest = 0.0;
   for (int k = 0; k <= 1000; ++k) {
-    const double u = inflow_profile_speed(b, b.from[1] + (b.to[1] - b.from[1]) * k / 1000.0);
+    const double u = inflow_profile_speed(b, b.from[kUp] + (b.to[kUp] - b.from[kUp]) * k / 1000.0);
     fastest = std::max(fastest, std::abs(u));
     slowest = std::min(slowest, u * (b.side == WallSide::left ? 1.0 : -1.0));
   }
@@ -340,7 +356,7 @@ void validate_growth(const Section& growth, const CaseConfig& c) {
   const auto [band_min, band_max] = g.rules.optimal_speed_band;
   if (!(band_max > band_min))
     growth.fail("optimal_speed_band",
-                "expected [min, max] with max > min in m/s, got " + pair(Vec(band_min, band_max)));
+                "expected [min, max] with max > min in m/s, got " + pair(PlaneVec(band_min, band_max)));
   validate_radius(growth, "neighbour_radius_ratio", g.rules.neighbour_radius_ratio, 1.0, "the growth cut-off", c);
   validate_radius(growth, "reserve_radius_ratio", g.rules.reserve_radius_ratio, 1.0 + 1e-12, "the reserve radius", c);
   for (std::size_t i = 0; i < g.seed_points.size(); ++i)
@@ -371,8 +387,8 @@ void validate_food(const Section& food, const CaseConfig& c) {
   const std::vector<Section> zones = food.list("relaxation_zones");
   for (std::size_t i = 0; i < zones.size(); ++i) {
     const Box& z = c.food.relaxation_zones[i];
-    if (!(z.max[0] > z.min[0] && z.max[1] > z.min[1]))
-      zones[i].fail("max", "expected max > min on both axes, got min " + pair(z.min) + ", max " + pair(z.max));
+    if (!all_above(z.max, z.min))
+      zones[i].fail("max", std::string("expected max > min on ") + (kDimension == 2 ? "both" : "every") + " axes, got min " + pair(z.min) + ", max " + pair(z.max));
     if (!inside(z.min, c.domain_min, c.domain_max) || !inside(z.max, c.domain_min, c.domain_max))
       zones[i].fail("min", "expected a box inside the domain " + domain_text(c) + ", got " + pair(z.min) + "-" +
                                pair(z.max));
@@ -383,6 +399,7 @@ void validate_food(const Section& food, const CaseConfig& c) {
 
 // In the order the keys are read, so that of several faults the first is named.
 void validate(const Section& root, const CaseConfig& c) {
+  validate_dimension_features(root, c);
   validate_domain(root, c);
   validate_geometry(root.section("geometry"), c);
   validate_speeds(root, c);

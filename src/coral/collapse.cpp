@@ -144,7 +144,7 @@ CollapseRelease release_unsupported_framework(ParticleSet& p, const std::vector<
   for (std::size_t a = 0; a < n; ++a) {
     if (f.anchored[a] || (load[a] > 0.0 && !broken[a])) continue;
     const std::size_t i = f.coral[a];
-    p.velocity[i] = Vec(0.0, -v0);
+    p.velocity[i] = from_plane(0.0, -v0);
     p.velocity_previous[i] = p.velocity[i];
     ++r.released;
   }

@@ -60,11 +60,11 @@ void resolve_contacts(const RubbleNeighbourhood& n, Vec& r, Vec& v) {
     n.grid.for_each_near(n.p.position, r, [&](std::size_t j, const Vec& d) {
       const double dist = d.norm(), want = n.target(j, r, d);
       if (dist >= want || !n.obstacle(j)) return;
-      const Vec normal = dist > 0.0 ? Vec(d / dist) : Vec(0.0, 1.0);
+      const Vec normal = dist > 0.0 ? Vec(d / dist) : from_plane(0.0, 1.0);
       r += (want - dist) * normal;
       const double vn = v.dot(normal);
       if (vn < 0.0) v -= vn * normal;
-      v[1] = std::min(v[1], 0.0);
+      v[kUp] = std::min(v[kUp], 0.0);
     });
   }
 }
@@ -83,7 +83,7 @@ Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
     if (j == n.i || is_falling(n.p, j) || !n.obstacle(j)) return;
     if (d.norm() > n.target(j, r, d) * 1.01) return;
     ++s.contacts;
-    if (d[1] > 0.0) {
+    if (d[kUp] > 0.0) {
       s.below = j;
       s.below_d = d;
       if (d[0] > 0.0) s.left = true;
@@ -100,14 +100,14 @@ Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
 bool tip_over(const RubbleNeighbourhood& n, const Supports& s, double fall_per_step, Vec& r, Vec& v) {
   const std::size_t below = s.below;
   const Vec d = s.below_d;
-  const double angle = std::atan2(d[0], d[1]);
+  const double angle = std::atan2(d[0], d[kUp]);
   if (std::abs(angle) >= 0.01) return false;
   const double sign = d[0] != 0.0 ? (d[0] > 0.0 ? 1.0 : -1.0) : (n.p.id[n.i] % 2 ? 1.0 : -1.0);
   const double a = angle + sign * 0.02, radius = d.norm();
-  const Vec tipped = r - d + radius * Vec(std::sin(a), std::cos(a));
-  if (tipped[1] > n.start[1] || n.overlaps(tipped, below)) return false;
+  const Vec tipped = r - d + radius * from_plane(std::sin(a), std::cos(a));
+  if (tipped[kUp] > n.start[kUp] || n.overlaps(tipped, below)) return false;
   r = tipped;
-  v = sign * fall_per_step * Vec(std::cos(a), -std::sin(a));
+  v = sign * fall_per_step * from_plane(std::cos(a), -std::sin(a));
   return true;
 }
 
@@ -147,7 +147,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
   if (falling.empty()) return result;
   // Lowest first, so that what lands this step already holds what falls onto it.
   std::sort(falling.begin(), falling.end(), [&](std::size_t a, std::size_t b) {
-    return p.position[a][1] != p.position[b][1] ? p.position[a][1] < p.position[b][1] : p.id[a] < p.id[b];
+    return p.position[a][kUp] != p.position[b][kUp] ? p.position[a][kUp] < p.position[b][kUp] : p.id[a] < p.id[b];
   });
   const double contact = params.contact_ratio * spacing;
   if (params.fall_speed * dt > 0.1 * contact)
@@ -158,12 +158,12 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
 
   for (std::size_t i : falling) {
     const RubbleNeighbourhood n{p, grid, spacing, contact, fluid_contact, i, p.position[i]};
-    Vec v = p.velocity[i] + Vec(0.0, -g * dt);
+    Vec v = p.velocity[i] + from_plane(0.0, -g * dt);
     if (v.norm() > params.fall_speed) v *= params.fall_speed / v.norm();
     Vec r = n.start + dt * v;
     resolve_contacts(n, r, v);
     // Where the projections do not resolve every contact, or would lift it, it stays.
-    const bool blocked = r[1] > n.start[1] || n.overlaps(r);
+    const bool blocked = r[kUp] > n.start[kUp] || n.overlaps(r);
     if (blocked) r = n.start;
     const Supports s = find_supports(n, r);
     bool rest = s.left && s.right;  // held from below on both sides
@@ -171,7 +171,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
       // Jammed where it touches something, unless it is only balanced on top of one particle.
       rest = s.contacts > 0;
       if (s.contacts == 1 && s.below != SIZE_MAX && tip_over(n, s, g * dt, r, v)) rest = false;
-      if (s.contacts == 0) v = Vec(0.0, -g * dt);  // stopped by nothing: fall again
+      if (s.contacts == 0) v = from_plane(0.0, -g * dt);  // stopped by nothing: fall again
     }
     // Creeping in contact (riding on pore water that slowly gives way, or
     // slowing down on a gentle slope): slower than 5 % of the fall speed and
@@ -179,8 +179,8 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     const double creep = 0.05 * params.fall_speed, speed_before = p.velocity[i].norm();
     if (!rest && s.contacts > 0 && speed_before < creep && v.norm() <= speed_before) rest = true;
     // A domain without a floor wall: rest on its lower edge.
-    if (r[1] < domain.min[1] + 0.5 * contact) {
-      r[1] = std::min(n.start[1], domain.min[1] + 0.5 * contact);
+    if (r[kUp] < domain.min[kUp] + 0.5 * contact) {
+      r[kUp] = std::min(n.start[kUp], domain.min[kUp] + 0.5 * contact);
       rest = true;
     }
     p.position[i] = r;

@@ -42,8 +42,11 @@ ColonyMetrics colony_metrics(const ParticleSet& p, double initial_reserves, doub
     m.relative_reserves = kNaN;
   }
   if (m.coral > 0) {
-    m.colony_width = hi[0] - lo[0] + spacing;
-    m.colony_height = hi[1] - lo[1] + spacing;
+    // The width: the larger of the horizontal extents (x alone in 2D; x or the lateral y in 3D).
+    double width = hi[0] - lo[0];
+    for (int d = 1; d < kUp; ++d) width = std::max(width, hi[d] - lo[d]);
+    m.colony_width = width + spacing;
+    m.colony_height = hi[kUp] - lo[kUp] + spacing;
   }
   return m;
 }

@@ -75,7 +75,7 @@ void record_feeding(const ParticleSet& p, const GrowthRules& rules, const FoodLi
 double coral_height_sum(const ParticleSet& p) {
   double sum = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (is_coral(p.kind[i])) sum += p.position[i][1];
+    if (is_coral(p.kind[i])) sum += p.position[i][kUp];
   return sum;
 }
 
@@ -178,7 +178,10 @@ GrowthLoopState make_growth_loop(const GrowthSettings& c) {
 double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
   auto counted = [&](std::size_t i) {
     const Vec& r = p.position[i];
-    return is_fluid(p.kind[i]) && r[0] >= lo[0] && r[0] <= hi[0] && r[1] >= lo[1] && r[1] <= hi[1];
+    if (!is_fluid(p.kind[i])) return false;
+    for (int d = 0; d < kDimension; ++d)
+      if (!(r[d] >= lo[d] && r[d] <= hi[d])) return false;
+    return true;
   };
   const double sum = deterministic_sum(p.size(), [&](std::size_t i) { return counted(i) ? p.velocity[i].norm() : 0.0; });
   const double count = deterministic_sum(p.size(), [&](std::size_t i) { return counted(i) ? 1.0 : 0.0; });

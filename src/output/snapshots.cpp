@@ -318,7 +318,7 @@ void write_xdmf(const std::string& path, const std::vector<XdmfEntry>& entries) 
           << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n";
       // The geometry, then every other field but the restart state as an attribute.
       for_each_stored_field(kSnapshot | kGeometry, 0, [&](const FieldInfo& field, auto member) {
-        out << "    <Geometry GeometryType=\"XY\">\n"
+        out << "    <Geometry GeometryType=\"" << (kDimension == 3 ? "XYZ" : "XY") << "\">\n"
             << xdmf_item<FieldElement<decltype(member)>>(e, field.name) << "    </Geometry>\n";
       });
       for_each_stored_field(kSnapshot, kGeometry | kRestart, [&](const FieldInfo& field, auto member) {

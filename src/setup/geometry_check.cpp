@@ -194,11 +194,11 @@ std::vector<GeometryIssue> find_inflow_issues(const CaseConfig& c, const Particl
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != Kind::inflow_buffer) continue;
     ++buffer;
-    const double u = inward * inflow_profile_speed(b, p.position[i][1]);
+    const double u = inward * inflow_profile_speed(b, p.position[i][kUp]);
     if (std::isnan(u)) continue;
     fastest = std::max(fastest, u);
   }
-  const double height = b.to[1] - b.from[1];
+  const double height = b.to[kUp] - b.from[kUp];
   std::ostringstream m;
   if (buffer == 0) {
     m << "the segment from " << point_text(b.from) << " to " << point_text(b.to) << " holds no buffer particle at dx = "

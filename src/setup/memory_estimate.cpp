@@ -15,7 +15,8 @@ MemoryEstimate estimate_memory(const CaseConfig& c) {
   MemoryEstimate e;
   e.particles = estimate_particle_count(c);
   const CellGrid shape = neighbour_grid_shape(make_domain(c), 2.0 * c.smoothing_length(), c.neighbour_skin());
-  e.cells = static_cast<std::uint64_t>(shape.cells[0]) * static_cast<std::uint64_t>(shape.cells[1]);
+  e.cells = 1;
+  for (int d = 0; d < kDimension; ++d) e.cells *= static_cast<std::uint64_t>(shape.cells[d]);
   e.bytes = kBaseBytes + kBytesPerParticle * static_cast<double>(e.particles) +
             kBytesPerCell * static_cast<double>(e.cells);
   return e;

@@ -1,6 +1,7 @@
 #include "coralsph/setup/particle_builder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -22,63 +23,114 @@ std::int64_t lattice_count(double start, double end, double dx) {
   return static_cast<std::int64_t>(std::min(n, 1e15));
 }
 
-// A fluid block's lattice: nx x ny points min + (i + 1/2, j + 1/2) dx.
-struct BlockLattice {
-  std::int64_t nx = 0, ny = 0;
-};
-BlockLattice block_lattice(const FluidBlock& b, double dx) {
-  return {lattice_count(b.min[0], b.max[0], dx), lattice_count(b.min[1], b.max[1], dx)};
+// A lattice index, one count an axis.
+using Index = std::array<std::int64_t, kDimension>;
+
+// f(index) for every index below n, axis 0 fastest (in 2D: rows of x, from
+// the bottom up; in 3D: those rows along y, then up).
+template <class F>
+void for_each_index(const Index& n, F f) {
+  for (int d = 0; d < kDimension; ++d)
+    if (n[d] <= 0) return;
+  Index i{};
+  for (;;) {
+    f(i);
+    int d = 0;
+    while (d < kDimension && ++i[d] == n[d]) i[d++] = 0;
+    if (d == kDimension) return;
+  }
 }
 
-// A wall's lattice: `layers` rows of n points start + (i + 1/2) dx along the
-// face, row k at face -/+ (k + 1/2) dx across it.
+double product(const Index& n) {
+  double p = 1.0;
+  for (int d = 0; d < kDimension; ++d) p *= static_cast<double>(n[d]);
+  return p;
+}
+
+// A fluid block's lattice: n[0] x n[1] (x n[2]) points min + (i + 1/2) dx.
+struct BlockLattice {
+  Index n{};
+};
+BlockLattice block_lattice(const FluidBlock& b, double dx) {
+  BlockLattice l;
+  for (int d = 0; d < kDimension; ++d) l.n[d] = lattice_count(b.min[d], b.max[d], dx);
+  return l;
+}
+
+// A wall's lattice: `layers` rows of points start + (i + 1/2) dx along the
+// face (one axis in 2D, two in 3D), row k at face -/+ (k + 1/2) dx across it.
 struct WallLattice {
-  int along = 0, across = 1;
-  double sign = -1.0;  // -1: the layers lie below / left of the face
-  double start = 0.0;  // m, along the face
-  std::int64_t n = 0;  // points per layer
+  int across = kUp;
+  double sign = -1.0;  // -1: the layers lie below / left / in front of the face
+  Vec start = Vec::Zero();  // m, along the face (its across component unused)
+  Index n{};                // points per layer along each axis (1 across)
 };
 WallLattice wall_lattice(const WallRegion& w, double dx) {
   WallLattice l;
-  const bool horizontal = w.side == WallSide::below || w.side == WallSide::above;
-  l.along = horizontal ? 0 : 1;
-  l.across = horizontal ? 1 : 0;
-  l.sign = (w.side == WallSide::below || w.side == WallSide::left) ? -1.0 : 1.0;
+  l.across = wall_across(w.side);
+  l.sign = wall_sign(w.side);
   const double ext = w.extend_ends ? w.layers * dx : 0.0;
-  l.start = w.from[l.along] - ext;
-  l.n = lattice_count(l.start, w.to[l.along] + ext, dx);
+  for (int d = 0; d < kDimension; ++d) {
+    if (d == l.across) {
+      l.n[d] = 1;
+      continue;
+    }
+    l.start[d] = w.from[d] - ext;
+    l.n[d] = lattice_count(l.start[d], w.to[d] + ext, dx);
+  }
   return l;
 }
-// The lattice point (i, j) of a fluid block (before any jitter).
-Vec block_point(const FluidBlock& b, std::int64_t i, std::int64_t j, double dx) {
-  return Vec(b.min[0] + (i + 0.5) * dx, b.min[1] + (j + 0.5) * dx);
+// The lattice point i of a fluid block (before any jitter).
+Vec block_point(const FluidBlock& b, const Index& i, double dx) {
+  Vec r;
+  for (int d = 0; d < kDimension; ++d) r[d] = b.min[d] + (i[d] + 0.5) * dx;
+  return r;
 }
 
 bool inside_any_obstacle(const CaseConfig& c, const Vec& r) {
   for (const Obstacle& o : c.obstacles)
-    if (inside_obstacle(o, r)) return true;
+    if (inside_obstacle(o, plane_of(r))) return true;
   return false;
+}
+
+// The displacement of a jittered fluid particle, one draw an axis (2D: the
+// order of the draws as the two-argument constructor makes them).
+template <int D, class F>
+Eigen::Matrix<double, D, 1> jitter_vector(F& jitter) {
+  if constexpr (D == 2) {
+    return Eigen::Matrix<double, D, 1>(jitter(), jitter());
+  } else {
+    Eigen::Matrix<double, D, 1> v;
+    for (int d = 0; d < D; ++d) v[d] = jitter();
+    return v;
+  }
 }
 
 // The block's lattice points that an obstacle covers (they are left out of the
 // fluid), counted over the obstacle's box only.
 std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
+  // A body of the vertical plane (2D; config refuses obstacles in 3D).
   const BlockLattice l = block_lattice(b, dx);
-  Vec lo, hi;
+  PlaneVec lo, hi;
   obstacle_box(o, lo, hi);
   auto first = [&](double x, double m) { return std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((x - m) / dx - 0.5))); };
-  const std::int64_t i0 = first(lo[0], b.min[0]), j0 = first(lo[1], b.min[1]);
-  const std::int64_t i1 = std::min(l.nx, static_cast<std::int64_t>(std::ceil((hi[0] - b.min[0]) / dx)) + 1);
-  const std::int64_t j1 = std::min(l.ny, static_cast<std::int64_t>(std::ceil((hi[1] - b.min[1]) / dx)) + 1);
+  const std::int64_t i0 = first(lo[0], b.min[0]), j0 = first(lo[1], b.min[kUp]);
+  const std::int64_t i1 = std::min(l.n[0], static_cast<std::int64_t>(std::ceil((hi[0] - b.min[0]) / dx)) + 1);
+  const std::int64_t j1 = std::min(l.n[kUp], static_cast<std::int64_t>(std::ceil((hi[1] - b.min[kUp]) / dx)) + 1);
   std::int64_t n = 0;
   for (std::int64_t j = j0; j < j1; ++j)
-    for (std::int64_t i = i0; i < i1; ++i) n += inside_obstacle(o, block_point(b, i, j, dx)) ? 1 : 0;
+    for (std::int64_t i = i0; i < i1; ++i) {
+      Index k{};
+      k[0] = i;
+      k[kUp] = j;
+      n += inside_obstacle(o, plane_of(block_point(b, k, dx))) ? 1 : 0;
+    }
   return n;
 }
 
 // The seabed's height at x (linear between its points); NaN outside its x range.
 double bed_height(const Seabed& bed, double x) {
-  const std::vector<Vec>& p = bed.points;
+  const std::vector<PlaneVec>& p = bed.points;
   if (!bed.enabled || x < p.front()[0] || x > p.back()[0]) return std::numeric_limits<double>::quiet_NaN();
   return interpolate_rows(p, x);
 }
@@ -89,7 +141,7 @@ double bed_height(const Seabed& bed, double x) {
 std::int64_t points_below_bed(const FluidBlock& b, const Seabed& bed, std::int64_t i, std::int64_t ny, double dx) {
   const double z = bed_height(bed, b.min[0] + (i + 0.5) * dx);
   if (std::isnan(z)) return 0;
-  const double n = std::ceil((z - b.min[1]) / dx - 0.5);
+  const double n = std::ceil((z - b.min[kUp]) / dx - 0.5);
   return n <= 0.0 ? 0 : std::min<std::int64_t>(ny, static_cast<std::int64_t>(n));
 }
 
@@ -97,31 +149,33 @@ std::int64_t block_points_below_bed(const FluidBlock& b, const Seabed& bed, doub
   if (!bed.enabled) return 0;
   const BlockLattice l = block_lattice(b, dx);
   std::int64_t n = 0;
-  for (std::int64_t i = 0; i < l.nx; ++i) n += points_below_bed(b, bed, i, l.ny, dx);
+  for (std::int64_t i = 0; i < l.n[0]; ++i) n += points_below_bed(b, bed, i, l.n[kUp], dx);
   return n;
 }
 
 // The seabed's particles: the domain's lattice points below the line within
-// layers * dx of it (a normal thickness, the same on a slope as on the flat).
+// layers * dx of it (a normal thickness, the same on a slope as on the flat);
+// the vertical plane (2D; config refuses a seabed in 3D).
 std::vector<Vec> seabed_points(const CaseConfig& c) {
   std::vector<Vec> out;
   const Seabed& bed = c.seabed;
   if (!bed.enabled) return out;
   const double dx = c.spacing, thick = bed.layers * dx;
   double zmin = bed.points.front()[1], zmax = zmin;
-  for (const Vec& q : bed.points) {
+  for (const PlaneVec& q : bed.points) {
     zmin = std::min(zmin, q[1]);
     zmax = std::max(zmax, q[1]);
   }
   const auto i0 = static_cast<std::int64_t>(std::floor((bed.points.front()[0] - c.domain_min[0]) / dx - 0.5));
   const auto i1 = static_cast<std::int64_t>(std::ceil((bed.points.back()[0] - c.domain_min[0]) / dx));
-  const auto j0 = static_cast<std::int64_t>(std::floor((zmin - thick - c.domain_min[1]) / dx - 0.5));
-  const auto j1 = static_cast<std::int64_t>(std::ceil((zmax - c.domain_min[1]) / dx));
+  const auto j0 = static_cast<std::int64_t>(std::floor((zmin - thick - c.domain_min[kUp]) / dx - 0.5));
+  const auto j1 = static_cast<std::int64_t>(std::ceil((zmax - c.domain_min[kUp]) / dx));
   for (std::int64_t j = j0; j <= j1; ++j)
     for (std::int64_t i = i0; i <= i1; ++i) {
-      const Vec r = c.domain_min + Vec(i + 0.5, j + 0.5) * dx;
+      const Vec r = c.domain_min + from_plane(i + 0.5, j + 0.5) * dx;
       const double z = bed_height(bed, r[0]);
-      if (!std::isnan(z) && r[1] < z && distance_to_polyline(bed.points, r) <= thick * (1 + 1e-9)) out.push_back(r);
+      if (!std::isnan(z) && r[kUp] < z && distance_to_polyline(bed.points, plane_of(r)) <= thick * (1 + 1e-9))
+        out.push_back(r);
     }
   return out;
 }
@@ -138,7 +192,7 @@ std::vector<Vec> circle_points(const Obstacle& o, double dx) {
     const int n = std::max(1, static_cast<int>(std::lround(2.0 * kPi * r / dx)));
     for (int m = 0; m < n; ++m) {
       const double a = 2.0 * kPi * (m + 0.5 * (k % 2)) / n;
-      out.push_back(n == 1 ? o.centre : Vec(o.centre + r * Vec(std::cos(a), std::sin(a))));
+      out.push_back(from_plane(n == 1 ? o.centre : PlaneVec(o.centre + r * PlaneVec(std::cos(a), std::sin(a)))));
     }
   }
   return out;
@@ -147,17 +201,17 @@ std::vector<Vec> circle_points(const Obstacle& o, double dx) {
 // A polygon: the points of the domain's lattice (domain.min + (i + 1/2) dx) inside it.
 std::vector<Vec> polygon_points(const Obstacle& o, const CaseConfig& c) {
   const double dx = c.spacing;
-  Vec lo, hi;
+  PlaneVec lo, hi;
   obstacle_box(o, lo, hi);
   std::vector<Vec> out;
   const auto i0 = static_cast<std::int64_t>(std::floor((lo[0] - c.domain_min[0]) / dx - 0.5));
-  const auto j0 = static_cast<std::int64_t>(std::floor((lo[1] - c.domain_min[1]) / dx - 0.5));
+  const auto j0 = static_cast<std::int64_t>(std::floor((lo[1] - c.domain_min[kUp]) / dx - 0.5));
   const auto i1 = static_cast<std::int64_t>(std::ceil((hi[0] - c.domain_min[0]) / dx));
-  const auto j1 = static_cast<std::int64_t>(std::ceil((hi[1] - c.domain_min[1]) / dx));
+  const auto j1 = static_cast<std::int64_t>(std::ceil((hi[1] - c.domain_min[kUp]) / dx));
   for (std::int64_t j = j0; j <= j1; ++j)
     for (std::int64_t i = i0; i <= i1; ++i) {
-      const Vec r = c.domain_min + Vec(i + 0.5, j + 0.5) * dx;
-      if (point_in_polygon(o.vertices, r)) out.push_back(r);
+      const Vec r = c.domain_min + from_plane(i + 0.5, j + 0.5) * dx;
+      if (point_in_polygon(o.vertices, plane_of(r))) out.push_back(r);
     }
   return out;
 }
@@ -186,12 +240,12 @@ BuildCounts build_counts(const CaseConfig& c) {
   BuildCounts n;
   for (const FluidBlock& b : c.fluid_blocks) {
     const BlockLattice l = block_lattice(b, c.spacing);
-    n.fluid += static_cast<double>(l.nx) * static_cast<double>(l.ny);
+    n.fluid += product(l.n);
     for (const Obstacle& o : c.obstacles) n.fluid -= static_cast<double>(covered_points(b, o, c.spacing));
     n.fluid -= static_cast<double>(block_points_below_bed(b, c.seabed, c.spacing));
   }
   for (const WallRegion& w : c.walls)
-    n.walls += static_cast<double>(w.layers) * static_cast<double>(wall_lattice(w, c.spacing).n);
+    n.walls += static_cast<double>(w.layers) * product(wall_lattice(w, c.spacing).n);
   n.seabed = static_cast<double>(seabed_points(c).size());
   for (const Obstacle& o : c.obstacles) n.obstacles.push_back(static_cast<double>(obstacle_points(o, c).size()));
   for (const OpenBoundarySettings* b : {&c.inflow, &c.outflow})
@@ -231,21 +285,35 @@ ParticleSet build_particles(const CaseConfig& c) {
 }
 
 namespace {
+// A fluid particle's initial velocity: the block's, plus its linear profile
+// (2D: u_x += g0 (y - min_y), u_y += g1 (x - min_x); 3D: u_x += g0 (z - min_z),
+// u_y += g1 (z - min_z), u_z += g2 (x - min_x)).
+Vec initial_velocity(const FluidBlock& b, const Vec& r) {
+  Vec v = b.velocity;
+  for (int d = 0; d < kUp; ++d) v[d] += b.velocity_gradient[d] * (r[kUp] - b.min[kUp]);
+  v[kUp] += b.velocity_gradient[kUp] * (r[0] - b.min[0]);
+  return v;
+}
+
 // A wall's layers of particles (its lattice, wall_lattice).
 void add_wall_particles(const WallRegion& w, double dx, double density, double mass, ParticleSet& p) {
   const WallLattice l = wall_lattice(w, dx);
   const Kind kind = w.velocity.squaredNorm() > 0.0 ? Kind::moving_wall : Kind::wall;
   for (int k = 0; k < w.layers; ++k) {
-    for (std::int64_t i = 0; i < l.n; ++i) {
+    for_each_index(l.n, [&](const Index& i) {
       Vec r;
-      r[l.along] = l.start + (i + 0.5) * dx;
+      bool beside = true;
+      for (int d = 0; d < kDimension; ++d) {
+        if (d == l.across) continue;
+        r[d] = l.start[d] + (i[d] + 0.5) * dx;
+        beside = beside && r[d] > w.from[d] && r[d] < w.to[d];
+      }
       r[l.across] = w.from[l.across] + l.sign * (k + 0.5) * dx;
       p.push_back(r, w.velocity, density, mass, kind);
       // Beside the face (from < to along it: validate_wall), not beyond its
       // ends (extend_ends): there the nearest face is another wall's.
-      if (r[l.along] > w.from[l.along] && r[l.along] < w.to[l.along])
-        p.wall_face.back()[l.across] = -l.sign * (k + 0.5) * dx;
-    }
+      if (beside) p.wall_face.back()[l.across] = -l.sign * (k + 0.5) * dx;
+    });
   }
 }
 }  // namespace
@@ -267,20 +335,15 @@ ParticleSet build_particles(const CaseConfig& c, std::vector<ParticleRegion>& re
     const FluidBlock& b = c.fluid_blocks[n];
     const std::size_t first = p.size();
     const BlockLattice l = block_lattice(b, dx);
-    std::vector<std::int64_t> below(c.seabed.enabled ? l.nx : 0);  // the fluid's place is above the seabed
-    for (std::size_t i = 0; i < below.size(); ++i) below[i] = points_below_bed(b, c.seabed, i, l.ny, dx);
-    for (std::int64_t j = 0; j < l.ny; ++j) {
-      for (std::int64_t i = 0; i < l.nx; ++i) {
-        if (!below.empty() && j < below[i]) continue;
-        Vec r = block_point(b, i, j, dx);
-        if (!c.obstacles.empty() && inside_any_obstacle(c, r)) continue;  // the body's particles take its place
-        if (c.jitter > 0.0) r += Vec(jitter(), jitter());
-        Vec v = b.velocity;
-        v[0] += b.velocity_gradient[0] * (r[1] - b.min[1]);
-        v[1] += b.velocity_gradient[1] * (r[0] - b.min[0]);
-        p.push_back(r, v, c.fluid.reference_density, mass, Kind::fluid);
-      }
-    }
+    std::vector<std::int64_t> below(c.seabed.enabled ? l.n[0] : 0);  // the fluid's place is above the seabed
+    for (std::size_t i = 0; i < below.size(); ++i) below[i] = points_below_bed(b, c.seabed, i, l.n[kUp], dx);
+    for_each_index(l.n, [&](const Index& i) {
+      if (!below.empty() && i[kUp] < below[i[0]]) return;
+      Vec r = block_point(b, i, dx);
+      if (!c.obstacles.empty() && inside_any_obstacle(c, r)) return;  // the body's particles take its place
+      if (c.jitter > 0.0) r += jitter_vector<kDimension>(jitter);
+      p.push_back(r, initial_velocity(b, r), c.fluid.reference_density, mass, Kind::fluid);
+    });
     region("geometry.fluid." + std::to_string(n), RegionRole::fluid, first);
   }
   for (std::size_t n = 0; n < c.walls.size(); ++n) {

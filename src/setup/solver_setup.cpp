@@ -35,19 +35,22 @@ void place_colony_seeds(ParticleSet& p, const CaseConfig& c) {
     const Vec point = g.seed_points[k];
     if (!seed_on_seabed(p, point, dx, g.rules.neighbour_radius_ratio)) {
       std::ostringstream m;
-      m << c.source_path << ": growth.seed_points." << k << ": the seed point (" << point[0] << ", " << point[1]
-        << ") is not on the exposed seabed: expected a point within " << g.rules.neighbour_radius_ratio
+      m << c.source_path << ": growth.seed_points." << k << ": the seed point (" << point[0];
+      for (int d = 1; d < kDimension; ++d) m << ", " << point[d];
+      m << ") is not on the exposed seabed: expected a point within " << g.rules.neighbour_radius_ratio
         << " dx of a wall particle that touches fluid (e.g. on the seabed face)";
       throw CaseError(m.str());
     }
     const std::size_t seed = place_seed(p, point, g.rules.initial_reserves);
     // The seed column: fluid straight above the seed particle, up to seed_height above the face.
     const Vec base = p.position[seed];
-    const double face = base[1] + 0.5 * dx;
+    const double face = base[kUp] + 0.5 * dx;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!is_fluid(p.kind[i])) continue;
       const Vec r = p.position[i];
-      if (std::abs(r[0] - base[0]) < 0.5 * dx && r[1] > face && r[1] < face + g.seed_height) {
+      bool above = true;  // within half a spacing of the seed's vertical line on every horizontal axis
+      for (int d = 0; d < kUp; ++d) above = above && std::abs(r[d] - base[d]) < 0.5 * dx;
+      if (above && r[kUp] > face && r[kUp] < face + g.seed_height) {
         p.kind[i] = Kind::live_coral;
         p.energetic_reserves[i] = g.rules.initial_reserves;
         p.velocity[i].setZero();

@@ -223,6 +223,7 @@ std::string num(double v) {
 }
 std::string flag(bool b) { return b ? "true" : "false"; }
 std::string pair_text(const Vec& v) { return "[" + num(v[0]) + ", " + num(v[1]) + "]"; }
+std::string band_text(double a, double b) { return "[" + num(a) + ", " + num(b) + "]"; }
 std::string flags(const std::array<bool, 2>& b) { return "[" + flag(b[0]) + ", " + flag(b[1]) + "]"; }
 std::string points(const std::vector<Vec>& list) {
   std::string s = "[";
@@ -245,9 +246,10 @@ std::string schema_default(const KeySpec& k) {
     case KeyType::number:
     case KeyType::integer: return num(n.as<double>());
     case KeyType::boolean: return flag(n.as<bool>());
-    case KeyType::vec2: return pair_text(vec(n));
-    case KeyType::bool2: return flags({n[0].as<bool>(), n[1].as<bool>()});
-    case KeyType::vec2_list: {
+    case KeyType::vector: return pair_text(vec(n));
+    case KeyType::pair: return band_text(n[0].as<double>(), n[1].as<double>());
+    case KeyType::bools: return flags({n[0].as<bool>(), n[1].as<bool>()});
+    case KeyType::vector_list: {
       std::vector<Vec> list;
       for (const YAML::Node& e : n) list.push_back(vec(e));
       return points(list);
@@ -276,6 +278,7 @@ const Fields<CaseConfig> case_fields = {
     {"particles.smoothing_ratio", [](const CaseConfig& c) { return num(c.smoothing_ratio); }},
     {"particles.jitter", [](const CaseConfig& c) { return num(c.jitter); }},
     {"particles.seed", [](const CaseConfig& c) { return num(c.seed); }},
+    {"dimensions", [](const CaseConfig& c) { return num(c.dimensions); }},
     {"domain.periodic", [](const CaseConfig& c) { return flags(c.periodic); }},
     {"fluid.density", [](const CaseConfig& c) { return num(c.fluid.reference_density); }},
     {"fluid.body_force", [](const CaseConfig& c) { return pair_text(c.fluid.body_force); }},
@@ -337,7 +340,7 @@ const Fields<GrowthRules> growth_rule_fields = {
     {"growth.theta", [](const GrowthRules& g) { return num(g.theta); }},
     {"growth.energy_demand", [](const GrowthRules& g) { return num(g.energy_demand); }},
     {"growth.initial_reserves", [](const GrowthRules& g) { return num(g.initial_reserves); }},
-    {"growth.optimal_speed_band", [](const GrowthRules& g) { return pair_text(Vec(g.optimal_speed_band.first, g.optimal_speed_band.second)); }},
+    {"growth.optimal_speed_band", [](const GrowthRules& g) { return band_text(g.optimal_speed_band.first, g.optimal_speed_band.second); }},
     {"growth.neighbour_radius_ratio", [](const GrowthRules& g) { return num(g.neighbour_radius_ratio); }},
     // growth.reserve_radius_ratio has no fixed default (2h / dx): "the growth model's open choices" checks it.
     {"growth.local_speed",

@@ -27,7 +27,9 @@ struct CaseError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class KeyType { number, integer, boolean, string, vec2, bool2, section, choice, vec2_list, number_list };
+// vector, bools and vector_list hold kDimension components ([x, y] in 2D,
+// [x, y, z] in 3D); pair is two numbers in any dimension ([min, max]).
+enum class KeyType { number, integer, boolean, string, vector, bools, section, choice, vector_list, number_list, pair };
 
 struct KeySpec {
   const char* path;         // dotted; list items as "geometry.fluid[].min"
@@ -53,6 +55,7 @@ struct CaseConfig {
   std::string source_path;  // the case file
   std::string case_text;    // the full case after overrides (YAML)
   std::string name;
+  int dimensions = 2;  // the case's `dimensions`: the build that runs it (this one's kDimension)
 
   double spacing = 0.0;          // dx, m
   double smoothing_ratio = 1.3;  // h / dx
@@ -102,6 +105,12 @@ struct Override {
   std::string path;   // dotted, list indices as numbers: geometry.fluid.0.max
   std::string value;  // YAML text
 };
+
+// The `dimensions` a case file declares (with the overrides applied; 2 when
+// it says nothing), without reading the rest: the 2D program runs a 3D case
+// with the 3D one (src/app/main.cpp). Any fault in the file is left to
+// load_case and gives kDimension.
+int declared_dimensions(const std::string& path, const std::vector<Override>& overrides);
 
 // Parses "KEY=VALUE" from the command line.
 Override parse_override(const std::string& text);

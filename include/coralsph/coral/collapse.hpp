@@ -110,7 +110,7 @@ CollapseRelease release_unsupported_framework(ParticleSet& particles, const std:
 
 // True for coral particles that are falling.
 inline bool is_falling(const ParticleSet& p, std::size_t i) {
-  return is_coral(p.kind[i]) && (p.velocity[i][0] != 0.0 || p.velocity[i][1] != 0.0);
+  return is_coral(p.kind[i]) && (p.velocity[i].array() != 0.0).any();
 }
 std::size_t count_falling(const ParticleSet& particles);
 

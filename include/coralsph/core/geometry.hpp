@@ -11,20 +11,33 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
-enum class WallSide { below, above, left, right };
+// The face's side on which a wall's layers lie: below/above across the
+// vertical (kUp), left/right across x, front/back across the lateral y (3D).
+enum class WallSide { below, above, left, right, front, back };
+
+// The axis across a wall's face (its normal: kUp for below/above, x for
+// left/right, the lateral y for front/back), and the side of the face its
+// layers lie on (-1: below, left, front).
+inline int wall_across(WallSide s) {
+  if (s == WallSide::below || s == WallSide::above) return kUp;
+  return (s == WallSide::left || s == WallSide::right) ? 0 : 1;
+}
+inline double wall_sign(WallSide s) {
+  return (s == WallSide::below || s == WallSide::left || s == WallSide::front) ? -1.0 : 1.0;
+}
 
 struct FluidBlock {
   Vec min = Vec::Zero(), max = Vec::Zero();  // m
   Vec velocity = Vec::Zero();                // initial velocity, m/s
-  Vec velocity_gradient = Vec::Zero();       // d(u_x)/dy and d(u_y)/dx of a linear initial profile, 1/s
+  Vec velocity_gradient = Vec::Zero();       // d(u_x)/dy and d(u_y)/dx of a linear initial profile (3D: du_x/dz, du_y/dz, du_z/dx), 1/s
 };
 
 struct WallRegion {
   WallSide side = WallSide::below;
-  Vec from = Vec::Zero(), to = Vec::Zero();  // the wall's face, m (axis-aligned)
+  Vec from = Vec::Zero(), to = Vec::Zero();  // the wall's face, m (axis-aligned; in 3D the corners of a rectangle)
   int layers = 3;
   Vec velocity = Vec::Zero();                // prescribed, m/s; non-zero makes a moving wall
-  bool extend_ends = false;                  // extend by layers*dx past both ends (closed corners)
+  bool extend_ends = false;                  // extend by layers*dx past both ends of each axis along it (closed corners)
 };
 
 // A wall along a polyline (geometry.seabed): the boundary particles of the

@@ -38,6 +38,19 @@ using PlaneVec = Eigen::Matrix<double, 2, 1>;
 // the same for any D.
 using Components = std::array<double, kDimension>;
 
+// The point (x, up) of the vertical plane as a Vec (the lateral y of 3D at
+// 0), and a Vec's plane section (x, up). In 2D both are the identity.
+inline Vec from_plane(double x, double up) {
+  Vec v = Vec::Zero();
+  v[0] = x;
+  v[kUp] = up;
+  return v;
+}
+inline Vec from_plane(const PlaneVec& p) { return from_plane(p[0], p[1]); }
+inline PlaneVec plane_of(const Vec& v) { return PlaneVec(v[0], v[kUp]); }
+// An axis by name: x, y (lateral in 3D, the vertical in 2D), z.
+inline char axis_name(int axis) { return "xyz"[axis]; }
+
 // a . b, summed from axis 0 up.
 inline double dot(const Components& a, const Components& b) {
   double s = a[0] * b[0];
