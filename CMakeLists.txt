@@ -267,6 +267,11 @@ if(CORALSPH_TESTS)
   add_test(NAME growth_rules_check_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_growth_rules_check.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(growth_rules_check_script PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # 3D cases through coralsph (which runs coralsph-3d): Couette against Eq. 16,
+  # a tiny colony by the growth rules and its restart, the 3D refusals.
+  add_test(NAME three_d_cases COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_3d_cases.py
+           --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(three_d_cases PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME food_study_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_food_study.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   add_test(NAME growth_study_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_growth_study.py

@@ -84,8 +84,9 @@ def rules_of(case_yaml: str) -> dict:
         "driving_factors": [float(f) for f in g.get("driving_factors", [1.0])],
         "wall_velocities": [[float(v) for v in w["velocity"]] for w in ((case.get("geometry", {}) or {}).get("walls")
                                                                        or []) if "velocity" in w],
-        "period": [float(d["max"][k]) - float(d["min"][k]) if (d.get("periodic") or [False, False])[k] else 0.0
-                   for k in range(2)],
+        # One length an axis (2 or 3: the case's dimensions), 0 where not periodic.
+        "period": [float(d["max"][k]) - float(d["min"][k]) if (d.get("periodic") or [False] * len(d["min"]))[k]
+                   else 0.0 for k in range(len(d["min"]))],
     }
 
 
@@ -118,7 +119,7 @@ def near_live(position, live_before, candidates, radius, period):
     ok = np.zeros(len(candidates), dtype=bool)
     for k, i in enumerate(candidates):
         d = live - position[i]
-        for axis in range(2):
+        for axis in range(len(period)):
             if period[axis] > 0:
                 d[:, axis] -= period[axis] * np.round(d[:, axis] / period[axis])
         ok[k] = bool(np.any((d * d).sum(axis=1) < radius * radius))
@@ -130,7 +131,7 @@ def offsets(position, i, others, period):
     import numpy as np
 
     d = position[others] - position[i]
-    for axis in range(2):
+    for axis in range(len(period)):
         if period[axis] > 0:
             d[:, axis] -= period[axis] * np.round(d[:, axis] / period[axis])
     return (d * d).sum(axis=1)

@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""3D cases through the one command, `coralsph CASE.yaml` (which runs
+coralsph-3d for a case that declares `dimensions: 3`).
+
+    $PYTHON tests/test_3d_cases.py --binary PATH_TO_CORALSPH [-v]
+
+- tests/data/couette_3d.yaml (1 024 particles, 10 across the plates, about
+  a second): the steady profile at t = 1 s against Eq. 16 within 0.5 % of the
+  plate speed, as the 2D Couette test (tests/validation/test_validation.cpp);
+  the cross-flow speeds stay negligible; the XDMF index has XYZ geometry;
+- tests/data/coral_tiny_3d.yaml (2 816 particles, 4 growth steps, seconds):
+  the colony grows, scripts/check_growth_rules.py passes on its snapshots,
+  and a run stopped between growth steps and restarted (`--restart latest`)
+  ends bitwise equal to the straight run (scripts/compare_runs.py);
+- the refusals of a 3D case: a vector of two numbers in a 3D case, one of
+  three in a 2D case, a polygon obstacle, a seabed and the 2D case given to
+  coralsph-3d, each naming the file and the key (exit code 2).
+"""
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import unittest_main  # noqa: E402
+
+unittest_main.require("h5py", "numpy", "yaml")
+import numpy as np  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(REPO, "scripts"))
+import check_growth_rules as cgr  # noqa: E402
+import coralsph_io as cio  # noqa: E402
+
+REAL_BINARY = None
+COUETTE = os.path.join(HERE, "data", "couette_3d.yaml")
+TINY = os.path.join(HERE, "data", "coral_tiny_3d.yaml")
+COUETTE_2D = os.path.join(REPO, "cases", "couette.yaml")
+
+V0, L, NU = 1.25e-5, 1e-3, 1e-6  # couette_3d.yaml: plate speed, gap, kinematic viscosity
+
+
+def couette_exact(z: np.ndarray, t: float) -> np.ndarray:
+    """Eq. 16: the start-up Couette profile (the series of Morris et al. 1997)."""
+    u = V0 * z / L
+    for n in range(1, 2000):
+        u += 2 * V0 / (n * math.pi) * (-1.0 if n % 2 else 1.0) * np.sin(n * math.pi * z / L) * \
+            math.exp(-NU * n * n * math.pi ** 2 * t / L ** 2)
+    return u
+
+
+class ThreeDimensionalCases(unittest_main.TempDirTestCase):
+    def run_binary(self, *args, binary=None):
+        return subprocess.run([binary or REAL_BINARY, *args], capture_output=True, text=True)
+
+    def run_case(self, case, name, *extra):
+        out = self.path(name)
+        r = self.run_binary(case, "--output", out, "--quiet", "--threads", "1", *extra)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return out
+
+    def test_couette_profile_matches_eq_16(self):
+        out = self.run_case(COUETTE, "couette")
+        snaps = cio.list_snapshots(out, required=True)
+        last = cio.read_snapshot(snaps[-1])
+        self.assertEqual(cio.dimensions(last), 3)
+        t = float(last["attrs"]["time"])
+        self.assertAlmostEqual(t, 1.0, places=9)
+        fluid = last["kind"] == cio.FLUID
+        z, v = last["position"][fluid, 2], last["velocity"][fluid]
+        error = np.max(np.abs(v[:, 0] - couette_exact(z, t))) / V0
+        # Measured: 0.061 % at t = 1 s; |v_y| ~ 1e-17, |v_z| 6e-4 of V0.
+        self.assertLess(error, 0.005, f"error {100 * error:.3f} % of V0")
+        self.assertLess(np.max(np.abs(v[:, 1])), 1e-6 * V0)
+        self.assertLess(np.max(np.abs(v[:, 2])), 1e-2 * V0)
+        with open(os.path.join(out, "couette_3d.xdmf")) as f:
+            xdmf = f.read()
+        self.assertIn('GeometryType="XYZ"', xdmf)
+        self.assertIn('Dimensions="1024 3"', xdmf)
+
+    def test_colony_grows_by_the_rules_and_restarts_bitwise(self):
+        straight = self.run_case(TINY, "straight")
+        growth = cio.read_growth_csv(straight)
+        self.assertEqual(growth["growth_step"], [1, 2, 3, 4])
+        self.assertGreater(growth["coral"][-1], 2 * growth["coral"][0])
+        self.assertGreater(growth["colony_height"][-1], growth["colony_height"][0])
+        steps, updates, problems = cgr.check_run(straight)
+        self.assertEqual((steps, problems), (4, []))
+        self.assertGreater(updates, 0)
+        # Stopped at t = 1 s (an output time between growth steps 2 and 3), then resumed.
+        leg = self.run_case(TINY, "leg", "--set", "time.end=1.0")
+        self.run_case(TINY, "leg", "--restart", "latest")
+        r = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "compare_runs.py"), straight, leg, "--tables"],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+    def refused(self, args, *texts, binary=None):
+        r = self.run_binary(*args, binary=binary)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        for text in texts:
+            self.assertIn(text, r.stderr)
+
+    def test_refusals_name_the_file_and_the_key(self):
+        self.refused(["check", COUETTE, "--set", "domain.max=[0.0008, 0.0015]"],
+                     f"{COUETTE}: domain.max (from --set): expected a vector [x, y, z] in m", "dimensions: 3")
+        self.refused(["check", COUETTE_2D, "--set", "domain.max=[0.001, 0.0015, 0.1]"],
+                     f"{COUETTE_2D}: domain.max (from --set): expected a pair [x, y] in m", "dimensions: 3")
+        self.refused(["check", COUETTE, "--set",
+                      "geometry.obstacles=[{name: p, shape: polygon, vertices: [[0, 0], [1, 0], [0, 1]]}]"],
+                     f"{COUETTE}: geometry.obstacles.0.shape (from --set): a polygon obstacle is 2D only")
+        self.refused(["check", COUETTE, "--set", "geometry.seabed.file=x.csv"], f"{COUETTE}: geometry.seabed")
+        three_d = os.path.join(os.path.dirname(REAL_BINARY), "coralsph-3d")
+        self.refused(["check", COUETTE_2D], f"{COUETTE_2D}:", "dimensions: the case is 2D", binary=three_d)
+        self.refused(["check", COUETTE, "--set", "geometry.walls.0.side=front"],
+                     "geometry.walls.0.to: a 'front' wall runs along x and z")
+
+
+if __name__ == "__main__":
+    sys.exit(unittest_main.main(sys.modules[__name__]))
