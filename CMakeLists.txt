@@ -216,8 +216,12 @@ if(CORALSPH_TESTS)
     tests/solver_3d/test_neighbours_3d.cpp
     tests/solver_3d/test_physics_3d.cpp
     tests/solver_3d/test_flows_3d.cpp
+    tests/case_3d/test_cases_3d.cpp
   )
-  target_link_libraries(coralsph_tests_3d PRIVATE coralsph_solver_3d coralsph_reference_2d Catch2::Catch2)
+  # With the 3D case layers (tests/case_3d/: the shipped 3D cases, 3D walls);
+  # they are not in the dimension's namespace, so no 2D case layer joins them.
+  target_link_libraries(coralsph_tests_3d PRIVATE coralsph_core_3d coralsph_reference_2d Catch2::Catch2)
+  target_compile_definitions(coralsph_tests_3d PRIVATE CORALSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_include_directories(coralsph_tests_3d PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   catch_discover_tests(coralsph_tests_3d PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
   add_test(NAME bench_smoke COMMAND coralsph_bench --smoke)

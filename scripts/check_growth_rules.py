@@ -69,6 +69,7 @@ def rules_of(case_yaml: str) -> dict:
     g = case.get("growth", {}) or {}
     d = case.get("domain", {}) or {}
     band = g.get("optimal_speed_band", [0.02, 0.06])
+    dims = int(case.get("dimensions", 2))  # 3: positions of three columns, periodic on three axes
     return {
         "theta": float(g.get("theta", 0.5)),
         "band": (float(band[0]), float(band[1])),
@@ -85,8 +86,8 @@ def rules_of(case_yaml: str) -> dict:
         "wall_velocities": [[float(v) for v in w["velocity"]] for w in ((case.get("geometry", {}) or {}).get("walls")
                                                                        or []) if "velocity" in w],
         # One length an axis (2 or 3: the case's dimensions), 0 where not periodic.
-        "period": [float(d["max"][k]) - float(d["min"][k]) if (d.get("periodic") or [False] * len(d["min"]))[k]
-                   else 0.0 for k in range(len(d["min"]))],
+        "period": [float(d["max"][k]) - float(d["min"][k]) if (d.get("periodic") or [False] * dims)[k] else 0.0
+                   for k in range(dims)],
     }
 
 

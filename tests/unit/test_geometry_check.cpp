@@ -46,7 +46,9 @@ TEST_CASE("Every shipped case and test case passes the geometry check", "[geomet
   std::vector<fs::path> files;
   for (const char* folder : {"cases", "tests/data"})
     for (const auto& e : fs::directory_iterator(source_path(folder)))
-      if (e.path().extension() == ".yaml") files.push_back(e.path());
+      // The 3D cases: tests/solver_3d/test_cases_3d.cpp.
+      if (e.path().extension() == ".yaml" && declared_dimensions(e.path().string(), {}) == kDimension)
+        files.push_back(e.path());
   REQUIRE(files.size() >= 10);
   for (const fs::path& f : files) {
     INFO(f.string());

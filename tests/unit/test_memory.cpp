@@ -27,7 +27,9 @@ void require_exact_estimate(const std::string& file, const std::vector<Override>
 TEST_CASE("the particle estimate equals the built count of every shipped case", "[memory]") {
   for (const char* folder : {"cases", "tests/data"})
     for (const auto& e : fs::directory_iterator(coralsph_test::source_path(folder)))
-      if (e.path().extension() == ".yaml") require_exact_estimate(fs::relative(e.path(), CORALSPH_SOURCE_DIR).string());
+      // The 3D cases: tests/solver_3d/test_cases_3d.cpp.
+      if (e.path().extension() == ".yaml" && declared_dimensions(e.path().string(), {}) == kDimension)
+        require_exact_estimate(fs::relative(e.path(), CORALSPH_SOURCE_DIR).string());
 }
 
 TEST_CASE("the particle estimate is exact at other spacings too", "[memory]") {

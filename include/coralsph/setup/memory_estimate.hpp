@@ -22,7 +22,10 @@ namespace coralsph {
 // mixed-precision pair loop's single rows add 32 B (48 B with the transport
 // velocity; food runs have none): 474 B for the transport velocity, 1.35
 // times under the estimate.
-inline constexpr double kBytesPerParticle = 640.0;
+// In 3D every vector field has a third component and the pair loop's rows
+// are longer: cases/coral_quick_3d.yaml (28 800 particles, 2 threads) peaks
+// at 36.2 MiB, 772 B a particle above the 15 MiB base; 1152 B is 1.5 x that.
+inline constexpr double kBytesPerParticle = kDimension == 3 ? 1152.0 : 640.0;
 // The neighbour grid's per-cell arrays: cell_start and cursor, uint32 each.
 inline constexpr double kBytesPerCell = 8.0;
 // A run with (almost) no particles: code, libraries (HDF5, OpenMP), stacks;
