@@ -17,9 +17,15 @@
 # - initial flow: the steady linear profile u = z / 3 1/s, no start-up phase;
 # - seed: one column of coral 0.15 m high at x = 0.3 m, mid-channel in y (the
 #   seabed particle alone sits in water far slower than the band);
-# - 20 growth steps: the colony then reaches about half the channel's height
-#   (each growth step extends it by about one dx); coral_quick runs 40 in a
-#   channel twice as high.
+# - 20 growth steps (each extends the colony by about one dx): the colony
+#   rises to 0.70 m, near the lid, as an inverted cone of dead framework
+#   under a live cap (scripts/plot_colony_3d.py draws it); its crown reaches
+#   across the periodic seam along x from step 16, after which growth.csv's
+#   colony_width (a bounding box) spans the period.
+#
+# Measured (20 growth steps, 2 threads, a machine shared with other runs at
+# a load of 6 on 2 cores): 13 050 steps in 27 minutes; at step 20 2 695
+# coral particles, 1 396 live (live/total 0.52), colony height 0.70 m.
 name: coral_quick_3d
 dimensions: 3
 particles:

@@ -10,8 +10,9 @@ coralsph-3d for a case that declares `dimensions: 3`).
   the cross-flow speeds stay negligible; the XDMF index has XYZ geometry;
 - tests/data/coral_tiny_3d.yaml (2 816 particles, 4 growth steps, seconds):
   the colony grows, scripts/check_growth_rules.py passes on its snapshots,
-  and a run stopped between growth steps and restarted (`--restart latest`)
-  ends bitwise equal to the straight run (scripts/compare_runs.py);
+  scripts/plot_colony_3d.py draws it, and a run stopped between growth
+  steps and restarted (`--restart latest`) ends bitwise equal to the
+  straight run (scripts/compare_runs.py);
 - the refusals of a 3D case: a vector of two numbers in a 3D case, one of
   three in a 2D case, a polygon obstacle, a seabed and the 2D case given to
   coralsph-3d, each naming the file and the key (exit code 2).
@@ -90,6 +91,11 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
         steps, updates, problems = cgr.check_run(straight)
         self.assertEqual((steps, problems), (4, []))
         self.assertGreater(updates, 0)
+        # The drawing of the colony from two viewpoints.
+        r = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "plot_colony_3d.py"), straight],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertGreater(os.path.getsize(os.path.join(straight, "colony_3d.png")), 10000)
         # Stopped at t = 1 s (an output time between growth steps 2 and 3), then resumed.
         leg = self.run_case(TINY, "leg", "--set", "time.end=1.0")
         self.run_case(TINY, "leg", "--restart", "latest")
