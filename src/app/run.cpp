@@ -264,8 +264,8 @@ void remove_refused_start(Run& r, bool dir_existed) {
 
 void log_start(Run& r) {
   const RunOptions& o = r.options;
-  r.log.line(std::string("coralsph " CORALSPH_VERSION " ") + (r.restarting ? "restarted" : "run") + " of " +
-             o.case_path + " into " + r.dir);
+  r.log.line(std::string(kDimension == 3 ? "coralsph-3d " : "coralsph ") + CORALSPH_VERSION " " +
+             (r.restarting ? "restarted" : "run") + " of " + o.case_path + " into " + r.dir);
   r.log.line("threads: " + std::to_string(omp_get_max_threads()));
   r.log.line("particles: " + particle_counts_text(r.s.particles));
   r.log.line("case after overrides:\n" + r.config.case_text);
