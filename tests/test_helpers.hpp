@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <unistd.h>
 
@@ -150,6 +151,32 @@ inline std::string first_snapshot_difference(const std::string& path_a, const st
     if (!detail::same_bits(x.second, y.second)) return differ("restart state " + x.first, x.second, y.second);
   }
   return first_field_difference(a, b);
+}
+
+// A run of case_file with overrides, stopped at time.end = stop_time and
+// restarted from its latest snapshot, against the straight run: "" when the
+// last snapshots and growth.csv are bitwise equal, else what differs.
+inline std::string restart_difference(const std::string& case_file, const std::vector<coralsph::Override>& overrides,
+                                      const std::string& stop_time, const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path straight = fresh_dir(name + "_straight"), split = fresh_dir(name + "_split");
+  std::vector<coralsph::Override> first = overrides;
+  first.push_back({"time.end", stop_time});
+  std::string problem;
+  if (run_quietly(case_file, straight, overrides) != coralsph::exit_ok) problem = "the straight run failed";
+  else if (run_quietly(case_file, split, first) != coralsph::exit_ok) problem = "the first part failed";
+  else if (run_quietly(case_file, split, overrides, "latest") != coralsph::exit_ok) problem = "the restart failed";
+  if (problem.empty()) {
+    const std::vector<std::string> a = coralsph::snapshot_files(straight.string());
+    const std::vector<std::string> b = coralsph::snapshot_files(split.string());
+    if (a.empty() || b.empty()) problem = "no snapshots";
+    else problem = first_snapshot_difference(a.back(), b.back());
+    if (problem.empty() && file_text(straight / "growth.csv") != file_text(split / "growth.csv"))
+      problem = "growth.csv differs";
+  }
+  fs::remove_all(straight);
+  fs::remove_all(split);
+  return problem;
 }
 
 }  // namespace coralsph_test

@@ -138,20 +138,6 @@ TEST_CASE("driving factors are checked against the case", "[growth][current][con
 
 TEST_CASE("a run with a varying current restarted inside a slack interval equals the straight run",
           "[growth][current][restart]") {
-  namespace fs = std::filesystem;
   const std::vector<Override> current = {{"growth.driving_factors", "[1, 0.3, 2]"}, {"growth.steps", "4"}};
-  const fs::path straight = coralsph_test::fresh_dir("current_straight");
-  const fs::path split = coralsph_test::fresh_dir("current_split");
-  REQUIRE(coralsph_test::run_quietly(kTiny, straight, current) == exit_ok);
-  std::vector<Override> first = current;
-  first.push_back({"time.end", "1.5"});
-  REQUIRE(coralsph_test::run_quietly(kTiny, split, first) == exit_ok);
-  REQUIRE(coralsph_test::run_quietly(kTiny, split, current, "latest") == exit_ok);
-  const std::vector<std::string> a = snapshot_files(straight.string()), b = snapshot_files(split.string());
-  REQUIRE_FALSE(a.empty());
-  REQUIRE_FALSE(b.empty());
-  CHECK(coralsph_test::first_snapshot_difference(a.back(), b.back()) == "");
-  CHECK(coralsph_test::file_text(straight / "growth.csv") == coralsph_test::file_text(split / "growth.csv"));
-  fs::remove_all(straight);
-  fs::remove_all(split);
+  CHECK(coralsph_test::restart_difference(kTiny, current, "1.5", "current") == "");
 }

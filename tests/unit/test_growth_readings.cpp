@@ -205,23 +205,9 @@ TEST_CASE("the readings decide the same colony on one thread and on two", "[grow
 
 TEST_CASE("A growth run under the front readings restarted mid-phase equals the straight run",
           "[growth][readings][restart]") {
-  namespace fs = std::filesystem;
   const std::vector<Override> readings = {{"growth.speed_window", "whole_interval"},
                                           {"growth.conversions_per_coral", "one"},
                                           {"growth.reserve_speed", "settled"}};
-  const fs::path straight = coralsph_test::fresh_dir("readings_straight");
-  const fs::path split = coralsph_test::fresh_dir("readings_split");
-  const std::string tiny = "tests/data/coral_tiny.yaml";
-  REQUIRE(coralsph_test::run_quietly(tiny, straight, readings) == exit_ok);
-  std::vector<Override> first = readings;
-  first.push_back({"time.end", "1.5"});  // an output time inside a flow phase
-  REQUIRE(coralsph_test::run_quietly(tiny, split, first) == exit_ok);
-  REQUIRE(coralsph_test::run_quietly(tiny, split, readings, "latest") == exit_ok);
-  const std::vector<std::string> a = snapshot_files(straight.string()), b = snapshot_files(split.string());
-  REQUIRE_FALSE(a.empty());
-  REQUIRE_FALSE(b.empty());
-  CHECK(coralsph_test::first_snapshot_difference(a.back(), b.back()) == "");
-  CHECK(coralsph_test::file_text(straight / "growth.csv") == coralsph_test::file_text(split / "growth.csv"));
-  fs::remove_all(straight);
-  fs::remove_all(split);
+  // time.end 1.5 s: an output time inside a flow phase.
+  CHECK(coralsph_test::restart_difference("tests/data/coral_tiny.yaml", readings, "1.5", "readings") == "");
 }
