@@ -168,6 +168,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_growth.cpp
     tests/unit/test_growth_readings.cpp
     tests/unit/test_driving_current.cpp
+    tests/integration/test_mach_warning.cpp
     tests/integration/test_growth_run.cpp
     tests/unit/test_collapse.cpp
     tests/integration/test_restart.cpp

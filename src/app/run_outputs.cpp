@@ -4,6 +4,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -35,6 +37,28 @@ std::string shell_word(const std::string& w) {
 
 // A snapshot of now, added to the XDMF index. Its phase: "collapse" during a
 // break-down and for the snapshot that ends it (ends_collapse), "flow" otherwise.
+// The sound speed is set for fluid speeds up to fluid.reference_speed (a Mach
+// number of 1 / sound_speed_factor, 0.1 by default): past it the density
+// varies by more than the weakly compressible model assumes (about Mach^2).
+// Returns the progress line's warning ("" below it) and logs the first one.
+std::string mach_warning(Run& r) {
+  const ParticleSet& p = r.s.particles;
+  double fastest2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i])) fastest2 = std::max(fastest2, p.velocity[i].squaredNorm());
+  const double fastest = std::sqrt(fastest2);
+  if (!(fastest > r.config.reference_speed)) return std::string();
+  char buf[224];
+  std::snprintf(buf, sizeof buf,
+                "  WARNING: fluid at %.4g m/s > fluid.reference_speed %.4g m/s (Mach %.3f; raise fluid.reference_speed)",
+                fastest, r.config.reference_speed, fastest / r.config.fluid.sound_speed);
+  if (!r.mach_warned) {
+    r.log.line("t = " + std::to_string(r.s.time) + " s:" + std::string(buf).substr(1));
+    r.mach_warned = true;
+  }
+  return std::string(buf);
+}
+
 void write_output(Run& r, bool ends_collapse) {
   const double t0 = omp_get_wtime();
   const std::string name = snapshot_name(r.series.size());
@@ -43,6 +67,7 @@ void write_output(Run& r, bool ends_collapse) {
                  snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(), phase));
   r.series.push_back({name, r.s.time, r.s.particles.size()});
   write_xdmf((fs::path(r.dir) / (r.config.name + ".xdmf")).string(), r.series);
+  mach_warning(r);  // also for --quiet runs, which print no progress line
   r.s.times.output += omp_get_wtime() - t0;
 }
 
@@ -85,12 +110,13 @@ void start_progress(Run& r) {
   if (r.growing()) r.progress.start_fraction = progress_fraction(r);
 }
 
-// The colony metrics behind the progress line are an O(N) pass: only when printing.
+// The colony metrics and the fastest fluid behind the progress line are O(N)
+// passes: only when printing.
 void show_progress(Run& r) {
   const double wall = omp_get_wtime();
   if (progress_due(r.progress, wall))
-    report_progress(r.progress, wall, r.s.time, r.config.end_time, r.s.step, growth_progress(r), false,
-                    progress_fraction(r));
+    report_progress(r.progress, wall, r.s.time, r.config.end_time, r.s.step, growth_progress(r) + mach_warning(r),
+                    false, progress_fraction(r));
 }
 
 // ---- The growth loop's log lines.

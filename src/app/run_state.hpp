@@ -49,6 +49,7 @@ struct Run {
   std::uint64_t step0 = 0;        // the step the loop started from
   BeforeEndStep before_end;
   ParticleSet initial;             // a new run's particles, built and checked before the output directory
+  bool mach_warned = false;        // run.log has the warning that the fluid outran fluid.reference_speed
 
   bool growing() const { return config.growth.enabled; }
   bool growth_steps_done() const {
