@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "coralsph/fluid/pair_fields.hpp"
 #include "coralsph/setup/restart.hpp"
 
 namespace coralsph::app_detail {
@@ -42,15 +43,13 @@ std::string shell_word(const std::string& w) {
 // varies by more than the weakly compressible model assumes (about Mach^2).
 // Returns the progress line's warning ("" below it) and logs the first one.
 std::string mach_warning(Run& r) {
-  const ParticleSet& p = r.s.particles;
-  double fastest2 = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (is_fluid(p.kind[i])) fastest2 = std::max(fastest2, p.velocity[i].squaredNorm());
-  const double fastest = std::sqrt(fastest2);
+  // Every particle: the moving walls count too (a growth.driving_factors
+  // surge drives them past the speed the sound speed was set for).
+  const double fastest = max_speed(r.s.particles);
   if (!(fastest > r.config.reference_speed)) return std::string();
   char buf[224];
   std::snprintf(buf, sizeof buf,
-                "  WARNING: fluid at %.4g m/s > fluid.reference_speed %.4g m/s (Mach %.3f; raise fluid.reference_speed)",
+                "  WARNING: flow at %.4g m/s > fluid.reference_speed %.4g m/s (Mach %.3f; raise fluid.reference_speed)",
                 fastest, r.config.reference_speed, fastest / r.config.fluid.sound_speed);
   if (!r.mach_warned) {
     r.log.line("t = " + std::to_string(r.s.time) + " s:" + std::string(buf).substr(1));

@@ -158,10 +158,11 @@ void apply_driving_factor(SolverState& state, const GrowthLoopState& loop, const
   // seconds of settling), so the flow starts from the last one scaled: at the
   // colony's Reynolds numbers (about 15) that is close to the new steady state.
   ParticleSet& p = state.particles;
+  const double ratio = to / from;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (is_fluid(p.kind[i])) {
-      p.velocity[i] *= to / from;
-      p.velocity_previous[i] *= to / from;
+      p.velocity[i] *= ratio;
+      p.velocity_previous[i] *= ratio;
     }
 }
 
@@ -202,44 +203,31 @@ double colony_flow_speed(const ParticleSet& p, double margin) {
   return mean_fluid_speed(p, lo - Vec::Constant(margin), hi + Vec::Constant(margin));
 }
 
-GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c, double spacing,
-                            const CollapseContext& ctx) {
-  GrowthEvent event;
-  if (loop.collapsing) {
-    const CollapseSettings* k = collapse_after(c, loop.growth_step);
-    if (k == nullptr) throw std::logic_error("collapse state without a break-down after this growth step");
-    event.collapse = collapse_step(state, loop, *k, spacing, ctx, driving_factor(c, loop.growth_step));
-    return event;
-  }
-  ++loop.phase_steps;
-  const bool food = state.settings.food.enabled;
-  if (food) {
-    refresh_grid(state);  // the open faces may have changed the set since the step's grid
-    take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
-  }
-  const bool whole = c.speed_window == SpeedWindowSpan::whole_interval;
-  if (whole) accumulate_window(state, loop, food, loop.phase_steps == 1);
-  if (!loop.averaging) {
-    // After a break-down the flow restarts from a stopped lid, and the first
-    // phase from the initial state: the phase lasts at least recovery_steps
-    // (spin_up_steps for the first), and at most that plus max_steps.
-    const std::uint64_t min_steps = std::max<std::uint64_t>(c.min_steps, loop.recovery_steps);
-    const std::uint64_t max_steps = loop.recovery_steps + static_cast<std::uint64_t>(c.max_steps);
-    if (loop.phase_steps % static_cast<std::uint64_t>(c.check_every) == 0) {
-      const bool steady = update(loop.detector, colony_flow_speed(state.particles, c.steady_margin));
-      if (steady && loop.phase_steps >= min_steps) loop.averaging = true;
-    }
-    if (!loop.averaging && loop.phase_steps >= max_steps) {
-      loop.averaging = true;
-      loop.forced = true;
-    }
-    if (loop.averaging && food && !whole) start_food_window(state.particles);
-    return event;
-  }
-  if (!whole) accumulate_window(state, loop, food, false);
-  if (++loop.averaging_done < static_cast<std::uint64_t>(c.averaging_steps)) return event;
+namespace {
 
-  // The window is complete: one growth step (Algorithm 1 lines 7-23).
+// One step of the settling part of a flow phase: the steady-state test, and
+// the start of the averaging window when it passes or max_steps is reached.
+void settling_step(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c) {
+  // After a break-down the flow restarts from a stopped lid, and the first
+  // phase from the initial state: the phase lasts at least recovery_steps
+  // (spin_up_steps for the first), and at most that plus max_steps.
+  const std::uint64_t min_steps = std::max<std::uint64_t>(c.min_steps, loop.recovery_steps);
+  const std::uint64_t max_steps = loop.recovery_steps + static_cast<std::uint64_t>(c.max_steps);
+  if (loop.phase_steps % static_cast<std::uint64_t>(c.check_every) == 0) {
+    const bool steady = update(loop.detector, colony_flow_speed(state.particles, c.steady_margin));
+    if (steady && loop.phase_steps >= min_steps) loop.averaging = true;
+  }
+  if (!loop.averaging && loop.phase_steps >= max_steps) {
+    loop.averaging = true;
+    loop.forced = true;
+  }
+}
+
+// The window is complete: one growth step (Algorithm 1 lines 7-23), and the
+// loop set for the next flow phase.
+void growth_step(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c, double spacing,
+                 const CollapseContext& ctx, GrowthEvent& event) {
+  const bool food = state.settings.food.enabled;
   const FoodLimit limit = food_limit(state.settings.food, spacing, loop.window.duration);
   if (food) finish_food_average(state.particles, loop.window.duration);
   finish_speed_average(state.particles, loop.window);
@@ -261,6 +249,35 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   // The next interval's current (a break-down due now stops the walls first
   // and restarts them at this factor).
   apply_driving_factor(state, loop, c, ctx, driving_factor(c, loop.growth_step - 1));
+}
+
+}  // namespace
+
+GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c, double spacing,
+                            const CollapseContext& ctx) {
+  GrowthEvent event;
+  if (loop.collapsing) {
+    const CollapseSettings* k = collapse_after(c, loop.growth_step);
+    if (k == nullptr) throw std::logic_error("collapse state without a break-down after this growth step");
+    event.collapse = collapse_step(state, loop, *k, spacing, ctx, driving_factor(c, loop.growth_step));
+    return event;
+  }
+  ++loop.phase_steps;
+  const bool food = state.settings.food.enabled;
+  if (food) {
+    refresh_grid(state);  // the open faces may have changed the set since the step's grid
+    take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
+  }
+  const bool whole = c.speed_window == SpeedWindowSpan::whole_interval;
+  if (whole) accumulate_window(state, loop, food, loop.phase_steps == 1);
+  if (!loop.averaging) {
+    settling_step(state, loop, c);
+    if (loop.averaging && food && !whole) start_food_window(state.particles);
+    return event;
+  }
+  if (!whole) accumulate_window(state, loop, food, false);
+  if (++loop.averaging_done < static_cast<std::uint64_t>(c.averaging_steps)) return event;
+  growth_step(state, loop, c, spacing, ctx, event);
   return event;
 }
 

@@ -20,6 +20,23 @@ void PairFields::resize_transport(std::size_t n) {
   else single_transport.clear();
 }
 
+namespace {
+// A particle's single-precision row of the mixed pair loop (inv_rho2 unused there).
+__attribute__((always_inline)) inline PairFields::SingleRow single_row(const Vec& moving, const Vec& w, double mass,
+                                                                        double volume, double p_rho2) {
+  PairFields::SingleRow row;
+  for (int d = 0; d < kDimension; ++d) {
+    row.v[d] = static_cast<float>(moving[d]);
+    row.w[d] = static_cast<float>(w[d]);
+  }
+  row.mass = static_cast<float>(mass);
+  row.volume = static_cast<float>(volume);
+  row.p_rho2 = static_cast<float>(p_rho2);
+  row.inv_rho2 = 0.0f;
+  return row;
+}
+}  // namespace
+
 // Continuity sees how particles really move: boundary particles keep their
 // positions, so their kinematic velocity (v) is zero even on a moving
 // wall (a belt: its surface slides but does not move). The prescribed wall
@@ -75,15 +92,7 @@ double pack_pair_fields(const ParticleSet& p, const std::vector<Vec>& level, con
     if (transport)
       for (int d = 0; d < kDimension; ++d) dvs[d][i] = dv[d];
     if (!single) continue;
-    PairFields::SingleRow row;
-    for (int d = 0; d < kDimension; ++d) {
-      row.v[d] = static_cast<float>(moving[d]);
-      row.w[d] = static_cast<float>(w[d]);
-    }
-    row.mass = static_cast<float>(m);
-    row.volume = static_cast<float>(vol);
-    row.p_rho2 = static_cast<float>(p_r2);
-    row.inv_rho2 = 0.0f;
+    PairFields::SingleRow row = single_row(moving, w, m, vol, p_r2);
     if (single_transport)  // built in the local row: the stored one is written once
       PairFields::set_single_transport_fields(moving, transport_row(moving, dv, vol / m), row, single_transport[i]);
     single[i] = row;

@@ -16,7 +16,7 @@ TEST_CASE("A run whose fluid outruns fluid.reference_speed says so in run.log, o
   auto warnings = [](const fs::path& dir) {
     const std::string log = coralsph_test::file_text(dir / "run.log");
     std::size_t n = 0;
-    for (std::size_t at = log.find("WARNING: fluid at"); at != std::string::npos; at = log.find("WARNING: fluid at", at + 1))
+    for (std::size_t at = log.find("WARNING: flow at"); at != std::string::npos; at = log.find("WARNING: flow at", at + 1))
       ++n;
     return std::make_pair(n, log);
   };

@@ -11,9 +11,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,12 +21,6 @@ namespace {
 const std::string kTiny = "tests/data/coral_tiny.yaml";
 const Vec kLid(0.25, 0.0);  // coral_tiny's moving wall, m/s
 
-std::string tiny_text() {
-  std::ifstream in(coralsph_test::source_path(kTiny));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
@@ -120,7 +111,7 @@ TEST_CASE("driving factors are checked against the case", "[growth][current][con
     }
     return std::string();
   };
-  const std::string tiny = tiny_text();
+  const std::string tiny = coralsph_test::file_text(coralsph_test::source_path(kTiny));
   CHECK(error_of(tiny, {{"growth.driving_factors", "[1, 0.3]"}}).empty());
   const std::string zero = error_of(tiny, {{"growth.driving_factors", "[1, 0]"}});
   CHECK(zero.find("case.yaml") != std::string::npos);
