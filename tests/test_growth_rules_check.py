@@ -103,7 +103,7 @@ class GrowthRulesFromSnapshots(unittest_main.TempDirTestCase):
         self.assertEqual(cgr.check_window(settling, cgr.rules_of("growth: {}")), [])
 
     def test_a_varying_current_holds_and_a_wrong_wall_speed_is_caught(self):
-        run = self.run_case("current", "growth.driving_factors=[1,0.3,2]")
+        run = self.run_case("current", "growth.driving_factors=[1,0.3,2]", "fluid.reference_speed=0.5")
         steps, _, problems = cgr.check_run(run)
         self.assertEqual(problems, [])
         self.assertGreaterEqual(steps, 5)

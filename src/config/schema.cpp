@@ -262,7 +262,8 @@ std::vector<KeySpec> growth_run_keys() {
     {"growth.driving_factors", K::number_list, "", "[1]", -100, 100, false,
      "Factors of the moving walls' prescribed velocity, one a growth interval, cycled: the flow phase before "
      "growth step n + 1 drives the walls at driving_factors[n mod length] times their velocity (a current "
-     "that varies between growth steps, negative: reversed; non-zero; [1]: a steady current)",
+     "that varies between growth steps, negative: reversed; non-zero; [1]: a steady current; "
+     "fluid.reference_speed at least the fastest wall times the largest |factor|)",
      nullptr},
     {"growth.seed_points", K::vector_list, "m", "[]", -kInf, kInf, false,
      k3D ? "Seed points on the seabed face, e.g. [[0.5, 0.25, 0.0]]" : "Seed points on the seabed face, e.g. [[2.0, 0.0]]",

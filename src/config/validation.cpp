@@ -3,6 +3,7 @@
 #include "case_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "coralsph/core/shapes.hpp"
 #include "coralsph/fluid/open_boundaries.hpp"
@@ -308,12 +309,20 @@ void validate_speeds(const Section& root, const CaseConfig& c) {
                                     std::to_string(10 * c.reference_speed) + " m/s (weak compressibility), got " +
                                     std::to_string(c.fluid.sound_speed));
   }
-  for (const WallRegion& w : c.walls)
-    if (w.velocity.norm() > c.reference_speed * (1 + 1e-9))
-      fluid.fail_in_section("reference_speed",
-                            "a wall moves at " + std::to_string(w.velocity.norm()) +
-                                " m/s, faster than the expected maximum speed; expected reference_speed >= the wall "
-                                "speed");
+  // growth.driving_factors scale the walls between growth steps; the sound
+  // speed must hold for the strongest of them (Mach 0.1 at reference_speed).
+  double strongest = 1.0;
+  if (c.growth.enabled)
+    for (double f : c.growth.driving_factors) strongest = std::max(strongest, std::abs(f));
+  for (const WallRegion& w : c.walls) {
+    const double fastest = strongest * w.velocity.norm();
+    if (fastest <= c.reference_speed * (1 + 1e-9)) continue;
+    const std::string driven = strongest > 1.0 ? " when growth.driving_factors scale it by " + std::to_string(strongest)
+                                               : std::string();
+    fluid.fail_in_section("reference_speed", "a wall moves at " + std::to_string(fastest) + " m/s" + driven +
+                                                 ", faster than the expected maximum speed; expected reference_speed "
+                                                 ">= " + std::to_string(fastest) + " m/s");
+  }
 }
 
 void validate_numerics(const Section& numerics, const CaseConfig& c) {

@@ -39,7 +39,8 @@ TEST_CASE("driving factors cycle over the growth intervals", "[growth][current]"
 TEST_CASE("each flow phase drives the walls at its interval's factor, from the last flow scaled",
           "[growth][current]") {
   const CaseConfig c = load_case(coralsph_test::source_path(kTiny),
-                                 {{"growth.driving_factors", "[0.5, -2, 1]"}, {"growth.steps", "3"}});
+                                 {{"growth.driving_factors", "[0.5, -2, 1]"}, {"growth.steps", "3"},
+                                  {"fluid.reference_speed", "0.5"}});
   ParticleSet initial = build_particles(c);
   const CollapseContext walls = make_collapse_context(initial);
   place_colony_seeds(initial, c);
@@ -118,6 +119,13 @@ TEST_CASE("driving factors are checked against the case", "[growth][current][con
   CHECK(zero.find("growth.driving_factors.1") != std::string::npos);
   CHECK(zero.find("non-zero") != std::string::npos);
   CHECK(error_of(tiny, {{"growth.driving_factors", "[1, -1]"}}).empty());
+  // A surge must not outrun the sound speed: the lid at 2 x 0.25 m/s needs
+  // fluid.reference_speed >= 0.5 m/s.
+  const std::string surge = error_of(tiny, {{"growth.driving_factors", "[1, -2]"}});
+  CHECK(surge.find("fluid.reference_speed") != std::string::npos);
+  CHECK(surge.find("driving_factors") != std::string::npos);
+  CHECK(surge.find(">= 0.5") != std::string::npos);
+  CHECK(error_of(tiny, {{"growth.driving_factors", "[1, -2]"}, {"fluid.reference_speed", "0.5"}}).empty());
   CHECK(error_of(tiny, {{"growth.driving_factors", "[1, 101]"}}).find("[-100, 100]") != std::string::npos);
   CHECK(error_of(tiny, {{"growth.driving_factors", "[]"}}).find("non-empty list") != std::string::npos);
   CHECK(error_of(tiny, {{"growth.driving_factors", "0.5"}}).find("growth.driving_factors") != std::string::npos);
@@ -129,6 +137,7 @@ TEST_CASE("driving factors are checked against the case", "[growth][current][con
 
 TEST_CASE("a run with a varying current restarted inside a slack interval equals the straight run",
           "[growth][current][restart]") {
-  const std::vector<Override> current = {{"growth.driving_factors", "[1, 0.3, 2]"}, {"growth.steps", "4"}};
+  const std::vector<Override> current = {{"growth.driving_factors", "[1, 0.3, 2]"}, {"growth.steps", "4"},
+                                         {"fluid.reference_speed", "0.5"}};
   CHECK(coralsph_test::restart_difference(kTiny, current, "1.5", "current") == "");
 }
