@@ -153,7 +153,7 @@ __attribute__((always_inline)) inline void add_lane_pair(const LaneParticle& pi,
 // kTwo). Each lane's particle and sums are copied into plain local floats:
 // through the structs GCC does not vectorise the loop.
 template <bool kTransport, bool kGradient, bool kTwo>
-inline void add_lane_neighbours(const LaneParticles& p, const LaneNeighbour& n0, const LaneNeighbour& n1,
+__attribute__((always_inline)) inline void add_lane_neighbours(const LaneParticles& p, const LaneNeighbour& n0, const LaneNeighbour& n1,
                                 const LaneConstants& k, float (&sums)[kLaneSums][kLanes]) {
 #pragma omp simd
   for (int l = 0; l < kLanes; ++l) {
