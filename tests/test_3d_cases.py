@@ -39,6 +39,7 @@ import coralsph_io as cio  # noqa: E402
 REAL_BINARY = None
 COUETTE = os.path.join(HERE, "data", "couette_3d.yaml")
 TINY = os.path.join(HERE, "data", "coral_tiny_3d.yaml")
+TANK = os.path.join(HERE, "data", "buoyancy_tank_3d.yaml")
 COUETTE_2D = os.path.join(REPO, "cases", "couette.yaml")
 
 V0, L, NU = 1.25e-5, 1e-3, 1e-6  # couette_3d.yaml: plate speed, gap, kinematic viscosity
@@ -122,6 +123,26 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
         self.refused(["check", COUETTE_2D], f"{COUETTE_2D}:", "dimensions: the case is 2D", binary=three_d)
         self.refused(["check", COUETTE, "--set", "geometry.walls.0.side=front"],
                      "geometry.walls.0.to: a 'front' wall runs along x and z")
+
+    def test_bad_bodies_are_refused_with_the_key(self):
+        def bodies(text):
+            return ["check", TANK, "--set", "geometry.obstacles=" + text]
+        self.refused(bodies("[{name: s, shape: sphere, centre: [0.1, 0.08, 0.1]}]"),
+                     f"{TANK}: geometry.obstacles.0.diameter (from --set): a sphere obstacle needs diameter")
+        self.refused(bodies("[{name: s, shape: sphere, centre: [0.1, 0.08, 0.1], diameter: 0.05, axis: x}]"),
+                     "geometry.obstacles.0.axis (from --set): a sphere obstacle takes no axis")
+        self.refused(bodies("[{name: b, shape: box, min: [0.1, 0.05, 0.05], max: [0.105, 0.1, 0.1]}]"),
+                     "geometry.obstacles.0.max (from --set): expected max >= min + dx along each axis")
+        self.refused(bodies("[{name: c, shape: cylinder, centre: [0.1, 0.08, 0.1], diameter: 0.04, axis: w, "
+                            "length: 0.05}]"), "geometry.obstacles.0.axis (from --set): expected one of x|y|z")
+        self.refused(bodies("[{name: s, shape: sphere, centre: [0.1, 0.08, 0.02], diameter: 0.06}]"),
+                     "geometry.obstacles.0 (from --set): the obstacle's box", "overlaps the layers of geometry.walls.0")
+        self.refused(bodies("[{name: a, shape: sphere, centre: [0.1, 0.08, 0.1], diameter: 0.06}, "
+                            "{name: b, shape: box, min: [0.12, 0.05, 0.05], max: [0.2, 0.1, 0.1]}]"),
+                     "geometry.obstacles.1 (from --set): the obstacle's box overlaps that of geometry.obstacles.0 ('a')")
+        self.refused(["check", COUETTE_2D, "--set",
+                      "geometry.obstacles=[{name: s, shape: sphere, centre: [0.0005, 0.0005], diameter: 0.0002}]"],
+                     f"{COUETTE_2D}: geometry.obstacles.0.shape (from --set): a sphere obstacle is 3D only")
 
 
 if __name__ == "__main__":

@@ -26,13 +26,18 @@ void check_dimensions(const Section& root, CaseConfig& c) {
 void validate_dimension_features(const Section& root, const CaseConfig& c) {
   if (kDimension == 2) return;
   const Section geometry = root.section("geometry");
-  const std::string later = " is 2D only (a 3D case holds fluid boxes, walls on the faces and periodic axes)";
+  const std::string later =
+      " is 2D only (a 3D case holds fluid boxes, walls on the faces, periodic axes and bodies: sphere, box, cylinder)";
   if (c.seabed.enabled) geometry.fail("seabed", "a seabed profile" + later + "; expected a wall below in 3D");
   if (c.inflow.enabled) geometry.fail("inflow", "an inflow buffer" + later);
   if (c.outflow.enabled) geometry.fail("outflow", "an outflow buffer" + later);
   if (!c.initial_flow.empty()) geometry.fail("initial_flow", "an initial flow from a snapshot" + later);
   if (c.food.enabled) root.section("food").fail("enabled", "food" + later);
   if (!c.growth.collapses.empty()) root.section("growth").fail("collapse", "the gravity break-down" + later);
+  if (c.force_reference_speed > 0.0 || c.force_reference_length > 0.0)
+    root.section("output").fail(c.force_reference_speed > 0.0 ? "force_reference_speed" : "force_reference_length",
+                                "the coefficients c_D and c_L (per metre of depth) are 2D only; a 3D forces.csv "
+                                "holds the force Fx, Fy, Fz in N");
 }
 
 }  // namespace case_file

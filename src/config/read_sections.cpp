@@ -46,32 +46,54 @@ WallRegion read_wall(const Section& s) {
 }
 
 const Options<ObstacleShape> kObstacleShapes = {{"circle", ObstacleShape::circle},
-                                                {"polygon", ObstacleShape::polygon}};
+                                                {"polygon", ObstacleShape::polygon},
+                                                {"sphere", ObstacleShape::sphere},
+                                                {"box", ObstacleShape::box},
+                                                {"cylinder", ObstacleShape::cylinder}};
+const Options<int> kAxes = {{"x", 0}, {"y", 1}, {"z", 2}};
 
-// A circle needs centre and diameter, a polygon its vertices (and not the other's keys).
+// The keys each shape needs; it takes no other of kShapeKeys.
+constexpr const char* kShapeKeys[] = {"centre", "diameter", "vertices", "min", "max", "axis", "length"};
+std::vector<std::string> shape_keys(ObstacleShape shape) {
+  switch (shape) {
+    case ObstacleShape::circle:
+    case ObstacleShape::sphere: return {"centre", "diameter"};
+    case ObstacleShape::polygon: return {"vertices"};
+    case ObstacleShape::box: return {"min", "max"};
+    case ObstacleShape::cylinder: return {"centre", "diameter", "axis", "length"};
+  }
+  return {};
+}
+
+// Each shape with the keys it needs (and not the others' keys); circle and
+// polygon are bodies of the vertical plane (2D), sphere, box and cylinder 3D.
 Obstacle read_obstacle(const Section& s) {
   Obstacle o;
   o.name = s.text("name");
   if (o.name.find_first_of(",\n\"") != std::string::npos)
     s.fail("name", "expected a name without commas or quotes (it is a column of forces.csv), got '" + o.name + "'");
   o.shape = s.choice("shape", kObstacleShapes);
-  if (kDimension == 3)
-    s.fail("shape", std::string("a ") + (o.shape == ObstacleShape::polygon ? "polygon" : "circle") +
-                        " obstacle is 2D only (a body of the vertical plane); a 3D case takes no geometry.obstacles");
-  const bool circle = o.shape == ObstacleShape::circle;
-  for (const char* key : {"centre", "diameter", "vertices"}) {
-    const bool needed = (std::string(key) == "vertices") != circle;
-    if (needed && !s.given(key))
-      s.fail_in_section(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle needs " + key);
-    if (!needed && s.has(key))
-      s.fail(key, std::string("a ") + (circle ? "circle" : "polygon") + " obstacle takes no " + key);
+  const std::string shape = s.text("shape");
+  const bool plane = o.shape == ObstacleShape::circle || o.shape == ObstacleShape::polygon;
+  if (kDimension == 3 && plane)
+    s.fail("shape", "a " + shape + " obstacle is 2D only (a body of the vertical plane); a 3D case takes a sphere, "
+                    "a box or a cylinder");
+  if (kDimension == 2 && !plane)
+    s.fail("shape", "a " + shape + " obstacle is 3D only (dimensions: 3); a 2D case takes a circle or a polygon");
+  const std::vector<std::string> needed = shape_keys(o.shape);
+  for (const char* key : kShapeKeys) {
+    const bool need = std::find(needed.begin(), needed.end(), key) != needed.end();
+    if (need && !s.given(key)) s.fail_in_section(key, "a " + shape + " obstacle needs " + key);
+    if (!need && s.has(key)) s.fail(key, "a " + shape + " obstacle takes no " + key);
   }
-  if (circle) {
-    o.centre = plane_of(s.vector("centre"));
-    o.diameter = s.number("diameter");
-  } else {
+  if (s.given("centre")) o.centre = s.vector("centre");
+  if (s.given("diameter")) o.diameter = s.number("diameter");
+  if (s.given("min")) o.min = s.vector("min");
+  if (s.given("max")) o.max = s.vector("max");
+  if (s.given("axis")) o.axis = s.choice("axis", kAxes);
+  if (s.given("length")) o.length = s.number("length");
+  if (o.shape == ObstacleShape::polygon)
     for (const Vec& v : s.vector_list("vertices")) o.vertices.push_back(plane_of(v));
-  }
   return o;
 }
 

@@ -118,11 +118,21 @@ std::vector<KeySpec> open_geometry_keys() {
      nullptr},
     {"geometry.obstacles[].name", K::string, "", nullptr, 0, 0, false, "The body's name in forces.csv", nullptr},
     {"geometry.obstacles[].shape", K::choice, "", nullptr, 0, 0, false,
-     "circle (centre, diameter) or polygon (vertices)", "circle|polygon"},
-    {"geometry.obstacles[].centre", K::vector, "m", "", -kInf, kInf, false, "Circle: its centre", nullptr},
-    {"geometry.obstacles[].diameter", K::number, "m", "", 0, kInf, true, "Circle: its diameter", nullptr},
+     "2D: circle (centre, diameter) or polygon (vertices); 3D: sphere (centre, diameter), box (min, max) or "
+     "cylinder (centre, diameter, axis, length)",
+     "circle|polygon|sphere|box|cylinder"},
+    {"geometry.obstacles[].centre", K::vector, "m", "", -kInf, kInf, false,
+     "Circle, sphere: its centre; cylinder: the middle of its axis", nullptr},
+    {"geometry.obstacles[].diameter", K::number, "m", "", 0, kInf, true, "Circle, sphere, cylinder: its diameter",
+     nullptr},
     {"geometry.obstacles[].vertices", K::vector_list, "m", "", -kInf, kInf, false,
-     "Polygon: at least 3 corners in order, not crossing itself", nullptr},
+     "Polygon (2D): at least 3 corners in order, not crossing itself", nullptr},
+    {"geometry.obstacles[].min", K::vector, "m", "", -kInf, kInf, false, "Box (3D): its lower corner", nullptr},
+    {"geometry.obstacles[].max", K::vector, "m", "", -kInf, kInf, false, "Box (3D): its upper corner", nullptr},
+    {"geometry.obstacles[].axis", K::choice, "", "", 0, 0, false, "Cylinder (3D): the axis it lies along",
+     "x|y|z"},
+    {"geometry.obstacles[].length", K::number, "m", "", 0, kInf, true, "Cylinder (3D): its length along the axis",
+     nullptr},
   };
 }
 

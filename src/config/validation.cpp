@@ -170,10 +170,55 @@ void validate_seabed(const Section& s, const CaseConfig& c) {
                          room_hint(c));
 }
 
+// Two boxes share a volume (touching faces do not count, within round-off).
+bool boxes_overlap(const Vec& alo, const Vec& ahi, const Vec& blo, const Vec& bhi, double tolerance) {
+  for (int d = 0; d < kDimension; ++d)
+    if (!(alo[d] < bhi[d] - tolerance && blo[d] < ahi[d] - tolerance)) return false;
+  return true;
+}
+
+// A 3D body (sphere, box, cylinder) is at least a spacing across, lies in the
+// domain, and its bounding box overlaps no wall's layers and no body before it.
+void validate_body_3d(const Section& s, std::size_t index, const CaseConfig& c) {
+  const Obstacle& o = c.obstacles[index];
+  const std::string spacing = "the spacing dx = " + std::to_string(c.spacing) + " m";
+  if (o.shape != ObstacleShape::box && o.diameter < c.spacing)
+    s.fail("diameter", "expected at least " + spacing + ", got " + std::to_string(o.diameter));
+  if (o.shape == ObstacleShape::cylinder && o.length < c.spacing)
+    s.fail("length", "expected at least " + spacing + ", got " + std::to_string(o.length));
+  if (o.shape == ObstacleShape::box && !((o.max - o.min).array() >= c.spacing * (1 - 1e-9)).all())
+    s.fail("max", "expected max >= min + dx along each axis (" + spacing + "), got " + pair(o.min) + "-" + pair(o.max));
+  Vec lo, hi;
+  body_bounds(o, lo, hi);
+  if (!inside(lo, c.domain_min, c.domain_max) || !inside(hi, c.domain_min, c.domain_max))
+    s.fail_here("the obstacle spans " + pair(lo) + "-" + pair(hi) + ", outside the domain " + domain_text(c));
+  const double tolerance = 1e-9 * c.spacing;
+  for (std::size_t w = 0; w < c.walls.size(); ++w) {
+    Vec wlo, whi;
+    wall_box(c.walls[w], c.spacing, wlo, whi);
+    if (boxes_overlap(lo, hi, wlo, whi, tolerance))
+      s.fail_here("the obstacle's box " + pair(lo) + "-" + pair(hi) + " overlaps the layers of geometry.walls." +
+                  std::to_string(w) + " (" + pair(wlo) + "-" + pair(whi) + ")");
+  }
+  for (std::size_t k = 0; k < index; ++k) {
+    if (c.obstacles[k].name == o.name) s.fail("name", "the name '" + o.name + "' is taken by geometry.obstacles." +
+                                                          std::to_string(k) + "; expected a name of its own");
+    Vec klo, khi;
+    body_bounds(c.obstacles[k], klo, khi);
+    if (boxes_overlap(lo, hi, klo, khi, tolerance))
+      s.fail_here("the obstacle's box overlaps that of geometry.obstacles." + std::to_string(k) + " ('" +
+                  c.obstacles[k].name + "')");
+  }
+}
+
 // An obstacle has a shape (a polygon of 3 corners or more, not crossing
 // itself), lies in the domain and overlaps no wall and no obstacle before it.
 void validate_obstacle(const Section& s, std::size_t index, const CaseConfig& c) {
   const Obstacle& o = c.obstacles[index];
+  if (kDimension == 3) {
+    validate_body_3d(s, index, c);
+    return;
+  }
   if (o.shape == ObstacleShape::polygon) {
     if (o.vertices.size() < 3)
       s.fail("vertices", "expected at least 3 corners, got " + std::to_string(o.vertices.size()));

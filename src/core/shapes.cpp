@@ -106,8 +106,51 @@ double polygon_area(const std::vector<PlaneVec>& poly) {
 }
 
 bool inside_obstacle(const Obstacle& o, const PlaneVec& p) {
-  if (o.shape == ObstacleShape::circle) return (p - o.centre).squaredNorm() < 0.25 * o.diameter * o.diameter;
+  if (o.shape == ObstacleShape::circle) return (p - plane_of(o.centre)).squaredNorm() < 0.25 * o.diameter * o.diameter;
   return point_in_polygon(o.vertices, p);
+}
+
+bool inside_body(const Obstacle& o, const Vec& p) {
+  const double r2 = 0.25 * o.diameter * o.diameter;
+  switch (o.shape) {
+    case ObstacleShape::circle:
+    case ObstacleShape::polygon: return inside_obstacle(o, plane_of(p));
+    case ObstacleShape::sphere: return (p - o.centre).squaredNorm() < r2;
+    case ObstacleShape::box: return (p.array() > o.min.array()).all() && (p.array() < o.max.array()).all();
+    case ObstacleShape::cylinder: {
+      Vec d = p - o.centre;
+      const double along = d[o.axis];
+      d[o.axis] = 0.0;
+      return d.squaredNorm() < r2 && std::abs(along) < 0.5 * o.length;
+    }
+  }
+  return false;
+}
+
+void body_bounds(const Obstacle& o, Vec& lo, Vec& hi) {
+  switch (o.shape) {
+    case ObstacleShape::circle:
+    case ObstacleShape::polygon: {
+      PlaneVec plo, phi;
+      obstacle_box(o, plo, phi);
+      lo = from_plane(plo);
+      hi = from_plane(phi);
+      return;
+    }
+    case ObstacleShape::box:
+      lo = o.min;
+      hi = o.max;
+      return;
+    case ObstacleShape::sphere:
+    case ObstacleShape::cylinder:
+      lo = o.centre - Vec::Constant(0.5 * o.diameter);
+      hi = o.centre + Vec::Constant(0.5 * o.diameter);
+      if (o.shape == ObstacleShape::cylinder) {
+        lo[o.axis] = o.centre[o.axis] - 0.5 * o.length;
+        hi[o.axis] = o.centre[o.axis] + 0.5 * o.length;
+      }
+      return;
+  }
 }
 
 std::vector<PlaneVec> obstacle_outline(const Obstacle& o) {
@@ -118,15 +161,15 @@ std::vector<PlaneVec> obstacle_outline(const Obstacle& o) {
   std::vector<PlaneVec> out;
   for (int k = 0; k < kSides; ++k) {
     const double a = 2.0 * kPi * k / kSides;
-    out.push_back(o.centre + r * PlaneVec(std::cos(a), std::sin(a)));
+    out.push_back(plane_of(o.centre) + r * PlaneVec(std::cos(a), std::sin(a)));
   }
   return out;
 }
 
 void obstacle_box(const Obstacle& o, PlaneVec& lo, PlaneVec& hi) {
   if (o.shape == ObstacleShape::circle) {
-    lo = o.centre - PlaneVec::Constant(0.5 * o.diameter);
-    hi = o.centre + PlaneVec::Constant(0.5 * o.diameter);
+    lo = plane_of(o.centre) - PlaneVec::Constant(0.5 * o.diameter);
+    hi = plane_of(o.centre) + PlaneVec::Constant(0.5 * o.diameter);
     return;
   }
   lo = hi = o.vertices.front();

@@ -31,10 +31,11 @@ ForceTable open_force_table(const std::string& dir, double density, double speed
   t.path = (fs::path(dir) / kForceTableName).string();
   t.coefficients = speed > 0.0 && length > 0.0;
   if (t.coefficients) t.coefficient_scale = 2.0 / (density * speed * speed * length);
-  t.out = open_time_table(t.path,
-                          std::string("time,body,Fx,Fy,Fx_pressure,Fy_pressure,Fx_viscous,Fy_viscous") +
-                              (t.coefficients ? ",c_D,c_L" : ""),
-                          continuing, restart_time);
+  // Fx, Fy (, Fz), then each part's components; 2D: N per metre of depth, 3D: N.
+  std::string header = "time,body";
+  for (const char* part : {"", "_pressure", "_viscous"})
+    for (int d = 0; d < kDimension; ++d) header += std::string(",F") + axis_name(d) + part;
+  t.out = open_time_table(t.path, header + (t.coefficients ? ",c_D,c_L" : ""), continuing, restart_time);
   return t;
 }
 
@@ -47,8 +48,8 @@ void write_force_rows(ForceTable& t, double time, const std::vector<BodyIds>& bo
     const Vec total = f.total();
     rows << time << "," << bodies[b].name;
     rows.precision(10);
-    rows << "," << total[0] << "," << total[1] << "," << f.pressure[0] << "," << f.pressure[1] << "," << f.viscous[0]
-         << "," << f.viscous[1];
+    for (const Vec& v : {total, f.pressure, f.viscous})
+      for (int d = 0; d < kDimension; ++d) rows << "," << v[d];
     if (t.coefficients) rows << "," << t.coefficient_scale * total[0] << "," << t.coefficient_scale * total[1];
     rows << "\n";
     rows.precision(17);

@@ -89,7 +89,7 @@ Vec block_point(const FluidBlock& b, const Index& i, double dx) {
 
 bool inside_any_obstacle(const CaseConfig& c, const Vec& r) {
   for (const Obstacle& o : c.obstacles)
-    if (inside_obstacle(o, plane_of(r))) return true;
+    if (inside_body(o, r)) return true;
   return false;
 }
 
@@ -109,23 +109,22 @@ Eigen::Matrix<double, D, 1> jitter_vector(F& jitter) {
 // The block's lattice points that an obstacle covers (they are left out of the
 // fluid), counted over the obstacle's box only.
 std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
-  // A body of the vertical plane (2D; config refuses obstacles in 3D).
   const BlockLattice l = block_lattice(b, dx);
-  PlaneVec lo, hi;
-  obstacle_box(o, lo, hi);
-  auto first = [&](double x, double m) { return std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((x - m) / dx - 0.5))); };
-  const std::int64_t i0 = first(lo[0], b.min[0]), j0 = first(lo[1], b.min[kUp]);
-  const std::int64_t i1 = std::min(l.n[0], static_cast<std::int64_t>(std::ceil((hi[0] - b.min[0]) / dx)) + 1);
-  const std::int64_t j1 = std::min(l.n[kUp], static_cast<std::int64_t>(std::ceil((hi[1] - b.min[kUp]) / dx)) + 1);
-  std::int64_t n = 0;
-  for (std::int64_t j = j0; j < j1; ++j)
-    for (std::int64_t i = i0; i < i1; ++i) {
-      Index k{};
-      k[0] = i;
-      k[kUp] = j;
-      n += inside_obstacle(o, plane_of(block_point(b, k, dx))) ? 1 : 0;
-    }
-  return n;
+  Vec lo, hi;
+  body_bounds(o, lo, hi);
+  Index first{}, n{};
+  for (int d = 0; d < kDimension; ++d) {
+    first[d] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((lo[d] - b.min[d]) / dx - 0.5)));
+    const std::int64_t end = std::min(l.n[d], static_cast<std::int64_t>(std::ceil((hi[d] - b.min[d]) / dx)) + 1);
+    n[d] = std::max<std::int64_t>(0, end - first[d]);
+  }
+  std::int64_t count = 0;
+  for_each_index(n, [&](const Index& i) {
+    Index k;
+    for (int d = 0; d < kDimension; ++d) k[d] = first[d] + i[d];
+    count += inside_body(o, block_point(b, k, dx)) ? 1 : 0;
+  });
+  return count;
 }
 
 // The seabed's height at x (linear between its points); NaN outside its x range.
@@ -192,33 +191,103 @@ std::vector<Vec> circle_points(const Obstacle& o, double dx) {
     const int n = std::max(1, static_cast<int>(std::lround(2.0 * kPi * r / dx)));
     for (int m = 0; m < n; ++m) {
       const double a = 2.0 * kPi * (m + 0.5 * (k % 2)) / n;
-      out.push_back(from_plane(n == 1 ? o.centre : PlaneVec(o.centre + r * PlaneVec(std::cos(a), std::sin(a)))));
+      out.push_back(from_plane(n == 1 ? plane_of(o.centre) : PlaneVec(plane_of(o.centre) + r * PlaneVec(std::cos(a), std::sin(a)))));
     }
   }
   return out;
 }
 
-// A polygon: the points of the domain's lattice (domain.min + (i + 1/2) dx) inside it.
-std::vector<Vec> polygon_points(const Obstacle& o, const CaseConfig& c) {
-  const double dx = c.spacing;
-  PlaneVec lo, hi;
-  obstacle_box(o, lo, hi);
+// A sphere (3D): shells at R - (k + 1/2) dx, as many particles as dx^3
+// goes into the shell's volume between R - k dx and R - (k + 1) dx (so that
+// the body's particles have the mass of the water it displaces), spread over
+// the shell by the golden-angle spiral and each shell turned against the one
+// outside it: a smooth surface, as the circle's rings.
+std::vector<Vec> sphere_points(const Obstacle& o, double dx) {
   std::vector<Vec> out;
-  const auto i0 = static_cast<std::int64_t>(std::floor((lo[0] - c.domain_min[0]) / dx - 0.5));
-  const auto j0 = static_cast<std::int64_t>(std::floor((lo[1] - c.domain_min[kUp]) / dx - 0.5));
-  const auto i1 = static_cast<std::int64_t>(std::ceil((hi[0] - c.domain_min[0]) / dx));
-  const auto j1 = static_cast<std::int64_t>(std::ceil((hi[1] - c.domain_min[kUp]) / dx));
-  for (std::int64_t j = j0; j <= j1; ++j)
-    for (std::int64_t i = i0; i <= i1; ++i) {
-      const Vec r = c.domain_min + from_plane(i + 0.5, j + 0.5) * dx;
-      if (point_in_polygon(o.vertices, plane_of(r))) out.push_back(r);
+  const double radius = 0.5 * o.diameter, golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int k = 0; radius - (k + 0.5) * dx > 0.0; ++k) {
+    const double outer = radius - k * dx, inner = std::max(0.0, radius - (k + 1) * dx);
+    const double volume = 4.0 / 3.0 * kPi * (outer * outer * outer - inner * inner * inner);
+    const int n = std::max(1, static_cast<int>(std::lround(volume / (dx * dx * dx))));
+    const double r = radius - (k + 0.5) * dx;
+    for (int m = 0; m < n; ++m) {
+      if (n == 1) {
+        out.push_back(o.centre);
+        break;
+      }
+      const double up = 1.0 - 2.0 * (m + 0.5) / n, across = std::sqrt(1.0 - up * up);
+      const double a = golden * (m + 0.5 * k);
+      Vec d = Vec::Zero();  // 3D only (validation refuses a sphere in 2D)
+      d[0] = across * std::cos(a);
+      d[kUp] = up;
+      if (kDimension == 3) d[1] = across * std::sin(a);
+      out.push_back(o.centre + r * d);
     }
+  }
+  return out;
+}
+
+// A cylinder (3D): the circle's rings in the plane across its axis, one set
+// of rings on each lattice plane (domain.min + (i + 1/2) dx) along the axis
+// within its length.
+std::vector<Vec> cylinder_points(const Obstacle& o, const CaseConfig& c) {
+  std::vector<Vec> out;
+  const double dx = c.spacing, radius = 0.5 * o.diameter;
+  const int u = o.axis == 0 ? 1 : 0, w = o.axis == 2 ? 1 : 2;  // the axes of the cross-section
+  const double start = c.domain_min[o.axis];
+  const auto i0 = static_cast<std::int64_t>(std::floor((o.centre[o.axis] - 0.5 * o.length - start) / dx - 0.5));
+  const auto i1 = static_cast<std::int64_t>(std::ceil((o.centre[o.axis] + 0.5 * o.length - start) / dx));
+  for (std::int64_t i = i0; i <= i1; ++i) {
+    const double along = start + (i + 0.5) * dx;
+    if (!(std::abs(along - o.centre[o.axis]) < 0.5 * o.length)) continue;
+    for (int k = 0; radius - (k + 0.5) * dx > 0.0; ++k) {
+      const double r = radius - (k + 0.5) * dx;
+      const int n = std::max(1, static_cast<int>(std::lround(2.0 * kPi * r / dx)));
+      for (int m = 0; m < n; ++m) {
+        const double a = 2.0 * kPi * (m + 0.5 * (k % 2)) / n;
+        Vec p = o.centre;
+        p[o.axis] = along;
+        if (n > 1) {
+          p[u] += r * std::cos(a);
+          p[w] += r * std::sin(a);
+        }
+        out.push_back(p);
+      }
+    }
+  }
+  return out;
+}
+
+// A polygon (2D) or a box (3D): the points of the domain's lattice
+// (domain.min + (i + 1/2) dx) inside it, axis 0 fastest.
+std::vector<Vec> lattice_points_inside(const Obstacle& o, const CaseConfig& c) {
+  const double dx = c.spacing;
+  Vec lo, hi;
+  body_bounds(o, lo, hi);
+  Index first{}, n{};
+  for (int d = 0; d < kDimension; ++d) {
+    first[d] = static_cast<std::int64_t>(std::floor((lo[d] - c.domain_min[d]) / dx - 0.5));
+    n[d] = static_cast<std::int64_t>(std::ceil((hi[d] - c.domain_min[d]) / dx)) - first[d] + 1;
+  }
+  std::vector<Vec> out;
+  for_each_index(n, [&](const Index& i) {
+    Vec r;
+    for (int d = 0; d < kDimension; ++d) r[d] = c.domain_min[d] + ((first[d] + i[d]) + 0.5) * dx;
+    if (inside_body(o, r)) out.push_back(r);
+  });
   return out;
 }
 }  // namespace
 
 std::vector<Vec> obstacle_points(const Obstacle& o, const CaseConfig& c) {
-  return o.shape == ObstacleShape::circle ? circle_points(o, c.spacing) : polygon_points(o, c);
+  switch (o.shape) {
+    case ObstacleShape::circle: return circle_points(o, c.spacing);
+    case ObstacleShape::sphere: return sphere_points(o, c.spacing);
+    case ObstacleShape::cylinder: return cylinder_points(o, c);
+    case ObstacleShape::polygon:
+    case ObstacleShape::box: return lattice_points_inside(o, c);
+  }
+  return {};
 }
 
 namespace {

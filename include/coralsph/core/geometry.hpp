@@ -48,16 +48,21 @@ struct Seabed {
   int layers = 3;
 };
 
-enum class ObstacleShape { circle, polygon };
+// The bodies' shapes: circle and polygon in 2D (bodies of the vertical
+// plane), sphere, box and cylinder in 3D.
+enum class ObstacleShape { circle, polygon, sphere, box, cylinder };
 
 // A fixed body in the flow, filled with dynamic boundary particles like the
 // walls (docs/open_boundaries.md); the force of the fluid on it goes to forces.csv.
 struct Obstacle {
   std::string name;
   ObstacleShape shape = ObstacleShape::circle;
-  PlaneVec centre = PlaneVec::Zero();  // circle, m (in the vertical plane x, up)
-  double diameter = 0.0;      // circle, m
-  std::vector<PlaneVec> vertices;     // polygon, m, in order (either sense)
+  Vec centre = Vec::Zero();         // circle, sphere, cylinder (the middle of its axis), m
+  double diameter = 0.0;            // circle, sphere, cylinder, m
+  std::vector<PlaneVec> vertices;   // polygon, m, in order (either sense), in the vertical plane (x, up)
+  Vec min = Vec::Zero(), max = Vec::Zero();  // box, m
+  int axis = 0;                     // cylinder: the axis it lies along (0 x, 1 y, 2 z)
+  double length = 0.0;              // cylinder, m, along its axis
 };
 
 }  // namespace CORALSPH_DIM_NAMESPACE

@@ -1,5 +1,6 @@
 #pragma once
-// Plane geometry (PlaneVec: the vertical plane x, up) of the bodies in the flow (geometry.obstacles): which points
+// The geometry of the bodies in the flow (geometry.obstacles; circles and polygons in the vertical plane
+// x, up, PlaneVec; spheres, boxes and cylinders in 3D): which points
 // an obstacle covers, its outline as a polygon, and the crossing tests that
 // the case validation uses (an obstacle overlapping a wall or another one, a
 // polygon crossing itself). Pure functions of points, no particles.
@@ -36,6 +37,13 @@ double polygon_area(const std::vector<PlaneVec>& polygon);
 
 // True when p lies inside the obstacle (a circle: |p - c| < D/2).
 bool inside_obstacle(const Obstacle& o, const PlaneVec& p);
+
+// True when p lies inside the body of any shape (a 2D shape: p's plane
+// section inside it; a box: strictly between its corners).
+bool inside_body(const Obstacle& o, const Vec& p);
+
+// The body's bounding box, m (a 2D shape's in the vertical plane).
+void body_bounds(const Obstacle& o, Vec& lo, Vec& hi);
 
 // The obstacle's outline: its vertices, or for a circle a regular 72-gon
 // around it (for the overlap tests of the validation).

@@ -1,0 +1,114 @@
+// Bodies in a 3D flow (geometry.obstacles: sphere, box, cylinder): built
+// where the case puts them with the mass of the water they displace, and
+// the fluid's force on each at rest under gravity is Archimedes' rho g V.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "coralsph/config/case_config.hpp"
+#include "coralsph/core/shapes.hpp"
+#include "coralsph/fluid/forces_on_bodies.hpp"
+#include "coralsph/fluid/solver.hpp"
+#include "coralsph/setup/particle_builder.hpp"
+#include "coralsph/setup/solver_setup.hpp"
+
+using namespace coralsph;
+
+namespace {
+const std::string kTank = std::string(CORALSPH_SOURCE_DIR) + "/tests/data/buoyancy_tank_3d.yaml";
+constexpr double kLid = 0.2;  // m, the tank's lid
+
+double body_volume(const Obstacle& o) {
+  switch (o.shape) {
+    case ObstacleShape::sphere: return M_PI / 6.0 * o.diameter * o.diameter * o.diameter;
+    case ObstacleShape::box: return (o.max - o.min).prod();
+    case ObstacleShape::cylinder: return M_PI / 4.0 * o.diameter * o.diameter * o.length;
+    default: return 0.0;
+  }
+}
+
+// The tank in the hydrostatic state: p = rho0 g (H - z), the density from
+// the inverse of Eq. 6, for fluid and boundary particles alike.
+ParticleSet hydrostatic_tank(const CaseConfig& c) {
+  ParticleSet p = build_particles(c);
+  const double g = -c.fluid.body_force[kUp];
+  const double b = tait_pressure_constant(c.fluid.reference_density, c.fluid.sound_speed);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double pressure = c.fluid.reference_density * g * (kLid - p.position[i][kUp]);
+    p.density[i] = p.density_previous[i] = tait_density(pressure, c.fluid.reference_density, b);
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("3D bodies are filled with fixed boundary particles of their volume, and the fluid leaves their place",
+          "[case3d][bodies]") {
+  const CaseConfig c = load_case(kTank);
+  const ParticleSet p = build_particles(c);
+  REQUIRE(estimate_particle_count(c) == p.size());
+  const std::vector<BodyIds> bodies = obstacle_ids(c);
+  REQUIRE(bodies.size() == 3);
+  const double cell = std::pow(c.spacing, 3);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const Obstacle& o = c.obstacles[b];
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.id[i] < bodies[b].first || p.id[i] >= bodies[b].end) continue;
+      ++n;
+      CHECK(p.kind[i] == Kind::wall);
+      CHECK(inside_body(o, p.position[i]));
+    }
+    // One particle of volume dx^3 per dx^3 of the body (the sphere's shells
+    // and the cylinder's rings by their volume): the mass of the water it
+    // displaces. Measured: sphere 0.037 %, box 0, cylinder 0.95 % (rings of
+    // 16, 9 and 3 for 28.3 dx^2 of a 6 dx circle).
+    INFO(bodies[b].name << ": " << n << " particles, V / dx^3 = " << body_volume(o) / cell);
+    CHECK(n == bodies[b].end - bodies[b].first);
+    CHECK(std::abs(n * cell / body_volume(o) - 1.0) < 0.012);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i]))
+      for (const Obstacle& o : c.obstacles) REQUIRE_FALSE(inside_body(o, p.position[i]));
+}
+
+TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is their buoyancy rho g V",
+          "[case3d][bodies][validation]") {
+  const CaseConfig c = load_case(kTank);
+  SolverState s = make_solver(make_solver_settings(c), hydrostatic_tank(c));
+  const std::vector<BodyIds> bodies = obstacle_ids(c);
+  const double g = 9.81;
+  // The force after every step over 0.1-0.25 s (the start's waves damped;
+  // the steps as the solver takes them: landing on sample times a few steps
+  // apart shortens every few steps and sets this tank ringing), its mean
+  // against rho g V. The box lies on the fluid's lattice: its error is the 3D
+  // hydrostatic column's (the discrete pressure gradient, tests/solver_3d/
+  // test_flows_3d.cpp). The sphere's and the cylinder's holes in the fluid's
+  // lattice are larger than they are (the staircase: 280 points for 268 dx^3,
+  // 32 a cross-section for 28.3 dx^2), and their force lies between
+  // Archimedes' for the body and for its hole. Measured: box -1.1 %, sphere
+  // +2.0 %, cylinder +8.0 %; |F_x, F_y| below 0.4 %.
+  const double hole_excess[3] = {280.0 / 268.083 - 1.0, 0.0, 32.0 / 28.274 - 1.0};
+  const double below = 0.02;  // the column's gradient error at h = 1.3 dx, with room
+  BodyForce sum[3];
+  int samples = 0;
+  while (s.time < 0.25) {
+    REQUIRE_FALSE(advance_step(s, 1.0).failed);
+    if (s.time < 0.1) continue;
+    ++samples;
+    const std::vector<BodyForce> f = last_step_body_forces(s, bodies);
+    for (int b = 0; b < 3; ++b) {
+      sum[b].pressure += f[b].pressure;
+      sum[b].viscous += f[b].viscous;
+    }
+  }
+  REQUIRE(samples > 800);
+  for (int b = 0; b < 3; ++b) {
+    const double buoyancy = c.fluid.reference_density * g * body_volume(c.obstacles[b]);  // N, upward
+    const Vec f = sum[b].total() / samples;
+    INFO(bodies[b].name << ": mean F = (" << f[0] << ", " << f[1] << ", " << f[2] << ") N, rho g V = " << buoyancy
+                        << " N: F_z / (rho g V) - 1 = " << 100 * (f[2] / buoyancy - 1.0) << " %, |F_x, F_y| "
+                        << 100 * std::hypot(f[0], f[1]) / buoyancy << " %");
+    CHECK(f[2] / buoyancy - 1.0 > -below);
+    CHECK(f[2] / buoyancy - 1.0 < hole_excess[b] + 0.005);
+    CHECK(std::hypot(f[0], f[1]) < 0.01 * buoyancy);
+  }
+}
