@@ -93,6 +93,32 @@ def max_relative_error(y, u, t, flow, L, nu, F=0.0, V0=0.0, terms=DEFAULT_TERMS)
     return float(np.max(np.abs(u - exact)) / scale)
 
 
+def duct_poiseuille_velocity(y, z, t, L, F, nu, terms=60):
+    """Start-up Poiseuille flow in a square duct 0 < y, z < L (walls at rest,
+    body force F along the duct, at rest at t = 0): the double sine series
+    u = sum_{m, n odd} A_mn sin(m pi y / L) sin(n pi z / L) (1 - exp(-nu pi^2 (m^2 + n^2) t / L^2)),
+    A_mn = 16 F L^2 / (nu pi^4 m n (m^2 + n^2)), the Fourier series of F / nu
+    under the Laplacian. `terms` odd modes an axis: the truncation is below 1e-5
+    of the centreline speed."""
+    y = np.asarray(y, dtype=float)
+    z = np.asarray(z, dtype=float)
+    u = np.zeros(np.broadcast(y, z).shape)
+    modes = [2 * k + 1 for k in range(terms)]
+    sines_z = {n: np.sin(n * math.pi * z / L) for n in modes}
+    for m in modes:
+        sy = np.sin(m * math.pi * y / L)
+        for n in modes:
+            k2 = m * m + n * n
+            a = 16.0 * F * L * L / (nu * math.pi**4 * m * n * k2)
+            u += a * (1.0 - math.exp(-nu * math.pi**2 * k2 * t / L**2)) * sy * sines_z[n]
+    return u
+
+
+def duct_centre_speed(L, F, nu):
+    """The steady centreline speed of the square duct, 0.07367 F L^2 / nu."""
+    return float(duct_poiseuille_velocity(0.5 * L, 0.5 * L, math.inf, L, F, nu, terms=400))
+
+
 def _self_check():
     L, nu, F, V0 = 1e-3, 1e-6, 1e-4, 1.25e-5
     y = np.linspace(0.0, L, 101)
@@ -127,6 +153,12 @@ def _self_check():
             uc[1:-1] += h * nu * (uc[2:] - 2 * uc[1:-1] + uc[:-2]) / dy**2
         assert np.max(np.abs(up - poiseuille_velocity(yy, t_end, L, F, nu))) < 2e-3 * umax
         assert np.max(np.abs(uc[:-1] - couette_velocity(yy[:-1], t_end, L, V0, nu))) < 2e-3 * V0
+    # The square duct: the centreline speed 0.0736713 F L^2 / nu (the
+    # classical value, e.g. White, Viscous Fluid Flow, Eq. 3-48), zero on
+    # the walls, and far from the corners of a wide duct the plates' parabola.
+    assert abs(duct_centre_speed(L, F, nu) / (F * L * L / nu) - 0.0736713) < 2e-6
+    wall = duct_poiseuille_velocity(np.array([0.0, L, 0.3 * L]), np.array([0.4 * L, 0.7 * L, 0.0]), 50.0, L, F, nu)
+    assert np.max(np.abs(wall)) < 1e-12 * umax
     print("analytic.py self-check passed")
 
 

@@ -19,6 +19,7 @@ coralsph-3d for a case that declares `dimensions: 3`).
 """
 from __future__ import annotations
 
+import csv
 import math
 import os
 import subprocess
@@ -63,6 +64,23 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
         r = self.run_binary(case, "--output", out, "--quiet", "--threads", "1", *extra)
         self.assertEqual(r.returncode, 0, r.stderr)
         return out
+
+    def test_duct_poiseuille_matches_the_series(self):
+        # The square duct at 10 across (cases/duct_poiseuille_3d.yaml, 2 048
+        # particles) against the double sine series over 0.0225-1 s: measured
+        # 2.43 % of the centreline speed (the 2D channel at 20 across: 0.48 %),
+        # no cross-flow; a viscosity 10 % off gives about 10 %.
+        out = self.path("duct")
+        r = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "duct_poiseuille.py"), "--resolutions",
+                            "10", "--threads", "1", "--binary", REAL_BINARY, "--output", out],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(out, "duct.csv")) as f:
+            row = next(csv.DictReader(f))
+        self.assertEqual(int(row["particles"]), 2048)
+        self.assertLess(float(row["max_error"]), 0.05)
+        self.assertLess(float(row["steady_error"]), 0.05)
+        self.assertLess(float(row["cross_flow"]), 1e-3)
 
     def test_couette_profile_matches_eq_16(self):
         out = self.run_case(COUETTE, "couette")

@@ -68,7 +68,7 @@ std::vector<KeySpec> input_keys() {
   };
 }
 
-// The schema rows of the open and shaped geometry: inflow, outflow, seabed, obstacles.
+// The schema rows of the open and shaped geometry: inflow, outflow, seabed.
 std::vector<KeySpec> open_geometry_keys() {
   using K = KeyType;
   return {
@@ -113,6 +113,14 @@ std::vector<KeySpec> open_geometry_keys() {
     {"geometry.seabed.layers", K::integer, "", "3", 1, 12, false,
      "Layers of boundary particles: the particles within layers * dx below the line (at least the kernel "
      "support 2h / dx)", nullptr},
+  };
+}
+
+// The schema rows of the bodies in the flow (geometry.obstacles): the 2D
+// and the 3D shapes, each with the keys of its own.
+std::vector<KeySpec> obstacle_keys() {
+  using K = KeyType;
+  return {
     {"geometry.obstacles", K::section, "", "[]", 0, 0, false,
      "List of fixed bodies filled with dynamic boundary particles; the fluid's force on each goes to forces.csv",
      nullptr},
@@ -389,7 +397,7 @@ const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
     for (const auto& part :
-         {input_keys(), open_geometry_keys(), fluid_keys(), numerics_keys(),
+         {input_keys(), open_geometry_keys(), obstacle_keys(), fluid_keys(), numerics_keys(),
           growth_rule_keys(), growth_run_keys(), collapse_keys(), food_keys(), output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
