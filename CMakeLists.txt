@@ -104,6 +104,7 @@ set(CORALSPH_CORE_SOURCES
   src/config/case_config.cpp
   src/config/case_reader.cpp
   src/config/csv_table.cpp
+  src/config/stl_surface.cpp
   src/config/dimensions.cpp
   src/config/read_sections.cpp
   src/config/schema.cpp

@@ -158,6 +158,23 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
         self.refused(bodies("[{name: a, shape: sphere, centre: [0.1, 0.08, 0.1], diameter: 0.06}, "
                             "{name: b, shape: box, min: [0.12, 0.05, 0.05], max: [0.2, 0.1, 0.1]}]"),
                      "geometry.obstacles.1 (from --set): the obstacle's box overlaps that of geometry.obstacles.0 ('a')")
+        # STL surfaces: a missing file, an open surface, a bad vertex line, no volume.
+        with open(os.path.join(HERE, "data", "block.stl")) as f:
+            block = f.read()
+        facets = block.split("  facet")
+        broken = {"open.stl": "  facet".join(facets[:-1]) + "endsolid block\n",
+                  "vertex.stl": block.replace("vertex 0.15 ", "vertex 0.15m ", 1),
+                  "tiny.stl": block.replace("0.21", "0.151").replace("0.11", "0.051").replace("0.13", "0.071")}
+        for name, text in broken.items():
+            with open(self.path(name), "w") as f:
+                f.write(text)
+
+        def stl(name):
+            return bodies("[{name: s, shape: stl, file: " + self.path(name) + "}]")
+        self.refused(stl("none.stl"), "geometry.obstacles.0.file (from --set): cannot open")
+        self.refused(stl("open.stl"), "open.stl: not a closed surface: an edge belongs to 1 triangle(s), not 2")
+        self.refused(stl("vertex.stl"), "vertex.stl:", "expected 'vertex x y z' (three numbers, m)")
+        self.refused(stl("tiny.stl"), "geometry.obstacles.0.file (from --set): the surface encloses", "below dx^3")
         self.refused(["check", COUETTE_2D, "--set",
                       "geometry.obstacles=[{name: s, shape: sphere, centre: [0.0005, 0.0005], diameter: 0.0002}]"],
                      f"{COUETTE_2D}: geometry.obstacles.0.shape (from --set): a sphere obstacle is 3D only")

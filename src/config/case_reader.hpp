@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <sstream>
@@ -352,6 +353,17 @@ const char* option_name(Options<E> options, E value) {
 // bathymetry profile or inflow table, below what would exhaust the memory.
 constexpr unsigned long long kTableMaxBytes = 64ull << 20;
 constexpr std::size_t kTableMaxRows = 1000000;
+
+// The bytes of a file a case names under `key` (a table, a surface), or a
+// refusal naming the key: not a regular file (a device, a pipe, a folder
+// would be read forever or not at all), or above kTableMaxBytes.
+std::string case_file_bytes(const Section& s, const std::string& key, const std::filesystem::path& path);
+
+// A closed triangulated surface from an STL file (binary or ASCII, in m),
+// relative to the case file: three corners a triangle. Refused, naming the
+// key: unreadable, not closed (an edge not shared by exactly two
+// triangles), or of no volume (stl_surface.cpp).
+std::vector<Vec> read_stl_surface(const Section& s, const std::string& key, const std::string& case_path);
 
 // The rows of a two-column CSV with a header line (an inflow table's y, u; a
 // seabed's x, z), read from `key`'s file, relative to the case file; with

@@ -61,9 +61,9 @@ std::vector<Field> split_fields(const std::string& line) {
   }
 }
 
-// The table's text, or a refusal: not a regular file (a device, a pipe, a
-// folder would be read forever or not at all), or larger than the limit.
-std::string table_text(const Section& s, const std::string& key, const std::filesystem::path& path) {
+}  // namespace
+
+std::string case_file_bytes(const Section& s, const std::string& key, const std::filesystem::path& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) s.fail(key, "cannot open " + path.string());
   if (!S_ISREG(st.st_mode)) s.fail(key, path.string() + ": expected a regular file (not a device, pipe or folder)");
@@ -78,12 +78,10 @@ std::string table_text(const Section& s, const std::string& key, const std::file
   return text;
 }
 
-}  // namespace
-
 std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
                                  const std::string& columns, bool increasing) {
   const std::filesystem::path path = std::filesystem::path(case_path).parent_path() / s.text(key);
-  const std::string text = table_text(s, key, path);
+  const std::string text = case_file_bytes(s, key, path);
   auto refuse = [&](std::size_t line, std::size_t column, const std::string& what) {
     s.fail(key, path.string() + ":" + std::to_string(line) + (column ? ":" + std::to_string(column) : "") + ": " +
                     what);

@@ -49,11 +49,12 @@ const Options<ObstacleShape> kObstacleShapes = {{"circle", ObstacleShape::circle
                                                 {"polygon", ObstacleShape::polygon},
                                                 {"sphere", ObstacleShape::sphere},
                                                 {"box", ObstacleShape::box},
-                                                {"cylinder", ObstacleShape::cylinder}};
+                                                {"cylinder", ObstacleShape::cylinder},
+                                                {"stl", ObstacleShape::stl}};
 const Options<int> kAxes = {{"x", 0}, {"y", 1}, {"z", 2}};
 
 // The keys each shape needs; it takes no other of kShapeKeys.
-constexpr const char* kShapeKeys[] = {"centre", "diameter", "vertices", "min", "max", "axis", "length"};
+constexpr const char* kShapeKeys[] = {"centre", "diameter", "vertices", "min", "max", "axis", "length", "file"};
 std::vector<std::string> shape_keys(ObstacleShape shape) {
   switch (shape) {
     case ObstacleShape::circle:
@@ -61,13 +62,14 @@ std::vector<std::string> shape_keys(ObstacleShape shape) {
     case ObstacleShape::polygon: return {"vertices"};
     case ObstacleShape::box: return {"min", "max"};
     case ObstacleShape::cylinder: return {"centre", "diameter", "axis", "length"};
+    case ObstacleShape::stl: return {"file"};
   }
   return {};
 }
 
 // Each shape with the keys it needs (and not the others' keys); circle and
 // polygon are bodies of the vertical plane (2D), sphere, box and cylinder 3D.
-Obstacle read_obstacle(const Section& s) {
+Obstacle read_obstacle(const Section& s, const std::string& case_path) {
   Obstacle o;
   o.name = s.text("name");
   if (o.name.find_first_of(",\n\"") != std::string::npos)
@@ -77,7 +79,7 @@ Obstacle read_obstacle(const Section& s) {
   const bool plane = o.shape == ObstacleShape::circle || o.shape == ObstacleShape::polygon;
   if (kDimension == 3 && plane)
     s.fail("shape", "a " + shape + " obstacle is 2D only (a body of the vertical plane); a 3D case takes a sphere, "
-                    "a box or a cylinder");
+                    "a box, a cylinder or an stl surface");
   if (kDimension == 2 && !plane)
     s.fail("shape", "a " + shape + " obstacle is 3D only (dimensions: 3); a 2D case takes a circle or a polygon");
   const std::vector<std::string> needed = shape_keys(o.shape);
@@ -94,6 +96,7 @@ Obstacle read_obstacle(const Section& s) {
   if (s.given("length")) o.length = s.number("length");
   if (o.shape == ObstacleShape::polygon)
     for (const Vec& v : s.vector_list("vertices")) o.vertices.push_back(plane_of(v));
+  if (o.shape == ObstacleShape::stl) o.surface = read_stl_surface(s, "file", case_path);
   return o;
 }
 
@@ -144,7 +147,7 @@ void read_geometry(const Section& s, CaseConfig& c) {
   if (blocks.empty()) s.fail_in_section("fluid", "expected at least one fluid block");
   for (const Section& b : blocks) c.fluid_blocks.push_back(read_fluid_block(b));
   for (const Section& w : s.list("walls")) c.walls.push_back(read_wall(w));
-  for (const Section& o : s.list("obstacles")) c.obstacles.push_back(read_obstacle(o));
+  for (const Section& o : s.list("obstacles")) c.obstacles.push_back(read_obstacle(o, c.source_path));
   if (s.given("seabed")) {
     const Section bed = s.section("seabed");
     c.seabed.enabled = true;

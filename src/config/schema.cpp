@@ -126,9 +126,9 @@ std::vector<KeySpec> obstacle_keys() {
      nullptr},
     {"geometry.obstacles[].name", K::string, "", nullptr, 0, 0, false, "The body's name in forces.csv", nullptr},
     {"geometry.obstacles[].shape", K::choice, "", nullptr, 0, 0, false,
-     "2D: circle (centre, diameter) or polygon (vertices); 3D: sphere (centre, diameter), box (min, max) or "
-     "cylinder (centre, diameter, axis, length)",
-     "circle|polygon|sphere|box|cylinder"},
+     "2D: circle (centre, diameter) or polygon (vertices); 3D: sphere (centre, diameter), box (min, max), "
+     "cylinder (centre, diameter, axis, length) or stl (file)",
+     "circle|polygon|sphere|box|cylinder|stl"},
     {"geometry.obstacles[].centre", K::vector, "m", "", -kInf, kInf, false,
      "Circle, sphere: its centre; cylinder: the middle of its axis", nullptr},
     {"geometry.obstacles[].diameter", K::number, "m", "", 0, kInf, true, "Circle, sphere, cylinder: its diameter",
@@ -140,6 +140,9 @@ std::vector<KeySpec> obstacle_keys() {
     {"geometry.obstacles[].axis", K::choice, "", "", 0, 0, false, "Cylinder (3D): the axis it lies along",
      "x|y|z"},
     {"geometry.obstacles[].length", K::number, "m", "", 0, kInf, true, "Cylinder (3D): its length along the axis",
+     nullptr},
+    {"geometry.obstacles[].file", K::string, "", "", 0, 0, false,
+     "Stl (3D): a closed triangulated surface, binary or ASCII STL in m, relative to the case file (at most 64 MiB)",
      nullptr},
   };
 }

@@ -182,7 +182,12 @@ bool boxes_overlap(const Vec& alo, const Vec& ahi, const Vec& blo, const Vec& bh
 void validate_body_3d(const Section& s, std::size_t index, const CaseConfig& c) {
   const Obstacle& o = c.obstacles[index];
   const std::string spacing = "the spacing dx = " + std::to_string(c.spacing) + " m";
-  if (o.shape != ObstacleShape::box && o.diameter < c.spacing)
+  const double cell = c.spacing * c.spacing * c.spacing;
+  if (o.shape == ObstacleShape::stl && surface_volume(o.surface) < cell)
+    s.fail("file", "the surface encloses " + std::to_string(surface_volume(o.surface)) +
+                       " m^3, below dx^3: expected a body of at least one particle (in m)");
+  const bool round = o.shape == ObstacleShape::sphere || o.shape == ObstacleShape::cylinder;
+  if (round && o.diameter < c.spacing)
     s.fail("diameter", "expected at least " + spacing + ", got " + std::to_string(o.diameter));
   if (o.shape == ObstacleShape::cylinder && o.length < c.spacing)
     s.fail("length", "expected at least " + spacing + ", got " + std::to_string(o.length));

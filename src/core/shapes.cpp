@@ -1,5 +1,7 @@
 #include "coralsph/core/shapes.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -110,6 +112,33 @@ bool inside_obstacle(const Obstacle& o, const PlaneVec& p) {
   return point_in_polygon(o.vertices, p);
 }
 
+namespace {
+// Whether the ray p + s dir, s > 0, crosses triangle abc (Moller-Trumbore); 3D.
+bool ray_crosses(const Vec& p, const Vec& dir, const Vec& a, const Vec& b, const Vec& c) {
+  if constexpr (kDimension == 3) {
+    const Vec e1 = b - a, e2 = c - a, q = dir.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-300) return false;
+    const Vec t = p - a;
+    const double u = t.dot(q) / det;
+    if (u < 0.0 || u > 1.0) return false;
+    const Vec r = t.cross(e1);
+    const double v = dir.dot(r) / det;
+    if (v < 0.0 || u + v > 1.0) return false;
+    return e2.dot(r) / det > 0.0;
+  } else {
+    return false;
+  }
+}
+}  // namespace
+
+double surface_volume(const std::vector<Vec>& corners) {
+  double v = 0.0;
+  if constexpr (kDimension == 3)
+    for (std::size_t t = 0; t + 2 < corners.size(); t += 3) v += corners[t].dot(corners[t + 1].cross(corners[t + 2]));
+  return std::abs(v) / 6.0;  // the divergence theorem; either orientation
+}
+
 bool inside_body(const Obstacle& o, const Vec& p) {
   const double r2 = 0.25 * o.diameter * o.diameter;
   switch (o.shape) {
@@ -117,6 +146,17 @@ bool inside_body(const Obstacle& o, const Vec& p) {
     case ObstacleShape::polygon: return inside_obstacle(o, plane_of(p));
     case ObstacleShape::sphere: return (p - o.centre).squaredNorm() < r2;
     case ObstacleShape::box: return (p.array() > o.min.array()).all() && (p.array() < o.max.array()).all();
+    case ObstacleShape::stl: {
+      // Parity of the crossings of a ray slightly off the x axis (off every
+      // lattice line, so that it meets no edge of a lattice-aligned surface).
+      Vec dir = Vec::Zero();
+      dir[0] = 1.0;
+      for (int d = 1; d < kDimension; ++d) dir[d] = d == 1 ? 1.2345678e-4 : 2.3456789e-4;
+      bool inside = false;
+      for (std::size_t t = 0; t + 2 < o.surface.size(); t += 3)
+        if (ray_crosses(p, dir, o.surface[t], o.surface[t + 1], o.surface[t + 2])) inside = !inside;
+      return inside;
+    }
     case ObstacleShape::cylinder: {
       Vec d = p - o.centre;
       const double along = d[o.axis];
@@ -140,6 +180,13 @@ void body_bounds(const Obstacle& o, Vec& lo, Vec& hi) {
     case ObstacleShape::box:
       lo = o.min;
       hi = o.max;
+      return;
+    case ObstacleShape::stl:
+      lo = hi = o.surface.empty() ? Vec(Vec::Zero()) : o.surface.front();
+      for (const Vec& v : o.surface) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
       return;
     case ObstacleShape::sphere:
     case ObstacleShape::cylinder:

@@ -258,7 +258,7 @@ std::vector<Vec> cylinder_points(const Obstacle& o, const CaseConfig& c) {
   return out;
 }
 
-// A polygon (2D) or a box (3D): the points of the domain's lattice
+// A polygon (2D), a box or a closed surface (3D): the points of the domain's lattice
 // (domain.min + (i + 1/2) dx) inside it, axis 0 fastest.
 std::vector<Vec> lattice_points_inside(const Obstacle& o, const CaseConfig& c) {
   const double dx = c.spacing;
@@ -285,7 +285,8 @@ std::vector<Vec> obstacle_points(const Obstacle& o, const CaseConfig& c) {
     case ObstacleShape::sphere: return sphere_points(o, c.spacing);
     case ObstacleShape::cylinder: return cylinder_points(o, c);
     case ObstacleShape::polygon:
-    case ObstacleShape::box: return lattice_points_inside(o, c);
+    case ObstacleShape::box:
+    case ObstacleShape::stl: return lattice_points_inside(o, c);
   }
   return {};
 }

@@ -112,3 +112,31 @@ TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is the
     CHECK(std::hypot(f[0], f[1]) < 0.01 * buoyancy);
   }
 }
+
+TEST_CASE("3D bodies from STL surfaces: a box's is the box shape's, a ball's holds the lattice points of its volume",
+          "[case3d][bodies]") {
+  // tests/data/block.stl (ASCII, 12 triangles) is the tank's box; ball.stl
+  // (binary, an icosphere of 1 280 triangles, radius 40 mm) its sphere.
+  const CaseConfig box = load_case(kTank);
+  const CaseConfig stl = load_case(kTank, {{"geometry.obstacles", "[{name: ball, shape: stl, file: ball.stl}, "
+                                                                 "{name: block, shape: stl, file: block.stl}]"}});
+  REQUIRE(stl.obstacles.size() == 2);
+  CHECK(obstacle_points(stl.obstacles[1], stl) == obstacle_points(box.obstacles[1], box));
+  CHECK(surface_volume(stl.obstacles[1].surface) == Approx(0.06 * 0.06 * 0.06).epsilon(1e-6));
+  // The icosphere is inscribed in the sphere: 0.86 % less volume.
+  const double ball = surface_volume(stl.obstacles[0].surface), sphere = body_volume(box.obstacles[0]);
+  CHECK(ball / sphere - 1.0 == Approx(-0.0086).margin(0.0005));
+  // Its lattice points lie in the sphere; their count is the volume's within
+  // the lattice staircase (measured 280 points for 265.8 dx^3, +5.4 %; the
+  // sphere's hole: 280 for 268.1).
+  const std::vector<Vec> points = obstacle_points(stl.obstacles[0], stl);
+  const double cell = std::pow(stl.spacing, 3);
+  INFO(points.size() << " lattice points for " << ball / cell << " dx^3");
+  CHECK(std::abs(points.size() * cell / ball - 1.0) < 0.06);
+  for (const Vec& p : points) CHECK(inside_body(box.obstacles[0], p));
+  const ParticleSet p = build_particles(stl);
+  CHECK(estimate_particle_count(stl) == p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i]))
+      for (const Obstacle& o : stl.obstacles) REQUIRE_FALSE(inside_body(o, p.position[i]));
+}

@@ -49,8 +49,8 @@ struct Seabed {
 };
 
 // The bodies' shapes: circle and polygon in 2D (bodies of the vertical
-// plane), sphere, box and cylinder in 3D.
-enum class ObstacleShape { circle, polygon, sphere, box, cylinder };
+// plane), sphere, box, cylinder and a closed triangulated surface in 3D.
+enum class ObstacleShape { circle, polygon, sphere, box, cylinder, stl };
 
 // A fixed body in the flow, filled with dynamic boundary particles like the
 // walls (docs/open_boundaries.md); the force of the fluid on it goes to forces.csv.
@@ -63,6 +63,7 @@ struct Obstacle {
   Vec min = Vec::Zero(), max = Vec::Zero();  // box, m
   int axis = 0;                     // cylinder: the axis it lies along (0 x, 1 y, 2 z)
   double length = 0.0;              // cylinder, m, along its axis
+  std::vector<Vec> surface;         // stl: a closed surface, three corners a triangle, m
 };
 
 }  // namespace CORALSPH_DIM_NAMESPACE

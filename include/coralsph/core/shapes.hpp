@@ -42,6 +42,10 @@ bool inside_obstacle(const Obstacle& o, const PlaneVec& p);
 // section inside it; a box: strictly between its corners).
 bool inside_body(const Obstacle& o, const Vec& p);
 
+// The volume a closed triangulated surface encloses (three corners a
+// triangle, either orientation), m^3; 3D.
+double surface_volume(const std::vector<Vec>& corners);
+
 // The body's bounding box, m (a 2D shape's in the vertical plane).
 void body_bounds(const Obstacle& o, Vec& lo, Vec& hi);
 
