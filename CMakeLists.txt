@@ -279,6 +279,14 @@ if(CORALSPH_TESTS)
   add_test(NAME three_d_cases COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_3d_cases.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(three_d_cases PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  # ParaView reads a 3D run's XDMF (Debian's pvpython: python3-paraview;
+  # scripts/setup.sh installs it with CORALSPH_PARAVIEW=1, as CI does).
+  find_program(CORALSPH_PVPYTHON pvpython)
+  if(CORALSPH_PVPYTHON)
+    add_test(NAME paraview_xdmf COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_paraview_xdmf.py
+             --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(paraview_xdmf PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;CORALSPH_PVPYTHON=${CORALSPH_PVPYTHON}")
+  endif()
   add_test(NAME food_study_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_food_study.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   add_test(NAME growth_study_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_growth_study.py

@@ -3,6 +3,7 @@
 # builds it into build/ (Release). Safe to run again: quick when all is there.
 #   scripts/setup.sh            build with the test suite
 #   BUILD_DIR=... scripts/setup.sh
+#   CORALSPH_PARAVIEW=1 scripts/setup.sh  with ParaView's pvpython (its test)
 #   PYTHON=... scripts/setup.sh  the Python of the script tests (default: python3
 #                                on PATH if it has numpy, h5py, matplotlib, scipy
 #                                and yaml, else /usr/bin/python3)
@@ -10,6 +11,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev libhdf5-dev libyaml-cpp-dev catch2
           python3-numpy python3-h5py python3-matplotlib python3-scipy python3-yaml)
+# CORALSPH_PARAVIEW=1: ParaView's pvpython too (about 600 MB), for the test
+# that opens a 3D run's XDMF in it (tests/test_paraview_xdmf.py).
+if [ "${CORALSPH_PARAVIEW:-0}" = 1 ]; then packages+=(python3-paraview); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
