@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "coralsph/app/run.hpp"
+#include "coralsph/core/shapes.hpp"
 #include "coralsph/setup/geometry_check.hpp"
 #include "coralsph/setup/memory_estimate.hpp"
 #include "coralsph/setup/particle_builder.hpp"
@@ -51,6 +52,19 @@ void print_case_numbers(const CaseConfig& c) {
                 k.max_steps, k.recovery_steps);
 }
 
+// Each body's particles against its size: a particle holds dx^D of the
+// body, so the two agree within the lattice's (or the shells') rounding.
+void print_bodies(const CaseConfig& c) {
+  const std::vector<BodyIds> bodies = obstacle_ids(c);
+  const double cell = std::pow(c.spacing, kDimension);
+  const char* unit = kDimension == 3 ? "m^3" : "m^2";
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const double n = static_cast<double>(bodies[k].end - bodies[k].first), size = body_size(c.obstacles[k]);
+    std::printf("  body %-9s %.0f particles, %.6g %s (%s %.6g %s: %+.2f %%)\n", bodies[k].name.c_str(), n, n * cell,
+                unit, kDimension == 3 ? "its volume" : "its area", size, unit, 100.0 * (n * cell / size - 1.0));
+  }
+}
+
 }  // namespace
 
 int check_case(const RunOptions& o) {
@@ -82,6 +96,7 @@ int check_case(const RunOptions& o) {
       }
       if (c.growth.enabled) place_colony_seeds(particles, c);
       std::printf("  particles      %s\n", particle_counts_text(particles).c_str());
+      print_bodies(c);
     } else {
       std::printf("  particles      not built (the estimate exceeds the memory available)\n");
     }

@@ -139,6 +139,19 @@ double surface_volume(const std::vector<Vec>& corners) {
   return std::abs(v) / 6.0;  // the divergence theorem; either orientation
 }
 
+double body_size(const Obstacle& o) {
+  const double d = o.diameter;
+  switch (o.shape) {
+    case ObstacleShape::circle: return 0.25 * kPi * d * d;
+    case ObstacleShape::polygon: return std::abs(polygon_area(o.vertices));
+    case ObstacleShape::sphere: return kPi / 6.0 * d * d * d;
+    case ObstacleShape::box: return (o.max - o.min).prod();
+    case ObstacleShape::cylinder: return 0.25 * kPi * d * d * o.length;
+    case ObstacleShape::stl: return surface_volume(o.surface);
+  }
+  return 0.0;
+}
+
 bool inside_body(const Obstacle& o, const Vec& p) {
   const double r2 = 0.25 * o.diameter * o.diameter;
   switch (o.shape) {

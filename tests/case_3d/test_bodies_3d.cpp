@@ -17,15 +17,6 @@ namespace {
 const std::string kTank = std::string(CORALSPH_SOURCE_DIR) + "/tests/data/buoyancy_tank_3d.yaml";
 constexpr double kLid = 0.2;  // m, the tank's lid
 
-double body_volume(const Obstacle& o) {
-  switch (o.shape) {
-    case ObstacleShape::sphere: return M_PI / 6.0 * o.diameter * o.diameter * o.diameter;
-    case ObstacleShape::box: return (o.max - o.min).prod();
-    case ObstacleShape::cylinder: return M_PI / 4.0 * o.diameter * o.diameter * o.length;
-    default: return 0.0;
-  }
-}
-
 // The tank in the hydrostatic state: p = rho0 g (H - z), the density from
 // the inverse of Eq. 6, for fluid and boundary particles alike.
 ParticleSet hydrostatic_tank(const CaseConfig& c) {
@@ -61,9 +52,9 @@ TEST_CASE("3D bodies are filled with fixed boundary particles of their volume, a
     // and the cylinder's rings by their volume): the mass of the water it
     // displaces. Measured: sphere 0.037 %, box 0, cylinder 0.95 % (rings of
     // 16, 9 and 3 for 28.3 dx^2 of a 6 dx circle).
-    INFO(bodies[b].name << ": " << n << " particles, V / dx^3 = " << body_volume(o) / cell);
+    INFO(bodies[b].name << ": " << n << " particles, V / dx^3 = " << body_size(o) / cell);
     CHECK(n == bodies[b].end - bodies[b].first);
-    CHECK(std::abs(n * cell / body_volume(o) - 1.0) < 0.012);
+    CHECK(std::abs(n * cell / body_size(o) - 1.0) < 0.012);
   }
   for (std::size_t i = 0; i < p.size(); ++i)
     if (is_fluid(p.kind[i]))
@@ -102,7 +93,7 @@ TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is the
   }
   REQUIRE(samples > 800);
   for (int b = 0; b < 3; ++b) {
-    const double buoyancy = c.fluid.reference_density * g * body_volume(c.obstacles[b]);  // N, upward
+    const double buoyancy = c.fluid.reference_density * g * body_size(c.obstacles[b]);  // N, upward
     const Vec f = sum[b].total() / samples;
     INFO(bodies[b].name << ": mean F = (" << f[0] << ", " << f[1] << ", " << f[2] << ") N, rho g V = " << buoyancy
                         << " N: F_z / (rho g V) - 1 = " << 100 * (f[2] / buoyancy - 1.0) << " %, |F_x, F_y| "
@@ -124,7 +115,7 @@ TEST_CASE("3D bodies from STL surfaces: a box's is the box shape's, a ball's hol
   CHECK(obstacle_points(stl.obstacles[1], stl) == obstacle_points(box.obstacles[1], box));
   CHECK(surface_volume(stl.obstacles[1].surface) == Approx(0.06 * 0.06 * 0.06).epsilon(1e-6));
   // The icosphere is inscribed in the sphere: 0.86 % less volume.
-  const double ball = surface_volume(stl.obstacles[0].surface), sphere = body_volume(box.obstacles[0]);
+  const double ball = surface_volume(stl.obstacles[0].surface), sphere = body_size(box.obstacles[0]);
   CHECK(ball / sphere - 1.0 == Approx(-0.0086).margin(0.0005));
   // Its lattice points lie in the sphere; their count is the volume's within
   // the lattice staircase (measured 280 points for 265.8 dx^3, +5.4 %; the

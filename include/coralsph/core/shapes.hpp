@@ -46,6 +46,9 @@ bool inside_body(const Obstacle& o, const Vec& p);
 // triangle, either orientation), m^3; 3D.
 double surface_volume(const std::vector<Vec>& corners);
 
+// The body's area (2D: m^2, a body of the vertical plane) or volume (3D: m^3).
+double body_size(const Obstacle& o);
+
 // The body's bounding box, m (a 2D shape's in the vertical plane).
 void body_bounds(const Obstacle& o, Vec& lo, Vec& hi);
 
