@@ -82,6 +82,36 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
         self.assertLess(float(row["steady_error"]), 0.05)
         self.assertLess(float(row["cross_flow"]), 1e-3)
 
+    def test_a_fine_run_from_a_coarse_3d_snapshot_starts_steady(self):
+        # geometry.initial_flow in 3D, as tests/validation/test_initial_flow.cpp in 2D: 10 across
+        # to t = 1 s (steady), then 20 across from its last snapshot for 0.05 s.
+        def steady_error(path):
+            s = cio.read_snapshot(path)
+            fluid = s["kind"] == cio.FLUID
+            z, u = s["position"][fluid, 2], s["velocity"][fluid, 0]
+            return float(np.max(np.abs(u - V0 * z / L))) / V0, int(np.count_nonzero(fluid))
+        coarse = self.run_case(COUETTE, "coarse", "--set", "output.every=1.0")
+        snapshot = cio.list_snapshots(coarse, required=True)[-1]
+        coarse_error, _ = steady_error(snapshot)
+        fine = self.run_case(COUETTE, "fine", "--set", "particles.spacing=5e-5", "--set",
+                             "geometry.initial_flow=" + snapshot, "--set", "time.end=0.05", "--set",
+                             "output.every=0.05")
+        start, end = cio.list_snapshots(fine, required=True)
+        start_error, fluid = steady_error(start)
+        end_error, _ = steady_error(end)
+        self.assertEqual(fluid, 20 * 16 * 16)
+        # Measured: 1.97 % at the start (the particles next to the walls take the walls' own
+        # velocity; 2D: 2 %), 0.036 % after 0.05 s against the coarse run's 0.061 %.
+        self.assertLess(start_error, 0.03)
+        self.assertLess(end_error, coarse_error)
+        # A 2D snapshot is refused, naming the key and the dimensions.
+        flat = self.path("flat")
+        r = self.run_binary(COUETTE_2D, "--output", flat, "--quiet", "--set", "time.end=0.01")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.refused([COUETTE, "--output", self.path("bad"), "--quiet", "--set",
+                      "geometry.initial_flow=" + cio.list_snapshots(flat, required=True)[-1]],
+                     f"{COUETTE}: geometry.initial_flow", "(a 2D snapshot; this is the 3D program)")
+
     def test_couette_profile_matches_eq_16(self):
         out = self.run_case(COUETTE, "couette")
         snaps = cio.list_snapshots(out, required=True)

@@ -66,7 +66,14 @@ std::vector<T> read_dataset(hid_t file, const std::string& name, std::size_t exp
   const hsize_t got_cols = rank == 2 ? dims[1] : 1;
   if (rank < 1 || got_cols != cols || (expect_rows && dims[0] != expect_rows)) {
     H5Dclose(set);
-    throw IoError(path + ": dataset '" + name + "' has the wrong shape");
+    const std::string shape = rank < 1 ? "no rows" : std::to_string(dims[0]) + " x " + std::to_string(got_cols);
+    const std::string want = (expect_rows ? std::to_string(expect_rows) : std::string("N")) + " x " +
+                             std::to_string(cols);
+    const std::string dimension = cols > 1 && got_cols > 1 && got_cols != cols
+                                      ? " (a " + std::to_string(got_cols) + "D snapshot; this is the " +
+                                            std::to_string(cols) + "D program)"
+                                      : "";
+    throw IoError(path + ": dataset '" + name + "' has the wrong shape: " + shape + ", expected " + want + dimension);
   }
   std::vector<T> data(dims[0] * cols);
   const herr_t st = H5Dread(set, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
