@@ -112,6 +112,24 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
                       "geometry.initial_flow=" + cio.list_snapshots(flat, required=True)[-1]],
                      f"{COUETTE}: geometry.initial_flow", "(a 2D snapshot; this is the 3D program)")
 
+    def test_food_that_never_limits_grows_the_colony_without_food(self):
+        # Food in 3D (docs/food.md): a coral particle's exposed surface is dx^2, for its
+        # uptake k dx^2 C and for its demand C_g k dx^2 T alike. With a supply that never
+        # limits (k = 1e-6 m/s, no relaxation zone, C about 1) every coral in reach of water
+        # is fed and the colony is the one without food, particle for particle; a demand
+        # per dx (2D's) would be 1 / (2 dx) = 20 times the uptake and feed none.
+        plain = self.run_case(TINY, "plain")
+        fed = self.run_case(TINY, "fed", "--set", "food.enabled=true", "--set", "food.uptake_rate=1e-6",
+                            "--set", "food.growth_threshold=0.5")
+        a, b = cio.read_growth_csv(plain), cio.read_growth_csv(fed)
+        for column in ("coral", "live", "dead"):
+            self.assertEqual(a[column], b[column], column)
+        self.assertTrue(all(n > 0 for n in b["fed"]), b["fed"])
+        self.assertTrue(all(f > 0 for f in b["food_captured"]), b["food_captured"])
+        last_a = cio.read_snapshot(cio.list_snapshots(plain, required=True)[-1])
+        last_b = cio.read_snapshot(cio.list_snapshots(fed, required=True)[-1])
+        self.assertTrue(np.array_equal(last_a["kind"], last_b["kind"]))
+
     def test_couette_profile_matches_eq_16(self):
         out = self.run_case(COUETTE, "couette")
         snaps = cio.list_snapshots(out, required=True)

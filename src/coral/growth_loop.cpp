@@ -8,18 +8,22 @@
 
 namespace coralsph {
 
+// A coral particle's exposed surface: dx per unit depth in 2D, dx^2 in 3D
+// (the food's units: m^2 per unit depth, m^3).
+double exposed_surface(double spacing) { return std::pow(spacing, kDimension - 1); }
+
 FoodLimit food_limit(const FoodSettings& food, double spacing, double window) {
   FoodLimit f;
   f.enabled = food.enabled;
   f.growth_threshold = food.growth_threshold;
-  f.demand = food.growth_threshold * food.uptake_rate * spacing * window;  // C_g k dx T
+  f.demand = food.growth_threshold * food.uptake_rate * exposed_surface(spacing) * window;  // C_g k dx T
   return f;
 }
 
 FoodUptake food_uptake(const SolverState& state, const GrowthSettings& c, double spacing) {
   FoodUptake u;
   u.uptake_rate = state.settings.food.uptake_rate;
-  u.spacing = spacing;
+  u.spacing = exposed_surface(spacing);
   u.radius = c.rules.neighbour_radius_ratio * spacing;  // the growth cut-off (Algorithm 1 line 8)
   u.reference_density = state.settings.fluid.reference_density;
   return u;

@@ -8,7 +8,8 @@
 // fluid/interactions.cpp) and relaxes to 1 inside relaxation zones (the supply). Each
 // live coral particle a takes up food from the fluid within the growth
 // cut-off at the rate k dx C_a (food units m^2 / s per unit depth: k the
-// capture velocity in m/s, dx the particle's exposed surface, C_a the mean C
+// capture velocity in m/s, dx the particle's exposed surface, dx^2 in 3D
+// with the food in m^3, C_a the mean C
 // of those fluid particles). The food of a fluid particle i is m_i C_i / rho0
 // (m^2 of far-field water whose food it holds); what the fluid loses the
 // coral gains, to round-off. The growth rules' use of it is in coral/growth.hpp.
@@ -37,7 +38,7 @@ double captured_food(const ParticleSet& particles);
 // Returns the food taken from the fluid, m^2.
 struct FoodUptake {
   double uptake_rate = 0.0;        // k, m/s
-  double spacing = 0.0;            // dx, m: the exposed surface per particle (per unit depth)
+  double spacing = 0.0;            // the exposed surface per particle: dx, m (per unit depth; 3D: dx^2, m^2)
   double radius = 0.0;             // cut-off, m
   double reference_density = 0.0;  // rho0, kg/m^3
 };
