@@ -130,6 +130,40 @@ class ThreeDimensionalCases(unittest_main.TempDirTestCase):
         last_b = cio.read_snapshot(cio.list_snapshots(fed, required=True)[-1])
         self.assertTrue(np.array_equal(last_a["kind"], last_b["kind"]))
 
+    def test_couette_flow_is_the_same_in_every_orientation(self):
+        # couette_3d.yaml's plates across z, turned to lie across y (the plate moving along
+        # x) and across x (moving along z): the rows' mean speed at t = 1 s equals the
+        # z run's to round-off. Measured: 1.4e-16 V0 (across y), 2.6e-8 V0 (across x: the
+        # mixed-precision lanes' float sums, taken in another order).
+        def turned(across, along, periodic):
+            lo, hi, vel = [0.0] * 3, [0.0008] * 3, [0.0] * 3
+            lo[across], hi[across], vel[along] = 0.0, 0.001, V0
+            dom_lo, dom_hi = list(lo), list(hi)
+            dom_lo[across], dom_hi[across] = -0.0005, 0.0015
+            face_lo, face_hi = list(hi), list(hi)
+            face_lo[across] = face_hi[across] = 0.0
+            top_lo, top_hi = list(lo), list(hi)
+            top_lo[across] = 0.001
+            low, high = ("front", "back") if across == 1 else ("left", "right")
+            walls = (f"[{{side: {low}, from: {lo}, to: {face_hi}, layers: 3}}, "
+                     f"{{side: {high}, from: {top_lo}, to: {top_hi}, layers: 3, velocity: {vel}}}]")
+            return ["--set", f"domain.min={dom_lo}", "--set", f"domain.max={dom_hi}", "--set",
+                    f"domain.periodic={periodic}", "--set", f"geometry.fluid=[{{min: {lo}, max: {hi}}}]",
+                    "--set", f"geometry.walls={walls}"]
+
+        def rows(run, across, along):
+            s = cio.read_snapshot(cio.list_snapshots(run, required=True)[-1])
+            fluid = s["kind"] == cio.FLUID
+            k = np.round(s["position"][fluid, across] / 1e-4 - 0.5).astype(int)
+            u = s["velocity"][fluid, along]
+            self.assertEqual(sorted(set(k.tolist())), list(range(10)))
+            return np.array([u[k == n].mean() for n in range(10)])
+        base = rows(self.run_case(COUETTE, "z"), 2, 0)
+        across_y = rows(self.run_case(COUETTE, "y", *turned(1, 0, "[true, false, true]")), 1, 0)
+        across_x = rows(self.run_case(COUETTE, "x", *turned(0, 2, "[false, true, true]")), 0, 2)
+        self.assertLess(np.max(np.abs(across_y - base)) / V0, 1e-12)
+        self.assertLess(np.max(np.abs(across_x - base)) / V0, 1e-6)
+
     def test_couette_profile_matches_eq_16(self):
         out = self.run_case(COUETTE, "couette")
         snaps = cio.list_snapshots(out, required=True)
