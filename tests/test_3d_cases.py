@@ -15,7 +15,15 @@ coralsph-3d for a case that declares `dimensions: 3`).
   straight run (scripts/compare_runs.py);
 - the refusals of a 3D case: a vector of two numbers in a 3D case, one of
   three in a 2D case, a polygon obstacle, a seabed and the 2D case given to
-  coralsph-3d, each naming the file and the key (exit code 2).
+  coralsph-3d, each naming the file and the key (exit code 2); bad 3D bodies
+  (missing or foreign keys, too small, overlapping a wall or each other,
+  open or empty STL surfaces, a sphere in 2D);
+- cases/duct_poiseuille_3d.yaml at 10 across against the duct's series
+  (scripts/duct_poiseuille.py);
+- couette_3d.yaml turned to lie across y and across x equals the run across z;
+- a fine Couette run from a coarse 3D snapshot (geometry.initial_flow)
+  starts steady, and a 2D snapshot is refused;
+- food that never limits grows coral_tiny_3d's colony without food.
 """
 from __future__ import annotations
 
