@@ -96,7 +96,14 @@ Obstacle read_obstacle(const Section& s, const std::string& case_path) {
   if (s.given("length")) o.length = s.number("length");
   if (o.shape == ObstacleShape::polygon)
     for (const Vec& v : s.vector_list("vertices")) o.vertices.push_back(plane_of(v));
-  if (o.shape == ObstacleShape::stl) o.surface = read_stl_surface(s, "file", case_path);
+  if (o.shape == ObstacleShape::stl) {
+    o.surface = read_stl_surface(s, "file", case_path);
+    o.min = o.max = o.surface.front();
+    for (const Vec& v : o.surface) {
+      o.min = o.min.cwiseMin(v);
+      o.max = o.max.cwiseMax(v);
+    }
+  }
   return o;
 }
 

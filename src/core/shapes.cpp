@@ -165,6 +165,7 @@ bool inside_body(const Obstacle& o, const Vec& p) {
       Vec dir = Vec::Zero();
       dir[0] = 1.0;
       for (int d = 1; d < kDimension; ++d) dir[d] = d == 1 ? 1.2345678e-4 : 2.3456789e-4;
+      if (!((p.array() > o.min.array()).all() && (p.array() < o.max.array()).all())) return false;
       bool inside = false;
       for (std::size_t t = 0; t + 2 < o.surface.size(); t += 3)
         if (ray_crosses(p, dir, o.surface[t], o.surface[t + 1], o.surface[t + 2])) inside = !inside;
@@ -191,16 +192,11 @@ void body_bounds(const Obstacle& o, Vec& lo, Vec& hi) {
       return;
     }
     case ObstacleShape::box:
+    case ObstacleShape::stl:  // its bounding box, set where the surface is read
       lo = o.min;
       hi = o.max;
       return;
-    case ObstacleShape::stl:
-      lo = hi = o.surface.empty() ? Vec(Vec::Zero()) : o.surface.front();
-      for (const Vec& v : o.surface) {
-        lo = lo.cwiseMin(v);
-        hi = hi.cwiseMax(v);
-      }
-      return;
+
     case ObstacleShape::sphere:
     case ObstacleShape::cylinder:
       lo = o.centre - Vec::Constant(0.5 * o.diameter);

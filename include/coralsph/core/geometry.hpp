@@ -60,7 +60,7 @@ struct Obstacle {
   Vec centre = Vec::Zero();         // circle, sphere, cylinder (the middle of its axis), m
   double diameter = 0.0;            // circle, sphere, cylinder, m
   std::vector<PlaneVec> vertices;   // polygon, m, in order (either sense), in the vertical plane (x, up)
-  Vec min = Vec::Zero(), max = Vec::Zero();  // box, m
+  Vec min = Vec::Zero(), max = Vec::Zero();  // box, m; stl: the surface's bounding box
   int axis = 0;                     // cylinder: the axis it lies along (0 x, 1 y, 2 z)
   double length = 0.0;              // cylinder, m, along its axis
   std::vector<Vec> surface;         // stl: a closed surface, three corners a triangle, m
