@@ -3,6 +3,7 @@
 // fluid/, no case file), the same code in 2D and 3D: the tests of the 3D
 // solver (tests/solver_3d/) and their 2D references build them. Axis kUp is
 // the vertical; every other axis is periodic.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include "coralsph/core/neighbours.hpp"
 #include "coralsph/core/particles.hpp"
+#include "coralsph/fluid/interactions.hpp"
 #include "coralsph/fluid/solver.hpp"
 
 // In the dimension's inline namespace (core/vec.hpp), as the solver: the
@@ -160,6 +162,31 @@ inline Channel couette_channel(int lateral) {
   c.lateral = lateral;
   c.lid_speed = 1.25e-5;
   return c;
+}
+
+// The largest difference between two rate sets (the mixed-precision loop
+// against the double one), each over the largest exact value of its field:
+// d rho/dt, dv/dt, grad C and (with the transport velocity) a_b.
+struct RateDifferences {
+  double density = 0.0, acceleration = 0.0, gradient = 0.0, background = 0.0;
+};
+inline RateDifferences rate_differences(const coralsph::InteractionRates& exact,
+                                        const coralsph::InteractionRates& mixed, bool transport) {
+  double scale[4] = {}, error[4] = {};
+  auto take = [&](int k, double value, double difference) {
+    scale[k] = std::max(scale[k], value);
+    error[k] = std::max(error[k], difference);
+  };
+  for (std::size_t i = 0; i < exact.density_rate.size(); ++i) {
+    take(0, std::abs(exact.density_rate[i]), std::abs(mixed.density_rate[i] - exact.density_rate[i]));
+    take(1, exact.acceleration[i].norm(), (mixed.acceleration[i] - exact.acceleration[i]).norm());
+    take(2, exact.concentration_gradient[i].norm(),
+         (mixed.concentration_gradient[i] - exact.concentration_gradient[i]).norm());
+    if (transport)
+      take(3, exact.background_acceleration[i].norm(),
+           (mixed.background_acceleration[i] - exact.background_acceleration[i]).norm());
+  }
+  return {error[0] / scale[0], error[1] / scale[1], error[2] / scale[2], transport ? error[3] / scale[3] : 0.0};
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

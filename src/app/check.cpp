@@ -52,16 +52,21 @@ void print_case_numbers(const CaseConfig& c) {
                 k.max_steps, k.recovery_steps);
 }
 
-// Each body's particles against its size: a particle holds dx^D of the
-// body, so the two agree within the lattice's (or the shells') rounding.
-void print_bodies(const CaseConfig& c) {
-  const std::vector<BodyIds> bodies = obstacle_ids(c);
+// Each body's particles (its region of the particles just built) against
+// its size: a particle holds dx^D of the body, so the two agree within the
+// lattice's (or the shells') rounding.
+void print_bodies(const CaseConfig& c, const std::vector<ParticleRegion>& regions) {
   const double cell = std::pow(c.spacing, kDimension);
   const char* unit = kDimension == 3 ? "m^3" : "m^2";
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const double n = static_cast<double>(bodies[k].end - bodies[k].first), size = body_size(c.obstacles[k]);
-    std::printf("  body %-9s %.0f particles, %.6g %s (%s %.6g %s: %+.2f %%)\n", bodies[k].name.c_str(), n, n * cell,
-                unit, kDimension == 3 ? "its volume" : "its area", size, unit, 100.0 * (n * cell / size - 1.0));
+  for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
+    const Obstacle& o = c.obstacles[k];
+    const std::string key = "geometry.obstacles." + std::to_string(k) + " (" + o.name + ")";
+    double n = 0.0;
+    for (const ParticleRegion& r : regions)
+      if (r.key == key) n = static_cast<double>(r.end - r.first);
+    const double size = body_size(o);
+    std::printf("  body %-9s %.0f particles, %.6g %s (%s %.6g %s: %+.2f %%)\n", o.name.c_str(), n, n * cell, unit,
+                kDimension == 3 ? "its volume" : "its area", size, unit, 100.0 * (n * cell / size - 1.0));
   }
 }
 
@@ -96,7 +101,7 @@ int check_case(const RunOptions& o) {
       }
       if (c.growth.enabled) place_colony_seeds(particles, c);
       std::printf("  particles      %s\n", particle_counts_text(particles).c_str());
-      print_bodies(c);
+      print_bodies(c, regions);
     } else {
       std::printf("  particles      not built (the estimate exceeds the memory available)\n");
     }

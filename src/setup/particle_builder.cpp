@@ -210,11 +210,11 @@ std::vector<Vec> sphere_points(const Obstacle& o, double dx) {
     const double volume = 4.0 / 3.0 * kPi * (outer * outer * outer - inner * inner * inner);
     const int n = std::max(1, static_cast<int>(std::lround(volume / (dx * dx * dx))));
     const double r = radius - (k + 0.5) * dx;
+    if (n == 1) {
+      out.push_back(o.centre);
+      continue;
+    }
     for (int m = 0; m < n; ++m) {
-      if (n == 1) {
-        out.push_back(o.centre);
-        break;
-      }
       const double up = 1.0 - 2.0 * (m + 0.5) / n, across = std::sqrt(1.0 - up * up);
       const double a = golden * (m + 0.5 * k);
       Vec d = Vec::Zero();  // 3D only (validation refuses a sphere in 2D)

@@ -177,28 +177,15 @@ TEST_CASE("3D: the mixed-precision pair loop agrees with the double one to singl
   InteractionRates exact, mixed;
   compute_rates(p, grid, k, f, exact, false, background, &a_b);
   compute_rates(p, grid, k, f, mixed, true, background, &a_b);
-  double scale_rho = 0.0, scale_a = 0.0, scale_c = 0.0, scale_b = 0.0;
-  double err_rho = 0.0, err_a = 0.0, err_c = 0.0, err_b = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (transport) {
-      scale_b = std::max(scale_b, exact.background_acceleration[i].norm());
-      err_b = std::max(err_b, (mixed.background_acceleration[i] - exact.background_acceleration[i]).norm());
-    }
-    scale_rho = std::max(scale_rho, std::abs(exact.density_rate[i]));
-    scale_a = std::max(scale_a, exact.acceleration[i].norm());
-    scale_c = std::max(scale_c, exact.concentration_gradient[i].norm());
-    err_rho = std::max(err_rho, std::abs(mixed.density_rate[i] - exact.density_rate[i]));
-    err_a = std::max(err_a, (mixed.acceleration[i] - exact.acceleration[i]).norm());
-    err_c = std::max(err_c, (mixed.concentration_gradient[i] - exact.concentration_gradient[i]).norm());
-  }
-  INFO("largest differences: d rho/dt " << err_rho / scale_rho << ", dv/dt " << err_a / scale_a << ", grad C "
-                                        << err_c / scale_c << ", a_b " << (transport ? err_b / scale_b : 0.0));
-  CHECK(err_rho < 1e-5 * scale_rho);  // single precision carries 6e-8; a pair term lost or doubled is O(1)
-  CHECK(err_a < 1e-5 * scale_a);
-  CHECK(err_c < 1e-5 * scale_c);
-  if (transport) CHECK(err_b < 1e-5 * scale_b);
+  const coralsph_test::RateDifferences e = coralsph_test::rate_differences(exact, mixed, transport);
+  INFO("largest differences: d rho/dt " << e.density << ", dv/dt " << e.acceleration << ", grad C " << e.gradient
+                                        << ", a_b " << e.background);
+  CHECK(e.density < 1e-5);  // single precision carries 6e-8; a pair term lost or doubled is O(1)
+  CHECK(e.acceleration < 1e-5);
+  CHECK(e.gradient < 1e-5);
+  if (transport) CHECK(e.background < 1e-5);
   CHECK(mixed.max_acceleration == Approx(exact.max_acceleration).epsilon(1e-5));
-  if (nx == 10) CHECK(err_a > 0.0);  // the lanes did run
+  if (nx == 10) CHECK(e.acceleration > 0.0);  // the lanes did run
 }
 
 TEST_CASE("3D: extrapolated wall pressure reproduces a hydrostatic column (Adami et al. 2012, Eq. 27)",
