@@ -111,7 +111,8 @@ const Options<WallSide> kBufferSides = {{"left", WallSide::left}, {"right", Wall
 const Options<InflowProfile> kProfiles = {{"uniform", InflowProfile::uniform},
                                           {"parabolic", InflowProfile::parabolic},
                                           {"table", InflowProfile::table},
-                                          {"log_law", InflowProfile::log_law}};
+                                          {"log_law", InflowProfile::log_law},
+                                          {"duct", InflowProfile::duct}};
 
 // An inflow (with its profile) or an outflow; enabled when the section is given.
 OpenBoundarySettings read_open_boundary(const Section& parent, const std::string& key, const std::string& case_path) {
@@ -129,7 +130,8 @@ OpenBoundarySettings read_open_boundary(const Section& parent, const std::string
   }
   b.profile = s.choice("profile", kProfiles);
   b.ramp_time = or_zero(s.number("ramp_time"));
-  const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic;
+  const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic ||
+                          b.profile == InflowProfile::duct;
   const bool log_law = b.profile == InflowProfile::log_law;
   const std::pair<const char*, bool> needed[] = {{"speed", uses_speed},
                                                  {"table_file", b.profile == InflowProfile::table},

@@ -73,18 +73,22 @@ std::vector<KeySpec> open_geometry_keys() {
   using K = KeyType;
   return {
     {"geometry.inflow", K::section, "", "", 0, 0, false,
-     "Inflow buffer zone on a vertical segment: buffer particles carry the profile into the domain", nullptr},
+     "Inflow buffer zone on a vertical segment (3D: a vertical rectangle): buffer particles carry the profile into "
+     "the domain", nullptr},
     {"geometry.inflow.side", K::choice, "", nullptr, 0, 0, false,
      "Side of the segment on which the buffer lies (the flow enters towards the other)", "left|right"},
-    {"geometry.inflow.from", K::vector, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
-    {"geometry.inflow.to", K::vector, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.inflow.from", K::vector, "m", nullptr, -kInf, kInf, false,
+     "Lower end of the segment (3D: the rectangle's lower corner of smallest y)", nullptr},
+    {"geometry.inflow.to", K::vector, "m", nullptr, -kInf, kInf, false,
+     "Upper end (same x as from; 3D: the opposite corner, larger y and z)", nullptr},
     {"geometry.inflow.layers", K::integer, "", "4", 1, 12, false,
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
     {"geometry.inflow.profile", K::choice, "", nullptr, 0, 0, false,
      "u(y): uniform (speed), parabolic (speed at mid-segment, 0 at its ends), table (table_file), log_law "
-     "(u*/kappa ln(z/z0), z above from)", "uniform|parabolic|table|log_law"},
+     "(u*/kappa ln(z/z0), z above from); 3D only: duct (the parabolas across the height and the lateral width "
+     "multiplied, Schafer & Turek's 3D inflow)", "uniform|parabolic|table|log_law|duct"},
     {"geometry.inflow.speed", K::number, "m/s", "", -kInf, kInf, false,
-     "uniform: the speed; parabolic: the largest speed", nullptr},
+     "uniform: the speed; parabolic, duct: the largest speed", nullptr},
     {"geometry.inflow.table_file", K::string, "", "", 0, 0, false,
      "table: CSV of y (m), u (m/s) with a header line, y increasing and covering the segment; relative to the "
      "case file; a regular file of at most 64 MiB and 10^6 rows (CSV rules: docs/case_reference.md, Bad input)", nullptr},
@@ -94,11 +98,14 @@ std::vector<KeySpec> open_geometry_keys() {
      "impulsive one; left out: the full profile from t = 0", nullptr},
     {"geometry.inflow.roughness_length", K::number, "m", "", 0, kInf, true, "log_law: z0", nullptr},
     {"geometry.outflow", K::section, "", "", 0, 0, false,
-     "Outflow buffer zone on a vertical segment: velocity from the fluid (zero gradient), pressure 0", nullptr},
+     "Outflow buffer zone on a vertical segment (3D: rectangle): velocity from the fluid (zero gradient), "
+     "pressure 0", nullptr},
     {"geometry.outflow.side", K::choice, "", nullptr, 0, 0, false,
      "Side of the segment on which the buffer lies (the flow leaves towards it)", "left|right"},
-    {"geometry.outflow.from", K::vector, "m", nullptr, -kInf, kInf, false, "Lower end of the segment", nullptr},
-    {"geometry.outflow.to", K::vector, "m", nullptr, -kInf, kInf, false, "Upper end (same x as from)", nullptr},
+    {"geometry.outflow.from", K::vector, "m", nullptr, -kInf, kInf, false,
+     "Lower end of the segment (3D: the rectangle's lower corner of smallest y)", nullptr},
+    {"geometry.outflow.to", K::vector, "m", nullptr, -kInf, kInf, false,
+     "Upper end (same x as from; 3D: the opposite corner, larger y and z)", nullptr},
     {"geometry.outflow.layers", K::integer, "", "4", 1, 12, false,
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
     {"geometry.outflow.non_reflecting", K::boolean, "", "false", 0, 0, false,

@@ -279,8 +279,10 @@ void validate_geometry(const Section& geometry, const CaseConfig& c) {
 // An open face is a vertical segment on an axis that is not periodic; its
 // buffer lies in the domain, covers the kernel support and holds no fluid block.
 void validate_open_boundary(const Section& s, const OpenBoundarySettings& b, const CaseConfig& c) {
-  if (b.from[0] != b.to[0] || !(b.to[kUp] > b.from[kUp]))
-    s.fail("to", "an open face is vertical: expected 'to' with the same x as 'from' and a larger y, got from " +
+  const bool across = kDimension == 2 || b.to[1] > b.from[1];  // 3D: a rectangle across the lateral y too
+  if (b.from[0] != b.to[0] || !(b.to[kUp] > b.from[kUp]) || !across)
+    s.fail("to", std::string("an open face is vertical: expected 'to' with the same x as 'from' and a larger ") +
+                     (kDimension == 3 ? "y and z (the rectangle's opposite corner)" : "y") + ", got from " +
                      pair(b.from) + " to " + pair(b.to));
   if (c.periodic[0]) s.fail_here("an open boundary on x needs domain.periodic false along x");
   require_layers_cover_support(s, b.layers, c);
@@ -291,8 +293,9 @@ void validate_open_boundary(const Section& s, const OpenBoundarySettings& b, con
                 ", outside the domain " + domain_text(c) + room_hint(c));
   for (std::size_t i = 0; i < c.fluid_blocks.size(); ++i) {
     const FluidBlock& f = c.fluid_blocks[i];
-    if (f.min[0] < hi[0] - 1e-12 && f.max[0] > lo[0] + 1e-12 && f.min[kUp] < hi[kUp] - 1e-12 &&
-        f.max[kUp] > lo[kUp] + 1e-12)
+    bool overlap = true;
+    for (int d = 0; d < kDimension; ++d) overlap = overlap && f.min[d] < hi[d] - 1e-12 && f.max[d] > lo[d] + 1e-12;
+    if (overlap)
       s.fail_here("the buffer " + pair(lo) + "-" + pair(hi) + " overlaps geometry.fluid." + std::to_string(i) +
                   "; expected the fluid on the other side of the face");
   }
@@ -306,12 +309,20 @@ void validate_inflow(const Section& s, const CaseConfig& c) {
     s.fail("table_file", "the table's y from " + std::to_string(b.table.front()[0]) + " to " +
                              std::to_string(b.table.back()[0]) + " m does not cover the face from " +
                              std::to_string(b.from[kUp]) + " to " + std::to_string(b.to[kUp]) + " m");
+  if (kDimension == 2 && b.profile == InflowProfile::duct)
+    s.fail("profile", "the duct profile varies across a 3D face; expected uniform, parabolic, table or log_law in 2D");
+  // The face sampled at 1001 heights (3D: times 201 lateral points).
   double fastest = 0.0, slowest = 0.0;
-  for (int k = 0; k <= 1000; ++k) {
-    const double u = inflow_profile_speed(b, b.from[kUp] + (b.to[kUp] - b.from[kUp]) * k / 1000.0);
-    fastest = std::max(fastest, std::abs(u));
-    slowest = std::min(slowest, u * (b.side == WallSide::left ? 1.0 : -1.0));
-  }
+  const int lateral = kDimension == 3 ? 200 : 0;
+  for (int m = 0; m <= lateral; ++m)
+    for (int k = 0; k <= 1000; ++k) {
+      Vec r = b.from;
+      r[kUp] = b.from[kUp] + (b.to[kUp] - b.from[kUp]) * k / 1000.0;
+      if (lateral > 0) r[1] = b.from[1] + (b.to[1] - b.from[1]) * m / std::max(lateral, 1);
+      const double u = inflow_speed_at(b, r);
+      fastest = std::max(fastest, std::abs(u));
+      slowest = std::min(slowest, u * (b.side == WallSide::left ? 1.0 : -1.0));
+    }
   if (slowest < 0.0) s.fail("profile", "the profile points out of the domain somewhere; expected u >= 0 into it");
   if (fastest > c.reference_speed * (1 + 1e-9))
     s.fail("profile", "the inflow reaches " + std::to_string(fastest) +

@@ -15,7 +15,8 @@ double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
   double u = 0.0;
   switch (b.profile) {
     case InflowProfile::uniform: u = b.speed; break;
-    case InflowProfile::parabolic: u = 4.0 * b.speed * (y - y0) * (y1 - y) / ((y1 - y0) * (y1 - y0)); break;
+    case InflowProfile::parabolic:
+    case InflowProfile::duct: u = 4.0 * b.speed * (y - y0) * (y1 - y) / ((y1 - y0) * (y1 - y0)); break;
     case InflowProfile::log_law: {
       const double z = y - y0;  // above the bed at the segment's lower end
       u = z > b.roughness_length ? b.friction_velocity / kVonKarman * std::log(z / b.roughness_length) : 0.0;
@@ -30,6 +31,13 @@ double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
     }
   }
   return sign * u;
+}
+
+double inflow_speed_at(const OpenBoundarySettings& b, const Vec& r) {
+  const double u = inflow_profile_speed(b, r[kUp]);
+  if (kDimension == 2 || b.profile != InflowProfile::duct) return u;
+  const double y0 = b.from[1], y1 = b.to[1];
+  return u * 4.0 * (r[1] - y0) * (y1 - r[1]) / ((y1 - y0) * (y1 - y0));
 }
 
 double inflow_ramp(const OpenBoundarySettings& b, double t) {
@@ -56,7 +64,7 @@ OpenBoundaries make_open_boundaries(const OpenBoundarySettings& inflow, const Op
   o.non_reflecting_outflow = outflow.enabled && outflow.non_reflecting;
   // The inflow's flux as a mean speed through the outflow's face (of another height, perhaps).
   if (o.non_reflecting_outflow)
-    o.inflow_mean_speed = inflow_volume_flux(inflow, dx) / (outflow.to[kUp] - outflow.from[kUp]);
+    o.inflow_mean_speed = inflow_volume_flux(inflow, dx) / open_face_area(outflow);
   o.inflow = make_face(inflow, dx);
   o.outflow = make_face(outflow, dx);
   return o;
@@ -68,10 +76,28 @@ int buffer_rows(const OpenBoundarySettings& b, double dx) {
 
 double buffer_row_y(const OpenBoundarySettings& b, int row, double dx) { return b.from[kUp] + (row + 0.5) * dx; }
 
+int buffer_lateral_rows(const OpenBoundarySettings& b, double dx) {
+  return kDimension == 3 ? static_cast<int>(std::floor((b.to[1] - b.from[1]) / dx + 1e-6)) : 1;
+}
+
+Vec buffer_point(const OpenBoundarySettings& b, int k, int m, int j, double dx) {
+  Vec r = Vec::Zero();
+  r[0] = b.from[0] + (b.side == WallSide::right ? 1.0 : -1.0) * (k + 0.5) * dx;
+  if constexpr (kDimension == 3) r[1] = b.from[1] + (m + 0.5) * dx;
+  r[kUp] = buffer_row_y(b, j, dx);
+  return r;
+}
+
 double inflow_volume_flux(const OpenBoundarySettings& b, double dx) {
   double sum = 0.0;
-  for (int j = 0; j < buffer_rows(b, dx); ++j) sum += std::abs(inflow_profile_speed(b, buffer_row_y(b, j, dx)));
-  return sum * dx;
+  for (int m = 0; m < buffer_lateral_rows(b, dx); ++m)
+    for (int j = 0; j < buffer_rows(b, dx); ++j) sum += std::abs(inflow_speed_at(b, buffer_point(b, 0, m, j, dx)));
+  return sum * std::pow(dx, kDimension - 1);
+}
+
+double open_face_area(const OpenBoundarySettings& b) {
+  const double height = b.to[kUp] - b.from[kUp];
+  return kDimension == 3 ? height * (b.to[1] - b.from[1]) : height;
 }
 
 void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundarySettings& outflow, double dx,
@@ -80,20 +106,14 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
   for (int which = 0; which < 2; ++which) {
     const OpenBoundarySettings& b = which == 0 ? inflow : outflow;
     if (!b.enabled) continue;
-    const OpenFace f = make_face(b, dx);
     const Kind kind = which == 0 ? Kind::inflow_buffer : Kind::outflow_buffer;
-    const int rows = buffer_rows(b, dx);
-    // In 3D the face's rows along the lateral axis too, the lattice's, from from[1] to to[1].
-    const int lateral = kDimension == 3 ? static_cast<int>(std::floor((b.to[1] - b.from[1]) / dx + 1e-6)) : 1;
+    const int rows = buffer_rows(b, dx), lateral = buffer_lateral_rows(b, dx);
     for (int k = 0; k < b.layers; ++k) {
       for (int m = 0; m < lateral; ++m) {
         for (int j = 0; j < rows; ++j) {
-          Vec r = Vec::Zero();
-          r[0] = f.x + f.outward * (k + 0.5) * dx;
-          if constexpr (kDimension == 3) r[1] = b.from[1] + (m + 0.5) * dx;
-          r[kUp] = buffer_row_y(b, j, dx);
+          const Vec r = buffer_point(b, k, m, j, dx);
           Vec v = Vec::Zero();
-          if (which == 0) v[0] = inflow_ramp(b, 0.0) * inflow_profile_speed(b, r[kUp]);
+          if (which == 0) v[0] = inflow_ramp(b, 0.0) * inflow_speed_at(b, r);
           p.push_back(r, v, density, mass, kind);
         }
       }
@@ -196,7 +216,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
     if (k == Kind::inflow_buffer) {
       // Imposed velocity; pressure of zero gradient across the face.
       p.velocity[i] = Vec::Zero();
-      p.velocity[i][0] = ramp * inflow_profile_speed(o.inflow_config, p.position[i][kUp]);
+      p.velocity[i][0] = ramp * inflow_speed_at(o.inflow_config, p.position[i]);
       if (a.weight > 0.0) p.density[i] = a.density / a.weight;
     } else {
       // Velocity of zero gradient, along x only: the flow leaves through the
@@ -251,7 +271,7 @@ bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, Open
       // Pushed back behind the inflow face, which admits no outflow (u >= 0
       // into the domain, validated): mirrored back in with the imposed speed.
       p.position[i][0] = 2.0 * o.inflow.x - r[0];
-      p.velocity[i][0] = ramp * inflow_profile_speed(o.inflow_config, r[kUp]);
+      p.velocity[i][0] = ramp * inflow_speed_at(o.inflow_config, r);
       ++flux.reflected;
     } else if (k == Kind::fluid && o.outflow.enabled && o.outflow.beyond(r)) {
       k = Kind::outflow_buffer;

@@ -194,7 +194,7 @@ std::vector<GeometryIssue> find_inflow_issues(const CaseConfig& c, const Particl
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != Kind::inflow_buffer) continue;
     ++buffer;
-    const double u = inward * inflow_profile_speed(b, p.position[i][kUp]);
+    const double u = inward * inflow_speed_at(b, p.position[i]);
     if (std::isnan(u)) continue;
     fastest = std::max(fastest, u);
   }
@@ -210,6 +210,7 @@ std::vector<GeometryIssue> find_inflow_issues(const CaseConfig& c, const Particl
   switch (b.profile) {
     case InflowProfile::uniform:
     case InflowProfile::parabolic:
+    case InflowProfile::duct:
       m << "the inflow carries no fluid into the domain (speed " << b.speed
         << " m/s): expected a speed > 0 (into the domain)";
       out.push_back({"geometry.inflow.speed", m.str()});

@@ -319,7 +319,9 @@ BuildCounts build_counts(const CaseConfig& c) {
   n.seabed = static_cast<double>(seabed_points(c).size());
   for (const Obstacle& o : c.obstacles) n.obstacles.push_back(static_cast<double>(obstacle_points(o, c).size()));
   for (const OpenBoundarySettings* b : {&c.inflow, &c.outflow})
-    if (b->enabled) n.buffers += static_cast<double>(b->layers) * static_cast<double>(buffer_rows(*b, c.spacing));
+    if (b->enabled)
+      n.buffers += static_cast<double>(b->layers) * static_cast<double>(buffer_rows(*b, c.spacing)) *
+                   static_cast<double>(buffer_lateral_rows(*b, c.spacing));
   return n;
 }
 }  // namespace

@@ -235,7 +235,9 @@ TEST_CASE("Bad open boundaries are refused with the key that is wrong", "[open][
   CHECK_THAT(channel_error("fluid:\n  density", "numerics: {wall_repulsion: {enabled: true}}\nfluid:\n  density"),
              Contains("numerics.wall_repulsion.enabled") && Contains("open boundaries"));
   CHECK_THAT(channel_error("profile: parabolic", "profile: cubic"),
-             Contains("geometry.inflow.profile") && Contains("uniform|parabolic|table|log_law"));
+             Contains("geometry.inflow.profile") && Contains("uniform|parabolic|table|log_law|duct"));
+  CHECK_THAT(channel_error(kInflowProfile, "profile: duct, speed: 0.15}"),
+             Contains("geometry.inflow.profile") && Contains("3D face"));
   CHECK_THAT(channel_error("  inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.1], profile: parabolic, speed: 0.15}\n"
                            "  outflow: {side: right, from: [0.4, 0.0], to: [0.4, 0.1]}",
                            "  outflow: {side: right, from: [0.4, 0.0], to: [0.4, 0.1], non_reflecting: true}"),

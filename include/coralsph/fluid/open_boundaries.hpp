@@ -31,18 +31,21 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
-enum class InflowProfile { uniform, parabolic, table, log_law };
+// duct (3D only): the parabola across the face's height times the one across
+// its lateral width (Schäfer & Turek 1996's 3D inflow).
+enum class InflowProfile { uniform, parabolic, table, log_law, duct };
 
 // An inflow or outflow buffer zone (Tafuni et al. 2018; docs/open_boundaries.md):
-// `layers` columns of buffer particles on one side of a vertical segment.
+// `layers` columns of buffer particles on one side of a vertical segment
+// (in 3D a vertical rectangle: from and to its opposite corners, same x).
 struct OpenBoundarySettings {
   bool enabled = false;
   WallSide side = WallSide::left;  // the side of the segment on which the buffer lies (left | right)
-  Vec from = Vec::Zero(), to = Vec::Zero();  // the segment, m (same x)
+  Vec from = Vec::Zero(), to = Vec::Zero();  // the segment (3D: rectangle's corners), m (same x)
   int layers = 4;
   // The inflow's velocity profile u(y) along x, m/s.
   InflowProfile profile = InflowProfile::uniform;
-  double speed = 0.0;               // uniform: u; parabolic: u at the middle of the segment
+  double speed = 0.0;               // uniform: u; parabolic, duct: u at the middle of the face
   double friction_velocity = 0.0;   // log law: u*, m/s
   double roughness_length = 0.0;    // log law: z0, m
   std::vector<PlaneVec> table;      // table: (height, u) points in increasing height (from table_file)
@@ -55,8 +58,14 @@ inline constexpr double kVonKarman = 0.41;
 
 // The inflow's u(y) along x, m/s, y the height (axis kUp: y in 2D, z in 3D;
 // positive into the domain for a buffer on the left of its face, so the
-// sign follows the side).
+// sign follows the side). For the duct profile, its parabola along the height.
 double inflow_profile_speed(const OpenBoundarySettings& inflow, double y);
+
+// The inflow's u along x at the point r of its face, m/s: inflow_profile_speed
+// at r's height; the duct profile (3D) times 4 (y - y0)(y1 - y) / W^2 across
+// the face's lateral width W from from[1] to to[1], so that it is
+// 16 U (y - y0)(y1 - y)(z - z0)(z1 - z) / (W^2 H^2).
+double inflow_speed_at(const OpenBoundarySettings& inflow, const Vec& r);
 
 // The factor of the profile at time t: (1 - cos(pi t / ramp_time)) / 2 until ramp_time, then 1.
 double inflow_ramp(const OpenBoundarySettings& inflow, double t);
@@ -86,8 +95,8 @@ struct OpenBoundaries {
 // What crossed them (solver state, in the restart state of a snapshot).
 struct OpenFlux {
   std::uint64_t next_id = 0;  // the id the next new particle gets (ids are never reused)
-  double mass_in = 0.0;       // kg/m, net mass that entered the fluid through the inflow face
-  double mass_out = 0.0;      // kg/m, net mass that left the fluid through the outflow face
+  double mass_in = 0.0;       // kg/m (3D: kg), net mass that entered the fluid through the inflow face
+  double mass_out = 0.0;      // kg/m (3D: kg), net mass that left the fluid through the outflow face
   std::uint64_t removed = 0;  // particles removed
   std::uint64_t reflected = 0;  // fluid particles mirrored back in through the inflow face
 };
@@ -96,13 +105,19 @@ struct OpenFlux {
 OpenBoundaries make_open_boundaries(const OpenBoundarySettings& inflow, const OpenBoundarySettings& outflow,
                                     double spacing);
 
-// The rows of a buffer: particles per column along its face, dx apart.
+// The rows of a buffer: particles per column along its face's height, dx apart.
 int buffer_rows(const OpenBoundarySettings& boundary, double dx);
+// In 3D the columns of a layer along the face's lateral width, dx apart (1 in 2D).
+int buffer_lateral_rows(const OpenBoundarySettings& boundary, double dx);
+// The buffer particle of layer k, lateral row m and row j (m).
+Vec buffer_point(const OpenBoundarySettings& boundary, int k, int m, int j, double dx);
 // The y of a buffer row's particles, m (the rows sit half a spacing off the segment's ends).
 double buffer_row_y(const OpenBoundarySettings& boundary, int row, double dx);
-// What the inflow's conveyor delivers at the full profile: dx sum_rows |u(y_row)|,
-// m^2/s per unit depth (its mass flux over rho0).
+// What the inflow's conveyor delivers at the full profile: dx^(D-1) sum over the
+// face's rows |u|, m^2/s per unit depth (3D: m^3/s; its mass flux over rho0).
 double inflow_volume_flux(const OpenBoundarySettings& inflow, double dx);
+// The face's height (3D: its area), m (m^2).
+double open_face_area(const OpenBoundarySettings& boundary);
 
 // The buffers' initial particles (appended by build_particles after the
 // obstacles): the fluid lattice continued into the buffer, layers columns
