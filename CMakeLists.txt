@@ -104,6 +104,7 @@ set(CORALSPH_CORE_SOURCES
   src/config/case_config.cpp
   src/config/case_reader.cpp
   src/config/csv_table.cpp
+  src/config/height_map.cpp
   src/config/stl_surface.cpp
   src/config/dimensions.cpp
   src/config/read_sections.cpp
@@ -222,6 +223,7 @@ if(CORALSPH_TESTS)
     tests/case_3d/test_bodies_3d.cpp
     tests/case_3d/test_food_3d.cpp
     tests/case_3d/test_open_boundaries_3d.cpp
+    tests/case_3d/test_seabed_3d.cpp
   )
   # With the 3D case layers (tests/case_3d/: the shipped 3D cases, 3D walls);
   # they are not in the dimension's namespace, so no 2D case layer joins them.

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The Schaefer-Turek 2D-1 quantities of a cylinder run (cases/cylinder_re20.yaml)
-against the reference intervals (data/reference/schafer_turek_2d1.csv):
+against the reference intervals (data/reference/schafer_turek_2d1.csv), and
+those of 3D-1Z for a 3D run (cases/cylinder_3d1z.yaml, schafer_turek_3d1z.csv):
 
     $PYTHON scripts/cylinder.py RUN_DIR [--window S] [--snapshots N] [--since T]
                                 [--figure PNG] [--output CSV] [--body NAME]
@@ -18,6 +19,11 @@ against the reference intervals (data/reference/schafer_turek_2d1.csv):
   the standard error of the mean dp printed (the weakly compressible
   pressure's acoustic noise is of the order of dp itself in one snapshot);
 - --figure: the speed with streamlines around the cylinder.
+
+In 3D (the snapshot's dimension decides): c_D = 2 F_x / (rho U_mean^2 D H)
+and c_L from F_y, from forces.csv's Fx, Fy (rho = 1 kg/m^3, U_mean =
+0.2 m/s, H = 0.41 m: the benchmark's), dp = p(0.45, 0.2, 0.205) -
+p(0.55, 0.2, 0.205); 3D-1Z has no L_a.
 
 Prints one line per quantity (value, reference interval, error against the
 interval's middle) and, with --output, writes them as CSV
@@ -40,9 +46,14 @@ import coralsph_io as cio  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 REFERENCE = os.path.join(REPO, "data", "reference", "schafer_turek_2d1.csv")
+REFERENCE_3D = os.path.join(REPO, "data", "reference", "schafer_turek_3d1z.csv")
 CENTRE = np.array([0.2, 0.2])   # m
 DIAMETER = 0.1                  # m
 FRONT, BACK = np.array([0.15, 0.2]), np.array([0.25, 0.2])
+# 3D-1Z: the cylinder along z at (0.5, 0.2), dp at mid-height; the force's reference area D H.
+CENTRE_3D = np.array([0.5, 0.2])
+FRONT_3D, BACK_3D = np.array([0.45, 0.2, 0.205]), np.array([0.55, 0.2, 0.205])
+HEIGHT_3D, DENSITY_3D, MEAN_SPEED_3D = 0.41, 1.0, 0.2  # m, kg/m^3, m/s
 NAMES = {"drag_coefficient": "c_D", "lift_coefficient": "c_L",
          "pressure_difference": "dp", "recirculation_length": "L_a"}
 
@@ -99,7 +110,8 @@ def fluid_of(snap):
 
 def pressure_difference(snap, h):
     pos, _, p = fluid_of(snap)
-    front, back = linear_fit(np.array([FRONT, BACK]), pos, p, h)
+    points = np.array([FRONT_3D, BACK_3D] if pos.shape[1] == 3 else [FRONT, BACK])
+    front, back = linear_fit(points, pos, p, h)
     return float(front - back)
 
 
@@ -129,8 +141,14 @@ def read_reference(path=REFERENCE):
 
 
 def coefficients(run_dir, window, body, since=None):
-    """Means of c_D and c_L over the last window s of forces.csv, or from time since on."""
+    """Means of c_D and c_L over the last window s of forces.csv, or from time since on.
+
+    A 3D forces.csv (Fz present) gives them from Fx, Fy over the benchmark's D H."""
     forces = cio.read_forces_csv(run_dir, body)
+    if "Fz" in forces:
+        scale = 2.0 / (DENSITY_3D * MEAN_SPEED_3D ** 2 * DIAMETER * HEIGHT_3D)
+        forces["c_D"] = [scale * f for f in forces["Fx"]]
+        forces["c_L"] = [scale * f for f in forces["Fy"]]
     if "c_D" not in forces:
         raise cio.OutputError(f"{run_dir}/forces.csv has no c_D, c_L (set output.force_reference_speed and _length)")
     t = np.array(forces["time"])
@@ -149,20 +167,26 @@ def figure(snap, path, h):
     import matplotlib.pyplot as plt
 
     pos, vel, _ = fluid_of(snap)
-    xs, ys = np.linspace(0.0, 1.0, 200), np.linspace(0.0, 0.41, 83)
+    three_d = pos.shape[1] == 3   # 3D: the slice at the dp points' height, z = 0.205 m
+    centre = CENTRE_3D if three_d else CENTRE
+    xs, ys = np.linspace(0.0, 1.5 if three_d else 1.0, 300 if three_d else 200), np.linspace(0.0, 0.41, 83)
     gx, gy = np.meshgrid(xs, ys)
-    uv = shepard(np.column_stack([gx.ravel(), gy.ravel()]), pos, vel, h)
-    inside = np.linalg.norm(np.column_stack([gx.ravel(), gy.ravel()]) - CENTRE, axis=1) < DIAMETER / 2
+    points = np.column_stack([gx.ravel(), gy.ravel()])
+    if three_d:
+        points = np.column_stack([points, np.full(len(points), FRONT_3D[2])])
+    uv = shepard(points, pos, vel, h)[:, :2]
+    inside = np.linalg.norm(points[:, :2] - centre, axis=1) < DIAMETER / 2
     uv[inside] = np.nan
     u, v = uv[:, 0].reshape(gx.shape), uv[:, 1].reshape(gx.shape)
     fig, ax = plt.subplots(figsize=(10, 4.6))
     m = ax.pcolormesh(gx, gy, np.hypot(u, v), shading="auto", cmap="viridis")
     ax.streamplot(xs, ys, np.nan_to_num(u), np.nan_to_num(v), color="w", density=1.6, linewidth=0.6, arrowsize=0.6)
-    ax.add_patch(plt.Circle(CENTRE, DIAMETER / 2, color="0.5"))
+    ax.add_patch(plt.Circle(centre, DIAMETER / 2, color="0.5"))
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(f"Schaefer-Turek 2D-1, Re = 20, t = {snap['attrs']['time']:.2f} s, "
+    name = "3D-1Z (slice at z = 0.205 m)" if three_d else "2D-1"
+    ax.set_title(f"Schaefer-Turek {name}, Re = 20, t = {snap['attrs']['time']:.2f} s, "
                  f"D/dx = {DIAMETER / snap['attrs']['spacing']:.0f}")
     fig.colorbar(m, ax=ax, label="|u| (m/s)", shrink=0.8)
     fig.tight_layout()
@@ -182,21 +206,24 @@ def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     paths = cio.list_snapshots(run_dir, required=True)
     c_d, c_l = coefficients(run_dir, window, body, since)
     dps, profiles = [], []
+    three_d = False
     for path in (paths if since is not None else paths[-snapshots:]):
         if since is not None and cio.read_snapshot_attributes(path)["time"] < since - 1e-9:
             continue
         snap = cio.read_snapshot(path, datasets=("position", "velocity", "pressure", "kind"))
         h, dx = snap["attrs"]["smoothing_length"], snap["attrs"]["spacing"]
         dps.append(pressure_difference(snap, h))
-        xs, u = centreline_profile(snap, h, dx)
-        profiles.append(u)
+        three_d = snap["position"].shape[1] == 3
+        if not three_d:
+            xs, u = centreline_profile(snap, h, dx)
+            profiles.append(u)
     if not dps:
         raise cio.OutputError(f"{run_dir}: no snapshot at or after t = {since} s")
     spread = float(np.std(dps, ddof=1) / np.sqrt(len(dps))) if len(dps) > 1 else float("nan")
-    return {"drag_coefficient": c_d, "lift_coefficient": c_l,
-            "pressure_difference": float(np.mean(dps)),
-            "recirculation_length": wake_end(xs, np.mean(profiles, axis=0))}, snap, \
-        {"snapshots": len(dps), "dp_standard_error": spread}
+    values = {"drag_coefficient": c_d, "lift_coefficient": c_l, "pressure_difference": float(np.mean(dps))}
+    if not three_d:
+        values["recirculation_length"] = wake_end(xs, np.mean(profiles, axis=0))
+    return values, snap, {"snapshots": len(dps), "dp_standard_error": spread}
 
 
 def main(argv=None):
@@ -208,11 +235,12 @@ def main(argv=None):
     ap.add_argument("--body", default="cylinder")
     ap.add_argument("--figure")
     ap.add_argument("--output")
-    ap.add_argument("--reference", default=REFERENCE)
+    ap.add_argument("--reference", help="the reference CSV (default: the run's dimension's, data/reference/)")
     a = ap.parse_args(argv)
     try:
         values, last, spread = measure(a.run_dir, a.window, a.snapshots, a.body, a.since)
-        reference = read_reference(a.reference)
+        three_d = last["position"].shape[1] == 3
+        reference = read_reference(a.reference or (REFERENCE_3D if three_d else REFERENCE))
     except (cio.OutputError, OSError, KeyError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -229,7 +257,7 @@ def main(argv=None):
             w.writerow(["quantity", "value", "lower", "upper", "relative_error"])
             w.writerows(rows)
     if a.figure:
-        figure(last, a.figure, last["attrs"]["smoothing_length"])
+        figure(last, a.figure, last["attrs"]["smoothing_length"])  # 3D: the slice at mid-height
     return 0
 
 

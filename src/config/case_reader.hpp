@@ -370,6 +370,17 @@ std::vector<Vec> read_stl_surface(const Section& s, const std::string& key, cons
 // increasing, the first column must increase (csv_table.cpp).
 std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
                                  const std::string& columns, bool increasing);
+// The same for `count` columns (a 3D seabed's x, y, z).
+std::vector<std::vector<double>> read_number_table(const Section& s, const std::string& key,
+                                                   const std::string& case_path, const std::string& columns,
+                                                   std::size_t count, bool increasing);
+
+// A 3D seabed's height map from `key`'s file (height_map.cpp): an ESRI ASCII
+// grid (.asc: ncols, nrows, xllcorner or xllcenter, yllcorner or yllcenter,
+// cellsize, NODATA_value, then nrows rows of heights from the north, the
+// largest y) or a CSV of x, y, z on a regular grid, in any order. Refused,
+// naming the key and the line: a node missing, twice or without a height.
+HeightMap read_height_map(const Section& s, const std::string& key, const std::string& case_path);
 
 // The most time steps a case may need: beyond any machine (four months at
 // 10^5 steps/s, a case of a few particles), so that above it a key has

@@ -1,5 +1,5 @@
-// The two-column CSV tables that a case names (a seabed's x, z; an inflow
-// table's y, u): a header line, then one row of two decimal numbers a line.
+// The CSV tables that a case names (a seabed's x, z; an inflow table's y, u;
+// a 3D seabed's x, y, z): a header line, then one row of decimal numbers a line.
 // Anything else is refused with the table's file, line and column, so that a
 // typo cannot shift, drop or reinterpret a point.
 #include <sys/stat.h>
@@ -78,15 +78,17 @@ std::string case_file_bytes(const Section& s, const std::string& key, const std:
   return text;
 }
 
-std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
-                                 const std::string& columns, bool increasing) {
+std::vector<std::vector<double>> read_number_table(const Section& s, const std::string& key,
+                                                   const std::string& case_path, const std::string& columns,
+                                                   std::size_t count, bool increasing) {
   const std::filesystem::path path = std::filesystem::path(case_path).parent_path() / s.text(key);
   const std::string text = case_file_bytes(s, key, path);
   auto refuse = [&](std::size_t line, std::size_t column, const std::string& what) {
     s.fail(key, path.string() + ":" + std::to_string(line) + (column ? ":" + std::to_string(column) : "") + ": " +
                     what);
   };
-  std::vector<PlaneVec> rows;
+  const std::string how_many = count == 2 ? "two" : count == 3 ? "three" : std::to_string(count);
+  std::vector<std::vector<double>> rows;
   bool header = false;
   std::size_t n = 0;
   for (std::size_t pos = 0; pos < text.size();) {
@@ -98,9 +100,9 @@ std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, 
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     const std::vector<Field> fields = split_fields(line);
-    if (fields.size() != 2)
-      refuse(n, fields.size() > 2 ? fields[2].column : 0,
-             "expected two comma-separated columns " + columns + ", got " + std::to_string(fields.size()));
+    if (fields.size() != count)
+      refuse(n, fields.size() > count ? fields[count].column : 0,
+             "expected " + how_many + " comma-separated columns " + columns + ", got " + std::to_string(fields.size()));
     if (!header) {
       // The header names the columns; a number there is a first row without a header.
       for (const Field& f : fields)
@@ -109,11 +111,11 @@ std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, 
       header = true;
       continue;
     }
-    PlaneVec row;
-    for (int d = 0; d < 2; ++d) {
+    std::vector<double> row(count);
+    for (std::size_t d = 0; d < count; ++d) {
       const Field& f = fields[d];
       if (!decimal_number(f.text))
-        refuse(n, f.column, "expected two numbers " + columns + ": '" + f.text + "' is not a decimal number");
+        refuse(n, f.column, "expected " + how_many + " numbers " + columns + ": '" + f.text + "' is not a decimal number");
       errno = 0;
       row[d] = std::strtod(f.text.c_str(), nullptr);
       if (errno == ERANGE || !std::isfinite(row[d])) refuse(n, f.column, "the number '" + f.text + "' is out of range");
@@ -122,11 +124,19 @@ std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, 
       refuse(n, 0, "expected the first column increasing");
     if (rows.size() == kTableMaxRows)
       refuse(n, 0, "more than " + std::to_string(kTableMaxRows) + " rows, the limit for a table");
-    rows.push_back(row);
+    rows.push_back(std::move(row));
   }
   if (!header) s.fail(key, path.string() + ": empty; expected a header line and at least two rows of " + columns);
   if (rows.size() < 2) s.fail(key, path.string() + ": expected at least two rows of " + columns);
   return rows;
+}
+
+std::vector<PlaneVec> read_pair_table(const Section& s, const std::string& key, const std::string& case_path,
+                                      const std::string& columns, bool increasing) {
+  std::vector<PlaneVec> out;
+  for (const std::vector<double>& row : read_number_table(s, key, case_path, columns, 2, increasing))
+    out.emplace_back(row[0], row[1]);
+  return out;
 }
 
 }  // namespace coralsph::case_file

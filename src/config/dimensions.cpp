@@ -27,8 +27,8 @@ void validate_dimension_features(const Section& root, const CaseConfig& c) {
   if (kDimension == 2) return;
   const Section geometry = root.section("geometry");
   const std::string later =
-      " is 2D only (a 3D case holds fluid boxes, walls on the faces, periodic axes and bodies: sphere, box, cylinder)";
-  if (c.seabed.enabled) geometry.fail("seabed", "a seabed profile" + later + "; expected a wall below in 3D");
+      " is 2D only (a 3D case holds fluid boxes, walls on the faces, periodic axes, a seabed height map, open "
+      "faces and bodies: sphere, box, cylinder, STL)";
   if (!c.growth.collapses.empty()) root.section("growth").fail("collapse", "the gravity break-down" + later);
   if (c.force_reference_speed > 0.0 || c.force_reference_length > 0.0)
     root.section("output").fail(c.force_reference_speed > 0.0 ? "force_reference_speed" : "force_reference_length",

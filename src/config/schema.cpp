@@ -113,10 +113,12 @@ std::vector<KeySpec> open_geometry_keys() {
      "outward speed at the face, U_in the inflow's mean speed (needs geometry.inflow); false: p = p_b",
      nullptr},
     {"geometry.seabed", K::section, "", "", 0, 0, false,
-     "A wall along a polyline (a bathymetry profile), its layers below it, the fluid above it", nullptr},
+     "A wall along a polyline (a bathymetry profile; 3D: a height map), its layers below it, the fluid above it",
+     nullptr},
     {"geometry.seabed.file", K::string, "", nullptr, 0, 0, false,
-     "CSV of x (m), z (m) with a header line, x increasing, relative to the case file; a regular file of at most "
-     "64 MiB and 10^6 rows (CSV rules: docs/case_reference.md, Bad input)", nullptr},
+     "CSV of x (m), z (m) with a header line, x increasing (3D: x (m), y (m), z (m) at every node of a regular "
+     "grid, or an ESRI ASCII grid .asc), relative to the case file; a regular file of at most 64 MiB and 10^6 "
+     "rows (CSV rules: docs/case_reference.md, Bad input)", nullptr},
     {"geometry.seabed.layers", K::integer, "", "3", 1, 12, false,
      "Layers of boundary particles: the particles within layers * dx below the line (at least the kernel "
      "support 2h / dx)", nullptr},

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "coralsph/core/shapes.hpp"
 #include "coralsph/fluid/open_boundaries.hpp"
@@ -110,6 +111,13 @@ std::string room_hint(const CaseConfig& c) {
     if (b->enabled) buffer_box(*b, c.spacing, lo, hi), hold(lo, hi);
   for (const PlaneVec& p : c.seabed.enabled ? c.seabed.points : std::vector<PlaneVec>{})
     hold(from_plane(p) - from_plane(0.0, c.seabed.layers * c.spacing), from_plane(p));
+  if (kDimension == 3 && c.seabed.enabled) {
+    const auto [a, b] = std::minmax_element(c.seabed.map.heights.begin(), c.seabed.map.heights.end());
+    lo = c.domain_min, hi = c.domain_max;
+    lo[kUp] = *a - c.seabed.layers * c.spacing;
+    hi[kUp] = *b;
+    hold(lo, hi);
+  }
   return "; at particles.spacing = " + std::to_string(c.spacing) + " m the layers need a domain of at least " +
          pair(need_lo) + "-" + pair(need_hi) + " (domain.min, domain.max)";
 }
@@ -147,7 +155,35 @@ void validate_wall(const Section& s, const WallRegion& w, const CaseConfig& c) {
 // 10^5 points is checked in linear time.
 constexpr std::size_t kCrossingTestPoints = 5000;
 
+// A 3D seabed's height map lies under the domain (a survey may reach beyond
+// it: the bed is cut at the domain's sides), and every node under the domain
+// lies, with its layers, in the domain's height.
+void validate_height_map(const Section& s, const CaseConfig& c) {
+  const HeightMap& m = c.seabed.map;
+  require_layers_cover_support(s, c.seabed.layers, c);
+  if (m.x0 >= c.domain_max[0] || m.x1() <= c.domain_min[0] || m.y0 >= c.domain_max[1] || m.y1() <= c.domain_min[1])
+    s.fail("file", "the height map's nodes span x " + std::to_string(m.x0) + " to " + std::to_string(m.x1()) +
+                       ", y " + std::to_string(m.y0) + " to " + std::to_string(m.y1()) +
+                       " m, outside the domain " + domain_text(c) + ": expected a map under it");
+  const double thick = c.seabed.layers * c.spacing;
+  for (int j = 0; j < m.ny; ++j)
+    for (int i = 0; i < m.nx; ++i) {
+      const double x = m.x0 + i * m.step_x, y = m.y0 + j * m.step_y, z = m.at(i, j);
+      if (x < c.domain_min[0] - m.step_x || x > c.domain_max[0] + m.step_x || y < c.domain_min[1] - m.step_y ||
+          y > c.domain_max[1] + m.step_y)
+        continue;  // a node beyond the domain's cells
+      if (z - thick < c.domain_min[kUp] - 1e-12 || z > c.domain_max[kUp])
+        s.fail("file", "the height map's node (" + std::to_string(x) + ", " + std::to_string(y) + ") at z = " +
+                           std::to_string(z) + " m with its " + std::to_string(c.seabed.layers) +
+                           " layers leaves the domain " + domain_text(c) + room_hint(c));
+    }
+}
+
 void validate_seabed(const Section& s, const CaseConfig& c) {
+  if (kDimension == 3) {
+    validate_height_map(s, c);
+    return;
+  }
   const std::vector<PlaneVec>& pts = c.seabed.points;
   std::size_t turn = 0;
   for (std::size_t i = 1; i < pts.size() && turn == 0; ++i)
@@ -204,6 +240,25 @@ void validate_body_3d(const Section& s, std::size_t index, const CaseConfig& c) 
     if (boxes_overlap(lo, hi, wlo, whi, tolerance))
       s.fail_here("the obstacle's box " + pair(lo) + "-" + pair(hi) + " overlaps the layers of geometry.walls." +
                   std::to_string(w) + " (" + pair(wlo) + "-" + pair(whi) + ")");
+  }
+  if (c.seabed.enabled) {
+    // The bed's highest point under the body's footprint (its corners and the map's nodes within it).
+    const HeightMap& m = c.seabed.map;
+    double top = -std::numeric_limits<double>::infinity();
+    for (int corner = 0; corner < 4; ++corner) {
+      Vec r = lo;
+      r[0] = corner & 1 ? hi[0] : lo[0];
+      r[1] = corner & 2 ? hi[1] : lo[1];
+      top = std::max(top, seabed_height(c.seabed, r));
+    }
+    for (int j = 0; j < m.ny; ++j)
+      for (int i = 0; i < m.nx; ++i) {
+        const double x = m.x0 + i * m.step_x, y = m.y0 + j * m.step_y;
+        if (x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1]) top = std::max(top, m.at(i, j));
+      }
+    if (lo[kUp] < top - tolerance)
+      s.fail_here("the obstacle's box " + pair(lo) + "-" + pair(hi) + " reaches below geometry.seabed (up to z = " +
+                  std::to_string(top) + " m under it); expected a body in the water above it");
   }
   for (std::size_t k = 0; k < index; ++k) {
     if (c.obstacles[k].name == o.name) s.fail("name", "the name '" + o.name + "' is taken by geometry.obstacles." +
@@ -338,6 +393,14 @@ void validate_open_boundaries(const Section& root, const CaseConfig& c) {
     validate_inflow(geometry.section("inflow"), c);
   }
   if (c.outflow.enabled) validate_open_boundary(geometry.section("outflow"), c.outflow, c);
+  for (const auto& [key, b] : {std::pair<const char*, const OpenBoundarySettings*>{"inflow", &c.inflow},
+                               {"outflow", &c.outflow}}) {
+    const std::vector<PlaneVec>& bed = b->bed_under_face;
+    const auto unmapped = std::count_if(bed.begin(), bed.end(), [](const PlaneVec& q) { return std::isnan(q[1]); });
+    if (unmapped > 0)  // bed_under_face is empty where the map is under none of the face
+      geometry.section(key).fail_here("the face is over the seabed's height map in part only: expected the map under "
+                                      "the whole face's width, or under none of it");
+  }
   if (c.outflow.non_reflecting && !c.inflow.enabled)
     geometry.section("outflow").fail("non_reflecting", "needs geometry.inflow (its mean speed is the outflow's reference)");
   if (!c.inflow.enabled && !c.outflow.enabled) return;

@@ -49,6 +49,49 @@ double interpolate_rows(const std::vector<PlaneVec>& rows, double x) {
   return a[1] + (b[1] - a[1]) * (x - a[0]) / (b[0] - a[0]);
 }
 
+namespace {
+// The height map's cell under (x, y): its lower node (i, j) and the fractions
+// (tx, ty) across it; false outside the map.
+bool map_cell(const HeightMap& m, double x, double y, int& i, int& j, double& tx, double& ty) {
+  const double fx = (x - m.x0) / m.step_x, fy = (y - m.y0) / m.step_y;
+  const double slack = 1e-9;
+  if (!(fx >= -slack && fx <= m.nx - 1 + slack && fy >= -slack && fy <= m.ny - 1 + slack)) return false;
+  i = std::clamp(static_cast<int>(std::floor(fx)), 0, m.nx - 2);
+  j = std::clamp(static_cast<int>(std::floor(fy)), 0, m.ny - 2);
+  tx = fx - i;
+  ty = fy - j;
+  return true;
+}
+}  // namespace
+
+double seabed_height(const Seabed& bed, const Vec& r) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!bed.enabled) return nan;
+  if constexpr (kDimension == 2) {
+    const std::vector<PlaneVec>& p = bed.points;
+    if (r[0] < p.front()[0] || r[0] > p.back()[0]) return nan;
+    return interpolate_rows(p, r[0]);
+  } else {
+    const HeightMap& m = bed.map;
+    int i = 0, j = 0;
+    double tx = 0.0, ty = 0.0;
+    if (!map_cell(m, r[0], r[1], i, j, tx, ty)) return nan;
+    return (1 - tx) * (1 - ty) * m.at(i, j) + tx * (1 - ty) * m.at(i + 1, j) + (1 - tx) * ty * m.at(i, j + 1) +
+           tx * ty * m.at(i + 1, j + 1);
+  }
+}
+
+double seabed_slope_factor(const Seabed& bed, const Vec& r) {
+  if (kDimension == 2 || !bed.enabled) return 1.0;
+  const HeightMap& m = bed.map;
+  int i = 0, j = 0;
+  double tx = 0.0, ty = 0.0;
+  if (!map_cell(m, r[0], r[1], i, j, tx, ty)) return 1.0;
+  const double gx = ((1 - ty) * (m.at(i + 1, j) - m.at(i, j)) + ty * (m.at(i + 1, j + 1) - m.at(i, j + 1))) / m.step_x;
+  const double gy = ((1 - tx) * (m.at(i, j + 1) - m.at(i, j)) + tx * (m.at(i + 1, j + 1) - m.at(i + 1, j))) / m.step_y;
+  return std::sqrt(1.0 + gx * gx + gy * gy);
+}
+
 bool point_in_polygon(const std::vector<PlaneVec>& poly, const PlaneVec& p) {
   bool in = false;
   const std::size_t n = poly.size();

@@ -9,6 +9,13 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
+namespace {
+// The log law's u at the height z above the bed: u*/kappa ln(z / z0), 0 below z0.
+double log_law_speed(const OpenBoundarySettings& b, double z) {
+  return z > b.roughness_length ? b.friction_velocity / kVonKarman * std::log(z / b.roughness_length) : 0.0;
+}
+}  // namespace
+
 double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
   const double y0 = b.from[kUp], y1 = b.to[kUp];
   const double sign = b.side == WallSide::left ? 1.0 : -1.0;  // into the domain
@@ -17,11 +24,7 @@ double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
     case InflowProfile::uniform: u = b.speed; break;
     case InflowProfile::parabolic:
     case InflowProfile::duct: u = 4.0 * b.speed * (y - y0) * (y1 - y) / ((y1 - y0) * (y1 - y0)); break;
-    case InflowProfile::log_law: {
-      const double z = y - y0;  // above the bed at the segment's lower end
-      u = z > b.roughness_length ? b.friction_velocity / kVonKarman * std::log(z / b.roughness_length) : 0.0;
-      break;
-    }
+    case InflowProfile::log_law: u = log_law_speed(b, y - y0); break;  // above the bed at the segment's lower end
     case InflowProfile::table: {
       const std::vector<PlaneVec>& t = b.table;
       if (y <= t.front()[0]) u = t.front()[1];
@@ -34,6 +37,10 @@ double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
 }
 
 double inflow_speed_at(const OpenBoundarySettings& b, const Vec& r) {
+  if (kDimension == 3 && b.profile == InflowProfile::log_law && !b.bed_under_face.empty()) {
+    const double sign = b.side == WallSide::left ? 1.0 : -1.0;
+    return sign * log_law_speed(b, r[kUp] - interpolate_rows(b.bed_under_face, r[1]));
+  }
   const double u = inflow_profile_speed(b, r[kUp]);
   if (kDimension == 2 || b.profile != InflowProfile::duct) return u;
   const double y0 = b.from[1], y1 = b.to[1];
@@ -88,10 +95,29 @@ Vec buffer_point(const OpenBoundarySettings& b, int k, int m, int j, double dx) 
   return r;
 }
 
+bool below_bed_under_face(const OpenBoundarySettings& b, const Vec& r) {
+  return kDimension == 3 && !b.bed_under_face.empty() && r[kUp] < interpolate_rows(b.bed_under_face, r[1]);
+}
+
+std::vector<Vec> buffer_points(const OpenBoundarySettings& b, double dx) {
+  std::vector<Vec> out;
+  const int rows = buffer_rows(b, dx), lateral = buffer_lateral_rows(b, dx);
+  for (int k = 0; k < b.layers; ++k)
+    for (int m = 0; m < lateral; ++m)
+      for (int j = 0; j < rows; ++j) {
+        const Vec r = buffer_point(b, k, m, j, dx);
+        if (!below_bed_under_face(b, r)) out.push_back(r);
+      }
+  return out;
+}
+
 double inflow_volume_flux(const OpenBoundarySettings& b, double dx) {
   double sum = 0.0;
   for (int m = 0; m < buffer_lateral_rows(b, dx); ++m)
-    for (int j = 0; j < buffer_rows(b, dx); ++j) sum += std::abs(inflow_speed_at(b, buffer_point(b, 0, m, j, dx)));
+    for (int j = 0; j < buffer_rows(b, dx); ++j) {
+      const Vec r = buffer_point(b, 0, m, j, dx);
+      if (!below_bed_under_face(b, r)) sum += std::abs(inflow_speed_at(b, r));
+    }
   return sum * std::pow(dx, kDimension - 1);
 }
 
@@ -107,16 +133,10 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
     const OpenBoundarySettings& b = which == 0 ? inflow : outflow;
     if (!b.enabled) continue;
     const Kind kind = which == 0 ? Kind::inflow_buffer : Kind::outflow_buffer;
-    const int rows = buffer_rows(b, dx), lateral = buffer_lateral_rows(b, dx);
-    for (int k = 0; k < b.layers; ++k) {
-      for (int m = 0; m < lateral; ++m) {
-        for (int j = 0; j < rows; ++j) {
-          const Vec r = buffer_point(b, k, m, j, dx);
-          Vec v = Vec::Zero();
-          if (which == 0) v[0] = inflow_ramp(b, 0.0) * inflow_speed_at(b, r);
-          p.push_back(r, v, density, mass, kind);
-        }
-      }
+    for (const Vec& r : buffer_points(b, dx)) {
+      Vec v = Vec::Zero();
+      if (which == 0) v[0] = inflow_ramp(b, 0.0) * inflow_speed_at(b, r);
+      p.push_back(r, v, density, mass, kind);
     }
   }
 }

@@ -127,55 +127,81 @@ std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
   return count;
 }
 
-// The seabed's height at x (linear between its points); NaN outside its x range.
-double bed_height(const Seabed& bed, double x) {
-  const std::vector<PlaneVec>& p = bed.points;
-  if (!bed.enabled || x < p.front()[0] || x > p.back()[0]) return std::numeric_limits<double>::quiet_NaN();
-  return interpolate_rows(p, x);
-}
-
-// The fluid block's points of column i below the seabed (y < z(x)): the
-// lowest ones, counted from the bed height so that the build and the
-// estimate agree exactly.
-std::int64_t points_below_bed(const FluidBlock& b, const Seabed& bed, std::int64_t i, std::int64_t ny, double dx) {
-  const double z = bed_height(bed, b.min[0] + (i + 0.5) * dx);
+// The fluid block's points of column `column` below the seabed (up < z(x),
+// 3D: z(x, y)): the lowest ones, counted from the bed height so that the
+// build and the estimate agree exactly. The columns: x first, then y in 3D.
+std::int64_t points_below_bed(const FluidBlock& b, const Seabed& bed, const BlockLattice& l, std::int64_t column,
+                              double dx) {
+  Vec r = b.min;
+  r[0] += (column % l.n[0] + 0.5) * dx;
+  if constexpr (kDimension == 3) r[1] += (column / l.n[0] + 0.5) * dx;
+  const double z = seabed_height(bed, r);
   if (std::isnan(z)) return 0;
   const double n = std::ceil((z - b.min[kUp]) / dx - 0.5);
-  return n <= 0.0 ? 0 : std::min<std::int64_t>(ny, static_cast<std::int64_t>(n));
+  return n <= 0.0 ? 0 : std::min<std::int64_t>(l.n[kUp], static_cast<std::int64_t>(n));
 }
+
+// The block's columns (x, and y in 3D): the points below the bed are counted per column.
+std::int64_t block_columns(const BlockLattice& l) { return kDimension == 3 ? l.n[0] * l.n[1] : l.n[0]; }
 
 std::int64_t block_points_below_bed(const FluidBlock& b, const Seabed& bed, double dx) {
   if (!bed.enabled) return 0;
   const BlockLattice l = block_lattice(b, dx);
   std::int64_t n = 0;
-  for (std::int64_t i = 0; i < l.n[0]; ++i) n += points_below_bed(b, bed, i, l.n[kUp], dx);
+  for (std::int64_t i = 0; i < block_columns(l); ++i) n += points_below_bed(b, bed, l, i, dx);
   return n;
 }
 
-// The seabed's particles: the domain's lattice points below the line within
-// layers * dx of it (a normal thickness, the same on a slope as on the flat);
-// the vertical plane (2D; config refuses a seabed in 3D).
+// The seabed's particles: the domain's lattice points below the bed within
+// layers * dx of it along its normal (the same thickness on a slope as on
+// the flat). 2D: the distance to the profile; 3D: the depth below the height
+// map over the slope factor sqrt(1 + |grad z|^2), the normal's for a bed
+// that is a plane across the kernel's reach.
 std::vector<Vec> seabed_points(const CaseConfig& c) {
   std::vector<Vec> out;
   const Seabed& bed = c.seabed;
   if (!bed.enabled) return out;
   const double dx = c.spacing, thick = bed.layers * dx;
-  double zmin = bed.points.front()[1], zmax = zmin;
-  for (const PlaneVec& q : bed.points) {
-    zmin = std::min(zmin, q[1]);
-    zmax = std::max(zmax, q[1]);
+  double zmin = 0.0, zmax = 0.0;
+  Vec lo = c.domain_min, hi = c.domain_max;  // the bed's horizontal extent
+  if constexpr (kDimension == 2) {
+    zmin = zmax = bed.points.front()[1];
+    for (const PlaneVec& q : bed.points) zmin = std::min(zmin, q[1]), zmax = std::max(zmax, q[1]);
+    lo[0] = bed.points.front()[0];
+    hi[0] = bed.points.back()[0];
+  } else {
+    const auto [a, b] = std::minmax_element(bed.map.heights.begin(), bed.map.heights.end());
+    zmin = *a;
+    zmax = *b;
+    // The map cut at the domain's sides (a survey may reach beyond them).
+    lo[0] = std::max(bed.map.x0, c.domain_min[0]), hi[0] = std::min(bed.map.x1(), c.domain_max[0]);
+    lo[1] = std::max(bed.map.y0, c.domain_min[1]), hi[1] = std::min(bed.map.y1(), c.domain_max[1]);
   }
-  const auto i0 = static_cast<std::int64_t>(std::floor((bed.points.front()[0] - c.domain_min[0]) / dx - 0.5));
-  const auto i1 = static_cast<std::int64_t>(std::ceil((bed.points.back()[0] - c.domain_min[0]) / dx));
-  const auto j0 = static_cast<std::int64_t>(std::floor((zmin - thick - c.domain_min[kUp]) / dx - 0.5));
-  const auto j1 = static_cast<std::int64_t>(std::ceil((zmax - c.domain_min[kUp]) / dx));
-  for (std::int64_t j = j0; j <= j1; ++j)
-    for (std::int64_t i = i0; i <= i1; ++i) {
-      const Vec r = c.domain_min + from_plane(i + 0.5, j + 0.5) * dx;
-      const double z = bed_height(bed, r[0]);
-      if (!std::isnan(z) && r[kUp] < z && distance_to_polyline(bed.points, plane_of(r)) <= thick * (1 + 1e-9))
-        out.push_back(r);
-    }
+  lo[kUp] = zmin - thick * (kDimension == 3 ? 4.0 : 1.0);  // 3D: room for slopes up to 75 degrees
+  hi[kUp] = zmax;
+  Index first{}, n{};
+  for (int d = 0; d < kDimension; ++d) {
+    first[d] = static_cast<std::int64_t>(std::floor((lo[d] - c.domain_min[d]) / dx - 0.5));
+    const auto last = static_cast<std::int64_t>(std::ceil((hi[d] - c.domain_min[d]) / dx));
+    n[d] = std::max<std::int64_t>(0, last - first[d] + 1);
+  }
+  // Up outermost, then y, then x: the 2D order (rows from the bottom up, each along x).
+  Index order_n{};
+  order_n[0] = n[0];
+  if constexpr (kDimension == 3) order_n[1] = n[1];
+  order_n[kUp] = n[kUp];
+  for_each_index(order_n, [&](const Index& k) {
+    Vec offset;  // in lattice spacings
+    for (int d = 0; d < kDimension; ++d) offset[d] = static_cast<double>(first[d] + k[d]) + 0.5;
+    const Vec r = c.domain_min + offset * dx;
+    const double z = seabed_height(bed, r);
+    if (std::isnan(z) || !(r[kUp] < z)) return;
+    if (kDimension == 3 && ((r - c.domain_min).minCoeff() < 0.0 || (c.domain_max - r).minCoeff() < 0.0)) return;
+    const bool within = kDimension == 2
+                            ? distance_to_polyline(bed.points, plane_of(r)) <= thick * (1 + 1e-9)
+                            : z - r[kUp] <= thick * seabed_slope_factor(bed, r) * (1 + 1e-9);
+    if (within) out.push_back(r);
+  });
   return out;
 }
 
@@ -319,9 +345,7 @@ BuildCounts build_counts(const CaseConfig& c) {
   n.seabed = static_cast<double>(seabed_points(c).size());
   for (const Obstacle& o : c.obstacles) n.obstacles.push_back(static_cast<double>(obstacle_points(o, c).size()));
   for (const OpenBoundarySettings* b : {&c.inflow, &c.outflow})
-    if (b->enabled)
-      n.buffers += static_cast<double>(b->layers) * static_cast<double>(buffer_rows(*b, c.spacing)) *
-                   static_cast<double>(buffer_lateral_rows(*b, c.spacing));
+    if (b->enabled) n.buffers += static_cast<double>(buffer_points(*b, c.spacing).size());
   return n;
 }
 }  // namespace
@@ -407,10 +431,11 @@ ParticleSet build_particles(const CaseConfig& c, std::vector<ParticleRegion>& re
     const FluidBlock& b = c.fluid_blocks[n];
     const std::size_t first = p.size();
     const BlockLattice l = block_lattice(b, dx);
-    std::vector<std::int64_t> below(c.seabed.enabled ? l.n[0] : 0);  // the fluid's place is above the seabed
-    for (std::size_t i = 0; i < below.size(); ++i) below[i] = points_below_bed(b, c.seabed, i, l.n[kUp], dx);
+    // The fluid's place is above the seabed: the points below it per column.
+    std::vector<std::int64_t> below(c.seabed.enabled ? block_columns(l) : 0);
+    for (std::size_t i = 0; i < below.size(); ++i) below[i] = points_below_bed(b, c.seabed, l, i, dx);
     for_each_index(l.n, [&](const Index& i) {
-      if (!below.empty() && i[kUp] < below[i[0]]) return;
+      if (!below.empty() && i[kUp] < below[kDimension == 3 ? i[0] + l.n[0] * i[1] : i[0]]) return;
       Vec r = block_point(b, i, dx);
       if (!c.obstacles.empty() && inside_any_obstacle(c, r)) return;  // the body's particles take its place
       if (c.jitter > 0.0) r += jitter_vector<kDimension>(jitter);

@@ -40,11 +40,23 @@ struct WallRegion {
   bool extend_ends = false;                  // extend by layers*dx past both ends of each axis along it (closed corners)
 };
 
-// A wall along a polyline (geometry.seabed): the boundary particles of the
-// domain's lattice within layers * dx below it; the fluid above it.
+// A seabed's heights in 3D: z at the nodes x0 + i step_x, y0 + j step_y of a
+// regular grid (i < nx, j < ny), bilinear between them.
+struct HeightMap {
+  double x0 = 0.0, y0 = 0.0, step_x = 0.0, step_y = 0.0;  // m
+  int nx = 0, ny = 0;
+  std::vector<double> heights;  // m, node (i, j) at j * nx + i
+  double at(int i, int j) const { return heights[static_cast<std::size_t>(j) * nx + i]; }
+  double x1() const { return x0 + (nx - 1) * step_x; }
+  double y1() const { return y0 + (ny - 1) * step_y; }
+};
+
+// A wall along a polyline (geometry.seabed; in 3D a height map): the boundary
+// particles of the domain's lattice within layers * dx below it; the fluid above it.
 struct Seabed {
   bool enabled = false;
-  std::vector<PlaneVec> points;  // (x, z), m, x increasing
+  std::vector<PlaneVec> points;  // 2D: (x, z), m, x increasing
+  HeightMap map;                 // 3D
   int layers = 3;
 };
 

@@ -32,6 +32,14 @@ double distance_to_polyline(const std::vector<PlaneVec>& points, const PlaneVec&
 // [rows.front()[0], rows.back()[0]] (a seabed's z(x), an inflow table's u(y)).
 double interpolate_rows(const std::vector<PlaneVec>& rows, double x);
 
+// The seabed's height under r, m (2D: the profile's z at r's x; 3D: the
+// height map bilinear at r's x, y); NaN outside the profile or the map.
+double seabed_height(const Seabed& bed, const Vec& r);
+
+// sqrt(1 + |grad z|^2) of the seabed under r (1 in 2D): a thickness along
+// the normal over the vertical one, for a bed that is locally a plane.
+double seabed_slope_factor(const Seabed& bed, const Vec& r);
+
 // Signed area of the polygon, m^2 (positive counter-clockwise).
 double polygon_area(const std::vector<PlaneVec>& polygon);
 
