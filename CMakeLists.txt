@@ -224,6 +224,7 @@ if(CORALSPH_TESTS)
     tests/case_3d/test_food_3d.cpp
     tests/case_3d/test_open_boundaries_3d.cpp
     tests/case_3d/test_seabed_3d.cpp
+    tests/case_3d/test_collapse_3d.cpp
   )
   # With the 3D case layers (tests/case_3d/: the shipped 3D cases, 3D walls);
   # they are not in the dimension's namespace, so no 2D case layer joins them.

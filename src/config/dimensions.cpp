@@ -25,11 +25,6 @@ void check_dimensions(const Section& root, CaseConfig& c) {
 
 void validate_dimension_features(const Section& root, const CaseConfig& c) {
   if (kDimension == 2) return;
-  const Section geometry = root.section("geometry");
-  const std::string later =
-      " is 2D only (a 3D case holds fluid boxes, walls on the faces, periodic axes, a seabed height map, open "
-      "faces and bodies: sphere, box, cylinder, STL)";
-  if (!c.growth.collapses.empty()) root.section("growth").fail("collapse", "the gravity break-down" + later);
   if (c.force_reference_speed > 0.0 || c.force_reference_length > 0.0)
     root.section("output").fail(c.force_reference_speed > 0.0 ? "force_reference_speed" : "force_reference_length",
                                 "the coefficients c_D and c_L (per metre of depth) are 2D only; a 3D forces.csv "

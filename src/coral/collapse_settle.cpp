@@ -70,12 +70,25 @@ void resolve_contacts(const RubbleNeighbourhood& n, Vec& r, Vec& v) {
 }
 
 // Resting obstacles touching r (within 1 %: the projections converge only so
-// far), and whether some hold it from below on its left and on its right.
+// far), and whether those below its centre hold it from below on every side:
+// in 2D one on its left and one on its right; in 3D the centre's vertical
+// passes through the polygon of their horizontal offsets (no gap of half a
+// turn or more between their directions around it).
 struct Supports {
   std::size_t contacts = 0;
   std::size_t below = SIZE_MAX;  // a contact below the centre
   Vec below_d = Vec::Zero();     // r - r_below
   bool left = false, right = false;
+  std::vector<double> below_directions;  // 3D: the angles of the contacts' horizontal offsets r - r_j, rad
+  bool held_from_below() const {
+    if (kDimension == 2) return left && right;
+    if (below_directions.size() < 3) return false;
+    std::vector<double> a = below_directions;
+    std::sort(a.begin(), a.end());
+    double gap = a.front() + 2.0 * kPi - a.back();
+    for (std::size_t k = 1; k < a.size(); ++k) gap = std::max(gap, a[k] - a[k - 1]);
+    return gap < kPi - 1e-9;
+  }
 };
 Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
   Supports s;
@@ -88,26 +101,39 @@ Supports find_supports(const RubbleNeighbourhood& n, const Vec& r) {
       s.below_d = d;
       if (d[0] > 0.0) s.left = true;
       if (d[0] < 0.0) s.right = true;
+      if (kDimension == 3 && (d[0] != 0.0 || d[1] != 0.0)) s.below_directions.push_back(std::atan2(d[1], d[0]));
     }
   });
   return s;
 }
 
 // Balanced on top of a single particle: tips it over (rotates it about that
-// particle by 0.02 rad away from the vertical; by id parity when exactly on
-// top) and gives it the speed of one step of fall along the circle. False
-// when it is not balanced there or the tipped place is taken.
+// particle by 0.02 rad away from the vertical, in the vertical plane through
+// its offset, x in 2D; exactly on top, along x by id parity, in 3D along +/-x
+// or +/-y by the id's last two bits) and gives it
+// the speed of one step of fall along the circle. False when it is not
+// balanced there or the tipped place is taken.
 bool tip_over(const RubbleNeighbourhood& n, const Supports& s, double fall_per_step, Vec& r, Vec& v) {
   const std::size_t below = s.below;
   const Vec d = s.below_d;
-  const double angle = std::atan2(d[0], d[kUp]);
+  Vec along = Vec::Zero(), up = Vec::Zero();  // the tipping plane's horizontal and vertical unit vectors
+  up[kUp] = 1.0;
+  along[0] = 1.0;
+  double across = d[0];  // the offset's horizontal part along `along`
+  if constexpr (kDimension == 3) {
+    across = std::hypot(d[0], d[1]);
+    if (across > 0.0) along = Vec(d[0] / across, d[1] / across, 0.0);
+    else if (n.p.id[n.i] / 2 % 2) along = Vec(0.0, 1.0, 0.0);  // exactly on top: along x or y by id, +/- by parity
+  }
+  const double angle = std::atan2(across, d[kUp]);
   if (std::abs(angle) >= 0.01) return false;
-  const double sign = d[0] != 0.0 ? (d[0] > 0.0 ? 1.0 : -1.0) : (n.p.id[n.i] % 2 ? 1.0 : -1.0);
+  const double sign = across != 0.0 ? (across > 0.0 ? 1.0 : -1.0) : (n.p.id[n.i] % 2 ? 1.0 : -1.0);
   const double a = angle + sign * 0.02, radius = d.norm();
-  const Vec tipped = r - d + radius * from_plane(std::sin(a), std::cos(a));
+  const Vec out = std::sin(a) * along + std::cos(a) * up, tangent = std::cos(a) * along - std::sin(a) * up;
+  const Vec tipped = r - d + radius * out;
   if (tipped[kUp] > n.start[kUp] || n.overlaps(tipped, below)) return false;
   r = tipped;
-  v = sign * fall_per_step * from_plane(std::cos(a), -std::sin(a));
+  v = sign * fall_per_step * tangent;
   return true;
 }
 
@@ -166,7 +192,7 @@ SettleStepResult settle_step(ParticleSet& p, const Domain& domain, double spacin
     const bool blocked = r[kUp] > n.start[kUp] || n.overlaps(r);
     if (blocked) r = n.start;
     const Supports s = find_supports(n, r);
-    bool rest = s.left && s.right;  // held from below on both sides
+    bool rest = s.held_from_below();
     if (!rest && (blocked || v.norm() == 0.0)) {
       // Jammed where it touches something, unless it is only balanced on top of one particle.
       rest = s.contacts > 0;
