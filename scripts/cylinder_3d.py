@@ -20,7 +20,6 @@ import argparse
 import csv
 import math
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -29,6 +28,7 @@ sys.path.insert(0, HERE)
 import requirements  # noqa: E402  (one line and exit 2 when a package is missing)
 requirements.require("numpy", "h5py", "scipy")
 import cylinder  # noqa: E402
+import study_runs  # noqa: E402
 
 CASE = os.path.join(REPO, "cases", "cylinder_3d1z.yaml")
 H = 0.41        # m, the channel's side
@@ -45,15 +45,11 @@ def resolution_sets(n: int) -> list[str]:
     return sets
 
 
-def finished(run_dir: str) -> bool:
-    log = os.path.join(run_dir, "run.log")
-    return os.path.exists(log) and "finished at t" in open(log).read()
-
-
 def run(n: int, a) -> str:
     out = os.path.join(a.output, f"N{n}")
-    if a.no_run or finished(out):
+    if a.no_run:
         return out
+    return study_runs.run_once(a.binary, CASE, out, resolution_sets(n) + a.set, a.threads, f"cylinder_3d: {n} across")
     cmd = [a.binary, CASE, "--output", out, "--overwrite", "--quiet", "--threads", str(a.threads)]
     for s in resolution_sets(n) + a.set:
         cmd += ["--set", s]

@@ -26,7 +26,6 @@ from __future__ import annotations
 import argparse
 import csv
 import os
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -37,6 +36,7 @@ requirements.require("numpy", "h5py")
 import numpy as np  # noqa: E402
 import analytic  # noqa: E402
 import coralsph_io as cio  # noqa: E402
+import study_runs  # noqa: E402
 
 CASE = os.path.join(REPO, "cases", "duct_poiseuille_3d.yaml")
 L = 1.0e-3  # m, the duct's side
@@ -60,15 +60,12 @@ def resolution_sets(n: int) -> list[str]:
     return sets + [f"time.end={END}", f"output.every={EVERY}"]
 
 
-def finished(run_dir: str) -> bool:
-    log = os.path.join(run_dir, "run.log")
-    return os.path.exists(log) and "finished at t" in open(log).read()
-
-
 def run(n: int, a) -> str:
     out = os.path.join(a.output, f"duct_N{n}")
-    if a.no_run or finished(out):
+    if a.no_run:
         return out
+    return study_runs.run_once(a.binary, CASE, out, resolution_sets(n) + a.set, a.threads,
+                               f"duct_poiseuille: {n} across")
     cmd = [a.binary, CASE, "--output", out, "--overwrite", "--quiet", "--threads", str(a.threads)]
     for s in resolution_sets(n) + a.set:
         cmd += ["--set", s]

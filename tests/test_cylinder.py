@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Tests of scripts/cylinder.py (the Schaefer-Turek 2D-1 quantities) on a
-synthetic run directory: forces.csv rows and one snapshot written with h5py
+"""Tests of scripts/cylinder.py (the Schaefer-Turek 2D-1 quantities, and
+3D-1Z's of a 3D run) on synthetic run directories: forces.csv rows and one snapshot written with h5py
 in the layout of src/output/snapshots.cpp, with fields whose answers are known; and, with
 the coralsph binary (--binary), the coarse regression run of
 cases/cylinder_re20.yaml at D/dx = 10 (about a minute on one core).
@@ -114,6 +114,52 @@ class CylinderTest(unittest.TestCase):
         status, _, stderr = unittest_main.run_main(cylinder.main, os.path.join(self.tmp.name, "missing"))
         self.assertEqual(status, 2)
         self.assertIn("error:", stderr)
+
+
+def write_run_3d(directory: str) -> None:
+    """A 3D run: forces.csv with Fx, Fy, Fz (c_D = 6.15, c_L = 0.009 over D H) and one snapshot."""
+    os.makedirs(os.path.join(directory, "snapshots"))
+    scale = 0.5 * cylinder.DENSITY_3D * cylinder.MEAN_SPEED_3D ** 2 * cylinder.DIAMETER * cylinder.HEIGHT_3D
+    with open(os.path.join(directory, "forces.csv"), "w") as f:
+        f.write("time,body,Fx,Fy,Fz,Fx_pressure,Fy_pressure,Fz_pressure,Fx_viscous,Fy_viscous,Fz_viscous\n")
+        for t in np.arange(0.0, 4.0, 0.01):
+            fx, fy = (6.15 * scale, 0.009 * scale) if t >= 3.0 else (50.0, 50.0)
+            f.write(f"{t!r},cylinder,{fx!r},{fy!r},1,0,0,0,0,0,0\n")
+    dx3 = 0.01
+    xs, ys, zs = np.arange(0.3, 0.7, dx3) + dx3 / 2, np.arange(0.0, 0.41, dx3) + dx3 / 2, np.arange(0.1, 0.3, dx3)
+    gx, gy, gz = np.meshgrid(xs, ys, zs, indexing="ij")
+    pos = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
+    pos = pos[np.linalg.norm(pos[:, :2] - cylinder.CENTRE_3D, axis=1) >= 0.05]
+    p = 1.0 - 0.17 / 0.1 * (pos[:, 0] - 0.45) + 0.2 * (pos[:, 2] - 0.205)  # dp = 0.17 Pa at mid-height
+    with h5py.File(os.path.join(directory, "snapshots", "snapshot_000000.h5"), "w") as f:
+        f["position"] = pos
+        f["velocity"] = np.zeros_like(pos)
+        f["pressure"] = p
+        f["kind"] = np.zeros(len(pos), dtype=np.uint8)
+        f["id"] = np.arange(len(pos), dtype=np.uint64)
+        f.attrs["time"] = 4.0
+        f.attrs["spacing"] = dx3
+        f.attrs["smoothing_length"] = 1.3 * dx3
+
+
+class Cylinder3dTest(unittest.TestCase):
+    """The 3D-1Z quantities of a 3D run: c_D, c_L from Fx, Fy over D H, dp at mid-height, no L_a."""
+
+    def test_quantities_and_reference(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            run = os.path.join(tmp, "run")
+            write_run_3d(run)
+            values, _, _ = cylinder.measure(run, since=3.0)
+            self.assertAlmostEqual(values["drag_coefficient"], 6.15, delta=1e-9)
+            self.assertAlmostEqual(values["lift_coefficient"], 0.009, delta=1e-9)
+            self.assertAlmostEqual(values["pressure_difference"], 0.17, delta=0.01 * 0.17)
+            self.assertNotIn("recirculation_length", values)
+            out = os.path.join(tmp, "st.csv")
+            status, stdout, _ = unittest_main.run_main(cylinder.main, run, "--since", "3", "--output", out)
+            self.assertEqual(status, 0, stdout)
+            with open(out) as f:
+                drag = [line for line in f.read().splitlines() if line.startswith("drag_coefficient")][0].split(",")
+            self.assertEqual((float(drag[2]), float(drag[3])), (6.05, 6.25))   # schafer_turek_3d1z.csv
 
 
 # The coarse run: D/dx = 10 (the domain and walls widened for its 4-layer buffers of 0.04 m).

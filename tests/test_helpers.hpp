@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers for the tests: small particle sets and sorted grids.
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -54,6 +55,25 @@ inline std::string edited_case_error(const std::string& case_file, const std::st
     return e.what();
   }
   return "";
+}
+
+// edited_case_error with `to` naming a data file written for the call: the
+// file tests/data/<stem>_<pid><extension> holds contents while the case is
+// parsed ("@FILE@" in `to` stands for its name).
+inline std::string edited_case_error_with_file(const std::string& case_file, const std::string& from,
+                                               const std::string& to, const std::string& stem,
+                                               const std::string& extension, const std::string& contents) {
+  const std::string name = stem + "_" + std::to_string(::getpid()) + extension;
+  const std::string path = source_path("tests/data/" + name);
+  {
+    std::ofstream out(path);
+    out << contents;
+  }
+  std::string edited = to;
+  edited.replace(edited.find("@FILE@"), 6, name);
+  const std::string e = edited_case_error(case_file, from, edited);
+  std::remove(path.c_str());
+  return e;
 }
 
 // A quiet run (run_case) of a case file of the source tree into dir, with

@@ -10,10 +10,15 @@
 #include <limits>
 
 #include "coralsph/coral/collapse.hpp"
+#include "../collapse_helpers.hpp"
 #include "coralsph/output/snapshots.hpp"
 #include "../test_helpers.hpp"
 
 using namespace coralsph;
+using coralsph_test::add_coral;
+using coralsph_test::coral_top;
+using coralsph_test::number_ids;
+using coralsph_test::settle;
 
 namespace {
 constexpr double dx = 0.025;  // m
@@ -29,12 +34,6 @@ ParticleSet seabed(double width) {
   return p;
 }
 
-std::size_t add_coral(ParticleSet& p, const Vec& r, Kind k = Kind::dead_coral, double reserves = 0.0) {
-  p.push_back(r, Vec::Zero(), 1000.0, 1.0, k);
-  p.energetic_reserves.back() = reserves;
-  return p.size() - 1;
-}
-
 Domain box(double width) {
   Domain d;
   d.min = Vec(0.0, 0.0, -0.1);
@@ -42,32 +41,6 @@ Domain box(double width) {
   return d;
 }
 
-void number_ids(ParticleSet& p) {
-  for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = i;
-}
-
-double coral_top(const ParticleSet& p) {
-  double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (is_coral(p.kind[i])) top = std::max(top, p.position[i][2]);
-  return top;
-}
-
-// Settles until nothing falls, checking every step that the top never rises
-// and no coral passes the seabed's face (z = 0); returns the steps.
-std::size_t settle(ParticleSet& p, const Domain& d, const CollapseSettings& params, double dt, std::size_t max_steps) {
-  double top = coral_top(p);
-  for (std::size_t step = 1; step <= max_steps; ++step) {
-    const SettleStepResult r = settle_step(p, d, dx, params, dt);
-    const double now = coral_top(p);
-    REQUIRE(now <= top);
-    top = now;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (is_coral(p.kind[i])) REQUIRE(p.position[i][2] > 0.0);
-    if (r.falling == 0) return step;
-  }
-  return max_steps + 1;
-}
 }  // namespace
 
 TEST_CASE("3D framework loads follow the shortest path to the seabed", "[collapse][case3d]") {
@@ -101,7 +74,7 @@ TEST_CASE("3D rubble falls, never passes through anything and settles into a hea
   const ParticleSet before = p;
   const Domain d = box(0.5);
   REQUIRE(release_unsupported_framework(p, {}, d, dx, params, dt).released == 12);
-  REQUIRE(settle(p, d, params, dt, 200000) <= 200000);
+  REQUIRE(settle(p, d, dx, params, dt, 200000) <= 200000);
   CHECK(count_falling(p) == 0);
   REQUIRE(p.size() == before.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -141,7 +114,7 @@ TEST_CASE("A 3D fragment lands on the framework below it, not through it", "[col
   number_ids(p);
   const Domain d = box(0.5);
   REQUIRE(release_unsupported_framework(p, {}, d, dx, params, dt).released == 1);
-  REQUIRE(settle(p, d, params, dt, 200000) <= 200000);
+  REQUIRE(settle(p, d, dx, params, dt, 200000) <= 200000);
   CHECK(p.position[fragment][2] > 5.5 * dx);  // on top of the pillar (z_top = 5.5 dx), within one contact
   CHECK(p.position[fragment][2] <= 6.5 * dx + 1e-12);
 }

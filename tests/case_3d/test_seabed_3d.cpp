@@ -5,10 +5,7 @@
 // (no buffer particle below it, the log law's height above it).
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 
-#include <unistd.h>
 
 #include "coralsph/config/case_config.hpp"
 #include "coralsph/core/shapes.hpp"
@@ -98,15 +95,8 @@ TEST_CASE("An ESRI ASCII grid and a CSV grid of the same heights build the same 
 namespace {
 // The tank with its height map replaced by `text` (in a file of extension ext), and the error it gives.
 std::string map_error(const std::string& text, const std::string& ext = ".csv") {
-  const std::string name = "seabed_3d_test_" + std::to_string(::getpid()) + ext;
-  const std::string path = coralsph_test::source_path("tests/data/" + name);
-  {
-    std::ofstream out(path);
-    out << text;
-  }
-  const std::string e = coralsph_test::edited_case_error(kTank, "file: seabed_mound_3d.csv", "file: " + name);
-  std::remove(path.c_str());
-  return e;
+  return coralsph_test::edited_case_error_with_file(kTank, "file: seabed_mound_3d.csv", "file: @FILE@",
+                                                    "seabed_3d_test", ext, text);
 }
 }  // namespace
 

@@ -6,8 +6,13 @@
 #include <limits>
 
 #include "coralsph/coral/collapse.hpp"
+#include "collapse_helpers.hpp"
 
 using namespace coralsph;
+using coralsph_test::add_coral;
+using coralsph_test::coral_top;
+using coralsph_test::number_ids;
+using coralsph_test::settle;
 
 namespace {
 
@@ -23,44 +28,11 @@ ParticleSet seabed(double width) {
   return p;
 }
 
-std::size_t add_coral(ParticleSet& p, const Vec& r, Kind k = Kind::dead_coral, double reserves = 0.0) {
-  p.push_back(r, Vec::Zero(), 1000.0, 1.0, k);
-  p.energetic_reserves.back() = reserves;
-  return p.size() - 1;
-}
-
 Domain box(double width) {
   Domain d;
   d.min = Vec(0.0, -0.1);
   d.max = Vec(width, 1.0);
   return d;
-}
-
-void number_ids(ParticleSet& p) {
-  for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = i;
-}
-
-double coral_top(const ParticleSet& p) {
-  double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (is_coral(p.kind[i])) top = std::max(top, p.position[i][1]);
-  return top;
-}
-
-// Runs the settling until nothing falls; returns the steps, checking every step
-// that the top never rises and no coral goes below the seabed face (y = 0).
-std::size_t settle(ParticleSet& p, const Domain& d, const CollapseSettings& params, double dt, std::size_t max_steps) {
-  double top = coral_top(p);
-  for (std::size_t step = 1; step <= max_steps; ++step) {
-    const SettleStepResult r = settle_step(p, d, dx, params, dt);
-    const double now = coral_top(p);
-    REQUIRE(now <= top);
-    top = now;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (is_coral(p.kind[i])) REQUIRE(p.position[i][1] > 0.0);
-    if (r.falling == 0) return step;
-  }
-  return max_steps + 1;
 }
 
 }  // namespace
@@ -160,7 +132,7 @@ TEST_CASE("Released rubble falls, never passes through anything and settles into
   const Domain d = box(1.0);
   REQUIRE(release_unsupported_framework(p, {}, d, dx, params, dt).released == 12);
 
-  const std::size_t steps = settle(p, d, params, dt, 200000);
+  const std::size_t steps = settle(p, d, dx, params, dt, 200000);
   REQUIRE(steps <= 200000);
   CHECK(count_falling(p) == 0);
   // States, reserves, ids and count kept; walls untouched.
@@ -204,7 +176,7 @@ TEST_CASE("A fragment lands on the framework below it, not through it", "[collap
   const Domain d = box(1.0);
   const CollapseRelease r = release_unsupported_framework(p, {}, d, dx, params, dt);
   REQUIRE(r.released == 1);
-  REQUIRE(settle(p, d, params, dt, 200000) <= 200000);
+  REQUIRE(settle(p, d, dx, params, dt, 200000) <= 200000);
   // It rests on top of the wall (y_top = 5.5 dx), within one more contact.
   CHECK(p.position[fragment][1] > 5.5 * dx);
   CHECK(p.position[fragment][1] <= 6.5 * dx + 1e-12);

@@ -3,10 +3,7 @@
 // and is refused when it crosses itself or leaves the domain.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 
-#include <unistd.h>
 
 #include "coralsph/setup/particle_builder.hpp"
 #include "coralsph/fluid/solver.hpp"
@@ -70,15 +67,8 @@ TEST_CASE("A seabed with a mound holds a hydrostatic column at rest", "[seabed][
 namespace {
 // The tank with its seabed file replaced by `points`, and the error it gives ("" if none).
 std::string seabed_error(const std::string& points) {
-  const std::string name = "seabed_test_" + std::to_string(::getpid()) + ".csv";
-  const std::string path = coralsph_test::source_path("tests/data/" + name);
-  {
-    std::ofstream out(path);
-    out << "x,z\n" << points;
-  }
-  const std::string e = coralsph_test::edited_case_error(kTank, "file: seabed_mound.csv", "file: " + name);
-  std::remove(path.c_str());
-  return e;
+  return coralsph_test::edited_case_error_with_file(kTank, "file: seabed_mound.csv", "file: @FILE@", "seabed_test",
+                                                    ".csv", "x,z\n" + points);
 }
 }  // namespace
 
