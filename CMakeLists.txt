@@ -111,6 +111,7 @@ set(CORALSPH_CORE_SOURCES
   src/config/schema.cpp
   src/config/step_limits.cpp
   src/config/validation.cpp
+  src/config/validate_geometry.cpp
   src/output/snapshots.cpp
   src/app/progress.cpp
   src/app/run.cpp

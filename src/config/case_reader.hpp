@@ -398,6 +398,14 @@ void validate(const Section& root, const CaseConfig& c);
 // The case's `dimensions` against this build's, and what a 3D case does not
 // hold yet (dimensions.cpp).
 void validate_dimension_features(const Section& root, const CaseConfig& c);
+// The geometry against itself and the domain (validate_geometry.cpp), and the
+// open boundaries against the rest.
+void validate_geometry(const Section& geometry, const CaseConfig& c);
+void validate_open_boundaries(const Section& root, const CaseConfig& c);
+// b above a on every axis.
+bool all_above(const Vec& b, const Vec& a);
+// The domain as text, "[x0, y0]-[x1, y1]" (for the errors).
+std::string domain_text(const CaseConfig& c);
 // The step count that the time step and the run's length give (step_limits.cpp).
 void validate_step_count(const Section& root, const CaseConfig& c);
 // The output and check intervals against the run (step_limits.cpp).
