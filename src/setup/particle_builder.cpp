@@ -127,6 +127,12 @@ std::int64_t covered_points(const FluidBlock& b, const Obstacle& o, double dx) {
   return count;
 }
 
+// A lattice point within this fraction of dx of the bed is above it, for the
+// fluid and the seabed alike: the fluid's lattice (from its block's corner)
+// and the seabed's (from the domain's) may differ by round-off at a point
+// that lies on the bed, and must not both take it.
+constexpr double kBedTie = 1e-9;
+
 // The fluid block's points of column `column` below the seabed (up < z(x),
 // 3D: z(x, y)): the lowest ones, counted from the bed height so that the
 // build and the estimate agree exactly. The columns: x first, then y in 3D.
@@ -137,7 +143,7 @@ std::int64_t points_below_bed(const FluidBlock& b, const Seabed& bed, const Bloc
   if constexpr (kDimension == 3) r[1] += (column / l.n[0] + 0.5) * dx;
   const double z = seabed_height(bed, r);
   if (std::isnan(z)) return 0;
-  const double n = std::ceil((z - b.min[kUp]) / dx - 0.5);
+  const double n = std::ceil((z - kBedTie * dx - b.min[kUp]) / dx - 0.5);
   return n <= 0.0 ? 0 : std::min<std::int64_t>(l.n[kUp], static_cast<std::int64_t>(n));
 }
 
@@ -195,7 +201,7 @@ std::vector<Vec> seabed_points(const CaseConfig& c) {
     for (int d = 0; d < kDimension; ++d) offset[d] = static_cast<double>(first[d] + k[d]) + 0.5;
     const Vec r = c.domain_min + offset * dx;
     const double z = seabed_height(bed, r);
-    if (std::isnan(z) || !(r[kUp] < z)) return;
+    if (std::isnan(z) || !(r[kUp] < z - kBedTie * dx)) return;
     if (kDimension == 3 && ((r - c.domain_min).minCoeff() < 0.0 || (c.domain_max - r).minCoeff() < 0.0)) return;
     const bool within = kDimension == 2
                             ? distance_to_polyline(bed.points, plane_of(r)) <= thick * (1 + 1e-9)

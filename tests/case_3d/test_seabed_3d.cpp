@@ -150,3 +150,47 @@ TEST_CASE("A 3D open face over the seabed holds no buffer particle below it, and
   CHECK(points.size() == expected);
   for (const Vec& r : points) CHECK(r[2] >= 0.02 + 0.2 * r[1]);
 }
+
+TEST_CASE("A log-law current over a 3D seabed enters above the bed and leaves as it enters", "[seabed][open][case3d]") {
+  const CaseConfig c = load_case(coralsph_test::source_path("tests/data/open_current_3d.yaml"));
+  ParticleSet p = build_particles(c);
+  REQUIRE(estimate_particle_count(c) == p.size());
+  std::size_t buffer = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_buffer(p.kind[i])) {
+      ++buffer;
+      CHECK(p.position[i][2] >= seabed_height(c.seabed, p.position[i]));
+    }
+  // 2 faces x 4 layers x 10 x 10 less the first row where the ridge rises above it (4 columns a face).
+  CHECK(buffer == 2 * 4 * (100 - 4));
+  const double rho0 = c.fluid.reference_density, conveyor = inflow_volume_flux(c.inflow, c.spacing);
+  SolverState s = make_solver(make_solver_settings(c), std::move(p));
+  auto fluid_count = [&]() {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) n += is_fluid(s.particles.kind[i]) ? 1 : 0;
+    return n;
+  };
+  REQUIRE_FALSE(advance_to(s, 4.0).failed);  // half a flow-through at the mean speed 0.05 m/s
+  const double in0 = s.open_flux.mass_in, out0 = s.open_flux.mass_out;
+  const std::size_t fluid0 = fluid_count();
+  double deepest = -1.0;
+  for (int k = 1; k <= 8; ++k) {
+    REQUIRE_FALSE(advance_to(s, 4.0 + 0.5 * k).failed);
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      if (is_fluid(s.particles.kind[i]))
+        deepest = std::max(deepest, seabed_height(c.seabed, s.particles.position[i]) - s.particles.position[i][2]);
+  }
+  const double in = s.open_flux.mass_in - in0, out = s.open_flux.mass_out - out0;
+  INFO("over 4-8 s: mass in " << in << " kg, out " << out << " kg; in since t = 0 " << s.open_flux.mass_in
+                              << " kg, the conveyor's " << rho0 * conveyor * s.time << " kg; fluid " << fluid0
+                              << " -> " << fluid_count() << "; the deepest fluid below the bed " << deepest << " m");
+  // Measured: in / out 1.000, in / the conveyor's -0.07 %, fluid 1934 -> 1934,
+  // the deepest fluid 0.31 dx below the bed's face in the current: the
+  // seabed's particles lie up to dx below the face, and the dynamic boundary
+  // holds the fluid about half a spacing off them. The conveyor's count of
+  // entries is exact to one particle a column (0.5 % of 8 s's inflow).
+  CHECK(std::abs(in / out - 1.0) < 0.01);
+  CHECK(std::abs(s.open_flux.mass_in / (rho0 * conveyor * s.time) - 1.0) < 0.01);
+  CHECK(std::abs(static_cast<double>(fluid_count()) / fluid0 - 1.0) < 0.02);
+  CHECK(deepest < 0.5 * c.spacing);
+}
