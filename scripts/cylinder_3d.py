@@ -86,14 +86,7 @@ def main(argv=None) -> int:
                      f"({100 * r['drag_coefficient_error']:+.1f} %) | {r['lift_coefficient']:.4f} "
                      f"({100 * r['lift_coefficient_error']:+.0f} %) | {r['pressure_difference']:.4f} "
                      f"({100 * r['pressure_difference_error']:+.1f} %, ± {r['dp_standard_error']:.3f}) |")
-    table = "\n".join(lines) + "\n"
-    with open(os.path.join(a.output, "cylinder_3d.md"), "w") as f:
-        f.write(table)
-    with open(os.path.join(a.output, "cylinder_3d.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    print(table, end="")
+    study_runs.write_study(a.output, "cylinder_3d", lines, rows)
     return 0
 
 

@@ -113,14 +113,7 @@ def main(argv=None) -> int:
     for r in rows:
         lines.append(f"| {r['across']} | {r['particles']} | {100 * r['max_error']:.3f} % | "
                      f"{100 * r['steady_error']:.3f} % | {100 * r['cross_flow']:.3f} % |")
-    table = "\n".join(lines) + "\n"
-    with open(os.path.join(a.output, "duct.md"), "w") as f:
-        f.write(table)
-    with open(os.path.join(a.output, "duct.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    print(table, end="")
+    study_runs.write_study(a.output, "duct", lines, rows)
     return 0
 
 

@@ -5,12 +5,16 @@
     run_once(binary, case, out, sets, threads, label)
                                                runs `binary case --output out --set ...`
                                                unless out already holds a finished run
+    write_study(output, name, table_lines, rows)
+                                               writes output/name.md (the table) and
+                                               output/name.csv (the rows), prints the table
 
 For the resolution studies (scripts/duct_poiseuille.py, scripts/cylinder_3d.py).
 """
 
 from __future__ import annotations
 
+import csv
 import os
 import subprocess
 
@@ -34,3 +38,15 @@ def run_once(binary: str, case: str, out: str, sets: list[str], threads: int, la
     print(f"{label}:", " ".join(cmd), flush=True)
     subprocess.run(cmd, check=True)
     return out
+
+
+def write_study(output: str, name: str, table_lines: list[str], rows: list[dict]) -> None:
+    """The study's Markdown table to output/name.md, its rows to output/name.csv, the table to stdout."""
+    table = "\n".join(table_lines) + "\n"
+    with open(os.path.join(output, f"{name}.md"), "w") as f:
+        f.write(table)
+    with open(os.path.join(output, f"{name}.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    print(table, end="")
