@@ -154,22 +154,6 @@ OpenBoundarySettings read_open_boundary(const Section& parent, const std::string
   return b;
 }
 
-// The bed's height along a 3D open face, sampled at a quarter of the finer
-// of the map's step and dx (the map is bilinear, so its nodes' lines are
-// kinks that this resolves to dx / 4).
-std::vector<PlaneVec> bed_under_face(const Seabed& bed, const OpenBoundarySettings& b, double dx) {
-  std::vector<PlaneVec> out;
-  const double step = 0.25 * std::min(bed.map.step_y, dx);
-  const int n = std::max(1, static_cast<int>(std::ceil((b.to[1] - b.from[1]) / step)));
-  for (int k = 0; k <= n; ++k) {
-    Vec r = b.from;
-    r[1] = b.from[1] + (b.to[1] - b.from[1]) * k / n;
-    out.emplace_back(r[1], seabed_height(bed, r));  // NaN off the map (refused unless all are)
-  }
-  if (std::all_of(out.begin(), out.end(), [](const PlaneVec& q) { return std::isnan(q[1]); })) out.clear();
-  return out;
-}
-
 void read_geometry(const Section& s, CaseConfig& c) {
   const std::vector<Section> blocks = s.list("fluid");
   if (blocks.empty()) s.fail_in_section("fluid", "expected at least one fluid block");
@@ -187,7 +171,7 @@ void read_geometry(const Section& s, CaseConfig& c) {
   c.outflow = read_open_boundary(s, "outflow", c.source_path);
   if (kDimension == 3 && c.seabed.enabled)
     for (OpenBoundarySettings* b : {&c.inflow, &c.outflow})
-      if (b->enabled) b->bed_under_face = bed_under_face(c.seabed, *b, c.spacing);
+      if (b->enabled) b->bed = c.seabed;
   if (s.given("initial_flow")) {
     const std::filesystem::path path =
         std::filesystem::path(c.source_path).parent_path() / s.text("initial_flow");

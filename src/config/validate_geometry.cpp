@@ -371,9 +371,16 @@ void validate_open_boundaries(const Section& root, const CaseConfig& c) {
   if (c.outflow.enabled) validate_open_boundary(geometry.section("outflow"), c.outflow, c);
   for (const auto& [key, b] : {std::pair<const char*, const OpenBoundarySettings*>{"inflow", &c.inflow},
                                {"outflow", &c.outflow}}) {
-    const std::vector<PlaneVec>& bed = b->bed_under_face;
-    const auto unmapped = std::count_if(bed.begin(), bed.end(), [](const PlaneVec& q) { return std::isnan(q[1]); });
-    if (unmapped > 0)  // bed_under_face is empty where the map is under none of the face
+    if (!b->bed.enabled) continue;
+    // The face's width at a quarter of dx: the map under all of it or under none.
+    const int n = std::max(1, static_cast<int>(std::ceil(4.0 * (b->to[1] - b->from[1]) / c.spacing)));
+    int unmapped = 0;
+    for (int k = 0; k <= n; ++k) {
+      Vec r = b->from;
+      r[1] += (b->to[1] - b->from[1]) * k / n;
+      unmapped += std::isnan(bed_under_face(*b, r)) ? 1 : 0;
+    }
+    if (unmapped > 0 && unmapped <= n)
       geometry.section(key).fail_here("the face is over the seabed's height map in part only: expected the map under "
                                       "the whole face's width, or under none of it");
   }

@@ -37,10 +37,8 @@ double inflow_profile_speed(const OpenBoundarySettings& b, double y) {
 }
 
 double inflow_speed_at(const OpenBoundarySettings& b, const Vec& r) {
-  if (kDimension == 3 && b.profile == InflowProfile::log_law && !b.bed_under_face.empty()) {
-    const double sign = b.side == WallSide::left ? 1.0 : -1.0;
-    return sign * log_law_speed(b, r[kUp] - interpolate_rows(b.bed_under_face, r[1]));
-  }
+  const double bed = b.profile == InflowProfile::log_law ? bed_under_face(b, r) : std::nan("");
+  if (!std::isnan(bed)) return (b.side == WallSide::left ? 1.0 : -1.0) * log_law_speed(b, r[kUp] - bed);
   const double u = inflow_profile_speed(b, r[kUp]);
   if (kDimension == 2 || b.profile != InflowProfile::duct) return u;
   const double y0 = b.from[1], y1 = b.to[1];
@@ -95,8 +93,15 @@ Vec buffer_point(const OpenBoundarySettings& b, int k, int m, int j, double dx) 
   return r;
 }
 
+double bed_under_face(const OpenBoundarySettings& b, const Vec& r) {
+  if (kDimension == 2 || !b.bed.enabled) return std::nan("");
+  Vec on_face = r;
+  on_face[0] = b.from[0];
+  return seabed_height(b.bed, on_face);
+}
+
 bool below_bed_under_face(const OpenBoundarySettings& b, const Vec& r) {
-  return kDimension == 3 && !b.bed_under_face.empty() && r[kUp] < interpolate_rows(b.bed_under_face, r[1]);
+  return r[kUp] < bed_under_face(b, r);  // false for NaN
 }
 
 std::vector<Vec> buffer_points(const OpenBoundarySettings& b, double dx) {

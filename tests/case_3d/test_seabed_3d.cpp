@@ -138,7 +138,13 @@ TEST_CASE("A 3D open face over the seabed holds no buffer particle below it, and
   b.from = Vec(0.0, 0.0, 0.0);
   b.to = Vec(0.0, 0.1, 0.1);
   b.layers = 3;
-  b.bed_under_face = {PlaneVec(0.0, 0.02), PlaneVec(0.1, 0.04)};  // a bed rising across the face
+  // A bed rising across the face, 0.02 m at y = 0 to 0.04 m at y = 0.1 m.
+  b.bed.enabled = true;
+  b.bed.map.x0 = -0.1;
+  b.bed.map.step_x = 0.2;
+  b.bed.map.step_y = 0.1;
+  b.bed.map.nx = b.bed.map.ny = 2;
+  b.bed.map.heights = {0.02, 0.02, 0.04, 0.04};
   const double log100 = 0.01 / kVonKarman * std::log(100.0);
   CHECK(inflow_speed_at(b, Vec(0.0, 0.0, 0.12)) == Approx(log100));  // 0.1 m above the bed at 0.02 m
   CHECK(inflow_speed_at(b, Vec(0.0, 0.05, 0.13)) == Approx(log100));  // 0.1 m above the bed at 0.03 m
@@ -193,4 +199,8 @@ TEST_CASE("A log-law current over a 3D seabed enters above the bed and leaves as
   CHECK(std::abs(s.open_flux.mass_in / (rho0 * conveyor * s.time) - 1.0) < 0.01);
   CHECK(std::abs(static_cast<double>(fluid_count()) / fluid0 - 1.0) < 0.02);
   CHECK(deepest < 0.5 * c.spacing);
+  // A map under part of a face's width is refused (seabed_mound_3d reaches y = 0.1 m of its 0.2 m).
+  CHECK_THAT(coralsph_test::edited_case_error("tests/data/open_current_3d.yaml", "file: open_current_3d_bed.csv",
+                                              "file: seabed_mound_3d.csv"),
+             Catch::Matchers::Contains("geometry.inflow") && Catch::Matchers::Contains("in part only"));
 }

@@ -51,10 +51,10 @@ struct OpenBoundarySettings {
   std::vector<PlaneVec> table;      // table: (height, u) points in increasing height (from table_file)
   double ramp_time = 0.0;           // s; 0: the full profile from t = 0
   bool non_reflecting = false;      // outflow: p = p_b + rho0 c (u_face - U_in) (fluid/open_boundaries.hpp)
-  // 3D with a seabed height map: (y, the bed's z) along the face, m. The
-  // buffer holds no particle below the bed, and the log law's z is the
-  // height above the bed under the point.
-  std::vector<PlaneVec> bed_under_face;
+  // 3D with a seabed height map: the case's seabed. The buffer holds no
+  // particle below the bed under the face, and the log law's z is the
+  // height above it (bed_under_face); disabled in 2D and without a seabed.
+  Seabed bed;
 };
 
 // von Karman's constant of the log law.
@@ -115,7 +115,10 @@ int buffer_rows(const OpenBoundarySettings& boundary, double dx);
 int buffer_lateral_rows(const OpenBoundarySettings& boundary, double dx);
 // The buffer particle of layer k, lateral row m and row j (m).
 Vec buffer_point(const OpenBoundarySettings& boundary, int k, int m, int j, double dx);
-// True when r lies below the bed under the face (bed_under_face; never in 2D).
+// The bed's height under r on the face (its x at the face's), m; NaN in 2D,
+// without a seabed or off its map.
+double bed_under_face(const OpenBoundarySettings& boundary, const Vec& r);
+// True when r lies below the bed under the face (never in 2D).
 bool below_bed_under_face(const OpenBoundarySettings& boundary, const Vec& r);
 // The buffer's initial particles' positions, layer by layer (k, then m, then
 // j), those below the bed left out: what add_buffer_particles places.
