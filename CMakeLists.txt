@@ -165,6 +165,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_kernel.cpp
     tests/unit/test_neighbours.cpp
     tests/unit/test_physics.cpp
+    tests/unit/test_density_diffusion.cpp
     tests/unit/test_config.cpp
     tests/unit/test_io.cpp
     tests/validation/test_validation.cpp

@@ -7,21 +7,25 @@
 # cylinder goes to forces.csv with c_D and c_L (U = U_mean, L = D);
 # scripts/cylinder.py gives c_D, c_L, the pressure difference and the
 # recirculation length against data/reference/schafer_turek_2d1.csv.
-# As shipped, D/dx = 20, minutes on two cores. The study's finer runs:
+# As shipped, D/dx = 20 with h = 2 dx, minutes on two cores. The study's finer runs:
 #   coralsph cases/cylinder_re20.yaml --set particles.spacing=0.0025   # D/dx = 40
-# Measured results and what is still wrong with them: docs/open_boundaries.md §4.
+# Measured results: docs/cylinder.md.
 name: cylinder_re20
 particles:
   spacing: 0.005             # m, D / 20
+  # h = 2 dx: at the paper's 1.3 dx c_D is 3.4 % high at every D/dx from 10
+  # to 60 (the kernel's lattice sums, not the spacing, set the error) and
+  # L_a 8-14 % short; at 2 dx both converge (docs/cylinder.md).
+  smoothing_ratio: 2.0
 domain:
-  min: [-0.03, -0.02]        # m; room for the buffers (4 dx) and 3 wall layers
-  max: [2.23, 0.43]
+  min: [-0.03, -0.03]        # m; room for the buffers (4 dx) and 4 wall layers
+  max: [2.23, 0.44]
 geometry:
   fluid:
     - {min: [0.0, 0.0], max: [2.2, 0.41]}
   walls:                     # along the buffers too, so that these see the walls
-    - {side: below, from: [-0.02, 0.0], to: [2.22, 0.0]}
-    - {side: above, from: [-0.02, 0.41], to: [2.22, 0.41]}
+    - {side: below, from: [-0.02, 0.0], to: [2.22, 0.0], layers: 4}     # 4 dx: the support 2h
+    - {side: above, from: [-0.02, 0.41], to: [2.22, 0.41], layers: 4}
   obstacles:
     - {name: cylinder, shape: circle, centre: [0.2, 0.2], diameter: 0.1}
   inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.41], profile: parabolic, speed: 0.3}

@@ -141,7 +141,8 @@ def read_reference(path=REFERENCE):
 
 
 def coefficients(run_dir, window, body, since=None):
-    """Means of c_D and c_L over the last window s of forces.csv, or from time since on.
+    """Means of c_D and c_L over the last window s of forces.csv, or from time since on,
+    and their standard deviations over the same rows (the force signal's noise).
 
     A 3D forces.csv (Fz present) gives them from Fx, Fy over the benchmark's D H."""
     forces = cio.read_forces_csv(run_dir, body)
@@ -157,7 +158,8 @@ def coefficients(run_dir, window, body, since=None):
     late = t >= (t[-1] - window if since is None else since)
     if not late.any():
         raise cio.OutputError(f"{run_dir}/forces.csv has no row at or after t = {since} s")
-    return float(np.mean(np.array(forces["c_D"])[late])), float(np.mean(np.array(forces["c_L"])[late]))
+    c_d, c_l = np.array(forces["c_D"])[late], np.array(forces["c_L"])[late]
+    return float(np.mean(c_d)), float(np.mean(c_l)), float(np.std(c_d)), float(np.std(c_l))
 
 
 def figure(snap, path, h):
@@ -204,7 +206,7 @@ def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     --snapshots. The spread: the standard error of the mean dp over the
     snapshots (NaN for one)."""
     paths = cio.list_snapshots(run_dir, required=True)
-    c_d, c_l = coefficients(run_dir, window, body, since)
+    c_d, c_l, sd_d, sd_l = coefficients(run_dir, window, body, since)
     dps, profiles = [], []
     three_d = False
     for path in (paths if since is not None else paths[-snapshots:]):
@@ -223,7 +225,7 @@ def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     values = {"drag_coefficient": c_d, "lift_coefficient": c_l, "pressure_difference": float(np.mean(dps))}
     if not three_d:
         values["recirculation_length"] = wake_end(xs, np.mean(profiles, axis=0))
-    return values, snap, {"snapshots": len(dps), "dp_standard_error": spread}
+    return values, snap, {"snapshots": len(dps), "dp_standard_error": spread, "c_D_std": sd_d, "c_L_std": sd_l}
 
 
 def main(argv=None):
@@ -251,6 +253,8 @@ def main(argv=None):
         rows.append((q, v, lo, hi, err))
         print(f"{NAMES[q]:4s} {v:10.5g}   reference [{lo:g}, {hi:g}]   error {100 * err:+.1f} %")
     print(f"({spread['snapshots']} snapshots; standard error of the mean dp {spread['dp_standard_error']:.2g})")
+    print(f"(noise of forces.csv's rows: standard deviation of c_D {spread['c_D_std']:.3g}, "
+          f"{100 * spread['c_D_std'] / abs(values['drag_coefficient']):.1f} % of its mean; of c_L {spread['c_L_std']:.3g})")
     if a.output:
         with open(a.output, "w", newline="") as f:
             w = csv.writer(f)

@@ -163,30 +163,28 @@ class Cylinder3dTest(unittest.TestCase):
 
 
 # The coarse run: D/dx = 10 (the domain and walls widened for its 4-layer buffers of 0.04 m).
-COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.04]", "domain.max=[2.25,0.45]",
+COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.05]", "domain.max=[2.25,0.46]",
           "geometry.walls.0.from=[-0.04,0.0]", "geometry.walls.0.to=[2.24,0.0]",
           "geometry.walls.1.from=[-0.04,0.41]", "geometry.walls.1.to=[2.24,0.41]",
           "output.every=1", "time.end=3"]
 
 
 class CoarseRegressionTest(unittest.TestCase):
-    """cases/cylinder_re20.yaml (the transport velocity, the non-reflecting
-    outflow) at D/dx = 10 to t = 3 s: c_D and c_L over 2-3 s, and the fluid's
-    particle count, against limits at about twice the measured error.
-    This test's run, with the 16-lane, the 8-lane and the double pair loop:
-    c_D 5.718, 5.711, 5.725 over 2-3 s (2.3-2.6 % above the reference 5.58:
-    c_D <= 5.87); c_L 0.040, -0.001, -0.013 (|c_L| < 0.08); the fluid count
-    -0.32 to -0.34 % from start to end (within 0.7 %). Longer runs
-    (docs/open_boundaries.md §4) at D/dx = 10: c_D 5.77 over 4-8 s, its 0.5-s
-    means within 5.68-5.83 from t = 1 s; 5.74 over 2-4 s at D/dx = 20.
-    c_D in [5.4, 5.87] fails a body force without its viscous part (about a third of the drag at Re =
-    20) or with a wrong sign, the paper's scheme (its start-up void in the
-    wake gives 6.1), and the standing sound wave of an outlet that reflects
-    (1-s means of 4.5-6.3 at D/dx = 10). c_L (0.0107) is below the pressure
-    noise (0.5-s means within +-0.1). The fluid count stays within 0.5 % of
-    its start (the void takes 17 %, the transport velocity's correction
-    removed near the inlet 6 %). dp and L_a are not checked: they need means
-    over many snapshots."""
+    """cases/cylinder_re20.yaml (h = 2 dx, the transport velocity, the
+    non-reflecting outflow) at D/dx = 10 to t = 3 s: c_D and c_L over 2-3 s,
+    and the fluid's particle count.
+    This test's run with the mixed and the double pair loop: c_D 5.541 and
+    5.540 over 2-3 s (0.7 % below the reference 5.58; the 8- and 16-lane
+    loops differed by 0.007 at h = 1.3 dx); c_L 0.034, 0.029; the fluid count
+    -0.09 % from start to end. c_D in [5.45, 5.65] fails the paper's kernel
+    width h = 1.3 dx (5.72 here, 3.4 % high at every resolution), a body
+    force without its viscous part (about a third of the drag at Re = 20) or
+    with a wrong sign, the paper's scheme (its start-up void in the wake
+    gives 6.1), and the standing sound wave of an outlet that reflects (1-s
+    means of 4.5-6.3). c_L (0.0107) is below the pressure noise (|c_L| <
+    0.08). The fluid count stays within 0.5 % of its start (the void takes
+    17 %, the transport velocity's correction removed near the inlet 6 %).
+    dp and L_a are not checked: they need means over many snapshots."""
 
     def test_coarse_run(self):
         import coralsph_io as cio
@@ -203,12 +201,12 @@ class CoarseRegressionTest(unittest.TestCase):
                                                              ("kind",))["kind"] == 0))
                       for name in (snapshots[0], snapshots[-1])]
         with self.subTest(quantity="drag_coefficient"):
-            self.assertGreaterEqual(drag, 5.4)
-            self.assertLessEqual(drag, 5.87)
+            self.assertGreaterEqual(drag, 5.45)
+            self.assertLessEqual(drag, 5.65)
         with self.subTest(quantity="lift_coefficient"):
             self.assertLess(abs(lift), 0.08)
         with self.subTest(quantity="fluid particles, end / start"):
-            self.assertLess(abs(counts[1] / counts[0] - 1.0), 0.007)
+            self.assertLess(abs(counts[1] / counts[0] - 1.0), 0.005)
         print(f"coarse cylinder: c_D {drag:.4f}, c_L {lift:.4f}, fluid {counts[0]} -> {counts[1]}", file=sys.stderr)
 
 

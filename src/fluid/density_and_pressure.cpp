@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "coralsph/fluid/equations/density_diffusion.hpp"
 #include "coralsph/fluid/equations/density_smoothing.hpp"
 
 namespace coralsph {
@@ -40,6 +41,39 @@ void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& 
   for (std::size_t i = 0; i < n; ++i) {
     p.density_previous[i] += scratch[i] - p.density[i];
     p.density[i] = scratch[i];
+  }
+}
+
+void density_diffusion_rate(const ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
+                            const FluidProperties& fluid, double delta, std::vector<double>& rate) {
+  const std::size_t n = p.size();
+  rate.assign(n, 0.0);
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  const double c = fluid.sound_speed, c2 = c * c, rho0 = fluid.reference_density;
+  const double scale = delta * kernel.smoothing_length * c;
+  const Vec g = fluid.body_force;
+  const bool gravity = g != Vec::Zero();
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_fluid(p.kind[i])) continue;
+    const double rhoi = p.density[i];
+    double sum = 0.0;
+    for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
+      if (j == i || !is_fluid(p.kind[j])) return;
+      const double v_fw = p.mass[j] / p.density[j] * kernel.gradient_factor(r2);
+      const double hydrostatic = gravity ? hydrostatic_density_difference(rho0, g, rij, c2) : 0.0;
+      sum += density_diffusion_term(v_fw, rhoi, p.density[j], hydrostatic);
+    });
+    rate[i] = scale * sum;
+  }
+}
+
+void apply_density_diffusion(ParticleSet& p, const std::vector<double>& rate, double dt) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.density[i] += dt * rate[i];
+    p.density_previous[i] += dt * rate[i];
   }
 }
 

@@ -118,6 +118,8 @@ double compute_rates(SolverState& s, bool euler) {
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
                        cfg.background_pressure, s.rates, food_diffusivity, cfg.numerics.mixed_precision_pairs,
                        cfg.numerics.shifting_coefficient > 0.0);
+  if (cfg.numerics.density_diffusion > 0.0)
+    density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, cfg.numerics.density_diffusion, s.diffusion_rate);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
   return speed;
@@ -134,6 +136,7 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
   if (transport)
     for (int d = 0; d < kDimension; ++d) motion.transport_dv[d] = s.pair_fields.dv[d].data();
   std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
+  if (cfg.numerics.density_diffusion > 0.0) apply_density_diffusion(p, s.diffusion_rate, dt);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
     relax_food(p, cfg.food.relaxation_zones, cfg.food.relaxation_time, dt);

@@ -179,8 +179,8 @@ TEST_CASE("Layers that leave the domain at a coarser spacing name the domain tha
   const std::string file = coralsph_test::source_path("cases/cylinder_re20.yaml");
   const std::string cyl = coralsph_test::file_text(file);
   CHECK_THAT(error_of(cyl, {{"particles.spacing", "0.01"}}, file),
-             Contains("geometry.walls.0") && Contains("need a domain of at least [-0.04, -0.03]-[2.24, 0.44]"));
-  CHECK(error_of(cyl, {{"particles.spacing", "0.01"}, {"domain.min", "[-0.04, -0.03]"}, {"domain.max", "[2.24, 0.44]"}},
+             Contains("geometry.walls.0") && Contains("need a domain of at least [-0.04, -0.04]-[2.24, 0.45]"));
+  CHECK(error_of(cyl, {{"particles.spacing", "0.01"}, {"domain.min", "[-0.04, -0.04]"}, {"domain.max", "[2.24, 0.45]"}},
                  file) == "");
 }
 

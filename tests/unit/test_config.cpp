@@ -406,6 +406,7 @@ const Fields<SolverNumerics> numerics_fields = {
     {"numerics.euler_every", [](const SolverNumerics& n) { return num(n.euler_every); }},
     {"numerics.density_smoothing.coefficient", [](const SolverNumerics& n) { return num(n.smoothing_coefficient); }},
     {"numerics.density_smoothing.period", [](const SolverNumerics& n) { return num(n.smoothing_period); }},
+    {"numerics.density_diffusion.coefficient", [](const SolverNumerics& n) { return num(n.density_diffusion); }},
     {"numerics.shifting.coefficient", [](const SolverNumerics& n) { return num(n.shifting_coefficient); }},
     {"numerics.pair_precision",
      [](const SolverNumerics& n) { return std::string(n.mixed_precision_pairs ? "mixed" : "double"); }},

@@ -1,6 +1,7 @@
 #pragma once
 // The passes over the particles' densities (src/fluid/density_and_pressure.cpp):
-// the pressure from the density (Eq. 6) and density smoothing (Eq. 5).
+// the pressure from the density (Eq. 6), density smoothing (Eq. 5) and
+// density diffusion (delta-SPH).
 #include <vector>
 
 #include "coralsph/core/kernel.hpp"
@@ -20,6 +21,19 @@ void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
 // Pair term: fluid/equations/density_smoothing.hpp.
 void smooth_density(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
                     double coefficient, std::vector<double>& scratch);
+
+// The delta-SPH density diffusion rate of every particle, kg/m^3/s
+// (fluid/equations/density_diffusion.hpp: delta h c sum_j psi_ij . grad W_ij V_j
+// over fluid neighbours; 0 for the others), from the current densities.
+void density_diffusion_rate(const ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
+                            const FluidProperties& fluid, double delta, std::vector<double>& rate);
+
+// Adds dt * rate to the density and to the Verlet previous density (the
+// level the next Verlet step starts from), as smooth_density does with its
+// correction: the diffusion is a forward-Euler step of its own. Added to the
+// Verlet rate instead, a diffusion is unstable at any time step (the leapfrog
+// amplifies its decaying modes by 1 + lambda dt a step).
+void apply_density_diffusion(ParticleSet& particles, const std::vector<double>& rate, double dt);
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

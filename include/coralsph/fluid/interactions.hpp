@@ -14,6 +14,7 @@
 //   continuity.hpp            Eq. 3
 //   momentum.hpp              Eq. 4: pressure term, Morris viscosity, body force
 //   density_smoothing.hpp     Eq. 5
+//   density_diffusion.hpp     delta-SPH density diffusion (option)
 //   shifting.hpp              Skillen-Lind, Eq. 8-10
 //   wall_repulsion.hpp        Lennard-Jones wall force, Eq. 18
 //   transport_velocity.hpp    Adami et al. 2013 (option)

@@ -31,6 +31,7 @@ struct SolverNumerics {
   int euler_every = 50;                 // an Euler step every N Verlet steps
   double smoothing_coefficient = 0.05;  // epsilon of Eq. 5
   int smoothing_period = 20;            // steps between density smoothings
+  double density_diffusion = 0.0;       // delta of the delta-SPH term (0: off)
   double shifting_coefficient = 2.0;    // A of Eq. 9
   bool mixed_precision_pairs = true;    // numerics.pair_precision (compute_interactions)
   double fixed_dt = 0.0;                // s; 0: from the three limits
@@ -66,6 +67,7 @@ struct SolverState {
   ParticleSet scratch;
   InteractionRates rates;
   std::vector<double> smoothing_scratch;
+  std::vector<double> diffusion_rate;  // the step's delta-SPH rate (density_diffusion_rate), kg/m^3/s
   PairFields pair_fields;
   // With open boundaries, the ids of pair_fields' particles: the crossings at
   // the end of a step reorder the particle set (body forces read the pair

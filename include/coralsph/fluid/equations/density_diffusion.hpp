@@ -1,0 +1,30 @@
+#pragma once
+// Density diffusion (delta-SPH): the diffusive term of Molteni & Colagrossi
+// (2009) and Antuono et al. (2010) added to the continuity equation (Eq. 3),
+// with the hydrostatic part of the density removed as in Fourtakas et al.
+// (2019), so that a column at rest under gravity stays at rest:
+//   drho_i/dt += delta h c sum_j psi_ij . grad_i W_ij V_j,
+//   psi_ij = 2 (rho_j - rho_i - rho^H_ij) (r_j - r_i) / |r_j - r_i|^2,
+//   rho^H_ij = rho0 F . (r_j - r_i) / c^2   (the linearised Tait equation, Eq. 6),
+// over fluid neighbours j only, F the body force per unit mass. It is a
+// Laplacian of the density: it damps the short acoustic waves of the weakly
+// compressible pressure and leaves a smooth density field, and the momentum,
+// alone. The pass: add_density_diffusion() in src/fluid/density_and_pressure.cpp.
+#include "coralsph/core/vec.hpp"
+
+namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
+
+// psi_ij . grad_i W_ij V_j for grad_i W_ij = F_ij r_ij (F_ij < 0, the kernel's
+// gradient_factor): v_fw = V_j F_ij; hydrostatic = rho^H_ij.
+inline double density_diffusion_term(double v_fw, double rho_i, double rho_j, double hydrostatic) {
+  return -2.0 * (rho_j - rho_i - hydrostatic) * v_fw;
+}
+
+// rho^H_ij for the body force g and r_ij = r_i - r_j.
+inline double hydrostatic_density_difference(double rho0, const Vec& g, const Vec& r_ij, double c2) {
+  return -rho0 * g.dot(r_ij) / c2;
+}
+
+}  // namespace CORALSPH_DIM_NAMESPACE
+}  // namespace coralsph
