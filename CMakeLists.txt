@@ -169,6 +169,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_config.cpp
     tests/unit/test_io.cpp
     tests/validation/test_validation.cpp
+    tests/validation/test_open_boundary_order.cpp
     tests/unit/test_growth.cpp
     tests/unit/test_growth_readings.cpp
     tests/unit/test_driving_current.cpp

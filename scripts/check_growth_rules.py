@@ -18,8 +18,9 @@ after step n:
     case's walls (in the snapshot written right after step n).
 
 With open boundaries the particle set changes between snapshots: the
-particles of both snapshots are compared (by id), and no coral may be among
-those that entered or left.
+particles are compared by id; water that entered since the earlier snapshot
+counts as the inflow's (it may have grown into coral), and no coral may be
+among those that left.
 
 Snapshots of a gravity break-down (phase 'collapse') are skipped: coral moves.
 
@@ -227,21 +228,29 @@ def check_current(snap: dict, rules: dict) -> list[str]:
 
 
 def common_particles(before: dict, after: dict) -> tuple[dict, dict, list[str]]:
-    """The two snapshots restricted to the ids they share (all of them in a
-    closed domain), and a problem for each coral particle among the others
-    (coral never enters or leaves through an open face)."""
+    """The two snapshots on after's particles, in its order: those that left
+    are dropped (a problem for each coral particle among them: coral never
+    leaves through an open face), and those that entered since `before` (new
+    ids of the inflow's conveyor) join `before` as inflow buffer particles
+    without reserves: the water they were, which may have grown into coral."""
     import numpy as np
 
     if np.array_equal(before["id"], after["id"]):
         return before, after, []
     _, ib, ia = np.intersect1d(before["id"], after["id"], assume_unique=True, return_indices=True)
     problems = []
-    for snap, keep, what in ((before, ib, "left"), (after, ia, "entered")):
-        others = np.setdiff1d(np.arange(len(snap["id"])), keep)
-        for i in others[np.isin(snap["kind"][others], (LIVE, DEAD))][:5]:
-            problems.append(f"step {after['growth_step']}: coral particle {snap['id'][i]} {what} the domain")
-    cut = lambda snap, k: {**snap, **{d: snap[d][k] for d in DATASETS}}  # noqa: E731
-    return cut(before, ib), cut(after, ia), problems
+    left = np.setdiff1d(np.arange(len(before["id"])), ib)
+    for i in left[np.isin(before["kind"][left], (LIVE, DEAD))][:5]:
+        problems.append(f"step {after['growth_step']}: coral particle {before['id'][i]} left the domain")
+    joined = {**before}
+    for d in DATASETS:
+        values = np.array(after[d], copy=True)
+        values[ia] = before[d][ib]
+        joined[d] = values
+    entered = np.setdiff1d(np.arange(len(after["id"])), ia)
+    joined["kind"][entered] = INFLOW
+    joined["energetic_reserves"][entered] = np.nan
+    return joined, after, problems
 
 
 def check_step(before: dict, after: dict, rules: dict) -> list[str]:

@@ -173,9 +173,9 @@ class CoarseRegressionTest(unittest.TestCase):
     """cases/cylinder_re20.yaml (h = 2 dx, the transport velocity, the
     non-reflecting outflow) at D/dx = 10 to t = 3 s: c_D and c_L over 2-3 s,
     and the fluid's particle count.
-    This test's run with the mixed and the double pair loop: c_D 5.541 and
-    5.540 over 2-3 s (0.7 % below the reference 5.58; the 8- and 16-lane
-    loops differed by 0.007 at h = 1.3 dx); c_L 0.034, 0.029; the fluid count
+    This test's run with the mixed and the double pair loop: c_D 5.535 and
+    5.548 over 2-3 s (0.6-0.8 % below the reference 5.58; the 8- and 16-lane
+    loops differed by 0.007 at h = 1.3 dx); c_L 0.023, 0.017; the fluid count
     -0.09 % from start to end. c_D in [5.45, 5.65] fails the paper's kernel
     width h = 1.3 dx (5.72 here, 3.4 % high at every resolution), a body
     force without its viscous part (about a third of the drag at Re = 20) or

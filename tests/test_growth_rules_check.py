@@ -150,20 +150,25 @@ class GrowthRulesFromSnapshots(unittest_main.TempDirTestCase):
 
     def test_open_faces_compare_the_shared_particles(self):
         # With open boundaries the particle sets differ between snapshots: the
-        # shared ids are compared, and coral among the others is a violation.
+        # particles are compared by id in the later snapshot's order, water
+        # that entered counts as the inflow's (it may have grown into coral),
+        # and coral that left is a violation.
         def snap(ids, kinds):
             s = {d: np.zeros((len(ids), 2)) if d == "position" else np.zeros(len(ids)) for d in cgr.DATASETS}
             s.update(id=np.array(ids), kind=np.array(kinds, dtype=np.uint8), growth_step=3)
             return s
 
         F, L, IN, OUT = cgr.FLUID, cgr.LIVE, cgr.INFLOW, cgr.OUTFLOW
-        before = snap([0, 1, 2, 3, 5], [F, F, L, IN, F])  # 0 and 5 leave, 7 enters
-        after = snap([1, 2, 3, 7], [OUT, L, F, IN])
+        before = snap([0, 1, 2, 3, 5], [F, F, L, IN, F])  # 0 and 5 leave, 7 and 8 enter
+        after = snap([1, 2, 3, 7, 8], [OUT, L, F, IN, L])
+        before["energetic_reserves"][:] = 3.1
         b, a, problems = cgr.common_particles(before, after)
         self.assertEqual(problems, [])
-        self.assertEqual(list(b["id"]), [1, 2, 3])
-        self.assertEqual(list(a["id"]), [1, 2, 3])
-        self.assertEqual(list(a["kind"]), [OUT, L, F])
+        self.assertEqual(list(b["id"]), [1, 2, 3, 7, 8])
+        self.assertEqual(list(b["kind"]), [F, L, IN, IN, IN])
+        self.assertTrue(np.isnan(b["energetic_reserves"][3:]).all())
+        self.assertEqual(list(b["energetic_reserves"][:3]), [3.1] * 3)
+        self.assertEqual(list(a["id"]), [1, 2, 3, 7, 8])
         lost = snap([0, 1, 2, 4], [F, F, L, L])  # live coral 4 gone
         _, _, problems = cgr.common_particles(lost, after)
         self.assertTrue(any("coral particle 4 left" in p for p in problems), problems)

@@ -224,6 +224,22 @@ bool inside_body(const Obstacle& o, const Vec& p) {
   return false;
 }
 
+Vec body_face(const Obstacle& o, const Vec& p) {
+  Vec d = p - o.centre;
+  switch (o.shape) {
+    case ObstacleShape::circle:
+    case ObstacleShape::sphere:
+      break;
+    case ObstacleShape::cylinder:
+      d[o.axis] = 0.0;
+      break;
+    default:
+      return Vec::Zero();
+  }
+  const double r = d.norm();
+  return r > 0.0 ? Vec((0.5 * o.diameter - r) / r * d) : Vec::Zero();
+}
+
 void body_bounds(const Obstacle& o, Vec& lo, Vec& hi) {
   switch (o.shape) {
     case ObstacleShape::circle:

@@ -23,8 +23,9 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   for (std::size_t i = 0; i < n; ++i) {
     // Fluid: level itself; buffers: pack_pair_fields, update_buffer_fields.
     if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) continue;
-    // Only a wall particle beside a plane face has a way to it; the others
-    // (coral, seabed, bodies, a wall's extended ends) keep the mirror.
+    // Only a wall particle beside a plane face and a round body's particle
+    // have a way to their face; the others (coral, seabed, boxes, a wall's
+    // extended ends) keep the mirror.
     const bool face = linear && p.wall_face[i] != Vec::Zero();
     WallFluidSums sums;
     for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {

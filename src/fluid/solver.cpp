@@ -76,7 +76,8 @@ double next_time_step(const SolverState& s) { return time_step_at(s, max_speed(s
 
 namespace {
 // The neighbour grid (sorted when outdated) and, every smoothing_period steps,
-// density smoothing (Eq. 5); t0 is the clock at the start, returns the clock after them.
+// density smoothing (Eq. 5), after the buffers' fields; t0 is the clock at
+// the start, returns the clock after them.
 double sort_and_smooth(SolverState& s, double t0) {
   const SolverSettings& cfg = s.settings;
   ParticleSet& p = s.particles;
@@ -85,6 +86,12 @@ double sort_and_smooth(SolverState& s, double t0) {
   s.times.neighbour_grid += t1 - t0;
 
   if (cfg.numerics.smoothing_coefficient > 0.0 && s.step % cfg.numerics.smoothing_period == 0) {
+    // The smoothing reads the buffers' densities: set them from the fluid as
+    // it is now (the particles have moved since compute_rates set them).
+    if (cfg.open.any()) {
+      update_pressure(p, cfg.fluid);
+      update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
+    }
     smooth_density(p, s.grid, cfg.kernel, cfg.numerics.smoothing_coefficient, s.smoothing_scratch);
     double t2 = omp_get_wtime();
     s.times.smoothing += t2 - t1;

@@ -462,7 +462,10 @@ ParticleSet build_particles(const CaseConfig& c, std::vector<ParticleRegion>& re
   for (std::size_t n = 0; n < c.obstacles.size(); ++n) {
     const Obstacle& o = c.obstacles[n];
     first = p.size();
-    for (const Vec& r : obstacle_points(o, c)) p.push_back(r, Vec::Zero(), c.fluid.reference_density, mass, Kind::wall);
+    for (const Vec& r : obstacle_points(o, c)) {
+      p.push_back(r, Vec::Zero(), c.fluid.reference_density, mass, Kind::wall);
+      p.wall_face.back() = body_face(o, r);  // round bodies: their way to the surface
+    }
     region("geometry.obstacles." + std::to_string(n) + " (" + o.name + ")", RegionRole::body, first);
   }
   first = p.size();

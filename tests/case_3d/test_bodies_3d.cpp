@@ -47,6 +47,16 @@ TEST_CASE("3D bodies are filled with fixed boundary particles of their volume, a
       ++n;
       CHECK(p.kind[i] == Kind::wall);
       CHECK(inside_body(o, p.position[i]));
+      // A round body's particle knows its way to the surface (the sphere's
+      // radius, the cylinder's across its axis); a box's has none.
+      Vec out = p.position[i] - o.centre;
+      if (o.shape == ObstacleShape::cylinder) out[o.axis] = 0.0;
+      if (o.shape == ObstacleShape::box || out.norm() == 0.0) {
+        CHECK(p.wall_face[i] == Vec::Zero());
+      } else {
+        CHECK(std::abs((out + p.wall_face[i]).norm() - 0.5 * o.diameter) < 1e-12);
+        CHECK(p.wall_face[i].dot(out) > 0.0);
+      }
     }
     // One particle of volume dx^3 per dx^3 of the body (the sphere's shells
     // and the cylinder's rings by their volume): the mass of the water it

@@ -53,6 +53,15 @@ TEST_CASE("Obstacles are filled with fixed boundary particles and the fluid leav
       ++n;
       CHECK(p.kind[i] == Kind::wall);
       CHECK(p.velocity[i].norm() == 0.0);
+      // A circle's particle knows its way to the surface (the linear ghost
+      // velocity reads it); the polygon's has none.
+      const Vec out = p.position[i] - o.centre;
+      if (o.shape != ObstacleShape::circle || out.norm() == 0.0) {
+        CHECK(p.wall_face[i] == Vec::Zero());
+      } else {
+        CHECK(std::abs((out + p.wall_face[i]).norm() - 0.5 * o.diameter) < 1e-12);
+        CHECK(p.wall_face[i].dot(out) > 0.0);
+      }
     }
     // One particle of volume dx^2 per dx^2 of the body: its mass is that of the water it displaces.
     INFO(o.name << ": " << n << " particles, area / dx^2 = " << area / (c.spacing * c.spacing));

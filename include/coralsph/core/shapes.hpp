@@ -57,6 +57,12 @@ double surface_volume(const std::vector<Vec>& corners);
 // The body's area (2D: m^2, a body of the vertical plane) or volume (3D: m^3).
 double body_size(const Obstacle& o);
 
+// The way from a particle at p inside a round body (circle, sphere,
+// cylinder) to its surface: the outward normal times the depth, m; a
+// cylinder's is radial (its ends usually stand on a wall). Zero for the
+// other shapes and for a particle on the centre or the axis.
+Vec body_face(const Obstacle& o, const Vec& p);
+
 // The body's bounding box, m (a 2D shape's in the vertical plane).
 void body_bounds(const Obstacle& o, Vec& lo, Vec& hi);
 

@@ -147,8 +147,8 @@ double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, co
 // velocity, density and pressure from the profile and the fluid near the
 // mirror points. The pair loop then sees a buffer particle move with that
 // velocity, in continuity and in the viscous term (pack_pair_fields), and
-// gives it no density rate, so what this sets holds until the next call
-// (the density smoothing before it reads these densities).
+// gives it no density rate, so what this sets holds until the next call.
+// On a step that smooths the density it runs before the smoothing too.
 // The outflow holds rho0, so its pressure is the background pressure p_b, or
 // with non_reflecting the pressure of an outgoing plane wave,
 // p_b + rho0 c (outflow_face_speed - U_in).
