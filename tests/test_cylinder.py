@@ -170,21 +170,22 @@ COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.05]", "domain.max=[2.2
 
 
 class CoarseRegressionTest(unittest.TestCase):
-    """cases/cylinder_re20.yaml (h = 2 dx, the transport velocity, the
-    non-reflecting outflow) at D/dx = 10 to t = 3 s: c_D and c_L over 2-3 s,
-    and the fluid's particle count.
-    This test's run with the mixed and the double pair loop: c_D 5.535 and
-    5.548 over 2-3 s (0.6-0.8 % below the reference 5.58; the 8- and 16-lane
-    loops differed by 0.007 at h = 1.3 dx); c_L 0.023, 0.017; the fluid count
-    -0.09 % from start to end. c_D in [5.45, 5.65] fails the paper's kernel
-    width h = 1.3 dx (5.72 here, 3.4 % high at every resolution), a body
-    force without its viscous part (about a third of the drag at Re = 20) or
-    with a wrong sign, the paper's scheme (its start-up void in the wake
-    gives 6.1), and the standing sound wave of an outlet that reflects (1-s
-    means of 4.5-6.3). c_L (0.0107) is below the pressure noise (|c_L| <
-    0.08). The fluid count stays within 0.5 % of its start (the void takes
-    17 %, the transport velocity's correction removed near the inlet 6 %).
-    dp and L_a are not checked: they need means over many snapshots."""
+    """cases/cylinder_re20.yaml (h = 2 dx, the linear ghost velocity, the
+    transport velocity, the non-reflecting outflow) at D/dx = 10 to t = 3 s:
+    c_D and c_L over 2-3 s, and the fluid's particle count.
+    This test's run with the mixed and the double pair loop: c_D 5.649 and
+    5.632 over 2-3 s (1.0-1.2 % above the reference 5.58; the 8- and 16-lane
+    loops differed by 0.007 at h = 1.3 dx); c_L -0.003, 0.016; the fluid
+    count -0.09 % from start to end. c_D in [5.50, 5.71] fails the paper's
+    kernel width h = 1.3 dx (5.76 here, 3.4 % high at every resolution), a
+    body force without its viscous part (about a third of the drag at
+    Re = 20) or with a wrong sign, the paper's scheme (its start-up void in
+    the wake gives 6.1), and the standing sound wave of an outlet that
+    reflects (1-s means of 4.5-6.3). c_L (0.0107) is below the pressure
+    noise (|c_L| < 0.08). The fluid count stays within 0.5 % of its start
+    (the void takes 17 %, the transport velocity's correction removed near
+    the inlet 6 %). dp and L_a are not checked: they need means over many
+    snapshots."""
 
     def test_coarse_run(self):
         import coralsph_io as cio
@@ -201,8 +202,8 @@ class CoarseRegressionTest(unittest.TestCase):
                                                              ("kind",))["kind"] == 0))
                       for name in (snapshots[0], snapshots[-1])]
         with self.subTest(quantity="drag_coefficient"):
-            self.assertGreaterEqual(drag, 5.45)
-            self.assertLessEqual(drag, 5.65)
+            self.assertGreaterEqual(drag, 5.50)
+            self.assertLessEqual(drag, 5.71)
         with self.subTest(quantity="lift_coefficient"):
             self.assertLess(abs(lift), 0.08)
         with self.subTest(quantity="fluid particles, end / start"):
