@@ -171,7 +171,7 @@ void read_geometry(const Section& s, CaseConfig& c) {
   c.outflow = read_open_boundary(s, "outflow", c.source_path);
   if (kDimension == 3 && c.seabed.enabled)
     for (OpenBoundarySettings* b : {&c.inflow, &c.outflow})
-      if (b->enabled) b->bed = c.seabed;
+      if (b->enabled) b->bed = seabed_strip(c.seabed, b->from[0]);
   if (s.given("initial_flow")) {
     const std::filesystem::path path =
         std::filesystem::path(c.source_path).parent_path() / s.text("initial_flow");

@@ -21,7 +21,6 @@ bool all_above(const Vec& b, const Vec& a) {
 
 namespace {
 
-
 void validate_domain(const Section& root, const CaseConfig& c) {
   const Section domain = root.section("domain");
   if (!all_above(c.domain_max, c.domain_min))

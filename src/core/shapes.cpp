@@ -81,6 +81,26 @@ double seabed_height(const Seabed& bed, const Vec& r) {
   }
 }
 
+Seabed seabed_strip(const Seabed& bed, double x) {
+  Seabed strip;
+  strip.layers = bed.layers;
+  const HeightMap& m = bed.map;
+  int i = 0, j = 0;
+  double tx = 0.0, ty = 0.0;
+  if (kDimension == 2 || !bed.enabled || !map_cell(m, x, m.y0, i, j, tx, ty)) return strip;
+  strip.enabled = true;
+  HeightMap& c = strip.map;
+  c.x0 = m.x0 + i * m.step_x;
+  c.y0 = m.y0;
+  c.step_x = m.step_x;
+  c.step_y = m.step_y;
+  c.nx = 2;
+  c.ny = m.ny;
+  c.heights.reserve(2 * static_cast<std::size_t>(m.ny));
+  for (int row = 0; row < m.ny; ++row) c.heights.insert(c.heights.end(), {m.at(i, row), m.at(i + 1, row)});
+  return strip;
+}
+
 double seabed_slope_factor(const Seabed& bed, const Vec& r) {
   if (kDimension == 2 || !bed.enabled) return 1.0;
   const HeightMap& m = bed.map;

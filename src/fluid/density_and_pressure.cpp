@@ -49,10 +49,9 @@ void density_diffusion_rate(const ParticleSet& p, const CellGrid& grid, const We
   const std::size_t n = p.size();
   rate.assign(n, 0.0);
   const double support2 = kernel.support_radius() * kernel.support_radius();
-  const double c = fluid.sound_speed, c2 = c * c, rho0 = fluid.reference_density;
+  const double c = fluid.sound_speed;
   const double scale = delta * kernel.smoothing_length * c;
-  const Vec g = fluid.body_force;
-  const bool gravity = g != Vec::Zero();
+  const Vec hydrostatic_gradient = hydrostatic_density_gradient(fluid.reference_density, fluid.body_force, c * c);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
@@ -61,8 +60,7 @@ void density_diffusion_rate(const ParticleSet& p, const CellGrid& grid, const We
     for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
       if (j == i || !is_fluid(p.kind[j])) return;
       const double v_fw = p.mass[j] / p.density[j] * kernel.gradient_factor(r2);
-      const double hydrostatic = gravity ? hydrostatic_density_difference(rho0, g, rij, c2) : 0.0;
-      sum += density_diffusion_term(v_fw, rhoi, p.density[j], hydrostatic);
+      sum += density_diffusion_term(v_fw, rhoi, p.density[j], -hydrostatic_gradient.dot(rij));
     });
     rate[i] = scale * sum;
   }

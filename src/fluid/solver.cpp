@@ -88,10 +88,7 @@ double sort_and_smooth(SolverState& s, double t0) {
   if (cfg.numerics.smoothing_coefficient > 0.0 && s.step % cfg.numerics.smoothing_period == 0) {
     // The smoothing reads the buffers' densities: set them from the fluid as
     // it is now (the particles have moved since compute_rates set them).
-    if (cfg.open.any()) {
-      update_pressure(p, cfg.fluid);
-      update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
-    }
+    if (cfg.open.any()) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
     smooth_density(p, s.grid, cfg.kernel, cfg.numerics.smoothing_coefficient, s.smoothing_scratch);
     double t2 = omp_get_wtime();
     s.times.smoothing += t2 - t1;

@@ -169,6 +169,19 @@ TEST_CASE("A log-law current over a 3D seabed enters above the bed and leaves as
     }
   // 2 faces x 4 layers x 10 x 10 less the first row where the ridge rises above it (4 columns a face).
   CHECK(buffer == 2 * 4 * (100 - 4));
+  // Each face holds the two columns of the map's nodes around it, whose bed
+  // along the face is the map's (the faces lie on node columns and between).
+  for (const OpenBoundarySettings* b : {&c.inflow, &c.outflow}) {
+    REQUIRE(b->bed.enabled);
+    CHECK(b->bed.map.nx == 2);
+    CHECK(b->bed.map.ny == c.seabed.map.ny);
+    for (int k = 0; k <= 40; ++k) {
+      Vec r = b->from;
+      r[1] += (b->to[1] - b->from[1]) * k / 40.0;
+      CHECK(bed_under_face(*b, r) == Approx(seabed_height(c.seabed, r)).margin(1e-12));
+    }
+  }
+  CHECK_FALSE(seabed_strip(c.seabed, c.seabed.map.x1() + c.seabed.map.step_x).enabled);  // off the map
   const double rho0 = c.fluid.reference_density, conveyor = inflow_volume_flux(c.inflow, c.spacing);
   SolverState s = make_solver(make_solver_settings(c), std::move(p));
   auto fluid_count = [&]() {

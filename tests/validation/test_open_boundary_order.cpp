@@ -18,7 +18,7 @@ TEST_CASE("The density smoothing reads the buffers' densities as their faces giv
   // changes the fluid beside both faces.
   const CaseConfig c = load_case(coralsph_test::source_path("tests/data/open_channel.yaml"));
   SolverState s = make_solver(make_solver_settings(c), build_particles(c));
-  const int period = s.settings.numerics.smoothing_period;
+  const auto period = static_cast<std::uint64_t>(s.settings.numerics.smoothing_period);
   REQUIRE(s.settings.numerics.smoothing_coefficient > 0.0);
   while (s.step < 2 * period) REQUIRE_FALSE(advance_step(s, 1.0).failed);
   REQUIRE(s.step % period == 0);  // the next step smooths

@@ -36,6 +36,11 @@ double interpolate_rows(const std::vector<PlaneVec>& rows, double x);
 // height map bilinear at r's x, y); NaN outside the profile or the map.
 double seabed_height(const Seabed& bed, const Vec& r);
 
+// The part of a 3D seabed's height map that holds the bed along the vertical
+// plane at this x: the two columns of nodes around it, so that seabed_height
+// there is the map's (bilinear); disabled where x lies off the map, and in 2D.
+Seabed seabed_strip(const Seabed& bed, double x);
+
 // sqrt(1 + |grad z|^2) of the seabed under r (1 in 2D): a thickness along
 // the normal over the vertical one, for a bed that is locally a plane.
 double seabed_slope_factor(const Seabed& bed, const Vec& r);

@@ -51,9 +51,10 @@ struct OpenBoundarySettings {
   std::vector<PlaneVec> table;      // table: (height, u) points in increasing height (from table_file)
   double ramp_time = 0.0;           // s; 0: the full profile from t = 0
   bool non_reflecting = false;      // outflow: p = p_b + rho0 c (u_face - U_in) (fluid/open_boundaries.hpp)
-  // 3D with a seabed height map: the case's seabed. The buffer holds no
-  // particle below the bed under the face, and the log law's z is the
-  // height above it (bed_under_face); disabled in 2D and without a seabed.
+  // 3D with a seabed height map: the strip of the case's map under the face
+  // (seabed_strip). The buffer holds no particle below the bed under the
+  // face, and the log law's z is the height above it (bed_under_face);
+  // disabled in 2D, without a seabed and where the face is off the map.
   Seabed bed;
 };
 
@@ -143,7 +144,7 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
 // (0 with no fluid there); the particles sorted into grid.
 double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, const OpenFace& face, double width);
 
-// Before the pair loop (pressures current, grid sorted): the buffers'
+// Before the pair loop (grid sorted; the fluid's density and velocity current): the buffers'
 // velocity, density and pressure from the profile and the fluid near the
 // mirror points. The pair loop then sees a buffer particle move with that
 // velocity, in continuity and in the viscous term (pack_pair_fields), and

@@ -9,7 +9,8 @@
 // over fluid neighbours j only, F the body force per unit mass. It is a
 // Laplacian of the density: it damps the short acoustic waves of the weakly
 // compressible pressure and leaves a smooth density field, and the momentum,
-// alone. The pass: add_density_diffusion() in src/fluid/density_and_pressure.cpp.
+// alone. The passes: density_diffusion_rate() and apply_density_diffusion() in
+// src/fluid/density_and_pressure.cpp.
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
@@ -21,10 +22,9 @@ inline double density_diffusion_term(double v_fw, double rho_i, double rho_j, do
   return -2.0 * (rho_j - rho_i - hydrostatic) * v_fw;
 }
 
-// rho^H_ij for the body force g and r_ij = r_i - r_j.
-inline double hydrostatic_density_difference(double rho0, const Vec& g, const Vec& r_ij, double c2) {
-  return -rho0 * g.dot(r_ij) / c2;
-}
+// The hydrostatic density's gradient rho0 g / c^2 for the body force g:
+// rho^H_ij = -gradient . r_ij, r_ij = r_i - r_j.
+inline Vec hydrostatic_density_gradient(double rho0, const Vec& g, double c2) { return (rho0 / c2) * g; }
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph
