@@ -12,11 +12,25 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(CORALSPH_NATIVE "Tune for the build machine (-march=native); OFF for a portable binary" ON)
 option(CORALSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CORALSPH_TESTS "Build the test suite" ON)
+# One run over many processes (mpirun -np N coralsph CASE.yaml, docs/parallel.md):
+# auto builds with MPI where Open MPI's development files are installed.
+set(CORALSPH_MPI auto CACHE STRING "Build with MPI: auto, ON or OFF")
+set_property(CACHE CORALSPH_MPI PROPERTY STRINGS auto ON OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
+if(CORALSPH_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS C)
+elseif(CORALSPH_MPI STREQUAL "auto")
+  find_package(MPI QUIET COMPONENTS C)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "coralsph: built with MPI (${MPI_C_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "coralsph: built without MPI (one process per run)")
+endif()
 
 # The mixed-precision pair loop's lanes (kPairLanes, include/coralsph/fluid/interactions.hpp):
 # 8 floats (256-bit vectors), or 16 (512-bit) on AMD Zen 5 (family 26 with
@@ -63,6 +77,7 @@ set(CORALSPH_SOLVER_SOURCES
   src/core/shapes.cpp
   src/fluid/forces_on_bodies.cpp
   src/fluid/open_boundaries.cpp
+  src/parallel/domain_slabs.cpp
 )
 
 # The compile settings every coralsph library shares.
@@ -80,6 +95,14 @@ function(coralsph_compile_settings target)
   endif()
 endfunction()
 
+# The processes of a run (parallel/communicator.hpp): the one place MPI is called.
+add_library(coralsph_parallel src/parallel/communicator.cpp)
+coralsph_compile_settings(coralsph_parallel)
+if(MPI_C_FOUND)
+  target_compile_definitions(coralsph_parallel PRIVATE CORALSPH_WITH_MPI)
+  target_link_libraries(coralsph_parallel PRIVATE MPI::MPI_C)
+endif()
+
 foreach(dimension 2 3)
   set(target coralsph_solver)
   if(dimension EQUAL 3)
@@ -88,7 +111,7 @@ foreach(dimension 2 3)
   add_library(${target} ${CORALSPH_SOLVER_SOURCES})
   coralsph_compile_settings(${target})
   target_compile_definitions(${target} PUBLIC CORALSPH_DIMENSION=${dimension})
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX coralsph_parallel)
 endforeach()
 
 # The layers above the solver (coral/, output/, config/, setup/, app/), also
@@ -117,6 +140,7 @@ set(CORALSPH_CORE_SOURCES
   src/app/run.cpp
   src/app/run_common.cpp
   src/app/run_outputs.cpp
+  src/app/run_processes.cpp
   src/app/check.cpp
   src/setup/restart.cpp
   src/coral/collapse.cpp
@@ -264,6 +288,10 @@ if(CORALSPH_TESTS)
            --bin $<TARGET_FILE:coralsph> --sample 30 --seed 7 --timeout 20
            --fail-on crash,hang,refused-unnamed)
   set_tests_properties(fuzz_cases PROPERTIES TIMEOUT 120)
+  if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+    add_test(NAME mpi_ranks COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/mpi_ranks.sh $<TARGET_FILE:coralsph>
+             ${CMAKE_SOURCE_DIR} ${CORALSPH_PYTHON})
+  endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   add_test(NAME gravity_figure_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_gravity_figure.py

@@ -3,7 +3,7 @@
 
 1. Layers: a file in src/<layer>/ or include/coralsph/<layer>/ includes
    coralsph headers of its own layer or of lower ones only. Lowest first:
-   core, fluid, coral, output, config, setup, app.
+   core, parallel, fluid, coral, output, config, setup, app.
 2. Size: no source or header file over MAX_FILE_LINES lines.
 3. Functions: no function body over MAX_FUNCTION_LINES lines (a brace-counting
    heuristic: a line that opens a block after a closing parenthesis, and is not
@@ -19,7 +19,7 @@ import pathlib
 import re
 import sys
 
-LAYERS = ["core", "fluid", "coral", "output", "config", "setup", "app"]
+LAYERS = ["core", "parallel", "fluid", "coral", "output", "config", "setup", "app"]
 MAX_FILE_LINES = 500
 MAX_FUNCTION_LINES = 60
 # Files exempt from the size and function-length checks: none (each schema

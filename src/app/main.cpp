@@ -15,6 +15,7 @@
 #include "coralsph/config/case_config.hpp"
 #include "coralsph/fluid/interactions.hpp"
 #include "coralsph/app/run.hpp"
+#include "coralsph/parallel/communicator.hpp"
 
 namespace {
 
@@ -70,6 +71,19 @@ int run_in_3d(char** argv) {
   std::fprintf(stderr, "error: the case declares dimensions: 3, and the 3D program %s cannot be started: %s\n",
                program.c_str(), std::strerror(errno));
   return coralsph::exit_bad_input;
+}
+
+// A run, on every process mpirun started (one without it); the root alone
+// prints and writes (the others' output: CORALSPH_RANK_OUTPUT=1).
+int run_on_processes(const coralsph::RunOptions& o, int argc, char** argv) {
+  const coralsph::Communicator comm = coralsph::start_processes(&argc, &argv);
+  if (!comm.root() && !std::getenv("CORALSPH_RANK_OUTPUT")) {
+    (void)std::freopen("/dev/null", "w", stdout);
+    (void)std::freopen("/dev/null", "w", stderr);
+  }
+  const int code = dispatch("run", o);
+  coralsph::stop_processes();
+  return code;
 }
 
 }  // namespace
@@ -130,5 +144,6 @@ int main(int argc, char** argv) {
   }
   if (o.case_path.empty()) return usage_error("no case file given");
   if (coralsph::kDimension == 2 && coralsph::declared_dimensions(o.case_path, o.overrides) == 3) return run_in_3d(argv);
-  return dispatch(command, o);
+  if (command == "check") return dispatch(command, o);
+  return run_on_processes(o, argc, argv);
 }

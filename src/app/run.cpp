@@ -102,6 +102,7 @@ int load_run_case(const RunOptions& o, CaseConfig& config) {
 // one. A new run refuses a directory that holds a run unless --overwrite,
 // which clears it. Then snapshots/ and run.log.
 int open_output(Run& r) {
+  if (!r.comm.root()) return exit_ok;  // the root writes every file of a decomposed run
   try {
     r.lock = lock_output_dir(r.dir);
     if (!r.restarting && holds_a_run(r.dir)) {
@@ -151,7 +152,7 @@ void start_new(Run& r) {
   ParticleSet initial = std::move(r.initial);
   if (!r.config.initial_flow.empty()) map_flow_from_snapshot(r, settings, initial);
   if (r.growing()) place_colony_seeds(initial, r.config);
-  r.s = make_solver(settings, std::move(initial));
+  r.s = make_solver(settings, std::move(initial), r.comm);
   if (r.growing()) apply_driving_factor(r.s, r.loop, r.config.growth, r.collapse, 1.0);
 }
 
@@ -175,7 +176,7 @@ std::string restart_source(const Run& r) {
 }
 
 void resume(Run& r) {
-  ResumedRun resumed = resume_run(restart_source(r), r.dir, r.config, r.options.case_path);
+  ResumedRun resumed = resume_run(r.comm, restart_source(r), r.dir, r.config, r.options.case_path);
   r.s = std::move(resumed.solver);
   r.loop = resumed.loop;
   r.next_output = resumed.next_output;
@@ -278,7 +279,6 @@ void log_start(Run& r) {
 
 // ---- One pass of the loop.
 
-
 // Before the time step: the break-down due after this growth step starts.
 void start_due_break_down(Run& r) {
   if (!r.growing()) return;
@@ -340,8 +340,7 @@ int stop_on_failure(Run& r, const StepFailure& f) {
   finish_progress(r.progress);
   const std::string diag = diagnostic_snapshot_path(r.dir);
   try {
-    write_snapshot(diag, r.s.particles, snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(),
-                                                      "diagnostic"));
+    write_state_snapshot(r, diag, r.s, snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(), "diagnostic"));
   } catch (const IoError&) {
   }
   const XdmfEntry& good = r.series.back();
@@ -352,7 +351,6 @@ int stop_on_failure(Run& r, const StepFailure& f) {
   r.log.line("FAILED: " + f.message + "; last good snapshot " + good.file + ", diagnostic " + diag);
   return exit_simulation_failed;
 }
-
 
 // SIGINT/SIGTERM: a snapshot of now (unless this step wrote one) to resume from.
 int stop_on_signal(Run& r, bool written) {
@@ -398,7 +396,7 @@ int run_loop(Run& r) {
     write_due_tables(r);
     bool written = growth_loop_event(r);  // a break-down step, or the flow phase and a growth step
     written = write_due_output(r, target, written);
-    if (stop_signal != 0) return stop_on_signal(r, written);
+    if (any_over_ranks(r.comm, stop_signal != 0)) return stop_on_signal(r, written);
     show_progress(r);
   }
   // The end state, unless the last snapshot holds it already.
@@ -427,10 +425,10 @@ void report_end(Run& r, int code) {
   const PhaseTimes& t = r.s.times;
   std::ostringstream end;
   end << ending_text(r, code) << r.s.time << " s after " << r.s.step << " steps in " << wall << " s wall ("
-      << (wall > 0 ? (r.s.step - r.step0) * r.s.particles.size() / wall : 0.0) << " particle-steps/s); phases: grid "
+      << (wall > 0 ? (r.s.step - r.step0) * particle_count(r) / wall : 0.0) << " particle-steps/s); phases: grid "
       << t.neighbour_grid << " s, interactions " << t.interactions << " s, integration " << t.integration
       << " s (with shifting), smoothing " << t.smoothing << " s, output " << t.output << " s";
-  r.log.line(end.str());
+  r.log.line(end.str() + processes_text(r));
   if (!r.options.quiet) std::fprintf(stderr, "%s\n", end.str().c_str());
 }
 
@@ -478,19 +476,21 @@ int run_and_report(Run& r) {
 
 int run_case(const RunOptions& o) {
   Run r(o);
-  if (const int code = load_run_case(o, r.config); code != exit_ok) return code;
+  r.comm = world();
+  if (const int code = agreed(r, load_run_case(o, r.config)); code != exit_ok) return code;
+  if (const int code = agreed(r, refuse_on_several_processes(r)); code != exit_ok) return code;
   set_threads(o.threads);
   r.dir = o.output_dir.empty() ? (fs::path("out") / r.config.name).string() : o.output_dir;
   r.restarting = !o.restart.empty();
   if (!r.restarting)
-    if (const int code = build_initial(r); code != exit_ok) return code;
+    if (const int code = agreed(r, build_initial(r)); code != exit_ok) return code;
   // A directory that holds nothing yet: a refused restart leaves nothing in it.
   std::error_code ec;
   const bool existed = fs::exists(r.dir, ec);
   const bool fresh = !existed || (fs::is_directory(r.dir, ec) && fs::is_empty(r.dir, ec));
-  if (const int code = open_output(r); code != exit_ok) return code;
-  if (const int code = start_state(r); code != exit_ok) {
-    if (r.restarting && fresh && code == exit_bad_input) remove_refused_start(r, existed);
+  if (const int code = agreed(r, open_output(r)); code != exit_ok) return code;
+  if (const int code = agreed(r, start_state(r)); code != exit_ok) {
+    if (r.comm.root() && r.restarting && fresh && code == exit_bad_input) remove_refused_start(r, existed);
     return code;
   }
   log_start(r);

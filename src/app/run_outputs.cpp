@@ -45,7 +45,7 @@ std::string shell_word(const std::string& w) {
 std::string mach_warning(Run& r) {
   // Every particle: the moving walls count too (a growth.driving_factors
   // surge drives them past the speed the sound speed was set for).
-  const double fastest = max_speed(r.s.particles);
+  const double fastest = max_over_ranks(r.comm, max_speed(r.s.particles));
   if (!(fastest > r.config.reference_speed)) return std::string();
   char buf[224];
   std::snprintf(buf, sizeof buf,
@@ -58,14 +58,48 @@ std::string mach_warning(Run& r) {
   return std::string(buf);
 }
 
+namespace {
+// Writes (f) on the root; an IoError there is thrown on every rank.
+template <class F>
+void write_on_root(const Run& r, F&& f) {
+  if (!r.comm.parallel()) return f();
+  std::string failure;
+  if (r.comm.root()) {
+    try {
+      f();
+    } catch (const IoError& e) {
+      failure = e.what();
+    }
+  }
+  failure = broadcast_text(r.comm, failure);
+  if (!failure.empty()) throw IoError(failure);
+}
+
+}  // namespace
+
+void write_state_snapshot(const Run& r, const std::string& path, const SolverState& s, const SnapshotInfo& info) {
+  const ParticleSet whole = gather_owned(s.slabs, s.particles, s.grid);
+  write_on_root(r, [&] { write_snapshot(path, s.slabs.active() ? whole : s.particles, info); });
+}
+
+std::size_t particle_count(const Run& r) {
+  if (!r.s.slabs.active()) return r.s.particles.size();
+  // Before the first sort every rank holds the whole set.
+  const bool whole = r.s.slabs.holds_whole_set;
+  std::vector<std::uint64_t> n{whole ? (r.comm.root() ? r.s.particles.size() : 0)
+                                     : slab_counts(r.s.particles, r.s.grid).owned};
+  sum_over_ranks(r.comm, n);
+  return static_cast<std::size_t>(n[0]);
+}
+
 void write_output(Run& r, bool ends_collapse) {
   const double t0 = omp_get_wtime();
   const std::string name = snapshot_name(r.series.size());
   const char* phase = r.loop.collapsing || ends_collapse ? "collapse" : "flow";
-  write_snapshot((fs::path(r.dir) / name).string(), r.s.particles,
-                 snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(), phase));
-  r.series.push_back({name, r.s.time, r.s.particles.size()});
-  write_xdmf((fs::path(r.dir) / (r.config.name + ".xdmf")).string(), r.series);
+  write_state_snapshot(r, (fs::path(r.dir) / name).string(), r.s,
+                       snapshot_info(r.config, r.s, r.loop, r.next_output, r.series.size(), phase));
+  r.series.push_back({name, r.s.time, particle_count(r)});
+  write_on_root(r, [&] { write_xdmf((fs::path(r.dir) / (r.config.name + ".xdmf")).string(), r.series); });
   mach_warning(r);  // also for --quiet runs, which print no progress line
   r.s.times.output += omp_get_wtime() - t0;
 }
@@ -173,8 +207,8 @@ void write_state_before_end(Run& r) {
   if (!r.before_end.kept || r.series.empty()) return;
   const double t0 = omp_get_wtime();
   const BeforeEndStep& b = r.before_end;
-  write_snapshot(before_last_step_path(r.dir), b.solver.particles,
-                 snapshot_info(r.config, b.solver, b.loop, b.next_output, r.series.size() - 1, "before_last_step"));
+  write_state_snapshot(r, before_last_step_path(r.dir), b.solver,
+                       snapshot_info(r.config, b.solver, b.loop, b.next_output, r.series.size() - 1, "before_last_step"));
   r.s.times.output += omp_get_wtime() - t0;
 }
 

@@ -50,6 +50,7 @@ struct Run {
   BeforeEndStep before_end;
   ParticleSet initial;             // a new run's particles, built and checked before the output directory
   bool mach_warned = false;        // run.log has the warning that the fluid outran fluid.reference_speed
+  Communicator comm;               // the run's processes: the root writes every file
 
   bool growing() const { return config.growth.enabled; }
   bool growth_steps_done() const {
@@ -62,6 +63,17 @@ struct Run {
 void write_output(Run& r, bool ends_collapse = false);
 // The rows of forces.csv and energy.csv, when due (output.forces_every, output.energy_every).
 void write_due_tables(Run& r);
+// The exit code of a start phase as every process of the run sees it (run_processes.cpp).
+int agreed(const Run& r, int code);
+// Refuses (exit 2, the file and the key named) what runs on one process only, on several.
+int refuse_on_several_processes(const Run& r);
+// A snapshot of state at path, written by the root, with its particles
+// gathered there from every rank of a decomposed run; an IoError is thrown on every rank.
+void write_state_snapshot(const Run& r, const std::string& path, const SolverState& state, const SnapshotInfo& info);
+// A decomposed run's slabs for the end line: "; N processes: ..." ("" for one process).
+std::string processes_text(const Run& r);
+// The particles of the run, over all its processes.
+std::size_t particle_count(const Run& r);
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).
 double progress_fraction(const Run& r);
 // The progress line's growth part: growth step, live ratio and the growth loop's phase.

@@ -50,15 +50,19 @@ CellGrid make_neighbour_grid(const Domain& domain, double support_radius, double
   return with_cells(neighbour_grid_shape(domain, support_radius, skin));
 }
 
-void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& g) {
+void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& g,
+                  const std::vector<std::int8_t>* image) {
   const std::size_t n = position.size();
   const std::size_t ncell = g.cell_count();
   g.cell_of.resize(n);
   g.order.resize(n);
   g.cursor.resize(ncell);
+  const int layers = g.cells[kSlabAxis];
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(cell_of_point(g, position[i])));
+    Cell c = cell_of_point(g, position[i]);
+    if (image) c[kSlabAxis] += (*image)[i] * layers;
+    g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(c));
   }
   // Counting sort, stable: the order within a cell is the previous order.
   std::fill(g.cell_start.begin(), g.cell_start.end(), 0u);

@@ -14,8 +14,10 @@ template <bool kTransport, bool kFood>
 double double_pair_loop(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t n,
                         bool boundary_continuity, InteractionRates& rates) {
   double max_acc2 = 0.0;
+  // The owned particles (all of them but a decomposed run's halo).
+  const auto [begin, end] = grid.owned_particles(n);
 #pragma omp parallel for schedule(dynamic, 512) reduction(max : max_acc2)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
     else max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
   }

@@ -279,7 +279,8 @@ void add_tile_groups(const CellGrid& grid, int y0, int z0, std::vector<std::uint
   int rows[4], count = 0;
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy)
-      if (y0 + dy < grid.cells[1] && z0 + dz < grid.cells[kUp]) rows[count++] = (z0 + dz) * grid.cells[1] + y0 + dy;
+      if (y0 + dy < grid.cells[1] && z0 + dz < grid.owned_layer_end())
+        rows[count++] = (z0 + dz - grid.window_begin) * grid.cells[1] + y0 + dy;
   const int nx = grid.cells[0];
   const auto start = [&](int row, int x) { return grid.cell_start[static_cast<std::size_t>(row) * nx + x]; };
   for (int x = 0; x < nx;) {
@@ -308,18 +309,22 @@ void add_tile_groups(const CellGrid& grid, int y0, int z0, std::vector<std::uint
   }
 }
 
-// The lane groups of a sorted grid (LaneGroup): in 2D runs of at most
+// The lane groups of a sorted grid's owned layers (LaneGroup): in 2D runs of at most
 // kLanes consecutive particles within one row of cells, in 3D the tiles'
 // groups. A function of the grid alone, so the sums do not depend on the
-// thread count. Stored as push_group does.
+// thread count, nor on the ranks of a decomposed run, whose slabs begin at
+// a layer where a process's rows (2D) and tiles (3D, even layers) begin.
+// Stored as push_group does.
 void make_lane_groups(const CellGrid& grid, std::vector<std::uint32_t>& groups) {
   groups.clear();
   const std::size_t nx = static_cast<std::size_t>(grid.cells[0]);
   if constexpr (kDimension == 2) {
-    for (std::size_t row = 0; row < static_cast<std::size_t>(grid.cells[1]); ++row)
+    for (int layer = grid.owned_begin; layer < grid.owned_layer_end(); ++layer) {
+      const std::size_t row = static_cast<std::size_t>(layer - grid.window_begin);
       add_run_groups(grid.cell_start[row * nx], grid.cell_start[row * nx + nx], groups);
+    }
   } else {
-    for (int z0 = 0; z0 < grid.cells[kUp]; z0 += 2)
+    for (int z0 = grid.owned_begin; z0 < grid.owned_layer_end(); z0 += 2)
       for (int y0 = 0; y0 < grid.cells[1]; y0 += 2) add_tile_groups(grid, y0, z0, groups);
   }
 }

@@ -21,9 +21,13 @@ namespace {
 // The neighbour grid of the particles as they are: wrap, counting sort by
 // cell, reorder every field, and remember where each particle was sorted.
 void sort_into_grid(SolverState& s) {
-  wrap_periodic(s.particles.position, s.settings.domain);
-  sort_by_cell(s.particles.position, s.particles.id, s.grid);
-  permute(s.particles, s.grid.order, s.scratch);
+  if (s.slabs.active()) {
+    sort_decomposed(s.slabs, s.particles, s.grid, s.scratch, s.settings.domain, false);
+  } else {
+    wrap_periodic(s.particles.position, s.settings.domain);
+    sort_by_cell(s.particles.position, s.particles.id, s.grid);
+    permute(s.particles, s.grid.order, s.scratch);
+  }
   if (s.grid.slack > 0.0) s.particles.grid_position = s.particles.position;
   ++s.grid_sorts;
 }
@@ -37,14 +41,29 @@ void restore_grid_order(SolverState& s) {
   if (!(s.grid.slack > 0.0)) return;
   for (const Vec& r : p.grid_position)
     if (!r.allFinite()) return;
+  if (s.slabs.active()) {
+    sort_decomposed(s.slabs, s.particles, s.grid, s.scratch, s.settings.domain, true);
+    return;
+  }
   sort_by_cell(p.grid_position, p.id, s.grid);
   permute(s.particles, s.grid.order, s.scratch);
 }
 }  // namespace
 
-SolverState make_solver(const SolverSettings& settings, ParticleSet particles) {
+std::string single_process_only(const SolverSettings& settings) {
+  if (settings.open.any()) return "open boundaries (geometry.open_boundaries)";
+  if (settings.food.enabled) return "food (food.enabled)";
+  if (settings.background_pressure > 0.0) return "the transport velocity (numerics.background_pressure)";
+  if (settings.numerics.density_diffusion > 0.0) return "the delta-SPH term (numerics.density_diffusion)";
+  return "";
+}
+
+SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm) {
+  if (comm.parallel() && !single_process_only(settings).empty())
+    throw std::invalid_argument(single_process_only(settings) + " runs on one process only");
   SolverState s;
   s.settings = settings;
+  s.slabs = make_slab_decomposition(comm);
   s.particles = std::move(particles);
   s.grid = make_neighbour_grid(settings.domain, settings.kernel.support_radius(), settings.neighbour_skin);
   if (s.settings.numerics.dt_floor <= 0.0) {
@@ -71,7 +90,9 @@ double time_step_at(const SolverState& s, double max_speed) {
 }
 }  // namespace
 
-double next_time_step(const SolverState& s) { return time_step_at(s, max_speed(s.particles)); }
+double next_time_step(const SolverState& s) {
+  return time_step_at(s, max_over_ranks(s.slabs.comm, max_speed(s.particles)));
+}
 
 
 namespace {
@@ -90,6 +111,8 @@ double sort_and_smooth(SolverState& s, double t0) {
     // it is now (the particles have moved since compute_rates set them).
     if (cfg.open.any()) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
     smooth_density(p, s.grid, cfg.kernel, cfg.numerics.smoothing_coefficient, s.smoothing_scratch);
+    refresh_halo(s.slabs, p.density);
+    refresh_halo(s.slabs, p.density_previous);
     double t2 = omp_get_wtime();
     s.times.smoothing += t2 - t1;
     t1 = t2;
@@ -109,6 +132,12 @@ double compute_rates(SolverState& s, bool euler) {
   std::vector<Vec>& viscous_velocity = s.scratch.velocity;
   const std::vector<Vec>& level = euler ? p.velocity : p.velocity_previous;
   boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity);
+  if (s.slabs.active()) {  // the walls' fields, from the fluid of their owners
+    refresh_halo(s.slabs, viscous_velocity);
+    if (cfg.boundary_model.extrapolate_pressure)
+      for (auto field : {&ParticleSet::pressure, &ParticleSet::density, &ParticleSet::density_previous})
+        refresh_halo(s.slabs, p.*field);
+  }
   const bool open = cfg.open.any();
   if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
@@ -126,7 +155,8 @@ double compute_rates(SolverState& s, bool euler) {
     density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, cfg.numerics.density_diffusion, s.diffusion_rate);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
-  return speed;
+  s.rates.max_acceleration = max_over_ranks(s.slabs.comm, s.rates.max_acceleration);
+  return max_over_ranks(s.slabs.comm, speed);
 }
 
 // Moves the particles by dt with this step's rates, the food with them, and
@@ -140,6 +170,11 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
   if (transport)
     for (int d = 0; d < kDimension; ++d) motion.transport_dv[d] = s.pair_fields.dv[d].data();
   std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
+  if (s.slabs.active()) {
+    // The halo moved with garbage rates: the owners' state, and a bad particle among the owned alone.
+    refresh_halo(s.slabs, p);
+    first_bad = first_bad_particle(p, cfg.domain, s.grid);
+  }
   if (cfg.numerics.density_diffusion > 0.0) apply_density_diffusion(p, s.diffusion_rate, dt);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
@@ -182,6 +217,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
   s.last_dt = dt;
   ++s.step;
   const ParticleSet& p = s.particles;
+  if (s.slabs.active()) return failure_over_ranks(s.slabs.comm, p, first_bad, cfg.domain, s.time);
   return first_bad == p.size() ? StepFailure{} : particle_failure(p, first_bad, cfg.domain, s.time);
 }
 
@@ -193,7 +229,7 @@ bool grid_outdated(const SolverState& s) {
   bool moved = false;  // the largest displacement is the same on any thread count
 #pragma omp parallel for schedule(static) reduction(|| : moved)
   for (std::size_t i = 0; i < n; ++i) moved = moved || !((p.position[i] - p.grid_position[i]).squaredNorm() <= slack2);
-  return moved;
+  return any_over_ranks(s.slabs.comm, moved);
 }
 
 void refresh_grid(SolverState& s) {
@@ -209,12 +245,31 @@ StepFailure advance_to(SolverState& s, double t) {
 }
 
 std::size_t first_bad_particle(const ParticleSet& p, const Domain& domain) {
+  return first_bad_particle(p, domain, CellGrid{});
+}
+
+std::size_t first_bad_particle(const ParticleSet& p, const Domain& domain, const CellGrid& grid) {
   const std::size_t n = p.size();
+  const auto [begin, end] = grid.owned_particles(n);
   std::size_t first_bad = n;
 #pragma omp parallel for schedule(static) reduction(min : first_bad)
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = begin; i < end; ++i)
     if (is_bad_particle(p, i, domain)) first_bad = std::min(first_bad, i);
   return first_bad;
+}
+
+StepFailure failure_over_ranks(const Communicator& comm, const ParticleSet& p, std::size_t first_bad,
+                               const Domain& domain, double time) {
+  // The bad particle of least id on any rank: its owner words the failure.
+  const std::uint64_t none = std::numeric_limits<std::uint64_t>::max();
+  const std::uint64_t id = min_over_ranks(comm, first_bad < p.size() ? p.id[first_bad] : none);
+  if (id == none) return {};
+  const bool mine = first_bad < p.size() && p.id[first_bad] == id;
+  int owner = 0;
+  const std::vector<int> ranks = all_ints(comm, mine ? comm.rank : -1);
+  for (int r : ranks) owner = std::max(owner, r);
+  const std::string message = mine ? particle_failure(p, first_bad, domain, time).message : std::string();
+  return {true, broadcast_text(comm, message, owner)};
 }
 
 StepFailure check_particles(const ParticleSet& p, const Domain& domain, double time) {

@@ -237,7 +237,7 @@ SnapshotInfo snapshot_info(const CaseConfig& c, const SolverState& s, const Grow
   return info;
 }
 
-ResumedRun resume_run(const std::string& restart, const std::string& dir, const CaseConfig& config,
+ResumedRun resume_run(const Communicator& comm, const std::string& restart, const std::string& dir, const CaseConfig& config,
                       const std::string& case_path) {
   ResumedRun run;
   run.snapshot = restart_snapshot_path(restart, dir);
@@ -256,7 +256,7 @@ ResumedRun resume_run(const std::string& restart, const std::string& dir, const 
   }
   SolverSettings settings = make_solver_settings(config);
   settings.numerics.dt_floor = marks.dt_floor;
-  run.solver = make_solver(settings, std::move(particles));
+  run.solver = make_solver(settings, std::move(particles), comm);
   run.solver.time = info.time;
   run.solver.step = info.step;
   run.solver.last_dt = info.last_dt;

@@ -4,6 +4,7 @@
 // loops then gather over the block of cells around each particle (3 x 3, or 3 x 3 x 3 in 3D, at reach 1).
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "coralsph/core/vec.hpp"
@@ -21,6 +22,12 @@ struct Domain {
 // A cell's integer coordinates, one per axis.
 using Cell = std::array<int, kDimension>;
 
+// The outermost axis of the cell numbering (y in 2D, z in 3D): a decomposed
+// run cuts its slabs across it, so that a rank's particles are one
+// contiguous range after the sort and the pair loop's lane groups (rows
+// along x, 2 x 2 tiles of rows in 3D) are those of one process.
+constexpr int kSlabAxis = kDimension - 1;
+
 struct CellGrid {
   Vec origin = Vec::Zero();
   Vec cell_size = Vec::Ones();
@@ -33,6 +40,17 @@ struct CellGrid {
   // it by this much.
   double slack = 0.0;
   Vec period = Vec::Zero();               // domain length along each periodic axis
+  // The layers of cells along the outermost axis (kSlabAxis) that this grid
+  // stores, in the global numbering: [window_begin, window_begin +
+  // window_layers). One process stores the whole axis (0, cells); a rank of
+  // a decomposed run (parallel/domain_slabs.hpp) its own layers and their
+  // halo, where a layer below 0 or from cells up is a periodic axis's image
+  // of the layer a period away. Layers outside the window hold no particle.
+  int window_begin = 0;
+  int window_layers = 0;  // 0: the whole axis
+  // The layers whose particles this process owns (computes), within the window.
+  int owned_begin = 0;
+  int owned_end = 0;  // 0: the whole axis
   std::vector<std::uint32_t> cell_start;  // particles of cell c: [cell_start[c], cell_start[c+1])
   std::vector<std::uint32_t> cell_of;     // scratch: cell index per particle (before reordering)
   std::vector<std::uint32_t> order;       // scratch: the reordering permutation
@@ -40,15 +58,31 @@ struct CellGrid {
 
   // Cells are numbered with x fastest, then y (then z): a row of cells along
   // x is contiguous in memory after sort_by_cell.
+  // c[kSlabAxis] is a stored layer (global numbering, within the window).
   int cell_index(const Cell& c) const {
-    int k = c[kDimension - 1];
+    int k = c[kDimension - 1] - window_begin;
     for (int d = kDimension - 2; d >= 0; --d) k = k * cells[d] + c[d];
     return k;
   }
-  std::size_t cell_count() const {
+  int stored_layers() const { return window_layers > 0 ? window_layers : cells[kDimension - 1]; }
+  int owned_layer_end() const { return owned_end > 0 ? owned_end : cells[kDimension - 1]; }
+  // Cells in one layer along kSlabAxis.
+  std::size_t layer_cells() const {
     std::size_t n = 1;
-    for (int d = 0; d < kDimension; ++d) n *= static_cast<std::size_t>(cells[d]);
+    for (int d = 0; d < kDimension - 1; ++d) n *= static_cast<std::size_t>(cells[d]);
     return n;
+  }
+  std::size_t cell_count() const { return layer_cells() * static_cast<std::size_t>(stored_layers()); }
+  bool stores_layer(int layer) const { return layer >= window_begin && layer < window_begin + stored_layers(); }
+  // Whether this grid is a rank's window of a decomposed run.
+  bool decomposed() const { return window_layers > 0; }
+  // The particles this process owns after sort_by_cell, [first, second): of
+  // a grid that is not decomposed, all count of them.
+  std::pair<std::uint32_t, std::uint32_t> owned_particles(std::size_t count) const {
+    if (!decomposed()) return {0u, static_cast<std::uint32_t>(count)};
+    const std::size_t per = layer_cells();
+    return {cell_start[static_cast<std::size_t>(owned_begin - window_begin) * per],
+            cell_start[static_cast<std::size_t>(owned_layer_end() - window_begin) * per]};
   }
 };
 
@@ -74,7 +108,11 @@ CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, doubl
 
 // Sorts the particles by cell, and by id within a cell. Fills grid.order
 // (new index -> old index) and grid.cell_start for the reordered set.
-void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& grid);
+// image (a decomposed run's halo, parallel/domain_slabs.hpp): per particle,
+// the periods along kSlabAxis by which its stored layer lies beyond its
+// position's (-1, 0 or 1); null: 0 for all.
+void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& grid,
+                  const std::vector<std::int8_t>* image = nullptr);
 
 // The same for a subset of the particles that is neither sorted nor
 // contiguous (members: indices into position and id, e.g. the solids of a
@@ -114,6 +152,12 @@ inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell&
         if (!grid.periodic[kAxis]) continue;
         s = c < 0 ? -grid.period[kAxis] : grid.period[kAxis];
         c = c < 0 ? c + n : c - n;
+      }
+      if constexpr (kAxis == kSlabAxis) {
+        // A rank's window holds a periodic image as the layer o itself; one
+        // process holds the whole axis, the image's layer c.
+        if (grid.stores_layer(o)) c = o;
+        else if (!grid.stores_layer(c)) continue;
       }
       row[kAxis] = c;
       shift[kAxis] = s;

@@ -14,6 +14,7 @@
 #include "coralsph/fluid/open_boundaries.hpp"
 #include "coralsph/core/particles.hpp"
 #include "coralsph/fluid/interactions.hpp"
+#include "coralsph/parallel/domain_slabs.hpp"
 
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
@@ -76,6 +77,9 @@ struct SolverState {
   CrossingScratch crossing;
   std::uint64_t grid_sorts = 0;  // sorts into the neighbour grid so far (fewer than steps with a skin)
   PhaseTimes times;
+  // The run's processes and this rank's slab (inactive for one process):
+  // particles then holds the rank's own particles and their halo.
+  SlabDecomposition slabs;
 };
 
 // A failed step: what went wrong, where and when.
@@ -84,7 +88,14 @@ struct StepFailure {
   std::string message;
 };
 
-SolverState make_solver(const SolverSettings& settings, ParticleSet particles);
+// A decomposed run (comm over several processes) starts from the whole
+// particle set on every rank: the first sort keeps each rank's slab. Open
+// boundaries, food, the transport velocity and the delta-SPH term run on one
+// process only (std::invalid_argument otherwise).
+SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
+
+// Why these settings cannot run over several processes ("" where they can).
+std::string single_process_only(const SolverSettings& settings);
 
 // The time step the three limits allow now (or the fixed one).
 double next_time_step(const SolverState& state);
@@ -113,6 +124,12 @@ StepFailure advance_to(SolverState& state, double t);
 StepFailure check_particles(const ParticleSet& particles, const Domain& domain, double time);
 // The first particle that is_bad_particle (the size of the set if none).
 std::size_t first_bad_particle(const ParticleSet& particles, const Domain& domain);
+// The same among the particles the grid's process owns (a decomposed run's halo left out).
+std::size_t first_bad_particle(const ParticleSet& particles, const Domain& domain, const CellGrid& grid);
+// A decomposed run's failure: the bad particle of least id over all ranks
+// (first_bad: this rank's, or the set's size), the same on every rank.
+StepFailure failure_over_ranks(const Communicator& comm, const ParticleSet& particles, std::size_t first_bad,
+                               const Domain& domain, double time);
 // The failure of bad particle i at the given time, with what is wrong with it.
 StepFailure particle_failure(const ParticleSet& particles, std::size_t i, const Domain& domain, double time);
 

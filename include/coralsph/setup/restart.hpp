@@ -37,7 +37,7 @@ struct ResumedRun {
 // CaseError when there is none, it cannot be read, the case changed what must
 // stay (restart_incompatibility) or dir/snapshots lacks the snapshots before
 // it; IoError when one of those cannot be read.
-ResumedRun resume_run(const std::string& restart, const std::string& dir, const CaseConfig& config,
+ResumedRun resume_run(const Communicator& comm, const std::string& restart, const std::string& dir, const CaseConfig& config,
                       const std::string& case_path);
 
 // Why a restart may not continue from a snapshot: the first case key that

@@ -1,0 +1,78 @@
+#pragma once
+// Domain decomposition of one run over the processes of a Communicator:
+// slabs of cell layers across the outermost axis of the neighbour grid
+// (kSlabAxis, core/neighbours.hpp), each rank owning the particles sorted
+// into its layers and holding copies (the halo) of the particles in the
+// grid's reach of layers on either side, periodic images included.
+//
+// The results do not depend on the rank count: each rank sorts its particles
+// and halo into the same cells, by id within a cell, as one process sorts
+// them all, so every owned particle meets its neighbours in the same order;
+// a rank computes only its owned particles (the pair loop's owned_particles,
+// the lane groups of its layers) and copies the rest from their owners after
+// each pass that changes them (refresh_halo). The global values (the time
+// step, whether to sort) are exact reductions (parallel/communicator.hpp).
+#include <cstdint>
+#include <vector>
+
+#include "coralsph/core/neighbours.hpp"
+#include "coralsph/core/particles.hpp"
+#include "coralsph/parallel/communicator.hpp"
+
+namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
+
+struct SlabDecomposition {
+  Communicator comm;
+  // Rank q owns the layers [first_layer[q], first_layer[q + 1]) along kSlabAxis.
+  std::vector<int> first_layer;
+  // The partition is recomputed at a sort when the most loaded rank's load
+  // (its particle count) exceeds the mean by more than this fraction.
+  double imbalance_limit = 0.1;
+  std::uint64_t repartitions = 0;
+  // Every rank holds the whole particle set (before the first sort).
+  bool holds_whole_set = true;
+  // Since the last sort: the local indices of the owned particles whose
+  // copies rank q holds, in q's order (send[q]), and of the copies this rank
+  // holds of rank q's particles (receive[q]).
+  std::vector<std::vector<std::uint32_t>> send, receive;
+  bool active() const { return comm.parallel(); }
+};
+
+SlabDecomposition make_slab_decomposition(const Communicator& comm);
+
+// Slab boundaries for ranks from the load of each layer: each rank gets at
+// least one unit of granularity layers (2 in 3D: whole 2 x 2 tiles of lane
+// groups), the cumulative load split as evenly as the units allow.
+// Deterministic: the same loads give the same partition on every rank.
+std::vector<int> balance_slabs(const std::vector<std::uint64_t>& layer_load, int ranks, int granularity);
+int owner_of_layer(const std::vector<int>& first_layer, int layer);
+// The largest rank load over the mean, minus 1 (0: balanced).
+double slab_imbalance(const std::vector<std::uint64_t>& layer_load, const std::vector<int>& first_layer);
+
+// The sort into the neighbour grid of a decomposed run: the owned particles
+// wrapped on periodic axes, re-partitioned when unbalanced, moved to the
+// rank that owns their layer, their halo copies sent, and the rank's set
+// sorted by cell (by grid_position instead of position with
+// by_grid_position: a restart's order). Fills the halo plan.
+void sort_decomposed(SlabDecomposition& d, ParticleSet& particles, CellGrid& grid, ParticleSet& scratch,
+                     const Domain& domain, bool by_grid_position);
+
+// Copies the owners' values of a field into the halo copies.
+template <class T>
+void refresh_halo(SlabDecomposition& d, std::vector<T>& field);
+// Every field of the particle set.
+void refresh_halo(SlabDecomposition& d, ParticleSet& particles);
+
+// The owned particles of every rank at the root (the other ranks: empty), in
+// rank order; write_snapshot writes them by id, as one process does.
+ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
+
+// The particles a rank owns and holds as halo, for tests and the log.
+struct SlabCounts {
+  std::size_t owned = 0, halo = 0;
+};
+SlabCounts slab_counts(const ParticleSet& particles, const CellGrid& grid);
+
+}  // namespace CORALSPH_DIM_NAMESPACE
+}  // namespace coralsph

@@ -1,0 +1,50 @@
+// A run over the processes of mpirun (docs/parallel.md): what every rank
+// agrees on, and what runs on one process only.
+#include "run_common.hpp"
+#include "run_state.hpp"
+
+#include <sstream>
+
+#include "coralsph/setup/solver_setup.hpp"
+
+namespace coralsph::app_detail {
+
+// The exit code of a start phase as every process of the run sees it: the
+// largest of the ranks' (each phase but the output directory's, which the
+// root alone opens, gives the same on every rank).
+int agreed(const Run& r, int code) { return static_cast<int>(max_over_ranks(r.comm, static_cast<double>(code))); }
+
+// On several processes, the parts of the model that run on one only
+// (docs/parallel.md): refused before anything is built (exit 2).
+int refuse_on_several_processes(const Run& r) {
+  if (!r.comm.parallel()) return exit_ok;
+  const CaseConfig& c = r.config;
+  std::string what = single_process_only(make_solver_settings(c));
+  if (c.growth.enabled) what = "growth (growth.enabled)";
+  else if (c.forces_every > 0.0) what = "the forces on bodies (output.forces_every)";
+  else if (c.energy_every > 0.0) what = "the energy budget (output.energy_every)";
+  if (what.empty()) return exit_ok;
+  return print_error(exit_bad_input, c.source_path + ": " + what + " runs on one process only, not on the " +
+                                         std::to_string(r.comm.size) + " of this mpirun: run it without mpirun");
+}
+
+std::string processes_text(const Run& r) {
+  if (!r.comm.parallel() || r.s.slabs.holds_whole_set) return "";
+  const SlabCounts n = slab_counts(r.s.particles, r.s.grid);
+  const std::vector<int> owned = all_ints(r.comm, static_cast<int>(n.owned));
+  const std::vector<int> halo = all_ints(r.comm, static_cast<int>(n.halo));
+  const std::vector<int>& first = r.s.slabs.first_layer;
+  std::ostringstream t;
+  t << "; " << r.comm.size << " processes, slabs of layers across " << "xyz"[kSlabAxis] << ":";
+  double owned_total = 0, halo_total = 0;
+  for (int q = 0; q < r.comm.size; ++q) {
+    t << (q ? ", " : " ") << first[q] << "-" << first[q + 1] - 1 << " (" << owned[q] << " + " << halo[q] << " halo)";
+    owned_total += owned[q];
+    halo_total += halo[q];
+  }
+  t << "; halo " << 100.0 * halo_total / owned_total << " % of the particles; " << r.s.slabs.repartitions
+    << " repartitions";
+  return t.str();
+}
+
+}  // namespace coralsph::app_detail

@@ -1,0 +1,340 @@
+#include "coralsph/parallel/domain_slabs.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace coralsph {
+inline namespace CORALSPH_DIM_NAMESPACE {
+
+SlabDecomposition make_slab_decomposition(const Communicator& comm) {
+  SlabDecomposition d;
+  d.comm = comm;
+  return d;
+}
+
+std::vector<int> balance_slabs(const std::vector<std::uint64_t>& layer_load, int ranks, int granularity) {
+  const int layers = static_cast<int>(layer_load.size());
+  const int units = (layers + granularity - 1) / granularity;
+  if (ranks > units)
+    throw std::invalid_argument("the domain has " + std::to_string(layers) + " cell layers across its slab axis, " +
+                                std::to_string(units) + " slabs at most; run it on fewer than " +
+                                std::to_string(ranks) + " processes");
+  std::vector<std::uint64_t> unit_load(static_cast<std::size_t>(units), 0);
+  std::uint64_t total = 0;
+  for (int l = 0; l < layers; ++l) {
+    unit_load[l / granularity] += layer_load[l];
+    total += layer_load[l];
+  }
+  std::vector<int> first(static_cast<std::size_t>(ranks) + 1, 0);
+  first[ranks] = layers;
+  std::uint64_t cumulative = 0;
+  int unit = 0;
+  for (int q = 1; q < ranks; ++q) {
+    // The first unit whose start has at least q / ranks of the load before
+    // it, leaving each rank at least one unit.
+    const std::uint64_t target = total / ranks * q + total % ranks * q / ranks;
+    const int lowest = first[q - 1] / granularity + 1, highest = units - (ranks - q);
+    while (unit < lowest || (unit < highest && cumulative + unit_load[unit] <= target)) cumulative += unit_load[unit++];
+    first[q] = unit * granularity;
+  }
+  return first;
+}
+
+int owner_of_layer(const std::vector<int>& first_layer, int layer) {
+  const auto it = std::upper_bound(first_layer.begin(), first_layer.end(), layer);
+  return static_cast<int>(it - first_layer.begin()) - 1;
+}
+
+double slab_imbalance(const std::vector<std::uint64_t>& layer_load, const std::vector<int>& first_layer) {
+  const int ranks = static_cast<int>(first_layer.size()) - 1;
+  std::uint64_t total = 0, most = 0;
+  for (int q = 0; q < ranks; ++q) {
+    std::uint64_t load = 0;
+    for (int l = first_layer[q]; l < first_layer[q + 1]; ++l) load += layer_load[l];
+    total += load;
+    most = std::max(most, load);
+  }
+  return total == 0 ? 0.0 : static_cast<double>(most) * ranks / static_cast<double>(total) - 1.0;
+}
+
+namespace {
+
+// ---- Particles as bytes: a count, then each field's values (for_each_field's order).
+
+template <class T>
+void append_values(std::vector<char>& out, const std::vector<T>& field, const std::vector<std::uint32_t>& index) {
+  const std::size_t at = out.size();
+  out.resize(at + index.size() * sizeof(T));
+  char* w = out.data() + at;
+  for (std::uint32_t i : index) {
+    std::memcpy(w, &field[i], sizeof(T));
+    w += sizeof(T);
+  }
+}
+
+template <class T>
+const char* read_values(const char* r, std::vector<T>& field, std::size_t at, std::size_t count) {
+  for (std::size_t k = 0; k < count; ++k) {
+    std::memcpy(&field[at + k], r, sizeof(T));
+    r += sizeof(T);
+  }
+  return r;
+}
+
+void pack_particles(const ParticleSet& p, const std::vector<std::uint32_t>& index,
+                    const std::vector<std::int8_t>& image, std::vector<char>& out) {
+  const std::uint64_t count = index.size();
+  out.resize(sizeof count);
+  std::memcpy(out.data(), &count, sizeof count);
+  for_each_field([&](const FieldInfo&, auto member) { append_values(out, p.*member, index); });
+  const std::size_t at = out.size();
+  out.resize(at + image.size());
+  std::memcpy(out.data() + at, image.data(), image.size());
+}
+
+// Appends the particles of in to p, their images to image and their source rank to source.
+void unpack_particles(const std::vector<char>& in, int from, ParticleSet& p, std::vector<std::int8_t>& image,
+                      std::vector<int>& source) {
+  if (in.empty()) return;
+  std::uint64_t count = 0;
+  std::memcpy(&count, in.data(), sizeof count);
+  const std::size_t at = p.size();
+  p.resize(at + count);
+  const char* r = in.data() + sizeof count;
+  for_each_field([&](const FieldInfo&, auto member) { r = read_values(r, p.*member, at, count); });
+  image.resize(at + count);
+  std::memcpy(image.data() + at, r, count);
+  source.resize(at + count, from);
+}
+
+std::vector<std::uint32_t> range_index(std::uint32_t begin, std::uint32_t end) {
+  std::vector<std::uint32_t> index(end - begin);
+  for (std::uint32_t k = 0; k < end - begin; ++k) index[k] = begin + k;
+  return index;
+}
+
+int slab_layer(const CellGrid& grid, const Vec& r) { return cell_of_point(grid, r)[kSlabAxis]; }
+
+// The layers of rank q's window: its own and the grid's reach beyond them
+// (beyond the axis's ends only where it is periodic).
+std::pair<int, int> window_of(const std::vector<int>& first, int q, const CellGrid& grid) {
+  int begin = first[q] - grid.reach, end = first[q + 1] + grid.reach;
+  if (!grid.periodic[kSlabAxis]) {
+    begin = std::max(begin, 0);
+    end = std::min(end, grid.cells[kSlabAxis]);
+  }
+  return {begin, end};
+}
+
+// The particles that go to another rank (all of those of the whole set that
+// are not this rank's), each to the owner of its layer; the rank keeps its own.
+void migrate(SlabDecomposition& d, ParticleSet& p, const std::vector<int>& layer, ParticleSet& scratch) {
+  const int ranks = d.comm.size, me = d.comm.rank;
+  std::vector<std::vector<std::uint32_t>> going(static_cast<std::size_t>(ranks));
+  std::vector<std::uint32_t> kept;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int q = owner_of_layer(d.first_layer, layer[i]);
+    if (q == me) kept.push_back(static_cast<std::uint32_t>(i));
+    else going[q].push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive;
+  if (!d.holds_whole_set)
+    for (int q = 0; q < ranks; ++q)
+      if (q != me) pack_particles(p, going[q], std::vector<std::int8_t>(going[q].size(), 0), send[q]);
+  permute(p, kept, scratch);
+  if (d.holds_whole_set) return;
+  exchange_bytes(d.comm, send, receive);
+  std::vector<std::int8_t> image;
+  std::vector<int> source;
+  for (int q = 0; q < ranks; ++q)
+    if (q != me) unpack_particles(receive[q], q, p, image, source);
+}
+
+// A halo copy on its way: the receiver's cell key (layer with its image,
+// then the cell within the layer) and id give its place in the receiver's order.
+struct HaloCopy {
+  std::int64_t key;
+  std::uint64_t id;
+  std::uint32_t index;
+  std::int8_t image;
+  bool operator<(const HaloCopy& o) const { return std::tie(key, id) < std::tie(o.key, o.id); }
+};
+
+// The owned particles' copies for every rank whose window holds their layer
+// (a periodic image once per period it lies away), sorted into each
+// receiver's order (halo[q]).
+std::vector<std::vector<HaloCopy>> halo_copies(const SlabDecomposition& d, const ParticleSet& p,
+                                               const std::vector<Vec>& sort_position, const CellGrid& grid) {
+  const int ranks = d.comm.size, layers = grid.cells[kSlabAxis];
+  const bool periodic = grid.periodic[kSlabAxis];
+  std::vector<std::pair<int, int>> windows;
+  for (int q = 0; q < ranks; ++q) windows.push_back(window_of(d.first_layer, q, grid));
+  std::vector<std::vector<HaloCopy>> halo(static_cast<std::size_t>(ranks));
+  const std::int64_t per_layer = static_cast<std::int64_t>(grid.layer_cells());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Cell c = cell_of_point(grid, sort_position[i]);
+    const int layer = c[kSlabAxis];
+    c[kSlabAxis] = grid.window_begin;
+    const std::int64_t within = grid.cell_index(c);  // the cell within its layer
+    for (int q = 0; q < ranks; ++q) {
+      for (int k = periodic ? -1 : 0; k <= (periodic ? 1 : 0); ++k) {
+        const int o = layer + k * layers;
+        if (o < windows[q].first || o >= windows[q].second) continue;
+        if (k == 0 && q == d.comm.rank) continue;  // its own particle
+        halo[q].push_back({o * per_layer + within, p.id[i], static_cast<std::uint32_t>(i), static_cast<std::int8_t>(k)});
+      }
+    }
+  }
+  for (auto& h : halo) std::sort(h.begin(), h.end());
+  return halo;
+}
+
+// The grid's window and owned layers for this rank's slab.
+void set_window(const SlabDecomposition& d, CellGrid& grid) {
+  const auto [begin, end] = window_of(d.first_layer, d.comm.rank, grid);
+  grid.window_begin = begin;
+  grid.window_layers = end - begin;
+  grid.owned_begin = d.first_layer[d.comm.rank];
+  grid.owned_end = d.first_layer[d.comm.rank + 1];
+  grid.cell_start.assign(grid.cell_count() + 1, 0u);
+}
+
+// The partition for these layer loads: the first one, or a new one when the
+// ranks' loads differ by more than the limit.
+void balance(SlabDecomposition& d, std::vector<std::uint64_t>& load) {
+  const int granularity = kDimension == 3 ? 2 : 1;
+  if (d.first_layer.empty()) {
+    d.first_layer = balance_slabs(load, d.comm.size, granularity);
+  } else if (slab_imbalance(load, d.first_layer) > d.imbalance_limit) {
+    const std::vector<int> next = balance_slabs(load, d.comm.size, granularity);
+    if (next != d.first_layer) ++d.repartitions;
+    d.first_layer = next;
+  }
+}
+
+}  // namespace
+
+void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, ParticleSet& scratch,
+                     const Domain& domain, bool by_grid_position) {
+  const int ranks = d.comm.size, layers = grid.cells[kSlabAxis];
+  if (!d.holds_whole_set) {
+    const auto [begin, end] = grid.owned_particles(p.size());
+    permute(p, range_index(begin, end), scratch);
+  }
+  if (!by_grid_position) wrap_periodic(p.position, domain);
+  const std::vector<Vec>* sort_position = by_grid_position ? &p.grid_position : &p.position;
+  std::vector<int> layer(p.size());
+  std::vector<std::uint64_t> load(static_cast<std::size_t>(layers), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    layer[i] = slab_layer(grid, (*sort_position)[i]);
+    ++load[layer[i]];
+  }
+  if (!d.holds_whole_set) sum_over_ranks(d.comm, load);
+  balance(d, load);
+  migrate(d, p, layer, scratch);
+  d.holds_whole_set = false;
+  set_window(d, grid);
+
+  // The halo: copies of the owned particles for the ranks whose windows reach them.
+  sort_position = by_grid_position ? &p.grid_position : &p.position;
+  const std::vector<std::vector<HaloCopy>> halo = halo_copies(d, p, *sort_position, grid);
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive;
+  for (int q = 0; q < ranks; ++q) {
+    std::vector<std::uint32_t> index;
+    std::vector<std::int8_t> image;
+    for (const HaloCopy& h : halo[q]) {
+      index.push_back(h.index);
+      image.push_back(h.image);
+    }
+    pack_particles(p, index, image, send[q]);
+  }
+  exchange_bytes(d.comm, send, receive);
+  const std::size_t owned = p.size();
+  std::vector<std::int8_t> image(owned, 0);
+  std::vector<int> source(owned, d.comm.rank);
+  for (int q = 0; q < ranks; ++q) unpack_particles(receive[q], q, p, image, source);
+
+  // The rank's set in cell order, by id within a cell, as one process sorts it.
+  sort_position = by_grid_position ? &p.grid_position : &p.position;
+  sort_by_cell(*sort_position, p.id, grid, &image);
+  std::vector<std::uint32_t> new_index(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) new_index[grid.order[k]] = static_cast<std::uint32_t>(k);
+  d.receive.assign(static_cast<std::size_t>(ranks), {});
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::uint32_t old = grid.order[k];
+    if (old >= owned) d.receive[source[old]].push_back(static_cast<std::uint32_t>(k));
+  }
+  d.send.assign(static_cast<std::size_t>(ranks), {});
+  for (int q = 0; q < ranks; ++q)
+    for (const HaloCopy& h : halo[q]) d.send[q].push_back(new_index[h.index]);
+  permute(p, grid.order, scratch);
+}
+
+template <class T>
+void refresh_halo(SlabDecomposition& d, std::vector<T>& field) {
+  if (!d.active()) return;
+  const int ranks = d.comm.size;
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
+  for (int q = 0; q < ranks; ++q) {
+    append_values(send[q], field, d.send[q]);
+    receive[q].resize(d.receive[q].size() * sizeof(T));
+  }
+  exchange_known_bytes(d.comm, send, receive);
+  for (int q = 0; q < ranks; ++q) {
+    const char* r = receive[q].data();
+    for (std::uint32_t i : d.receive[q]) {
+      std::memcpy(&field[i], r, sizeof(T));
+      r += sizeof(T);
+    }
+  }
+}
+
+template void refresh_halo<double>(SlabDecomposition&, std::vector<double>&);
+template void refresh_halo<Vec>(SlabDecomposition&, std::vector<Vec>&);
+
+void refresh_halo(SlabDecomposition& d, ParticleSet& p) {
+  if (!d.active()) return;
+  const int ranks = d.comm.size;
+  std::size_t bytes = 0;
+  for_each_field([&](const FieldInfo&, auto member) { bytes += sizeof(FieldElement<decltype(member)>); });
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
+  for (int q = 0; q < ranks; ++q) {
+    for_each_field([&](const FieldInfo&, auto member) { append_values(send[q], p.*member, d.send[q]); });
+    receive[q].resize(d.receive[q].size() * bytes);
+  }
+  exchange_known_bytes(d.comm, send, receive);
+  for (int q = 0; q < ranks; ++q) {
+    const char* r = receive[q].data();
+    for_each_field([&](const FieldInfo&, auto member) {
+      auto& field = p.*member;
+      for (std::uint32_t i : d.receive[q]) {
+        std::memcpy(&field[i], r, sizeof(field[i]));
+        r += sizeof(field[i]);
+      }
+    });
+  }
+}
+
+ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+  if (!d.active() || d.holds_whole_set) return d.comm.root() ? p : ParticleSet{};
+  const auto [begin, end] = grid.owned_particles(p.size());
+  std::vector<char> bytes;
+  pack_particles(p, range_index(begin, end), std::vector<std::int8_t>(end - begin, 0), bytes);
+  const std::vector<std::vector<char>> all = gather_bytes(d.comm, bytes);
+  ParticleSet whole;
+  std::vector<std::int8_t> image;
+  std::vector<int> source;
+  for (std::size_t q = 0; q < all.size(); ++q) unpack_particles(all[q], static_cast<int>(q), whole, image, source);
+  return whole;
+}
+
+SlabCounts slab_counts(const ParticleSet& p, const CellGrid& grid) {
+  const auto [begin, end] = grid.owned_particles(p.size());
+  return {static_cast<std::size_t>(end - begin), p.size() - (end - begin)};
+}
+
+}  // namespace CORALSPH_DIM_NAMESPACE
+}  // namespace coralsph

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# One run over several processes (docs/parallel.md): every snapshot of a run
+# on 1, 2, 3 and 4 ranks (mpirun --oversubscribe) is bitwise that of the
+# same build without mpirun, for Poiseuille, Couette, the cavity at Re 100,
+# a channel periodic along the slab axis (its halos hold periodic images)
+# and the 3D duct; a run on 4 ranks restarted on 2 continues bitwise; a case
+# with a part that runs on one process only is refused with the key named.
+#   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
+set -u
+bin="$1"; src="$2"; python="$3"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+say_fail() { echo "FAIL: $*"; fail=1; }
+# mpirun as root (CI) and in containers: allowed, more ranks than cores.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+mpi() { local n="$1"; shift; mpirun --oversubscribe -np "$n" "$@"; }
+same() { "$python" "$src/scripts/compare_runs.py" "$1" "$2" >"$tmp/cmp.out" 2>&1 || { say_fail "$3"; cat "$tmp/cmp.out"; }; }
+
+# Runs case ($1, name $2, then --set overrides) without mpirun and on 1-4 ranks.
+check_case() {
+  local case_file="$1" name="$2"; shift 2
+  local common=(--threads 1 --quiet "$@")
+  "$bin" "$case_file" --output "$tmp/$name.single" "${common[@]}" || { say_fail "$name: the run failed"; return; }
+  for n in 1 2 3 4; do
+    if mpi "$n" "$bin" "$case_file" --output "$tmp/$name.$n" "${common[@]}"; then
+      same "$tmp/$name.single" "$tmp/$name.$n" "$name on $n ranks differs from one process"
+    else
+      say_fail "$name on $n ranks failed"
+    fi
+  done
+  echo "$name: 1-4 ranks bitwise as one process"
+}
+
+check_case "$src/cases/poiseuille.yaml" poiseuille --set time.end=0.1 --set output.every=0.05
+check_case "$src/cases/couette.yaml" couette --set time.end=0.1 --set output.every=0.05
+check_case "$src/cases/cavity_re100.yaml" cavity --set particles.spacing=0.02 --set time.end=0.3 --set output.every=0.1
+check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
+check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
+
+# A restart on another rank count: 4 ranks to 0.05 s, 2 ranks on to 0.1 s.
+leg=(--threads 1 --quiet --set time.end=0.1 --set output.every=0.025)
+"$bin" "$src/cases/couette.yaml" --output "$tmp/whole" "${leg[@]}"
+mpi 4 "$bin" "$src/cases/couette.yaml" --output "$tmp/legs" --threads 1 --quiet --set time.end=0.05 \
+  --set output.every=0.025 || say_fail "the first leg on 4 ranks failed"
+mpi 2 "$bin" "$src/cases/couette.yaml" --output "$tmp/legs" --restart latest "${leg[@]}" ||
+  say_fail "the restart on 2 ranks failed"
+same "$tmp/whole" "$tmp/legs" "4 ranks restarted on 2 differ from one process"
+echo "restart: 4 ranks, then 2, bitwise as one process"
+
+# A growth case on 2 ranks: refused (exit 2), the file and the key named, nothing written.
+mpi 2 "$bin" "$src/cases/coral_quick.yaml" --output "$tmp/refused" --quiet >"$tmp/refused.out" 2>&1
+code=$?
+[ "$code" -eq 2 ] || say_fail "a growth case on 2 ranks: exit $code, expected 2"
+grep -q "coral_quick.yaml: growth (growth.enabled) runs on one process only" "$tmp/refused.out" ||
+  { say_fail "a growth case on 2 ranks: no message naming the key"; cat "$tmp/refused.out"; }
+[ ! -e "$tmp/refused" ] || say_fail "a refused run created its output directory"
+
+[ "$fail" -eq 0 ] && echo "mpi_ranks: all passed"
+exit "$fail"
