@@ -141,6 +141,7 @@ set(CORALSPH_CORE_SOURCES
   src/app/run_common.cpp
   src/app/run_outputs.cpp
   src/app/run_processes.cpp
+  src/app/run_growth.cpp
   src/app/check.cpp
   src/setup/restart.cpp
   src/coral/collapse.cpp

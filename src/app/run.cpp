@@ -181,7 +181,7 @@ void resume(Run& r) {
   r.loop = resumed.loop;
   r.next_output = resumed.next_output;
   r.series = std::move(resumed.series);
-  if (r.growing()) truncate_growth_table(r.dir, r.loop.growth_step);
+  if (r.growing() && r.comm.root()) truncate_growth_table(r.dir, r.loop.growth_step);
   r.log.line("restart from " + resumed.snapshot + " at t = " + std::to_string(r.s.time) + " s, step " +
              std::to_string(r.s.step));
 }
@@ -221,7 +221,7 @@ int start_state(Run& r) {
   try {
     if (r.restarting) resume(r);
     else start_new(r);
-    if (r.growing()) r.growth_csv = open_growth_table(r.dir, r.restarting);
+    if (r.growing() && r.comm.root()) r.growth_csv = open_growth_table(r.dir, r.restarting);
     if (r.config.forces_every > 0.0) {
       r.bodies = obstacle_ids(r.config);
       r.forces_csv = open_force_table(r.dir, r.config.fluid.reference_density, r.config.force_reference_speed,
@@ -278,42 +278,6 @@ void log_start(Run& r) {
 }
 
 // ---- One pass of the loop.
-
-// Before the time step: the break-down due after this growth step starts.
-void start_due_break_down(Run& r) {
-  if (!r.growing()) return;
-  const CollapseEvent start = start_due_collapse(r.s, r.loop, r.config.growth, r.config.spacing, r.collapse);
-  if (start.started) r.log.line(break_down_start_text(r.loop.growth_step, start.release));
-}
-
-// After the time step: the growth loop's event. A snapshot ends a break-down
-// and follows each growth step (and its row in growth.csv); returns whether
-// one was written.
-bool growth_loop_event(Run& r) {
-  if (!r.growing()) return false;
-  const GrowthEvent ev = after_flow_step(r.s, r.loop, r.config.growth, r.config.spacing, r.collapse);
-  bool written = false;
-  if (ev.collapse.released_again)
-    r.log.line(broke_again_text(r.loop.growth_step, r.s.time, ev.collapse.release));
-  if (ev.collapse.ended != CollapseEnd::none) {
-    r.log.line(break_down_end_text(r.loop.growth_step, r.s.time, ev.collapse));
-    write_output(r, true);
-    written = true;
-  }
-  if (ev.growth_step_done) {
-    const bool food = r.config.food.enabled;
-    const double years = static_cast<double>(r.loop.growth_step) * growth_step_years(r.config);
-    write_growth_row(r.growth_csv, {r.loop.growth_step, r.s.time, years, ev.metrics, ev.flow_steps, ev.forced,
-                                    ev.food_captured, food ? static_cast<double>(ev.fed) : std::numeric_limits<double>::quiet_NaN()});
-    r.log.line(growth_step_text(r.loop.growth_step, r.s.time, ev));
-    if (driving_varies(r.config.growth))
-      r.log.line("  current until the next growth step: " +
-                 std::to_string(driving_factor(r.config.growth, r.loop.growth_step)) + " x the walls' velocity");
-    write_output(r);
-    written = true;
-  }
-  return written;
-}
 
 // The scheduled snapshot, when the step reached it (target) and none was
 // written at this step; returns whether a snapshot of this step is written.

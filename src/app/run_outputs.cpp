@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 
 #include "coralsph/fluid/pair_fields.hpp"
@@ -58,10 +59,7 @@ std::string mach_warning(Run& r) {
   return std::string(buf);
 }
 
-namespace {
-// Writes (f) on the root; an IoError there is thrown on every rank.
-template <class F>
-void write_on_root(const Run& r, F&& f) {
+void write_on_root(const Run& r, const std::function<void()>& f) {
   if (!r.comm.parallel()) return f();
   std::string failure;
   if (r.comm.root()) {
@@ -74,8 +72,6 @@ void write_on_root(const Run& r, F&& f) {
   failure = broadcast_text(r.comm, failure);
   if (!failure.empty()) throw IoError(failure);
 }
-
-}  // namespace
 
 void write_state_snapshot(const Run& r, const std::string& path, const SolverState& s, const SnapshotInfo& info) {
   const ParticleSet whole = gather_owned(s.slabs, s.particles, s.grid);
@@ -129,7 +125,11 @@ std::string growth_progress(const Run& r) {
   else
     std::snprintf(phase, sizeof phase, "%s %llu steps", r.loop.averaging ? "averaging" : "settling",
                   static_cast<unsigned long long>(r.loop.phase_steps));
-  const ColonyMetrics m = colony_metrics(r.s.particles, r.config.growth.rules.initial_reserves, r.config.spacing);
+  // A decomposed run: the colony gathered at the root, which prints the line.
+  const bool gather = r.s.slabs.active();
+  const ParticleSet gathered = gather ? gather_owned(r.s.slabs, r.s.particles, r.s.grid) : ParticleSet{};
+  const ColonyMetrics m =
+      colony_metrics(gather ? gathered : r.s.particles, r.config.growth.rules.initial_reserves, r.config.spacing);
   std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s",
                 static_cast<unsigned long long>(r.loop.growth_step), r.config.growth.steps,
                 m.coral ? m.live_ratio : 1.0, phase);
@@ -147,7 +147,8 @@ void start_progress(Run& r) {
 // passes: only when printing.
 void show_progress(Run& r) {
   const double wall = omp_get_wtime();
-  if (progress_due(r.progress, wall))
+  // Every rank of a decomposed run takes part in the line's gathers: due when it is due at any.
+  if (any_over_ranks(r.comm, progress_due(r.progress, wall)))
     report_progress(r.progress, wall, r.s.time, r.config.end_time, r.s.step, growth_progress(r) + mach_warning(r),
                     false, progress_fraction(r));
 }

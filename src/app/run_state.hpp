@@ -2,6 +2,7 @@
 // The state of a run in progress (run.cpp) and the outputs and log lines it
 // writes (run_outputs.cpp).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,10 +64,18 @@ struct Run {
 void write_output(Run& r, bool ends_collapse = false);
 // The rows of forces.csv and energy.csv, when due (output.forces_every, output.energy_every).
 void write_due_tables(Run& r);
+// Before the time step: the break-down due after this growth step starts (run_growth.cpp).
+void start_due_break_down(Run& r);
+// After the time step: the growth loop's event. A snapshot ends a break-down
+// and follows each growth step (and its row in growth.csv); returns whether
+// one was written.
+bool growth_loop_event(Run& r);
 // The exit code of a start phase as every process of the run sees it (run_processes.cpp).
 int agreed(const Run& r, int code);
 // Refuses (exit 2, the file and the key named) what runs on one process only, on several.
 int refuse_on_several_processes(const Run& r);
+// Runs f (a write) on the root; an IoError there is thrown on every rank.
+void write_on_root(const Run& r, const std::function<void()>& f);
 // A snapshot of state at path, written by the root, with its particles
 // gathered there from every rank of a decomposed run; an IoError is thrown on every rank.
 void write_state_snapshot(const Run& r, const std::string& path, const SolverState& state, const SnapshotInfo& info);

@@ -209,6 +209,12 @@ double colony_flow_speed(const ParticleSet& p, double margin) {
 
 namespace {
 
+// colony_flow_speed over the whole set (of every rank of a decomposed run).
+double flow_speed_near_colony(const SolverState& s, double margin) {
+  if (!s.slabs.active()) return colony_flow_speed(s.particles, margin);
+  return colony_flow_speed(allgather_owned(s.slabs, s.particles, s.grid), margin);
+}
+
 // One step of the settling part of a flow phase: the steady-state test, and
 // the start of the averaging window when it passes or max_steps is reached.
 void settling_step(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c) {
@@ -218,7 +224,7 @@ void settling_step(SolverState& state, GrowthLoopState& loop, const GrowthSettin
   const std::uint64_t min_steps = std::max<std::uint64_t>(c.min_steps, loop.recovery_steps);
   const std::uint64_t max_steps = loop.recovery_steps + static_cast<std::uint64_t>(c.max_steps);
   if (loop.phase_steps % static_cast<std::uint64_t>(c.check_every) == 0) {
-    const bool steady = update(loop.detector, colony_flow_speed(state.particles, c.steady_margin));
+    const bool steady = update(loop.detector, flow_speed_near_colony(state, c.steady_margin));
     if (steady && loop.phase_steps >= min_steps) loop.averaging = true;
   }
   if (!loop.averaging && loop.phase_steps >= max_steps) {
@@ -281,7 +287,14 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   }
   if (!whole) accumulate_window(state, loop, food, false);
   if (++loop.averaging_done < static_cast<std::uint64_t>(c.averaging_steps)) return event;
-  growth_step(state, loop, c, spacing, ctx, event);
+  if (!state.slabs.active()) {
+    growth_step(state, loop, c, spacing, ctx, event);
+    return event;
+  }
+  // A decomposed run: the step on the whole colony, the same on every rank.
+  SolverState colony = whole_state(state);
+  growth_step(colony, loop, c, spacing, ctx, event);
+  keep_own_slabs(state, std::move(colony));
   return event;
 }
 

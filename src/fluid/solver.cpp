@@ -79,6 +79,35 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles, c
   return s;
 }
 
+SolverState whole_state(const SolverState& s) {
+  SolverState w;
+  w.settings = s.settings;
+  w.time = s.time;
+  w.step = s.step;
+  w.last_dt = s.last_dt;
+  w.open_flux = s.open_flux;
+  w.grid_sorts = s.grid_sorts;
+  w.particles = allgather_owned(s.slabs, s.particles, s.grid);
+  w.grid = make_neighbour_grid(s.settings.domain, s.settings.kernel.support_radius(), s.settings.neighbour_skin);
+  if (!s.slabs.holds_whole_set) {
+    // The cells of the last sort (with a skin, by the positions then; without, any grid is outdated).
+    const std::vector<Vec>& key = w.grid.slack > 0.0 ? w.particles.grid_position : w.particles.position;
+    sort_by_cell(key, w.particles.id, w.grid);
+    permute(w.particles, w.grid.order, w.scratch);
+  }
+  return w;
+}
+
+void keep_own_slabs(SolverState& s, SolverState whole) {
+  s.particles = std::move(whole.particles);
+  s.grid_sorts = whole.grid_sorts;
+  s.slabs.holds_whole_set = true;
+  bool sorted = s.grid.slack > 0.0;
+  for (const Vec& r : s.particles.grid_position) sorted = sorted && r.allFinite();
+  // Unsorted (no skin, or the set never sorted): the next step's sort keeps each rank's slab.
+  if (sorted) sort_decomposed(s.slabs, s.particles, s.grid, s.scratch, s.settings.domain, true);
+}
+
 namespace {
 // The time step of the state's settings and rates at this max |v|, m/s.
 double time_step_at(const SolverState& s, double max_speed) {

@@ -148,6 +148,14 @@ std::vector<std::vector<char>> gather_bytes(const Communicator& c, const std::ve
   return out;
 }
 
+void broadcast_bytes(const Communicator& c, std::vector<char>& bytes) {
+  if (!c.parallel()) return;
+  long long size = static_cast<long long>(bytes.size());
+  MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  bytes.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+}
+
 std::string broadcast_text(const Communicator& c, const std::string& text, int from) {
   if (!c.parallel()) return text;
   long long size = static_cast<long long>(text.size());
@@ -180,6 +188,7 @@ void exchange_bytes(const Communicator&, const std::vector<std::vector<char>>& s
   receive = send;
 }
 std::vector<std::vector<char>> gather_bytes(const Communicator&, const std::vector<char>& bytes) { return {bytes}; }
+void broadcast_bytes(const Communicator&, std::vector<char>&) {}
 std::string broadcast_text(const Communicator&, const std::string& text, int) { return text; }
 std::vector<int> all_ints(const Communicator&, int value) { return {value}; }
 void barrier(const Communicator&) {}

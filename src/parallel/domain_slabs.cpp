@@ -84,6 +84,13 @@ const char* read_values(const char* r, std::vector<T>& field, std::size_t at, st
   return r;
 }
 
+// The bytes of one particle's fields.
+std::size_t particle_bytes() {
+  std::size_t bytes = 0;
+  for_each_field([&](const FieldInfo&, auto member) { bytes += sizeof(FieldElement<decltype(member)>); });
+  return bytes;
+}
+
 void pack_particles(const ParticleSet& p, const std::vector<std::uint32_t>& index,
                     const std::vector<std::int8_t>& image, std::vector<char>& out) {
   const std::uint64_t count = index.size();
@@ -298,8 +305,7 @@ template void refresh_halo<Vec>(SlabDecomposition&, std::vector<Vec>&);
 void refresh_halo(SlabDecomposition& d, ParticleSet& p) {
   if (!d.active()) return;
   const int ranks = d.comm.size;
-  std::size_t bytes = 0;
-  for_each_field([&](const FieldInfo&, auto member) { bytes += sizeof(FieldElement<decltype(member)>); });
+  const std::size_t bytes = particle_bytes();
   std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
   for (int q = 0; q < ranks; ++q) {
     for_each_field([&](const FieldInfo&, auto member) { append_values(send[q], p.*member, d.send[q]); });
@@ -318,17 +324,45 @@ void refresh_halo(SlabDecomposition& d, ParticleSet& p) {
   }
 }
 
-ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
-  if (!d.active() || d.holds_whole_set) return d.comm.root() ? p : ParticleSet{};
+namespace {
+// Every rank's owned particles at the root, as bytes in rank order.
+std::vector<std::vector<char>> gathered_bytes(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
   const auto [begin, end] = grid.owned_particles(p.size());
   std::vector<char> bytes;
   pack_particles(p, range_index(begin, end), std::vector<std::int8_t>(end - begin, 0), bytes);
-  const std::vector<std::vector<char>> all = gather_bytes(d.comm, bytes);
+  return gather_bytes(d.comm, bytes);
+}
+
+ParticleSet unpacked(const std::vector<std::vector<char>>& all) {
   ParticleSet whole;
   std::vector<std::int8_t> image;
   std::vector<int> source;
   for (std::size_t q = 0; q < all.size(); ++q) unpack_particles(all[q], static_cast<int>(q), whole, image, source);
   return whole;
+}
+}  // namespace
+
+ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+  if (!d.active() || d.holds_whole_set) return d.comm.root() ? p : ParticleSet{};
+  return unpacked(gathered_bytes(d, p, grid));
+}
+
+ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+  if (!d.active() || d.holds_whole_set) return p;
+  const std::vector<std::vector<char>> all = gathered_bytes(d, p, grid);
+  // One message of the whole set from the root.
+  std::vector<char> joined;
+  for (const std::vector<char>& b : all) joined.insert(joined.end(), b.begin(), b.end());
+  broadcast_bytes(d.comm, joined);
+  std::vector<std::vector<char>> parts;
+  for (std::size_t at = 0; at < joined.size();) {
+    std::uint64_t count = 0;
+    std::memcpy(&count, joined.data() + at, sizeof count);
+    const std::size_t bytes = sizeof count + count * (particle_bytes() + 1);
+    parts.emplace_back(joined.begin() + at, joined.begin() + at + bytes);
+    at += bytes;
+  }
+  return unpacked(parts);
 }
 
 SlabCounts slab_counts(const ParticleSet& p, const CellGrid& grid) {

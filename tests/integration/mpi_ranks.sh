@@ -3,8 +3,10 @@
 # on 1, 2, 3 and 4 ranks (mpirun --oversubscribe) is bitwise that of the
 # same build without mpirun, for Poiseuille, Couette, the cavity at Re 100,
 # a channel periodic along the slab axis (its halos hold periodic images)
-# and the 3D duct; a run on 4 ranks restarted on 2 continues bitwise; a case
-# with a part that runs on one process only is refused with the key named.
+# and the 3D duct, and with growth.csv for coral_quick and coral_quick_3d
+# over a few growth steps; a flow run and a growth run on 4 ranks restarted
+# on 2 continue bitwise; a case with a part that runs on one process only is refused with
+# the key named.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
 set -u
 bin="$1"; src="$2"; python="$3"
@@ -39,6 +41,31 @@ check_case "$src/cases/cavity_re100.yaml" cavity --set particles.spacing=0.02 --
 check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
 check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
 
+# Growth: every snapshot and growth.csv of coral_quick (2D) and coral_quick_3d
+# over a few growth steps, on 1-4 ranks, bitwise as one process.
+check_growth() {
+  local case_file="$1" name="$2"; shift 2
+  local common=(--threads 1 --quiet "$@")
+  "$bin" "$case_file" --output "$tmp/$name.single" "${common[@]}" || { say_fail "$name: the run failed"; return; }
+  for n in 1 2 3 4; do
+    mpi "$n" "$bin" "$case_file" --output "$tmp/$name.$n" "${common[@]}" || { say_fail "$name on $n ranks failed"; continue; }
+    "$python" "$src/scripts/compare_runs.py" "$tmp/$name.single" "$tmp/$name.$n" --tables >"$tmp/cmp.out" 2>&1 ||
+      { say_fail "$name on $n ranks differs from one process"; cat "$tmp/cmp.out"; }
+  done
+  echo "$name: 1-4 ranks bitwise as one process, growth.csv too"
+}
+check_growth "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
+check_growth "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=1
+
+# A growth run on 4 ranks to growth step 2, restarted on 2 to step 4: bitwise the run to 4 on one process.
+mpi 4 "$bin" "$src/cases/coral_quick.yaml" --output "$tmp/grow_legs" --threads 1 --quiet --set growth.steps=2 ||
+  say_fail "the growth leg on 4 ranks failed"
+mpi 2 "$bin" "$src/cases/coral_quick.yaml" --output "$tmp/grow_legs" --restart latest --threads 1 --quiet \
+  --set growth.steps=4 || say_fail "the growth restart on 2 ranks failed"
+"$python" "$src/scripts/compare_runs.py" "$tmp/coral_quick.single" "$tmp/grow_legs" --tables >"$tmp/cmp.out" 2>&1 ||
+  { say_fail "a growth run on 4 ranks restarted on 2 differs from one process"; cat "$tmp/cmp.out"; }
+echo "growth restart: 4 ranks, then 2, bitwise as one process"
+
 # A restart on another rank count: 4 ranks to 0.05 s, 2 ranks on to 0.1 s.
 leg=(--threads 1 --quiet --set time.end=0.1 --set output.every=0.025)
 "$bin" "$src/cases/couette.yaml" --output "$tmp/whole" "${leg[@]}"
@@ -49,12 +76,12 @@ mpi 2 "$bin" "$src/cases/couette.yaml" --output "$tmp/legs" --restart latest "${
 same "$tmp/whole" "$tmp/legs" "4 ranks restarted on 2 differ from one process"
 echo "restart: 4 ranks, then 2, bitwise as one process"
 
-# A growth case on 2 ranks: refused (exit 2), the file and the key named, nothing written.
-mpi 2 "$bin" "$src/cases/coral_quick.yaml" --output "$tmp/refused" --quiet >"$tmp/refused.out" 2>&1
+# A break-down case on 2 ranks: refused (exit 2), the file and the key named, nothing written.
+mpi 2 "$bin" "$src/cases/coral_gravity_quick.yaml" --output "$tmp/refused" --quiet >"$tmp/refused.out" 2>&1
 code=$?
-[ "$code" -eq 2 ] || say_fail "a growth case on 2 ranks: exit $code, expected 2"
-grep -q "coral_quick.yaml: growth (growth.enabled) runs on one process only" "$tmp/refused.out" ||
-  { say_fail "a growth case on 2 ranks: no message naming the key"; cat "$tmp/refused.out"; }
+[ "$code" -eq 2 ] || say_fail "a break-down case on 2 ranks: exit $code, expected 2"
+grep -q "coral_gravity_quick.yaml: the gravity break-down (growth.collapse) runs on one process only" \
+  "$tmp/refused.out" || { say_fail "a break-down case on 2 ranks: no message naming the key"; cat "$tmp/refused.out"; }
 [ ! -e "$tmp/refused" ] || say_fail "a refused run created its output directory"
 
 [ "$fail" -eq 0 ] && echo "mpi_ranks: all passed"

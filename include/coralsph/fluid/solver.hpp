@@ -94,6 +94,15 @@ struct StepFailure {
 // process only (std::invalid_argument otherwise).
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
 
+// A decomposed run's state as one process holds it, on every rank, with the
+// grid sorted as the run's last sort: the growth loop's colony-wide passes
+// run on it. Needs state.slabs.active().
+SolverState whole_state(const SolverState& state);
+// Back to the slabs from whole (after whole_state): every rank keeps its
+// own, in the cells of whole's last sort, so that the run goes on as one
+// process would.
+void keep_own_slabs(SolverState& state, SolverState whole);
+
 // Why these settings cannot run over several processes ("" where they can).
 std::string single_process_only(const SolverSettings& settings);
 

@@ -43,6 +43,8 @@ void exchange_known_bytes(const Communicator& c, const std::vector<std::vector<c
                           std::vector<std::vector<char>>& receive);
 // Every rank's bytes at the root, in rank order (empty on the other ranks).
 std::vector<std::vector<char>> gather_bytes(const Communicator& c, const std::vector<char>& bytes);
+// The root's bytes on every rank.
+void broadcast_bytes(const Communicator& c, std::vector<char>& bytes);
 // The root's text on every rank.
 std::string broadcast_text(const Communicator& c, const std::string& text, int from = 0);
 // Every rank's int on every rank.

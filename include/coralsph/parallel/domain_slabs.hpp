@@ -68,6 +68,11 @@ void refresh_halo(SlabDecomposition& d, ParticleSet& particles);
 // rank order; write_snapshot writes them by id, as one process does.
 ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
 
+// The same on every rank: the whole set in the order one process holds it
+// after the same sort (the slabs' owned particles in rank order, each in
+// cell order), for the colony-wide parts of the growth loop.
+ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
+
 // The particles a rank owns and holds as halo, for tests and the log.
 struct SlabCounts {
   std::size_t owned = 0, halo = 0;
