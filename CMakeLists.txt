@@ -189,6 +189,7 @@ if(CORALSPH_TESTS)
     tests/main.cpp
     tests/unit/test_kernel.cpp
     tests/unit/test_neighbours.cpp
+    tests/unit/test_domain_slabs.cpp
     tests/unit/test_physics.cpp
     tests/unit/test_density_diffusion.cpp
     tests/unit/test_config.cpp
@@ -292,6 +293,8 @@ if(CORALSPH_TESTS)
   if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
     add_test(NAME mpi_ranks COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/mpi_ranks.sh $<TARGET_FILE:coralsph>
              ${CMAKE_SOURCE_DIR} ${CORALSPH_PYTHON})
+    # Alone: up to 4 ranks on the cores, whose waiting ranks poll; another test beside them slows both five-fold.
+    set_tests_properties(mpi_ranks PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
   endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

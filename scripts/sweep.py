@@ -731,6 +731,7 @@ def write_slurm(runs: list[dict], commands: dict[int, list[str]], sweep_dir: str
              f"#SBATCH --job-name={a.job_name}",
              f"#SBATCH --array=0-{n - 1}",
              f"#SBATCH --cpus-per-task={a.cpus_per_task}",
+             f"#SBATCH --ntasks={a.ranks}",
              f"#SBATCH --time={a.time}",
              f"#SBATCH --mem={a.mem}",
              f"#SBATCH --output={os.path.join(sweep_dir, 'slurm-%A_%a.out')}"]
@@ -759,7 +760,9 @@ def write_slurm(runs: list[dict], commands: dict[int, list[str]], sweep_dir: str
         "attempt=0",
         "while :; do",
         '  echo "run $ID ($DIR), attempt $attempt: $CMD"',
-        '  eval "$CMD" > "$DIR/stdout.txt" 2>&1',
+        # --ranks N: each run over the task's N processes (docs/parallel.md), each with its threads.
+        ('  eval "mpirun -np ${SLURM_NTASKS:-%d} $CMD" > "$DIR/stdout.txt" 2>&1' % a.ranks if a.ranks > 1
+         else '  eval "$CMD" > "$DIR/stdout.txt" 2>&1'),
         "  rc=$?",
         '  if [ "$rc" -eq 0 ] && finished; then echo "run $ID finished"; exit 0; fi',
         '  echo "run $ID FAILED (exit status $rc): $(tail -n 1 "$DIR/stdout.txt" 2>/dev/null)" >&2',
@@ -843,6 +846,9 @@ def parse_args(argv):
     g.add_argument("--partition")
     g.add_argument("--account")
     g.add_argument("--cpus-per-task", type=int, default=1)
+    g.add_argument("--ranks", type=int, default=1,
+                   help="MPI processes per run (default 1): #SBATCH --ntasks, each run under mpirun "
+                        "with --cpus-per-task threads a process")
     g.add_argument("--time", default="02:00:00", help="per task (default 02:00:00)")
     g.add_argument("--mem", default="2G", help="per task (default 2G)")
     g.add_argument("--job-name", default="coralsph-sweep")
@@ -886,6 +892,10 @@ def main(argv=None) -> int:
             raise SweepError("--jobs: expected an integer >= 1")
         if a.retries < 0:
             raise SweepError("--retries: expected an integer >= 0")
+        if a.ranks < 1:
+            raise SweepError("--ranks: expected an integer >= 1")
+        if a.ranks > 1 and not a.slurm:
+            raise SweepError("--ranks: with --slurm only (a local sweep runs its runs side by side, --jobs)")
         if a.jitter is not None and not (0 <= a.jitter <= 0.25):
             raise SweepError("--jitter: expected a fraction of dx in [0, 0.25]")
         for kv in a.set:

@@ -392,6 +392,20 @@ class TestRunning(FakeSweep):
         self.assertEqual(p.returncode, 2)
 
 
+class TestSlurmRanks(FakeSweep):
+    def test_each_run_over_ranks(self):
+        p = self.sweep(["--slurm", "--ranks", "4", "--cpus-per-task", "2"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(self.out, "sweep.slurm")) as f:
+            script = f.read().splitlines()
+        self.assertIn("#SBATCH --ntasks=4", script)
+        self.assertIn("#SBATCH --cpus-per-task=2", script)
+        self.assertTrue(any(ln.strip().startswith('eval "mpirun -np ${SLURM_NTASKS:-4} $CMD"') for ln in script))
+        p = self.sweep(["--ranks", "0", "--slurm"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--ranks", p.stderr)
+
+
 class TestSlurm(FakeSweep):
     def test_array_and_indexing(self):
         p = self.sweep(["--slurm", "--partition", "short", "--cpus-per-task", "4", "--time", "01:30:00",

@@ -194,6 +194,7 @@ void read_fluid(const Section& s, CaseConfig& c) {
 
 void read_numerics(const Section& s, CaseConfig& c) {
   c.numerics.euler_every = s.integer("euler_every");
+  c.numerics.rebalance_above = s.number("rebalance_above");
   const Section smoothing = s.section("density_smoothing");
   c.numerics.smoothing_coefficient = smoothing.number("coefficient");
   c.numerics.smoothing_period = smoothing.integer("period");

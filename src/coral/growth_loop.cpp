@@ -180,39 +180,77 @@ GrowthLoopState make_growth_loop(const GrowthSettings& c) {
   return s;
 }
 
-double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
-  auto counted = [&](std::size_t i) {
-    const Vec& r = p.position[i];
-    if (!is_fluid(p.kind[i])) return false;
-    for (int d = 0; d < kDimension; ++d)
-      if (!(r[d] >= lo[d] && r[d] <= hi[d])) return false;
-    return true;
-  };
-  const double sum = deterministic_sum(p.size(), [&](std::size_t i) { return counted(i) ? p.velocity[i].norm() : 0.0; });
-  const double count = deterministic_sum(p.size(), [&](std::size_t i) { return counted(i) ? 1.0 : 0.0; });
-  return count > 0 ? sum / count : 0.0;
+namespace {
+// Fluid particle i lies in the box lo..hi.
+bool fluid_in_box(const ParticleSet& p, std::size_t i, const Vec& lo, const Vec& hi) {
+  const Vec& r = p.position[i];
+  if (!is_fluid(p.kind[i])) return false;
+  for (int d = 0; d < kDimension; ++d)
+    if (!(r[d] >= lo[d] && r[d] <= hi[d])) return false;
+  return true;
 }
 
-double colony_flow_speed(const ParticleSet& p, double margin) {
+// The box of the coral of particles [begin, end) (infinite where there is none).
+std::pair<Vec, Vec> coral_box(const ParticleSet& p, std::size_t begin, std::size_t end) {
   Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = begin; i < end; ++i)
     if (is_coral(p.kind[i])) {
       lo = lo.cwiseMin(p.position[i]);
       hi = hi.cwiseMax(p.position[i]);
     }
+  return {lo, hi};
+}
+
+// The box around the colony where colony_flow_speed averages.
+std::pair<Vec, Vec> colony_margin_box(Vec lo, Vec hi, double margin) {
   if (!(lo[0] <= hi[0])) {  // no coral: the whole flow
     lo = Vec::Constant(-std::numeric_limits<double>::infinity());
     hi = -lo;
   }
-  return mean_fluid_speed(p, lo - Vec::Constant(margin), hi + Vec::Constant(margin));
+  return {lo - Vec::Constant(margin), hi + Vec::Constant(margin)};
+}
+}  // namespace
+
+double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
+  const double sum =
+      deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? p.velocity[i].norm() : 0.0; });
+  const double count = deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? 1.0 : 0.0; });
+  return count > 0 ? sum / count : 0.0;
+}
+
+double colony_flow_speed(const ParticleSet& p, double margin) {
+  const auto [lo, hi] = coral_box(p, 0, p.size());
+  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
+  return mean_fluid_speed(p, box_lo, box_hi);
 }
 
 namespace {
 
-// colony_flow_speed over the whole set (of every rank of a decomposed run).
+// colony_flow_speed over the whole set (of every rank of a decomposed run:
+// the colony's box by exact reductions, the speeds summed in the order one
+// process sums them, the ranks' own particles joined in rank order).
 double flow_speed_near_colony(const SolverState& s, double margin) {
-  if (!s.slabs.active()) return colony_flow_speed(s.particles, margin);
-  return colony_flow_speed(allgather_owned(s.slabs, s.particles, s.grid), margin);
+  if (!s.slabs.active() || s.slabs.holds_whole_set) return colony_flow_speed(s.particles, margin);
+  const Communicator& comm = s.slabs.comm;
+  const ParticleSet& p = s.particles;
+  const auto [begin, end] = s.grid.owned_particles(p.size());
+  auto [lo, hi] = coral_box(p, begin, end);
+  for (int d = 0; d < kDimension; ++d) {
+    lo[d] = -max_over_ranks(comm, -lo[d]);
+    hi[d] = max_over_ranks(comm, hi[d]);
+  }
+  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
+  std::vector<double> speed;
+  std::vector<std::uint64_t> count{0};
+  for (std::size_t i = begin; i < end; ++i) {
+    const bool in = fluid_in_box(p, i, box_lo, box_hi);
+    speed.push_back(in ? p.velocity[i].norm() : 0.0);
+    count[0] += in ? 1 : 0;
+  }
+  sum_over_ranks(comm, count);
+  const std::vector<double> all = all_doubles(comm, speed);
+  const double sum = deterministic_sum(all.size(), [&](std::size_t i) { return all[i]; });
+  return count[0] > 0 ? sum / static_cast<double>(count[0]) : 0.0;
 }
 
 // One step of the settling part of a flow phase: the steady-state test, and

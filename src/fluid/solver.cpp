@@ -53,7 +53,6 @@ void restore_grid_order(SolverState& s) {
 std::string single_process_only(const SolverSettings& settings) {
   if (settings.open.any()) return "open boundaries (geometry.open_boundaries)";
   if (settings.food.enabled) return "food (food.enabled)";
-  if (settings.background_pressure > 0.0) return "the transport velocity (numerics.background_pressure)";
   if (settings.numerics.density_diffusion > 0.0) return "the delta-SPH term (numerics.density_diffusion)";
   return "";
 }
@@ -64,6 +63,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles, c
   SolverState s;
   s.settings = settings;
   s.slabs = make_slab_decomposition(comm);
+  s.slabs.imbalance_limit = settings.numerics.rebalance_above;
   s.particles = std::move(particles);
   s.grid = make_neighbour_grid(settings.domain, settings.kernel.support_radius(), settings.neighbour_skin);
   if (s.settings.numerics.dt_floor <= 0.0) {
@@ -201,7 +201,7 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
   std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
   if (s.slabs.active()) {
     // The halo moved with garbage rates: the owners' state, and a bad particle among the owned alone.
-    refresh_halo(s.slabs, p);
+    refresh_halo_step(s.slabs, p);
     first_bad = first_bad_particle(p, cfg.domain, s.grid);
   }
   if (cfg.numerics.density_diffusion > 0.0) apply_density_diffusion(p, s.diffusion_rate, dt);

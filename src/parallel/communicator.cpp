@@ -165,6 +165,17 @@ std::string broadcast_text(const Communicator& c, const std::string& text, int f
   return out;
 }
 
+std::vector<double> all_doubles(const Communicator& c, const std::vector<double>& values) {
+  if (!c.parallel()) return values;
+  const std::vector<int> counts = all_ints(c, static_cast<int>(values.size()));
+  std::vector<int> at(counts.size(), 0);
+  for (std::size_t q = 1; q < counts.size(); ++q) at[q] = at[q - 1] + counts[q - 1];
+  std::vector<double> out(static_cast<std::size_t>(at.back() + counts.back()));
+  MPI_Allgatherv(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, out.data(), counts.data(), at.data(),
+                 MPI_DOUBLE, MPI_COMM_WORLD);
+  return out;
+}
+
 std::vector<int> all_ints(const Communicator& c, int value) {
   std::vector<int> out(static_cast<std::size_t>(c.size), value);
   if (c.parallel()) MPI_Allgather(&value, 1, MPI_INT, out.data(), 1, MPI_INT, MPI_COMM_WORLD);
@@ -190,6 +201,7 @@ void exchange_bytes(const Communicator&, const std::vector<std::vector<char>>& s
 std::vector<std::vector<char>> gather_bytes(const Communicator&, const std::vector<char>& bytes) { return {bytes}; }
 void broadcast_bytes(const Communicator&, std::vector<char>&) {}
 std::string broadcast_text(const Communicator&, const std::string& text, int) { return text; }
+std::vector<double> all_doubles(const Communicator&, const std::vector<double>& values) { return values; }
 std::vector<int> all_ints(const Communicator&, int value) { return {value}; }
 void barrier(const Communicator&) {}
 #endif

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -78,7 +79,7 @@ void append_values(std::vector<char>& out, const std::vector<T>& field, const st
 template <class T>
 const char* read_values(const char* r, std::vector<T>& field, std::size_t at, std::size_t count) {
   for (std::size_t k = 0; k < count; ++k) {
-    std::memcpy(&field[at + k], r, sizeof(T));
+    std::memcpy(static_cast<void*>(&field[at + k]), r, sizeof(T));
     r += sizeof(T);
   }
   return r;
@@ -293,7 +294,7 @@ void refresh_halo(SlabDecomposition& d, std::vector<T>& field) {
   for (int q = 0; q < ranks; ++q) {
     const char* r = receive[q].data();
     for (std::uint32_t i : d.receive[q]) {
-      std::memcpy(&field[i], r, sizeof(T));
+      std::memcpy(static_cast<void*>(&field[i]), r, sizeof(T));
       r += sizeof(T);
     }
   }
@@ -301,28 +302,6 @@ void refresh_halo(SlabDecomposition& d, std::vector<T>& field) {
 
 template void refresh_halo<double>(SlabDecomposition&, std::vector<double>&);
 template void refresh_halo<Vec>(SlabDecomposition&, std::vector<Vec>&);
-
-void refresh_halo(SlabDecomposition& d, ParticleSet& p) {
-  if (!d.active()) return;
-  const int ranks = d.comm.size;
-  const std::size_t bytes = particle_bytes();
-  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
-  for (int q = 0; q < ranks; ++q) {
-    for_each_field([&](const FieldInfo&, auto member) { append_values(send[q], p.*member, d.send[q]); });
-    receive[q].resize(d.receive[q].size() * bytes);
-  }
-  exchange_known_bytes(d.comm, send, receive);
-  for (int q = 0; q < ranks; ++q) {
-    const char* r = receive[q].data();
-    for_each_field([&](const FieldInfo&, auto member) {
-      auto& field = p.*member;
-      for (std::uint32_t i : d.receive[q]) {
-        std::memcpy(&field[i], r, sizeof(field[i]));
-        r += sizeof(field[i]);
-      }
-    });
-  }
-}
 
 namespace {
 // Every rank's owned particles at the root, as bytes in rank order.
@@ -341,6 +320,34 @@ ParticleSet unpacked(const std::vector<std::vector<char>>& all) {
   return whole;
 }
 }  // namespace
+
+void refresh_halo_step(SlabDecomposition& d, ParticleSet& p) {
+  if (!d.active()) return;
+  const int ranks = d.comm.size;
+  constexpr std::vector<Vec> ParticleSet::*vectors[] = {&ParticleSet::position, &ParticleSet::velocity,
+                                                        &ParticleSet::velocity_previous,
+                                                        &ParticleSet::background_acceleration};
+  constexpr std::vector<double> ParticleSet::*scalars[] = {&ParticleSet::density, &ParticleSet::density_previous};
+  const std::size_t bytes = std::size(vectors) * sizeof(Vec) + std::size(scalars) * sizeof(double);
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
+  for (int q = 0; q < ranks; ++q) {
+    for (auto m : vectors) append_values(send[q], p.*m, d.send[q]);
+    for (auto m : scalars) append_values(send[q], p.*m, d.send[q]);
+    receive[q].resize(d.receive[q].size() * bytes);
+  }
+  exchange_known_bytes(d.comm, send, receive);
+  for (int q = 0; q < ranks; ++q) {
+    const char* r = receive[q].data();
+    const auto take = [&](auto& field) {
+      for (std::uint32_t i : d.receive[q]) {
+        std::memcpy(static_cast<void*>(&field[i]), r, sizeof(field[i]));
+        r += sizeof(field[i]);
+      }
+    };
+    for (auto m : vectors) take(p.*m);
+    for (auto m : scalars) take(p.*m);
+  }
+}
 
 ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
   if (!d.active() || d.holds_whole_set) return d.comm.root() ? p : ParticleSet{};

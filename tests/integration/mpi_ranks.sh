@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # One run over several processes (docs/parallel.md): every snapshot of a run
 # on 1, 2, 3 and 4 ranks (mpirun --oversubscribe) is bitwise that of the
-# same build without mpirun, for Poiseuille, Couette, the cavity at Re 100,
+# same build without mpirun, for Poiseuille, Couette, the cavity at Re 100
+# (re-partitioned as its balance moves)
+# and at Re 1000 (transport velocity, extrapolated wall pressure),
 # a channel periodic along the slab axis (its halos hold periodic images)
 # and the 3D duct, and with growth.csv for coral_quick and coral_quick_3d
 # over a few growth steps; a flow run and a growth run on 4 ranks restarted
@@ -17,6 +19,8 @@ say_fail() { echo "FAIL: $*"; fail=1; }
 # mpirun as root (CI) and in containers: allowed, more ranks than cores.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+# Waiting ranks yield their core: more ranks than cores, and other tests beside them.
+export OMPI_MCA_mpi_yield_when_idle=1
 mpi() { local n="$1"; shift; mpirun --oversubscribe -np "$n" "$@"; }
 same() { "$python" "$src/scripts/compare_runs.py" "$1" "$2" >"$tmp/cmp.out" 2>&1 || { say_fail "$3"; cat "$tmp/cmp.out"; }; }
 
@@ -37,7 +41,13 @@ check_case() {
 
 check_case "$src/cases/poiseuille.yaml" poiseuille --set time.end=0.1 --set output.every=0.05
 check_case "$src/cases/couette.yaml" couette --set time.end=0.1 --set output.every=0.05
-check_case "$src/cases/cavity_re100.yaml" cavity --set particles.spacing=0.02 --set time.end=0.3 --set output.every=0.1
+# The cavity re-partitioned at every sort whose balance moved (numerics.rebalance_above=0): still bitwise.
+check_case "$src/cases/cavity_re100.yaml" cavity --set particles.spacing=0.02 --set time.end=1.0 --set output.every=0.25 \
+  --set numerics.rebalance_above=0
+grep -q "; [1-9][0-9]* repartitions" "$tmp/cavity.4/run.log" ||
+  { say_fail "the cavity on 4 ranks never re-partitioned"; tail -n 1 "$tmp/cavity.4/run.log"; }
+check_case "$src/cases/cavity_re1000.yaml" cavity_transport --set particles.spacing=0.02 --set time.end=0.3 \
+  --set output.every=0.1
 check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
 check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
 

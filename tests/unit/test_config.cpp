@@ -404,6 +404,7 @@ const Fields<FoodSettings> food_fields = {
 // The solver's numerics (fluid/solver.hpp), held by CaseConfig and SolverSettings alike.
 const Fields<SolverNumerics> numerics_fields = {
     {"numerics.euler_every", [](const SolverNumerics& n) { return num(n.euler_every); }},
+    {"numerics.rebalance_above", [](const SolverNumerics& n) { return num(n.rebalance_above); }},
     {"numerics.density_smoothing.coefficient", [](const SolverNumerics& n) { return num(n.smoothing_coefficient); }},
     {"numerics.density_smoothing.period", [](const SolverNumerics& n) { return num(n.smoothing_period); }},
     {"numerics.density_diffusion.coefficient", [](const SolverNumerics& n) { return num(n.density_diffusion); }},

@@ -37,6 +37,7 @@ struct SolverNumerics {
   bool mixed_precision_pairs = true;    // numerics.pair_precision (compute_interactions)
   double fixed_dt = 0.0;                // s; 0: from the three limits
   double dt_floor = 0.0;                // s; a step below it fails the run (0: 1e-6 of the first step)
+  double rebalance_above = 0.1;         // SlabDecomposition::imbalance_limit of a run over several processes
 };
 
 struct SolverSettings {
@@ -90,8 +91,8 @@ struct StepFailure {
 
 // A decomposed run (comm over several processes) starts from the whole
 // particle set on every rank: the first sort keeps each rank's slab. Open
-// boundaries, food, the transport velocity and the delta-SPH term run on one
-// process only (std::invalid_argument otherwise).
+// boundaries, food and the delta-SPH term run on one process only
+// (std::invalid_argument otherwise).
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
 
 // A decomposed run's state as one process holds it, on every rank, with the

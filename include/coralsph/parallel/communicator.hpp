@@ -47,6 +47,8 @@ std::vector<std::vector<char>> gather_bytes(const Communicator& c, const std::ve
 void broadcast_bytes(const Communicator& c, std::vector<char>& bytes);
 // The root's text on every rank.
 std::string broadcast_text(const Communicator& c, const std::string& text, int from = 0);
+// Every rank's values, joined in rank order, on every rank.
+std::vector<double> all_doubles(const Communicator& c, const std::vector<double>& values);
 // Every rank's int on every rank.
 std::vector<int> all_ints(const Communicator& c, int value);
 void barrier(const Communicator& c);

@@ -61,8 +61,11 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& particles, CellGrid& gri
 // Copies the owners' values of a field into the halo copies.
 template <class T>
 void refresh_halo(SlabDecomposition& d, std::vector<T>& field);
-// Every field of the particle set.
-void refresh_halo(SlabDecomposition& d, ParticleSet& particles);
+// The fields a time step changes (the Verlet state: position, velocity,
+// density and their previous step, and the transport velocity's a_b), in
+// one message a neighbour; the others change at a sort or a growth step,
+// which send new copies, or the same way on the halo as on their owners.
+void refresh_halo_step(SlabDecomposition& d, ParticleSet& particles);
 
 // The owned particles of every rank at the root (the other ranks: empty), in
 // rank order; write_snapshot writes them by id, as one process does.
