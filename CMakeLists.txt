@@ -294,7 +294,7 @@ if(CORALSPH_TESTS)
     add_test(NAME mpi_ranks COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/mpi_ranks.sh $<TARGET_FILE:coralsph>
              ${CMAKE_SOURCE_DIR} ${CORALSPH_PYTHON})
     # Alone: up to 4 ranks on the cores, whose waiting ranks poll; another test beside them slows both five-fold.
-    set_tests_properties(mpi_ranks PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
+    set_tests_properties(mpi_ranks PROPERTIES RUN_SERIAL TRUE TIMEOUT 900 SKIP_RETURN_CODE 77)
   endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -22,6 +22,11 @@ export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechan
 # Waiting ranks yield their core: more ranks than cores, and other tests beside them.
 export OMPI_MCA_mpi_yield_when_idle=1
 mpi() { local n="$1"; shift; mpirun --oversubscribe -np "$n" "$@"; }
+# A machine where mpirun cannot start two processes at all (no shared memory,
+# no loopback): skipped (77), with mpirun's own words, not failed.
+if ! mpi 2 true >"$tmp/probe.out" 2>&1; then
+  echo "SKIP: mpirun cannot start 2 processes on this machine:"; cat "$tmp/probe.out"; exit 77
+fi
 same() { "$python" "$src/scripts/compare_runs.py" "$1" "$2" >"$tmp/cmp.out" 2>&1 || { say_fail "$3"; cat "$tmp/cmp.out"; }; }
 
 # Runs case ($1, name $2, then --set overrides) without mpirun and on 1-4 ranks.
