@@ -118,18 +118,18 @@ double progress_fraction(const Run& r) {
 // The progress line's growth part: growth step, live ratio and the growth loop's phase.
 std::string growth_progress(const Run& r) {
   if (!r.growing()) return std::string();
-  char phase[64], buf[192];
-  if (r.loop.collapsing)
-    std::snprintf(phase, sizeof phase, "collapse %llu steps, %zu falling",
-                  static_cast<unsigned long long>(r.loop.collapse_steps), count_falling(r.s.particles));
-  else
-    std::snprintf(phase, sizeof phase, "%s %llu steps", r.loop.averaging ? "averaging" : "settling",
-                  static_cast<unsigned long long>(r.loop.phase_steps));
   // A decomposed run: the colony gathered at the root, which prints the line.
   const bool gather = r.s.slabs.active();
   const ParticleSet gathered = gather ? gather_owned(r.s.slabs, r.s.particles, r.s.grid) : ParticleSet{};
-  const ColonyMetrics m =
-      colony_metrics(gather ? gathered : r.s.particles, r.config.growth.rules.initial_reserves, r.config.spacing);
+  const ParticleSet& p = gather ? gathered : r.s.particles;
+  char phase[64], buf[192];
+  if (r.loop.collapsing)
+    std::snprintf(phase, sizeof phase, "collapse %llu steps, %zu falling",
+                  static_cast<unsigned long long>(r.loop.collapse_steps), count_falling(p));
+  else
+    std::snprintf(phase, sizeof phase, "%s %llu steps", r.loop.averaging ? "averaging" : "settling",
+                  static_cast<unsigned long long>(r.loop.phase_steps));
+  const ColonyMetrics m = colony_metrics(p, r.config.growth.rules.initial_reserves, r.config.spacing);
   std::snprintf(buf, sizeof buf, "  growth %llu/%d  live/total %.3f  phase %s",
                 static_cast<unsigned long long>(r.loop.growth_step), r.config.growth.steps,
                 m.coral ? m.live_ratio : 1.0, phase);

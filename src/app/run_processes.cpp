@@ -20,8 +20,7 @@ int refuse_on_several_processes(const Run& r) {
   if (!r.comm.parallel()) return exit_ok;
   const CaseConfig& c = r.config;
   std::string what = single_process_only(make_solver_settings(c));
-  if (!c.growth.collapses.empty()) what = "the gravity break-down (growth.collapse)";
-  else if (c.forces_every > 0.0) what = "the forces on bodies (output.forces_every)";
+  if (c.forces_every > 0.0) what = "the forces on bodies (output.forces_every)";
   else if (c.energy_every > 0.0) what = "the energy budget (output.energy_every)";
   if (what.empty()) return exit_ok;
   return print_error(exit_bad_input, c.source_path + ": " + what + " runs on one process only, not on the " +

@@ -226,6 +226,18 @@ double colony_flow_speed(const ParticleSet& p, double margin) {
 
 namespace {
 
+// f(state) where state is one process's; a decomposed run's whole set, the
+// same on every rank, through whole_state and back (the colony-wide passes:
+// a growth step, a break-down's release and its steps).
+template <class F>
+auto on_whole_set(SolverState& state, F&& f) {
+  if (!state.slabs.active()) return f(state);
+  SolverState whole = whole_state(state);
+  auto result = f(whole);
+  keep_own_slabs(state, std::move(whole));
+  return result;
+}
+
 // colony_flow_speed over the whole set (of every rank of a decomposed run:
 // the colony's box by exact reductions, the speeds summed in the order one
 // process sums them, the ranks' own particles joined in rank order).
@@ -307,7 +319,8 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   if (loop.collapsing) {
     const CollapseSettings* k = collapse_after(c, loop.growth_step);
     if (k == nullptr) throw std::logic_error("collapse state without a break-down after this growth step");
-    event.collapse = collapse_step(state, loop, *k, spacing, ctx, driving_factor(c, loop.growth_step));
+    const double driving = driving_factor(c, loop.growth_step);
+    event.collapse = on_whole_set(state, [&](SolverState& s) { return collapse_step(s, loop, *k, spacing, ctx, driving); });
     return event;
   }
   ++loop.phase_steps;
@@ -325,22 +338,17 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   }
   if (!whole) accumulate_window(state, loop, food, false);
   if (++loop.averaging_done < static_cast<std::uint64_t>(c.averaging_steps)) return event;
-  if (!state.slabs.active()) {
-    growth_step(state, loop, c, spacing, ctx, event);
+  return on_whole_set(state, [&](SolverState& s) {
+    growth_step(s, loop, c, spacing, ctx, event);
     return event;
-  }
-  // A decomposed run: the step on the whole colony, the same on every rank.
-  SolverState colony = whole_state(state);
-  growth_step(colony, loop, c, spacing, ctx, event);
-  keep_own_slabs(state, std::move(colony));
-  return event;
+  });
 }
 
 CollapseEvent start_due_collapse(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c, double spacing,
                                  const CollapseContext& ctx) {
   const CollapseSettings* k = collapse_after(c, loop.growth_step);
   if (loop.collapsing || k == nullptr || loop.last_collapse == loop.growth_step) return {};
-  return start_collapse(state, loop, *k, spacing, ctx);
+  return on_whole_set(state, [&](SolverState& s) { return start_collapse(s, loop, *k, spacing, ctx); });
 }
 
 }  // namespace coralsph

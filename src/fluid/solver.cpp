@@ -51,7 +51,7 @@ void restore_grid_order(SolverState& s) {
 }  // namespace
 
 std::string single_process_only(const SolverSettings& settings) {
-  if (settings.open.any()) return "open boundaries (geometry.open_boundaries)";
+  if (settings.open.any()) return "open boundaries (geometry.inflow, geometry.outflow)";
   if (settings.food.enabled) return "food (food.enabled)";
   if (settings.numerics.density_diffusion > 0.0) return "the delta-SPH term (numerics.density_diffusion)";
   return "";

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # One run over several processes (docs/parallel.md): every snapshot of a run
 # on 1, 2, 3 and 4 ranks (mpirun --oversubscribe) is bitwise that of the
-# same build without mpirun, for Poiseuille, Couette, the cavity at Re 100
-# (re-partitioned as its balance moves)
-# and at Re 1000 (transport velocity, extrapolated wall pressure),
-# a channel periodic along the slab axis (its halos hold periodic images)
-# and the 3D duct, and with growth.csv for coral_quick and coral_quick_3d
-# over a few growth steps; a flow run and a growth run on 4 ranks restarted
-# on 2 continue bitwise; a case with a part that runs on one process only is refused with
-# the key named.
+# same build without mpirun: Poiseuille, Couette, the cavity at Re 100
+# (re-partitioned as its balance moves) and at Re 1000 (transport velocity,
+# extrapolated wall pressure), a channel periodic along the slab axis (its
+# halos hold periodic images), the 3D duct, and with growth.csv
+# coral_quick and coral_quick_3d over a few growth steps, a break-down and
+# a varying current. A flow run and a growth run on 4 ranks restarted on 2
+# continue bitwise; a case with open boundaries, which run on one process
+# only, is refused with the keys named.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
 set -u
 bin="$1"; src="$2"; python="$3"
@@ -71,6 +71,10 @@ check_growth() {
 }
 check_growth "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
 check_growth "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=1
+# A break-down: the framework released, its rubble falling and landing, broken again three times.
+check_growth "$src/tests/data/coral_tiny_collapse.yaml" collapse
+# A varying current (growth.driving_factors): the moving walls and the flow scaled at each growth step.
+check_growth "$src/cases/coral_quick.yaml" driving --set growth.steps=3 --set "growth.driving_factors=[1.0,0.5]"
 
 # A growth run on 4 ranks to growth step 2, restarted on 2 to step 4: bitwise the run to 4 on one process.
 mpi 4 "$bin" "$src/cases/coral_quick.yaml" --output "$tmp/grow_legs" --threads 1 --quiet --set growth.steps=2 ||
@@ -91,12 +95,12 @@ mpi 2 "$bin" "$src/cases/couette.yaml" --output "$tmp/legs" --restart latest "${
 same "$tmp/whole" "$tmp/legs" "4 ranks restarted on 2 differ from one process"
 echo "restart: 4 ranks, then 2, bitwise as one process"
 
-# A break-down case on 2 ranks: refused (exit 2), the file and the key named, nothing written.
-mpi 2 "$bin" "$src/cases/coral_gravity_quick.yaml" --output "$tmp/refused" --quiet >"$tmp/refused.out" 2>&1
+# An open-boundary case on 2 ranks: refused (exit 2), the file and the keys named, nothing written.
+mpi 2 "$bin" "$src/tests/data/open_channel.yaml" --output "$tmp/refused" --quiet >"$tmp/refused.out" 2>&1
 code=$?
-[ "$code" -eq 2 ] || say_fail "a break-down case on 2 ranks: exit $code, expected 2"
-grep -q "coral_gravity_quick.yaml: the gravity break-down (growth.collapse) runs on one process only" \
-  "$tmp/refused.out" || { say_fail "a break-down case on 2 ranks: no message naming the key"; cat "$tmp/refused.out"; }
+[ "$code" -eq 2 ] || say_fail "an open-boundary case on 2 ranks: exit $code, expected 2"
+grep -q "open_channel.yaml: open boundaries (geometry.inflow, geometry.outflow) runs on one process only" \
+  "$tmp/refused.out" || { say_fail "an open-boundary case on 2 ranks: no message naming the keys"; cat "$tmp/refused.out"; }
 [ ! -e "$tmp/refused" ] || say_fail "a refused run created its output directory"
 
 [ "$fail" -eq 0 ] && echo "mpi_ranks: all passed"
