@@ -93,7 +93,7 @@ int load_run_case(const RunOptions& o, CaseConfig& config) {
   const std::string beyond_index = index_limit_refusal(config, need);
   if (!beyond_index.empty()) return print_error(exit_bad_input, beyond_index);
   const std::string too_large =
-      o.ignore_memory_limit ? "" : memory_refusal(config, need, available_memory_bytes());
+      o.ignore_memory_limit ? "" : memory_refusal(config, need, available_memory_bytes(), processes_on_this_machine());
   if (!too_large.empty()) return print_error(exit_bad_input, too_large);
   return exit_ok;
 }

@@ -66,6 +66,20 @@ void stop_processes() {
 
 Communicator world() { return the_world(); }
 
+int processes_on_this_machine() {
+#ifdef CORALSPH_WITH_MPI
+  if (!started_mpi) return 1;
+  MPI_Comm node;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int size = 1;
+  MPI_Comm_size(node, &size);
+  MPI_Comm_free(&node);
+  return size;
+#else
+  return 1;
+#endif
+}
+
 #ifdef CORALSPH_WITH_MPI
 double max_over_ranks(const Communicator& c, double value) {
   if (!c.parallel()) return value;

@@ -51,11 +51,15 @@ std::string bytes_text(double bytes) {
   return buf;
 }
 
-std::string memory_refusal(const CaseConfig& c, const MemoryEstimate& e, double available) {
-  if (e.bytes <= available) return "";
+std::string memory_refusal(const CaseConfig& c, const MemoryEstimate& e, double available, int processes) {
+  if (e.bytes * processes <= available) return "";
   std::ostringstream m;
   m << c.source_path << ": the case needs about " << bytes_text(e.bytes) << " of memory (" << e.particles
-    << " particles at particles.spacing = " << c.spacing << " m), more than the " << bytes_text(available)
+    << " particles at particles.spacing = " << c.spacing << " m)";
+  if (processes > 1)
+    m << " in each of the " << processes << " processes on this machine, which hold the whole set at the start ("
+      << bytes_text(e.bytes * processes) << " in all)";
+  m << ", more than the " << bytes_text(available)
     << " available; coarsen particles.spacing, free memory, or run anyway with --ignore-memory-limit";
   return m.str();
 }

@@ -23,6 +23,8 @@ Communicator start_processes(int* argc, char*** argv);
 void stop_processes();
 // The communicator start_processes returned (one process before it).
 Communicator world();
+// The run's processes on this machine (sharing its memory); 1 without mpirun.
+int processes_on_this_machine();
 // Whether this build can run on several processes.
 bool built_with_mpi();
 

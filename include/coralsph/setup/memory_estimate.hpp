@@ -48,7 +48,10 @@ double meminfo_available_bytes(const std::string& meminfo_text);
 
 // "" when the estimate fits in `available`, else why the run is refused
 // (the estimate, the memory available and the option that overrides it).
-std::string memory_refusal(const CaseConfig& config, const MemoryEstimate& estimate, double available);
+// processes: those of a run over several (mpirun) on this machine, each of
+// which holds the whole set at the start.
+std::string memory_refusal(const CaseConfig& config, const MemoryEstimate& estimate, double available,
+                           int processes = 1);
 
 // The particle index is 32-bit (the neighbour grid's order and cell starts,
 // the pair loop's indices): the most particles a run may have, and the most
