@@ -224,10 +224,11 @@ int start_state(Run& r) {
     if (r.growing() && r.comm.root()) r.growth_csv = open_growth_table(r.dir, r.restarting);
     if (r.config.forces_every > 0.0) {
       r.bodies = obstacle_ids(r.config);
-      r.forces_csv = open_force_table(r.dir, r.config.fluid.reference_density, r.config.force_reference_speed,
-                                     r.config.force_reference_length, r.restarting, r.s.time);
+      if (r.comm.root())
+        r.forces_csv = open_force_table(r.dir, r.config.fluid.reference_density, r.config.force_reference_speed,
+                                       r.config.force_reference_length, r.restarting, r.s.time);
     }
-    if (r.config.energy_every > 0.0) r.energy_csv = open_energy_table(r.dir, r.restarting, r.s.time);
+    if (r.config.energy_every > 0.0 && r.comm.root()) r.energy_csv = open_energy_table(r.dir, r.restarting, r.s.time);
   } catch (const CaseError& e) {
     print_error(exit_bad_input, e.what());
     r.log.line("REFUSED: " + std::string(e.what()));

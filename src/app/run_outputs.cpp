@@ -106,8 +106,15 @@ void write_output(Run& r, bool ends_collapse) {
 void write_due_tables(Run& r) {
   const double t = r.s.time - r.s.last_dt;
   auto due = [&](double every) { return every > 0.0 && table_row_due(t, r.s.time, every); };
-  if (due(r.config.forces_every)) write_force_rows(r.forces_csv, t, r.bodies, last_step_body_forces(r.s, r.bodies));
-  if (due(r.config.energy_every)) write_energy_row(r.energy_csv, t, last_step_energy_budget(r.s));
+  // Computed on every rank (a decomposed run's sums run over all), written by the root.
+  if (due(r.config.forces_every)) {
+    const std::vector<BodyForce> forces = last_step_body_forces(r.s, r.bodies);
+    write_on_root(r, [&] { write_force_rows(r.forces_csv, t, r.bodies, forces); });
+  }
+  if (due(r.config.energy_every)) {
+    const EnergyBudget budget = last_step_energy_budget(r.s);
+    write_on_root(r, [&] { write_energy_row(r.energy_csv, t, budget); });
+  }
 }
 
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).

@@ -19,9 +19,7 @@ int agreed(const Run& r, int code) { return static_cast<int>(max_over_ranks(r.co
 int refuse_on_several_processes(const Run& r) {
   if (!r.comm.parallel()) return exit_ok;
   const CaseConfig& c = r.config;
-  std::string what = single_process_only(make_solver_settings(c));
-  if (c.forces_every > 0.0) what = "the forces on bodies (output.forces_every)";
-  else if (c.energy_every > 0.0) what = "the energy budget (output.energy_every)";
+  const std::string what = single_process_only(make_solver_settings(c));
   if (what.empty()) return exit_ok;
   return print_error(exit_bad_input, c.source_path + ": " + what + " runs on one process only, not on the " +
                                          std::to_string(r.comm.size) + " of this mpirun: run it without mpirun");

@@ -1,5 +1,7 @@
 #include "coralsph/fluid/forces_on_bodies.hpp"
 
+#include <iterator>
+
 #include <unordered_set>
 
 namespace coralsph {
@@ -80,11 +82,12 @@ void for_each_fluid_group_sums(const PairFields& f, const CellGrid& grid, const 
   const double support2 = kernel.support_radius() * kernel.support_radius();
   const double eta2 = morris_eta2(kernel.smoothing_length);
   const double two_mu = 2.0 * fluid.dynamic_viscosity;
+  const auto [begin, end] = grid.owned_particles(n);  // a decomposed run's own particles
 #pragma omp parallel
   {
     std::vector<BodySums> sums(groups);
 #pragma omp for schedule(dynamic, 512)
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       if (f.boundary[i]) continue;
       std::fill(sums.begin(), sums.end(), BodySums{});
       MorrisSum all;
@@ -94,11 +97,23 @@ void for_each_fluid_group_sums(const PairFields& f, const CellGrid& grid, const 
     }
   }
 }
+
+// A decomposed run's parts (count doubles a particle, flatten(i, out) of the
+// own particles) joined over the ranks in rank order, which is the order of
+// one process's particles: its parts, unflatten(k, values) for the k-th.
+template <class Flatten>
+std::vector<double> parts_over_ranks(const Communicator& comm, const CellGrid& grid, std::size_t n, Flatten&& flatten) {
+  const auto [begin, end] = grid.owned_particles(n);
+  std::vector<double> own;
+  for (std::size_t i = begin; i < end; ++i) flatten(i, own);
+  return all_doubles(comm, own);
+}
 }  // namespace
 
 std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                                    const FluidProperties& fluid, const WallRepulsion& repulsion,
-                                   const std::vector<std::int32_t>& body_of, std::size_t bodies) {
+                                   const std::vector<std::int32_t>& body_of, std::size_t bodies,
+                                   const Communicator& comm) {
   const std::size_t n = f.size();
   // Per particle and body, so that the sum below runs in a fixed order.
   std::vector<BodyForce> part(n * bodies);
@@ -110,8 +125,23 @@ std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, co
                                 part[i * bodies + b].viscous = -f.mass[i] * scale * vec_of(sums[b].morris.sum);
                               }
                             });
+  std::size_t count = n;
+  if (comm.parallel()) {
+    const std::vector<double> all = parts_over_ranks(comm, grid, n, [&](std::size_t i, std::vector<double>& out) {
+      for (std::size_t b = 0; b < bodies; ++b)
+        for (const Vec* v : {&part[i * bodies + b].pressure, &part[i * bodies + b].viscous})
+          for (int d = 0; d < kDimension; ++d) out.push_back((*v)[d]);
+    });
+    count = all.size() / (2 * kDimension * bodies);
+    part.assign(count * bodies, BodyForce{});
+    for (std::size_t k = 0; k < count * bodies; ++k)
+      for (int d = 0; d < kDimension; ++d) {
+        part[k].pressure[d] = all[2 * kDimension * k + d];
+        part[k].viscous[d] = all[2 * kDimension * k + kDimension + d];
+      }
+  }
   std::vector<BodyForce> out(bodies);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < count; ++i)
     for (std::size_t b = 0; b < bodies; ++b) {
       out[b].pressure += part[i * bodies + b].pressure;
       out[b].viscous += part[i * bodies + b].viscous;
@@ -131,7 +161,7 @@ std::vector<BodyForce> last_step_body_forces(const SolverState& s, const std::ve
   const std::vector<std::uint64_t>& ids = s.settings.open.any() ? s.pair_ids : s.particles.id;
   const SolverSettings& cfg = s.settings;
   return body_forces(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, body_of_ids(ids, bodies),
-                     bodies.size());
+                     bodies.size(), s.slabs.comm);
 }
 
 EnergyBudget& EnergyBudget::operator+=(const EnergyBudget& e) {
@@ -141,7 +171,7 @@ EnergyBudget& EnergyBudget::operator+=(const EnergyBudget& e) {
 
 EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                            const FluidProperties& fluid, const WallRepulsion& repulsion,
-                           const std::vector<std::int32_t>& group_of) {
+                           const std::vector<std::int32_t>& group_of, const Communicator& comm) {
   const Vec g = fluid.body_force;
   // Per fluid particle, so that the sum below runs in a fixed order.
   std::vector<EnergyBudget> part(f.size());
@@ -165,6 +195,15 @@ EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const Wend
         for (const BodySums& group : sums) e.transport_power += m * dot(v, group.transport);
         e.body_force_power = m * dot(v, gc);
       });
+  if (comm.parallel()) {
+    constexpr std::size_t columns = std::size(kEnergyColumns);
+    const std::vector<double> all = parts_over_ranks(comm, grid, f.size(), [&](std::size_t i, std::vector<double>& out) {
+      for (const EnergyColumn& c : kEnergyColumns) out.push_back(part[i].*c.value);
+    });
+    part.assign(all.size() / columns, EnergyBudget{});
+    for (std::size_t k = 0; k < part.size(); ++k)
+      for (std::size_t c = 0; c < columns; ++c) part[k].*kEnergyColumns[c].value = all[k * columns + c];
+  }
   EnergyBudget out;
   for (const EnergyBudget& e : part) out += e;
   return out;
@@ -192,7 +231,7 @@ EnergyBudget last_step_energy_budget(const SolverState& s) {
     for (std::size_t i = 0; i < moving.size(); ++i) moving[i] = p.kind[i] == Kind::moving_wall;
   }
   return energy_budget(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion,
-                       energy_groups(s.pair_fields.boundary, moving));
+                       energy_groups(s.pair_fields.boundary, moving), s.slabs.comm);
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

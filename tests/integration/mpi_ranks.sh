@@ -4,9 +4,10 @@
 # same build without mpirun: Poiseuille, Couette, the cavity at Re 100
 # (re-partitioned as its balance moves) and at Re 1000 (transport velocity,
 # extrapolated wall pressure), a channel periodic along the slab axis (its
-# halos hold periodic images), the 3D duct, and with growth.csv
+# halos hold periodic images), the 3D duct; with their tables the forces
+# on two bodies (forces.csv), the cavity's energy budget (energy.csv), and
 # coral_quick and coral_quick_3d over a few growth steps, a break-down and
-# a varying current. A flow run and a growth run on 4 ranks restarted on 2
+# a varying current (growth.csv). A flow run and a growth run on 4 ranks restarted on 2
 # continue bitwise; a case with open boundaries, which run on one process
 # only, is refused with the keys named.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
@@ -56,9 +57,9 @@ check_case "$src/cases/cavity_re1000.yaml" cavity_transport --set particles.spac
 check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
 check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
 
-# Growth: every snapshot and growth.csv of coral_quick (2D) and coral_quick_3d
-# over a few growth steps, on 1-4 ranks, bitwise as one process.
-check_growth() {
+# Growth, forces and the energy budget: every snapshot and growth.csv,
+# forces.csv or energy.csv, on 1-4 ranks, bitwise as one process.
+check_tables() {
   local case_file="$1" name="$2"; shift 2
   local common=(--threads 1 --quiet "$@")
   "$bin" "$case_file" --output "$tmp/$name.single" "${common[@]}" || { say_fail "$name: the run failed"; return; }
@@ -67,14 +68,18 @@ check_growth() {
     "$python" "$src/scripts/compare_runs.py" "$tmp/$name.single" "$tmp/$name.$n" --tables >"$tmp/cmp.out" 2>&1 ||
       { say_fail "$name on $n ranks differs from one process"; cat "$tmp/cmp.out"; }
   done
-  echo "$name: 1-4 ranks bitwise as one process, growth.csv too"
+  echo "$name: 1-4 ranks bitwise as one process, its tables too"
 }
-check_growth "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
-check_growth "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=1
+check_tables "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
+check_tables "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=1
+# The buoyancy of two bodies in a tank at rest (forces.csv) and the cavity's energy budget (energy.csv).
+check_tables "$src/tests/data/buoyancy_tank.yaml" buoyancy --set time.end=0.1 --set output.every=0.05
+check_tables "$src/cases/cavity_re1000.yaml" energy --set particles.spacing=0.02 --set time.end=0.3 \
+  --set output.every=0.1 --set output.energy_every=0.01
 # A break-down: the framework released, its rubble falling and landing, broken again three times.
-check_growth "$src/tests/data/coral_tiny_collapse.yaml" collapse
+check_tables "$src/tests/data/coral_tiny_collapse.yaml" collapse
 # A varying current (growth.driving_factors): the moving walls and the flow scaled at each growth step.
-check_growth "$src/cases/coral_quick.yaml" driving --set growth.steps=3 --set "growth.driving_factors=[1.0,0.5]"
+check_tables "$src/cases/coral_quick.yaml" driving --set growth.steps=3 --set "growth.driving_factors=[1.0,0.5]"
 
 # A growth run on 4 ranks to growth step 2, restarted on 2 to step 4: bitwise the run to 4 on one process.
 mpi 4 "$bin" "$src/cases/coral_quick.yaml" --output "$tmp/grow_legs" --threads 1 --quiet --set growth.steps=2 ||

@@ -36,10 +36,13 @@ struct BodyForce {
 
 // The force on each body from the pair fields and the cell grid of one step
 // (those of compute_interactions); body_of[i] is the body of particle i
-// (an index into the result) or -1. Results do not depend on the thread count.
+// (an index into the result) or -1. Results do not depend on the thread count,
+// nor on the ranks of a decomposed run (comm: each rank's own particles'
+// parts, summed over all in the order one process sums them).
 std::vector<BodyForce> body_forces(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                                    const FluidProperties& fluid, const WallRepulsion& repulsion,
-                                   const std::vector<std::int32_t>& body_of, std::size_t bodies);
+                                   const std::vector<std::int32_t>& body_of, std::size_t bodies,
+                                   const Communicator& comm = {});
 
 // body_of for the particles of the ids: the index of the body whose id range holds each, or -1.
 std::vector<std::int32_t> body_of_ids(const std::vector<std::uint64_t>& ids, const std::vector<BodyIds>& bodies);
@@ -96,10 +99,11 @@ inline constexpr EnergyColumn kEnergyColumns[] = {
 inline constexpr int kEnergyFluid = 0, kEnergyFixedBoundary = 1, kEnergyMovingWall = 2, kEnergyGroups = 3;
 
 // The budget from the pair fields and the cell grid of one step; group_of[j]
-// is the group of particle j (energy_groups). Does not depend on the thread count.
+// is the group of particle j (energy_groups). Does not depend on the thread
+// count, nor on the ranks of a decomposed run (comm, as body_forces).
 EnergyBudget energy_budget(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                            const FluidProperties& fluid, const WallRepulsion& repulsion,
-                           const std::vector<std::int32_t>& group_of);
+                           const std::vector<std::int32_t>& group_of, const Communicator& comm = {});
 
 // The group of each particle of the pair fields: fluid (pair_kind, the pair
 // fields' boundary flags), moving wall (moving), or another boundary.
