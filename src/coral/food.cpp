@@ -20,8 +20,10 @@ struct UptakePair {
   double rate;
 };
 
-// The pairs of every live coral particle, in particle order.
-std::vector<UptakePair> uptake_pairs(const ParticleSet& p, const CellGrid& grid, const FoodUptake& u) {
+// The pairs of every live coral particle, in particle order. fluid_count:
+// N_a of each particle (a decomposed run's: its owner's), or null: counted here.
+std::vector<UptakePair> uptake_pairs(const ParticleSet& p, const CellGrid& grid, const FoodUptake& u,
+                                     const std::vector<double>* fluid_count) {
   std::vector<UptakePair> pairs;
   const double radius2 = u.radius * u.radius;
   const double coral_rate = u.uptake_rate * u.spacing * u.reference_density;  // k dx rho0, kg/(m s)
@@ -31,19 +33,38 @@ std::vector<UptakePair> uptake_pairs(const ParticleSet& p, const CellGrid& grid,
     for_each_neighbour(grid, p.position, a, radius2, [&](std::uint32_t b, const Vec&, double) {
       if (is_fluid(p.kind[b])) pairs.push_back({static_cast<std::uint32_t>(a), b, 0.0});
     });
-    const double n_a = static_cast<double>(pairs.size() - first);
+    const double n_a = fluid_count ? (*fluid_count)[a] : static_cast<double>(pairs.size() - first);
     for (std::size_t k = first; k < pairs.size(); ++k) pairs[k].rate = coral_rate / (p.mass[pairs[k].fluid] * n_a);
   }
   return pairs;
 }
+
+// N_a of each live coral particle of a decomposed run, counted by its owner.
+std::vector<double> owned_fluid_counts(const ParticleSet& p, const CellGrid& grid, const FoodUptake& u,
+                                       SlabDecomposition& slabs) {
+  std::vector<double> count(p.size(), 0.0);
+  const double radius2 = u.radius * u.radius;
+  const auto [begin, end] = grid.owned_particles(p.size());
+  for (std::size_t a = begin; a < end; ++a) {
+    if (p.kind[a] != Kind::live_coral) continue;
+    for_each_neighbour(grid, p.position, a, radius2, [&](std::uint32_t b, const Vec&, double) {
+      if (is_fluid(p.kind[b])) count[a] += 1.0;
+    });
+  }
+  refresh_halo(slabs, count);
+  return count;
+}
 }  // namespace
 
-double take_up_food(ParticleSet& p, const CellGrid& grid, const FoodUptake& u, double dt) {
+double take_up_food(ParticleSet& p, const CellGrid& grid, const FoodUptake& u, double dt, SlabDecomposition* slabs) {
   if (!(u.uptake_rate > 0.0)) return 0.0;
-  const std::vector<UptakePair> pairs = uptake_pairs(p, grid, u);
+  const bool decomposed = slabs && slabs->active();
+  const std::vector<double> fluid_count = decomposed ? owned_fluid_counts(p, grid, u, *slabs) : std::vector<double>{};
+  const std::vector<UptakePair> pairs = uptake_pairs(p, grid, u, decomposed ? &fluid_count : nullptr);
   std::vector<double> lambda(p.size(), 0.0), lost(p.size(), 0.0);  // 1/s; m^2
   std::vector<std::uint8_t> done(p.size(), 0);
   for (const UptakePair& q : pairs) lambda[q.fluid] += q.rate;
+  if (decomposed) refresh_halo(*slabs, lambda);  // a halo particle's coral may lie beyond the window
   double taken = 0.0;
   for (const UptakePair& q : pairs) {
     const std::uint32_t b = q.fluid;
@@ -55,6 +76,10 @@ double take_up_food(ParticleSet& p, const CellGrid& grid, const FoodUptake& u, d
     taken += lost[b];
   }
   for (const UptakePair& q : pairs) p.food_captured[q.coral] += lost[q.fluid] * (q.rate / lambda[q.fluid]);
+  if (decomposed) {
+    refresh_halo(*slabs, p.food);
+    refresh_halo(*slabs, p.food_captured);
+  }
   return taken;
 }
 

@@ -327,7 +327,7 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   const bool food = state.settings.food.enabled;
   if (food) {
     refresh_grid(state);  // the open faces may have changed the set since the step's grid
-    take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt);
+    take_up_food(state.particles, state.grid, food_uptake(state, c, spacing), state.last_dt, &state.slabs);
   }
   const bool whole = c.speed_window == SpeedWindowSpan::whole_interval;
   if (whole) accumulate_window(state, loop, food, loop.phase_steps == 1);

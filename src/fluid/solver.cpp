@@ -52,7 +52,6 @@ void restore_grid_order(SolverState& s) {
 
 std::string single_process_only(const SolverSettings& settings) {
   if (settings.open.any()) return "open boundaries (geometry.inflow, geometry.outflow)";
-  if (settings.food.enabled) return "food (food.enabled)";
   if (settings.numerics.density_diffusion > 0.0) return "the delta-SPH term (numerics.density_diffusion)";
   return "";
 }
@@ -208,6 +207,7 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
     relax_food(p, cfg.food.relaxation_zones, cfg.food.relaxation_time, dt);
+    refresh_halo(s.slabs, p.food);  // the halo's diffusion ran on garbage rates
   }
   if (cfg.open.any()) {
     s.pair_ids = p.id;

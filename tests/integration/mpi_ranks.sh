@@ -7,7 +7,7 @@
 # halos hold periodic images), the 3D duct; with their tables the forces
 # on two bodies (forces.csv), the cavity's energy budget (energy.csv), and
 # coral_quick and coral_quick_3d over a few growth steps, a break-down and
-# a varying current (growth.csv). A flow run and a growth run on 4 ranks restarted on 2
+# a varying current, and with food (growth.csv). A flow run and a growth run on 4 ranks restarted on 2
 # continue bitwise; a case with open boundaries, which run on one process
 # only, is refused with the keys named.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
@@ -76,6 +76,8 @@ check_tables "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=
 check_tables "$src/tests/data/buoyancy_tank.yaml" buoyancy --set time.end=0.1 --set output.every=0.05
 check_tables "$src/cases/cavity_re1000.yaml" energy --set particles.spacing=0.02 --set time.end=0.3 \
   --set output.every=0.1 --set output.energy_every=0.01
+# Food: carried, diffused, relaxed and taken up by the live coral (growth.csv's food columns).
+check_tables "$src/cases/coral_food.yaml" food --set growth.steps=3
 # A break-down: the framework released, its rubble falling and landing, broken again three times.
 check_tables "$src/tests/data/coral_tiny_collapse.yaml" collapse
 # A varying current (growth.driving_factors): the moving walls and the flow scaled at each growth step.

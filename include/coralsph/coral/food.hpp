@@ -20,6 +20,7 @@
 
 #include "coralsph/core/neighbours.hpp"
 #include "coralsph/core/particles.hpp"
+#include "coralsph/parallel/domain_slabs.hpp"
 #include "coralsph/core/vec.hpp"
 #include "coralsph/fluid/food_transport.hpp"
 
@@ -35,14 +36,18 @@ double captured_food(const ParticleSet& particles);
 // C never becomes negative; coral a is credited (food_captured) its share
 // k dx rho0 / (m_b N_a) / lambda_b of what b lost. The particles must be in
 // the grid's order. Serial: the result does not depend on the thread count.
-// Returns the food taken from the fluid, m^2.
+// Returns the food taken from the fluid, m^2 (of this rank's own fluid in a
+// decomposed run: slabs, whose halo then holds its owners' food and
+// food_captured; each coral's fluid count and each fluid particle's loss
+// rate are its owner's, so the result is that of one process).
 struct FoodUptake {
   double uptake_rate = 0.0;        // k, m/s
   double spacing = 0.0;            // the exposed surface per particle: dx, m (per unit depth; 3D: dx^2, m^2)
   double radius = 0.0;             // cut-off, m
   double reference_density = 0.0;  // rho0, kg/m^3
 };
-double take_up_food(ParticleSet& particles, const CellGrid& grid, const FoodUptake& uptake, double dt);
+double take_up_food(ParticleSet& particles, const CellGrid& grid, const FoodUptake& uptake, double dt,
+                    SlabDecomposition* slabs = nullptr);
 
 // The window average of C for the growth rule, like the speed's (coral/growth.hpp):
 // food_sum += C dt for fluid and inflow-buffer particles (in_growth_window);
