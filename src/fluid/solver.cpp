@@ -52,7 +52,6 @@ void restore_grid_order(SolverState& s) {
 
 std::string single_process_only(const SolverSettings& settings) {
   if (settings.open.any()) return "open boundaries (geometry.inflow, geometry.outflow)";
-  if (settings.numerics.density_diffusion > 0.0) return "the delta-SPH term (numerics.density_diffusion)";
   return "";
 }
 
@@ -198,16 +197,16 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
   if (transport)
     for (int d = 0; d < kDimension; ++d) motion.transport_dv[d] = s.pair_fields.dv[d].data();
   std::size_t first_bad = integrate_step(p, s.rates, motion, cfg.domain);
-  if (s.slabs.active()) {
-    // The halo moved with garbage rates: the owners' state, and a bad particle among the owned alone.
-    refresh_halo_step(s.slabs, p);
-    first_bad = first_bad_particle(p, cfg.domain, s.grid);
-  }
+  // A decomposed run's halo moved with garbage rates: a bad particle among the owned alone.
+  if (s.slabs.active()) first_bad = first_bad_particle(p, cfg.domain, s.grid);
   if (cfg.numerics.density_diffusion > 0.0) apply_density_diffusion(p, s.diffusion_rate, dt);
   if (cfg.food.enabled) {
     integrate_food(p, s.rates.food_rate, dt);  // diffusion; the advection is the particles' motion
     relax_food(p, cfg.food.relaxation_zones, cfg.food.relaxation_time, dt);
-    refresh_halo(s.slabs, p.food);  // the halo's diffusion ran on garbage rates
+  }
+  if (s.slabs.active()) {  // the halo takes its owners' state
+    refresh_halo_step(s.slabs, p);
+    if (cfg.food.enabled) refresh_halo(s.slabs, p.food);
   }
   if (cfg.open.any()) {
     s.pair_ids = p.id;

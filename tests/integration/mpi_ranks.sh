@@ -2,8 +2,8 @@
 # One run over several processes (docs/parallel.md): every snapshot of a run
 # on 1, 2, 3 and 4 ranks (mpirun --oversubscribe) is bitwise that of the
 # same build without mpirun: Poiseuille, Couette, the cavity at Re 100
-# (re-partitioned as its balance moves) and at Re 1000 (transport velocity,
-# extrapolated wall pressure), a channel periodic along the slab axis (its
+# (re-partitioned as its balance moves; with the delta-SPH term) and at
+# Re 1000 (transport velocity, extrapolated wall pressure), a channel periodic along the slab axis (its
 # halos hold periodic images), the 3D duct; with their tables the forces
 # on two bodies (forces.csv), the cavity's energy budget (energy.csv), and
 # coral_quick and coral_quick_3d over a few growth steps, a break-down and
@@ -54,6 +54,8 @@ grep -q "; [1-9][0-9]* repartitions" "$tmp/cavity.4/run.log" ||
   { say_fail "the cavity on 4 ranks never re-partitioned"; tail -n 1 "$tmp/cavity.4/run.log"; }
 check_case "$src/cases/cavity_re1000.yaml" cavity_transport --set particles.spacing=0.02 --set time.end=0.3 \
   --set output.every=0.1
+check_case "$src/cases/cavity_re100.yaml" delta_sph --set particles.spacing=0.02 --set time.end=0.3 \
+  --set output.every=0.1 --set numerics.density_diffusion.coefficient=0.1
 check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
 check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
 

@@ -91,8 +91,7 @@ struct StepFailure {
 
 // A decomposed run (comm over several processes) starts from the whole
 // particle set on every rank: the first sort keeps each rank's slab. Open
-// boundaries and the delta-SPH term run on one process only
-// (std::invalid_argument otherwise).
+// boundaries run on one process only (std::invalid_argument otherwise).
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
 
 // A decomposed run's state as one process holds it, on every rank, with the
