@@ -76,6 +76,12 @@ int run_in_3d(char** argv) {
 // A run, on every process mpirun started (one without it); the root alone
 // prints and writes (the others' output: CORALSPH_RANK_OUTPUT=1).
 int run_on_processes(const coralsph::RunOptions& o, int argc, char** argv) {
+  if (!coralsph::built_with_mpi() && coralsph::launched_processes() > 1) {
+    std::fprintf(stderr, "error: this coralsph was built without MPI, so its %d processes would each run the whole "
+                 "case: rebuild it with Open MPI installed (scripts/setup.sh installs it), or run it without mpirun\n",
+                 coralsph::launched_processes());
+    return coralsph::exit_bad_input;
+  }
   const coralsph::Communicator comm = coralsph::start_processes(&argc, &argv);
   if (!comm.root() && !std::getenv("CORALSPH_RANK_OUTPUT")) {
     (void)std::freopen("/dev/null", "w", stdout);

@@ -1,5 +1,6 @@
 #include "coralsph/parallel/communicator.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -31,6 +32,12 @@ bool started_by_launcher() {
 }
 #endif
 }  // namespace
+
+int launched_processes() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* n = std::getenv(v)) return std::max(1, std::atoi(n));
+  return 1;
+}
 
 bool built_with_mpi() {
 #ifdef CORALSPH_WITH_MPI

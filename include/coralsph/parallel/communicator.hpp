@@ -25,6 +25,9 @@ void stop_processes();
 Communicator world();
 // The run's processes on this machine (sharing its memory); 1 without mpirun.
 int processes_on_this_machine();
+// The processes mpirun (or srun) started for this run, from their
+// environment, whether or not this build has MPI; 1 without a launcher.
+int launched_processes();
 // Whether this build can run on several processes.
 bool built_with_mpi();
 
