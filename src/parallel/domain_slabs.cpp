@@ -181,19 +181,27 @@ std::vector<std::vector<HaloCopy>> halo_copies(const SlabDecomposition& d, const
   std::vector<std::pair<int, int>> windows;
   for (int q = 0; q < ranks; ++q) windows.push_back(window_of(d.first_layer, q, grid));
   std::vector<std::vector<HaloCopy>> halo(static_cast<std::size_t>(ranks));
+  // The ranks (and periods) whose windows hold each of this rank's layers:
+  // once a layer, not once a particle.
+  const int own = d.first_layer[d.comm.rank], own_end = d.first_layer[d.comm.rank + 1];
+  std::vector<std::vector<std::pair<int, int>>> copies(static_cast<std::size_t>(own_end - own));
+  for (int layer = own; layer < own_end; ++layer)
+    for (int q = 0; q < ranks; ++q)
+      for (int k = periodic ? -1 : 0; k <= (periodic ? 1 : 0); ++k) {
+        const int o = layer + k * layers;
+        if (o < windows[q].first || o >= windows[q].second) continue;
+        if (k == 0 && q == d.comm.rank) continue;  // its own particle
+        copies[layer - own].push_back({q, k});
+      }
   const std::int64_t per_layer = static_cast<std::int64_t>(grid.layer_cells());
   for (std::size_t i = 0; i < p.size(); ++i) {
     Cell c = cell_of_point(grid, sort_position[i]);
     const int layer = c[kSlabAxis];
     c[kSlabAxis] = grid.window_begin;
     const std::int64_t within = grid.cell_index(c);  // the cell within its layer
-    for (int q = 0; q < ranks; ++q) {
-      for (int k = periodic ? -1 : 0; k <= (periodic ? 1 : 0); ++k) {
-        const int o = layer + k * layers;
-        if (o < windows[q].first || o >= windows[q].second) continue;
-        if (k == 0 && q == d.comm.rank) continue;  // its own particle
-        halo[q].push_back({o * per_layer + within, p.id[i], static_cast<std::uint32_t>(i), static_cast<std::int8_t>(k)});
-      }
+    for (const auto& [q, k] : copies[layer - own]) {
+      const std::int64_t o = layer + k * layers;
+      halo[q].push_back({o * per_layer + within, p.id[i], static_cast<std::uint32_t>(i), static_cast<std::int8_t>(k)});
     }
   }
   for (auto& h : halo) std::sort(h.begin(), h.end());
