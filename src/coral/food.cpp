@@ -77,8 +77,7 @@ double take_up_food(ParticleSet& p, const CellGrid& grid, const FoodUptake& u, d
   }
   for (const UptakePair& q : pairs) p.food_captured[q.coral] += lost[q.fluid] * (q.rate / lambda[q.fluid]);
   if (decomposed) {
-    refresh_halo(*slabs, p.food);
-    refresh_halo(*slabs, p.food_captured);
+    refresh_halo(*slabs, p.food, p.food_captured);
   }
   return taken;
 }

@@ -211,17 +211,44 @@ std::pair<Vec, Vec> colony_margin_box(Vec lo, Vec hi, double margin) {
 }
 }  // namespace
 
+namespace {
+// The mean |v| of the fluid of particles [begin, end) of every rank in the
+// box, summed in the order one process sums them (the ranks' own particles
+// joined in rank order are its order).
+double mean_fluid_speed(const ParticleSet& p, std::size_t begin, std::size_t end, const Vec& lo, const Vec& hi,
+                        const Communicator& comm) {
+  std::vector<double> speed;
+  std::vector<std::uint64_t> count{0};
+  for (std::size_t i = begin; i < end; ++i) {
+    const bool in = fluid_in_box(p, i, lo, hi);
+    speed.push_back(in ? p.velocity[i].norm() : 0.0);
+    count[0] += in ? 1 : 0;
+  }
+  sum_over_ranks(comm, count);
+  const std::vector<double> all = all_doubles(comm, speed);
+  const double sum = deterministic_sum(all.size(), [&](std::size_t i) { return all[i]; });
+  return count[0] > 0 ? sum / static_cast<double>(count[0]) : 0.0;
+}
+
+// colony_flow_speed of particles [begin, end) of every rank, the colony's box by exact reductions.
+double colony_flow_speed(const ParticleSet& p, std::size_t begin, std::size_t end, double margin,
+                         const Communicator& comm) {
+  auto [lo, hi] = coral_box(p, begin, end);
+  for (int d = 0; d < kDimension; ++d) {
+    lo[d] = -max_over_ranks(comm, -lo[d]);
+    hi[d] = max_over_ranks(comm, hi[d]);
+  }
+  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
+  return mean_fluid_speed(p, begin, end, box_lo, box_hi, comm);
+}
+}  // namespace
+
 double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
-  const double sum =
-      deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? p.velocity[i].norm() : 0.0; });
-  const double count = deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? 1.0 : 0.0; });
-  return count > 0 ? sum / count : 0.0;
+  return mean_fluid_speed(p, 0, p.size(), lo, hi, Communicator{});
 }
 
 double colony_flow_speed(const ParticleSet& p, double margin) {
-  const auto [lo, hi] = coral_box(p, 0, p.size());
-  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
-  return mean_fluid_speed(p, box_lo, box_hi);
+  return colony_flow_speed(p, 0, p.size(), margin, Communicator{});
 }
 
 namespace {
@@ -238,31 +265,11 @@ auto on_whole_set(SolverState& state, F&& f) {
   return result;
 }
 
-// colony_flow_speed over the whole set (of every rank of a decomposed run:
-// the colony's box by exact reductions, the speeds summed in the order one
-// process sums them, the ranks' own particles joined in rank order).
+// colony_flow_speed over the whole set (of every rank of a decomposed run).
 double flow_speed_near_colony(const SolverState& s, double margin) {
   if (!s.slabs.active() || s.slabs.holds_whole_set) return colony_flow_speed(s.particles, margin);
-  const Communicator& comm = s.slabs.comm;
-  const ParticleSet& p = s.particles;
-  const auto [begin, end] = s.grid.owned_particles(p.size());
-  auto [lo, hi] = coral_box(p, begin, end);
-  for (int d = 0; d < kDimension; ++d) {
-    lo[d] = -max_over_ranks(comm, -lo[d]);
-    hi[d] = max_over_ranks(comm, hi[d]);
-  }
-  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
-  std::vector<double> speed;
-  std::vector<std::uint64_t> count{0};
-  for (std::size_t i = begin; i < end; ++i) {
-    const bool in = fluid_in_box(p, i, box_lo, box_hi);
-    speed.push_back(in ? p.velocity[i].norm() : 0.0);
-    count[0] += in ? 1 : 0;
-  }
-  sum_over_ranks(comm, count);
-  const std::vector<double> all = all_doubles(comm, speed);
-  const double sum = deterministic_sum(all.size(), [&](std::size_t i) { return all[i]; });
-  return count[0] > 0 ? sum / static_cast<double>(count[0]) : 0.0;
+  const auto [begin, end] = s.grid.owned_particles(s.particles.size());
+  return colony_flow_speed(s.particles, begin, end, margin, s.slabs.comm);
 }
 
 // One step of the settling part of a flow phase: the steady-state test, and

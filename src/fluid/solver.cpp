@@ -138,8 +138,7 @@ double sort_and_smooth(SolverState& s, double t0) {
     // it is now (the particles have moved since compute_rates set them).
     if (cfg.open.any()) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
     smooth_density(p, s.grid, cfg.kernel, cfg.numerics.smoothing_coefficient, s.smoothing_scratch);
-    refresh_halo(s.slabs, p.density);
-    refresh_halo(s.slabs, p.density_previous);
+    refresh_halo(s.slabs, p.density, p.density_previous);
     double t2 = omp_get_wtime();
     s.times.smoothing += t2 - t1;
     t1 = t2;
@@ -161,9 +160,7 @@ double compute_rates(SolverState& s, bool euler) {
   boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity);
   if (s.slabs.active()) {  // the walls' fields, from the fluid of their owners
     refresh_halo(s.slabs, viscous_velocity);
-    if (cfg.boundary_model.extrapolate_pressure)
-      for (auto field : {&ParticleSet::pressure, &ParticleSet::density, &ParticleSet::density_previous})
-        refresh_halo(s.slabs, p.*field);
+    if (cfg.boundary_model.extrapolate_pressure) refresh_halo(s.slabs, p.pressure, p.density, p.density_previous);
   }
   const bool open = cfg.open.any();
   if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);

@@ -85,13 +85,6 @@ const char* read_values(const char* r, std::vector<T>& field, std::size_t at, st
   return r;
 }
 
-// The bytes of one particle's fields.
-std::size_t particle_bytes() {
-  std::size_t bytes = 0;
-  for_each_field([&](const FieldInfo&, auto member) { bytes += sizeof(FieldElement<decltype(member)>); });
-  return bytes;
-}
-
 void pack_particles(const ParticleSet& p, const std::vector<std::uint32_t>& index,
                     const std::vector<std::int8_t>& image, std::vector<char>& out) {
   const std::uint64_t count = index.size();
@@ -103,19 +96,26 @@ void pack_particles(const ParticleSet& p, const std::vector<std::uint32_t>& inde
   std::memcpy(out.data() + at, image.data(), image.size());
 }
 
-// Appends the particles of in to p, their images to image and their source rank to source.
-void unpack_particles(const std::vector<char>& in, int from, ParticleSet& p, std::vector<std::int8_t>& image,
-                      std::vector<int>& source) {
-  if (in.empty()) return;
+// Appends the particles packed at in to p, their images to image and their
+// source rank to source; returns the end of what it read.
+const char* unpack_particles(const char* in, int from, ParticleSet& p, std::vector<std::int8_t>& image,
+                             std::vector<int>& source) {
   std::uint64_t count = 0;
-  std::memcpy(&count, in.data(), sizeof count);
+  std::memcpy(&count, in, sizeof count);
   const std::size_t at = p.size();
   p.resize(at + count);
-  const char* r = in.data() + sizeof count;
+  const char* r = in + sizeof count;
   for_each_field([&](const FieldInfo&, auto member) { r = read_values(r, p.*member, at, count); });
   image.resize(at + count);
   std::memcpy(image.data() + at, r, count);
   source.resize(at + count, from);
+  return r + count;
+}
+
+// The same for a message from rank from (empty: none).
+void unpack_particles(const std::vector<char>& in, int from, ParticleSet& p, std::vector<std::int8_t>& image,
+                      std::vector<int>& source) {
+  if (!in.empty()) unpack_particles(in.data(), from, p, image, source);
 }
 
 std::vector<std::uint32_t> range_index(std::uint32_t begin, std::uint32_t end) {
@@ -241,11 +241,12 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, Parti
     permute(p, range_index(begin, end), scratch);
   }
   if (!by_grid_position) wrap_periodic(p.position, domain);
-  const std::vector<Vec>* sort_position = by_grid_position ? &p.grid_position : &p.position;
+  // The member of p sorted by (permute swaps the fields' contents, not the members).
+  const std::vector<Vec>& sort_position = by_grid_position ? p.grid_position : p.position;
   std::vector<int> layer(p.size());
   std::vector<std::uint64_t> load(static_cast<std::size_t>(layers), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    layer[i] = slab_layer(grid, (*sort_position)[i]);
+    layer[i] = slab_layer(grid, sort_position[i]);
     ++load[layer[i]];
   }
   if (!d.holds_whole_set) sum_over_ranks(d.comm, load);
@@ -255,8 +256,7 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, Parti
   set_window(d, grid);
 
   // The halo: copies of the owned particles for the ranks whose windows reach them.
-  sort_position = by_grid_position ? &p.grid_position : &p.position;
-  const std::vector<std::vector<HaloCopy>> halo = halo_copies(d, p, *sort_position, grid);
+  const std::vector<std::vector<HaloCopy>> halo = halo_copies(d, p, sort_position, grid);
   std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive;
   for (int q = 0; q < ranks; ++q) {
     std::vector<std::uint32_t> index;
@@ -274,8 +274,7 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, Parti
   for (int q = 0; q < ranks; ++q) unpack_particles(receive[q], q, p, image, source);
 
   // The rank's set in cell order, by id within a cell, as one process sorts it.
-  sort_position = by_grid_position ? &p.grid_position : &p.position;
-  sort_by_cell(*sort_position, p.id, grid, &image);
+  sort_by_cell(sort_position, p.id, grid, &image);
   std::vector<std::uint32_t> new_index(p.size());
   for (std::size_t k = 0; k < p.size(); ++k) new_index[grid.order[k]] = static_cast<std::uint32_t>(k);
   d.receive.assign(static_cast<std::size_t>(ranks), {});
@@ -289,27 +288,37 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, Parti
   permute(p, grid.order, scratch);
 }
 
+namespace {
 template <class T>
-void refresh_halo(SlabDecomposition& d, std::vector<T>& field) {
+void scatter_values(const char*& r, std::vector<T>& field, const std::vector<std::uint32_t>& index) {
+  for (std::uint32_t i : index) {
+    std::memcpy(static_cast<void*>(&field[i]), r, sizeof(T));
+    r += sizeof(T);
+  }
+}
+}  // namespace
+
+template <class... T>
+void refresh_halo(SlabDecomposition& d, std::vector<T>&... fields) {
   if (!d.active()) return;
   const int ranks = d.comm.size;
   std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
   for (int q = 0; q < ranks; ++q) {
-    append_values(send[q], field, d.send[q]);
-    receive[q].resize(d.receive[q].size() * sizeof(T));
+    (append_values(send[q], fields, d.send[q]), ...);
+    receive[q].resize(d.receive[q].size() * (sizeof(T) + ...));
   }
   exchange_known_bytes(d.comm, send, receive);
   for (int q = 0; q < ranks; ++q) {
     const char* r = receive[q].data();
-    for (std::uint32_t i : d.receive[q]) {
-      std::memcpy(static_cast<void*>(&field[i]), r, sizeof(T));
-      r += sizeof(T);
-    }
+    (scatter_values(r, fields, d.receive[q]), ...);
   }
 }
 
 template void refresh_halo<double>(SlabDecomposition&, std::vector<double>&);
 template void refresh_halo<Vec>(SlabDecomposition&, std::vector<Vec>&);
+template void refresh_halo<double, double, double>(SlabDecomposition&, std::vector<double>&, std::vector<double>&,
+                                                   std::vector<double>&);
+template void refresh_halo<double, double>(SlabDecomposition&, std::vector<double>&, std::vector<double>&);
 
 namespace {
 // Every rank's owned particles at the root, as bytes in rank order.
@@ -330,32 +339,14 @@ ParticleSet unpacked(const std::vector<std::vector<char>>& all) {
 }  // namespace
 
 void refresh_halo_step(SlabDecomposition& d, ParticleSet& p) {
-  if (!d.active()) return;
-  const int ranks = d.comm.size;
-  constexpr std::vector<Vec> ParticleSet::*vectors[] = {&ParticleSet::position, &ParticleSet::velocity,
-                                                        &ParticleSet::velocity_previous,
-                                                        &ParticleSet::background_acceleration};
-  constexpr std::vector<double> ParticleSet::*scalars[] = {&ParticleSet::density, &ParticleSet::density_previous};
-  const std::size_t bytes = std::size(vectors) * sizeof(Vec) + std::size(scalars) * sizeof(double);
-  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
-  for (int q = 0; q < ranks; ++q) {
-    for (auto m : vectors) append_values(send[q], p.*m, d.send[q]);
-    for (auto m : scalars) append_values(send[q], p.*m, d.send[q]);
-    receive[q].resize(d.receive[q].size() * bytes);
-  }
-  exchange_known_bytes(d.comm, send, receive);
-  for (int q = 0; q < ranks; ++q) {
-    const char* r = receive[q].data();
-    const auto take = [&](auto& field) {
-      for (std::uint32_t i : d.receive[q]) {
-        std::memcpy(static_cast<void*>(&field[i]), r, sizeof(field[i]));
-        r += sizeof(field[i]);
-      }
-    };
-    for (auto m : vectors) take(p.*m);
-    for (auto m : scalars) take(p.*m);
-  }
+  refresh_halo(d, p.position, p.velocity, p.velocity_previous, p.background_acceleration, p.density,
+               p.density_previous);
 }
+
+template void refresh_halo<Vec, Vec, Vec, Vec, double, double>(SlabDecomposition&, std::vector<Vec>&,
+                                                               std::vector<Vec>&, std::vector<Vec>&,
+                                                               std::vector<Vec>&, std::vector<double>&,
+                                                               std::vector<double>&);
 
 ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
   if (!d.active() || d.holds_whole_set) return d.comm.root() ? p : ParticleSet{};
@@ -364,20 +355,15 @@ ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const
 
 ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
   if (!d.active() || d.holds_whole_set) return p;
-  const std::vector<std::vector<char>> all = gathered_bytes(d, p, grid);
-  // One message of the whole set from the root.
+  // One message of the whole set from the root: the ranks' parts one after another.
   std::vector<char> joined;
-  for (const std::vector<char>& b : all) joined.insert(joined.end(), b.begin(), b.end());
+  for (const std::vector<char>& b : gathered_bytes(d, p, grid)) joined.insert(joined.end(), b.begin(), b.end());
   broadcast_bytes(d.comm, joined);
-  std::vector<std::vector<char>> parts;
-  for (std::size_t at = 0; at < joined.size();) {
-    std::uint64_t count = 0;
-    std::memcpy(&count, joined.data() + at, sizeof count);
-    const std::size_t bytes = sizeof count + count * (particle_bytes() + 1);
-    parts.emplace_back(joined.begin() + at, joined.begin() + at + bytes);
-    at += bytes;
-  }
-  return unpacked(parts);
+  ParticleSet whole;
+  std::vector<std::int8_t> image;
+  std::vector<int> source;
+  for (const char* r = joined.data(); r < joined.data() + joined.size();) r = unpack_particles(r, 0, whole, image, source);
+  return whole;
 }
 
 SlabCounts slab_counts(const ParticleSet& p, const CellGrid& grid) {

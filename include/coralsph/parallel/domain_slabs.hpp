@@ -58,9 +58,10 @@ double slab_imbalance(const std::vector<std::uint64_t>& layer_load, const std::v
 void sort_decomposed(SlabDecomposition& d, ParticleSet& particles, CellGrid& grid, ParticleSet& scratch,
                      const Domain& domain, bool by_grid_position);
 
-// Copies the owners' values of a field into the halo copies.
-template <class T>
-void refresh_halo(SlabDecomposition& d, std::vector<T>& field);
+// Copies the owners' values of fields into the halo copies, in one message a
+// neighbour (instantiated for the solver's combinations of double and Vec).
+template <class... T>
+void refresh_halo(SlabDecomposition& d, std::vector<T>&... fields);
 // The fields a time step changes (the Verlet state: position, velocity,
 // density and their previous step, and the transport velocity's a_b), in
 // one message a neighbour; the others change at a sort or a growth step,
