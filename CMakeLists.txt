@@ -295,6 +295,10 @@ if(CORALSPH_TESTS)
              ${CMAKE_SOURCE_DIR} ${CORALSPH_PYTHON})
     # Alone: up to 4 ranks on the cores, whose waiting ranks poll; another test beside them slows both five-fold.
     set_tests_properties(mpi_ranks PROPERTIES RUN_SERIAL TRUE TIMEOUT 900 SKIP_RETURN_CODE 77)
+    # The cluster recipes on a one-node SLURM started by the test (skipped without slurm-wlm or root).
+    add_test(NAME slurm_local COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/slurm_local.sh $<TARGET_FILE:coralsph>
+             ${CMAKE_SOURCE_DIR} ${CORALSPH_PYTHON})
+    set_tests_properties(slurm_local PROPERTIES RUN_SERIAL TRUE TIMEOUT 900 SKIP_RETURN_CODE 77)
   endif()
   add_test(NAME sweep_script COMMAND ${CORALSPH_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_sweep.py
            --binary $<TARGET_FILE:coralsph> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #   scripts/setup.sh            build with the test suite
 #   BUILD_DIR=... scripts/setup.sh
 #   CORALSPH_PARAVIEW=1 scripts/setup.sh  with ParaView's pvpython (its test)
+#   CORALSPH_SLURM=1 scripts/setup.sh     with SLURM and munge (the test of the cluster recipes)
 #   PYTHON=... scripts/setup.sh  the Python of the script tests (default: python3
 #                                on PATH if it has numpy, h5py, matplotlib, scipy
 #                                and yaml, else /usr/bin/python3)
@@ -15,6 +16,9 @@ packages=(build-essential cmake libeigen3-dev libhdf5-dev libyaml-cpp-dev catch2
 # CORALSPH_PARAVIEW=1: ParaView's pvpython too (about 600 MB), for the test
 # that opens a 3D run's XDMF in it (tests/test_paraview_xdmf.py).
 if [ "${CORALSPH_PARAVIEW:-0}" = 1 ]; then packages+=(python3-paraview); fi
+# CORALSPH_SLURM=1: SLURM's daemons and munge, for the test that starts a
+# one-node SLURM and runs the cluster recipes on it (tests/integration/slurm_local.sh).
+if [ "${CORALSPH_SLURM:-0}" = 1 ]; then packages+=(slurm-wlm munge); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

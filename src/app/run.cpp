@@ -443,7 +443,6 @@ int run_case(const RunOptions& o) {
   Run r(o);
   r.comm = world();
   if (const int code = agreed(r, load_run_case(o, r.config)); code != exit_ok) return code;
-  if (const int code = agreed(r, refuse_on_several_processes(r)); code != exit_ok) return code;
   set_threads(o.threads);
   r.dir = o.output_dir.empty() ? (fs::path("out") / r.config.name).string() : o.output_dir;
   r.restarting = !o.restart.empty();

@@ -83,7 +83,7 @@ std::size_t particle_count(const Run& r) {
   // Before the first sort every rank holds the whole set.
   const bool whole = r.s.slabs.holds_whole_set;
   std::vector<std::uint64_t> n{whole ? (r.comm.root() ? r.s.particles.size() : 0)
-                                     : slab_counts(r.s.particles, r.s.grid).owned};
+                                     : slab_counts(r.s.slabs, r.s.particles, r.s.grid).owned};
   sum_over_ranks(r.comm, n);
   return static_cast<std::size_t>(n[0]);
 }

@@ -1,5 +1,5 @@
 // A run over the processes of mpirun (docs/parallel.md): what every rank
-// agrees on, and what runs on one process only.
+// agrees on.
 #include "run_common.hpp"
 #include "run_state.hpp"
 
@@ -14,20 +14,9 @@ namespace coralsph::app_detail {
 // root alone opens, gives the same on every rank).
 int agreed(const Run& r, int code) { return static_cast<int>(max_over_ranks(r.comm, static_cast<double>(code))); }
 
-// On several processes, the parts of the model that run on one only
-// (docs/parallel.md): refused before anything is built (exit 2).
-int refuse_on_several_processes(const Run& r) {
-  if (!r.comm.parallel()) return exit_ok;
-  const CaseConfig& c = r.config;
-  const std::string what = single_process_only(make_solver_settings(c));
-  if (what.empty()) return exit_ok;
-  return print_error(exit_bad_input, c.source_path + ": " + what + " runs on one process only, not on the " +
-                                         std::to_string(r.comm.size) + " of this mpirun: run it without mpirun");
-}
-
 std::string processes_text(const Run& r) {
   if (!r.comm.parallel() || r.s.slabs.holds_whole_set) return "";
-  const SlabCounts n = slab_counts(r.s.particles, r.s.grid);
+  const SlabCounts n = slab_counts(r.s.slabs, r.s.particles, r.s.grid);
   const std::vector<int> owned = all_ints(r.comm, static_cast<int>(n.owned));
   const std::vector<int> halo = all_ints(r.comm, static_cast<int>(n.halo));
   const std::vector<int>& first = r.s.slabs.first_layer;

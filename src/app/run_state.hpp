@@ -72,8 +72,6 @@ void start_due_break_down(Run& r);
 bool growth_loop_event(Run& r);
 // The exit code of a start phase as every process of the run sees it (run_processes.cpp).
 int agreed(const Run& r, int code);
-// Refuses (exit 2, the file and the key named) what runs on one process only, on several.
-int refuse_on_several_processes(const Run& r);
 // Runs f (a write) on the root; an IoError there is thrown on every rank.
 void write_on_root(const Run& r, const std::function<void()>& f);
 // A snapshot of state at path, written by the root, with its particles

@@ -212,43 +212,50 @@ std::pair<Vec, Vec> colony_margin_box(Vec lo, Vec hi, double margin) {
 }  // namespace
 
 namespace {
-// The mean |v| of the fluid of particles [begin, end) of every rank in the
-// box, summed in the order one process sums them (the ranks' own particles
-// joined in rank order are its order).
-double mean_fluid_speed(const ParticleSet& p, std::size_t begin, std::size_t end, const Vec& lo, const Vec& hi,
+using IndexRuns = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+// The mean |v| of the fluid in the box of the particles of runs of every
+// rank, summed in the order one process sums them (each run joined over the
+// ranks in rank order, the runs one after another, are its order: owned_runs).
+double mean_fluid_speed(const ParticleSet& p, const IndexRuns& runs, const Vec& lo, const Vec& hi,
                         const Communicator& comm) {
-  std::vector<double> speed;
+  std::vector<double> all;
   std::vector<std::uint64_t> count{0};
-  for (std::size_t i = begin; i < end; ++i) {
-    const bool in = fluid_in_box(p, i, lo, hi);
-    speed.push_back(in ? p.velocity[i].norm() : 0.0);
-    count[0] += in ? 1 : 0;
+  for (const auto& [begin, end] : runs) {
+    std::vector<double> speed;
+    for (std::size_t i = begin; i < end; ++i) {
+      const bool in = fluid_in_box(p, i, lo, hi);
+      speed.push_back(in ? p.velocity[i].norm() : 0.0);
+      count[0] += in ? 1 : 0;
+    }
+    const std::vector<double> joined = all_doubles(comm, speed);
+    all.insert(all.end(), joined.begin(), joined.end());
   }
   sum_over_ranks(comm, count);
-  const std::vector<double> all = all_doubles(comm, speed);
   const double sum = deterministic_sum(all.size(), [&](std::size_t i) { return all[i]; });
   return count[0] > 0 ? sum / static_cast<double>(count[0]) : 0.0;
 }
 
-// colony_flow_speed of particles [begin, end) of every rank, the colony's box by exact reductions.
-double colony_flow_speed(const ParticleSet& p, std::size_t begin, std::size_t end, double margin,
-                         const Communicator& comm) {
-  auto [lo, hi] = coral_box(p, begin, end);
+// colony_flow_speed of the particles of runs of every rank, the colony's box by exact reductions.
+double colony_flow_speed(const ParticleSet& p, const IndexRuns& runs, double margin, const Communicator& comm) {
+  auto [lo, hi] = coral_box(p, runs.front().first, runs.back().second);
   for (int d = 0; d < kDimension; ++d) {
     lo[d] = -max_over_ranks(comm, -lo[d]);
     hi[d] = max_over_ranks(comm, hi[d]);
   }
   const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
-  return mean_fluid_speed(p, begin, end, box_lo, box_hi, comm);
+  return mean_fluid_speed(p, runs, box_lo, box_hi, comm);
 }
+
+IndexRuns all_particles(const ParticleSet& p) { return {{0u, static_cast<std::uint32_t>(p.size())}}; }
 }  // namespace
 
 double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
-  return mean_fluid_speed(p, 0, p.size(), lo, hi, Communicator{});
+  return mean_fluid_speed(p, all_particles(p), lo, hi, Communicator{});
 }
 
 double colony_flow_speed(const ParticleSet& p, double margin) {
-  return colony_flow_speed(p, 0, p.size(), margin, Communicator{});
+  return colony_flow_speed(p, all_particles(p), margin, Communicator{});
 }
 
 namespace {
@@ -268,8 +275,7 @@ auto on_whole_set(SolverState& state, F&& f) {
 // colony_flow_speed over the whole set (of every rank of a decomposed run).
 double flow_speed_near_colony(const SolverState& s, double margin) {
   if (!s.slabs.active() || s.slabs.holds_whole_set) return colony_flow_speed(s.particles, margin);
-  const auto [begin, end] = s.grid.owned_particles(s.particles.size());
-  return colony_flow_speed(s.particles, begin, end, margin, s.slabs.comm);
+  return colony_flow_speed(s.particles, owned_runs(s.slabs, s.particles, s.grid), margin, s.slabs.comm);
 }
 
 // One step of the settling part of a flow phase: the steady-state test, and

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "coralsph/fluid/equations/equation_of_state.hpp"
 #include "coralsph/core/shapes.hpp"
@@ -185,9 +186,12 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 }
 }  // namespace
 
-double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width) {
+double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width,
+                          const Communicator& comm) {
   // Only the cells that cover the strip, in cell order and on one thread, so
-  // that the sum is the same on any number of threads.
+  // that the sum is the same on any number of threads; of a decomposed run's
+  // grid only its owned layers, whose terms joined in rank order are one
+  // process's order (the slab axis is the outermost of the cell order).
   // The strip widened by the grid's slack: a particle may be that far from its cell.
   const double x_near = face.x - face.outward * width, slack = grid.slack;
   Vec corner_lo = grid.origin, corner_hi = grid.origin;
@@ -200,23 +204,31 @@ double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const Open
     lo[1] = 0;
     hi[1] = grid.cells[1] - 1;
   }
-  double sum = 0.0, count = 0.0;
-  for_each_cell_in_box(lo, hi, [&](const Cell& cell) {
-    const int c = grid.cell_index(cell);
-    for (std::uint32_t i = grid.cell_start[c]; i < grid.cell_start[c + 1]; ++i) {
-      const Vec& r = p.position[i];
-      if (!is_fluid(p.kind[i]) || r[kUp] < face.up_min || r[kUp] > face.up_max) continue;
-      const double inside = -face.outward * (r[0] - face.x);
-      if (inside < 0.0 || inside >= width) continue;
-      sum += face.outward * p.velocity[i][0];
-      count += 1.0;
-    }
-  });
-  return count > 0.0 ? sum / count : 0.0;
+  if (grid.decomposed()) {
+    lo[kSlabAxis] = std::max(lo[kSlabAxis], grid.owned_begin);
+    hi[kSlabAxis] = std::min(hi[kSlabAxis], grid.owned_layer_end() - 1);
+  }
+  std::vector<double> term;
+  if (lo[kSlabAxis] <= hi[kSlabAxis])
+    for_each_cell_in_box(lo, hi, [&](const Cell& cell) {
+      const int c = grid.cell_index(cell);
+      for (std::uint32_t i = grid.cell_start[c]; i < grid.cell_start[c + 1]; ++i) {
+        const Vec& r = p.position[i];
+        if (!is_fluid(p.kind[i]) || r[kUp] < face.up_min || r[kUp] > face.up_max) continue;
+        const double inside = -face.outward * (r[0] - face.x);
+        if (inside < 0.0 || inside >= width) continue;
+        term.push_back(face.outward * p.velocity[i][0]);
+      }
+    });
+  const std::vector<double> all = comm.parallel() ? all_doubles(comm, term) : term;
+  double sum = 0.0;
+  for (double t : all) sum += t;
+  return all.empty() ? 0.0 : sum / static_cast<double>(all.size());
 }
 
 void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const OpenBoundaries& o, double time) {
+                          const FluidProperties& fluid, const OpenBoundaries& o, double time,
+                          const Communicator& comm) {
   const std::size_t n = p.size();
   const double ramp = inflow_ramp(o.inflow_config, time);
   // The outflow's density: rho0 (p = p_b), or with non_reflecting the
@@ -226,7 +238,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
   // between the inlet and the outlet (docs/open_boundaries.md §3).
   double outflow_density = fluid.reference_density;
   if (o.non_reflecting_outflow) {
-    const double u_face = outflow_face_speed(p, grid, o.outflow, kernel.support_radius());
+    const double u_face = outflow_face_speed(p, grid, o.outflow, kernel.support_radius(), comm);
     const double wave = fluid.reference_density * fluid.sound_speed * (u_face - ramp * o.inflow_mean_speed);
     outflow_density = tait_density(wave, fluid.reference_density, fluid.tait_pressure_constant());
   }
@@ -277,53 +289,121 @@ void clamp_transport_near_inflow(PairFields& f, const OpenBoundaries& o, double 
   }
 }
 
-bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, CrossingScratch& scratch,
-                      ParticleSet& compaction) {
-  const std::size_t n = p.size();
+void find_crossings(ParticleSet& p, const OpenBoundaries& o, double time, std::size_t begin, std::size_t end,
+                    CrossingScratch& c) {
   const double ramp = inflow_ramp(o.inflow_config, time);
-  std::vector<std::uint32_t>& keep = scratch.keep;
-  std::vector<std::uint32_t>& entered = scratch.entered;  // inflow buffer particles that became fluid
-  keep.clear();
-  entered.clear();
-  for (std::size_t i = 0; i < n; ++i) {
+  c.keep.clear();
+  c.entered.clear();
+  c.mass_in.clear();
+  c.mass_out.clear();
+  c.removed = c.reflected = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool tally = i >= begin && i < end;
     const Vec& r = p.position[i];
     Kind& k = p.kind[i];
     if (k == Kind::inflow_buffer && !o.inflow.beyond(r)) {
       k = Kind::fluid;
-      flux.mass_in += p.mass[i];
-      entered.push_back(static_cast<std::uint32_t>(i));
+      if (tally) c.mass_in.push_back(p.mass[i]), c.entered.push_back(static_cast<std::uint32_t>(i));
     } else if (k == Kind::fluid && o.inflow.enabled && o.inflow.beyond(r)) {
       // Pushed back behind the inflow face, which admits no outflow (u >= 0
       // into the domain, validated): mirrored back in with the imposed speed.
       p.position[i][0] = 2.0 * o.inflow.x - r[0];
       p.velocity[i][0] = ramp * inflow_speed_at(o.inflow_config, r);
-      ++flux.reflected;
+      if (tally) ++c.reflected;
     } else if (k == Kind::fluid && o.outflow.enabled && o.outflow.beyond(r)) {
       k = Kind::outflow_buffer;
-      flux.mass_out += p.mass[i];
+      if (tally) c.mass_out.push_back(p.mass[i]);
     } else if (k == Kind::outflow_buffer && !o.outflow.beyond(r)) {
       k = Kind::fluid;
-      flux.mass_out -= p.mass[i];
+      if (tally) c.mass_out.push_back(-p.mass[i]);
     }
-    if (k == Kind::outflow_buffer && o.outflow.past_buffer(r)) ++flux.removed;
-    else keep.push_back(static_cast<std::uint32_t>(i));
+    if (!tally) continue;
+    if (k == Kind::outflow_buffer && o.outflow.past_buffer(r)) ++c.removed;
+    else c.keep.push_back(static_cast<std::uint32_t>(i));
   }
-  const bool removed = keep.size() != n;
+}
+
+void replace_crossed(ParticleSet& p, const OpenBoundaries& o, std::uint64_t first_id, CrossingScratch& c,
+                     ParticleSet& compaction) {
   // A new buffer particle behind each one that entered: the column stays full.
-  for (std::uint32_t i : entered) {
+  for (std::uint32_t i : c.entered) {
     Vec r = p.position[i];
     r[0] += o.inflow.outward * o.inflow.depth;
     const std::size_t j = p.size();
     p.push_back(r, p.velocity[i], p.density[i], p.mass[i], Kind::inflow_buffer);
-    p.id[j] = flux.next_id++;
+    p.id[j] = first_id++;
     // The water upstream moved as the one it follows: the same window sums
     // (in_growth_window), so that it enters with a mean over the whole window.
     p.speed_sum[j] = p.speed_sum[i];
     p.food_sum[j] = p.food_sum[i];
-    keep.push_back(static_cast<std::uint32_t>(j));
+    c.keep.push_back(static_cast<std::uint32_t>(j));
   }
-  if (keep.size() != p.size()) permute(p, keep, compaction);
-  return removed || !entered.empty();
+  if (c.keep.size() != p.size()) permute(p, c.keep, compaction);
+}
+
+bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, CrossingScratch& c,
+                      ParticleSet& compaction) {
+  const std::size_t n = p.size();
+  find_crossings(p, o, time, 0, n, c);
+  for (double m : c.mass_in) flux.mass_in += m;
+  for (double m : c.mass_out) flux.mass_out += m;
+  flux.removed += c.removed;
+  flux.reflected += c.reflected;
+  const bool changed = c.keep.size() != n || !c.entered.empty();
+  replace_crossed(p, o, flux.next_id, c, compaction);
+  flux.next_id += c.entered.size();
+  return changed;
+}
+
+namespace {
+// One rank's tallies as they travel: counts, then the mass increments.
+enum CrossingHeader { kMassIn, kMassOut, kEntered, kRemoved, kReflected, kKept, kHeader };
+}  // namespace
+
+bool cross_open_faces(ParticleSet& p, const OpenBoundaries& o, double time, OpenFlux& flux, CrossingScratch& c,
+                      ParticleSet& compaction, SlabDecomposition& d, const CellGrid& grid) {
+  const auto [begin, end] = grid.owned_particles(p.size());
+  // Every particle, halo copies included, crosses as its owner does (the
+  // decision is the particle's own); the owners tally.
+  find_crossings(p, o, time, begin, end, c);
+  const std::size_t kept = c.keep.size();
+  std::vector<double> mine{static_cast<double>(c.mass_in.size()), static_cast<double>(c.mass_out.size()),
+                           static_cast<double>(c.entered.size()), static_cast<double>(c.removed),
+                           static_cast<double>(c.reflected), static_cast<double>(kept)};
+  mine.insert(mine.end(), c.mass_in.begin(), c.mass_in.end());
+  mine.insert(mine.end(), c.mass_out.begin(), c.mass_out.end());
+  const std::vector<double> all = all_doubles(d.comm, mine);
+  // The ranks' owned particles in rank order are one process's order: the
+  // masses summed and the new ids given in it.
+  std::uint64_t entered = 0, first_id = flux.next_id;
+  int marked_rank = -1, fallback_rank = -1;  // the first rank with a kept particle, else with a new one
+  bool changed = false;
+  const double* r = all.data();
+  for (int q = 0; q < d.comm.size; ++q) {
+    const double* header = r;
+    r += kHeader;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(header[kMassIn]); ++k) flux.mass_in += *r++;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(header[kMassOut]); ++k) flux.mass_out += *r++;
+    if (q == d.comm.rank) first_id = flux.next_id + entered;
+    entered += static_cast<std::uint64_t>(header[kEntered]);
+    flux.removed += static_cast<std::uint64_t>(header[kRemoved]);
+    flux.reflected += static_cast<std::uint64_t>(header[kReflected]);
+    changed = changed || header[kRemoved] > 0 || header[kEntered] > 0;
+    if (marked_rank < 0 && header[kKept] > 0) marked_rank = q;
+    if (fallback_rank < 0 && header[kKept] + header[kEntered] > 0) fallback_rank = q;
+  }
+  flux.next_id += entered;
+  // Nothing added or removed anywhere: the set and its halo stand as they are.
+  if (!changed) return false;
+  // The rank keeps its own particles that stay, then the new ones; the halo
+  // is rebuilt at the next sort, which the marker below asks for.
+  replace_crossed(p, o, first_id, c, compaction);
+  d.owned_only = true;
+  d.owned_kept = kept;
+  // One process marks its first particle (solver.cpp): the first kept one, on the lowest rank that has one.
+  if ((marked_rank >= 0 ? marked_rank : fallback_rank) == d.comm.rank && p.size() > 0)
+    p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
+  return true;
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

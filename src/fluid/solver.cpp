@@ -50,14 +50,7 @@ void restore_grid_order(SolverState& s) {
 }
 }  // namespace
 
-std::string single_process_only(const SolverSettings& settings) {
-  if (settings.open.any()) return "open boundaries (geometry.inflow, geometry.outflow)";
-  return "";
-}
-
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm) {
-  if (comm.parallel() && !single_process_only(settings).empty())
-    throw std::invalid_argument(single_process_only(settings) + " runs on one process only");
   SolverState s;
   s.settings = settings;
   s.slabs = make_slab_decomposition(comm);
@@ -87,7 +80,8 @@ SolverState whole_state(const SolverState& s) {
   w.grid_sorts = s.grid_sorts;
   w.particles = allgather_owned(s.slabs, s.particles, s.grid);
   w.grid = make_neighbour_grid(s.settings.domain, s.settings.kernel.support_radius(), s.settings.neighbour_skin);
-  if (!s.slabs.holds_whole_set) {
+  // After open faces changed the set, one process's is unsorted too (its grid outdated): left as gathered.
+  if (!s.slabs.holds_whole_set && !s.slabs.owned_only) {
     // The cells of the last sort (with a skin, by the positions then; without, any grid is outdated).
     const std::vector<Vec>& key = w.grid.slack > 0.0 ? w.particles.grid_position : w.particles.position;
     sort_by_cell(key, w.particles.id, w.grid);
@@ -123,6 +117,15 @@ double next_time_step(const SolverState& s) {
 
 
 namespace {
+// The buffers' fields (update_buffer_fields); a decomposed run's halo copies
+// take them from their owners, whose mirror points see all their fluid.
+void update_buffers(SolverState& s) {
+  const SolverSettings& cfg = s.settings;
+  ParticleSet& p = s.particles;
+  update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time, s.slabs.comm);
+  refresh_halo(s.slabs, p.velocity, p.velocity_previous, p.density, p.density_previous, p.pressure);
+}
+
 // The neighbour grid (sorted when outdated) and, every smoothing_period steps,
 // density smoothing (Eq. 5), after the buffers' fields; t0 is the clock at
 // the start, returns the clock after them.
@@ -136,7 +139,7 @@ double sort_and_smooth(SolverState& s, double t0) {
   if (cfg.numerics.smoothing_coefficient > 0.0 && s.step % cfg.numerics.smoothing_period == 0) {
     // The smoothing reads the buffers' densities: set them from the fluid as
     // it is now (the particles have moved since compute_rates set them).
-    if (cfg.open.any()) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
+    if (cfg.open.any()) update_buffers(s);
     smooth_density(p, s.grid, cfg.kernel, cfg.numerics.smoothing_coefficient, s.smoothing_scratch);
     refresh_halo(s.slabs, p.density, p.density_previous);
     double t2 = omp_get_wtime();
@@ -163,7 +166,7 @@ double compute_rates(SolverState& s, bool euler) {
     if (cfg.boundary_model.extrapolate_pressure) refresh_halo(s.slabs, p.pressure, p.density, p.density_previous);
   }
   const bool open = cfg.open.any();
-  if (open) update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time);
+  if (open) update_buffers(s);
   const double food_diffusivity = cfg.food.enabled ? cfg.food.diffusivity * cfg.food.diffusion_scale : 0.0;
   const bool single_rows =
       mixed_precision_loop(cfg.numerics.mixed_precision_pairs, food_diffusivity, cfg.repulsion);
@@ -210,9 +213,14 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
     // The particle count and order change here.
     // The set changed: marked in the particles (grid_outdated), so that the
     // next step sorts, and so does a restart from a snapshot of this state.
-    if (cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch) && p.size() > 0)
-      p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
-    first_bad = first_bad_particle(p, cfg.domain);
+    if (s.slabs.active()) {
+      cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch, s.slabs, s.grid);
+      first_bad = s.slabs.owned_only ? first_bad_particle(p, cfg.domain) : first_bad_particle(p, cfg.domain, s.grid);
+    } else {
+      if (cross_open_faces(p, cfg.open, s.time + dt, s.open_flux, s.crossing, s.scratch) && p.size() > 0)
+        p.grid_position[0] = Vec::Constant(std::numeric_limits<double>::quiet_NaN());
+      first_bad = first_bad_particle(p, cfg.domain);
+    }
   }
   return first_bad;
 }
@@ -248,6 +256,7 @@ StepFailure advance_step(SolverState& s, double max_dt) {
 
 bool grid_outdated(const SolverState& s) {
   if (!(s.grid.slack > 0.0)) return true;
+  if (s.slabs.owned_only) return true;  // the same on every rank: the halo was dropped
   const ParticleSet& p = s.particles;
   const double slack2 = s.grid.slack * s.grid.slack;
   const std::size_t n = p.size();

@@ -236,10 +236,11 @@ void balance(SlabDecomposition& d, std::vector<std::uint64_t>& load) {
 void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, ParticleSet& scratch,
                      const Domain& domain, bool by_grid_position) {
   const int ranks = d.comm.size, layers = grid.cells[kSlabAxis];
-  if (!d.holds_whole_set) {
+  if (!d.holds_whole_set && !d.owned_only) {
     const auto [begin, end] = grid.owned_particles(p.size());
     permute(p, range_index(begin, end), scratch);
   }
+  d.owned_only = false;
   if (!by_grid_position) wrap_periodic(p.position, domain);
   // The member of p sorted by (permute swaps the fields' contents, not the members).
   const std::vector<Vec>& sort_position = by_grid_position ? p.grid_position : p.position;
@@ -319,14 +320,34 @@ template void refresh_halo<Vec>(SlabDecomposition&, std::vector<Vec>&);
 template void refresh_halo<double, double, double>(SlabDecomposition&, std::vector<double>&, std::vector<double>&,
                                                    std::vector<double>&);
 template void refresh_halo<double, double>(SlabDecomposition&, std::vector<double>&, std::vector<double>&);
+template void refresh_halo<Vec, Vec, double, double, double>(SlabDecomposition&, std::vector<Vec>&, std::vector<Vec>&,
+                                                             std::vector<double>&, std::vector<double>&,
+                                                             std::vector<double>&);
+
+std::pair<std::uint32_t, std::uint32_t> owned_range(const SlabDecomposition& d, const ParticleSet& p,
+                                                    const CellGrid& grid) {
+  if (!d.active() || d.owned_only) return {0u, static_cast<std::uint32_t>(p.size())};
+  return grid.owned_particles(p.size());
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> owned_runs(const SlabDecomposition& d, const ParticleSet& p,
+                                                                const CellGrid& grid) {
+  if (!d.owned_only) return {owned_range(d, p, grid)};
+  const auto kept = static_cast<std::uint32_t>(d.owned_kept);
+  return {{0u, kept}, {kept, static_cast<std::uint32_t>(p.size())}};
+}
 
 namespace {
-// Every rank's owned particles at the root, as bytes in rank order.
+// Every rank's owned particles at the root, as bytes: each run of owned_runs
+// in rank order, the runs one after another.
 std::vector<std::vector<char>> gathered_bytes(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
-  const auto [begin, end] = grid.owned_particles(p.size());
-  std::vector<char> bytes;
-  pack_particles(p, range_index(begin, end), std::vector<std::int8_t>(end - begin, 0), bytes);
-  return gather_bytes(d.comm, bytes);
+  std::vector<std::vector<char>> all;
+  for (const auto& [begin, end] : owned_runs(d, p, grid)) {
+    std::vector<char> bytes;
+    pack_particles(p, range_index(begin, end), std::vector<std::int8_t>(end - begin, 0), bytes);
+    for (std::vector<char>& b : gather_bytes(d.comm, bytes)) all.push_back(std::move(b));
+  }
+  return all;
 }
 
 ParticleSet unpacked(const std::vector<std::vector<char>>& all) {
@@ -366,8 +387,8 @@ ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, co
   return whole;
 }
 
-SlabCounts slab_counts(const ParticleSet& p, const CellGrid& grid) {
-  const auto [begin, end] = grid.owned_particles(p.size());
+SlabCounts slab_counts(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+  const auto [begin, end] = owned_range(d, p, grid);
   return {static_cast<std::size_t>(end - begin), p.size() - (end - begin)};
 }
 

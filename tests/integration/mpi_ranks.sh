@@ -7,9 +7,10 @@
 # halos hold periodic images), the 3D duct; with their tables the forces
 # on two bodies (forces.csv), the cavity's energy budget (energy.csv), and
 # coral_quick and coral_quick_3d over a few growth steps, a break-down and
-# a varying current, and with food (growth.csv). A flow run and a growth run on 4 ranks restarted on 2
-# continue bitwise; a case with open boundaries, which run on one process
-# only, is refused with the keys named.
+# a varying current, and with food (growth.csv); open boundaries: a channel,
+# the Schafer-Turek cylinder (forces.csv) and coral_current (growth.csv). A
+# flow run, a growth run and an open channel on 4 ranks restarted on 2
+# continue bitwise.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
 set -u
 bin="$1"; src="$2"; python="$3"
@@ -104,13 +105,23 @@ mpi 2 "$bin" "$src/cases/couette.yaml" --output "$tmp/legs" --restart latest "${
 same "$tmp/whole" "$tmp/legs" "4 ranks restarted on 2 differ from one process"
 echo "restart: 4 ranks, then 2, bitwise as one process"
 
-# An open-boundary case on 2 ranks: refused (exit 2), the file and the keys named, nothing written.
-mpi 2 "$bin" "$src/tests/data/open_channel.yaml" --output "$tmp/refused" --quiet >"$tmp/refused.out" 2>&1
-code=$?
-[ "$code" -eq 2 ] || say_fail "an open-boundary case on 2 ranks: exit $code, expected 2"
-grep -q "open_channel.yaml: open boundaries (geometry.inflow, geometry.outflow) runs on one process only" \
-  "$tmp/refused.out" || { say_fail "an open-boundary case on 2 ranks: no message naming the keys"; cat "$tmp/refused.out"; }
-[ ! -e "$tmp/refused" ] || say_fail "a refused run created its output directory"
+# Open boundaries: particles enter and leave on every rank, the new ones
+# numbered and the masses summed as one process does.
+check_case "$src/tests/data/open_channel.yaml" open_channel --set time.end=0.4 --set output.every=0.1
+check_tables "$src/cases/cylinder_re20.yaml" cylinder --set particles.spacing=0.01 --set "domain.min=[-0.05,-0.05]" \
+  --set "domain.max=[2.25,0.46]" --set "geometry.walls.0.from=[-0.04,0.0]" --set "geometry.walls.0.to=[2.24,0.0]" \
+  --set "geometry.walls.1.from=[-0.04,0.41]" --set "geometry.walls.1.to=[2.24,0.41]" --set output.every=0.05 \
+  --set time.end=0.15
+check_tables "$src/cases/coral_current.yaml" coral_current --set growth.steps=1 \
+  --set growth.steady_state.spin_up_steps=400
+# An open channel on 4 ranks to 0.2 s, restarted on 2 to 0.4 s: bitwise the whole run.
+open_leg=(--threads 1 --quiet --set output.every=0.1)
+mpi 4 "$bin" "$src/tests/data/open_channel.yaml" --output "$tmp/open_legs" "${open_leg[@]}" --set time.end=0.2 ||
+  say_fail "the open channel's leg on 4 ranks failed"
+mpi 2 "$bin" "$src/tests/data/open_channel.yaml" --output "$tmp/open_legs" --restart latest "${open_leg[@]}" \
+  --set time.end=0.4 || say_fail "the open channel's restart on 2 ranks failed"
+same "$tmp/open_channel.single" "$tmp/open_legs" "an open channel on 4 ranks restarted on 2 differs from one process"
+echo "open channel restart: 4 ranks, then 2, bitwise as one process"
 
 [ "$fail" -eq 0 ] && echo "mpi_ranks: all passed"
 exit "$fail"

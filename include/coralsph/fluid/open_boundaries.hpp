@@ -27,6 +27,8 @@
 #include "coralsph/core/neighbours.hpp"
 #include "coralsph/core/particles.hpp"
 #include "coralsph/fluid/interactions.hpp"
+#include "coralsph/parallel/communicator.hpp"
+#include "coralsph/parallel/domain_slabs.hpp"
 
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
@@ -141,8 +143,10 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
                           double density, ParticleSet& particles);
 
 // The mean outward speed of the fluid within width of an outflow face, m/s
-// (0 with no fluid there); the particles sorted into grid.
-double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, const OpenFace& face, double width);
+// (0 with no fluid there); the particles sorted into grid. Of a decomposed
+// run (grid a rank's window): over the owned fluid of every rank of comm.
+double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, const OpenFace& face, double width,
+                          const Communicator& comm = {});
 
 // Before the pair loop (grid sorted; the fluid's density and velocity current): the buffers'
 // velocity, density and pressure from the profile and the fluid near the
@@ -153,8 +157,10 @@ double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, co
 // The outflow holds rho0, so its pressure is the background pressure p_b, or
 // with non_reflecting the pressure of an outgoing plane wave,
 // p_b + rho0 c (outflow_face_speed - U_in).
+// A decomposed run sets its halo's buffers from their owners (refresh_halo) afterwards.
 void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const OpenBoundaries& open, double time);
+                          const FluidProperties& fluid, const OpenBoundaries& open, double time,
+                          const Communicator& comm = {});
 
 // With the transport velocity: within `width` (the kernel support) of the
 // inflow face, the correction dv may not point back through the face (its x
@@ -167,16 +173,40 @@ void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const We
 // (docs/open_boundaries.md §3).
 void clamp_transport_near_inflow(PairFields& fields, const OpenBoundaries& open, double width);
 
-// The index lists cross_open_faces reuses from step to step (no allocation in the time loop).
+// What one step's crossings found (reused from step to step: no allocation
+// in the time loop): the particles that stay and those that entered (as
+// indices), the mass that crossed each face in particle order (kg/m; 3D: kg;
+// negative: back into the domain), the removed and reflected counts.
 struct CrossingScratch {
   std::vector<std::uint32_t> keep, entered;
+  std::vector<double> mass_in, mass_out;
+  std::uint64_t removed = 0, reflected = 0;
 };
 
-// After the step: the crossings above. Changes the particle count; scratch and
-// compaction (a particle set) are reused storage. Returns whether a particle
-// was added or removed (the set's order then differs from the step's grid).
+// The crossings above of every particle (kinds changed, reflections made);
+// those of particles [begin, end) tallied in scratch (a decomposed run: its
+// own particles; the halo copies cross as their owners do).
+void find_crossings(ParticleSet& particles, const OpenBoundaries& open, double time, std::size_t begin,
+                    std::size_t end, CrossingScratch& scratch);
+// The set reduced to scratch.keep, then a new buffer particle behind each
+// that entered (ids from first_id on, in their order); compaction is reused storage.
+void replace_crossed(ParticleSet& particles, const OpenBoundaries& open, std::uint64_t first_id,
+                     CrossingScratch& scratch, ParticleSet& compaction);
+
+// After the step: the crossings, flux updated. Changes the particle count.
+// Returns whether a particle was added or removed (the set's order then
+// differs from the step's grid).
 bool cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
                       CrossingScratch& scratch, ParticleSet& compaction);
+// The same for a rank of a decomposed run (grid: the step's): the flux and
+// the new ids as one process counts them (the ranks' tallies in rank order).
+// When a particle was added or removed on any rank, every rank is left with
+// its own particles alone (d.owned_only, the halo dropped), the marker
+// one process sets in its first particle's grid_position on the rank that
+// holds it, and returns true: the next sort rebuilds the halo.
+bool cross_open_faces(ParticleSet& particles, const OpenBoundaries& open, double time, OpenFlux& flux,
+                      CrossingScratch& scratch, ParticleSet& compaction, SlabDecomposition& d,
+                      const CellGrid& grid);
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

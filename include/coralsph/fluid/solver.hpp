@@ -90,8 +90,7 @@ struct StepFailure {
 };
 
 // A decomposed run (comm over several processes) starts from the whole
-// particle set on every rank: the first sort keeps each rank's slab. Open
-// boundaries run on one process only (std::invalid_argument otherwise).
+// particle set on every rank: the first sort keeps each rank's slab.
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
 
 // A decomposed run's state as one process holds it, on every rank, with the
@@ -102,9 +101,6 @@ SolverState whole_state(const SolverState& state);
 // own, in the cells of whole's last sort, so that the run goes on as one
 // process would.
 void keep_own_slabs(SolverState& state, SolverState whole);
-
-// Why these settings cannot run over several processes ("" where they can).
-std::string single_process_only(const SolverSettings& settings);
 
 // The time step the three limits allow now (or the fixed one).
 double next_time_step(const SolverState& state);

@@ -36,6 +36,12 @@ struct SlabDecomposition {
   // copies rank q holds, in q's order (send[q]), and of the copies this rank
   // holds of rank q's particles (receive[q]).
   std::vector<std::vector<std::uint32_t>> send, receive;
+  // Since open faces added or removed particles (cross_open_faces) and until
+  // the next sort: the rank holds its own particles alone, owned_kept of
+  // them as sorted then the new ones (one process holds every rank's kept
+  // ones, in rank order, then every rank's new ones).
+  bool owned_only = false;
+  std::size_t owned_kept = 0;
   bool active() const { return comm.parallel(); }
 };
 
@@ -77,11 +83,21 @@ ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& particle
 // cell order), for the colony-wide parts of the growth loop.
 ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
 
+// The particles a rank owns, [first, second): of the grid's owned layers,
+// or all of them when it holds its own alone (owned_only) or is one process.
+std::pair<std::uint32_t, std::uint32_t> owned_range(const SlabDecomposition& d, const ParticleSet& particles,
+                                                    const CellGrid& grid);
+// The owned particles as runs of indices whose values, each run joined over
+// the ranks in rank order and the runs one after another, are in one
+// process's order: the owned range, or with owned_only the kept ones and the new.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> owned_runs(const SlabDecomposition& d,
+                                                                const ParticleSet& particles, const CellGrid& grid);
+
 // The particles a rank owns and holds as halo, for tests and the log.
 struct SlabCounts {
   std::size_t owned = 0, halo = 0;
 };
-SlabCounts slab_counts(const ParticleSet& particles, const CellGrid& grid);
+SlabCounts slab_counts(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph
