@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake libeigen3-dev libhdf5-dev libyaml-cpp-dev catch2
-          libopenmpi-dev openmpi-bin
+          libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
           python3-numpy python3-h5py python3-matplotlib python3-scipy python3-yaml)
 # CORALSPH_PARAVIEW=1: ParaView's pvpython too (about 600 MB), for the test
 # that opens a 3D run's XDMF in it (tests/test_paraview_xdmf.py).

@@ -73,7 +73,35 @@ void write_on_root(const Run& r, const std::function<void()>& f) {
   if (!failure.empty()) throw IoError(failure);
 }
 
+namespace {
+// A rank's own particles (of a decomposed run, without the halo).
+ParticleSet own_particles(const SolverState& s) {
+  const auto [begin, end] = owned_range(s.slabs, s.particles, s.grid);
+  std::vector<std::uint32_t> index(end - begin);
+  for (std::uint32_t k = 0; k < index.size(); ++k) index[k] = begin + k;
+  ParticleSet own = s.particles, scratch;
+  permute(own, index, scratch);
+  return own;
+}
+}  // namespace
+
 void write_state_snapshot(const Run& r, const std::string& path, const SolverState& s, const SnapshotInfo& info) {
+  if (s.slabs.active() && !s.slabs.holds_whole_set && collective_snapshots()) {
+    // Every rank writes its own particles into the one file (parallel HDF5).
+    const ParticleSet own = own_particles(s);
+    std::string failure;
+    try {
+      write_snapshot_collective(path, own, info, r.comm);
+    } catch (const IoError& e) {
+      failure = e.what();
+    }
+    // The first failing rank's words, on every rank.
+    const std::vector<int> failed = all_ints(r.comm, failure.empty() ? 0 : 1);
+    const auto first = std::find(failed.begin(), failed.end(), 1);
+    if (first != failed.end())
+      throw IoError(broadcast_text(r.comm, failure, static_cast<int>(first - failed.begin())));
+    return;
+  }
   const ParticleSet whole = gather_owned(s.slabs, s.particles, s.grid);
   write_on_root(r, [&] { write_snapshot(path, s.slabs.active() ? whole : s.particles, info); });
 }

@@ -42,13 +42,37 @@ hid_t h5_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 template <>
 hid_t h5_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 
+// The rows of a dataset this process writes: all of them (one process), or
+// of a collective write its runs [first, first + count) of the whole set's
+// rows, ascending, with the collective transfer.
+struct RowLayout {
+  bool all = true;
+  hsize_t rows = 0;  // the dataset's rows (all: the data's)
+  std::vector<std::pair<hsize_t, hsize_t>> runs;
+  hid_t transfer = H5P_DEFAULT;
+};
+
 template <class T>
 void write_dataset(hid_t file, const std::string& name, const std::vector<T>& data, hsize_t cols,
-                   const std::string& path) {
-  hsize_t dims[2] = {data.size() / cols, cols};
+                   const std::string& path, const RowLayout& layout = {}) {
+  hsize_t dims[2] = {layout.all ? data.size() / cols : layout.rows, cols};
   const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
   const hid_t set = H5Dcreate2(file, name.c_str(), h5_type<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t st = set < 0 ? -1 : H5Dwrite(set, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  herr_t st = set < 0 ? -1 : 0;
+  if (st == 0 && layout.all) {
+    st = H5Dwrite(set, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  } else if (st == 0) {
+    H5Sselect_none(space);
+    for (const auto& [first, count] : layout.runs) {
+      const hsize_t start[2] = {first, 0}, size[2] = {count, cols};
+      if (H5Sselect_hyperslab(space, H5S_SELECT_OR, start, nullptr, size, nullptr) < 0) st = -1;
+    }
+    const hsize_t n = std::max<hsize_t>(data.size(), 1);
+    const hid_t memory = H5Screate_simple(1, &n, nullptr);
+    if (data.empty()) H5Sselect_none(memory);
+    if (st == 0) st = H5Dwrite(set, h5_type<T>(), memory, space, layout.transfer, data.data());
+    H5Sclose(memory);
+  }
   if (set >= 0) H5Dclose(set);
   H5Sclose(space);
   check(st, "writing dataset " + name, path);
@@ -197,6 +221,49 @@ void for_each_stored_field(unsigned with, unsigned without, F&& f) {
 
 }  // namespace
 
+namespace {
+// The snapshot's datasets and attributes into the open file: p's rows in id
+// order as layout places them; the small restart_state dataset written by
+// the process of state_rows (its rows: all, or none).
+void write_contents(hid_t id, const std::string& tmp, const ParticleSet& p, const SnapshotInfo& info,
+                    const std::vector<std::uint32_t>& order, const RowLayout& layout, const RowLayout& state_rows) {
+  for_each_stored_field(kSnapshot, 0, [&](const FieldInfo& field, auto member) {
+    write_dataset(id, field.name, stored(p.*member, order), Stored<FieldElement<decltype(member)>>::columns, tmp,
+                  layout);
+  });
+  write_attribute(id, "time", info.time, tmp);
+  write_attribute<std::uint64_t>(id, "step", info.step, tmp);
+  write_attribute<std::uint64_t>(id, "growth_step", info.growth_step, tmp);
+  write_attribute(id, "spacing", info.spacing, tmp);
+  write_attribute(id, "smoothing_length", info.smoothing_length, tmp);
+  write_attribute(id, "last_dt", info.last_dt, tmp);
+  write_string_attribute(id, "phase", info.phase, tmp);
+  write_string_attribute(id, "case_yaml", info.case_yaml, tmp);
+  write_string_attribute(id, "version", info.version, tmp);
+  std::vector<double> values;
+  std::string names;
+  for (const auto& [name, value] : info.restart_state) {
+    names += (names.empty() ? "" : ",") + name;
+    values.push_back(value);
+  }
+  if (!values.empty()) {
+    RowLayout rows = state_rows;
+    rows.rows = values.size();
+    if (!rows.all && !rows.runs.empty()) rows.runs = {{0, values.size()}};
+    write_dataset(id, "restart_state", rows.all || !rows.runs.empty() ? values : std::vector<double>{}, 1, tmp, rows);
+    write_string_attribute(id, "restart_state_names", names, tmp);
+  }
+  if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(tmp + ": cannot flush (disk full?)");
+}
+
+void rename_into_place(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw IoError(path + ": cannot rename the finished snapshot into place");
+  }
+}
+}  // namespace
+
 void write_snapshot(const std::string& path, const ParticleSet& p, const SnapshotInfo& info) {
   static H5Silence silence;
   const std::string tmp = path + ".tmp";
@@ -205,39 +272,77 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     if (k >= p.size()) throw IoError(path + ": particle ids are not unique");
   try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp);
-    const hid_t id = f.id();
-    for_each_stored_field(kSnapshot, 0, [&](const FieldInfo& field, auto member) {
-      write_dataset(id, field.name, stored(p.*member, order), Stored<FieldElement<decltype(member)>>::columns, tmp);
-    });
-    write_attribute(id, "time", info.time, tmp);
-    write_attribute<std::uint64_t>(id, "step", info.step, tmp);
-    write_attribute<std::uint64_t>(id, "growth_step", info.growth_step, tmp);
-    write_attribute(id, "spacing", info.spacing, tmp);
-    write_attribute(id, "smoothing_length", info.smoothing_length, tmp);
-    write_attribute(id, "last_dt", info.last_dt, tmp);
-    write_string_attribute(id, "phase", info.phase, tmp);
-    write_string_attribute(id, "case_yaml", info.case_yaml, tmp);
-    write_string_attribute(id, "version", info.version, tmp);
-    std::vector<double> values;
-    std::string names;
-    for (const auto& [name, value] : info.restart_state) {
-      names += (names.empty() ? "" : ",") + name;
-      values.push_back(value);
-    }
-    if (!values.empty()) {
-      write_dataset(id, "restart_state", values, 1, tmp);
-      write_string_attribute(id, "restart_state_names", names, tmp);
-    }
-    if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(tmp + ": cannot flush (disk full?)");
+    write_contents(f.id(), tmp, p, info, order, RowLayout{}, RowLayout{});
   } catch (...) {
     std::remove(tmp.c_str());
     throw;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw IoError(path + ": cannot rename the finished snapshot into place");
-  }
+  rename_into_place(tmp, path);
 }
+
+bool collective_snapshots() {
+#ifdef CORALSPH_COLLECTIVE_HDF5
+  return true;
+#else
+  return false;
+#endif
+}
+
+#ifdef CORALSPH_COLLECTIVE_HDF5
+namespace {
+// This rank's rows of the whole set in id order, from every rank's ids
+// (exact as doubles: ids stay below 2^32), as ascending runs.
+RowLayout rows_of(const ParticleSet& own, const std::vector<std::uint32_t>& order, const Communicator& comm,
+                  const std::string& path) {
+  std::vector<double> ids(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) ids[k] = static_cast<double>(own.id[order[k]]);
+  std::vector<double> all = all_doubles(comm, ids);
+  std::sort(all.begin(), all.end());
+  if (std::adjacent_find(all.begin(), all.end()) != all.end()) throw IoError(path + ": particle ids are not unique");
+  RowLayout layout;
+  layout.all = false;
+  layout.rows = all.size();
+  for (double id : ids) {
+    const auto row = static_cast<hsize_t>(std::lower_bound(all.begin(), all.end(), id) - all.begin());
+    if (!layout.runs.empty() && layout.runs.back().first + layout.runs.back().second == row) ++layout.runs.back().second;
+    else layout.runs.push_back({row, 1});
+  }
+  return layout;
+}
+}  // namespace
+
+void write_snapshot_collective(const std::string& path, const ParticleSet& own, const SnapshotInfo& info,
+                               const Communicator& comm) {
+  static H5Silence silence;
+  const std::string tmp = path + ".tmp";
+  const std::vector<std::uint32_t> order = index_by_id(own);
+  RowLayout layout = rows_of(own, order, comm, path);
+  RowLayout state_rows = layout;
+  state_rows.runs.clear();
+  if (comm.root()) state_rows.runs.push_back({0, 0});  // the root writes the restart state
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS), transfer = H5Pcreate(H5P_DATASET_XFER);
+  H5Pset_fapl_mpio(access, MPI_COMM_WORLD, MPI_INFO_NULL);  // the run's processes (parallel/communicator.hpp: world)
+  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
+  layout.transfer = state_rows.transfer = transfer;
+  try {
+    File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), tmp);
+    write_contents(f.id(), tmp, own, info, order, layout, state_rows);
+  } catch (...) {
+    H5Pclose(access);
+    H5Pclose(transfer);
+    if (comm.root()) std::remove(tmp.c_str());
+    throw;
+  }
+  H5Pclose(access);
+  H5Pclose(transfer);
+  barrier(comm);  // every rank has closed the file
+  if (comm.root()) rename_into_place(tmp, path);
+}
+#else
+void write_snapshot_collective(const std::string&, const ParticleSet&, const SnapshotInfo&, const Communicator&) {
+  throw std::logic_error("write_snapshot_collective: this build has no parallel HDF5");
+}
+#endif
 
 ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
   static H5Silence silence;

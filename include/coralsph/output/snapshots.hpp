@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "coralsph/core/particles.hpp"
+#include "coralsph/parallel/communicator.hpp"
 
 namespace coralsph {
 
@@ -37,6 +38,15 @@ struct SnapshotInfo {
 // Writes the particles in id order. Throws IoError on any failure; the
 // previous file at path (if any) is then left as it was.
 void write_snapshot(const std::string& path, const ParticleSet& particles, const SnapshotInfo& info);
+
+// The same file written by every process of comm together (parallel HDF5's
+// MPI-IO driver, collective writes), each its own particles into their rows
+// of the whole set in id order: the layout of write_snapshot. Only where
+// collective_snapshots(); the root renames the finished file into place.
+void write_snapshot_collective(const std::string& path, const ParticleSet& own, const SnapshotInfo& info,
+                               const Communicator& comm);
+// Whether this build writes snapshots collectively (MPI and parallel HDF5).
+bool collective_snapshots();
 
 // Reads a snapshot written by write_snapshot (particles in id order).
 ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info);
