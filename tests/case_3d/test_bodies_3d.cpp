@@ -77,16 +77,14 @@ TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is the
   SolverState s = make_solver(make_solver_settings(c), hydrostatic_tank(c));
   const std::vector<BodyIds> bodies = obstacle_ids(c);
   const double g = 9.81;
-  // The force after every step over 0.1-0.25 s (the start's waves damped;
-  // the steps as the solver takes them: landing on sample times a few steps
-  // apart shortens every few steps and sets this tank ringing), its mean
-  // against rho g V. The box lies on the fluid's lattice: its error is the 3D
-  // hydrostatic column's (the discrete pressure gradient, tests/solver_3d/
-  // test_flows_3d.cpp). The sphere's and the cylinder's holes in the fluid's
-  // lattice are larger than they are (the staircase: 280 points for 268 dx^3,
-  // 32 a cross-section for 28.3 dx^2), and their force lies between
-  // Archimedes' for the body and for its hole. Measured: box -1.1 %, sphere
-  // +2.0 %, cylinder +8.0 %; |F_x, F_y| below 0.4 %.
+  // The force after every step over 0.1-0.25 s (the steps as the solver
+  // takes them: landing on sample times a few steps apart shortens every few
+  // steps and sets this tank ringing), its mean against rho g V: a CI-sized
+  // window that still holds the start's waves (the settled forces, 1-3 s,
+  // are in docs/input_output.md). The sphere's and the cylinder's holes in
+  // the fluid's lattice are larger than they are (the staircase: 280 points
+  // for 268 dx^3, 32 a cross-section for 28.3 dx^2). Measured: box -1.1 %,
+  // sphere +2.0 %, cylinder +8.0 %; |F_x, F_y| below 0.4 %.
   const double hole_excess[3] = {280.0 / 268.083 - 1.0, 0.0, 32.0 / 28.274 - 1.0};
   const double below = 0.02;  // the column's gradient error at h = 1.3 dx, with room
   BodyForce sum[3];
