@@ -59,47 +59,34 @@ std::string mach_warning(Run& r) {
   return std::string(buf);
 }
 
-void write_on_root(const Run& r, const std::function<void()>& f) {
-  if (!r.comm.parallel()) return f();
+namespace {
+// f on the ranks where it runs (here); an IoError on any of them is thrown
+// on every rank, in the words of the first that failed.
+void write_agreed(const Run& r, bool here, const std::function<void()>& f) {
   std::string failure;
-  if (r.comm.root()) {
+  if (here) {
     try {
       f();
     } catch (const IoError& e) {
       failure = e.what();
     }
   }
-  failure = broadcast_text(r.comm, failure);
-  if (!failure.empty()) throw IoError(failure);
-}
-
-namespace {
-// A rank's own particles (of a decomposed run, without the halo).
-ParticleSet own_particles(const SolverState& s) {
-  const auto [begin, end] = owned_range(s.slabs, s.particles, s.grid);
-  std::vector<std::uint32_t> index(end - begin);
-  for (std::uint32_t k = 0; k < index.size(); ++k) index[k] = begin + k;
-  ParticleSet own = s.particles, scratch;
-  permute(own, index, scratch);
-  return own;
+  const std::vector<int> failed = all_ints(r.comm, failure.empty() ? 0 : 1);
+  const auto first = std::find(failed.begin(), failed.end(), 1);
+  if (first != failed.end()) throw IoError(broadcast_text(r.comm, failure, static_cast<int>(first - failed.begin())));
 }
 }  // namespace
+
+void write_on_root(const Run& r, const std::function<void()>& f) {
+  if (!r.comm.parallel()) return f();
+  write_agreed(r, r.comm.root(), f);
+}
 
 void write_state_snapshot(const Run& r, const std::string& path, const SolverState& s, const SnapshotInfo& info) {
   if (s.slabs.active() && !s.slabs.holds_whole_set && collective_snapshots()) {
     // Every rank writes its own particles into the one file (parallel HDF5).
-    const ParticleSet own = own_particles(s);
-    std::string failure;
-    try {
-      write_snapshot_collective(path, own, info, r.comm);
-    } catch (const IoError& e) {
-      failure = e.what();
-    }
-    // The first failing rank's words, on every rank.
-    const std::vector<int> failed = all_ints(r.comm, failure.empty() ? 0 : 1);
-    const auto first = std::find(failed.begin(), failed.end(), 1);
-    if (first != failed.end())
-      throw IoError(broadcast_text(r.comm, failure, static_cast<int>(first - failed.begin())));
+    const ParticleSet own = owned_set(s.slabs, s.particles, s.grid);
+    write_agreed(r, true, [&] { write_snapshot_collective(path, own, info, r.comm); });
     return;
   }
   const ParticleSet whole = gather_owned(s.slabs, s.particles, s.grid);

@@ -20,47 +20,33 @@ struct UptakePair {
   double rate;
 };
 
-// The pairs of every live coral particle, in particle order. fluid_count:
-// N_a of each particle (a decomposed run's: its owner's), or null: counted here.
+// The pairs of every live coral particle, in particle order. A decomposed
+// run's halo coral may have fluid beyond the window: its N_a is its owner's
+// (slabs: refreshed from them before the rates).
 std::vector<UptakePair> uptake_pairs(const ParticleSet& p, const CellGrid& grid, const FoodUptake& u,
-                                     const std::vector<double>* fluid_count) {
+                                     SlabDecomposition* slabs) {
   std::vector<UptakePair> pairs;
+  std::vector<double> fluid_count(p.size(), 0.0);  // N_a
   const double radius2 = u.radius * u.radius;
   const double coral_rate = u.uptake_rate * u.spacing * u.reference_density;  // k dx rho0, kg/(m s)
   for (std::size_t a = 0; a < p.size(); ++a) {
     if (p.kind[a] != Kind::live_coral) continue;
-    const std::size_t first = pairs.size();
     for_each_neighbour(grid, p.position, a, radius2, [&](std::uint32_t b, const Vec&, double) {
-      if (is_fluid(p.kind[b])) pairs.push_back({static_cast<std::uint32_t>(a), b, 0.0});
+      if (!is_fluid(p.kind[b])) return;
+      pairs.push_back({static_cast<std::uint32_t>(a), b, 0.0});
+      fluid_count[a] += 1.0;
     });
-    const double n_a = fluid_count ? (*fluid_count)[a] : static_cast<double>(pairs.size() - first);
-    for (std::size_t k = first; k < pairs.size(); ++k) pairs[k].rate = coral_rate / (p.mass[pairs[k].fluid] * n_a);
   }
+  if (slabs) refresh_halo(*slabs, fluid_count);
+  for (UptakePair& q : pairs) q.rate = coral_rate / (p.mass[q.fluid] * fluid_count[q.coral]);
   return pairs;
-}
-
-// N_a of each live coral particle of a decomposed run, counted by its owner.
-std::vector<double> owned_fluid_counts(const ParticleSet& p, const CellGrid& grid, const FoodUptake& u,
-                                       SlabDecomposition& slabs) {
-  std::vector<double> count(p.size(), 0.0);
-  const double radius2 = u.radius * u.radius;
-  const auto [begin, end] = grid.owned_particles(p.size());
-  for (std::size_t a = begin; a < end; ++a) {
-    if (p.kind[a] != Kind::live_coral) continue;
-    for_each_neighbour(grid, p.position, a, radius2, [&](std::uint32_t b, const Vec&, double) {
-      if (is_fluid(p.kind[b])) count[a] += 1.0;
-    });
-  }
-  refresh_halo(slabs, count);
-  return count;
 }
 }  // namespace
 
 double take_up_food(ParticleSet& p, const CellGrid& grid, const FoodUptake& u, double dt, SlabDecomposition* slabs) {
   if (!(u.uptake_rate > 0.0)) return 0.0;
   const bool decomposed = slabs && slabs->active();
-  const std::vector<double> fluid_count = decomposed ? owned_fluid_counts(p, grid, u, *slabs) : std::vector<double>{};
-  const std::vector<UptakePair> pairs = uptake_pairs(p, grid, u, decomposed ? &fluid_count : nullptr);
+  const std::vector<UptakePair> pairs = uptake_pairs(p, grid, u, decomposed ? slabs : nullptr);
   std::vector<double> lambda(p.size(), 0.0), lost(p.size(), 0.0);  // 1/s; m^2
   std::vector<std::uint8_t> done(p.size(), 0);
   for (const UptakePair& q : pairs) lambda[q.fluid] += q.rate;
@@ -76,9 +62,7 @@ double take_up_food(ParticleSet& p, const CellGrid& grid, const FoodUptake& u, d
     taken += lost[b];
   }
   for (const UptakePair& q : pairs) p.food_captured[q.coral] += lost[q.fluid] * (q.rate / lambda[q.fluid]);
-  if (decomposed) {
-    refresh_halo(*slabs, p.food, p.food_captured);
-  }
+  if (decomposed) refresh_halo(*slabs, p.food, p.food_captured);
   return taken;
 }
 

@@ -209,9 +209,7 @@ std::pair<Vec, Vec> colony_margin_box(Vec lo, Vec hi, double margin) {
   }
   return {lo - Vec::Constant(margin), hi + Vec::Constant(margin)};
 }
-}  // namespace
 
-namespace {
 using IndexRuns = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 
 // The mean |v| of the fluid in the box of the particles of runs of every

@@ -220,7 +220,7 @@ double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const Open
         term.push_back(face.outward * p.velocity[i][0]);
       }
     });
-  const std::vector<double> all = comm.parallel() ? all_doubles(comm, term) : term;
+  const std::vector<double> all = all_doubles(comm, term);
   double sum = 0.0;
   for (double t : all) sum += t;
   return all.empty() ? 0.0 : sum / static_cast<double>(all.size());

@@ -223,10 +223,10 @@ void for_each_stored_field(unsigned with, unsigned without, F&& f) {
 
 namespace {
 // The snapshot's datasets and attributes into the open file: p's rows in id
-// order as layout places them; the small restart_state dataset written by
-// the process of state_rows (its rows: all, or none).
+// order as layout places them; of a collective write, the small
+// restart_state dataset by the process that writes_state alone.
 void write_contents(hid_t id, const std::string& tmp, const ParticleSet& p, const SnapshotInfo& info,
-                    const std::vector<std::uint32_t>& order, const RowLayout& layout, const RowLayout& state_rows) {
+                    const std::vector<std::uint32_t>& order, const RowLayout& layout, bool writes_state) {
   for_each_stored_field(kSnapshot, 0, [&](const FieldInfo& field, auto member) {
     write_dataset(id, field.name, stored(p.*member, order), Stored<FieldElement<decltype(member)>>::columns, tmp,
                   layout);
@@ -247,10 +247,11 @@ void write_contents(hid_t id, const std::string& tmp, const ParticleSet& p, cons
     values.push_back(value);
   }
   if (!values.empty()) {
-    RowLayout rows = state_rows;
+    RowLayout rows = layout;
     rows.rows = values.size();
-    if (!rows.all && !rows.runs.empty()) rows.runs = {{0, values.size()}};
-    write_dataset(id, "restart_state", rows.all || !rows.runs.empty() ? values : std::vector<double>{}, 1, tmp, rows);
+    rows.runs.clear();
+    if (writes_state) rows.runs.push_back({0, values.size()});
+    write_dataset(id, "restart_state", rows.all || writes_state ? values : std::vector<double>{}, 1, tmp, rows);
     write_string_attribute(id, "restart_state_names", names, tmp);
   }
   if (H5Fflush(id, H5F_SCOPE_GLOBAL) < 0) throw IoError(tmp + ": cannot flush (disk full?)");
@@ -272,7 +273,7 @@ void write_snapshot(const std::string& path, const ParticleSet& p, const Snapsho
     if (k >= p.size()) throw IoError(path + ": particle ids are not unique");
   try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), tmp);
-    write_contents(f.id(), tmp, p, info, order, RowLayout{}, RowLayout{});
+    write_contents(f.id(), tmp, p, info, order, RowLayout{}, true);
   } catch (...) {
     std::remove(tmp.c_str());
     throw;
@@ -317,16 +318,13 @@ void write_snapshot_collective(const std::string& path, const ParticleSet& own, 
   const std::string tmp = path + ".tmp";
   const std::vector<std::uint32_t> order = index_by_id(own);
   RowLayout layout = rows_of(own, order, comm, path);
-  RowLayout state_rows = layout;
-  state_rows.runs.clear();
-  if (comm.root()) state_rows.runs.push_back({0, 0});  // the root writes the restart state
   const hid_t access = H5Pcreate(H5P_FILE_ACCESS), transfer = H5Pcreate(H5P_DATASET_XFER);
   H5Pset_fapl_mpio(access, MPI_COMM_WORLD, MPI_INFO_NULL);  // the run's processes (parallel/communicator.hpp: world)
   H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
-  layout.transfer = state_rows.transfer = transfer;
+  layout.transfer = transfer;
   try {
     File f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), tmp);
-    write_contents(f.id(), tmp, own, info, order, layout, state_rows);
+    write_contents(f.id(), tmp, own, info, order, layout, comm.root());
   } catch (...) {
     H5Pclose(access);
     H5Pclose(transfer);

@@ -330,6 +330,16 @@ std::pair<std::uint32_t, std::uint32_t> owned_range(const SlabDecomposition& d, 
   return grid.owned_particles(p.size());
 }
 
+ParticleSet owned_set(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+  const auto [begin, end] = owned_range(d, p, grid);
+  ParticleSet own;
+  own.resize(end - begin);
+  for_each_field([&](const FieldInfo&, auto member) {
+    std::copy(std::next((p.*member).begin(), begin), std::next((p.*member).begin(), end), (own.*member).begin());
+  });
+  return own;
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> owned_runs(const SlabDecomposition& d, const ParticleSet& p,
                                                                 const CellGrid& grid) {
   if (!d.owned_only) return {owned_range(d, p, grid)};

@@ -20,9 +20,9 @@
 
 #include "coralsph/core/neighbours.hpp"
 #include "coralsph/core/particles.hpp"
-#include "coralsph/parallel/domain_slabs.hpp"
 #include "coralsph/core/vec.hpp"
 #include "coralsph/fluid/food_transport.hpp"
+#include "coralsph/parallel/domain_slabs.hpp"
 
 namespace coralsph {
 

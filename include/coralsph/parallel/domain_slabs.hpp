@@ -87,6 +87,8 @@ ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& parti
 // or all of them when it holds its own alone (owned_only) or is one process.
 std::pair<std::uint32_t, std::uint32_t> owned_range(const SlabDecomposition& d, const ParticleSet& particles,
                                                     const CellGrid& grid);
+// A copy of the particles a rank owns (owned_range), in their order.
+ParticleSet owned_set(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
 // The owned particles as runs of indices whose values, each run joined over
 // the ranks in rank order and the runs one after another, are in one
 // process's order: the owned range, or with owned_only the kept ones and the new.
