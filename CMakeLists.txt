@@ -206,6 +206,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_neighbours.cpp
     tests/unit/test_domain_slabs.cpp
     tests/unit/test_physics.cpp
+    tests/unit/test_wall_walk.cpp
     tests/unit/test_density_diffusion.cpp
     tests/unit/test_config.cpp
     tests/unit/test_io.cpp
@@ -262,6 +263,7 @@ if(CORALSPH_TESTS)
     tests/solver_3d/test_kernel_3d.cpp
     tests/solver_3d/test_neighbours_3d.cpp
     tests/solver_3d/test_physics_3d.cpp
+    tests/unit/test_wall_walk.cpp
     tests/solver_3d/test_flows_3d.cpp
     tests/case_3d/test_cases_3d.cpp
     tests/case_3d/test_bodies_3d.cpp

@@ -2,14 +2,18 @@
 
 #include <cmath>
 
+#include "coralsph/fluid/equations/continuity.hpp"
+
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
 void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
-                     std::vector<Vec>& viscous_velocity) {
+                     std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
+                     std::vector<double>* wall_density_rate) {
   const std::size_t n = p.size();
   viscous_velocity.resize(n);
+  if (wall_density_rate) wall_density_rate->assign(n, 0.0);
   const double support2 = kernel.support_radius() * kernel.support_radius();
   const double rho0 = fluid.reference_density;
   const double b = fluid.tait_pressure_constant();
@@ -28,14 +32,23 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
     // extended ends) keep the mirror.
     const bool face = linear && p.wall_face[i] != Vec::Zero();
     WallFluidSums sums;
-    for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
-      if (!is_fluid(p.kind[j])) return;
+    double drho = 0.0;
+    for_each_fluid_neighbour(grid, fluid_runs, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
+      if (wall_density_rate) {  // Eq. 3: a boundary particle does not move (its velocity in continuity is zero)
+        Components u, d;
+        for (int k = 0; k < kDimension; ++k) {
+          u[k] = 0.0 - p.velocity[j][k];
+          d[k] = rij[k];
+        }
+        drho += continuity_term(p.mass[j] * kernel.gradient_factor(r2), u, d);
+      }
       const double w = kernel.value(std::sqrt(r2));
       add_ghost_velocity_neighbour(sums, w, level[j]);
       if (face) add_ghost_offset_neighbour(sums, w, rij);
       if (!extrapolate) return;
       add_wall_pressure_neighbour(sums, w, p.pressure[j], p.density[j], rij);
     });
+    if (wall_density_rate) (*wall_density_rate)[i] = drho;
     viscous_velocity[i] = face ? linear_ghost_velocity(sums, p.velocity[i], p.wall_face[i], min_height)
                                : ghost_velocity(sums, p.velocity[i]);
     if (!extrapolate) continue;
@@ -44,6 +57,10 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
     p.density[i] = tait_density(pw, rho0, b);
     p.density_previous[i] = p.density[i];  // with a zero rate, the Verlet update then keeps it
   }
+}
+
+void build_fluid_runs(const ParticleSet& p, FluidRuns& runs) {
+  build_fluid_runs(p.size(), [&](std::size_t i) { return is_fluid(p.kind[i]); }, runs);
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

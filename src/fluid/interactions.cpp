@@ -34,6 +34,7 @@ PairArrays pair_arrays(const PairFields& f) {
   a.boundary = f.boundary.data();
   a.single = f.single.data();
   a.single_transport = f.single_transport.data();
+  if (f.wall_density_rate.size() == f.size()) a.wall_density_rate = f.wall_density_rate.data();
   return a;
 }
 

@@ -160,7 +160,13 @@ double compute_rates(SolverState& s, bool euler) {
   // holds the viscous velocity field (saves 16 bytes per particle).
   std::vector<Vec>& viscous_velocity = s.scratch.velocity;
   const std::vector<Vec>& level = euler ? p.velocity : p.velocity_previous;
-  boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity);
+  // The boundary particles' sums walk the fluid alone, the dynamic boundary
+  // particles' continuity in the same walk (the pair loop then reads it).
+  build_fluid_runs(p, s.fluid_runs);
+  const bool wall_continuity = !cfg.boundary_model.extrapolate_pressure;
+  if (!wall_continuity) s.pair_fields.wall_density_rate.clear();
+  boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity, s.fluid_runs,
+                  wall_continuity ? &s.pair_fields.wall_density_rate : nullptr);
   if (s.slabs.active()) {  // the walls' fields, from the fluid of their owners
     refresh_halo(s.slabs, viscous_velocity);
     if (cfg.boundary_model.extrapolate_pressure) refresh_halo(s.slabs, p.pressure, p.density, p.density_previous);

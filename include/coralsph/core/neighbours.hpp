@@ -222,6 +222,39 @@ inline void for_each_neighbour_range(const CellGrid& grid, const Cell& cell, F&&
   for_each_block_range(grid, cell, cell, f);
 }
 
+// The fluid particles of a set in the order sort_by_cell gave it, for the
+// passes that sum over fluid neighbours alone (the boundary particles'
+// fields): they walk a block's fluid particles without testing the rest,
+// in the same order, so their sums are those of the whole block's walk.
+struct FluidRuns {
+  std::vector<std::uint32_t> before;  // before[k]: how many of particles [0, k) are fluid, k = 0 .. n
+  std::vector<std::uint32_t> index;   // the fluid particles' indices, ascending
+  bool covers(std::size_t n) const { return before.size() == n + 1; }
+};
+
+// FluidRuns of n particles, is_fluid(i) saying which are fluid.
+template <class IsFluid>
+inline void build_fluid_runs(std::size_t n, IsFluid&& is_fluid, FluidRuns& runs) {
+  runs.before.resize(n + 1);
+  runs.index.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    runs.before[i] = static_cast<std::uint32_t>(runs.index.size());
+    if (is_fluid(i)) runs.index.push_back(static_cast<std::uint32_t>(i));
+  }
+  runs.before[n] = static_cast<std::uint32_t>(runs.index.size());
+}
+
+// for_each_neighbour_range over the fluid alone: f(first, last, shift) with
+// [first, last) the fluid particles' indices of each range, in its order.
+template <class F>
+inline void for_each_fluid_range(const CellGrid& grid, const FluidRuns& runs, const Cell& cell, F&& f) {
+  const std::uint32_t* index = runs.index.data();
+  for_each_neighbour_range(grid, cell, [&](std::uint32_t begin, std::uint32_t end, const Vec& s) {
+    const std::uint32_t b = runs.before[begin], e = runs.before[end];
+    if (b != e) f(index + b, index + e, s);
+  });
+}
+
 // Calls f(j, r_ij, r2) for every particle j != i with |r_ij| < support, where
 // r_ij = r_i - r_j taken across periodic boundaries. Positions must be in the
 // order that sort_by_cell produced.
@@ -235,6 +268,25 @@ inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& pos
     Components base;
     for (int a = 0; a < kDimension; ++a) base[a] = ri[a] - s[a];
     for (std::uint32_t j = begin; j < end; ++j) {
+      Components d;
+      for (int a = 0; a < kDimension; ++a) d[a] = base[a] - position[j][a];
+      const double r2 = dot(d, d);
+      if (r2 < support2 && j != i) f(j, Vec(Eigen::Map<const Vec>(d.data())), r2);
+    }
+  });
+}
+
+// for_each_neighbour over the fluid particles alone (runs of the same set).
+template <class F>
+inline void for_each_fluid_neighbour(const CellGrid& grid, const FluidRuns& runs, const std::vector<Vec>& position,
+                                     std::size_t i, double support2, F&& f) {
+  const Vec ri = position[i];
+  for_each_fluid_range(grid, runs, cell_of_point(grid, ri), [&](const std::uint32_t* first, const std::uint32_t* last,
+                                                                const Vec& s) {
+    Components base;
+    for (int a = 0; a < kDimension; ++a) base[a] = ri[a] - s[a];
+    for (const std::uint32_t* k = first; k != last; ++k) {
+      const std::uint32_t j = *k;
       Components d;
       for (int a = 0; a < kDimension; ++a) d[a] = base[a] - position[j][a];
       const double r2 = dot(d, d);

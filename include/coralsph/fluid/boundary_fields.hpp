@@ -21,9 +21,27 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 // 2 v_wall - v~, v~ the kernel (Shepard) average of level over its fluid
 // neighbours (Adami, Hu & Adams 2012). Plain zero-velocity dynamic boundaries
 // put the effective wall about 0.7 dx too far out (docs/numerics.md).
+// fluid_runs: the set's fluid particles (build_fluid_runs), which are the
+// only neighbours these sums take. With wall_density_rate, the same walk
+// also sums each boundary particle's continuity rate (Eq. 3, over its fluid
+// neighbours, the particle at rest: what the pair loop's
+// boundary_density_rate sums, to the bit), 0 on fluid and buffers.
 void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
-                     std::vector<Vec>& viscous_velocity);
+                     std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
+                     std::vector<double>* wall_density_rate = nullptr);
+
+// FluidRuns of the particles' kinds as they are now.
+void build_fluid_runs(const ParticleSet& particles, FluidRuns& runs);
+
+// The same, with the fluid runs of the particles as they are now.
+inline void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
+                            const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
+                            std::vector<Vec>& viscous_velocity) {
+  FluidRuns runs;
+  build_fluid_runs(particles, runs);
+  boundary_fields(particles, level, grid, kernel, fluid, model, viscous_velocity, runs);
+}
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -26,6 +26,10 @@ struct PairFields {
   std::array<std::vector<double>, kDimension> dv;  // dv = transport velocity - velocity, m/s
   std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
+  // The boundary particles' continuity rate dρ/dt (Eq. 3, over their fluid
+  // neighbours), kg/m^3/s, where boundary_fields summed it in its walk (the
+  // dynamic boundary particles); empty: the pair loop sums it.
+  std::vector<double> wall_density_rate;
   // The neighbour fields of the mixed-precision pair loop in single precision,
   // one row per particle, 32 bytes in 2D, 40 in 3D (filled only with
   // single_precision_rows). v: the velocity continuity sees

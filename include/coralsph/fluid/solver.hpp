@@ -69,6 +69,7 @@ struct SolverState {
   ParticleSet scratch;
   InteractionRates rates;
   std::vector<double> smoothing_scratch;
+  FluidRuns fluid_runs;  // the fluid particles, rebuilt each step for the boundary particles' walk
   std::vector<double> diffusion_rate;  // the step's delta-SPH rate (density_diffusion_rate), kg/m^3/s
   PairFields pair_fields;
   // With open boundaries, the ids of pair_fields' particles: the crossings at

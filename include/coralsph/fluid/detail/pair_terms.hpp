@@ -21,6 +21,7 @@ struct PairArrays {
   const std::uint8_t* boundary;
   const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
   const PairFields::SingleTransportRow* single_transport;  // the same, with the transport velocity
+  const double* wall_density_rate = nullptr;  // PairFields::wall_density_rate where it is filled
 };
 
 // Component k of particle i's entry of the per-axis arrays c.
@@ -231,7 +232,8 @@ inline void boundary_rates(const PairArrays& a, const PairConstants& c, const Ce
   // Extrapolated walls take their density from the fluid's pressure, and
   // buffer particles from their face (update_buffer_fields): no continuity.
   const bool continuity = boundary_continuity && a.boundary[i] == kWallPair;
-  rates.density_rate[i] = continuity ? boundary_density_rate(a, c, grid, i) : 0.0;
+  if (!continuity) rates.density_rate[i] = 0.0;
+  else rates.density_rate[i] = a.wall_density_rate ? a.wall_density_rate[i] : boundary_density_rate(a, c, grid, i);
 }
 
 // The double loop over every particle (src/fluid/pair_loop_double.cpp): the
