@@ -35,6 +35,8 @@ bool growth_loop_event(Run& r) {
                         food ? static_cast<double>(ev.fed) : std::numeric_limits<double>::quiet_NaN()};
     write_on_root(r, [&] { write_growth_row(r.growth_csv, row); });
     r.log.line(growth_step_text(r.loop.growth_step, r.s.time, ev));
+    // On several processes: the slabs and their balance as the colony grows (collective on every rank).
+    if (const std::string slabs = processes_text(r); !slabs.empty()) r.log.line("  processes" + slabs.substr(1));
     if (driving_varies(r.config.growth))
       r.log.line("  current until the next growth step: " +
                  std::to_string(driving_factor(r.config.growth, r.loop.growth_step)) + " x the walls' velocity");

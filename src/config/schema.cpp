@@ -189,7 +189,7 @@ std::vector<KeySpec> numerics_keys() {
     {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
      nullptr},
     {"numerics.rebalance_above", K::number, "", "0.1", 0, 10, false, "On several processes (mpirun): re-partition "
-     "at a sort when one holds this fraction more particles than the mean (docs/parallel.md)", nullptr},
+     "at a sort when one holds this fraction more load than the mean, to a better cut (docs/parallel.md)", nullptr},
     {"numerics.density_smoothing", K::section, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
     {"numerics.density_smoothing.coefficient", K::number, "", "0.05", 0, 0.5, false,
      "epsilon of Eq. 5 (0 disables)", nullptr},

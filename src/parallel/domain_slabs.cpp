@@ -34,11 +34,12 @@ std::vector<int> balance_slabs(const std::vector<std::uint64_t>& layer_load, int
   std::uint64_t cumulative = 0;
   int unit = 0;
   for (int q = 1; q < ranks; ++q) {
-    // The first unit whose start has at least q / ranks of the load before
-    // it, leaving each rank at least one unit.
+    // The unit start whose load before it is nearest q / ranks of the
+    // total (the lower one on a tie), leaving each rank at least one unit.
     const std::uint64_t target = total / ranks * q + total % ranks * q / ranks;
     const int lowest = first[q - 1] / granularity + 1, highest = units - (ranks - q);
     while (unit < lowest || (unit < highest && cumulative + unit_load[unit] <= target)) cumulative += unit_load[unit++];
+    if (unit < highest && cumulative + unit_load[unit] - target < target - cumulative) cumulative += unit_load[unit++];
     first[q] = unit * granularity;
   }
   return first;
@@ -59,6 +60,14 @@ double slab_imbalance(const std::vector<std::uint64_t>& layer_load, const std::v
     most = std::max(most, load);
   }
   return total == 0 ? 0.0 : static_cast<double>(most) * ranks / static_cast<double>(total) - 1.0;
+}
+
+std::vector<int> rebalanced(const std::vector<int>& first_layer, const std::vector<std::uint64_t>& layer_load,
+                            int granularity, double limit) {
+  const double now = slab_imbalance(layer_load, first_layer);
+  if (now <= limit) return first_layer;
+  std::vector<int> next = balance_slabs(layer_load, static_cast<int>(first_layer.size()) - 1, granularity);
+  return slab_imbalance(layer_load, next) < now ? next : first_layer;
 }
 
 namespace {
@@ -218,17 +227,17 @@ void set_window(const SlabDecomposition& d, CellGrid& grid) {
   grid.cell_start.assign(grid.cell_count() + 1, 0u);
 }
 
-// The partition for these layer loads: the first one, or a new one when the
-// ranks' loads differ by more than the limit.
+// The partition for these layer loads: the first one, or rebalanced's.
 void balance(SlabDecomposition& d, std::vector<std::uint64_t>& load) {
   const int granularity = kDimension == 3 ? 2 : 1;
   if (d.first_layer.empty()) {
     d.first_layer = balance_slabs(load, d.comm.size, granularity);
-  } else if (slab_imbalance(load, d.first_layer) > d.imbalance_limit) {
-    const std::vector<int> next = balance_slabs(load, d.comm.size, granularity);
-    if (next != d.first_layer) ++d.repartitions;
-    d.first_layer = next;
+    return;
   }
+  std::vector<int> next = rebalanced(d.first_layer, load, granularity, d.imbalance_limit);
+  if (next == d.first_layer) return;
+  ++d.repartitions;
+  d.first_layer = std::move(next);
 }
 
 }  // namespace
@@ -248,7 +257,7 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, Parti
   std::vector<std::uint64_t> load(static_cast<std::size_t>(layers), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     layer[i] = slab_layer(grid, sort_position[i]);
-    ++load[layer[i]];
+    load[layer[i]] += particle_load(p.kind[i]);
   }
   if (!d.holds_whole_set) sum_over_ranks(d.comm, load);
   balance(d, load);
@@ -399,7 +408,9 @@ ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, co
 
 SlabCounts slab_counts(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
   const auto [begin, end] = owned_range(d, p, grid);
-  return {static_cast<std::size_t>(end - begin), p.size() - (end - begin)};
+  std::uint64_t load = 0;
+  for (auto i = begin; i < end; ++i) load += particle_load(p.kind[i]);
+  return {static_cast<std::size_t>(end - begin), p.size() - (end - begin), load};
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

@@ -26,6 +26,28 @@ TEST_CASE("Slabs split the layers' load as evenly as whole units allow", "[paral
   CHECK_THROWS_AS(balance_slabs(uniform, 11, 1), std::invalid_argument);
 }
 
+TEST_CASE("A partition is kept while balanced, and replaced only by a better balanced one", "[parallel]") {
+  // Three layers of 10 on two ranks: 20 against 10 is the best whole layers give (a third over the mean).
+  const std::vector<std::uint64_t> three(3, 10);
+  const std::vector<int> best = balance_slabs(three, 2, 1);
+  CHECK(slab_imbalance(three, best) == Approx(1.0 / 3));
+  CHECK(rebalanced(best, three, 1, 0.1) == best);  // over the limit, but nothing better: no trading places
+  const std::vector<int> mirror{0, 1, 3};           // as good the other way round
+  CHECK(rebalanced(mirror, three, 1, 0.1) == mirror);
+  // A colony growing in the lower layers lightens them (coral weighs 2 fifths of fluid)...
+  CHECK(particle_load(Kind::live_coral) * 5 == 2 * particle_load(Kind::fluid));
+  CHECK(particle_load(Kind::dead_coral) == particle_load(Kind::wall));
+  CHECK(particle_load(Kind::inflow_buffer) == particle_load(Kind::fluid));
+  std::vector<std::uint64_t> layers(8, 10 * kFluidLoad);
+  const std::vector<int> even{0, 4, 8};
+  CHECK(rebalanced(even, layers, 1, 0.1) == even);
+  for (int l = 0; l < 3; ++l) layers[l] = 10 * kBoundaryLoad;  // ...three layers turned to coral
+  const std::vector<int> next = rebalanced(even, layers, 1, 0.1);
+  CHECK(next[1] > 4);  // the colony's rank takes more layers
+  CHECK(slab_imbalance(layers, next) < slab_imbalance(layers, even));
+  CHECK(rebalanced(even, layers, 1, 0.5) == even);  // within a looser limit it stays
+}
+
 // A rank's window of a periodic axis: its own layers and 3 more on each side,
 // those beyond the axis's ends holding the images of the layers a period
 // away. Each owned particle meets its neighbours in the order, with the

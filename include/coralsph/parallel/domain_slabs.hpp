@@ -27,7 +27,8 @@ struct SlabDecomposition {
   // Rank q owns the layers [first_layer[q], first_layer[q + 1]) along kSlabAxis.
   std::vector<int> first_layer;
   // The partition is recomputed at a sort when the most loaded rank's load
-  // (its particle count) exceeds the mean by more than this fraction.
+  // (particle_load summed over its particles) exceeds the mean by more than
+  // this fraction.
   double imbalance_limit = 0.1;
   std::uint64_t repartitions = 0;
   // Every rank holds the whole particle set (before the first sort).
@@ -47,14 +48,30 @@ struct SlabDecomposition {
 
 SlabDecomposition make_slab_decomposition(const Communicator& comm);
 
+// A particle's share of a step's work, in fifths of a fluid particle's: 5
+// for fluid and buffer particles, 2 for the rest (walls, bodies, seabed,
+// coral), whose passes walk only the fluid near them (a wall particle costs
+// 0.4 of a fluid one, measured in docs/parallel.md). Growth, which turns
+// fluid into coral in place, thus lightens the colony's slabs.
+constexpr std::uint64_t kFluidLoad = 5, kBoundaryLoad = 2;
+inline std::uint64_t particle_load(Kind kind) {
+  return is_fluid(kind) || is_buffer(kind) ? kFluidLoad : kBoundaryLoad;
+}
+
 // Slab boundaries for ranks from the load of each layer: each rank gets at
 // least one unit of granularity layers (2 in 3D: whole 2 x 2 tiles of lane
-// groups), the cumulative load split as evenly as the units allow.
+// groups), each cut where the load before it is nearest its share.
 // Deterministic: the same loads give the same partition on every rank.
 std::vector<int> balance_slabs(const std::vector<std::uint64_t>& layer_load, int ranks, int granularity);
 int owner_of_layer(const std::vector<int>& first_layer, int layer);
 // The largest rank load over the mean, minus 1 (0: balanced).
 double slab_imbalance(const std::vector<std::uint64_t>& layer_load, const std::vector<int>& first_layer);
+// The partition to keep: first_layer while its imbalance is within limit,
+// else balance_slabs' where that is better balanced. Whole layers may not
+// split the load more evenly than the limit asks; two partitions as good
+// would then trade places at every sort.
+std::vector<int> rebalanced(const std::vector<int>& first_layer, const std::vector<std::uint64_t>& layer_load,
+                            int granularity, double limit);
 
 // The sort into the neighbour grid of a decomposed run: the owned particles
 // wrapped on periodic axes, re-partitioned when unbalanced, moved to the
@@ -98,6 +115,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> owned_runs(const SlabDecomp
 // The particles a rank owns and holds as halo, for tests and the log.
 struct SlabCounts {
   std::size_t owned = 0, halo = 0;
+  std::uint64_t load = 0;  // particle_load over the owned particles
 };
 SlabCounts slab_counts(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
 
