@@ -50,12 +50,6 @@ def run(n: int, a) -> str:
     if a.no_run:
         return out
     return study_runs.run_once(a.binary, CASE, out, resolution_sets(n) + a.set, a.threads, f"cylinder_3d: {n} across")
-    cmd = [a.binary, CASE, "--output", out, "--overwrite", "--quiet", "--threads", str(a.threads)]
-    for s in resolution_sets(n) + a.set:
-        cmd += ["--set", s]
-    print("cylinder_3d:", n, "across:", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
-    return out
 
 
 def main(argv=None) -> int:

@@ -2,9 +2,11 @@
 """One coralsph run per point of a study (a resolution), skipped when done.
 
     finished(run_dir)                          run.log says the run finished
+    interrupted(run_dir)                       snapshots of a run that has not finished
     run_once(binary, case, out, sets, threads, label)
                                                runs `binary case --output out --set ...`
-                                               unless out already holds a finished run
+                                               unless out already holds a finished run;
+                                               continues an interrupted one (--restart latest)
     write_study(output, name, table_lines, rows)
                                                writes output/name.md (the table) and
                                                output/name.csv (the rows), prints the table
@@ -28,11 +30,21 @@ def finished(run_dir: str) -> bool:
         return "finished at t" in f.read()
 
 
+def interrupted(run_dir: str) -> bool:
+    """True when run_dir holds snapshots of a run that has not finished (it can continue)."""
+    snapshots = os.path.join(run_dir, "snapshots")
+    return (not finished(run_dir) and os.path.isdir(snapshots)
+            and any(n.endswith(".h5") for n in os.listdir(snapshots)))
+
+
 def run_once(binary: str, case: str, out: str, sets: list[str], threads: int, label: str) -> str:
-    """Runs the case into out (quiet, --overwrite) unless it finished there before; returns out."""
+    """Runs the case into out (quiet) unless it finished there before: an
+    interrupted run continues from its last snapshot (--restart latest, the
+    same sets), any other starts afresh (--overwrite). Returns out."""
     if finished(out):
         return out
-    cmd = [binary, case, "--output", out, "--overwrite", "--quiet", "--threads", str(threads)]
+    start = ["--restart", "latest"] if interrupted(out) else ["--overwrite"]
+    cmd = [binary, case, "--output", out, *start, "--quiet", "--threads", str(threads)]
     for s in sets:
         cmd += ["--set", s]
     print(f"{label}:", " ".join(cmd), flush=True)

@@ -526,6 +526,51 @@ class TestTableAndPlot(unittest.TestCase):
             self.assertIn("live/total % at step 5", p.stdout)
 
 
+class TestStudyRuns(unittest.TestCase):
+    """scripts/study_runs.py's run_once (the resolution studies): a finished
+    run is kept, an interrupted one continues from its last snapshot, any
+    other starts afresh."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp()
+        self.calls = os.path.join(self.tmp, "calls.txt")
+        self.binary = os.path.join(self.tmp, "coralsph")
+        with open(self.binary, "w") as f:  # records its arguments, then finishes the run
+            f.write(f"#!{sys.executable}\nimport os, sys\n"
+                    f"open({self.calls!r}, 'a').write(' '.join(sys.argv[1:]) + '\\n')\n"
+                    "out = sys.argv[sys.argv.index('--output') + 1]\n"
+                    "os.makedirs(out, exist_ok=True)\n"
+                    "open(os.path.join(out, 'run.log'), 'a').write('finished at t = 1 s\\n')\n")
+        os.chmod(self.binary, 0o755)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def arguments(self):
+        with open(self.calls) as f:
+            return f.read().splitlines()
+
+    def test_fresh_interrupted_and_finished_runs(self):
+        import study_runs
+        fresh, cut = os.path.join(self.tmp, "fresh"), os.path.join(self.tmp, "cut")
+        os.makedirs(os.path.join(cut, "snapshots"))
+        open(os.path.join(cut, "snapshots", "snapshot_000003.h5"), "w").close()
+        open(os.path.join(cut, "run.log"), "w").write("started\n")
+        self.assertTrue(study_runs.interrupted(cut))
+        self.assertFalse(study_runs.interrupted(fresh))
+        for out in (fresh, cut):
+            study_runs.run_once(self.binary, "case.yaml", out, ["particles.spacing=0.01"], 1, "test")
+        first, second = self.arguments()
+        self.assertIn("--overwrite", first.split())
+        self.assertNotIn("--restart", first.split())
+        self.assertIn("--restart latest", second)
+        self.assertNotIn("--overwrite", second.split())
+        self.assertIn("--set particles.spacing=0.01", second)
+        study_runs.run_once(self.binary, "case.yaml", cut, [], 1, "test")  # finished now: not run again
+        self.assertEqual(len(self.arguments()), 2)
+        self.assertFalse(study_runs.interrupted(cut))
+
+
 class TestRealBinary(unittest.TestCase):
     def test_tiny_case(self):
         binary = REAL_BINARY

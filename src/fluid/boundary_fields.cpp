@@ -59,9 +59,5 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   }
 }
 
-void build_fluid_runs(const ParticleSet& p, FluidRuns& runs) {
-  build_fluid_runs(p.size(), [&](std::size_t i) { return is_fluid(p.kind[i]); }, runs);
-}
-
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -45,7 +45,8 @@ void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& 
 }
 
 void density_diffusion_rate(const ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
-                            const FluidProperties& fluid, double delta, std::vector<double>& rate) {
+                            const FluidProperties& fluid, double delta, std::vector<double>& rate,
+                            const FluidRuns& fluid_runs) {
   const std::size_t n = p.size();
   rate.assign(n, 0.0);
   const double support2 = kernel.support_radius() * kernel.support_radius();
@@ -57,8 +58,7 @@ void density_diffusion_rate(const ParticleSet& p, const CellGrid& grid, const We
     if (!is_fluid(p.kind[i])) continue;
     const double rhoi = p.density[i];
     double sum = 0.0;
-    for_each_neighbour(grid, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
-      if (j == i || !is_fluid(p.kind[j])) return;
+    for_each_fluid_neighbour(grid, fluid_runs, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
       const double v_fw = p.mass[j] / p.density[j] * kernel.gradient_factor(r2);
       sum += density_diffusion_term(v_fw, rhoi, p.density[j], -hydrostatic_gradient.dot(rij));
     });

@@ -185,7 +185,8 @@ double compute_rates(SolverState& s, bool euler) {
                        cfg.background_pressure, s.rates, food_diffusivity, cfg.numerics.mixed_precision_pairs,
                        cfg.numerics.shifting_coefficient > 0.0);
   if (cfg.numerics.density_diffusion > 0.0)
-    density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, cfg.numerics.density_diffusion, s.diffusion_rate);
+    density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, cfg.numerics.density_diffusion, s.diffusion_rate,
+                           s.fluid_runs);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
   s.rates.max_acceleration = max_over_ranks(s.slabs.comm, s.rates.max_acceleration);

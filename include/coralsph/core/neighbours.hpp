@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "coralsph/core/particles.hpp"
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
@@ -242,6 +243,11 @@ inline void build_fluid_runs(std::size_t n, IsFluid&& is_fluid, FluidRuns& runs)
     if (is_fluid(i)) runs.index.push_back(static_cast<std::uint32_t>(i));
   }
   runs.before[n] = static_cast<std::uint32_t>(runs.index.size());
+}
+
+// FluidRuns of the particles' kinds as they are now (the fluid kind alone).
+inline void build_fluid_runs(const ParticleSet& p, FluidRuns& runs) {
+  build_fluid_runs(p.size(), [&](std::size_t i) { return is_fluid(p.kind[i]); }, runs);
 }
 
 // for_each_neighbour_range over the fluid alone: f(first, last, shift) with

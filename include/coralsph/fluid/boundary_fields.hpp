@@ -31,9 +31,6 @@ void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, cons
                      std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
                      std::vector<double>* wall_density_rate = nullptr);
 
-// FluidRuns of the particles' kinds as they are now.
-void build_fluid_runs(const ParticleSet& particles, FluidRuns& runs);
-
 // The same, with the fluid runs of the particles as they are now.
 inline void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
                             const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,

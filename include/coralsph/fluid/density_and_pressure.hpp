@@ -25,8 +25,17 @@ void smooth_density(ParticleSet& particles, const CellGrid& grid, const Wendland
 // The delta-SPH density diffusion rate of every particle, kg/m^3/s
 // (fluid/equations/density_diffusion.hpp: delta h c sum_j psi_ij . grad W_ij V_j
 // over fluid neighbours; 0 for the others), from the current densities.
+// fluid_runs: the set's fluid particles (build_fluid_runs), the only neighbours it takes.
 void density_diffusion_rate(const ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
-                            const FluidProperties& fluid, double delta, std::vector<double>& rate);
+                            const FluidProperties& fluid, double delta, std::vector<double>& rate,
+                            const FluidRuns& fluid_runs);
+// The same, with the fluid runs of the particles as they are now.
+inline void density_diffusion_rate(const ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
+                                   const FluidProperties& fluid, double delta, std::vector<double>& rate) {
+  FluidRuns runs;
+  build_fluid_runs(particles, runs);
+  density_diffusion_rate(particles, grid, kernel, fluid, delta, rate, runs);
+}
 
 // Adds dt * rate to the density and to the Verlet previous density (the
 // level the next Verlet step starts from), as smooth_density does with its
