@@ -48,7 +48,7 @@ check_case() {
 
 check_case "$src/cases/poiseuille.yaml" poiseuille --set time.end=0.1 --set output.every=0.05
 check_case "$src/cases/couette.yaml" couette --set time.end=0.1 --set output.every=0.05
-# The cavity re-partitioned at every sort whose balance moved (numerics.rebalance_above=0): still bitwise.
+# The cavity re-partitioned at every sort where a better balanced cut exists (numerics.rebalance_above=0): still bitwise.
 check_case "$src/cases/cavity_re100.yaml" cavity --set particles.spacing=0.02 --set time.end=1.0 --set output.every=0.25 \
   --set numerics.rebalance_above=0
 grep -q "; [1-9][0-9]* repartitions" "$tmp/cavity.4/run.log" ||
