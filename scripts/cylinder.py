@@ -140,9 +140,8 @@ def read_reference(path=REFERENCE):
         return {row["quantity"]: (float(row["lower"]), float(row["upper"])) for row in csv.DictReader(f)}
 
 
-def coefficients(run_dir, window, body, since=None):
-    """Means of c_D and c_L over the last window s of forces.csv, or from time since on,
-    and their standard deviations over the same rows (the force signal's noise).
+def force_rows(run_dir, window, body, since=None):
+    """The times, c_D and c_L of forces.csv's rows in the last window s, or from time since on.
 
     A 3D forces.csv (Fz present) gives them from Fx, Fy over the benchmark's D H."""
     forces = cio.read_forces_csv(run_dir, body)
@@ -158,8 +157,33 @@ def coefficients(run_dir, window, body, since=None):
     late = t >= (t[-1] - window if since is None else since)
     if not late.any():
         raise cio.OutputError(f"{run_dir}/forces.csv has no row at or after t = {since} s")
-    c_d, c_l = np.array(forces["c_D"])[late], np.array(forces["c_L"])[late]
+    return t[late], np.array(forces["c_D"])[late], np.array(forces["c_L"])[late]
+
+
+def coefficients(run_dir, window, body, since=None):
+    """Means of c_D and c_L over the rows of force_rows, and their standard
+    deviations over the same rows (the force signal's noise)."""
+    _, c_d, c_l = force_rows(run_dir, window, body, since)
     return float(np.mean(c_d)), float(np.mean(c_l)), float(np.std(c_d)), float(np.std(c_l))
+
+
+def averaging_for(t, values, tolerance=0.01):
+    """The shortest averaging time, s, at which the mean over every window of
+    rows of that length lies within tolerance (relative) of the mean of all
+    the rows: how long a signal must be averaged for an answer to that
+    tolerance. NaN when no window shorter than all the rows does."""
+    values = np.asarray(values, dtype=float)
+    n = len(values)
+    if n < 2:
+        return float("nan")
+    mean = np.mean(values)
+    step = (t[-1] - t[0]) / (n - 1)
+    sums = np.concatenate(([0.0], np.cumsum(values)))
+    for k in range(1, n):
+        means = (sums[k:] - sums[:-k]) / k
+        if np.max(np.abs(means - mean)) <= tolerance * abs(mean):
+            return float(k * step)
+    return float("nan")
 
 
 def figure(snap, path, h):
@@ -206,7 +230,8 @@ def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     --snapshots. The spread: the standard error of the mean dp over the
     snapshots (NaN for one)."""
     paths = cio.list_snapshots(run_dir, required=True)
-    c_d, c_l, sd_d, sd_l = coefficients(run_dir, window, body, since)
+    t, drag, lift = force_rows(run_dir, window, body, since)
+    c_d, c_l, sd_d, sd_l = (float(np.mean(drag)), float(np.mean(lift)), float(np.std(drag)), float(np.std(lift)))
     dps, profiles = [], []
     three_d = False
     for path in (paths if since is not None else paths[-snapshots:]):
@@ -225,7 +250,8 @@ def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     values = {"drag_coefficient": c_d, "lift_coefficient": c_l, "pressure_difference": float(np.mean(dps))}
     if not three_d:
         values["recirculation_length"] = wake_end(xs, np.mean(profiles, axis=0))
-    return values, snap, {"snapshots": len(dps), "dp_standard_error": spread, "c_D_std": sd_d, "c_L_std": sd_l}
+    return values, snap, {"snapshots": len(dps), "dp_standard_error": spread, "c_D_std": sd_d, "c_L_std": sd_l,
+                          "c_D_averaging_1pc": averaging_for(t, drag)}
 
 
 def main(argv=None):
@@ -255,6 +281,7 @@ def main(argv=None):
     print(f"({spread['snapshots']} snapshots; standard error of the mean dp {spread['dp_standard_error']:.2g})")
     print(f"(noise of forces.csv's rows: standard deviation of c_D {spread['c_D_std']:.3g}, "
           f"{100 * spread['c_D_std'] / abs(values['drag_coefficient']):.1f} % of its mean; of c_L {spread['c_L_std']:.3g})")
+    print(f"(a mean of c_D within 1 % of the window's needs {spread['c_D_averaging_1pc']:.3g} s of averaging)")
     if a.output:
         with open(a.output, "w", newline="") as f:
             w = csv.writer(f)

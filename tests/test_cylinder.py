@@ -13,6 +13,7 @@ or matplotlib the run fails with one line saying what is missing.
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -94,6 +95,20 @@ class CylinderTest(unittest.TestCase):
         # at the surface within 1 %, the kernel average of u_x within 1 %.
         self.assertAlmostEqual(values["pressure_difference"], DP, delta=0.01 * DP)
         self.assertAlmostEqual(values["recirculation_length"], L_A, delta=0.01 * L_A)
+
+    def test_averaging_time_for_a_one_percent_answer(self):
+        t = np.arange(0.0, 10.0, 0.01)
+        # A steady signal: one row is enough.
+        self.assertAlmostEqual(cylinder.averaging_for(t, np.full(len(t), 5.58)), 0.01, places=9)
+        # A 2 % oscillation of period 0.5 s: a window of length L leaves
+        # 2 % sinc(pi L / 0.5), within 1 % from L = 0.302 s on.
+        wave = 1.0 + 0.02 * np.sin(2 * np.pi * t / 0.5)
+        self.assertAlmostEqual(cylinder.averaging_for(t, wave), 0.30, delta=0.015)
+        # Twice the amplitude: sinc within 1/4, from L = 0.39 s on.
+        self.assertAlmostEqual(cylinder.averaging_for(t, 1.0 + 0.04 * np.sin(2 * np.pi * t / 0.5)), 0.39, delta=0.015)
+        # A drift (not noise) needs nearly the whole series; a single row, no window.
+        self.assertGreater(cylinder.averaging_for(t, 1.0 + 0.05 * t), 9.0)
+        self.assertTrue(math.isnan(cylinder.averaging_for(t[:1], [5.58])))
 
     def test_command_line_writes_the_table_and_the_figure(self):
         out = os.path.join(self.tmp.name, "st.csv")
