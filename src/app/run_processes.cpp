@@ -20,7 +20,7 @@ std::string processes_text(const Run& r) {
   const SlabCounts n = slab_counts(r.s.slabs, r.s.particles, r.s.grid);
   const std::vector<int> owned = all_ints(r.comm, static_cast<int>(n.owned));
   const std::vector<int> halo = all_ints(r.comm, static_cast<int>(n.halo));
-  const std::vector<int> load = all_ints(r.comm, static_cast<int>(n.load));
+  const std::vector<double> load = all_doubles(r.comm, {static_cast<double>(n.load)});  // may pass an int's range
   const std::vector<int>& first = r.s.slabs.first_layer;
   std::ostringstream t;
   t << "; " << r.comm.size << " processes, slabs of layers across " << "xyz"[kSlabAxis] << ":";
@@ -30,7 +30,7 @@ std::string processes_text(const Run& r) {
     owned_total += owned[q];
     halo_total += halo[q];
     load_total += load[q];
-    load_most = std::max(load_most, static_cast<double>(load[q]));
+    load_most = std::max(load_most, load[q]);
   }
   t << "; halo " << 100.0 * halo_total / owned_total << " % of the particles; most loaded rank "
     << 100.0 * (load_most * r.comm.size / load_total - 1.0) << " % over the mean; " << r.s.slabs.repartitions

@@ -21,7 +21,9 @@ namespace coralsph {
 // 24 B more (two pair-loop arrays, one rate): 514 B at the largest. The
 // mixed-precision pair loop's single rows add 32 B (48 B with the transport
 // velocity; food runs have none): 474 B for the transport velocity, 1.35
-// times under the estimate.
+// times under the estimate. The boundary pass's fluid runs and the walls'
+// continuity rate add 16 B (530 B at the largest, 1.2 times under it; in
+// 3D 788 B, 1.46 times under).
 // In 3D every vector field has a third component and the pair loop's rows
 // are longer: cases/coral_quick_3d.yaml (28 800 particles, 2 threads) peaks
 // at 36.2 MiB, 772 B a particle above the 15 MiB base; 1152 B is 1.5 x that.
