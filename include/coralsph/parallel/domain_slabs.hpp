@@ -51,7 +51,7 @@ SlabDecomposition make_slab_decomposition(const Communicator& comm);
 // A particle's share of a step's work, in fifths of a fluid particle's: 5
 // for fluid and buffer particles, 2 for the rest (walls, bodies, seabed,
 // coral), whose passes walk only the fluid near them (a wall particle costs
-// 0.4 of a fluid one, measured in docs/parallel.md). Growth, which turns
+// 0.36 of a fluid one, measured in docs/parallel.md). Growth, which turns
 // fluid into coral in place, thus lightens the colony's slabs.
 constexpr std::uint64_t kFluidLoad = 5, kBoundaryLoad = 2;
 inline std::uint64_t particle_load(Kind kind) {
