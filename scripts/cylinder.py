@@ -160,11 +160,14 @@ def force_rows(run_dir, window, body, since=None):
     return t[late], np.array(forces["c_D"])[late], np.array(forces["c_L"])[late]
 
 
-def coefficients(run_dir, window, body, since=None):
-    """Means of c_D and c_L over the rows of force_rows, and their standard
-    deviations over the same rows (the force signal's noise)."""
-    _, c_d, c_l = force_rows(run_dir, window, body, since)
+def row_statistics(c_d, c_l):
+    """Means of c_D and c_L over the rows, and their standard deviations (the force signal's noise)."""
     return float(np.mean(c_d)), float(np.mean(c_l)), float(np.std(c_d)), float(np.std(c_l))
+
+
+def coefficients(run_dir, window, body, since=None):
+    """row_statistics of force_rows."""
+    return row_statistics(*force_rows(run_dir, window, body, since)[1:])
 
 
 def averaging_for(t, values, tolerance=0.01):
@@ -231,7 +234,7 @@ def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     snapshots (NaN for one)."""
     paths = cio.list_snapshots(run_dir, required=True)
     t, drag, lift = force_rows(run_dir, window, body, since)
-    c_d, c_l, sd_d, sd_l = (float(np.mean(drag)), float(np.mean(lift)), float(np.std(drag)), float(np.std(lift)))
+    c_d, c_l, sd_d, sd_l = row_statistics(drag, lift)
     dps, profiles = [], []
     three_d = False
     for path in (paths if since is not None else paths[-snapshots:]):

@@ -18,19 +18,21 @@ int agreed(const Run& r, int code) { return static_cast<int>(max_over_ranks(r.co
 std::string processes_text(const Run& r) {
   if (!r.comm.parallel() || r.s.slabs.holds_whole_set) return "";
   const SlabCounts n = slab_counts(r.s.slabs, r.s.particles, r.s.grid);
-  const std::vector<int> owned = all_ints(r.comm, static_cast<int>(n.owned));
-  const std::vector<int> halo = all_ints(r.comm, static_cast<int>(n.halo));
-  const std::vector<double> load = all_doubles(r.comm, {static_cast<double>(n.load)});  // may pass an int's range
+  // Rank q's owned, halo and load at 3q, 3q + 1, 3q + 2 (a load may pass an int's range).
+  const std::vector<double> counts = all_doubles(
+      r.comm, {static_cast<double>(n.owned), static_cast<double>(n.halo), static_cast<double>(n.load)});
   const std::vector<int>& first = r.s.slabs.first_layer;
   std::ostringstream t;
   t << "; " << r.comm.size << " processes, slabs of layers across " << "xyz"[kSlabAxis] << ":";
   double owned_total = 0, halo_total = 0, load_total = 0, load_most = 0;
   for (int q = 0; q < r.comm.size; ++q) {
-    t << (q ? ", " : " ") << first[q] << "-" << first[q + 1] - 1 << " (" << owned[q] << " + " << halo[q] << " halo)";
-    owned_total += owned[q];
-    halo_total += halo[q];
-    load_total += load[q];
-    load_most = std::max(load_most, load[q]);
+    const double owned = counts[3 * q], halo = counts[3 * q + 1], load = counts[3 * q + 2];
+    t << (q ? ", " : " ") << first[q] << "-" << first[q + 1] - 1 << " (" << static_cast<long long>(owned) << " + "
+      << static_cast<long long>(halo) << " halo)";
+    owned_total += owned;
+    halo_total += halo;
+    load_total += load;
+    load_most = std::max(load_most, load);
   }
   t << "; halo " << 100.0 * halo_total / owned_total << " % of the particles; most loaded rank "
     << 100.0 * (load_most * r.comm.size / load_total - 1.0) << " % over the mean; " << r.s.slabs.repartitions

@@ -54,7 +54,7 @@ TEST_CASE("The fluid walk meets each fluid neighbour in the whole walk's order, 
   CellGrid grid = coralsph_test::sorted_grid(p, d, support);
   FluidRuns runs;
   build_fluid_runs(p, runs);
-  REQUIRE(runs.covers(p.size()));
+  REQUIRE(runs.before.size() == p.size() + 1);
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::vector<std::pair<std::uint32_t, double>> whole, fluid;

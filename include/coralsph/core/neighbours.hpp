@@ -230,24 +230,18 @@ inline void for_each_neighbour_range(const CellGrid& grid, const Cell& cell, F&&
 struct FluidRuns {
   std::vector<std::uint32_t> before;  // before[k]: how many of particles [0, k) are fluid, k = 0 .. n
   std::vector<std::uint32_t> index;   // the fluid particles' indices, ascending
-  bool covers(std::size_t n) const { return before.size() == n + 1; }
 };
 
-// FluidRuns of n particles, is_fluid(i) saying which are fluid.
-template <class IsFluid>
-inline void build_fluid_runs(std::size_t n, IsFluid&& is_fluid, FluidRuns& runs) {
+// FluidRuns of the particles' kinds as they are now (the fluid kind alone).
+inline void build_fluid_runs(const ParticleSet& p, FluidRuns& runs) {
+  const std::size_t n = p.size();
   runs.before.resize(n + 1);
   runs.index.clear();
   for (std::size_t i = 0; i < n; ++i) {
     runs.before[i] = static_cast<std::uint32_t>(runs.index.size());
-    if (is_fluid(i)) runs.index.push_back(static_cast<std::uint32_t>(i));
+    if (is_fluid(p.kind[i])) runs.index.push_back(static_cast<std::uint32_t>(i));
   }
   runs.before[n] = static_cast<std::uint32_t>(runs.index.size());
-}
-
-// FluidRuns of the particles' kinds as they are now (the fluid kind alone).
-inline void build_fluid_runs(const ParticleSet& p, FluidRuns& runs) {
-  build_fluid_runs(p.size(), [&](std::size_t i) { return is_fluid(p.kind[i]); }, runs);
 }
 
 // for_each_neighbour_range over the fluid alone: f(first, last, shift) with
@@ -283,6 +277,8 @@ inline void for_each_neighbour(const CellGrid& grid, const std::vector<Vec>& pos
 }
 
 // for_each_neighbour over the fluid particles alone (runs of the same set).
+// Its own loop: for_each_neighbour's shared through an index function ran
+// the 3D step at 0.98-0.99 of this speed (coralsph_bench, 40 000 particles).
 template <class F>
 inline void for_each_fluid_neighbour(const CellGrid& grid, const FluidRuns& runs, const std::vector<Vec>& position,
                                      std::size_t i, double support2, F&& f) {
