@@ -18,9 +18,10 @@ namespace {
 // in one row of cells (2D) or in the rows of a tile (3D: LaneGroup), each
 // neighbour j against all of them in single precision (the group is the
 // vector, j is broadcast: no gathers), positions relative to the group's
-// first particle. The union of the group's blocks holds about five times a
-// lane's neighbours as candidates in 2D (eight in 3D), a price the
-// vectors more than pay back; the lane count suits the CPU's vector width
+// first particle. The union of the group's blocks, cut to the cells within
+// the support of the group's box (lane_reach), holds about 4.5 times a
+// lane's neighbours as candidates in 2D (5.4 in 3D), a price the vectors
+// more than pay back; the lane count suits the CPU's vector width
 // (kPairLanes; the timings in docs/performance.md).
 constexpr int kLanes = kPairLanes;
 constexpr std::size_t kLaneBytes = sizeof(float) * kLanes;  // one vector's alignment
@@ -195,6 +196,28 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
   }
 }
 
+// The reach of a group's fluid lanes (BlockReach): the cells of their
+// block that may hold a particle within the support of their box. The whole
+// block holds 1.48 times these cells' candidates in 3D, 1.11 times in 2D
+// (coralsph_bench, 40 000 particles). A candidate beyond the support adds +0
+// or -0 to every lane's sums, which leaves a sum that began at +0 as it is:
+// leaving it out changes no bit. The margin covers the float rounding of r2.
+inline BlockReach lane_reach(const PairArrays& a, const PairConstants& c, const std::uint32_t (&index)[kLanes],
+                             int count) {
+  BlockReach reach;
+  reach.lo = Vec::Constant(1e300);
+  reach.hi = Vec::Constant(-1e300);
+  for (int l = 0; l < count; ++l) {
+    if (a.boundary[index[l]]) continue;
+    for (int d = 0; d < kDimension; ++d) {
+      reach.lo[d] = std::min(reach.lo[d], a.r[d][index[l]]);
+      reach.hi[d] = std::max(reach.hi[d], a.r[d][index[l]]);
+    }
+  }
+  reach.radius2 = c.support2 * 1.0001;
+  return reach;
+}
+
 // The rates of the fluid particles of group g in mixed precision. Returns false, writing nothing, where the
 // group's block does not fit the grid (a short periodic axis). The sums over
 // the block in float (per-row sums in double cost speed and gain no accuracy
@@ -236,7 +259,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
                         static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2)};
   alignas(kLaneBytes) float sums[kLaneSums][kLanes] = {};
   if (!block_fits(grid, lo, hi)) return false;
-  for_each_block_range(grid, lo, hi, [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
+  for_each_block_range_near(grid, lo, hi, lane_reach(a, c, index, count), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
     add_lane_row<kTransport, kGradient>(a, p, k, b, e, shifted(r0, s), sums);
   });
   for (int l = 0; l < count; ++l) {

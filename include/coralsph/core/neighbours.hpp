@@ -3,7 +3,9 @@
 // reordered by cell so that the particles of one cell are contiguous in memory;
 // loops then gather over the block of cells around each particle (3 x 3, or 3 x 3 x 3 in 3D, at reach 1).
 #include <array>
+#include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -136,17 +138,47 @@ inline Cell cell_of_point(const CellGrid& grid, const Point& p) {
   return c;
 }
 
+// The points a block search serves (for_each_block_range_near): their box
+// and the square of the distance within which a candidate may matter. A
+// cell whose particles all lie farther from the box (each within the grid's
+// slack of its cell) is left out.
+struct BlockReach {
+  Vec lo = Vec::Zero(), hi = Vec::Zero();  // m
+  double radius2 = 0.0;                    // m^2
+};
+
 namespace detail {
+// The whole block: no cell left out.
+struct WholeBlock {};
+
+// The squared gap along axis d between reach's box and the particles of cell
+// layer o (unwrapped: an image layer beyond a periodic end lies there). An
+// edge layer also holds the particles clamped into it from beyond the grid.
+inline double layer_gap2(const CellGrid& grid, const BlockReach& reach, int d, int o) {
+  const int n = grid.cells[d];  // o lies within a period of the grid: [-n, 2n)
+  const double low = o == 0 || o == n ? -1e300 : grid.origin[d] + o * grid.cell_size[d] - grid.slack;
+  const double high = o == n - 1 || o == -1 ? 1e300 : grid.origin[d] + (o + 1) * grid.cell_size[d] + grid.slack;
+  const double gap = std::max(std::max(reach.lo[d] - high, low - reach.hi[d]), 0.0);
+  return gap * gap;
+}
+
 // The rows along x of for_each_block_range: axes kAxis..1 of the widened
 // block in increasing order (the outer axis outermost), each row's cell and
-// periodic shift in row and shift.
-template <int kAxis, class F>
-inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell& hi, Cell& row, Vec& shift, F& f) {
+// periodic shift in row and shift; f(gap2) with the row's squared gap to
+// reach's box (0 for the whole block).
+template <int kAxis, class Reach, class F>
+inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach,
+                               double gap2, Cell& row, Vec& shift, F& f) {
   if constexpr (kAxis == 0) {
-    f();
+    f(gap2);
   } else {
-    const int n = grid.cells[kAxis], reach = grid.reach;
-    for (int o = lo[kAxis] - reach; o <= hi[kAxis] + reach; ++o) {
+    const int n = grid.cells[kAxis], width = grid.reach;
+    for (int o = lo[kAxis] - width; o <= hi[kAxis] + width; ++o) {
+      double row_gap2 = gap2;
+      if constexpr (!std::is_same_v<Reach, WholeBlock>) {
+        row_gap2 += layer_gap2(grid, reach, kAxis, o);
+        if (row_gap2 > reach.radius2) continue;
+      }
       int c = o;
       double s = 0.0;
       if (c < 0 || c >= n) {
@@ -162,9 +194,56 @@ inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell&
       }
       row[kAxis] = c;
       shift[kAxis] = s;
-      for_each_block_row<kAxis - 1>(grid, lo, hi, row, shift, f);
+      for_each_block_row<kAxis - 1>(grid, lo, hi, reach, row_gap2, row, shift, f);
     }
   }
+}
+
+// The first and last cell along x of a row of for_each_block_range: the
+// block's, or with a BlockReach those whose particles may lie within its
+// radius of the box given the row's gap2.
+template <class Reach>
+inline std::pair<int, int> row_cells(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach,
+                                     double gap2) {
+  int first = lo[0] - grid.reach, last = hi[0] + grid.reach;
+  if constexpr (!std::is_same_v<Reach, WholeBlock>) {
+    while (first <= last && gap2 + layer_gap2(grid, reach, 0, first) > reach.radius2) ++first;
+    while (last >= first && gap2 + layer_gap2(grid, reach, 0, last) > reach.radius2) --last;
+  }
+  return {first, last};
+}
+
+template <class Reach, class F>
+inline void for_each_block_range_of(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach, F&& f) {
+  const int nx = grid.cells[0];
+  Cell row = lo;
+  Vec shift = Vec::Zero();
+  auto each_row = [&](double gap2) {
+    const auto [first_x, last_x] = row_cells(grid, lo, hi, reach, gap2);
+    if (first_x > last_x) return;
+    if (first_x >= 0 && last_x < nx) {
+      Cell first = row, last = row;
+      first[0] = first_x;
+      last[0] = last_x;
+      f(grid.cell_start[grid.cell_index(first)], grid.cell_start[grid.cell_index(last) + 1],
+        static_cast<const Vec&>(shift));
+      return;
+    }
+    for (int x = first_x; x <= last_x; ++x) {
+      int c = x;
+      shift[0] = 0.0;
+      if (c < 0 || c >= nx) {
+        if (!grid.periodic[0]) continue;
+        shift[0] = c < 0 ? -grid.period[0] : grid.period[0];
+        c = c < 0 ? c + nx : c - nx;
+      }
+      row[0] = c;
+      const int k = grid.cell_index(row);
+      f(grid.cell_start[k], grid.cell_start[k + 1], static_cast<const Vec&>(shift));
+    }
+    shift[0] = 0.0;
+  };
+  for_each_block_row<kDimension - 1>(grid, lo, hi, reach, 0.0, row, shift, each_row);
 }
 }  // namespace detail
 
@@ -180,33 +259,16 @@ inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell&
 // each comes once.
 template <class F>
 inline void for_each_block_range(const CellGrid& grid, const Cell& lo, const Cell& hi, F&& f) {
-  const int nx = grid.cells[0], reach = grid.reach;
-  Cell row = lo;
-  Vec shift = Vec::Zero();
-  auto each_row = [&]() {
-    if (lo[0] >= reach && hi[0] + reach < nx) {
-      Cell first = row, last = row;
-      first[0] = lo[0] - reach;
-      last[0] = hi[0] + reach;
-      f(grid.cell_start[grid.cell_index(first)], grid.cell_start[grid.cell_index(last) + 1],
-        static_cast<const Vec&>(shift));
-      return;
-    }
-    for (int x = lo[0] - reach; x <= hi[0] + reach; ++x) {
-      int c = x;
-      shift[0] = 0.0;
-      if (c < 0 || c >= nx) {
-        if (!grid.periodic[0]) continue;
-        shift[0] = c < 0 ? -grid.period[0] : grid.period[0];
-        c = c < 0 ? c + nx : c - nx;
-      }
-      row[0] = c;
-      const int k = grid.cell_index(row);
-      f(grid.cell_start[k], grid.cell_start[k + 1], static_cast<const Vec&>(shift));
-    }
-    shift[0] = 0.0;
-  };
-  detail::for_each_block_row<kDimension - 1>(grid, lo, hi, row, shift, each_row);
+  detail::for_each_block_range_of(grid, lo, hi, detail::WholeBlock{}, f);
+}
+
+// for_each_block_range without the cells whose particles all lie beyond
+// reach.radius2 of reach's box (lo..hi the cells of the box's points): the
+// same candidates in the same order, less those that cannot be neighbours.
+template <class F>
+inline void for_each_block_range_near(const CellGrid& grid, const Cell& lo, const Cell& hi, const BlockReach& reach,
+                                      F&& f) {
+  detail::for_each_block_range_of(grid, lo, hi, reach, f);
 }
 
 // Whether for_each_block_range visits each cell once for this box: it is
