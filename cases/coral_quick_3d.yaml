@@ -23,9 +23,9 @@
 #   across the periodic seam along x from step 16, after which growth.csv's
 #   colony_width (a bounding box) spans the period.
 #
-# Measured (20 growth steps, 2 threads, a machine shared with other runs at
-# a load of 6 on 2 cores): 13 050 steps in 27 minutes; at step 20 2 695
-# coral particles, 1 396 live (live/total 0.52), colony height 0.70 m.
+# Measured (20 growth steps, 2 threads, beside two runs at the lowest
+# priority): 13 050 steps in 2 minutes (3.2 million particle-steps/s); at
+# step 20 2 695 coral particles, 1 396 live (live/total 0.52), colony height 0.70 m.
 name: coral_quick_3d
 dimensions: 3
 particles:
