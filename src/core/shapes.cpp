@@ -244,6 +244,86 @@ bool inside_body(const Obstacle& o, const Vec& p) {
   return false;
 }
 
+namespace {
+// The point of segment a-b nearest p.
+PlaneVec nearest_on_segment(const PlaneVec& a, const PlaneVec& b, const PlaneVec& p) {
+  const PlaneVec ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
+// The point of triangle abc nearest p (Ericson 2005, Real-Time Collision
+// Detection, 5.1.5: the Voronoi regions of its corners, edges and face).
+Vec nearest_on_triangle(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
+  const Vec ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Vec cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denominator = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
+
+// The way from p to the nearest face of the box lo-hi (p inside).
+Vec box_face(const Vec& lo, const Vec& hi, const Vec& p) {
+  Vec out = Vec::Zero();
+  double depth = std::numeric_limits<double>::infinity();
+  for (int d = 0; d < kDimension; ++d) {
+    if (p[d] - lo[d] < depth) {
+      depth = p[d] - lo[d];
+      out = Vec::Zero();
+      out[d] = -depth;
+    }
+    if (hi[d] - p[d] < depth) {
+      depth = hi[d] - p[d];
+      out = Vec::Zero();
+      out[d] = depth;
+    }
+  }
+  return out;
+}
+
+// The way from p to the nearest point of the polygon's outline (in the plane).
+Vec polygon_face(const std::vector<PlaneVec>& polygon, const Vec& p) {
+  const PlaneVec q = plane_of(p);
+  PlaneVec best = q;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const PlaneVec c = nearest_on_segment(polygon[k], polygon[(k + 1) % polygon.size()], q);
+    if ((c - q).squaredNorm() < best2) {
+      best2 = (c - q).squaredNorm();
+      best = c;
+    }
+  }
+  return from_plane(best - q);
+}
+
+// The way from p to the nearest point of a triangulated surface.
+Vec surface_face(const std::vector<Vec>& corners, const Vec& p) {
+  Vec best = p;
+  double best2 = std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t + 2 < corners.size(); t += 3) {
+    const Vec c = nearest_on_triangle(p, corners[t], corners[t + 1], corners[t + 2]);
+    if ((c - p).squaredNorm() < best2) {
+      best2 = (c - p).squaredNorm();
+      best = c;
+    }
+  }
+  return best - p;
+}
+}  // namespace
+
 Vec body_face(const Obstacle& o, const Vec& p) {
   Vec d = p - o.centre;
   switch (o.shape) {
@@ -253,8 +333,12 @@ Vec body_face(const Obstacle& o, const Vec& p) {
     case ObstacleShape::cylinder:
       d[o.axis] = 0.0;
       break;
-    default:
-      return Vec::Zero();
+    case ObstacleShape::box:
+      return box_face(o.min, o.max, p);
+    case ObstacleShape::polygon:
+      return polygon_face(o.vertices, p);
+    case ObstacleShape::stl:
+      return surface_face(o.surface, p);
   }
   const double r = d.norm();
   return r > 0.0 ? Vec((0.5 * o.diameter - r) / r * d) : Vec::Zero();

@@ -27,9 +27,9 @@ void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGr
   for (std::size_t i = 0; i < n; ++i) {
     // Fluid: level itself; buffers: pack_pair_fields, update_buffer_fields.
     if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) continue;
-    // Only a wall particle beside a plane face and a round body's particle
-    // have a way to their face; the others (coral, seabed, boxes, a wall's
-    // extended ends) keep the mirror.
+    // Only a wall particle beside a plane face and a body's particle have a
+    // way to their face; the others (coral, seabed, a wall's extended ends)
+    // keep the mirror.
     const bool face = linear && p.wall_face[i] != Vec::Zero();
     WallFluidSums sums;
     double drho = 0.0;

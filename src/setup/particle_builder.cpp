@@ -464,7 +464,7 @@ ParticleSet build_particles(const CaseConfig& c, std::vector<ParticleRegion>& re
     first = p.size();
     for (const Vec& r : obstacle_points(o, c)) {
       p.push_back(r, Vec::Zero(), c.fluid.reference_density, mass, Kind::wall);
-      p.wall_face.back() = body_face(o, r);  // round bodies: their way to the surface
+      p.wall_face.back() = body_face(o, r);  // its way to the surface
     }
     region("geometry.obstacles." + std::to_string(n) + " (" + o.name + ")", RegionRole::body, first);
   }

@@ -139,3 +139,37 @@ TEST_CASE("3D bodies from STL surfaces: a box's is the box shape's, a ball's hol
     if (is_fluid(p.kind[i]))
       for (const Obstacle& o : stl.obstacles) REQUIRE_FALSE(inside_body(o, p.position[i]));
 }
+
+TEST_CASE("A 3D body particle's way to the surface reaches its nearest point: a box's face, an STL box's, an STL ball's",
+          "[case3d][bodies]") {
+  const CaseConfig box = load_case(kTank);
+  const CaseConfig stl = load_case(kTank, {{"geometry.obstacles", "[{name: ball, shape: stl, file: ball.stl}, "
+                                                                 "{name: block, shape: stl, file: block.stl}]"}});
+  // The STL box (12 triangles) gives each lattice point the box shape's way, to round-off.
+  const Obstacle &block = box.obstacles[1], &stl_block = stl.obstacles[1];
+  const std::vector<Vec> block_points = obstacle_points(block, box);
+  REQUIRE(block_points.size() == 216);
+  for (const Vec& p : block_points) {
+    const Vec face = body_face(block, p);
+    const double depth = std::min((p - block.min).minCoeff(), (block.max - p).minCoeff());
+    CHECK(face.norm() == Approx(depth).margin(1e-15));
+    CHECK(body_face(stl_block, p).norm() == Approx(depth).margin(1e-12));
+    CHECK_FALSE(inside_body(block, p + 1.01 * face));
+  }
+  // The icosphere (radius 40 mm, inscribed in the sphere): the way points
+  // outward from the centre, and its length is the depth below the sphere
+  // less the icosphere's sag (its 1 280 triangles lie up to 0.18 mm inside
+  // the sphere at these points; 0.2 mm allowed, a spacing is 10 mm), never
+  // more than the way to any corner.
+  const Obstacle& ball = stl.obstacles[0];
+  const Vec centre = box.obstacles[0].centre;
+  const double radius = 0.04;
+  for (const Vec& p : obstacle_points(ball, stl)) {
+    const Vec face = body_face(ball, p), out = p - centre;
+    const double depth = radius - out.norm();
+    CHECK(face.norm() <= depth + 1e-12);
+    CHECK(face.norm() >= depth - 2e-4);
+    if (out.norm() > 0.5 * stl.spacing) CHECK(face.dot(out) > 0.99 * face.norm() * out.norm());
+    for (const Vec& corner : ball.surface) REQUIRE(face.norm() <= (p - corner).norm() + 1e-12);
+  }
+}

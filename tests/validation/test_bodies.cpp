@@ -195,3 +195,51 @@ TEST_CASE("Bad obstacles are refused with the key that is wrong", "[bodies][conf
   CHECK(tank_error("[[0.17, 0.075], [0.22, 0.075], [0.22, 0.125], [0.17, 0.125]]",
                    "[[0.17, 0.0], [0.22, 0.0], [0.22, 0.05], [0.17, 0.05]]") == "");
 }
+
+namespace {
+// The least distance from q to the outline, from points every 1e-5 m along its edges.
+double sampled_outline_distance(const std::vector<PlaneVec>& polygon, const PlaneVec& q) {
+  double best = 1e300;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const PlaneVec a = polygon[k], b = polygon[(k + 1) % polygon.size()];
+    const int n = static_cast<int>((b - a).norm() / 1e-5) + 1;
+    for (int s = 0; s <= n; ++s) best = std::min(best, (a + (b - a) * (static_cast<double>(s) / n) - q).norm());
+  }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("A body particle's way to the surface reaches the nearest point of a polygon's outline or a box's face",
+          "[bodies]") {
+  // A concave L (counter-clockwise) and a box, filled on a lattice of 5 mm.
+  Obstacle l;
+  l.shape = ObstacleShape::polygon;
+  l.vertices = {{0.0, 0.0}, {0.1, 0.0}, {0.1, 0.04}, {0.04, 0.04}, {0.04, 0.1}, {0.0, 0.1}};
+  Obstacle box;
+  box.shape = ObstacleShape::box;
+  box.min = Vec(0.0, 0.0);
+  box.max = Vec(0.1, 0.06);
+  int points = 0;
+  for (double x = 0.0025; x < 0.1; x += 0.005)
+    for (double y = 0.0025; y < 0.1; y += 0.005) {
+      const Vec p(x, y);
+      if (inside_body(l, p)) {
+        const Vec face = body_face(l, p);
+        const double sampled = sampled_outline_distance(l.vertices, p);
+        CHECK(face.norm() <= sampled + 1e-12);
+        CHECK(face.norm() >= sampled - 1e-5);
+        // p + face lies on the outline: a hair beyond it is outside, a hair short inside.
+        CHECK_FALSE(inside_body(l, p + 1.01 * face));
+        CHECK(inside_body(l, p + 0.99 * face));
+        ++points;
+      }
+      if (inside_body(box, p)) {
+        const Vec face = body_face(box, p);
+        const double depth = std::min({x, 0.1 - x, y, 0.06 - y});
+        CHECK(face.norm() == Approx(depth).margin(1e-15));
+        CHECK((face.array() == 0.0).count() == 1);  // along one axis
+        CHECK_FALSE(inside_body(box, p + 1.01 * face));
+      }
+    }
+  CHECK(points == 256);  // the L holds 64 % of the 400 sites
+}

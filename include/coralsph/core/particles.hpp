@@ -60,10 +60,10 @@ struct ParticleSet {
   // next step's correction dv = dt a_b (zero without the transport velocity).
   std::vector<Vec> background_acceleration;
   // A wall particle's way to its wall's face: the face's inward normal times
-  // the particle's depth below it, m (build_particles), and a round body's
-  // particle's way to the body's surface (body_face); zero for any other
-  // particle (fluid, coral, seabed, boxes, polygons, STL bodies, buffers, a
-  // wall's extended ends). numerics.wall_velocity: linear reads it.
+  // the particle's depth below it, m (build_particles), and a body's
+  // particle's way to the nearest point of the body's surface (body_face);
+  // zero for any other particle (fluid, coral, seabed, buffers, a wall's
+  // extended ends). numerics.wall_velocity: linear reads it.
   std::vector<Vec> wall_face;
   // Where the particle was when the solver last sorted the particles into the
   // neighbour grid's cells (NaN before the first sort): the cells stay valid

@@ -62,10 +62,12 @@ double surface_volume(const std::vector<Vec>& corners);
 // The body's area (2D: m^2, a body of the vertical plane) or volume (3D: m^3).
 double body_size(const Obstacle& o);
 
-// The way from a particle at p inside a round body (circle, sphere,
-// cylinder) to its surface: the outward normal times the depth, m; a
-// cylinder's is radial (its ends usually stand on a wall). Zero for the
-// other shapes and for a particle on the centre or the axis.
+// The way from a particle at p inside a body to the nearest point of its
+// surface, m: the outward normal times the depth for a round body (circle,
+// sphere; a cylinder's radial, its ends usually standing on a wall; zero on
+// the centre or the axis), to the nearest face of a box, to the nearest
+// point of a polygon's outline (in the plane) or of an STL surface's
+// triangles (Ericson 2005, 5.1.5). Where two faces are as near, the first.
 Vec body_face(const Obstacle& o, const Vec& p);
 
 // The body's bounding box, m (a 2D shape's in the vertical plane).

@@ -32,8 +32,9 @@ struct BoundaryModel {
   // Eq. 27) and its density follows from Eq. 6 (docs/numerics.md).
   bool extrapolate_pressure = false;
   // false: the mirror 2 v_wall - v~ on every boundary particle. true: the
-  // linear extrapolation on wall particles with a plane face
-  // (ParticleSet::wall_face), the mirror elsewhere (coral, seabed, bodies).
+  // linear extrapolation on the wall and body particles that know their way
+  // to the surface (ParticleSet::wall_face), the mirror elsewhere (coral,
+  // seabed, a wall's extended ends).
   bool linear_ghost_velocity = false;
 };
 
