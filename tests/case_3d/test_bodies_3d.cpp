@@ -47,11 +47,14 @@ TEST_CASE("3D bodies are filled with fixed boundary particles of their volume, a
       ++n;
       CHECK(p.kind[i] == Kind::wall);
       CHECK(inside_body(o, p.position[i]));
-      // A round body's particle knows its way to the surface (the sphere's
-      // radius, the cylinder's across its axis); a box's has none.
+      // A body's particle knows its way to the surface (the sphere's
+      // radius, the cylinder's across its axis, a box's to its nearest face).
       Vec out = p.position[i] - o.centre;
       if (o.shape == ObstacleShape::cylinder) out[o.axis] = 0.0;
-      if (o.shape == ObstacleShape::box || out.norm() == 0.0) {
+      if (o.shape == ObstacleShape::box) {
+        CHECK(p.wall_face[i] == body_face(o, p.position[i]));
+        CHECK_FALSE(inside_body(o, p.position[i] + 1.01 * p.wall_face[i]));
+      } else if (out.norm() == 0.0) {
         CHECK(p.wall_face[i] == Vec::Zero());
       } else {
         CHECK(std::abs((out + p.wall_face[i]).norm() - 0.5 * o.diameter) < 1e-12);

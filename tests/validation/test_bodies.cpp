@@ -53,10 +53,14 @@ TEST_CASE("Obstacles are filled with fixed boundary particles and the fluid leav
       ++n;
       CHECK(p.kind[i] == Kind::wall);
       CHECK(p.velocity[i].norm() == 0.0);
-      // A circle's particle knows its way to the surface (the linear ghost
-      // velocity reads it); the polygon's has none.
+      // A body's particle knows its way to the surface (the linear ghost
+      // velocity reads it): a circle's radial, a polygon's to its outline.
       const Vec out = p.position[i] - o.centre;
-      if (o.shape != ObstacleShape::circle || out.norm() == 0.0) {
+      if (o.shape != ObstacleShape::circle) {
+        CHECK(p.wall_face[i] == body_face(o, p.position[i]));
+        CHECK(p.wall_face[i].norm() > 0.0);
+        CHECK_FALSE(inside_obstacle(o, p.position[i] + 1.01 * p.wall_face[i]));
+      } else if (out.norm() == 0.0) {
         CHECK(p.wall_face[i] == Vec::Zero());
       } else {
         CHECK(std::abs((out + p.wall_face[i]).norm() - 0.5 * o.diameter) < 1e-12);
