@@ -83,7 +83,7 @@ TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is the
   // The force after every step over 0.1-0.25 s (the steps as the solver
   // takes them: landing on sample times a few steps apart shortens every few
   // steps and sets this tank ringing), its mean against rho g V: a CI-sized
-  // window that still holds the start's waves (the settled forces, 1-3 s,
+  // window that still holds the start's waves (the later forces, 1-8 s,
   // are in docs/input_output.md). The sphere's and the cylinder's holes in
   // the fluid's lattice are larger than they are (the staircase: 280 points
   // for 268 dx^3, 32 a cross-section for 28.3 dx^2). Measured: box -1.1 %,
