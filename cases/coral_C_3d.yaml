@@ -2,20 +2,21 @@
 # (Couette flow u = z / 6 1/s under a top moving at 0.75 m/s at 4.5 m, band
 # 2-6 cm/s, theta = 0.5, ER0 = 3.1, the eddy viscosity nu = 0.05 m^2/s) over
 # a seabed in a 4 m x 2.5 m x 4.5 m channel, periodic along x (streamwise)
-# and y (lateral). Run it with `coralsph cases/coral_C_3d.yaml --threads 2`
-# (about 40 000 flow steps of 384 000 particles, 600-700 a growth step: some
-# hours on two cores; `--restart latest` continues an interrupted run) and
-# draw it with scripts/plot_colony_3d.py and scripts/growth_curves.py.
+# and y (lateral), 16 growth steps. Run it with
+# `mpirun -np 2 coralsph cases/coral_C_3d.yaml --threads 1` (19 300 flow steps
+# of 384 000 particles, about 40 minutes on two cores; `--restart latest`
+# continues an interrupted run on any process count); docs/growth_model.md
+# gives its growth.csv and pictures.
 #
 # Choices (coral_C.yaml gives the reasoning of the flow's):
 # - spacing: 0.05 m, twice the paper's: at 0.025 m this channel holds 3 million
 #   particles and C's 140 000 flow steps would take days. A growth step
-#   extends the colony by about one spacing, so 60 growth steps grow it about
-#   as high as C's 120 (3.5 m); the band lies 2.4-7.2 spacings above the
-#   seabed (0.12-0.36 m), as in 2D it lies 4.8-14.4;
-# - domain: C's 4.5 m height, which the 2D colony stays 1 m clear of; 4 m
-#   along x and 2.5 m across y, which leave the 2D colony's 1.5 m width
-#   2.5 m and 1 m of water to its periodic images (384 000 particles);
+#   extends the colony by about one spacing; the band lies 2.4-7.2 spacings
+#   above the seabed (0.12-0.36 m), as in 2D it lies 4.8-14.4;
+# - domain: C's 4.5 m height; 4 m along x and 2.5 m across y (384 000
+#   particles). The 3D colony spreads about 0.1 m a growth step across the
+#   flow: at step 16 it is 1.9 m across y, 0.6 m clear of its periodic
+#   image, so the run stops there;
 # - seed: one column 0.3 m high at x = 1.2 m, mid-channel in y (C's seed);
 # - the steady-state test and the speed window as in C, whose time scales are
 #   physical: a diffusion time of (0.2 m)^2 / nu = 0.8 s.
@@ -45,7 +46,7 @@ output:
   every: 500.0             # s; a snapshot also follows every growth step
 growth:
   enabled: true
-  steps: 60
+  steps: 16
   theta: 0.5
   initial_reserves: 3.1
   optimal_speed_band: [0.02, 0.06]   # m/s
