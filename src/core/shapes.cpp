@@ -294,33 +294,35 @@ Vec box_face(const Vec& lo, const Vec& hi, const Vec& p) {
   return out;
 }
 
-// The way from p to the nearest point of the polygon's outline (in the plane).
-Vec polygon_face(const std::vector<PlaneVec>& polygon, const Vec& p) {
-  const PlaneVec q = plane_of(p);
-  PlaneVec best = q;
+// The nearest to q of the points nearest(k) of pieces k = 0 .. count - 1.
+template <class P, class Nearest>
+P nearest_of_pieces(std::size_t count, const P& q, Nearest&& nearest) {
+  P best = q;
   double best2 = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < polygon.size(); ++k) {
-    const PlaneVec c = nearest_on_segment(polygon[k], polygon[(k + 1) % polygon.size()], q);
+  for (std::size_t k = 0; k < count; ++k) {
+    const P c = nearest(k);
     if ((c - q).squaredNorm() < best2) {
       best2 = (c - q).squaredNorm();
       best = c;
     }
   }
-  return from_plane(best - q);
+  return best;
+}
+
+// The way from p to the nearest point of the polygon's outline (in the plane).
+Vec polygon_face(const std::vector<PlaneVec>& polygon, const Vec& p) {
+  const PlaneVec q = plane_of(p);
+  const std::size_t n = polygon.size();
+  const auto edge = [&](std::size_t k) { return nearest_on_segment(polygon[k], polygon[(k + 1) % n], q); };
+  return from_plane(nearest_of_pieces(n, q, edge) - q);
 }
 
 // The way from p to the nearest point of a triangulated surface.
 Vec surface_face(const std::vector<Vec>& corners, const Vec& p) {
-  Vec best = p;
-  double best2 = std::numeric_limits<double>::infinity();
-  for (std::size_t t = 0; t + 2 < corners.size(); t += 3) {
-    const Vec c = nearest_on_triangle(p, corners[t], corners[t + 1], corners[t + 2]);
-    if ((c - p).squaredNorm() < best2) {
-      best2 = (c - p).squaredNorm();
-      best = c;
-    }
-  }
-  return best - p;
+  const auto triangle = [&](std::size_t k) {
+    return nearest_on_triangle(p, corners[3 * k], corners[3 * k + 1], corners[3 * k + 2]);
+  };
+  return nearest_of_pieces(corners.size() / 3, p, triangle) - p;
 }
 }  // namespace
 

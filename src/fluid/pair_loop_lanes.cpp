@@ -19,7 +19,7 @@ namespace {
 // neighbour j against all of them in single precision (the group is the
 // vector, j is broadcast: no gathers), positions relative to the group's
 // first particle. The union of the group's blocks, cut to the cells within
-// the support of the group's box (lane_reach), holds about 4.5 times a
+// the support of the group's box (LaneBlock), holds about 4.5 times a
 // lane's neighbours as candidates in 2D (5.4 in 3D), a price the vectors
 // more than pay back; the lane count suits the CPU's vector width
 // (kPairLanes; the timings in docs/performance.md).
@@ -196,26 +196,53 @@ inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const Lane
   }
 }
 
-// The reach of a group's fluid lanes (BlockReach): the cells of their
-// block that may hold a particle within the support of their box. The whole
-// block holds 1.48 times these cells' candidates in 3D, 1.11 times in 2D
-// (coralsph_bench, 40 000 particles). A candidate beyond the support adds +0
-// or -0 to every lane's sums, which leaves a sum that began at +0 as it is:
-// leaving it out changes no bit. The margin covers the float rounding of r2.
-inline BlockReach lane_reach(const PairArrays& a, const PairConstants& c, const std::uint32_t (&index)[kLanes],
-                             int count) {
+// The cells around a group's fluid lanes: the block of their current cells
+// (lo..hi), cut to those that may hold a particle within the support of
+// their box (reach, BlockReach). The whole block holds 1.48 times the cut
+// one's candidates in 3D, 1.11 times in 2D (coralsph_bench, 40 000
+// particles). A candidate beyond the support adds +0 or -0 to every lane's
+// sums, which leaves a sum that began at +0 as it is: leaving it out
+// changes no bit. The margin covers the float rounding of r2.
+struct LaneBlock {
+  Cell lo, hi;  // hi[0] < 0: no fluid lane
   BlockReach reach;
-  reach.lo = Vec::Constant(1e300);
-  reach.hi = Vec::Constant(-1e300);
-  for (int l = 0; l < count; ++l) {
-    if (a.boundary[index[l]]) continue;
+};
+
+// Fills the lanes with the group's count particles index[] (LaneParticles,
+// relative to r0) and returns their block.
+inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
+                            const std::uint32_t (&index)[kLanes], int count, const Components& r0, LaneParticles& p) {
+  // An unused lane 10^4 supports away: beyond every candidate, with its
+  // kernel terms finite in float (1 - r / 2h about -10^4).
+  const float far = static_cast<float>(2e4 * c.kernel.smoothing_length);
+  LaneBlock block;
+  for (int d = 0; d < kDimension; ++d) {
+    block.lo[d] = grid.cells[d];
+    block.hi[d] = -1;
+  }
+  block.reach.lo = Vec::Constant(1e300);
+  block.reach.hi = Vec::Constant(-1e300);
+  block.reach.radius2 = c.support2 * 1.0001;
+  for (int l = 0; l < kLanes; ++l) {
+    const std::size_t i = l < count ? index[l] : index[0];
+    const bool used = l < count && !a.boundary[i];
     for (int d = 0; d < kDimension; ++d) {
-      reach.lo[d] = std::min(reach.lo[d], a.r[d][index[l]]);
-      reach.hi[d] = std::max(reach.hi[d], a.r[d][index[l]]);
+      p.r[d][l] = used ? static_cast<float>(a.r[d][i] - r0[d]) : far;
+      p.v[d][l] = used ? a.single[i].v[d] : 0.0f;
+      p.w[d][l] = used ? a.single[i].w[d] : 0.0f;
+    }
+    p.p_rho2[l] = used ? a.single[i].p_rho2 : 0.0f;
+    if (!used) continue;
+    const Components ri = components_of(a.r, i);
+    const Cell cell = cell_of_point(grid, ri);  // the block around each lane's current cell
+    for (int d = 0; d < kDimension; ++d) {
+      block.lo[d] = std::min(block.lo[d], cell[d]);
+      block.hi[d] = std::max(block.hi[d], cell[d]);
+      block.reach.lo[d] = std::min(block.reach.lo[d], ri[d]);
+      block.reach.hi[d] = std::max(block.reach.hi[d], ri[d]);
     }
   }
-  reach.radius2 = c.support2 * 1.0001;
-  return reach;
+  return block;
 }
 
 // The rates of the fluid particles of group g in mixed precision. Returns false, writing nothing, where the
@@ -230,38 +257,16 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   int count = 0;
   g.for_each_particle([&](std::uint32_t i) { index[count++] = i; });
   const Components r0 = components_of(a.r, index[0]);
-  // An unused lane 10^4 supports away: beyond every candidate, with its
-  // kernel terms finite in float (1 - r / 2h about -10^4).
-  const float far = static_cast<float>(2e4 * c.kernel.smoothing_length);
-  Cell lo, hi;
-  for (int d = 0; d < kDimension; ++d) {
-    lo[d] = grid.cells[d];
-    hi[d] = -1;
-  }
-  for (int l = 0; l < kLanes; ++l) {
-    const std::size_t i = l < count ? index[l] : index[0];
-    const bool used = l < count && !a.boundary[i];
-    for (int d = 0; d < kDimension; ++d) {
-      p.r[d][l] = used ? static_cast<float>(a.r[d][i] - r0[d]) : far;
-      p.v[d][l] = used ? a.single[i].v[d] : 0.0f;
-      p.w[d][l] = used ? a.single[i].w[d] : 0.0f;
-    }
-    p.p_rho2[l] = used ? a.single[i].p_rho2 : 0.0f;
-    if (!used) continue;
-    const Cell cell = cell_of_point(grid, components_of(a.r, i));  // the block around each lane's current cell
-    for (int d = 0; d < kDimension; ++d) {
-      lo[d] = std::min(lo[d], cell[d]);
-      hi[d] = std::max(hi[d], cell[d]);
-    }
-  }
-  if (hi[0] < 0) return true;  // no fluid in the group
+  const LaneBlock block = load_lanes(a, c, grid, index, count, r0, p);
+  if (block.hi[0] < 0) return true;  // no fluid in the group
   const LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
                         static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2)};
   alignas(kLaneBytes) float sums[kLaneSums][kLanes] = {};
-  if (!block_fits(grid, lo, hi)) return false;
-  for_each_block_range_near(grid, lo, hi, lane_reach(a, c, index, count), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
+  if (!block_fits(grid, block.lo, block.hi)) return false;
+  const auto add_row = [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
     add_lane_row<kTransport, kGradient>(a, p, k, b, e, shifted(r0, s), sums);
-  });
+  };
+  for_each_block_range_near(grid, block.lo, block.hi, block.reach, add_row);
   for (int l = 0; l < count; ++l) {
     const std::size_t i = index[l];
     if (a.boundary[i]) continue;

@@ -219,7 +219,6 @@ void for_each_stored_field(unsigned with, unsigned without, F&& f) {
   });
 }
 
-
 // The snapshot's datasets and attributes into the open file: p's rows in id
 // order as layout places them; of a collective write, the small
 // restart_state dataset by the process that writes_state alone.

@@ -2,8 +2,8 @@
 // Cell-linked list with cells of at least the kernel support (2h). Particles are
 // reordered by cell so that the particles of one cell are contiguous in memory;
 // loops then gather over the block of cells around each particle (3 x 3, or 3 x 3 x 3 in 3D, at reach 1).
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <type_traits>
 #include <utility>
