@@ -35,6 +35,7 @@ PairArrays pair_arrays(const PairFields& f) {
   a.single = f.single.data();
   a.single_transport = f.single_transport.data();
   if (f.wall_density_rate.size() == f.size()) a.wall_density_rate = f.wall_density_rate.data();
+  if (f.single_diffusion.size() == f.size()) a.single_diffusion = f.single_diffusion.data();
   return a;
 }
 
@@ -64,7 +65,7 @@ template <bool kTransport, bool kFood>
 void interactions(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
                   const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                   double food_diffusivity, double background_pressure, bool mixed_precision, bool gradient,
-                  InteractionRates& rates) {
+                  double density_diffusion, InteractionRates& rates) {
   const std::size_t n = f.size();
   rates.resize(n, gradient);
   if (kTransport) rates.background_acceleration.resize(n);
@@ -72,14 +73,23 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   if (kFood) rates.food_rate.resize(n);
   else rates.food_rate.clear();
   const PairArrays a = pair_arrays(f);
-  const PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity, background_pressure);
+  PairConstants c = pair_constants(kernel, fluid, repulsion, food_diffusivity, background_pressure);
   const bool boundary_continuity = !model.extrapolate_pressure;
   // Without the single-precision rows (pack_pair_fields, pack_transport_fields) the double loop.
   const bool rows = f.single.size() == n && (!kTransport || f.single_transport.size() == n);
-  const double max_acc2 =
-      mixed_precision_loop(mixed_precision, food_diffusivity, repulsion) && rows
-          ? lane_pair_loop<kTransport, kFood>(a, c, grid, n, boundary_continuity, gradient, rates)
-          : double_pair_loop<kTransport, kFood>(a, c, grid, n, boundary_continuity, rates);
+  const bool lanes = mixed_precision_loop(mixed_precision, food_diffusivity, repulsion) && rows;
+  const bool diffusion = density_diffusion > 0.0 && lanes && a.single_diffusion && f.density.size() == n;
+  if (diffusion) {
+    const double sound = fluid.sound_speed;
+    c.diffusion_scale = density_diffusion * kernel.smoothing_length * sound;
+    const Vec g = hydrostatic_density_gradient(fluid.reference_density, fluid.body_force, sound * sound);
+    for (int d = 0; d < kDimension; ++d) c.hydrostatic[d] = g[d];
+    rates.density_diffusion_rate.assign(n, 0.0);
+  } else {
+    rates.density_diffusion_rate.clear();
+  }
+  const double max_acc2 = lanes ? lane_pair_loop<kTransport, kFood>(a, c, grid, n, boundary_continuity, gradient, rates)
+                                : double_pair_loop<kTransport, kFood>(a, c, grid, n, boundary_continuity, rates);
   rates.max_acceleration = std::sqrt(max_acc2);
 }
 }  // namespace
@@ -87,15 +97,15 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                           double background_pressure, InteractionRates& rates, double food_diffusivity,
-                          bool mixed_precision, bool concentration_gradient) {
+                          bool mixed_precision, bool concentration_gradient, double density_diffusion) {
   const bool transport = background_pressure > 0.0;
   const bool food = food_diffusivity > 0.0;
   const double d = food_diffusivity, pb = background_pressure;
   const bool m = mixed_precision, g = concentration_gradient;
-  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
-  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
-  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
-  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, rates);
+  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
+  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
+  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
+  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

@@ -68,28 +68,33 @@ struct LaneParticles {
   alignas(kLaneBytes) float v[kDimension][kLanes];
   alignas(kLaneBytes) float w[kDimension][kLanes];
   alignas(kLaneBytes) float p_rho2[kLanes];
+  alignas(kLaneBytes) float drho[kLanes];  // rho - rho0, with the delta-SPH term
 };
 
 // The constants of the lanes' pair terms (PairConstants in float).
 struct LaneConstants {
   float support2, half_inv_h, grad_factor, eta2;
+  float hydrostatic[kDimension];  // PairConstants::hydrostatic, with the delta-SPH term
 };
 
 // Neighbour j as the lanes see it: its position relative to the group's
 // origin (the origin minus the range's periodic shift), its single row, and
-// with the transport velocity its transport row.
+// with the transport velocity its transport row, with the delta-SPH term
+// its diffusion row.
 struct LaneNeighbour {
   float r[kDimension];
   PairFields::SingleRow row;
   PairFields::SingleTransportRow transport;
+  PairFields::SingleDiffusionRow diffusion;
 };
 
-template <bool kTransport>
+template <bool kTransport, bool kDiffusion>
 inline LaneNeighbour lane_neighbour(const PairArrays& a, std::uint32_t j, const Components& origin) {
   LaneNeighbour n;
   for (int d = 0; d < kDimension; ++d) n.r[d] = static_cast<float>(a.r[d][j] - origin[d]);
   n.row = a.single[j];
   if (kTransport) n.transport = a.single_transport[j];
+  if (kDiffusion) n.diffusion = a.single_diffusion[j];
   return n;
 }
 
@@ -99,20 +104,27 @@ inline LaneNeighbour lane_neighbour(const PairArrays& a, std::uint32_t j, const 
 constexpr int kSumDrho = 0, kSumA = 1, kSumGc = kSumA + kDimension, kSumMorris = kSumGc + kDimension;
 constexpr int kSumLap = kSumMorris + kDimension, kSumTm = kSumLap + 1, kSumTb = kSumTm + kDimension;
 constexpr int kLaneSums = kSumTb + kDimension;
+// The delta-SPH sum: the transport velocity's first row without it (a
+// row that costs nothing more), one more row with it.
+template <bool kTransport>
+constexpr int kSumDiffusionOf = kTransport ? kLaneSums : kSumTm;
+template <bool kTransport, bool kDiffusion>
+constexpr int kLaneSumsOf = kLaneSums + (kTransport && kDiffusion ? 1 : 0);
 
 // One lane's particle: position (relative to the group's origin), velocity,
 // viscous velocity and p / rho^2, as plain floats.
 struct LaneParticle {
-  float r[kDimension], v[kDimension], w[kDimension], p_rho2;
+  float r[kDimension], v[kDimension], w[kDimension], p_rho2, drho;
 };
 
 // One lane's pair terms with neighbour n: add_fluid_pair's in float, with
 // zero weight beyond the support (no branch), on the lane's sums s (kSum*).
 // Plain floats in and out (the lane loop copies them from and to the
 // group's rows): GCC vectorises the lane loop only so.
-template <bool kTransport, bool kGradient>
+template <bool kTransport, bool kGradient, bool kDiffusion>
 __attribute__((always_inline)) inline void add_lane_pair(const LaneParticle& pi, const LaneNeighbour& n,
-                                                         const LaneConstants& k, float (&s)[kLaneSums]) {
+                                                         const LaneConstants& k,
+                                                         float (&s)[kLaneSumsOf<kTransport, kDiffusion>]) {
   float d[kDimension];
   for (int q = 0; q < kDimension; ++q) d[q] = pi.r[q] - n.r[q];
   float r2 = d[0] * d[0];
@@ -148,14 +160,20 @@ __attribute__((always_inline)) inline void add_lane_pair(const LaneParticle& pi,
   const float morris = v_fw * ratio;
   for (int q = 0; q < kDimension; ++q) s[kSumMorris + q] += morris * (pi.w[q] - n.row.w[q]);
   s[kSumLap] += morris * r2;
+  if (kDiffusion) {  // density_diffusion_term without its factor -2 delta h c (fluid_group_rates)
+    float hydrostatic = k.hydrostatic[0] * d[0];
+    for (int q = 1; q < kDimension; ++q) hydrostatic += k.hydrostatic[q] * d[q];
+    s[kSumDiffusionOf<kTransport>] += (n.diffusion.drho - pi.drho + hydrostatic) * (n.diffusion.fluid_volume * fw);
+  }
 }
 
 // One pass of the lane loop: every lane's pair terms with n0 (and n1 with
 // kTwo). Each lane's particle and sums are copied into plain local floats:
 // through the structs GCC does not vectorise the loop.
-template <bool kTransport, bool kGradient, bool kTwo>
+template <bool kTransport, bool kGradient, bool kDiffusion, bool kTwo>
 __attribute__((always_inline)) inline void add_lane_neighbours(const LaneParticles& p, const LaneNeighbour& n0, const LaneNeighbour& n1,
-                                const LaneConstants& k, float (&sums)[kLaneSums][kLanes]) {
+                                const LaneConstants& k, float (&sums)[kLaneSumsOf<kTransport, kDiffusion>][kLanes]) {
+  constexpr int kSums = kLaneSumsOf<kTransport, kDiffusion>;
 #pragma omp simd
   for (int l = 0; l < kLanes; ++l) {
     LaneParticle pi;
@@ -165,34 +183,35 @@ __attribute__((always_inline)) inline void add_lane_neighbours(const LaneParticl
       pi.w[q] = p.w[q][l];
     }
     pi.p_rho2 = p.p_rho2[l];
+    pi.drho = kDiffusion ? p.drho[l] : 0.0f;
     // Unrolled before the lane loop is vectorised: 17 sums in 3D are more
     // than GCC unrolls by itself, and it then vectorises these copies instead.
-    float s[kLaneSums];
+    float s[kSums];
 #pragma GCC unroll 32
-    for (int q = 0; q < kLaneSums; ++q) s[q] = sums[q][l];
-    add_lane_pair<kTransport, kGradient>(pi, n0, k, s);
-    if (kTwo) add_lane_pair<kTransport, kGradient>(pi, n1, k, s);
+    for (int q = 0; q < kSums; ++q) s[q] = sums[q][l];
+    add_lane_pair<kTransport, kGradient, kDiffusion>(pi, n0, k, s);
+    if (kTwo) add_lane_pair<kTransport, kGradient, kDiffusion>(pi, n1, k, s);
 #pragma GCC unroll 32
-    for (int q = 0; q < kLaneSums; ++q) sums[q][l] = s[q];
+    for (int q = 0; q < kSums; ++q) sums[q][l] = s[q];
   }
 }
 
 // Adds the lanes' terms with the candidates [b, e) of one cell row to the
 // lanes' sums (float).
-template <bool kTransport, bool kGradient>
+template <bool kTransport, bool kGradient, bool kDiffusion>
 inline void add_lane_row(const PairArrays& a, const LaneParticles& p, const LaneConstants& constants,
                          std::uint32_t b, std::uint32_t e, const Components& origin,
-                         float (&sums)[kLaneSums][kLanes]) {
+                         float (&sums)[kLaneSumsOf<kTransport, kDiffusion>][kLanes]) {
   const LaneConstants k = constants;
   std::uint32_t j = b;
   for (; j + 1 < e; j += 2) {  // two neighbours a pass: two independent chains for the scheduler
-    const LaneNeighbour n0 = lane_neighbour<kTransport>(a, j, origin);
-    const LaneNeighbour n1 = lane_neighbour<kTransport>(a, j + 1, origin);
-    add_lane_neighbours<kTransport, kGradient, true>(p, n0, n1, k, sums);
+    const LaneNeighbour n0 = lane_neighbour<kTransport, kDiffusion>(a, j, origin);
+    const LaneNeighbour n1 = lane_neighbour<kTransport, kDiffusion>(a, j + 1, origin);
+    add_lane_neighbours<kTransport, kGradient, kDiffusion, true>(p, n0, n1, k, sums);
   }
   if (j < e) {
-    const LaneNeighbour n0 = lane_neighbour<kTransport>(a, j, origin);
-    add_lane_neighbours<kTransport, kGradient, false>(p, n0, n0, k, sums);
+    const LaneNeighbour n0 = lane_neighbour<kTransport, kDiffusion>(a, j, origin);
+    add_lane_neighbours<kTransport, kGradient, kDiffusion, false>(p, n0, n0, k, sums);
   }
 }
 
@@ -232,6 +251,7 @@ inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c, const C
       p.w[d][l] = used ? a.single[i].w[d] : 0.0f;
     }
     p.p_rho2[l] = used ? a.single[i].p_rho2 : 0.0f;
+    p.drho[l] = used && a.single_diffusion ? a.single_diffusion[i].drho : 0.0f;
     if (!used) continue;
     const Components ri = components_of(a.r, i);
     const Cell cell = cell_of_point(grid, ri);  // the block around each lane's current cell
@@ -249,7 +269,7 @@ inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c, const C
 // group's block does not fit the grid (a short periodic axis). The sums over
 // the block in float (per-row sums in double cost speed and gain no accuracy
 // that shows: docs/numerics.md), the per-particle terms in double.
-template <bool kTransport, bool kGradient>
+template <bool kTransport, bool kGradient, bool kDiffusion>
 inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const CellGrid& grid, const LaneGroup& g,
                               InteractionRates& rates, double& max_acc2) {
   LaneParticles p;
@@ -259,12 +279,13 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   const Components r0 = components_of(a.r, index[0]);
   const LaneBlock block = load_lanes(a, c, grid, index, count, r0, p);
   if (block.hi[0] < 0) return true;  // no fluid in the group
-  const LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
-                        static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2)};
-  alignas(kLaneBytes) float sums[kLaneSums][kLanes] = {};
+  LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
+                  static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2), {}};
+  for (int d = 0; d < kDimension; ++d) k.hydrostatic[d] = static_cast<float>(c.hydrostatic[d]);
+  alignas(kLaneBytes) float sums[kLaneSumsOf<kTransport, kDiffusion>][kLanes] = {};
   if (!block_fits(grid, block.lo, block.hi)) return false;
   const auto add_row = [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
-    add_lane_row<kTransport, kGradient>(a, p, k, b, e, shifted(r0, s), sums);
+    add_lane_row<kTransport, kGradient, kDiffusion>(a, p, k, b, e, shifted(r0, s), sums);
   };
   for_each_block_range_near(grid, block.lo, block.hi, block.reach, add_row);
   for (int l = 0; l < count; ++l) {
@@ -283,6 +304,7 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
     if (kTransport) {  // i's own part of Eq. 4: -p_i / rho_i^2 M (add_lane_pair)
       for (int d = 0; d < kDimension; ++d) f.a[d] -= a.p_rho2[i] * f.m[d];
     }
+    if (kDiffusion) rates.density_diffusion_rate[i] = -2.0 * c.diffusion_scale * sums[kSumDiffusionOf<kTransport>][l];
     const TransportMotion own{components_of(a.v, i), kTransport ? transport_row(a, i) : TransportRow{}};
     max_acc2 = std::max(max_acc2, store_fluid_rates<kTransport, false>(c, i, own, a.volume[i] / a.mass[i], f, rates));
   }
@@ -366,15 +388,26 @@ double lane_pair_loop(const PairArrays& a, const PairConstants& c, const CellGri
   std::vector<std::uint32_t>& groups = rates.lane_groups;
   make_lane_groups(grid, groups);
   const std::size_t count = groups.size() / kGroupWords;
+  const bool diffusion = c.diffusion_scale > 0.0;
+  const auto group_rates = [&](const LaneGroup& g, double& acc2) {
+    if (diffusion)
+      return gradient ? fluid_group_rates<kTransport, true, true>(a, c, grid, g, rates, acc2)
+                      : fluid_group_rates<kTransport, false, true>(a, c, grid, g, rates, acc2);
+    return gradient ? fluid_group_rates<kTransport, true, false>(a, c, grid, g, rates, acc2)
+                    : fluid_group_rates<kTransport, false, false>(a, c, grid, g, rates, acc2);
+  };
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : max_acc2)
   for (std::size_t k = 0; k < count; ++k) {
     const LaneGroup g = group_at(groups, k);
     // A group whose block would wrap a short periodic axis onto itself: in double, particle by particle.
-    const bool lanes_done = gradient ? fluid_group_rates<kTransport, true>(a, c, grid, g, rates, max_acc2)
-                                     : fluid_group_rates<kTransport, false>(a, c, grid, g, rates, max_acc2);
+    const bool lanes_done = group_rates(g, max_acc2);
     g.for_each_particle([&](std::uint32_t i) {
-      if (a.boundary[i]) boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
-      else if (!lanes_done) max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
+      if (a.boundary[i]) {
+        boundary_rates<kTransport, kFood>(a, c, grid, i, boundary_continuity, rates);
+      } else if (!lanes_done) {
+        max_acc2 = std::max(max_acc2, fluid_rates<kTransport, kFood>(a, c, grid, i, rates));
+        if (diffusion) rates.density_diffusion_rate[i] = density_diffusion_rate_of(a, c, grid, i);
+      }
     });
   }
   return max_acc2;

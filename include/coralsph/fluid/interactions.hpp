@@ -63,6 +63,9 @@ struct InteractionRates {
   std::vector<Vec> concentration_gradient;  // grad C, 1/m (Eq. 10); fluid only
   std::vector<Vec> background_acceleration; // a_b of the transport velocity, m/s^2; empty without it
   std::vector<double> food_rate;            // dC/dt of the food's diffusion, 1/s; empty without food
+  // The delta-SPH rate (density_diffusion_rate's), kg/m^3/s, where the
+  // mixed-precision loop sums it (compute_interactions); else empty.
+  std::vector<double> density_diffusion_rate;
   double max_acceleration = 0.0;            // max |dv/dt| over fluid, m/s^2
   std::vector<std::uint32_t> lane_groups;   // workspace of the mixed-precision pair loop: its groups
   void resize(std::size_t n, bool with_concentration_gradient = true);
@@ -105,10 +108,16 @@ inline bool mixed_precision_loop(bool mixed_precision, double food_diffusivity, 
 // always double.
 // Without concentration_gradient (no shifting: it is Eq. 8's alone)
 // rates.concentration_gradient is empty and grad C is not summed.
+// With density_diffusion delta > 0 in the mixed-precision loop (the single
+// rows with pack_diffusion_fields first), the lanes sum
+// the delta-SPH term (fluid/equations/density_diffusion.hpp) into
+// rates.density_diffusion_rate, in single precision as the other pair terms
+// (the sum's factor delta h c in double); otherwise it is empty.
 void compute_interactions(const PairFields& fields, const CellGrid& grid, const WendlandKernel& kernel,
                           const FluidProperties& fluid, const WallRepulsion& repulsion, const BoundaryModel& model,
                           double background_pressure, InteractionRates& rates, double food_diffusivity = 0.0,
-                          bool mixed_precision = false, bool concentration_gradient = true);
+                          bool mixed_precision = false, bool concentration_gradient = true,
+                          double density_diffusion = 0.0);
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -24,7 +24,8 @@ struct PairFields {
   std::vector<double> p_over_rho2;   // p / rho^2
   // Filled only with the transport velocity (pack_transport_fields):
   std::array<std::vector<double>, kDimension> dv;  // dv = transport velocity - velocity, m/s
-  std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
+  std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields; rho with
+                                        // the delta-SPH term too: pack_diffusion_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   // The boundary particles' continuity rate dρ/dt (Eq. 3, over their fluid
   // neighbours), kg/m^3/s, where boundary_fields summed it in its walk (the
@@ -45,6 +46,13 @@ struct PairFields {
     float v[kDimension], q[kDimension];
   };
   std::vector<SingleTransportRow> single_transport;
+  // The delta-SPH term's, with the single rows (pack_diffusion_fields): rho -
+  // rho0, kg/m^3, and the volume m / rho of a fluid particle, zero for any
+  // other (the term sums over fluid neighbours), m^D.
+  struct SingleDiffusionRow {
+    float drho, fluid_volume;
+  };
+  std::vector<SingleDiffusionRow> single_diffusion;
   std::size_t size() const { return mass.size(); }
   void resize(std::size_t n);
   void resize_transport(std::size_t n);  // the transport velocity's fields
@@ -106,6 +114,9 @@ double pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& le
                         const std::vector<Vec>* background_acceleration = nullptr, double dt = 0.0);
 // The food's fields of the pair loop (food and density), after pack_pair_fields.
 void pack_food_fields(const ParticleSet& particles, PairFields& out);
+// The delta-SPH term's fields of the mixed-precision loop (density and its
+// single rows; fluid/equations/density_diffusion.hpp), after pack_pair_fields.
+void pack_diffusion_fields(const ParticleSet& particles, double reference_density, PairFields& out);
 
 // Transport-velocity formulation (Adami, Hu & Adams 2013, J. Comput. Phys.
 // 241): particles move with v + dv, dv = dt a_b, where a_b is the symmetric

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "coralsph/fluid/equations/density_diffusion.hpp"
 #include "coralsph/fluid/interactions.hpp"
 
 namespace coralsph {
@@ -22,6 +23,7 @@ struct PairArrays {
   const PairFields::SingleRow* single;  // filled only for the mixed-precision loop
   const PairFields::SingleTransportRow* single_transport;  // the same, with the transport velocity
   const double* wall_density_rate = nullptr;  // PairFields::wall_density_rate where it is filled
+  const PairFields::SingleDiffusionRow* single_diffusion = nullptr;  // filled only with the lanes' delta-SPH term
 };
 
 // Component k of particle i's entry of the per-axis arrays c.
@@ -54,6 +56,8 @@ struct PairConstants {
   Components f;        // body force
   double food_d;       // D of the food's diffusion (times the lattice factor), m^2/s
   double background_pressure;  // p_b of the transport velocity, Pa
+  double diffusion_scale = 0.0;  // delta h c of the delta-SPH term, m^2/s (0: not in this loop)
+  Components hydrostatic{};      // rho0 F / c^2 (hydrostatic_density_gradient), kg/m^4
 };
 
 // r_ij = base - r_j (base: r_i minus the range's periodic shift) and |r_ij|^2.
@@ -234,6 +238,26 @@ inline void boundary_rates(const PairArrays& a, const PairConstants& c, const Ce
   const bool continuity = boundary_continuity && a.boundary[i] == kWallPair;
   if (!continuity) rates.density_rate[i] = 0.0;
   else rates.density_rate[i] = a.wall_density_rate ? a.wall_density_rate[i] : boundary_density_rate(a, c, grid, i);
+}
+
+// The delta-SPH rate of fluid particle i in double (density_diffusion_rate's
+// sum on the packed fields: the lanes' fallback), kg/m^3/s.
+inline double density_diffusion_rate_of(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
+                                        std::size_t i) {
+  const Components ri = components_of(a.r, i);
+  const double rho_i = a.density[i];
+  double sum = 0.0;
+  for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
+    const Components base = shifted(ri, s);
+    for (std::uint32_t j = b; j < e; ++j) {
+      Components d;
+      const double r2 = pair_offset(a, base, j, d);
+      if (r2 >= c.support2 || a.boundary[j]) continue;  // fluid neighbours alone
+      const double v_fw = a.mass[j] / a.density[j] * c.kernel.gradient_factor(r2);
+      sum += density_diffusion_term(v_fw, rho_i, a.density[j], -dot(c.hydrostatic, d));
+    }
+  });
+  return c.diffusion_scale * sum;
 }
 
 // The double loop over every particle (src/fluid/pair_loop_double.cpp): the

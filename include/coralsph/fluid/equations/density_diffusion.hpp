@@ -9,8 +9,10 @@
 // over fluid neighbours j only, F the body force per unit mass. It is a
 // Laplacian of the density: it damps the short acoustic waves of the weakly
 // compressible pressure and leaves a smooth density field, and the momentum,
-// alone. The passes: density_diffusion_rate() and apply_density_diffusion() in
-// src/fluid/density_and_pressure.cpp.
+// alone. The mixed-precision pair loop sums it with its other pair terms
+// (src/fluid/pair_loop_lanes.cpp); otherwise density_diffusion_rate() is a
+// pass of its own; apply_density_diffusion() adds it
+// (src/fluid/density_and_pressure.cpp).
 #include "coralsph/core/vec.hpp"
 
 namespace coralsph {
