@@ -228,7 +228,8 @@ struct LaneBlock {
 };
 
 // Fills the lanes with the group's count particles index[] (LaneParticles,
-// relative to r0) and returns their block.
+// relative to r0; their rho - rho0 with the delta-SPH term) and returns their block.
+template <bool kDiffusion>
 inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
                             const std::uint32_t (&index)[kLanes], int count, const Components& r0, LaneParticles& p) {
   // An unused lane 10^4 supports away: beyond every candidate, with its
@@ -251,7 +252,7 @@ inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c, const C
       p.w[d][l] = used ? a.single[i].w[d] : 0.0f;
     }
     p.p_rho2[l] = used ? a.single[i].p_rho2 : 0.0f;
-    p.drho[l] = used && a.single_diffusion ? a.single_diffusion[i].drho : 0.0f;
+    if (kDiffusion) p.drho[l] = used ? a.single_diffusion[i].drho : 0.0f;
     if (!used) continue;
     const Components ri = components_of(a.r, i);
     const Cell cell = cell_of_point(grid, ri);  // the block around each lane's current cell
@@ -277,11 +278,12 @@ inline bool fluid_group_rates(const PairArrays& a, const PairConstants& c, const
   int count = 0;
   g.for_each_particle([&](std::uint32_t i) { index[count++] = i; });
   const Components r0 = components_of(a.r, index[0]);
-  const LaneBlock block = load_lanes(a, c, grid, index, count, r0, p);
+  const LaneBlock block = load_lanes<kDiffusion>(a, c, grid, index, count, r0, p);
   if (block.hi[0] < 0) return true;  // no fluid in the group
   LaneConstants k{static_cast<float>(c.support2), static_cast<float>(c.kernel.half_inv_h),
                   static_cast<float>(c.kernel.grad_factor), static_cast<float>(c.eta2), {}};
-  for (int d = 0; d < kDimension; ++d) k.hydrostatic[d] = static_cast<float>(c.hydrostatic[d]);
+  if (kDiffusion)
+    for (int d = 0; d < kDimension; ++d) k.hydrostatic[d] = static_cast<float>(c.hydrostatic[d]);
   alignas(kLaneBytes) float sums[kLaneSumsOf<kTransport, kDiffusion>][kLanes] = {};
   if (!block_fits(grid, block.lo, block.hi)) return false;
   const auto add_row = [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
