@@ -75,24 +75,35 @@ inline Components shifted(const Components& ri, const Vec& shift) {
   return out;
 }
 
-// Continuity of a dynamic boundary particle (Crespo et al. 2007), summed over
-// its fluid neighbours as in DualSPHysics: boundary-boundary pairs would let a
-// moving lid shear the density of the fixed wall beneath its ends.
-inline double boundary_density_rate(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
-                                    std::size_t i) {
-  const Components ri = components_of(a.r, i), vi = components_of(a.v, i);
-  double drho = 0.0;
+// Calls f(j, r_ij, |r_ij|^2) for particle i's fluid neighbours j within the
+// support, in the grid's order, in double.
+template <class F>
+inline void for_each_fluid_pair(const PairArrays& a, const PairConstants& c, const CellGrid& grid, std::size_t i,
+                                F&& f) {
+  const Components ri = components_of(a.r, i);
   for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
     const Components base = shifted(ri, s);
     for (std::uint32_t j = b; j < e; ++j) {
       Components d;
       const double r2 = pair_offset(a, base, j, d);
-      if (r2 >= c.support2 || a.boundary[j]) continue;  // the self pair is a boundary pair too
-      const double fw = c.kernel.gradient_factor(r2);
-      Components u;
-      for (int k = 0; k < kDimension; ++k) u[k] = vi[k] - a.v[k][j];
-      drho += continuity_term(a.mass[j] * fw, u, d);  // Eq. 3
+      if (r2 >= c.support2 || a.boundary[j]) continue;  // a boundary particle's self pair is a boundary pair too
+      f(j, d, r2);
     }
+  });
+}
+
+// Continuity of a dynamic boundary particle (Crespo et al. 2007), summed over
+// its fluid neighbours as in DualSPHysics: boundary-boundary pairs would let a
+// moving lid shear the density of the fixed wall beneath its ends.
+inline double boundary_density_rate(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
+                                    std::size_t i) {
+  const Components vi = components_of(a.v, i);
+  double drho = 0.0;
+  for_each_fluid_pair(a, c, grid, i, [&](std::uint32_t j, const Components& d, double r2) {
+    const double fw = c.kernel.gradient_factor(r2);
+    Components u;
+    for (int k = 0; k < kDimension; ++k) u[k] = vi[k] - a.v[k][j];
+    drho += continuity_term(a.mass[j] * fw, u, d);  // Eq. 3
   });
   return drho;
 }
@@ -244,18 +255,11 @@ inline void boundary_rates(const PairArrays& a, const PairConstants& c, const Ce
 // sum on the packed fields: the lanes' fallback), kg/m^3/s.
 inline double density_diffusion_rate_of(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
                                         std::size_t i) {
-  const Components ri = components_of(a.r, i);
   const double rho_i = a.density[i];
   double sum = 0.0;
-  for_each_neighbour_range(grid, cell_of_point(grid, ri), [&](std::uint32_t b, std::uint32_t e, const Vec& s) {
-    const Components base = shifted(ri, s);
-    for (std::uint32_t j = b; j < e; ++j) {
-      Components d;
-      const double r2 = pair_offset(a, base, j, d);
-      if (r2 >= c.support2 || a.boundary[j]) continue;  // fluid neighbours alone
-      const double v_fw = a.mass[j] / a.density[j] * c.kernel.gradient_factor(r2);
-      sum += density_diffusion_term(v_fw, rho_i, a.density[j], -dot(c.hydrostatic, d));
-    }
+  for_each_fluid_pair(a, c, grid, i, [&](std::uint32_t j, const Components& d, double r2) {
+    const double v_fw = a.mass[j] / a.density[j] * c.kernel.gradient_factor(r2);
+    sum += density_diffusion_term(v_fw, rho_i, a.density[j], -dot(c.hydrostatic, d));
   });
   return c.diffusion_scale * sum;
 }
