@@ -208,7 +208,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_physics.cpp
     tests/unit/test_wall_walk.cpp
     tests/unit/test_block_reach.cpp
-    tests/unit/test_diffusion_lanes.cpp
+    tests/unit/test_pair_lanes.cpp
     tests/unit/test_density_diffusion.cpp
     tests/unit/test_config.cpp
     tests/unit/test_io.cpp
@@ -267,7 +267,7 @@ if(CORALSPH_TESTS)
     tests/solver_3d/test_physics_3d.cpp
     tests/unit/test_wall_walk.cpp
     tests/unit/test_block_reach.cpp
-    tests/unit/test_diffusion_lanes.cpp
+    tests/unit/test_pair_lanes.cpp
     tests/solver_3d/test_flows_3d.cpp
     tests/case_3d/test_cases_3d.cpp
     tests/case_3d/test_bodies_3d.cpp

@@ -42,25 +42,6 @@ ParticleSet fluid_lattice(int n, double dx, Domain& d, const std::array<bool, 3>
   return p;
 }
 
-// A disordered fluid over three wall layers, periodic in x and y: jittered
-// positions, random velocities of order 1 m/s, densities within 1 % of rho0.
-ParticleSet disordered_fluid_over_wall(int nx, int nz, double dx, Domain& d, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  d.min = Vec(0.0, 0.0, -4 * dx);
-  d.max = Vec(nx * dx, nx * dx, (nz + 1) * dx);
-  d.periodic = {true, true, false};
-  ParticleSet p;
-  const double m = 1000.0 * dx * dx * dx;
-  coralsph_test::for_each_site({nx, nx, nz + 3}, [&](const std::array<int, 3>& s) {
-    if (s[2] < 3) {
-      p.push_back(Vec((s[0] + 0.5) * dx, (s[1] + 0.5) * dx, -(s[2] + 0.5) * dx), Vec::Zero(), 1000.0, m, Kind::wall);
-      return;
-    }
-    const Vec r = Vec((s[0] + 0.5) * dx, (s[1] + 0.5) * dx, (s[2] - 3 + 0.5) * dx) + random_vec(rng, 0.2 * dx);
-    p.push_back(r, random_vec(rng, 1.0), 1000.0 * (1.0 + 0.01 * u(rng)), m, Kind::fluid);
-  });
-  return p;
-}
 }  // namespace
 
 TEST_CASE("3D: pressure forces and the transport-velocity terms conserve momentum", "[3d][physics]") {
@@ -151,41 +132,6 @@ TEST_CASE("3D: the renormalised Morris operator is exact for a quadratic velocit
   compute_rates(p, g, k, f, rates);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (std::abs(p.position[i][2] - 0.5 * n * dx) < 0.5 * dx) CHECK(rates.acceleration[i][0] / nu < 0.99);
-}
-
-TEST_CASE("3D: the mixed-precision pair loop agrees with the double one to single-precision round-off",
-          "[3d][physics][precision]") {
-  // 10 spacings wide, and 6: 4 cells across a periodic axis, so that the
-  // groups' blocks wrap onto themselves (those fall back to double).
-  const int nx = GENERATE(10, 6);
-  const bool transport = GENERATE(false, true);
-  INFO(nx << " spacings wide" << (transport ? ", the transport velocity" : ", the paper's scheme"));
-  std::mt19937 rng(7);
-  Domain d;
-  const double dx = 0.01;
-  ParticleSet p = disordered_fluid_over_wall(nx, 8, dx, d, rng);
-  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
-  FluidProperties f;
-  f.sound_speed = 10.0;
-  f.dynamic_viscosity = 0.5;  // a viscous term as large as the pressure term
-  f.body_force = Vec(0.3, 0.2, -1.0);
-  CellGrid grid = coralsph_test::sorted_grid(p, d, k.support_radius());
-  update_pressure(p, f);
-  std::vector<Vec> a_b(p.size());
-  for (Vec& v : a_b) v = random_vec(rng, 100.0);
-  const double background = transport ? 1e4 : 0.0;
-  InteractionRates exact, mixed;
-  compute_rates(p, grid, k, f, exact, false, background, &a_b);
-  compute_rates(p, grid, k, f, mixed, true, background, &a_b);
-  const coralsph_test::RateDifferences e = coralsph_test::rate_differences(exact, mixed, transport);
-  INFO("largest differences: d rho/dt " << e.density << ", dv/dt " << e.acceleration << ", grad C " << e.gradient
-                                        << ", a_b " << e.background);
-  CHECK(e.density < 1e-5);  // single precision carries 6e-8; a pair term lost or doubled is O(1)
-  CHECK(e.acceleration < 1e-5);
-  CHECK(e.gradient < 1e-5);
-  if (transport) CHECK(e.background < 1e-5);
-  CHECK(mixed.max_acceleration == Approx(exact.max_acceleration).epsilon(1e-5));
-  if (nx == 10) CHECK(e.acceleration > 0.0);  // the lanes did run
 }
 
 TEST_CASE("3D: extrapolated wall pressure reproduces a hydrostatic column (Adami et al. 2012, Eq. 27)",
