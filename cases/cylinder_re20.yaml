@@ -9,6 +9,10 @@
 # recirculation length against data/reference/schafer_turek_2d1.csv.
 # As shipped, D/dx = 20 with h = 2 dx, minutes on two cores. The study's finer runs:
 #   coralsph cases/cylinder_re20.yaml --set particles.spacing=0.0025   # D/dx = 40
+# For the instantaneous force (c_D's noise 0.8 % instead of 2.5 %; Mach 0.15
+# beside the cylinder, so the run warns; Dp 3.8 % low):
+#   coralsph cases/cylinder_re20.yaml --set fluid.reference_speed=0.3 \
+#     --set numerics.density_diffusion.coefficient=0.1
 # Measured results: docs/cylinder.md.
 name: cylinder_re20
 particles:
