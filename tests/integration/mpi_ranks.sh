@@ -57,6 +57,11 @@ check_case "$src/cases/cavity_re1000.yaml" cavity_transport --set particles.spac
   --set output.every=0.1
 check_case "$src/cases/cavity_re100.yaml" delta_sph --set particles.spacing=0.02 --set time.end=0.3 \
   --set output.every=0.1 --set numerics.density_diffusion.coefficient=0.1
+# The delta-SPH term in the lanes with the transport velocity's extra row, and in 3D.
+check_case "$src/cases/cavity_re1000.yaml" delta_transport --set particles.spacing=0.02 --set time.end=0.2 \
+  --set output.every=0.1 --set numerics.density_diffusion.coefficient=0.1
+check_case "$src/cases/duct_poiseuille_3d.yaml" duct_delta --set time.end=0.01 --set output.every=0.005 \
+  --set numerics.density_diffusion.coefficient=0.1
 check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
 check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
 
