@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "coralsph/core/neighbours.hpp"
@@ -27,6 +28,14 @@ inline coralsph::CellGrid sorted_grid(coralsph::ParticleSet& p, const coralsph::
   coralsph::ParticleSet scratch;
   coralsph::permute(p, g.order, scratch);
   return g;
+}
+
+// A vector of uniform components in [-scale, scale], drawn axis by axis.
+inline coralsph::Vec random_vec(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  coralsph::Vec v;
+  for (int d = 0; d < coralsph::kDimension; ++d) v[d] = scale * u(rng);
+  return v;
 }
 
 // Calls f(site) for every site of an n[0] x ... lattice, axis 0 fastest:

@@ -301,8 +301,9 @@ P nearest_of_pieces(std::size_t count, const P& q, Nearest&& nearest) {
   double best2 = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < count; ++k) {
     const P c = nearest(k);
-    if ((c - q).squaredNorm() < best2) {
-      best2 = (c - q).squaredNorm();
+    const double d2 = (c - q).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
       best = c;
     }
   }

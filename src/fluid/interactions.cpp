@@ -78,7 +78,7 @@ void interactions(const PairFields& f, const CellGrid& grid, const WendlandKerne
   // Without the single-precision rows (pack_pair_fields, pack_transport_fields) the double loop.
   const bool rows = f.single.size() == n && (!kTransport || f.single_transport.size() == n);
   const bool lanes = mixed_precision_loop(mixed_precision, food_diffusivity, repulsion) && rows;
-  const bool diffusion = density_diffusion > 0.0 && lanes && a.single_diffusion && f.density.size() == n;
+  const bool diffusion = density_diffusion > 0.0 && lanes && a.single_diffusion;
   if (diffusion) {
     const double sound = fluid.sound_speed;
     c.diffusion_scale = density_diffusion * kernel.smoothing_length * sound;
@@ -102,10 +102,15 @@ void compute_interactions(const PairFields& fields, const CellGrid& grid, const 
   const bool food = food_diffusivity > 0.0;
   const double d = food_diffusivity, pb = background_pressure;
   const bool m = mixed_precision, g = concentration_gradient;
-  if (transport && food) interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
-  else if (transport) interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
-  else if (food) interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
-  else interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, density_diffusion, rates);
+  const double delta = density_diffusion;
+  if (transport && food)
+    interactions<true, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, delta, rates);
+  else if (transport)
+    interactions<true, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, delta, rates);
+  else if (food)
+    interactions<false, true>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, delta, rates);
+  else
+    interactions<false, false>(fields, grid, kernel, fluid, repulsion, model, d, pb, m, g, delta, rates);
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

@@ -121,12 +121,10 @@ void pack_food_fields(const ParticleSet& p, PairFields& f) {
 
 void pack_diffusion_fields(const ParticleSet& p, double reference_density, PairFields& f) {
   const std::size_t n = p.size();
-  f.density.resize(n);
   f.single_diffusion.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = p.density[i];
-    f.density[i] = rho;
     f.single_diffusion[i] = {static_cast<float>(rho - reference_density),
                              is_fluid(p.kind[i]) ? static_cast<float>(p.mass[i] / rho) : 0.0f};
   }

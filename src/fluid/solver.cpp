@@ -182,12 +182,12 @@ double compute_rates(SolverState& s, bool euler) {
   if (food_diffusivity > 0.0) pack_food_fields(p, s.pair_fields);
   if (transport && open) clamp_transport_near_inflow(s.pair_fields, cfg.open, cfg.kernel.support_radius());
   const double delta = cfg.numerics.density_diffusion;
-  const bool diffusion_in_loop = delta > 0.0 && single_rows;  // the lanes sum it (compute_interactions)
-  if (diffusion_in_loop) pack_diffusion_fields(p, cfg.fluid.reference_density, s.pair_fields);
+  if (delta > 0.0 && single_rows) pack_diffusion_fields(p, cfg.fluid.reference_density, s.pair_fields);
   compute_interactions(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, cfg.boundary_model,
                        cfg.background_pressure, s.rates, food_diffusivity, cfg.numerics.mixed_precision_pairs,
-                       cfg.numerics.shifting_coefficient > 0.0, diffusion_in_loop ? delta : 0.0);
-  if (diffusion_in_loop) s.diffusion_rate.swap(s.rates.density_diffusion_rate);  // the lanes summed it
+                       cfg.numerics.shifting_coefficient > 0.0, delta);
+  // The mixed-precision loop summed the delta-SPH term where it could; else its own pass.
+  if (!s.rates.density_diffusion_rate.empty()) s.diffusion_rate.swap(s.rates.density_diffusion_rate);
   else if (delta > 0.0)
     density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, delta, s.diffusion_rate, s.fluid_runs);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.

@@ -10,6 +10,7 @@
 #include "lattice.hpp"
 
 using namespace coralsph;
+using coralsph_test::random_vec;
 
 namespace {
 // Rates for a sorted particle set, with the viscous term acting on v^n.
@@ -20,11 +21,6 @@ void compute_rates(const ParticleSet& p, const CellGrid& g, const WendlandKernel
   pack_pair_fields(p, p.velocity, p.velocity, fields, mixed);
   if (background > 0.0) pack_transport_fields(*a_b, 1e-3, fields);
   compute_interactions(fields, g, k, f, WallRepulsion{}, BoundaryModel{}, background, rates, 0.0, mixed);
-}
-
-Vec random_vec(std::mt19937& rng, double scale) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return Vec(u(rng), u(rng), u(rng)) * scale;
 }
 
 // n^3 fluid particles on a lattice of spacing dx with the given velocity

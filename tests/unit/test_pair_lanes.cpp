@@ -13,13 +13,7 @@
 using namespace coralsph;
 
 namespace {
-// A vector of uniform components in [-scale, scale].
-Vec random_vec(std::mt19937& rng, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  Vec v;
-  for (int d = 0; d < kDimension; ++d) v[d] = u(rng);
-  return v;
-}
+using coralsph_test::random_vec;
 
 // Channel c's particles, its fluid disordered: positions jittered by 0.2 dx,
 // densities within 1 % of their start, and with speed velocities of that

@@ -24,8 +24,7 @@ struct PairFields {
   std::vector<double> p_over_rho2;   // p / rho^2
   // Filled only with the transport velocity (pack_transport_fields):
   std::array<std::vector<double>, kDimension> dv;  // dv = transport velocity - velocity, m/s
-  std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields; rho with
-                                        // the delta-SPH term too: pack_diffusion_fields)
+  std::vector<double> food, density;    // C and rho (filled only with food: pack_food_fields)
   std::vector<std::uint8_t> boundary;  // kFluidPair, kWallPair (walls, bodies, coral) or kBufferPair
   // The boundary particles' continuity rate dρ/dt (Eq. 3, over their fluid
   // neighbours), kg/m^3/s, where boundary_fields summed it in its walk (the
@@ -114,8 +113,8 @@ double pack_pair_fields(const ParticleSet& particles, const std::vector<Vec>& le
                         const std::vector<Vec>* background_acceleration = nullptr, double dt = 0.0);
 // The food's fields of the pair loop (food and density), after pack_pair_fields.
 void pack_food_fields(const ParticleSet& particles, PairFields& out);
-// The delta-SPH term's fields of the mixed-precision loop (density and its
-// single rows; fluid/equations/density_diffusion.hpp), after pack_pair_fields.
+// The delta-SPH term's single rows of the mixed-precision loop
+// (fluid/equations/density_diffusion.hpp), after pack_pair_fields.
 void pack_diffusion_fields(const ParticleSet& particles, double reference_density, PairFields& out);
 
 // Transport-velocity formulation (Adami, Hu & Adams 2013, J. Comput. Phys.

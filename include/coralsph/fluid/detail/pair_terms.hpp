@@ -252,14 +252,14 @@ inline void boundary_rates(const PairArrays& a, const PairConstants& c, const Ce
 }
 
 // The delta-SPH rate of fluid particle i in double (density_diffusion_rate's
-// sum on the packed fields: the lanes' fallback), kg/m^3/s.
+// sum on the packed fields, rho = m / V: the lanes' fallback), kg/m^3/s.
 inline double density_diffusion_rate_of(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
                                         std::size_t i) {
-  const double rho_i = a.density[i];
+  const double rho_i = a.mass[i] / a.volume[i];
   double sum = 0.0;
   for_each_fluid_pair(a, c, grid, i, [&](std::uint32_t j, const Components& d, double r2) {
-    const double v_fw = a.mass[j] / a.density[j] * c.kernel.gradient_factor(r2);
-    sum += density_diffusion_term(v_fw, rho_i, a.density[j], -dot(c.hydrostatic, d));
+    const double v_fw = a.volume[j] * c.kernel.gradient_factor(r2);
+    sum += density_diffusion_term(v_fw, rho_i, a.mass[j] / a.volume[j], -dot(c.hydrostatic, d));
   });
   return c.diffusion_scale * sum;
 }
