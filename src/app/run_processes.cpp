@@ -23,7 +23,7 @@ std::string processes_text(const Run& r) {
       r.comm, {static_cast<double>(n.owned), static_cast<double>(n.halo), static_cast<double>(n.load)});
   const std::vector<int>& first = r.s.slabs.first_layer;
   std::ostringstream t;
-  t << "; " << r.comm.size << " processes, slabs of layers across " << "xyz"[kSlabAxis] << ":";
+  t << "; " << r.comm.size << " processes, slabs of layers across " << "xyz"[r.s.grid.slab_axis()] << ":";
   double owned_total = 0, halo_total = 0, load_total = 0, load_most = 0;
   for (int q = 0; q < r.comm.size; ++q) {
     const double owned = counts[3 * q], halo = counts[3 * q + 1], load = counts[3 * q + 2];

@@ -192,9 +192,24 @@ void read_fluid(const Section& s, CaseConfig& c) {
   c.fluid.background_pressure = s.number("background_pressure");
 }
 
+// numerics.slab_axis as an axis (the domain read before it): longest is
+// the domain's longest axis, the later one of equals.
+int read_slab_axis(const Section& s, const CaseConfig& c) {
+  const int axis = s.choice<int>("slab_axis", {{"vertical", kDimension - 1}, {"longest", -1}, {"x", 0}, {"y", 1},
+                                              {"z", 2}});
+  if (axis >= kDimension) s.fail("slab_axis", "z is an axis of a 3D case (dimensions: 3); this case has x and y");
+  if (axis >= 0) return axis;
+  const Vec length = c.domain_max - c.domain_min;
+  int longest = 0;
+  for (int d = 1; d < kDimension; ++d)
+    if (length[d] >= length[longest]) longest = d;
+  return longest;
+}
+
 void read_numerics(const Section& s, CaseConfig& c) {
   c.numerics.euler_every = s.integer("euler_every");
   c.numerics.rebalance_above = s.number("rebalance_above");
+  c.numerics.slab_axis = read_slab_axis(s, c);
   const Section smoothing = s.section("density_smoothing");
   c.numerics.smoothing_coefficient = smoothing.number("coefficient");
   c.numerics.smoothing_period = smoothing.integer("period");

@@ -190,6 +190,11 @@ std::vector<KeySpec> numerics_keys() {
      nullptr},
     {"numerics.rebalance_above", K::number, "", "0.1", 0, 10, false, "On several processes (mpirun): re-partition "
      "at a sort when one holds this fraction more load than the mean, to a better cut (docs/parallel.md)", nullptr},
+    {"numerics.slab_axis", K::choice, "", "vertical", 0, 0, false,
+     "The axis the slabs of several processes cut (docs/parallel.md): vertical (y in 2D, z in 3D), longest "
+     "(the domain's), x, y or z (3D); any but vertical changes the cell order, so a run's round-off, on any "
+     "number of processes alike",
+     "vertical|longest|x|y|z"},
     {"numerics.density_smoothing", K::section, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
     {"numerics.density_smoothing.coefficient", K::number, "", "0.05", 0, 0.5, false,
      "epsilon of Eq. 5 (0 disables)", nullptr},

@@ -57,11 +57,11 @@ void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint6
   g.cell_of.resize(n);
   g.order.resize(n);
   g.cursor.resize(ncell);
-  const int layers = g.cells[kSlabAxis];
+  const int slab = g.slab_axis(), layers = g.cells[slab];
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Cell c = cell_of_point(g, position[i]);
-    if (image) c[kSlabAxis] += (*image)[i] * layers;
+    if (image) c[slab] += (*image)[i] * layers;
     g.cell_of[i] = static_cast<std::uint32_t>(g.cell_index(c));
   }
   // Counting sort, stable: the order within a cell is the previous order.

@@ -7,7 +7,7 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
-void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
+__attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
                      std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
                      std::vector<double>* wall_density_rate) {

@@ -19,7 +19,7 @@ void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]);
 }
 
-void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel, double coefficient,
+__attribute__((flatten)) void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel, double coefficient,
                     std::vector<double>& scratch) {
   const std::size_t n = p.size();
   scratch.resize(n);

@@ -148,15 +148,16 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
 }
 
 namespace {
-// Calls f(cell) for every cell of the box lo..hi (inclusive), x fastest: in cell order.
+// Calls f(cell) for every cell of the box lo..hi (inclusive) in the grid's cell order.
 template <class F>
-void for_each_cell_in_box(const Cell& lo, const Cell& hi, F&& f) {
+void for_each_cell_in_box(const CellGrid& grid, const Cell& lo, const Cell& hi, F&& f) {
   Cell c = lo;
   while (true) {
     f(static_cast<const Cell&>(c));
-    int d = 0;
-    while (d < kDimension && ++c[d] > hi[d]) c[d] = lo[d], ++d;
-    if (d == kDimension) return;
+    int l = 0;
+    while (l < kDimension && ++c[grid.axis_order[l]] > hi[grid.axis_order[l]])
+      c[grid.axis_order[l]] = lo[grid.axis_order[l]], ++l;
+    if (l == kDimension) return;
   }
 }
 
@@ -204,13 +205,14 @@ double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const Open
     lo[1] = 0;
     hi[1] = grid.cells[1] - 1;
   }
+  const int slab = grid.slab_axis();
   if (grid.decomposed()) {
-    lo[kSlabAxis] = std::max(lo[kSlabAxis], grid.owned_begin);
-    hi[kSlabAxis] = std::min(hi[kSlabAxis], grid.owned_layer_end() - 1);
+    lo[slab] = std::max(lo[slab], grid.owned_begin);
+    hi[slab] = std::min(hi[slab], grid.owned_layer_end() - 1);
   }
   std::vector<double> term;
-  if (lo[kSlabAxis] <= hi[kSlabAxis])
-    for_each_cell_in_box(lo, hi, [&](const Cell& cell) {
+  if (lo[slab] <= hi[slab])
+    for_each_cell_in_box(grid, lo, hi, [&](const Cell& cell) {
       const int c = grid.cell_index(cell);
       for (std::uint32_t i = grid.cell_start[c]; i < grid.cell_start[c + 1]; ++i) {
         const Vec& r = p.position[i];

@@ -28,7 +28,8 @@ constexpr std::size_t kLaneBytes = sizeof(float) * kLanes;  // one vector's alig
 
 // A lane group: at most kLanes particles in runs of consecutive ones, one
 // run in 2D (within one row of cells), in 3D one in each row of a tile of
-// 2 x 2 rows (along y and z) over the same cells along x: a compact group,
+// 2 x 2 rows (along the numbering's middle and outermost axes, y and z by
+// default) over the same cells along its row axis: a compact group,
 // whose union of blocks holds 1.6 times fewer candidates than a run of the
 // same particles along one row (the lanes evaluate every candidate).
 constexpr int kLaneRuns = kDimension == 3 ? 4 : 1;
@@ -323,17 +324,18 @@ void add_run_groups(std::uint32_t b, std::uint32_t e, std::vector<std::uint32_t>
   }
 }
 
-// The 3D groups of the tile of rows (y0, y0 + 1) x (z0, z0 + 1): the cells
-// along x taken in order, as many as hold at most kLanes particles in the
-// tile's rows together; a column of cells that alone holds more is split
-// into runs of each row.
+// The 3D groups of the tile of rows (y0, y0 + 1) x (z0, z0 + 1), y and z
+// the numbering's middle and outermost axes (x, y, z by default): the cells
+// along the row axis taken in order, as many as hold at most kLanes
+// particles in the tile's rows together; a column of cells that alone holds
+// more is split into runs of each row.
 void add_tile_groups(const CellGrid& grid, int y0, int z0, std::vector<std::uint32_t>& groups) {
+  const int ny = grid.cells[grid.axis_order[1]];
   int rows[4], count = 0;
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy)
-      if (y0 + dy < grid.cells[1] && z0 + dz < grid.owned_layer_end())
-        rows[count++] = (z0 + dz - grid.window_begin) * grid.cells[1] + y0 + dy;
-  const int nx = grid.cells[0];
+      if (y0 + dy < ny && z0 + dz < grid.owned_layer_end()) rows[count++] = (z0 + dz - grid.window_begin) * ny + y0 + dy;
+  const int nx = grid.cells[grid.row_axis()];
   const auto start = [&](int row, int x) { return grid.cell_start[static_cast<std::size_t>(row) * nx + x]; };
   for (int x = 0; x < nx;) {
     std::uint32_t total = 0;
@@ -369,7 +371,7 @@ void add_tile_groups(const CellGrid& grid, int y0, int z0, std::vector<std::uint
 // Stored as push_group does.
 void make_lane_groups(const CellGrid& grid, std::vector<std::uint32_t>& groups) {
   groups.clear();
-  const std::size_t nx = static_cast<std::size_t>(grid.cells[0]);
+  const std::size_t nx = static_cast<std::size_t>(grid.cells[grid.row_axis()]);
   if constexpr (kDimension == 2) {
     for (int layer = grid.owned_begin; layer < grid.owned_layer_end(); ++layer) {
       const std::size_t row = static_cast<std::size_t>(layer - grid.window_begin);
@@ -377,7 +379,7 @@ void make_lane_groups(const CellGrid& grid, std::vector<std::uint32_t>& groups) 
     }
   } else {
     for (int z0 = grid.owned_begin; z0 < grid.owned_layer_end(); z0 += 2)
-      for (int y0 = 0; y0 < grid.cells[1]; y0 += 2) add_tile_groups(grid, y0, z0, groups);
+      for (int y0 = 0; y0 < grid.cells[grid.axis_order[1]]; y0 += 2) add_tile_groups(grid, y0, z0, groups);
   }
 }
 }  // namespace

@@ -133,15 +133,15 @@ std::vector<std::uint32_t> range_index(std::uint32_t begin, std::uint32_t end) {
   return index;
 }
 
-int slab_layer(const CellGrid& grid, const Vec& r) { return cell_of_point(grid, r)[kSlabAxis]; }
+int slab_layer(const CellGrid& grid, const Vec& r) { return cell_of_point(grid, r)[grid.slab_axis()]; }
 
 // The layers of rank q's window: its own and the grid's reach beyond them
 // (beyond the axis's ends only where it is periodic).
 std::pair<int, int> window_of(const std::vector<int>& first, int q, const CellGrid& grid) {
   int begin = first[q] - grid.reach, end = first[q + 1] + grid.reach;
-  if (!grid.periodic[kSlabAxis]) {
+  if (!grid.periodic[grid.slab_axis()]) {
     begin = std::max(begin, 0);
-    end = std::min(end, grid.cells[kSlabAxis]);
+    end = std::min(end, grid.cells[grid.slab_axis()]);
   }
   return {begin, end};
 }
@@ -185,8 +185,8 @@ struct HaloCopy {
 // receiver's order (halo[q]).
 std::vector<std::vector<HaloCopy>> halo_copies(const SlabDecomposition& d, const ParticleSet& p,
                                                const std::vector<Vec>& sort_position, const CellGrid& grid) {
-  const int ranks = d.comm.size, layers = grid.cells[kSlabAxis];
-  const bool periodic = grid.periodic[kSlabAxis];
+  const int ranks = d.comm.size, slab = grid.slab_axis(), layers = grid.cells[slab];
+  const bool periodic = grid.periodic[slab];
   std::vector<std::pair<int, int>> windows;
   for (int q = 0; q < ranks; ++q) windows.push_back(window_of(d.first_layer, q, grid));
   std::vector<std::vector<HaloCopy>> halo(static_cast<std::size_t>(ranks));
@@ -205,8 +205,8 @@ std::vector<std::vector<HaloCopy>> halo_copies(const SlabDecomposition& d, const
   const std::int64_t per_layer = static_cast<std::int64_t>(grid.layer_cells());
   for (std::size_t i = 0; i < p.size(); ++i) {
     Cell c = cell_of_point(grid, sort_position[i]);
-    const int layer = c[kSlabAxis];
-    c[kSlabAxis] = grid.window_begin;
+    const int layer = c[slab];
+    c[slab] = grid.window_begin;
     const std::int64_t within = grid.cell_index(c);  // the cell within its layer
     for (const auto& [q, k] : copies[layer - own]) {
       const std::int64_t o = layer + k * layers;
@@ -244,7 +244,7 @@ void balance(SlabDecomposition& d, std::vector<std::uint64_t>& load) {
 
 void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, ParticleSet& scratch,
                      const Domain& domain, bool by_grid_position) {
-  const int ranks = d.comm.size, layers = grid.cells[kSlabAxis];
+  const int ranks = d.comm.size, layers = grid.cells[grid.slab_axis()];
   if (!d.holds_whole_set && !d.owned_only) {
     const auto [begin, end] = grid.owned_particles(p.size());
     permute(p, range_index(begin, end), scratch);

@@ -4,7 +4,7 @@
 # same build without mpirun: Poiseuille, Couette, the cavity at Re 100
 # (re-partitioned as its balance moves; with the delta-SPH term) and at
 # Re 1000 (transport velocity, extrapolated wall pressure), a channel periodic along the slab axis (its
-# halos hold periodic images), the 3D duct; with their tables the forces
+# halos hold periodic images), the 3D duct, and slabs across x (numerics.slab_axis); with their tables the forces
 # on two bodies (forces.csv), the cavity's energy budget (energy.csv), and
 # coral_quick and coral_quick_3d over a few growth steps, a break-down and
 # a varying current, and with food (growth.csv); open boundaries: a channel,
@@ -64,6 +64,12 @@ check_case "$src/cases/duct_poiseuille_3d.yaml" duct_delta --set time.end=0.01 -
   --set numerics.density_diffusion.coefficient=0.1
 check_case "$src/tests/data/poiseuille_across_y.yaml" across_y
 check_case "$src/cases/duct_poiseuille_3d.yaml" duct --set time.end=0.02 --set output.every=0.01
+# Slabs across x (numerics.slab_axis: x, the cells numbered with x outermost):
+# periodic along the slab axis, and in 3D the lane tiles across y and z.
+check_case "$src/cases/poiseuille.yaml" poiseuille_x --set time.end=0.1 --set output.every=0.05 \
+  --set numerics.slab_axis=x
+check_case "$src/cases/duct_poiseuille_3d.yaml" duct_x --set time.end=0.02 --set output.every=0.01 \
+  --set numerics.slab_axis=x
 
 # Growth, forces and the energy budget: every snapshot and growth.csv,
 # forces.csv or energy.csv, on 1-4 ranks, bitwise as one process.
@@ -80,6 +86,7 @@ check_tables() {
 }
 check_tables "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
 check_tables "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=1
+check_tables "$src/cases/coral_quick_3d.yaml" coral_quick_3d_x --set growth.steps=1 --set numerics.slab_axis=x
 # The buoyancy of two bodies in a tank at rest (forces.csv) and the cavity's energy budget (energy.csv).
 check_tables "$src/tests/data/buoyancy_tank.yaml" buoyancy --set time.end=0.1 --set output.every=0.05
 check_tables "$src/cases/cavity_re1000.yaml" energy --set particles.spacing=0.02 --set time.end=0.3 \
@@ -117,6 +124,11 @@ check_tables "$src/cases/cylinder_re20.yaml" cylinder --set particles.spacing=0.
   --set "domain.max=[2.25,0.46]" --set "geometry.walls.0.from=[-0.04,0.0]" --set "geometry.walls.0.to=[2.24,0.0]" \
   --set "geometry.walls.1.from=[-0.04,0.41]" --set "geometry.walls.1.to=[2.24,0.41]" --set output.every=0.05 \
   --set time.end=0.15
+# Slabs along the channel: the inflow, the cylinder and the outflow on different ranks.
+check_tables "$src/cases/cylinder_re20.yaml" cylinder_x --set particles.spacing=0.01 --set "domain.min=[-0.05,-0.05]" \
+  --set "domain.max=[2.25,0.46]" --set "geometry.walls.0.from=[-0.04,0.0]" --set "geometry.walls.0.to=[2.24,0.0]" \
+  --set "geometry.walls.1.from=[-0.04,0.41]" --set "geometry.walls.1.to=[2.24,0.41]" --set output.every=0.05 \
+  --set time.end=0.15 --set numerics.slab_axis=x
 check_tables "$src/cases/coral_current.yaml" coral_current --set growth.steps=1 \
   --set growth.steady_state.spin_up_steps=400
 # An open channel on 4 ranks to 0.2 s, restarted on 2 to 0.4 s: bitwise the whole run.

@@ -12,7 +12,7 @@ namespace {
 // 1500 random particles (and some on the edges) in a box of 2 x 1.2 x 0.9,
 // support 0.13; the grid (with skin, reach 3, or without, reach 2) finds
 // exactly the brute-force neighbours.
-void compare_with_brute_force(const std::array<bool, 3>& periodic, double skin) {
+void compare_with_brute_force(const std::array<bool, 3>& periodic, double skin, int slab_axis) {
   Domain d;
   d.min = Vec(-0.5, 0.0, 0.1);
   d.max = Vec(1.5, 1.2, 1.0);
@@ -28,6 +28,7 @@ void compare_with_brute_force(const std::array<bool, 3>& periodic, double skin) 
   p.push_back(d.min, Vec::Zero(), 1000, 1, Kind::fluid);
   p.push_back(d.max - Vec::Constant(1e-12), Vec::Zero(), 1000, 1, Kind::fluid);
   CellGrid g = make_neighbour_grid(d, support, skin);
+  g.axis_order = numbering_with_slab_axis(slab_axis);
   wrap_periodic(p.position, d);
   sort_by_cell(p.position, p.id, g);
   ParticleSet scratch;
@@ -52,9 +53,11 @@ TEST_CASE("3D: the cell-linked list finds exactly the brute-force neighbours, pe
           "[3d][neighbours]") {
   const int mask = GENERATE(0, 1, 2, 4, 3, 5, 6, 7);
   const double skin = GENERATE(0.0, 0.026);
+  const int slab_axis = GENERATE(2, 1, 0);  // the cells' outermost axis (numerics.slab_axis)
   const std::array<bool, 3> periodic{(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
-  INFO("periodic x, y, z: " << periodic[0] << periodic[1] << periodic[2] << ", skin " << skin);
-  compare_with_brute_force(periodic, skin);
+  INFO("periodic x, y, z: " << periodic[0] << periodic[1] << periodic[2] << ", skin " << skin << ", slab axis "
+                            << slab_axis);
+  compare_with_brute_force(periodic, skin, slab_axis);
 }
 
 TEST_CASE("3D: sorting by cell groups the cells contiguously, x fastest", "[3d][neighbours]") {
@@ -71,6 +74,16 @@ TEST_CASE("3D: sorting by cell groups the cells contiguously, x fastest", "[3d][
       const Cell cell = cell_of_point(g, p.position[i]);
       REQUIRE(g.cell_index(cell) == static_cast<int>(c));
       REQUIRE(g.cell_index(cell) == (cell[2] * g.cells[1] + cell[1]) * g.cells[0] + cell[0]);
+    }
+  // With x outermost (numerics.slab_axis: x): y fastest, then z, then x.
+  ParticleSet q = p;
+  const CellGrid gx = coralsph_test::sorted_grid(q, d, 0.1, 0);
+  REQUIRE(gx.row_axis() == 1);
+  for (std::size_t c = 0; c < gx.cell_count(); ++c)
+    for (std::uint32_t i = gx.cell_start[c]; i < gx.cell_start[c + 1]; ++i) {
+      const Cell cell = cell_of_point(gx, q.position[i]);
+      REQUIRE(gx.cell_index(cell) == static_cast<int>(c));
+      REQUIRE(gx.cell_index(cell) == (cell[0] * gx.cells[2] + cell[2]) * gx.cells[1] + cell[1]);
     }
 }
 

@@ -76,6 +76,17 @@ TEST_CASE("The shipped validation cases are valid and build the expected particl
   CHECK(q.size() == 50 * 50 + 2 * 3 * 50);
 }
 
+TEST_CASE("numerics.slab_axis names the neighbour grid's outermost axis; longest is the domain's", "[config]") {
+  const std::string cylinder = coralsph_test::source_path("cases/cylinder_re20.yaml");  // 2.26 m x 0.47 m
+  CHECK(load_case(cylinder).numerics.slab_axis == 1);
+  CHECK(load_case(cylinder, {{"numerics.slab_axis", "longest"}}).numerics.slab_axis == 0);
+  CHECK(load_case(cylinder, {{"numerics.slab_axis", "x"}}).numerics.slab_axis == 0);
+  CHECK(load_case(cylinder, {{"numerics.slab_axis", "y"}}).numerics.slab_axis == 1);
+  // A square domain: the later axis of equals, the vertical.
+  CHECK(load_case(coralsph_test::source_path("cases/cavity_re100.yaml"), {{"numerics.slab_axis", "longest"}})
+            .numerics.slab_axis == 1);
+}
+
 TEST_CASE("Every class of bad input is refused with the file, the key and what was expected", "[config]") {
   SECTION("malformed YAML names the line") {
     require_error(error_of("name: x\nparticles: {spacing: [1, 2\n"), {"malformed YAML", "case.yaml:"});
@@ -144,6 +155,10 @@ TEST_CASE("Every class of bad input is refused with the file, the key and what w
                   {"numerics.wall_pressure", "dynamic|extrapolated", "ghost"});
     require_error(error_of(couette_text(), {{"numerics.wall_velocity", "quadratic"}}),
                   {"numerics.wall_velocity", "mirror|linear", "quadratic"});
+    require_error(error_of(couette_text(), {{"numerics.slab_axis", "z"}}),
+                  {"numerics.slab_axis", "z is an axis of a 3D case"});
+    require_error(error_of(couette_text(), {{"numerics.slab_axis", "w"}}),
+                  {"numerics.slab_axis", "vertical|longest|x|y|z", "w"});
     CHECK(error_of(couette_text(), {{"numerics.wall_pressure", "extrapolated"},
                                     {"numerics.transport_velocity.enabled", "true"}}) == "");
   }
@@ -405,6 +420,8 @@ const Fields<FoodSettings> food_fields = {
 const Fields<SolverNumerics> numerics_fields = {
     {"numerics.euler_every", [](const SolverNumerics& n) { return num(n.euler_every); }},
     {"numerics.rebalance_above", [](const SolverNumerics& n) { return num(n.rebalance_above); }},
+    {"numerics.slab_axis",
+     [](const SolverNumerics& n) { return std::string(n.slab_axis == kSlabAxis ? "vertical" : "another axis"); }},
     {"numerics.density_smoothing.coefficient", [](const SolverNumerics& n) { return num(n.smoothing_coefficient); }},
     {"numerics.density_smoothing.period", [](const SolverNumerics& n) { return num(n.smoothing_period); }},
     {"numerics.density_diffusion.coefficient", [](const SolverNumerics& n) { return num(n.density_diffusion); }},

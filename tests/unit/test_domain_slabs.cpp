@@ -54,6 +54,9 @@ TEST_CASE("A partition is kept while balanced, and replaced only by a better bal
 // same r_ij to the last bit, as in the grid of the whole set.
 TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does, periodic images included",
           "[parallel]") {
+  // Slabs across y (the default) or x (numerics.slab_axis: x).
+  const int slab_axis = GENERATE(1, 0);
+  INFO("slab axis " << slab_axis);
   Domain d;
   d.min = Vec(0.0, 0.0);
   d.max = Vec(1.0, 1.0);
@@ -68,6 +71,7 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
     id.push_back(k);
   }
   CellGrid whole = make_neighbour_grid(d, support, 0.01);
+  whole.axis_order = numbering_with_slab_axis(slab_axis);
   sort_by_cell(r, id, whole);
   std::vector<Vec> rw;
   std::vector<std::uint64_t> idw;
@@ -75,8 +79,9 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
     rw.push_back(r[k]);
     idw.push_back(id[k]);
   }
-  const int n = whole.cells[kSlabAxis];
+  const int n = whole.cells[slab_axis];
   CellGrid part = make_neighbour_grid(d, support, 0.01);
+  part.axis_order = whole.axis_order;
   part.owned_begin = 0;
   part.owned_end = n / 3;
   part.window_begin = -part.reach;
@@ -87,7 +92,7 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
   std::vector<std::uint64_t> idp;
   std::vector<std::int8_t> image;
   for (std::size_t i = 0; i < rw.size(); ++i) {
-    const int layer = cell_of_point(whole, rw[i])[kSlabAxis];
+    const int layer = cell_of_point(whole, rw[i])[slab_axis];
     for (int k = -1; k <= 1; ++k)
       if (part.stores_layer(layer + k * n)) {
         rp.push_back(rw[i]);

@@ -9,7 +9,7 @@
 using namespace coralsph;
 
 namespace {
-void compare_with_brute_force(bool periodic_x, bool periodic_y) {
+void compare_with_brute_force(bool periodic_x, bool periodic_y, int slab_axis) {
   Domain d;
   d.min = Vec(-0.5, 0.0);
   d.max = Vec(1.5, 1.2);
@@ -22,7 +22,7 @@ void compare_with_brute_force(bool periodic_x, bool periodic_y) {
   // Put some particles right on the boundaries and cell edges.
   p.push_back(d.min, Vec::Zero(), 1000, 1, Kind::fluid);
   p.push_back(Vec(d.max[0] - 1e-12, d.max[1] - 1e-12), Vec::Zero(), 1000, 1, Kind::fluid);
-  CellGrid g = coralsph_test::sorted_grid(p, d, support);
+  CellGrid g = coralsph_test::sorted_grid(p, d, support, slab_axis);
   const auto reference = brute_force_neighbours(p.position, d, support);
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -40,9 +40,12 @@ void compare_with_brute_force(bool periodic_x, bool periodic_y) {
 }  // namespace
 
 TEST_CASE("Cell-linked list finds exactly the brute-force neighbours", "[neighbours]") {
-  SECTION("walls on all sides") { compare_with_brute_force(false, false); }
-  SECTION("periodic in x") { compare_with_brute_force(true, false); }
-  SECTION("periodic in x and y") { compare_with_brute_force(true, true); }
+  // Cells numbered with y outermost (the default) or x (numerics.slab_axis: x).
+  const int slab_axis = GENERATE(1, 0);
+  INFO("slab axis " << slab_axis);
+  SECTION("walls on all sides") { compare_with_brute_force(false, false, slab_axis); }
+  SECTION("periodic in x") { compare_with_brute_force(true, false, slab_axis); }
+  SECTION("periodic in x and y") { compare_with_brute_force(true, true, slab_axis); }
 }
 
 namespace {

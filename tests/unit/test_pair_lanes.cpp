@@ -38,7 +38,10 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
   const bool wide = GENERATE(true, false);
   const int width = wide ? (kDimension == 2 ? 40 : 10) : (kDimension == 2 ? 9 : 6);
   const bool transport = GENERATE(false, true);
-  INFO(kDimension << "D, " << width << " sites across" << (transport ? ", the transport velocity" : ""));
+  // The cells' outermost axis (numerics.slab_axis): the lanes' rows and 3D tiles lie along the others.
+  const int slab_axis = GENERATE(range(0, kDimension));
+  INFO(kDimension << "D, " << width << " sites across" << (transport ? ", the transport velocity" : "")
+                  << ", slab axis " << slab_axis);
   coralsph_test::Channel c;
   c.rows = kDimension == 2 ? 20 : 8;
   c.width = width;
@@ -51,7 +54,7 @@ TEST_CASE("The mixed-precision pair loop agrees with the double one to single-pr
   s.fluid.body_force[kUp] = -1.0;
   std::mt19937 rng(7);
   ParticleSet p = disordered_channel(c, 1.0, rng);
-  CellGrid grid = coralsph_test::sorted_grid(p, s.domain, s.kernel.support_radius());
+  CellGrid grid = coralsph_test::sorted_grid(p, s.domain, s.kernel.support_radius(), slab_axis);
   update_pressure(p, s.fluid);
   PairFields fields;
   pack_pair_fields(p, p.velocity, p.velocity, fields, true);

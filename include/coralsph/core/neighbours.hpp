@@ -25,11 +25,24 @@ struct Domain {
 // A cell's integer coordinates, one per axis.
 using Cell = std::array<int, kDimension>;
 
-// The outermost axis of the cell numbering (y in 2D, z in 3D): a decomposed
-// run cuts its slabs across it, so that a rank's particles are one
-// contiguous range after the sort and the pair loop's lane groups (rows
-// along x, 2 x 2 tiles of rows in 3D) are those of one process.
+// The outermost axis of the cell numbering by default (y in 2D, z in 3D, the
+// vertical): a decomposed run cuts its slabs across the outermost axis, so
+// that a rank's particles are one contiguous range after the sort and the
+// pair loop's lane groups (rows along the innermost axis, 2 x 2 tiles of
+// rows in 3D) are those of one process. A grid may number its cells with
+// another axis outermost (CellGrid::axis_order, numbering_with_slab_axis).
 constexpr int kSlabAxis = kDimension - 1;
+
+// The axes of a cell numbering from the fastest to the outermost: the
+// others in increasing order, then slab_axis (the identity for kSlabAxis).
+inline std::array<int, kDimension> numbering_with_slab_axis(int slab_axis) {
+  std::array<int, kDimension> order{};
+  int k = 0;
+  for (int d = 0; d < kDimension; ++d)
+    if (d != slab_axis) order[k++] = d;
+  order[kDimension - 1] = slab_axis;
+  return order;
+}
 
 struct CellGrid {
   Vec origin = Vec::Zero();
@@ -37,13 +50,17 @@ struct CellGrid {
   std::array<int, kDimension> cells{};
   std::array<bool, kDimension> periodic{};
   int reach = 1;                          // cells visited on each side: cell_size * reach >= support
+  // The axes of the cell numbering, fastest first: a row of cells along
+  // axis_order[0] is contiguous in memory after sort_by_cell; the last is
+  // the slab axis, whose layers a decomposed run cuts into slabs.
+  std::array<int, kDimension> axis_order = numbering_with_slab_axis(kSlabAxis);
   // How far a particle may be from the cell it was sorted into, m: half the
   // skin of the solver's grid (make_neighbour_grid), 0 for a grid sorted
   // before each use. Searches that scan cells for points in a region widen
   // it by this much.
   double slack = 0.0;
   Vec period = Vec::Zero();               // domain length along each periodic axis
-  // The layers of cells along the outermost axis (kSlabAxis) that this grid
+  // The layers of cells along the outermost axis (slab_axis()) that this grid
   // stores, in the global numbering: [window_begin, window_begin +
   // window_layers). One process stores the whole axis (0, cells); a rank of
   // a decomposed run (parallel/domain_slabs.hpp) its own layers and their
@@ -59,24 +76,33 @@ struct CellGrid {
   std::vector<std::uint32_t> order;       // scratch: the reordering permutation
   std::vector<std::uint32_t> cursor;      // scratch: per-cell write position
 
-  // Cells are numbered with x fastest, then y (then z): a row of cells along
-  // x is contiguous in memory after sort_by_cell.
-  // c[kSlabAxis] is a stored layer (global numbering, within the window).
+  // The axis whose layers are outermost in the numbering (kSlabAxis by default).
+  int slab_axis() const { return axis_order[kDimension - 1]; }
+  // The axis of the rows of cells that are contiguous in memory.
+  int row_axis() const { return axis_order[0]; }
+  // Cells are numbered along axis_order, the first fastest (x, then y, then
+  // z by default); c[slab_axis()] is a stored layer (global numbering, within the window).
   int cell_index(const Cell& c) const {
-    int k = c[kDimension - 1] - window_begin;
-    for (int d = kDimension - 2; d >= 0; --d) k = k * cells[d] + c[d];
+    int k = c[axis_order[kDimension - 1]] - window_begin;
+    for (int l = kDimension - 2; l >= 0; --l) k = k * cells[axis_order[l]] + c[axis_order[l]];
     return k;
   }
-  int stored_layers() const { return window_layers > 0 ? window_layers : cells[kDimension - 1]; }
-  int owned_layer_end() const { return owned_end > 0 ? owned_end : cells[kDimension - 1]; }
-  // Cells in one layer along kSlabAxis.
+  int stored_layers() const { return window_layers > 0 ? window_layers : cells[slab_axis()]; }
+  int owned_layer_end() const { return owned_end > 0 ? owned_end : cells[slab_axis()]; }
+  // Cells in one layer along the slab axis.
   std::size_t layer_cells() const {
     std::size_t n = 1;
-    for (int d = 0; d < kDimension - 1; ++d) n *= static_cast<std::size_t>(cells[d]);
+    for (int l = 0; l < kDimension - 1; ++l) n *= static_cast<std::size_t>(cells[axis_order[l]]);
     return n;
   }
   std::size_t cell_count() const { return layer_cells() * static_cast<std::size_t>(stored_layers()); }
   bool stores_layer(int layer) const { return layer >= window_begin && layer < window_begin + stored_layers(); }
+  // Whether the cells are numbered x fastest, then y (then z): the slab axis the vertical.
+  bool default_numbering() const {
+    for (int d = 0; d < kDimension; ++d)
+      if (axis_order[d] != d) return false;
+    return true;
+  }
   // Whether this grid is a rank's window of a decomposed run.
   bool decomposed() const { return window_layers > 0; }
   // The particles this process owns after sort_by_cell, [first, second): of
@@ -112,7 +138,7 @@ CellGrid neighbour_grid_shape(const Domain& domain, double support_radius, doubl
 // Sorts the particles by cell, and by id within a cell. Fills grid.order
 // (new index -> old index) and grid.cell_start for the reordered set.
 // image (a decomposed run's halo, parallel/domain_slabs.hpp): per particle,
-// the periods along kSlabAxis by which its stored layer lies beyond its
+// the periods along the slab axis by which its stored layer lies beyond its
 // position's (-1, 0 or 1); null: 0 for all.
 void sort_by_cell(const std::vector<Vec>& position, const std::vector<std::uint64_t>& id, CellGrid& grid,
                   const std::vector<std::int8_t>* image = nullptr);
@@ -151,6 +177,29 @@ namespace detail {
 // The whole block: no cell left out.
 struct WholeBlock {};
 
+// The axis at each level of a grid's numbering (0 the fastest) for the
+// block walk: the default numbering's as constants, so that its walk
+// compiles as for a fixed order, or any other read from the grid (at the
+// default's order, the walk with its axes read from the grid ran the pair
+// loop at 0.75-0.83 of the speed).
+struct DefaultNumbering {
+  static constexpr int axis(const CellGrid&, int level) { return level; }
+};
+struct GridNumbering {
+  static int axis(const CellGrid& grid, int level) { return grid.axis_order[level]; }
+};
+
+// CellGrid::cell_index with Numbering's axes.
+template <class Numbering>
+inline int cell_index_in(const CellGrid& grid, const Cell& c) {
+  int k = c[Numbering::axis(grid, kDimension - 1)] - grid.window_begin;
+  for (int l = kDimension - 2; l >= 0; --l) {
+    const int axis = Numbering::axis(grid, l);
+    k = k * grid.cells[axis] + c[axis];
+  }
+  return k;
+}
+
 // The squared gap along axis d between reach's box and the particles of cell
 // layer o (unwrapped: an image layer beyond a periodic end lies there). An
 // edge layer also holds the particles clamped into it from beyond the grid.
@@ -162,97 +211,113 @@ inline double layer_gap2(const CellGrid& grid, const BlockReach& reach, int d, i
   return gap * gap;
 }
 
-// The rows along x of for_each_block_range: axes kAxis..1 of the widened
-// block in increasing order (the outer axis outermost), each row's cell and
-// periodic shift in row and shift; f(gap2) with the row's squared gap to
-// reach's box (0 for the whole block).
-template <int kAxis, class Reach, class F>
+// The rows of for_each_block_range: the numbering's axes from level kLevel
+// down to 1 (the outermost at kDimension - 1) of the widened block in
+// increasing order, each row's cell and periodic shift in row and shift;
+// f(gap2) with the row's squared gap to reach's box (0 for the whole block).
+template <int kLevel, class Numbering, class Reach, class F>
 inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach,
                                double gap2, Cell& row, Vec& shift, F& f) {
-  if constexpr (kAxis == 0) {
+  if constexpr (kLevel == 0) {
     f(gap2);
   } else {
-    const int n = grid.cells[kAxis], width = grid.reach;
-    for (int o = lo[kAxis] - width; o <= hi[kAxis] + width; ++o) {
+    const int axis = Numbering::axis(grid, kLevel);
+    const int n = grid.cells[axis], width = grid.reach;
+    for (int o = lo[axis] - width; o <= hi[axis] + width; ++o) {
       double row_gap2 = gap2;
       if constexpr (!std::is_same_v<Reach, WholeBlock>) {
-        row_gap2 += layer_gap2(grid, reach, kAxis, o);
+        row_gap2 += layer_gap2(grid, reach, axis, o);
         if (row_gap2 > reach.radius2) continue;
       }
       int c = o;
       double s = 0.0;
       if (c < 0 || c >= n) {
-        if (!grid.periodic[kAxis]) continue;
-        s = c < 0 ? -grid.period[kAxis] : grid.period[kAxis];
+        if (!grid.periodic[axis]) continue;
+        s = c < 0 ? -grid.period[axis] : grid.period[axis];
         c = c < 0 ? c + n : c - n;
       }
-      if constexpr (kAxis == kSlabAxis) {
+      if constexpr (kLevel == kDimension - 1) {
         // A rank's window holds a periodic image as the layer o itself; one
         // process holds the whole axis, the image's layer c.
         if (grid.stores_layer(o)) c = o;
         else if (!grid.stores_layer(c)) continue;
       }
-      row[kAxis] = c;
-      shift[kAxis] = s;
-      for_each_block_row<kAxis - 1>(grid, lo, hi, reach, row_gap2, row, shift, f);
+      row[axis] = c;
+      shift[axis] = s;
+      for_each_block_row<kLevel - 1, Numbering>(grid, lo, hi, reach, row_gap2, row, shift, f);
     }
   }
 }
 
-// The first and last cell along x of a row of for_each_block_range: the
-// block's, or with a BlockReach those whose particles may lie within its
+// The first and last cell along the row axis of a row of for_each_block_range:
+// the block's, or with a BlockReach those whose particles may lie within its
 // radius of the box given the row's gap2.
-template <class Reach>
+template <class Numbering, class Reach>
 inline std::pair<int, int> row_cells(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach,
                                      double gap2) {
-  int first = lo[0] - grid.reach, last = hi[0] + grid.reach;
+  const int axis = Numbering::axis(grid, 0);
+  int first = lo[axis] - grid.reach, last = hi[axis] + grid.reach;
   if constexpr (!std::is_same_v<Reach, WholeBlock>) {
-    while (first <= last && gap2 + layer_gap2(grid, reach, 0, first) > reach.radius2) ++first;
-    while (last >= first && gap2 + layer_gap2(grid, reach, 0, last) > reach.radius2) --last;
+    while (first <= last && gap2 + layer_gap2(grid, reach, axis, first) > reach.radius2) ++first;
+    while (last >= first && gap2 + layer_gap2(grid, reach, axis, last) > reach.radius2) --last;
   }
   return {first, last};
 }
 
-template <class Reach, class F>
-inline void for_each_block_range_of(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach, F&& f) {
-  const int nx = grid.cells[0];
+template <class Numbering, class Reach, class F>
+inline void for_each_block_range_in(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach, F& f) {
+  const int axis = Numbering::axis(grid, 0), nx = grid.cells[axis];
   Cell row = lo;
   Vec shift = Vec::Zero();
   auto each_row = [&](double gap2) {
-    const auto [first_x, last_x] = row_cells(grid, lo, hi, reach, gap2);
+    const auto [first_x, last_x] = row_cells<Numbering>(grid, lo, hi, reach, gap2);
     if (first_x > last_x) return;
     if (first_x >= 0 && last_x < nx) {
       Cell first = row, last = row;
-      first[0] = first_x;
-      last[0] = last_x;
-      f(grid.cell_start[grid.cell_index(first)], grid.cell_start[grid.cell_index(last) + 1],
-        static_cast<const Vec&>(shift));
+      first[axis] = first_x;
+      last[axis] = last_x;
+      f(grid.cell_start[cell_index_in<Numbering>(grid, first)],
+        grid.cell_start[cell_index_in<Numbering>(grid, last) + 1], static_cast<const Vec&>(shift));
       return;
     }
     for (int x = first_x; x <= last_x; ++x) {
       int c = x;
-      shift[0] = 0.0;
+      shift[axis] = 0.0;
       if (c < 0 || c >= nx) {
-        if (!grid.periodic[0]) continue;
-        shift[0] = c < 0 ? -grid.period[0] : grid.period[0];
+        if (!grid.periodic[axis]) continue;
+        shift[axis] = c < 0 ? -grid.period[axis] : grid.period[axis];
         c = c < 0 ? c + nx : c - nx;
       }
-      row[0] = c;
-      const int k = grid.cell_index(row);
+      row[axis] = c;
+      const int k = cell_index_in<Numbering>(grid, row);
       f(grid.cell_start[k], grid.cell_start[k + 1], static_cast<const Vec&>(shift));
     }
-    shift[0] = 0.0;
+    shift[axis] = 0.0;
   };
-  for_each_block_row<kDimension - 1>(grid, lo, hi, reach, 0.0, row, shift, each_row);
+  for_each_block_row<kDimension - 1, Numbering>(grid, lo, hi, reach, 0.0, row, shift, each_row);
+}
+
+// Any other numbering's walk, out of line: the default's callers inline
+// their walk as they would alone.
+template <class Reach, class F>
+[[gnu::noinline]] void for_each_block_range_permuted(const CellGrid& grid, const Cell& lo, const Cell& hi,
+                                                      const Reach& reach, F& f) {
+  for_each_block_range_in<GridNumbering>(grid, lo, hi, reach, f);
+}
+
+template <class Reach, class F>
+inline void for_each_block_range_of(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach, F& f) {
+  if (__builtin_expect(grid.default_numbering(), 1)) for_each_block_range_in<DefaultNumbering>(grid, lo, hi, reach, f);
+  else for_each_block_range_permuted(grid, lo, hi, reach, f);
 }
 }  // namespace detail
 
 // Calls f(begin, end, shift) for the contiguous index ranges that hold the
 // union of the blocks of (2 reach + 1)^D cells around the cells lo..hi (per
-// axis, inclusive). The cells of a row along x are adjacent in memory after
-// sort_by_cell, so an interior row is one range. The image of a particle j in
-// a range sits at r_j + shift. Rows come in increasing cell index (z, then
-// y, then x), so a particle of the box meets its neighbours in the order
+// axis, inclusive). The cells of a row along the row axis are adjacent in
+// memory after sort_by_cell, so an interior row is one range. The image of a
+// particle j in a range sits at r_j + shift. Rows come in increasing cell
+// index (the numbering's outermost axis first), so a particle of the box meets its neighbours in the order
 // for_each_neighbour_range gives them (with more candidates between). On a
 // periodic axis a cell comes once per image the widened box reaches (the box
 // must not reach beyond one period on either side); block_fits says whether

@@ -1,7 +1,7 @@
 #pragma once
 // Domain decomposition of one run over the processes of a Communicator:
 // slabs of cell layers across the outermost axis of the neighbour grid
-// (kSlabAxis, core/neighbours.hpp), each rank owning the particles sorted
+// (CellGrid::slab_axis, core/neighbours.hpp), each rank owning the particles sorted
 // into its layers and holding copies (the halo) of the particles in the
 // grid's reach of layers on either side, periodic images included.
 //
@@ -24,7 +24,7 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 
 struct SlabDecomposition {
   Communicator comm;
-  // Rank q owns the layers [first_layer[q], first_layer[q + 1]) along kSlabAxis.
+  // Rank q owns the layers [first_layer[q], first_layer[q + 1]) along the grid's slab axis.
   std::vector<int> first_layer;
   // The partition is recomputed at a sort when the most loaded rank's load
   // (particle_load summed over its particles) exceeds the mean by more than
