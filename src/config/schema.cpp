@@ -177,7 +177,7 @@ std::vector<KeySpec> fluid_keys() {
   };
 }
 
-// The schema rows of numerics and time: the solver's scheme, one row a key.
+// The schema rows of numerics: the solver's scheme, one row a key.
 std::vector<KeySpec> numerics_keys() {
   using K = KeyType;
   return {
@@ -236,6 +236,13 @@ std::vector<KeySpec> numerics_keys() {
     {"numerics.wall_repulsion.gravity", K::number, "m/s^2", "9.81", 0, kInf, true, "g in the default D = 120 dx g",
      nullptr},
     {"numerics.wall_repulsion.cutoff_ratio", K::number, "", "1", 0, 3, true, "r0 / dx", nullptr},
+  };
+}
+
+// The schema rows of time: the integration's span and step.
+std::vector<KeySpec> time_keys() {
+  using K = KeyType;
+  return {
     {"time", K::section, "", nullptr, 0, 0, false, "Time integration", nullptr},
     {"time.end", K::number, "s", nullptr, 0, kInf, true, "Simulated end time", nullptr},
     {"time.fixed_dt", K::number, "s", "", 0, kInf, true, "Fixed time step instead of the three limits", nullptr},
@@ -420,7 +427,7 @@ const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
     for (const auto& part :
-         {input_keys(), open_geometry_keys(), obstacle_keys(), fluid_keys(), numerics_keys(),
+         {input_keys(), open_geometry_keys(), obstacle_keys(), fluid_keys(), numerics_keys(), time_keys(),
           growth_rule_keys(), growth_run_keys(), collapse_keys(), food_keys(), output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
