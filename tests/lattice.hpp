@@ -22,11 +22,11 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Sorts the particles by cell and returns the grid that goes with them.
 // The grid of p sorted by cell (p reordered), its cells numbered with
-// slab_axis outermost (CellGrid::axis_order).
+// slab_axis outermost (CellGrid::slab).
 inline coralsph::CellGrid sorted_grid(coralsph::ParticleSet& p, const coralsph::Domain& d, double support,
                                       int slab_axis = coralsph::kSlabAxis) {
   coralsph::CellGrid g = coralsph::make_cell_grid(d, support);
-  g.axis_order = coralsph::numbering_with_slab_axis(slab_axis);
+  g.slab = slab_axis;
   coralsph::wrap_periodic(p.position, d);
   coralsph::sort_by_cell(p.position, p.id, g);
   coralsph::ParticleSet scratch;

@@ -7,10 +7,12 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
+// Flattened: its walks of every cell numbering inlined, as the default's
+// alone would be (core/neighbours.hpp, for_each_block_range_across).
 __attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
-                     const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
-                     std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
-                     std::vector<double>* wall_density_rate) {
+                                               const WendlandKernel& kernel, const FluidProperties& fluid,
+                                               const BoundaryModel& model, std::vector<Vec>& viscous_velocity,
+                                               const FluidRuns& fluid_runs, std::vector<double>* wall_density_rate) {
   const std::size_t n = p.size();
   viscous_velocity.resize(n);
   if (wall_density_rate) wall_density_rate->assign(n, 0.0);

@@ -19,8 +19,10 @@ void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
   for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]);
 }
 
-__attribute__((flatten)) void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel, double coefficient,
-                    std::vector<double>& scratch) {
+// Flattened: its walks of every cell numbering inlined, as the default's
+// alone would be (core/neighbours.hpp, for_each_block_range_across).
+__attribute__((flatten)) void smooth_density(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
+                                              double coefficient, std::vector<double>& scratch) {
   const std::size_t n = p.size();
   scratch.resize(n);
   const double support2 = kernel.support_radius() * kernel.support_radius();

@@ -151,12 +151,12 @@ namespace {
 // Calls f(cell) for every cell of the box lo..hi (inclusive) in the grid's cell order.
 template <class F>
 void for_each_cell_in_box(const CellGrid& grid, const Cell& lo, const Cell& hi, F&& f) {
+  const std::array<int, kDimension> axis = grid.axis_order();
   Cell c = lo;
   while (true) {
     f(static_cast<const Cell&>(c));
     int l = 0;
-    while (l < kDimension && ++c[grid.axis_order[l]] > hi[grid.axis_order[l]])
-      c[grid.axis_order[l]] = lo[grid.axis_order[l]], ++l;
+    while (l < kDimension && ++c[axis[l]] > hi[axis[l]]) c[axis[l]] = lo[axis[l]], ++l;
     if (l == kDimension) return;
   }
 }

@@ -230,9 +230,12 @@ struct LaneBlock {
 
 // Fills the lanes with the group's count particles index[] (LaneParticles,
 // relative to r0; their rho - rho0 with the delta-SPH term) and returns their block.
+// Inlined by force, as store_fluid_rates: with the walks of the other cell
+// numberings beside the default's, GCC left both out of line.
 template <bool kDiffusion>
-inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c, const CellGrid& grid,
-                            const std::uint32_t (&index)[kLanes], int count, const Components& r0, LaneParticles& p) {
+__attribute__((always_inline)) inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c,
+                                                           const CellGrid& grid, const std::uint32_t (&index)[kLanes],
+                                                           int count, const Components& r0, LaneParticles& p) {
   // An unused lane 10^4 supports away: beyond every candidate, with its
   // kernel terms finite in float (1 - r / 2h about -10^4).
   const float far = static_cast<float>(2e4 * c.kernel.smoothing_length);
@@ -330,11 +333,12 @@ void add_run_groups(std::uint32_t b, std::uint32_t e, std::vector<std::uint32_t>
 // particles in the tile's rows together; a column of cells that alone holds
 // more is split into runs of each row.
 void add_tile_groups(const CellGrid& grid, int y0, int z0, std::vector<std::uint32_t>& groups) {
-  const int ny = grid.cells[grid.axis_order[1]];
+  const int ny = grid.cells[grid.axis_order()[1]];
   int rows[4], count = 0;
   for (int dz = 0; dz < 2; ++dz)
     for (int dy = 0; dy < 2; ++dy)
-      if (y0 + dy < ny && z0 + dz < grid.owned_layer_end()) rows[count++] = (z0 + dz - grid.window_begin) * ny + y0 + dy;
+      if (y0 + dy < ny && z0 + dz < grid.owned_layer_end())
+        rows[count++] = (z0 + dz - grid.window_begin) * ny + y0 + dy;
   const int nx = grid.cells[grid.row_axis()];
   const auto start = [&](int row, int x) { return grid.cell_start[static_cast<std::size_t>(row) * nx + x]; };
   for (int x = 0; x < nx;) {
@@ -379,7 +383,7 @@ void make_lane_groups(const CellGrid& grid, std::vector<std::uint32_t>& groups) 
     }
   } else {
     for (int z0 = grid.owned_begin; z0 < grid.owned_layer_end(); z0 += 2)
-      for (int y0 = 0; y0 < grid.cells[grid.axis_order[1]]; y0 += 2) add_tile_groups(grid, y0, z0, groups);
+      for (int y0 = 0; y0 < grid.cells[grid.axis_order()[1]]; y0 += 2) add_tile_groups(grid, y0, z0, groups);
   }
 }
 }  // namespace

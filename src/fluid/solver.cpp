@@ -57,7 +57,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles, c
   s.slabs.imbalance_limit = settings.numerics.rebalance_above;
   s.particles = std::move(particles);
   s.grid = make_neighbour_grid(settings.domain, settings.kernel.support_radius(), settings.neighbour_skin);
-  s.grid.axis_order = numbering_with_slab_axis(settings.numerics.slab_axis);
+  s.grid.slab = settings.numerics.slab_axis;
   if (s.settings.numerics.dt_floor <= 0.0) {
     // Default floor: a millionth of the time step the case starts with.
     const TimeStepLimits l = time_step_limits(settings.kernel.smoothing_length, settings.fluid.sound_speed,
@@ -81,7 +81,7 @@ SolverState whole_state(const SolverState& s) {
   w.grid_sorts = s.grid_sorts;
   w.particles = allgather_owned(s.slabs, s.particles, s.grid);
   w.grid = make_neighbour_grid(s.settings.domain, s.settings.kernel.support_radius(), s.settings.neighbour_skin);
-  w.grid.axis_order = s.grid.axis_order;
+  w.grid.slab = s.grid.slab;
   // After open faces changed the set, one process's is unsorted too (its grid outdated): left as gathered.
   if (!s.slabs.holds_whole_set && !s.slabs.owned_only) {
     // The cells of the last sort (with a skin, by the positions then; without, any grid is outdated).

@@ -28,7 +28,7 @@ void compare_with_brute_force(const std::array<bool, 3>& periodic, double skin, 
   p.push_back(d.min, Vec::Zero(), 1000, 1, Kind::fluid);
   p.push_back(d.max - Vec::Constant(1e-12), Vec::Zero(), 1000, 1, Kind::fluid);
   CellGrid g = make_neighbour_grid(d, support, skin);
-  g.axis_order = numbering_with_slab_axis(slab_axis);
+  g.slab = slab_axis;
   wrap_periodic(p.position, d);
   sort_by_cell(p.position, p.id, g);
   ParticleSet scratch;

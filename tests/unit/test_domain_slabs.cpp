@@ -71,7 +71,7 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
     id.push_back(k);
   }
   CellGrid whole = make_neighbour_grid(d, support, 0.01);
-  whole.axis_order = numbering_with_slab_axis(slab_axis);
+  whole.slab = slab_axis;
   sort_by_cell(r, id, whole);
   std::vector<Vec> rw;
   std::vector<std::uint64_t> idw;
@@ -81,7 +81,7 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
   }
   const int n = whole.cells[slab_axis];
   CellGrid part = make_neighbour_grid(d, support, 0.01);
-  part.axis_order = whole.axis_order;
+  part.slab = slab_axis;
   part.owned_begin = 0;
   part.owned_end = n / 3;
   part.window_begin = -part.reach;

@@ -30,12 +30,12 @@ using Cell = std::array<int, kDimension>;
 // that a rank's particles are one contiguous range after the sort and the
 // pair loop's lane groups (rows along the innermost axis, 2 x 2 tiles of
 // rows in 3D) are those of one process. A grid may number its cells with
-// another axis outermost (CellGrid::axis_order, numbering_with_slab_axis).
+// another axis outermost (CellGrid::slab, numbering_with_slab_axis).
 constexpr int kSlabAxis = kDimension - 1;
 
 // The axes of a cell numbering from the fastest to the outermost: the
 // others in increasing order, then slab_axis (the identity for kSlabAxis).
-inline std::array<int, kDimension> numbering_with_slab_axis(int slab_axis) {
+constexpr std::array<int, kDimension> numbering_with_slab_axis(int slab_axis) {
   std::array<int, kDimension> order{};
   int k = 0;
   for (int d = 0; d < kDimension; ++d)
@@ -50,10 +50,10 @@ struct CellGrid {
   std::array<int, kDimension> cells{};
   std::array<bool, kDimension> periodic{};
   int reach = 1;                          // cells visited on each side: cell_size * reach >= support
-  // The axes of the cell numbering, fastest first: a row of cells along
-  // axis_order[0] is contiguous in memory after sort_by_cell; the last is
-  // the slab axis, whose layers a decomposed run cuts into slabs.
-  std::array<int, kDimension> axis_order = numbering_with_slab_axis(kSlabAxis);
+  // The outermost axis of the cell numbering (numbering_with_slab_axis),
+  // whose layers a decomposed run cuts into slabs; a row of cells along the
+  // first of the others is contiguous in memory after sort_by_cell.
+  int slab = kSlabAxis;
   // How far a particle may be from the cell it was sorted into, m: half the
   // skin of the solver's grid (make_neighbour_grid), 0 for a grid sorted
   // before each use. Searches that scan cells for points in a region widen
@@ -77,14 +77,17 @@ struct CellGrid {
   std::vector<std::uint32_t> cursor;      // scratch: per-cell write position
 
   // The axis whose layers are outermost in the numbering (kSlabAxis by default).
-  int slab_axis() const { return axis_order[kDimension - 1]; }
+  int slab_axis() const { return slab; }
+  // The axes of the cell numbering, fastest first.
+  std::array<int, kDimension> axis_order() const { return numbering_with_slab_axis(slab); }
   // The axis of the rows of cells that are contiguous in memory.
-  int row_axis() const { return axis_order[0]; }
-  // Cells are numbered along axis_order, the first fastest (x, then y, then
-  // z by default); c[slab_axis()] is a stored layer (global numbering, within the window).
+  int row_axis() const { return axis_order()[0]; }
+  // Cells are numbered along axis_order(), the first fastest (x, then y,
+  // then z by default); c[slab_axis()] is a stored layer (global numbering, within the window).
   int cell_index(const Cell& c) const {
-    int k = c[axis_order[kDimension - 1]] - window_begin;
-    for (int l = kDimension - 2; l >= 0; --l) k = k * cells[axis_order[l]] + c[axis_order[l]];
+    const std::array<int, kDimension> axis = axis_order();
+    int k = c[slab] - window_begin;
+    for (int l = kDimension - 2; l >= 0; --l) k = k * cells[axis[l]] + c[axis[l]];
     return k;
   }
   int stored_layers() const { return window_layers > 0 ? window_layers : cells[slab_axis()]; }
@@ -92,17 +95,14 @@ struct CellGrid {
   // Cells in one layer along the slab axis.
   std::size_t layer_cells() const {
     std::size_t n = 1;
-    for (int l = 0; l < kDimension - 1; ++l) n *= static_cast<std::size_t>(cells[axis_order[l]]);
+    for (int d = 0; d < kDimension; ++d)
+      if (d != slab) n *= static_cast<std::size_t>(cells[d]);
     return n;
   }
   std::size_t cell_count() const { return layer_cells() * static_cast<std::size_t>(stored_layers()); }
   bool stores_layer(int layer) const { return layer >= window_begin && layer < window_begin + stored_layers(); }
   // Whether the cells are numbered x fastest, then y (then z): the slab axis the vertical.
-  bool default_numbering() const {
-    for (int d = 0; d < kDimension; ++d)
-      if (axis_order[d] != d) return false;
-    return true;
-  }
+  bool default_numbering() const { return slab == kSlabAxis; }
   // Whether this grid is a rank's window of a decomposed run.
   bool decomposed() const { return window_layers > 0; }
   // The particles this process owns after sort_by_cell, [first, second): of
@@ -177,16 +177,13 @@ namespace detail {
 // The whole block: no cell left out.
 struct WholeBlock {};
 
-// The axis at each level of a grid's numbering (0 the fastest) for the
-// block walk: the default numbering's as constants, so that its walk
-// compiles as for a fixed order, or any other read from the grid (at the
-// default's order, the walk with its axes read from the grid ran the pair
-// loop at 0.75-0.83 of the speed).
-struct DefaultNumbering {
-  static constexpr int axis(const CellGrid&, int level) { return level; }
-};
-struct GridNumbering {
-  static int axis(const CellGrid& grid, int level) { return grid.axis_order[level]; }
+// The axis at each level (0 the fastest) of the numbering with slab axis
+// kSlab, as constants: the block walk compiles as for a fixed order (with
+// the axes read from the grid at run time, the pair loop ran at 0.75-0.83
+// of the speed).
+template <int kSlab>
+struct SlabNumbering {
+  static constexpr int axis(const CellGrid&, int level) { return numbering_with_slab_axis(kSlab)[level]; }
 };
 
 // CellGrid::cell_index with Numbering's axes.
@@ -297,18 +294,25 @@ inline void for_each_block_range_in(const CellGrid& grid, const Cell& lo, const 
   for_each_block_row<kDimension - 1, Numbering>(grid, lo, hi, reach, 0.0, row, shift, each_row);
 }
 
-// Any other numbering's walk, out of line: the default's callers inline
-// their walk as they would alone.
+// The walk of a grid whose slab axis is not the vertical. Every numbering's
+// walk has constant axes; the hot passes that walk for each particle are
+// flattened (boundary_fields, smooth_density) and the lanes' loads and
+// stores inlined by force, so that the default's inlining stays as it is
+// without the others (else the 3D step ran at 0.95-0.98 of the speed).
 template <class Reach, class F>
-[[gnu::noinline]] void for_each_block_range_permuted(const CellGrid& grid, const Cell& lo, const Cell& hi,
-                                                      const Reach& reach, F& f) {
-  for_each_block_range_in<GridNumbering>(grid, lo, hi, reach, f);
+inline void for_each_block_range_across(const CellGrid& grid, const Cell& lo, const Cell& hi,
+                                                    const Reach& reach, F& f) {
+  if constexpr (kDimension == 3)
+    if (grid.slab == 1) return for_each_block_range_in<SlabNumbering<1>>(grid, lo, hi, reach, f);
+  for_each_block_range_in<SlabNumbering<0>>(grid, lo, hi, reach, f);
 }
 
 template <class Reach, class F>
 inline void for_each_block_range_of(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach, F& f) {
-  if (__builtin_expect(grid.default_numbering(), 1)) for_each_block_range_in<DefaultNumbering>(grid, lo, hi, reach, f);
-  else for_each_block_range_permuted(grid, lo, hi, reach, f);
+  if (__builtin_expect(grid.default_numbering(), 1))
+    for_each_block_range_in<SlabNumbering<kSlabAxis>>(grid, lo, hi, reach, f);
+  else
+    for_each_block_range_across(grid, lo, hi, reach, f);
 }
 }  // namespace detail
 

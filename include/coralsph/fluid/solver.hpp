@@ -38,7 +38,7 @@ struct SolverNumerics {
   double fixed_dt = 0.0;                // s; 0: from the three limits
   double dt_floor = 0.0;                // s; a step below it fails the run (0: 1e-6 of the first step)
   double rebalance_above = 0.1;         // SlabDecomposition::imbalance_limit of a run over several processes
-  int slab_axis = kSlabAxis;            // numerics.slab_axis: the neighbour grid's outermost axis (CellGrid::axis_order)
+  int slab_axis = kSlabAxis;            // numerics.slab_axis: the neighbour grid's outermost axis (CellGrid::slab)
 };
 
 struct SolverSettings {

@@ -191,9 +191,9 @@ inline void add_wall_repulsion_range(const PairArrays& a, const PairConstants& c
 
 // Fluid particle i's per-particle terms on its neighbour sums s (i's own
 // transport term, the viscous scale and body force, a_b) and its rates;
-// returns |dv/dt|^2. The one tail of both pair loops.
+// returns |dv/dt|^2. The one tail of both pair loops; inlined by force (load_lanes).
 template <bool kTransport, bool kFood>
-inline double store_fluid_rates(const PairConstants& c, std::size_t i,
+__attribute__((always_inline)) inline double store_fluid_rates(const PairConstants& c, std::size_t i,
                                 const TransportMotion& own, double inv_rho, FluidSums& s, InteractionRates& rates) {
   if (kTransport) add_transport_momentum_own(own, s.m, s.a);
   const double viscous_scale = morris_scale(s.morris, c.two_mu, inv_rho, c.renormalise);
