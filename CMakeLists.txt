@@ -229,6 +229,7 @@ if(CORALSPH_TESTS)
     tests/unit/test_case_reader.cpp
     tests/validation/test_bodies.cpp
     tests/validation/test_open_boundaries.cpp
+    tests/validation/test_inflow_waves.cpp
     tests/validation/test_seabed.cpp
     tests/validation/test_food.cpp
     tests/validation/test_energy.cpp

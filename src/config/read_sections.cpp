@@ -133,6 +133,8 @@ OpenBoundarySettings read_open_boundary(const Section& parent, const std::string
   }
   b.profile = s.choice("profile", kProfiles);
   b.ramp_time = or_zero(s.number("ramp_time"));
+  b.non_reflecting = s.boolean("non_reflecting");
+  b.relaxation_time = s.number("relaxation_time");
   const bool uses_speed = b.profile == InflowProfile::uniform || b.profile == InflowProfile::parabolic ||
                           b.profile == InflowProfile::duct;
   const bool log_law = b.profile == InflowProfile::log_law;

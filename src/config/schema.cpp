@@ -68,8 +68,8 @@ std::vector<KeySpec> input_keys() {
   };
 }
 
-// The schema rows of the open and shaped geometry: inflow, outflow, seabed.
-std::vector<KeySpec> open_geometry_keys() {
+// The schema rows of the inflow.
+std::vector<KeySpec> inflow_keys() {
   using K = KeyType;
   return {
     {"geometry.inflow", K::section, "", "", 0, 0, false,
@@ -93,10 +93,24 @@ std::vector<KeySpec> open_geometry_keys() {
      "table: CSV of y (m), u (m/s) with a header line, y increasing and covering the segment; relative to the "
      "case file; a regular file of at most 64 MiB and 10^6 rows (CSV rules: docs/case_reference.md, Bad input)", nullptr},
     {"geometry.inflow.friction_velocity", K::number, "m/s", "", 0, kInf, true, "log_law: u*", nullptr},
+    {"geometry.inflow.non_reflecting", K::boolean, "", "false", 0, 0, false,
+     "Let plane sound waves leave upstream: the buffer's velocity U(y) - (p_face - p_mean) / (rho0 c) along x, "
+     "p_face the fluid's mean pressure at the face, p_mean its mean over relaxation_time (an exponential "
+     "average); false: U(y)", nullptr},
+    {"geometry.inflow.relaxation_time", K::number, "s", "1", 0, kInf, true,
+     "non_reflecting: the time over which p_mean follows p_face (longer than the channel's sound periods)",
+     nullptr},
     {"geometry.inflow.ramp_time", K::number, "s", "", 0, kInf, true,
      "The profile rises as (1 - cos(pi t / ramp_time)) / 2 from t = 0: a start without the water hammer of an "
      "impulsive one; left out: the full profile from t = 0", nullptr},
     {"geometry.inflow.roughness_length", K::number, "m", "", 0, kInf, true, "log_law: z0", nullptr},
+  };
+}
+
+// The schema rows of the outflow and the seabed.
+std::vector<KeySpec> outflow_and_seabed_keys() {
+  using K = KeyType;
+  return {
     {"geometry.outflow", K::section, "", "", 0, 0, false,
      "Outflow buffer zone on a vertical segment (3D: rectangle): velocity from the fluid (zero gradient), "
      "pressure 0", nullptr},
@@ -427,7 +441,7 @@ const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
     for (const auto& part :
-         {input_keys(), open_geometry_keys(), obstacle_keys(), fluid_keys(), numerics_keys(), time_keys(),
+         {input_keys(), inflow_keys(), outflow_and_seabed_keys(), obstacle_keys(), fluid_keys(), numerics_keys(), time_keys(),
           growth_rule_keys(), growth_run_keys(), collapse_keys(), food_keys(), output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;

@@ -68,6 +68,8 @@ OpenBoundaries make_open_boundaries(const OpenBoundarySettings& inflow, const Op
   OpenBoundaries o;
   o.inflow_config = inflow;
   o.non_reflecting_outflow = outflow.enabled && outflow.non_reflecting;
+  o.non_reflecting_inflow = inflow.enabled && inflow.non_reflecting;
+  if (o.non_reflecting_inflow) o.inflow_face_speed = inflow_volume_flux(inflow, dx) / open_face_area(inflow);
   // The inflow's flux as a mean speed through the outflow's face (of another height, perhaps).
   if (o.non_reflecting_outflow)
     o.inflow_mean_speed = inflow_volume_flux(inflow, dx) / open_face_area(outflow);
@@ -187,8 +189,11 @@ FluidAverage fluid_average(const ParticleSet& p, const CellGrid& grid, const Wen
 }
 }  // namespace
 
-double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width,
-                          const Communicator& comm) {
+namespace {
+// The mean of value(i) over the fluid particles i within width of face.
+template <class Value>
+double face_strip_mean(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width,
+                       const Communicator& comm, Value&& value) {
   // Only the cells that cover the strip, in cell order and on one thread, so
   // that the sum is the same on any number of threads; of a decomposed run's
   // grid only its owned layers, whose terms joined in rank order are one
@@ -219,7 +224,7 @@ double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const Open
         if (!is_fluid(p.kind[i]) || r[kUp] < face.up_min || r[kUp] > face.up_max) continue;
         const double inside = -face.outward * (r[0] - face.x);
         if (inside < 0.0 || inside >= width) continue;
-        term.push_back(face.outward * p.velocity[i][0]);
+        term.push_back(value(i));
       }
     });
   const std::vector<double> all = all_doubles(comm, term);
@@ -228,9 +233,31 @@ double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const Open
   return all.empty() ? 0.0 : sum / static_cast<double>(all.size());
 }
 
-void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const OpenBoundaries& o, double time,
+}  // namespace
+
+double outflow_face_speed(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width,
                           const Communicator& comm) {
+  return face_strip_mean(p, grid, face, width, comm, [&](std::size_t i) { return face.outward * p.velocity[i][0]; });
+}
+
+double inflow_face_pressure(const ParticleSet& p, const CellGrid& grid, const OpenFace& face, double width,
+                            const Communicator& comm) {
+  return face_strip_mean(p, grid, face, width, comm, [&](std::size_t i) { return p.pressure[i]; });
+}
+
+namespace {
+// A non-reflecting inflow's scale of its profile: 1 - w / U_face, w the
+// speed of the plane wave leaving upstream (update_buffer_fields).
+double inflow_wave_scale(double face_pressure, double mean_pressure, double mean_speed, const FluidProperties& fluid) {
+  if (!(mean_speed > 0.0)) return 1.0;
+  const double wave_speed = (face_pressure - mean_pressure) / (fluid.reference_density * fluid.sound_speed);
+  return std::max(1.0 - wave_speed / mean_speed, 0.0);
+}
+}  // namespace
+
+double update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKernel& kernel,
+                            const FluidProperties& fluid, const OpenBoundaries& o, double time,
+                            double inflow_mean_pressure, const Communicator& comm) {
   const std::size_t n = p.size();
   const double ramp = inflow_ramp(o.inflow_config, time);
   // The outflow's density: rho0 (p = p_b), or with non_reflecting the
@@ -244,6 +271,17 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
     const double wave = fluid.reference_density * fluid.sound_speed * (u_face - ramp * o.inflow_mean_speed);
     outflow_density = tait_density(wave, fluid.reference_density, fluid.tait_pressure_constant());
   }
+  // A non-reflecting inflow: the face's mean speed less that of a plane
+  // wave leaving upstream, (p_face - p_mean) / (rho0 c), so that the
+  // characteristic that comes in holds its mean: the profile scaled by
+  // 1 - that speed / the profile's mean (never below 0). Scaled, not added:
+  // beside a wall the profile's speed is near 0, and an added speed ran
+  // backwards there (the cylinder's buffer particles left at start-up).
+  const double face_pressure =
+      o.non_reflecting_inflow ? inflow_face_pressure(p, grid, o.inflow, kernel.support_radius(), comm) : 0.0;
+  const double inflow_scale =
+      o.non_reflecting_inflow ? inflow_wave_scale(face_pressure, inflow_mean_pressure, ramp * o.inflow_face_speed, fluid)
+                              : 1.0;
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const Kind k = p.kind[i];
@@ -256,6 +294,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
       // Imposed velocity; pressure of zero gradient across the face.
       p.velocity[i] = Vec::Zero();
       p.velocity[i][0] = ramp * inflow_speed_at(o.inflow_config, p.position[i]);
+      if (o.non_reflecting_inflow) p.velocity[i][0] *= inflow_scale;
       if (a.weight > 0.0) p.density[i] = a.density / a.weight;
     } else {
       // Velocity of zero gradient, along x only: the flow leaves through the
@@ -274,6 +313,7 @@ void update_buffer_fields(ParticleSet& p, const CellGrid& grid, const WendlandKe
     p.density_previous[i] = p.density[i];
     p.pressure[i] = fluid.pressure(p.density[i]);
   }
+  return face_pressure;
 }
 
 void clamp_transport_near_inflow(PairFields& f, const OpenBoundaries& o, double width) {

@@ -124,7 +124,8 @@ namespace {
 void update_buffers(SolverState& s) {
   const SolverSettings& cfg = s.settings;
   ParticleSet& p = s.particles;
-  update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time, s.slabs.comm);
+  s.inflow_face_pressure = update_buffer_fields(p, s.grid, cfg.kernel, cfg.fluid, cfg.open, s.time,
+                                                s.open_flux.inflow_mean_pressure, s.slabs.comm);
   refresh_halo(s.slabs, p.velocity, p.velocity_previous, p.density, p.density_previous, p.pressure);
 }
 
@@ -221,6 +222,10 @@ std::size_t move_particles(SolverState& s, double dt, bool euler) {
     if (cfg.food.enabled) refresh_halo(s.slabs, p.food);
   }
   if (cfg.open.any()) {
+    if (cfg.open.non_reflecting_inflow) {  // p_mean: the face's pressure averaged over relaxation_time
+      double& mean = s.open_flux.inflow_mean_pressure;
+      mean += dt / cfg.open.inflow_config.relaxation_time * (s.inflow_face_pressure - mean);
+    }
     s.pair_ids = p.id;
     // The particle count and order change here.
     // The set changed: marked in the particles (grid_outdated), so that the

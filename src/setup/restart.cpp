@@ -105,6 +105,7 @@ const RestartValue<OpenFlux> kOpenFluxValues[] = {
     value<&OpenFlux::mass_out>("open_mass_out", false),
     value<&OpenFlux::removed>("open_removed", false),
     value<&OpenFlux::reflected>("open_reflected", false),
+    value<&OpenFlux::inflow_mean_pressure>("open_inflow_mean_pressure", false),
 };
 
 template <class Owner, std::size_t N>

@@ -8,7 +8,7 @@
 # on two bodies (forces.csv), the cavity's energy budget (energy.csv), and
 # coral_quick and coral_quick_3d over a few growth steps, a break-down and
 # a varying current, and with food (growth.csv); open boundaries: a channel,
-# the Schafer-Turek cylinder (forces.csv) and coral_current (growth.csv). A
+# the Schafer-Turek cylinder (forces.csv; with a non-reflecting inflow) and coral_current (growth.csv). A
 # flow run, a growth run and an open channel on 4 ranks restarted on 2
 # continue bitwise.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
@@ -124,6 +124,11 @@ check_tables "$src/cases/cylinder_re20.yaml" cylinder --set particles.spacing=0.
   --set "domain.max=[2.25,0.46]" --set "geometry.walls.0.from=[-0.04,0.0]" --set "geometry.walls.0.to=[2.24,0.0]" \
   --set "geometry.walls.1.from=[-0.04,0.41]" --set "geometry.walls.1.to=[2.24,0.41]" --set output.every=0.05 \
   --set time.end=0.15
+# A non-reflecting inflow: its face's mean pressure summed over every rank's strip.
+check_tables "$src/cases/cylinder_re20.yaml" cylinder_nr --set particles.spacing=0.01 --set "domain.min=[-0.05,-0.05]" \
+  --set "domain.max=[2.25,0.46]" --set "geometry.walls.0.from=[-0.04,0.0]" --set "geometry.walls.0.to=[2.24,0.0]" \
+  --set "geometry.walls.1.from=[-0.04,0.41]" --set "geometry.walls.1.to=[2.24,0.41]" --set output.every=0.05 \
+  --set time.end=0.1 --set geometry.inflow.non_reflecting=true
 # Slabs along the channel: the inflow, the cylinder and the outflow on different ranks.
 check_tables "$src/cases/cylinder_re20.yaml" cylinder_x --set particles.spacing=0.01 --set "domain.min=[-0.05,-0.05]" \
   --set "domain.max=[2.25,0.46]" --set "geometry.walls.0.from=[-0.04,0.0]" --set "geometry.walls.0.to=[2.24,0.0]" \

@@ -76,7 +76,7 @@ TEST_CASE("The shipped validation cases are valid and build the expected particl
   CHECK(q.size() == 50 * 50 + 2 * 3 * 50);
 }
 
-TEST_CASE("numerics.slab_axis names the neighbour grid's outermost axis; longest is the domain's", "[config]") {
+TEST_CASE("numerics.slab_axis names the neighbour grid's outermost axis, longest the domain's", "[config]") {
   const std::string cylinder = coralsph_test::source_path("cases/cylinder_re20.yaml");  // 2.26 m x 0.47 m
   CHECK(load_case(cylinder).numerics.slab_axis == 1);
   CHECK(load_case(cylinder, {{"numerics.slab_axis", "longest"}}).numerics.slab_axis == 0);
@@ -536,6 +536,11 @@ TEST_CASE("A key left out takes the schema's default, for every key that has one
   CHECK(flag(open.outflow.non_reflecting) == schema_key("geometry.outflow.non_reflecting").default_text);
   CHECK(flag(OpenBoundarySettings{}.non_reflecting) == schema_key("geometry.outflow.non_reflecting").default_text);
   covered.insert("geometry.outflow.non_reflecting");
+  CHECK(flag(open.inflow.non_reflecting) == schema_key("geometry.inflow.non_reflecting").default_text);
+  covered.insert("geometry.inflow.non_reflecting");
+  CHECK(num(open.inflow.relaxation_time) == schema_default(schema_key("geometry.inflow.relaxation_time")));
+  CHECK(num(OpenBoundarySettings{}.relaxation_time) == schema_default(schema_key("geometry.inflow.relaxation_time")));
+  covered.insert("geometry.inflow.relaxation_time");
   // The seabed's layers, on a seabed given with its file alone.
   const CaseConfig bed = load_case(coralsph_test::source_path("tests/data/seabed_tank.yaml"));
   REQUIRE(bed.seabed.enabled);

@@ -52,7 +52,10 @@ struct OpenBoundarySettings {
   double roughness_length = 0.0;    // log law: z0, m
   std::vector<PlaneVec> table;      // table: (height, u) points in increasing height (from table_file)
   double ramp_time = 0.0;           // s; 0: the full profile from t = 0
-  bool non_reflecting = false;      // outflow: p = p_b + rho0 c (u_face - U_in) (fluid/open_boundaries.hpp)
+  // Outflow: p = p_b + rho0 c (u_face - U_in); inflow: u = U(y) - (p_face -
+  // p_mean) / (rho0 c) (update_buffer_fields).
+  bool non_reflecting = false;
+  double relaxation_time = 1.0;     // s: the inflow's p_mean follows p_face over it (non_reflecting)
   // 3D with a seabed height map: the strip of the case's map under the face
   // (seabed_strip). The buffer holds no particle below the bed under the
   // face, and the log law's z is the height above it (bed_under_face);
@@ -95,7 +98,9 @@ struct OpenBoundaries {
   OpenBoundarySettings inflow_config;
   OpenFace inflow, outflow;
   bool non_reflecting_outflow = false;  // geometry.outflow.non_reflecting
+  bool non_reflecting_inflow = false;   // geometry.inflow.non_reflecting
   double inflow_mean_speed = 0.0;       // m/s: the full inflow's flux / the outflow face's height
+  double inflow_face_speed = 0.0;       // m/s: the full inflow's flux / its face's height (non_reflecting_inflow)
   bool any() const { return inflow.enabled || outflow.enabled; }
 };
 
@@ -106,6 +111,9 @@ struct OpenFlux {
   double mass_out = 0.0;      // kg/m (3D: kg), net mass that left the fluid through the outflow face
   std::uint64_t removed = 0;  // particles removed
   std::uint64_t reflected = 0;  // fluid particles mirrored back in through the inflow face
+  // A non-reflecting inflow's p_mean, Pa: the exponential average of the
+  // fluid's pressure at its face over relaxation_time, from 0 (p_b's).
+  double inflow_mean_pressure = 0.0;
 };
 
 // The buffers of the case's inflow and outflow on the lattice of spacing dx (m).
@@ -145,6 +153,9 @@ void add_buffer_particles(const OpenBoundarySettings& inflow, const OpenBoundary
 // The mean outward speed of the fluid within width of an outflow face, m/s
 // (0 with no fluid there); the particles sorted into grid. Of a decomposed
 // run (grid a rank's window): over the owned fluid of every rank of comm.
+// inflow_face_pressure: the mean pressure there, Pa.
+double inflow_face_pressure(const ParticleSet& particles, const CellGrid& grid, const OpenFace& face, double width,
+                            const Communicator& comm = {});
 double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, const OpenFace& face, double width,
                           const Communicator& comm = {});
 
@@ -156,11 +167,16 @@ double outflow_face_speed(const ParticleSet& particles, const CellGrid& grid, co
 // On a step that smooths the density it runs before the smoothing too.
 // The outflow holds rho0, so its pressure is the background pressure p_b, or
 // with non_reflecting the pressure of an outgoing plane wave,
-// p_b + rho0 c (outflow_face_speed - U_in).
+// p_b + rho0 c (outflow_face_speed - U_in). A non-reflecting inflow's
+// velocity is the profile's scaled by 1 - w / U_face, w = (p_face -
+// inflow_mean_pressure) / (rho0 c) the speed of a plane wave leaving
+// upstream (p_face: inflow_face_pressure), U_face the profile's mean;
+// returns p_face (0 without), which the step averages into
+// inflow_mean_pressure (OpenFlux).
 // A decomposed run sets its halo's buffers from their owners (refresh_halo) afterwards.
-void update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
-                          const FluidProperties& fluid, const OpenBoundaries& open, double time,
-                          const Communicator& comm = {});
+double update_buffer_fields(ParticleSet& particles, const CellGrid& grid, const WendlandKernel& kernel,
+                            const FluidProperties& fluid, const OpenBoundaries& open, double time,
+                            double inflow_mean_pressure = 0.0, const Communicator& comm = {});
 
 // With the transport velocity: within `width` (the kernel support) of the
 // inflow face, the correction dv may not point back through the face (its x

@@ -65,6 +65,7 @@ struct SolverState {
   std::uint64_t step = 0;     // steps taken
   double last_dt = 0.0;       // s
   OpenFlux open_flux;         // with open boundaries: ids given, mass in and out
+  double inflow_face_pressure = 0.0;  // Pa: a non-reflecting inflow's p_face of the step (update_buffer_fields)
   // Working storage, reused every step (no allocation in the time loop).
   CellGrid grid;
   ParticleSet scratch;
