@@ -9,10 +9,11 @@
 # recirculation length against data/reference/schafer_turek_2d1.csv.
 # As shipped, D/dx = 20 with h = 2 dx, minutes on two cores. The study's finer runs:
 #   coralsph cases/cylinder_re20.yaml --set particles.spacing=0.0025   # D/dx = 40
-# For the instantaneous force (c_D's noise 0.8 % instead of 2.5 %; Mach 0.15
-# beside the cylinder, so the run warns; Dp 3.8 % low):
-#   coralsph cases/cylinder_re20.yaml --set fluid.reference_speed=0.3 \
-#     --set numerics.density_diffusion.coefficient=0.1
+# For the instantaneous force at Mach 0.1 (c_D's noise 0.96 % instead of
+# 2.5 %; Dp 3.3 % low, L_a 2.4 % long):
+#   coralsph cases/cylinder_re20.yaml --set fluid.reference_speed=0.45 \
+#     --set numerics.density_diffusion.coefficient=0.1 \
+#     --set geometry.inflow.non_reflecting=true --set geometry.inflow.relaxation_time=0.5
 # Measured results: docs/cylinder.md.
 name: cylinder_re20
 particles:
