@@ -231,7 +231,7 @@ struct LaneBlock {
 // Fills the lanes with the group's count particles index[] (LaneParticles,
 // relative to r0; their rho - rho0 with the delta-SPH term) and returns their block.
 // Inlined by force, as store_fluid_rates: with the walks of the other cell
-// numberings beside the default's, GCC left both out of line.
+// numberings beside the default's, GCC leaves both out of line.
 template <bool kDiffusion>
 __attribute__((always_inline)) inline LaneBlock load_lanes(const PairArrays& a, const PairConstants& c,
                                                            const CellGrid& grid, const std::uint32_t (&index)[kLanes],

@@ -178,9 +178,9 @@ namespace detail {
 struct WholeBlock {};
 
 // The axis at each level (0 the fastest) of the numbering with slab axis
-// kSlab, as constants: the block walk compiles as for a fixed order (with
-// the axes read from the grid at run time, the pair loop ran at 0.75-0.83
-// of the speed).
+// kSlab, as constants: the block walk compiles as for a fixed order (read
+// from the grid at run time, the axes cost the pair loop 17-25 % of its
+// speed, coralsph_bench).
 template <int kSlab>
 struct SlabNumbering {
   static constexpr int axis(const CellGrid&, int level) { return numbering_with_slab_axis(kSlab)[level]; }
@@ -298,7 +298,8 @@ inline void for_each_block_range_in(const CellGrid& grid, const Cell& lo, const 
 // walk has constant axes; the hot passes that walk for each particle are
 // flattened (boundary_fields, smooth_density) and the lanes' loads and
 // stores inlined by force, so that the default's inlining stays as it is
-// without the others (else the 3D step ran at 0.95-0.98 of the speed).
+// without the others (otherwise the 3D step runs at 0.95-0.98 of the
+// speed, coralsph_bench).
 template <class Reach, class F>
 inline void for_each_block_range_across(const CellGrid& grid, const Cell& lo, const Cell& hi,
                                                     const Reach& reach, F& f) {
