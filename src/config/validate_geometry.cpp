@@ -386,6 +386,8 @@ void validate_open_boundaries(const Section& root, const CaseConfig& c) {
   }
   if (c.outflow.non_reflecting && !c.inflow.enabled)
     geometry.section("outflow").fail("non_reflecting", "needs geometry.inflow (its mean speed is the outflow's reference)");
+  if (c.inflow.enabled && !c.inflow.non_reflecting && geometry.section("inflow").has("relaxation_time"))
+    geometry.section("inflow").fail("relaxation_time", "is read with non_reflecting: true alone");
   if (!c.inflow.enabled && !c.outflow.enabled) return;
   const Section numerics = root.section("numerics");
   if (c.repulsion.enabled)

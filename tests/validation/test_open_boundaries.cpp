@@ -245,6 +245,8 @@ TEST_CASE("Bad open boundaries are refused with the key that is wrong", "[open][
   CHECK_THAT(channel_error("{side: right, from: [0.4, 0.0], to: [0.4, 0.1]}",
                            "{side: right, from: [0.4, 0.0], to: [0.4, 0.1], non_reflecting: maybe}"),
              Contains("geometry.outflow.non_reflecting"));
+  CHECK_THAT(channel_error("profile: parabolic, speed: 0.15}", "profile: parabolic, speed: 0.15, relaxation_time: 0.5}"),
+             Contains("geometry.inflow.relaxation_time") && Contains("non_reflecting: true"));
 }
 
 TEST_CASE("The inflow profiles: uniform, parabolic, a table and the log law", "[open]") {
