@@ -277,11 +277,11 @@ double update_buffer_fields(ParticleSet& p, const CellGrid& grid, const Wendland
   // 1 - that speed / the profile's mean (never below 0). Scaled, not added:
   // beside a wall the profile's speed is near 0, and an added speed ran
   // backwards there (the cylinder's buffer particles left at start-up).
-  const double face_pressure =
-      o.non_reflecting_inflow ? inflow_face_pressure(p, grid, o.inflow, kernel.support_radius(), comm) : 0.0;
-  const double inflow_scale =
-      o.non_reflecting_inflow ? inflow_wave_scale(face_pressure, inflow_mean_pressure, ramp * o.inflow_face_speed, fluid)
-                              : 1.0;
+  double face_pressure = 0.0, inflow_scale = 1.0;
+  if (o.non_reflecting_inflow) {
+    face_pressure = inflow_face_pressure(p, grid, o.inflow, kernel.support_radius(), comm);
+    inflow_scale = inflow_wave_scale(face_pressure, inflow_mean_pressure, ramp * o.inflow_face_speed, fluid);
+  }
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
     const Kind k = p.kind[i];
@@ -294,7 +294,7 @@ double update_buffer_fields(ParticleSet& p, const CellGrid& grid, const Wendland
       // Imposed velocity; pressure of zero gradient across the face.
       p.velocity[i] = Vec::Zero();
       p.velocity[i][0] = ramp * inflow_speed_at(o.inflow_config, p.position[i]);
-      if (o.non_reflecting_inflow) p.velocity[i][0] *= inflow_scale;
+      p.velocity[i][0] *= inflow_scale;  // 1 with the profile imposed
       if (a.weight > 0.0) p.density[i] = a.density / a.weight;
     } else {
       // Velocity of zero gradient, along x only: the flow leaves through the

@@ -86,8 +86,14 @@ struct CellGrid {
   // then z by default); c[slab_axis()] is a stored layer (global numbering, within the window).
   int cell_index(const Cell& c) const {
     const std::array<int, kDimension> axis = axis_order();
-    int k = c[slab] - window_begin;
-    for (int l = kDimension - 2; l >= 0; --l) k = k * cells[axis[l]] + c[axis[l]];
+    return cell_index_by(c, [&](int level) { return axis[level]; });
+  }
+  // cell_index with axis(level) the numbering's axis at each level (0 the
+  // fastest): the block walk passes constants (detail::SlabNumbering).
+  template <class AxisOf>
+  int cell_index_by(const Cell& c, AxisOf axis) const {
+    int k = c[axis(kDimension - 1)] - window_begin;
+    for (int l = kDimension - 2; l >= 0; --l) k = k * cells[axis(l)] + c[axis(l)];
     return k;
   }
   int stored_layers() const { return window_layers > 0 ? window_layers : cells[slab_axis()]; }
@@ -183,18 +189,13 @@ struct WholeBlock {};
 // speed, coralsph_bench).
 template <int kSlab>
 struct SlabNumbering {
-  static constexpr int axis(const CellGrid&, int level) { return numbering_with_slab_axis(kSlab)[level]; }
+  static constexpr int axis(int level) { return numbering_with_slab_axis(kSlab)[level]; }
 };
 
 // CellGrid::cell_index with Numbering's axes.
 template <class Numbering>
 inline int cell_index_in(const CellGrid& grid, const Cell& c) {
-  int k = c[Numbering::axis(grid, kDimension - 1)] - grid.window_begin;
-  for (int l = kDimension - 2; l >= 0; --l) {
-    const int axis = Numbering::axis(grid, l);
-    k = k * grid.cells[axis] + c[axis];
-  }
-  return k;
+  return grid.cell_index_by(c, [](int level) { return Numbering::axis(level); });
 }
 
 // The squared gap along axis d between reach's box and the particles of cell
@@ -218,7 +219,7 @@ inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell&
   if constexpr (kLevel == 0) {
     f(gap2);
   } else {
-    const int axis = Numbering::axis(grid, kLevel);
+    const int axis = Numbering::axis(kLevel);
     const int n = grid.cells[axis], width = grid.reach;
     for (int o = lo[axis] - width; o <= hi[axis] + width; ++o) {
       double row_gap2 = gap2;
@@ -252,7 +253,7 @@ inline void for_each_block_row(const CellGrid& grid, const Cell& lo, const Cell&
 template <class Numbering, class Reach>
 inline std::pair<int, int> row_cells(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach,
                                      double gap2) {
-  const int axis = Numbering::axis(grid, 0);
+  const int axis = Numbering::axis(0);
   int first = lo[axis] - grid.reach, last = hi[axis] + grid.reach;
   if constexpr (!std::is_same_v<Reach, WholeBlock>) {
     while (first <= last && gap2 + layer_gap2(grid, reach, axis, first) > reach.radius2) ++first;
@@ -263,7 +264,7 @@ inline std::pair<int, int> row_cells(const CellGrid& grid, const Cell& lo, const
 
 template <class Numbering, class Reach, class F>
 inline void for_each_block_range_in(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach, F& f) {
-  const int axis = Numbering::axis(grid, 0), nx = grid.cells[axis];
+  const int axis = Numbering::axis(0), nx = grid.cells[axis];
   Cell row = lo;
   Vec shift = Vec::Zero();
   auto each_row = [&](double gap2) {
@@ -301,8 +302,8 @@ inline void for_each_block_range_in(const CellGrid& grid, const Cell& lo, const 
 // without the others (otherwise the 3D step runs at 0.95-0.98 of the
 // speed, coralsph_bench).
 template <class Reach, class F>
-inline void for_each_block_range_across(const CellGrid& grid, const Cell& lo, const Cell& hi,
-                                                    const Reach& reach, F& f) {
+inline void for_each_block_range_across(const CellGrid& grid, const Cell& lo, const Cell& hi, const Reach& reach,
+                                        F& f) {
   if constexpr (kDimension == 3)
     if (grid.slab == 1) return for_each_block_range_in<SlabNumbering<1>>(grid, lo, hi, reach, f);
   for_each_block_range_in<SlabNumbering<0>>(grid, lo, hi, reach, f);
@@ -322,8 +323,8 @@ inline void for_each_block_range_of(const CellGrid& grid, const Cell& lo, const 
 // axis, inclusive). The cells of a row along the row axis are adjacent in
 // memory after sort_by_cell, so an interior row is one range. The image of a
 // particle j in a range sits at r_j + shift. Rows come in increasing cell
-// index (the numbering's outermost axis first), so a particle of the box meets its neighbours in the order
-// for_each_neighbour_range gives them (with more candidates between). On a
+// index (the numbering's outermost axis first), so a particle of the box
+// meets its neighbours in the order for_each_neighbour_range gives them (with more candidates between). On a
 // periodic axis a cell comes once per image the widened box reaches (the box
 // must not reach beyond one period on either side); block_fits says whether
 // each comes once.
