@@ -1,19 +1,15 @@
 # Schaefer & Turek (1996), benchmark 2D-1: steady flow past a cylinder in a
-# channel at Re = U_mean D / nu = 20 (docs/open_boundaries.md). Channel
+# channel at Re = U_mean D / nu = 20 (docs/cylinder.md). Channel
 # 2.2 m x 0.41 m with no-slip walls, cylinder D = 0.1 m centred at (0.2, 0.2)
 # (slightly off the centreline, so that it has a lift), rho = 1, nu = 1e-3,
 # parabolic inflow with U_max = 0.3 m/s (U_mean = 0.2 m/s) and an outflow of
-# zero-gradient velocity at p = 0 (do-nothing). The fluid's force on the
-# cylinder goes to forces.csv with c_D and c_L (U = U_mean, L = D);
-# scripts/cylinder.py gives c_D, c_L, the pressure difference and the
-# recirculation length against data/reference/schafer_turek_2d1.csv.
+# zero-gradient velocity at p = 0 (do-nothing), both faces non-reflecting.
+# The fluid's force on the cylinder goes to forces.csv with c_D and c_L
+# (U = U_mean, L = D); scripts/cylinder.py gives c_D, c_L, the pressure
+# difference and the recirculation length against
+# data/reference/schafer_turek_2d1.csv, over 4-8 s (--since 4).
 # As shipped, D/dx = 20 with h = 2 dx, minutes on two cores. The study's finer runs:
 #   coralsph cases/cylinder_re20.yaml --set particles.spacing=0.0025   # D/dx = 40
-# For the instantaneous force at Mach 0.1 (c_D's noise 0.96 % instead of
-# 2.5 %; Dp 3.3 % low, L_a 2.4 % long):
-#   coralsph cases/cylinder_re20.yaml --set fluid.reference_speed=0.45 \
-#     --set numerics.density_diffusion.coefficient=0.1 \
-#     --set geometry.inflow.non_reflecting=true --set geometry.inflow.relaxation_time=0.5
 # Measured results: docs/cylinder.md.
 name: cylinder_re20
 particles:
@@ -33,7 +29,11 @@ geometry:
     - {side: above, from: [-0.02, 0.41], to: [2.22, 0.41], layers: 4}
   obstacles:
     - {name: cylinder, shape: circle, centre: [0.2, 0.2], diameter: 0.1}
-  inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.41], profile: parabolic, speed: 0.3}
+  # non_reflecting: a plane sound wave leaves upstream as well; its mean
+  # pressure settles over 2 relaxation_time, within the 4-s start-up (at 1 s
+  # the inflow still carries 1 % too much water over 4-8 s).
+  inflow: {side: left, from: [0.0, 0.0], to: [0.0, 0.41], profile: parabolic, speed: 0.3,
+           non_reflecting: true, relaxation_time: 0.5}
   # non_reflecting: the start-up sound wave leaves through the outlet instead
   # of standing between it and the inlet (it swung c_D by +-25 %).
   outflow: {side: right, from: [2.2, 0.0], to: [2.2, 0.41], non_reflecting: true}
@@ -49,11 +49,16 @@ numerics:
   wall_velocity: linear
   transport_velocity:
     enabled: true
+  # delta-SPH damps the acoustic noise of the force: the standard deviation of
+  # c_D 0.98 % of its mean at D/dx = 20 (1.8 % without; 1.4 % with delta but
+  # the inflow's profile imposed, which reflects the channel's plane waves).
+  density_diffusion:
+    coefficient: 0.1
 fluid:
   density: 1.0               # kg/m^3
   viscosity: 1.0e-3          # Pa s (nu = 1e-3 m^2/s)
-  reference_speed: 0.5       # m/s, above the fastest flow beside the cylinder (about 0.45 m/s)
-  sound_speed_factor: 10     # c = 5 m/s: density varies by about 1 %
+  reference_speed: 0.45      # m/s: the fastest flow beside the cylinder (0.41 m/s steady, 0.44 at start-up)
+  sound_speed_factor: 10     # c = 4.5 m/s, Mach 0.1: density varies by about 1 %
 time:
   end: 8.0                   # s; c_D, dp and L_a as means over 4-8 s (scripts/cylinder.py --window 4)
 output:

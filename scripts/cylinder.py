@@ -223,6 +223,42 @@ def figure(snap, path, h):
     plt.close(fig)
 
 
+def forces_figure(run_dir, body, since, reference, path):
+    """c_D and c_L of forces.csv against time: the averaging window from since
+    on shaded, its mean with a band of +-1 % of it (the noise's goal), and
+    the reference intervals."""
+    requirements.require("matplotlib")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t, drag, lift = force_rows(run_dir, float("inf"), body)
+    window = t >= since
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    for ax, values, name, key in ((axes[0], drag, "c_D", "drag_coefficient"),
+                                  (axes[1], lift, "c_L", "lift_coefficient")):
+        mean, noise = float(np.mean(values[window])), float(np.std(values[window]))
+        ax.plot(t, values, color="0.3", linewidth=0.6, label="forces.csv")
+        ax.axvspan(since, t[-1], color="C0", alpha=0.08)
+        drag_axis = key == "drag_coefficient"
+        shown = f"{100 * noise / abs(mean):.2f} % of it" if drag_axis else f"{noise:.3g}"
+        ax.axhline(mean, color="C0", linewidth=1.2, label=f"mean from {since:g} s: {mean:.4g}, noise {shown}")
+        if drag_axis:
+            ax.axhspan(0.99 * mean, 1.01 * mean, color="C0", alpha=0.2, label="mean +- 1 %")
+        lo, hi = reference[key]
+        ax.axhspan(lo, hi, color="C3", alpha=0.35, label=f"Schaefer & Turek [{lo:g}, {hi:g}]")
+        spread = np.percentile(values[window], [0.5, 99.5])
+        margin = 0.5 * (spread[1] - spread[0])
+        ax.set_ylim(min(spread[0], lo) - margin, max(spread[1], hi) + margin)
+        ax.set_ylabel(name)
+        ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    axes[1].set_xlabel("t (s)")
+    axes[0].set_title(f"{os.path.basename(os.path.normpath(run_dir))}: the force on '{body}'")
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
 def measure(run_dir, window=1.0, snapshots=1, body="cylinder", since=None):
     """{quantity: value} for the four reference quantities, the last snapshot, and the spread of dp.
 
@@ -264,7 +300,8 @@ def main(argv=None):
     ap.add_argument("--snapshots", type=int, default=1, help="last snapshots to average dp and L_a over")
     ap.add_argument("--since", type=float, help="average forces.csv and the snapshots from this time (s) on")
     ap.add_argument("--body", default="cylinder")
-    ap.add_argument("--figure")
+    ap.add_argument("--figure", help="PNG of the flow (3D: the slice at mid-height)")
+    ap.add_argument("--forces-figure", help="PNG of c_D and c_L against time, the window and the reference")
     ap.add_argument("--output")
     ap.add_argument("--reference", help="the reference CSV (default: the run's dimension's, data/reference/)")
     a = ap.parse_args(argv)
@@ -283,7 +320,7 @@ def main(argv=None):
         print(f"{NAMES[q]:4s} {v:10.5g}   reference [{lo:g}, {hi:g}]   error {100 * err:+.1f} %")
     print(f"({spread['snapshots']} snapshots; standard error of the mean dp {spread['dp_standard_error']:.2g})")
     print(f"(noise of forces.csv's rows: standard deviation of c_D {spread['c_D_std']:.3g}, "
-          f"{100 * spread['c_D_std'] / abs(values['drag_coefficient']):.1f} % of its mean; of c_L {spread['c_L_std']:.3g})")
+          f"{100 * spread['c_D_std'] / abs(values['drag_coefficient']):.2f} % of its mean; of c_L {spread['c_L_std']:.3g})")
     print(f"(a mean of c_D within 1 % of the window's needs {spread['c_D_averaging_1pc']:.3g} s of averaging)")
     if a.output:
         with open(a.output, "w", newline="") as f:
@@ -292,6 +329,10 @@ def main(argv=None):
             w.writerows(rows)
     if a.figure:
         figure(last, a.figure, last["attrs"]["smoothing_length"])  # 3D: the slice at mid-height
+    if a.forces_figure:
+        t = force_rows(a.run_dir, float("inf"), a.body)[0]
+        forces_figure(a.run_dir, a.body, a.since if a.since is not None else t[-1] - a.window, reference,
+                      a.forces_figure)
     return 0
 
 

@@ -113,17 +113,25 @@ class CylinderTest(unittest.TestCase):
     def test_command_line_writes_the_table_and_the_figure(self):
         out = os.path.join(self.tmp.name, "st.csv")
         png = os.path.join(self.tmp.name, "st.png")
-        status, stdout, _ = unittest_main.run_main(cylinder.main, self.run_dir, "--output", out, "--figure", png)
+        forces_png = os.path.join(self.tmp.name, "forces.png")
+        status, stdout, _ = unittest_main.run_main(cylinder.main, self.run_dir, "--output", out, "--figure", png,
+                                                   "--forces-figure", forces_png)
         self.assertEqual(status, 0)
         self.assertIn("c_D", stdout)
+        # The noise of the last second's 101 rows (3.99-4.99 s): 0.5 sin, about 0.5 / sqrt(2), 6.3 % of 5.58.
+        t = np.arange(0.0, 5.0, 0.01)
+        last = 5.58 + 0.5 * np.sin(2 * np.pi * t[t >= t[-1] - 1.0] / 0.05)
+        self.assertIn(f"standard deviation of c_D {np.std(last):.3g}, {100 * np.std(last) / np.mean(last):.2f} % "
+                      "of its mean", stdout)
         with open(out) as f:
             lines = f.read().splitlines()
         self.assertEqual(lines[0], "quantity,value,lower,upper,relative_error")
         self.assertEqual(len(lines), 5)
         drag = [line for line in lines if line.startswith("drag_coefficient")][0].split(",")
         self.assertEqual((float(drag[2]), float(drag[3])), (5.57, 5.59))   # data/reference
-        with open(png, "rb") as f:
-            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        for path in (png, forces_png):
+            with open(path, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
     def test_unusable_run_directory(self):
         status, _, stderr = unittest_main.run_main(cylinder.main, os.path.join(self.tmp.name, "missing"))
@@ -181,26 +189,29 @@ class Cylinder3dTest(unittest.TestCase):
 COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.05]", "domain.max=[2.25,0.46]",
           "geometry.walls.0.from=[-0.04,0.0]", "geometry.walls.0.to=[2.24,0.0]",
           "geometry.walls.1.from=[-0.04,0.41]", "geometry.walls.1.to=[2.24,0.41]",
-          "output.every=1", "time.end=3"]
+          "output.every=1", "time.end=5"]
 
 
 class CoarseRegressionTest(unittest.TestCase):
     """cases/cylinder_re20.yaml (h = 2 dx, the linear ghost velocity, the
-    transport velocity, the non-reflecting outflow) at D/dx = 10 to t = 3 s:
-    c_D and c_L over 2-3 s, and the fluid's particle count.
-    This test's run with the mixed and the double pair loop: c_D 5.649 and
-    5.632 over 2-3 s (1.0-1.2 % above the reference 5.58; the 8- and 16-lane
-    loops differed by 0.007 at h = 1.3 dx); c_L -0.003, 0.016; the fluid
-    count -0.09 % from start to end. c_D in [5.50, 5.71] fails the paper's
-    kernel width h = 1.3 dx (5.76 here, 3.4 % high at every resolution), a
+    transport velocity, delta-SPH, both open faces non-reflecting, Mach 0.1)
+    at D/dx = 10 to t = 5 s: c_D and c_L over 4-5 s, c_D's drift from 3-4 s,
+    and the fluid's particle count. The inflow's mean pressure settles over
+    the first seconds, so the mean falls by about 1 % from 3-4 s to 4-5 s.
+    This test's run with the mixed and the double pair loop: c_D 5.726 and
+    5.738 over 4-5 s (2.6-2.8 % above the reference 5.58), 5.787 over
+    3-4 s with either; c_L -0.002, -0.014; the fluid count -0.28 % from
+    start to end.
+    c_D in [5.60, 5.80] fails the paper's kernel width h = 1.3 dx (5.84
+    here, 3.4 % high at every resolution), half the viscosity (4.21), a
     body force without its viscous part (about a third of the drag at
-    Re = 20) or with a wrong sign, the paper's scheme (its start-up void in
-    the wake gives 6.1), and the standing sound wave of an outlet that
-    reflects (1-s means of 4.5-6.3). c_L (0.0107) is below the pressure
-    noise (|c_L| < 0.08). The fluid count stays within 0.5 % of its start
-    (the void takes 17 %, the transport velocity's correction removed near
-    the inlet 6 %). dp and L_a are not checked: they need means over many
-    snapshots."""
+    Re = 20) or with a wrong sign, and the paper's scheme (its start-up void
+    in the wake gives 6.1). A drift below 2 % fails the standing sound wave
+    of an outlet that reflects (1-s means 5.02 and 5.62 over 3-4 and 4-5 s).
+    c_L (0.0107) is below the pressure noise (|c_L| < 0.08). The fluid count
+    stays within 0.5 % of its start (the void takes 17 %, the transport
+    velocity's correction removed near the inlet 6 %). dp and L_a are not
+    checked: they need means over many snapshots."""
 
     def test_coarse_run(self):
         import coralsph_io as cio
@@ -212,18 +223,23 @@ class CoarseRegressionTest(unittest.TestCase):
             done = subprocess.run(args, capture_output=True, text=True, timeout=900)
             self.assertEqual(done.returncode, 0, done.stderr)
             drag, lift = cylinder.coefficients(tmp, 1.0, "cylinder")[:2]
+            t, c_d = cylinder.force_rows(tmp, 2.0, "cylinder")[:2]
+            drag_before = float(np.mean(c_d[t < 4.0]))
             snapshots = sorted(os.listdir(os.path.join(tmp, "snapshots")))
             counts = [int(np.count_nonzero(cio.read_snapshot(os.path.join(tmp, "snapshots", name),
                                                              ("kind",))["kind"] == 0))
                       for name in (snapshots[0], snapshots[-1])]
         with self.subTest(quantity="drag_coefficient"):
-            self.assertGreaterEqual(drag, 5.50)
-            self.assertLessEqual(drag, 5.71)
+            self.assertGreaterEqual(drag, 5.60)
+            self.assertLessEqual(drag, 5.80)
+        with self.subTest(quantity="drag_coefficient, 3-4 s against 4-5 s"):
+            self.assertLess(abs(drag_before / drag - 1.0), 0.02)
         with self.subTest(quantity="lift_coefficient"):
             self.assertLess(abs(lift), 0.08)
         with self.subTest(quantity="fluid particles, end / start"):
             self.assertLess(abs(counts[1] / counts[0] - 1.0), 0.005)
-        print(f"coarse cylinder: c_D {drag:.4f}, c_L {lift:.4f}, fluid {counts[0]} -> {counts[1]}", file=sys.stderr)
+        print(f"coarse cylinder: c_D {drag:.4f} (3-4 s: {drag_before:.4f}), c_L {lift:.4f}, "
+              f"fluid {counts[0]} -> {counts[1]}", file=sys.stderr)
 
 
 if __name__ == "__main__":
