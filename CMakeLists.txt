@@ -230,6 +230,7 @@ if(CORALSPH_TESTS)
     tests/validation/test_bodies.cpp
     tests/validation/test_open_boundaries.cpp
     tests/validation/test_inflow_waves.cpp
+    tests/validation/test_bulk_viscosity.cpp
     tests/validation/test_seabed.cpp
     tests/validation/test_food.cpp
     tests/validation/test_energy.cpp

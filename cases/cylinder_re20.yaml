@@ -49,11 +49,15 @@ numerics:
   wall_velocity: linear
   transport_velocity:
     enabled: true
-  # delta-SPH damps the acoustic noise of the force: the standard deviation of
-  # c_D 0.98 % of its mean at D/dx = 20 (1.8 % without; 1.4 % with delta but
-  # the inflow's profile imposed, which reflects the channel's plane waves).
+  # The bulk viscosity damps the channel's long sound waves, delta-SPH the
+  # short ones: the standard deviation of c_D is 0.66 % of its mean at
+  # D/dx = 20 (0.98 % with delta = 0.1 alone, 1.8 % with neither, 1.4 % with
+  # delta = 0.1 and the inflow's profile imposed, which reflects the
+  # channel's plane waves); delta = 0.05 keeps dp and L_a closer than 0.1.
+  bulk_viscosity:
+    coefficient: 1.0         # nu_b = h c = 0.045 m^2/s
   density_diffusion:
-    coefficient: 0.1
+    coefficient: 0.05
 fluid:
   density: 1.0               # kg/m^3
   viscosity: 1.0e-3          # Pa s (nu = 1e-3 m^2/s)

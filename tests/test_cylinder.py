@@ -194,20 +194,20 @@ COARSE = ["particles.spacing=0.01", "domain.min=[-0.05,-0.05]", "domain.max=[2.2
 
 class CoarseRegressionTest(unittest.TestCase):
     """cases/cylinder_re20.yaml (h = 2 dx, the linear ghost velocity, the
-    transport velocity, delta-SPH, both open faces non-reflecting, Mach 0.1)
-    at D/dx = 10 to t = 5 s: c_D and c_L over 4-5 s, c_D's drift from 3-4 s,
-    and the fluid's particle count. The inflow's mean pressure settles over
-    the first seconds, so the mean falls by about 1 % from 3-4 s to 4-5 s.
-    This test's run with the mixed and the double pair loop: c_D 5.726 and
-    5.738 over 4-5 s (2.6-2.8 % above the reference 5.58), 5.787 over
-    3-4 s with either; c_L -0.002, -0.014; the fluid count -0.28 % from
-    start to end.
-    c_D in [5.60, 5.80] fails the paper's kernel width h = 1.3 dx (5.84
-    here, 3.4 % high at every resolution), half the viscosity (4.21), a
+    transport velocity, delta-SPH and the bulk viscosity, both open faces
+    non-reflecting, Mach 0.1) at D/dx = 10 to t = 5 s: c_D and c_L over
+    4-5 s, c_D's drift from 3-4 s, and the fluid's particle count. The
+    inflow's mean pressure settles over the first seconds, so the mean falls
+    by about 1.4 % from 3-4 s to 4-5 s.
+    This test's run with the mixed and the double pair loop: c_D 5.701 over
+    4-5 s with either (2.2 % above the reference 5.58), 5.778 and 5.779
+    over 3-4 s; c_L 0.006, 0.011; the fluid count -0.28 % from start to end.
+    c_D in [5.62, 5.78] fails the paper's kernel width h = 1.3 dx (5.82
+    here, 3.4 % high at every resolution), half the viscosity (4.17), a
     body force without its viscous part (about a third of the drag at
     Re = 20) or with a wrong sign, and the paper's scheme (its start-up void
     in the wake gives 6.1). A drift below 2 % fails the standing sound wave
-    of an outlet that reflects (1-s means 5.02 and 5.62 over 3-4 and 4-5 s).
+    of an outlet that reflects (1-s means 4.99 and 5.60 over 3-4 and 4-5 s).
     c_L (0.0107) is below the pressure noise (|c_L| < 0.08). The fluid count
     stays within 0.5 % of its start (the void takes 17 %, the transport
     velocity's correction removed near the inlet 6 %). dp and L_a are not
@@ -230,8 +230,8 @@ class CoarseRegressionTest(unittest.TestCase):
                                                              ("kind",))["kind"] == 0))
                       for name in (snapshots[0], snapshots[-1])]
         with self.subTest(quantity="drag_coefficient"):
-            self.assertGreaterEqual(drag, 5.60)
-            self.assertLessEqual(drag, 5.80)
+            self.assertGreaterEqual(drag, 5.62)
+            self.assertLessEqual(drag, 5.78)
         with self.subTest(quantity="drag_coefficient, 3-4 s against 4-5 s"):
             self.assertLess(abs(drag_before / drag - 1.0), 0.02)
         with self.subTest(quantity="lift_coefficient"):

@@ -98,8 +98,7 @@ std::vector<KeySpec> inflow_keys() {
      "p_face the fluid's mean pressure at the face, p_mean its mean over relaxation_time (an exponential "
      "average); false: U(y)", nullptr},
     {"geometry.inflow.relaxation_time", K::number, "s", "1", 0, kInf, true,
-     "non_reflecting: the time over which p_mean follows p_face (longer than the channel's sound periods)",
-     nullptr},
+     "non_reflecting: the time over which p_mean follows p_face (longer than the channel's sound periods)", nullptr},
     {"geometry.inflow.ramp_time", K::number, "s", "", 0, kInf, true,
      "The profile rises as (1 - cos(pi t / ramp_time)) / 2 from t = 0: a start without the water hammer of an "
      "impulsive one; left out: the full profile from t = 0", nullptr},
@@ -124,8 +123,7 @@ std::vector<KeySpec> outflow_and_seabed_keys() {
      "Columns of buffer particles (at least the kernel support 2h / dx)", nullptr},
     {"geometry.outflow.non_reflecting", K::boolean, "", "false", 0, 0, false,
      "Let plane sound waves leave: the buffer's pressure p_b + rho0 c (u_face - U_in), u_face the fluid's mean "
-     "outward speed at the face, U_in the inflow's mean speed (needs geometry.inflow); false: p = p_b",
-     nullptr},
+     "outward speed at the face, U_in the inflow's mean speed (needs geometry.inflow); false: p = p_b", nullptr},
     {"geometry.seabed", K::section, "", "", 0, 0, false,
      "A wall along a polyline (a bathymetry profile; 3D: a height map), its layers below it, the fluid above it",
      nullptr},
@@ -176,10 +174,8 @@ std::vector<KeySpec> fluid_keys() {
   return {
     {"fluid", K::section, "", nullptr, 0, 0, false, "Fluid properties", nullptr},
     {"fluid.density", K::number, "kg/m^3", "1000", 0, kInf, true, "Reference density rho0", nullptr},
-    {"fluid.viscosity", K::number, "Pa s", nullptr, 0, kInf, false, "Dynamic viscosity mu (Morris, Eq. 4)",
-     nullptr},
-    {"fluid.body_force", K::vector, "m/s^2", kZero, -kInf, kInf, false, "Body force per unit mass F (Eq. 4)",
-     nullptr},
+    {"fluid.viscosity", K::number, "Pa s", nullptr, 0, kInf, false, "Dynamic viscosity mu (Morris, Eq. 4)", nullptr},
+    {"fluid.body_force", K::vector, "m/s^2", kZero, -kInf, kInf, false, "Body force per unit mass F (Eq. 4)", nullptr},
     {"fluid.reference_speed", K::number, "m/s", nullptr, 0, kInf, true,
      "Expected maximum flow speed (sets c and is checked against it)", nullptr},
     {"fluid.sound_speed", K::number, "m/s", "", 0, kInf, true,
@@ -198,10 +194,8 @@ std::vector<KeySpec> numerics_keys() {
     {"numerics", K::section, "", "{}", 0, 0, false, "Solver settings", nullptr},
     {"numerics.neighbour_skin", K::number, "", "0.2", 0, 1, false,
      "Skin of the neighbour grid / h: the particles are re-sorted into cells only once one has moved half the "
-     "skin since the last sort (cells of (2h + skin) / 3); 0: cells of h, re-sorted every step",
-     nullptr},
-    {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps",
-     nullptr},
+     "skin since the last sort (cells of (2h + skin) / 3); 0: cells of h, re-sorted every step", nullptr},
+    {"numerics.euler_every", K::integer, "steps", "50", 1, 1e9, false, "An Euler step every N Verlet steps", nullptr},
     {"numerics.rebalance_above", K::number, "", "0.1", 0, 10, false, "On several processes (mpirun): re-partition "
      "at a sort when one holds this fraction more load than the mean, to a better cut (docs/parallel.md)", nullptr},
     {"numerics.slab_axis", K::choice, "", "vertical", 0, 0, false,
@@ -212,21 +206,33 @@ std::vector<KeySpec> numerics_keys() {
     {"numerics.density_smoothing", K::section, "", "{}", 0, 0, false, "Density smoothing, Eq. 5", nullptr},
     {"numerics.density_smoothing.coefficient", K::number, "", "0.05", 0, 0.5, false,
      "epsilon of Eq. 5 (0 disables)", nullptr},
-    {"numerics.density_smoothing.period", K::integer, "steps", "20", 1, 1e9, false, "Apply every N steps",
-     nullptr},
+    {"numerics.density_smoothing.period", K::integer, "steps", "20", 1, 1e9, false, "Apply every N steps", nullptr},
     {"numerics.density_diffusion", K::section, "", "{}", 0, 0, false,
      "Density diffusion (delta-SPH, Antuono et al. 2010, Fourtakas et al. 2019; docs/numerics.md)", nullptr},
     {"numerics.density_diffusion.coefficient", K::number, "", "0", 0, 1, false,
      "delta of delta h c sum_j psi_ij . grad W_ij V_j over fluid neighbours, a step of its own (0 disables)", nullptr},
-    {"numerics.shifting", K::section, "", "{}", 0, 0, false, "Skillen-Lind particle shifting, Eq. 8-10", nullptr},
-    {"numerics.shifting.coefficient", K::number, "", "2", 0, 100, false, "A in D = A h |v| dt (0 disables)",
+    {"numerics.bulk_viscosity", K::section, "", "{}", 0, 0, false,
+     "A bulk viscosity that damps compression alone: the fluid's pressure + nu_b d rho / dt of the step before "
+     "(docs/numerics.md)", nullptr},
+    {"numerics.bulk_viscosity.coefficient", K::number, "", "0", 0, 2, false,
+     "beta of nu_b = beta h c, m^2/s (0 disables; at most 2, where nu_b dt / h^2 is 0.5 at the acoustic step)",
      nullptr},
+    {"numerics.shifting", K::section, "", "{}", 0, 0, false, "Skillen-Lind particle shifting, Eq. 8-10", nullptr},
+    {"numerics.shifting.coefficient", K::number, "", "2", 0, 100, false, "A in D = A h |v| dt (0 disables)", nullptr},
     {"numerics.viscous_renormalisation", K::boolean, "", "true", 0, 0, false,
      "Scale the Morris operator to be exact for quadratic fields (docs/numerics.md)", nullptr},
     {"numerics.pair_precision", K::choice, "", "mixed", 0, 0, false,
      "Arithmetic of the fluid's pair terms: mixed (single precision over 8 or 16 particles at once, per-particle terms in "
      "double; docs/numerics.md) or double (as the food, Eq. 18 and boundary particles always are)",
      "mixed|double"},
+  };
+}
+
+// The schema rows of the walls' numerics: their pressure, ghost velocity and
+// force, and the transport velocity that reads their pressure.
+std::vector<KeySpec> wall_numerics_keys() {
+  using K = KeyType;
+  return {
     {"numerics.wall_pressure", K::choice, "", "dynamic", 0, 0, false,
      "Boundary particles' pressure: dynamic (continuity, the paper) or extrapolated from the fluid "
      "(Adami et al. 2012; docs/numerics.md)",
@@ -238,8 +244,7 @@ std::vector<KeySpec> numerics_keys() {
     {"numerics.transport_velocity", K::section, "", "{}", 0, 0, false,
      "Transport-velocity formulation (Adami et al. 2013; docs/numerics.md)", nullptr},
     {"numerics.transport_velocity.enabled", K::boolean, "", "false", 0, 0, false,
-     "Move particles with v + dt a_b (a_b: Eq. 4's pressure term for p_b); needs wall_pressure: extrapolated",
-     nullptr},
+     "Move particles with v + dt a_b (a_b: Eq. 4's pressure term for p_b); needs wall_pressure: extrapolated", nullptr},
     {"numerics.transport_velocity.background_pressure_ratio", K::number, "", "1", 0, 2, true,
      "p_b / (rho0 c^2)", nullptr},
     {"numerics.wall_repulsion", K::section, "", "{}", 0, 0, false, "Lennard-Jones wall force, Eq. 18", nullptr},
@@ -275,8 +280,7 @@ std::vector<KeySpec> growth_rule_keys() {
     {"growth.theta", K::number, "", "0.5", 0, 1, false, "Reserve gain in the optimal band, Eq. 13", nullptr},
     {"growth.energy_demand", K::number, "", "1", 0, 100, true,
      "Energy E a coral particle spends per growth step: ER -= E sub-optimal (Eq. 11), ER += theta + 1 - E optimal "
-     "(Eq. 13); 1 is the paper's model; more acidic water raises it (docs/food.md)",
-     nullptr},
+     "(Eq. 13); 1 is the paper's model; more acidic water raises it (docs/food.md)", nullptr},
     {"growth.initial_reserves", K::number, "", ".inf", 0, kInf, true,
      "ER0 of new coral (.inf: no death, case A)", nullptr, true},
     {"growth.optimal_speed_band", K::pair, "m/s", "[0.02, 0.06]", 0, kInf, false,
@@ -319,14 +323,12 @@ std::vector<KeySpec> growth_run_keys() {
   return {
     {"growth.extension_rate", K::number, "m/yr", "0.026", 0, kInf, true,
      "Linear extension rate of the colony front (Gass & Roberts 2006: 26 +- 5 mm/yr); one growth step lasts "
-     "particles.spacing / extension_rate years (growth.csv: years)",
-     nullptr},
+     "particles.spacing / extension_rate years (growth.csv: years)", nullptr},
     {"growth.driving_factors", K::number_list, "", "[1]", -100, 100, false,
      "Factors of the moving walls' prescribed velocity, one a growth interval, cycled: the flow phase before "
      "growth step n + 1 drives the walls at driving_factors[n mod length] times their velocity (a current "
      "that varies between growth steps, negative: reversed; non-zero; [1]: a steady current; "
-     "fluid.reference_speed at least the fastest wall times the largest |factor|)",
-     nullptr},
+     "fluid.reference_speed at least the fastest wall times the largest |factor|)", nullptr},
     {"growth.seed_points", K::vector_list, "m", "[]", -kInf, kInf, false,
      k3D ? "Seed points on the seabed face, e.g. [[0.5, 0.25, 0.0]]" : "Seed points on the seabed face, e.g. [[2.0, 0.0]]",
      nullptr},
@@ -347,8 +349,7 @@ std::vector<KeySpec> growth_run_keys() {
      "Most steps of a flow phase; then averaging starts anyway (reported as forced)", nullptr},
     {"growth.steady_state.spin_up_steps", K::integer, "steps", "0", 0, 1e9, false,
      "Least steps of the first flow phase, in which the flow develops from its initial state (an open current "
-     "from rest); max_steps count after them",
-     nullptr},
+     "from rest); max_steps count after them", nullptr},
     {"growth.averaging_steps", K::integer, "steps", "200", 1, 1e9, false,
      "Steps of the per-particle speed average before a growth step", nullptr},
   };
@@ -404,12 +405,10 @@ std::vector<KeySpec> food_keys() {
      "Time scale tau of the relaxation: C -> 1 + (C - 1) exp(-dt / tau)", nullptr},
     {"food.uptake_rate", K::number, "m/s", "5e-5", 0, kInf, false,
      "Capture velocity k: a live coral particle takes k dx C_local per second (reefs: 16-144 um/s, Thomas & "
-     "Atkinson 1997)",
-     nullptr},
+     "Atkinson 1997)", nullptr},
     {"food.growth_threshold", K::number, "", "0.5", 0, 1, false,
      "C_g: fluid grows into coral only where its window-averaged C >= C_g; a live coral particle is fed when it "
-     "captured at least E C_g k dx T over the window T",
-     nullptr},
+     "captured at least E C_g k dx T over the window T", nullptr},
   };
 }
 
@@ -425,8 +424,7 @@ std::vector<KeySpec> output_keys() {
      "step: a row every step; left out: no forces.csv", nullptr},
     {"output.energy_every", K::number, "s", "", 0, kInf, true,
      "Interval of the rows of energy.csv (the fluid's kinetic energy and the power of each force on it), at most "
-     "time.end; below the time step: a row every step; left out: no energy.csv",
-     nullptr},
+     "time.end; below the time step: a row every step; left out: no energy.csv", nullptr},
     {"output.force_reference_speed", K::number, "m/s", "", 0, kInf, true,
      "U of the coefficients c_D = 2 F_x / (rho U^2 L), c_L = 2 F_y / (rho U^2 L) in forces.csv", nullptr},
     {"output.force_reference_length", K::number, "m", "", 0, kInf, true,
@@ -441,8 +439,9 @@ const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all;
     for (const auto& part :
-         {input_keys(), inflow_keys(), outflow_and_seabed_keys(), obstacle_keys(), fluid_keys(), numerics_keys(), time_keys(),
-          growth_rule_keys(), growth_run_keys(), collapse_keys(), food_keys(), output_keys()})
+         {input_keys(), inflow_keys(), outflow_and_seabed_keys(), obstacle_keys(), fluid_keys(), numerics_keys(),
+          wall_numerics_keys(), time_keys(), growth_rule_keys(), growth_run_keys(), collapse_keys(), food_keys(),
+          output_keys()})
       all.insert(all.end(), part.begin(), part.end());
     return all;
   }();

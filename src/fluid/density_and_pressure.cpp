@@ -8,15 +8,22 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
-void update_pressure(ParticleSet& p, const FluidProperties& fluid) {
+void update_pressure(ParticleSet& p, const FluidProperties& fluid, double bulk_viscosity) {
   // A local copy, so that the stores into pressure cannot alias the constants
   // (p + 0.0 is p for every pressure Eq. 6 gives, so p_b = 0 costs an add, no bits).
   const FluidProperties f = fluid;
   const std::size_t n = p.size();
   double* pressure = p.pressure.data();
   const double* density = p.density.data();
+  if (!(bulk_viscosity > 0.0)) {
 #pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]);
+    for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]);
+    return;
+  }
+  const double nu_b = bulk_viscosity;
+  const double* rate = p.density_rate.data();  // zero but for fluid
+#pragma omp parallel for simd schedule(static)
+  for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]) + nu_b * rate[i];
 }
 
 // Flattened: its walks of every cell numbering inlined, as the default's

@@ -12,6 +12,10 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
+double bulk_viscosity(const SolverSettings& s) {
+  return s.numerics.bulk_viscosity * s.kernel.smoothing_length * s.fluid.sound_speed;
+}
+
 double diffusion_limit_coefficient(const SolverSettings& s) {
   const double nu = s.fluid.kinematic_viscosity();
   return s.food.enabled ? std::max(nu, s.food.diffusivity) : nu;
@@ -65,7 +69,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles, c
                                               settings.fluid.body_force.norm());
     s.settings.numerics.dt_floor = 1e-6 * (settings.numerics.fixed_dt > 0 ? settings.numerics.fixed_dt : l.min());
   }
-  update_pressure(s.particles, s.settings.fluid);
+  update_pressure(s.particles, s.settings.fluid, bulk_viscosity(s.settings));
   restore_grid_order(s);
   for (std::uint64_t id : s.particles.id) s.open_flux.next_id = std::max(s.open_flux.next_id, id + 1);
   return s;
@@ -103,6 +107,13 @@ void keep_own_slabs(SolverState& s, SolverState whole) {
 }
 
 namespace {
+// ParticleSet::density_rate: the fluid's d rho / dt of this pair loop, zero for any other particle.
+void keep_fluid_density_rate(ParticleSet& p, const std::vector<double>& density_rate) {
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) p.density_rate[i] = is_fluid(p.kind[i]) ? density_rate[i] : 0.0;
+}
+
 // The time step of the state's settings and rates at this max |v|, m/s.
 double time_step_at(const SolverState& s, double max_speed) {
   if (s.settings.numerics.fixed_dt > 0.0) return s.settings.numerics.fixed_dt;
@@ -158,7 +169,8 @@ double sort_and_smooth(SolverState& s, double t0) {
 double compute_rates(SolverState& s, bool euler) {
   const SolverSettings& cfg = s.settings;
   ParticleSet& p = s.particles;
-  update_pressure(p, cfg.fluid);  // Eq. 6
+  const double nu_b = bulk_viscosity(cfg);
+  update_pressure(p, cfg.fluid, nu_b);  // Eq. 6
   // The reorder's scratch set is idle until the next step: its velocity array
   // holds the viscous velocity field (saves 16 bytes per particle).
   std::vector<Vec>& viscous_velocity = s.scratch.velocity;
@@ -195,6 +207,10 @@ double compute_rates(SolverState& s, bool euler) {
     density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, delta, s.diffusion_rate, s.fluid_runs);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
+  if (nu_b > 0.0) {  // the next step's bulk viscous pressure (update_pressure)
+    keep_fluid_density_rate(p, s.rates.density_rate);
+    if (s.slabs.active()) refresh_halo(s.slabs, p.density_rate);
+  }
   s.rates.max_acceleration = max_over_ranks(s.slabs.comm, s.rates.max_acceleration);
   return max_over_ranks(s.slabs.comm, speed);
 }

@@ -83,7 +83,7 @@ TEST_CASE("first_field_difference compares every field bitwise and names the fir
     INFO(field.name << ": " << d);
     CHECK(d.rfind(std::string(field.name) + " differs at particle 1", 0) == 0);
   });
-  CHECK(fields == 20);
+  CHECK(fields == 21);
   // -0.0 and 0.0 are different bits.
   b.pressure[0] = -0.0;
   CHECK(coralsph_test::first_field_difference(a, b).rfind("pressure differs", 0) == 0);
@@ -266,6 +266,7 @@ TEST_CASE("Every field is in a snapshot, and all but the restart state in the XD
   CHECK(t.p.food_sum[0] == 0.0);
   CHECK(t.p.food_captured[0] == 0.0);
   CHECK(t.p.background_acceleration[0] == Vec::Zero());
+  CHECK(t.p.density_rate[0] == 0.0);
   write_snapshot(t.path, t.p, SnapshotInfo{});
   write_xdmf((t.dir / "run.xdmf").string(), {{"s.h5", 0.0, 2}});
   std::ifstream in((t.dir / "run.xdmf").string());
@@ -281,7 +282,7 @@ TEST_CASE("Every field is in a snapshot, and all but the restart state in the XD
     CHECK((xdmf.find(std::string("s.h5:/") + field.name + "<") != std::string::npos) == !(field.flags & kRestart));
   });
   H5Fclose(f);
-  CHECK(fields == 20);
+  CHECK(fields == 21);
   CHECK(xdmf.find("<Attribute Name=\"kind\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                   "     <DataItem Dimensions=\"2\" NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">s.h5:/kind<") !=
         std::string::npos);

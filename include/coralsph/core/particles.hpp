@@ -59,6 +59,10 @@ struct ParticleSet {
   // The transport velocity's a_b of the last pair loop (fluid/interactions.hpp): the
   // next step's correction dv = dt a_b (zero without the transport velocity).
   std::vector<Vec> background_acceleration;
+  // The continuity equation's d rho / dt of the last pair loop (Eq. 3), a
+  // fluid particle's, kg/m^3/s; zero for any other particle and without
+  // numerics.bulk_viscosity, whose pressure reads it (update_pressure).
+  std::vector<double> density_rate;
   // A wall particle's way to its wall's face: the face's inward normal times
   // the particle's depth below it, m (build_particles), and a body's
   // particle's way to the nearest point of the body's surface (body_face);
@@ -134,6 +138,8 @@ constexpr void for_each_field(F&& f) {
   // The transport velocity's a_b of the step before (absent before it: zero).
   f(FieldInfo{"background_acceleration", "m/s^2", kSnapshot | kRestart | kOptional, 0.0},
     &ParticleSet::background_acceleration);
+  // The bulk viscosity's d rho / dt of the step before (absent before it: zero).
+  f(FieldInfo{"density_rate", "kg/m^3/s", kSnapshot | kRestart | kOptional, 0.0}, &ParticleSet::density_rate);
   // The wall particles' way to their face (absent before it: zero, the
   // mirror ghost velocity of numerics.wall_velocity for every particle).
   f(FieldInfo{"wall_face", "m", kSnapshot | kRestart | kOptional, 0.0}, &ParticleSet::wall_face);

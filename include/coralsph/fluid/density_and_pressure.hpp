@@ -12,8 +12,11 @@
 namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
-// p = tait_pressure(rho) + p_b for every particle (Eq. 6, fluid/equations/equation_of_state.hpp).
-void update_pressure(ParticleSet& particles, const FluidProperties& fluid);
+// p = tait_pressure(rho) + p_b for every particle (Eq. 6, fluid/equations/equation_of_state.hpp),
+// and with a bulk viscosity nu_b > 0 (m^2/s) + nu_b d rho / dt of the step
+// before (ParticleSet::density_rate): -rho nu_b div v, the bulk viscous
+// stress, which damps compression and leaves a divergence-free flow alone.
+void update_pressure(ParticleSet& particles, const FluidProperties& fluid, double bulk_viscosity = 0.0);
 
 // Density smoothing, Eq. 5 (Ozbulut et al. 2014), for fluid particles over all
 // neighbours. The same correction is applied to the Verlet previous density so
