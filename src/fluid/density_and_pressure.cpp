@@ -20,10 +20,14 @@ void update_pressure(ParticleSet& p, const FluidProperties& fluid, double bulk_v
     for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]);
     return;
   }
+  // The fluid's alone: a particle that a growth step made coral keeps its
+  // last rate as fluid until the next pair loop.
   const double nu_b = bulk_viscosity;
-  const double* rate = p.density_rate.data();  // zero but for fluid
+  const double* rate = p.density_rate.data();
+  const Kind* kind = p.kind.data();
 #pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) pressure[i] = f.pressure(density[i]) + nu_b * rate[i];
+  for (std::size_t i = 0; i < n; ++i)
+    pressure[i] = is_fluid(kind[i]) ? f.pressure(density[i]) + nu_b * rate[i] : f.pressure(density[i]);
 }
 
 // Flattened: its walks of every cell numbering inlined, as the default's

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "coralsph/config/case_config.hpp"
+#include "coralsph/fluid/density_and_pressure.hpp"
 #include "coralsph/fluid/solver.hpp"
 #include "coralsph/setup/particle_builder.hpp"
 #include "coralsph/setup/solver_setup.hpp"
@@ -93,4 +94,21 @@ TEST_CASE("A run with a bulk viscosity restarted mid-way equals the straight run
                                            {"output.every", "0.1"},
                                            {"numerics.bulk_viscosity.coefficient", "1"}},
                                           "0.2", "bulk_viscosity") == "");
+}
+
+TEST_CASE("The bulk viscous pressure is the fluid's alone", "[physics][bulk_viscosity]") {
+  // A particle that a growth step made coral still holds its last rate as fluid.
+  ParticleSet p;
+  p.push_back(Vec::Zero(), Vec::Zero(), 1001.0, 1.0, Kind::fluid);
+  p.push_back(Vec::Constant(1.0), Vec::Zero(), 1001.0, 1.0, Kind::live_coral);
+  p.density_rate = {5.0, 5.0};  // kg/m^3/s
+  FluidProperties f;
+  f.reference_density = kRho0;
+  f.sound_speed = 10.0;
+  update_pressure(p, f, 0.1);
+  const double eos = f.pressure(1001.0);  // Pa
+  CHECK(p.pressure[0] == Approx(eos + 0.1 * 5.0).epsilon(1e-12));
+  CHECK(p.pressure[1] == Approx(eos).epsilon(1e-12));
+  update_pressure(p, f);  // off: the equation of state alone
+  CHECK(p.pressure[0] == Approx(eos).epsilon(1e-12));
 }
