@@ -154,10 +154,15 @@ def force_rows(run_dir, window, body, since=None):
     t = np.array(forces["time"])
     if len(t) == 0:
         raise cio.OutputError(f"{run_dir}/forces.csv has no row for body '{body}'")
-    late = t >= (t[-1] - window if since is None else since)
+    late = t >= window_start(t, window, since)
     if not late.any():
         raise cio.OutputError(f"{run_dir}/forces.csv has no row at or after t = {since} s")
     return t[late], np.array(forces["c_D"])[late], np.array(forces["c_L"])[late]
+
+
+def window_start(t, window, since=None):
+    """The averaging window's first time, s: since, or the last window s of the times t."""
+    return t[-1] - window if since is None else since
 
 
 def row_statistics(c_d, c_l):
@@ -223,31 +228,32 @@ def figure(snap, path, h):
     plt.close(fig)
 
 
-def forces_figure(run_dir, body, since, reference, path):
-    """c_D and c_L of forces.csv against time: the averaging window from since
-    on shaded, its mean with a band of +-1 % of it (the noise's goal), and
-    the reference intervals."""
+def forces_figure(run_dir, body, window, since, reference, path):
+    """c_D and c_L of forces.csv against time: the averaging window (as
+    force_rows takes it) shaded, its mean with a band of +-1 % of it (the
+    noise's goal), and the reference intervals."""
     requirements.require("matplotlib")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     t, drag, lift = force_rows(run_dir, float("inf"), body)
-    window = t >= since
+    start = window_start(t, window, since)
+    rows = t >= start
+    mean_d, mean_l, noise_d, noise_l = row_statistics(drag[rows], lift[rows])
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    for ax, values, name, key in ((axes[0], drag, "c_D", "drag_coefficient"),
-                                  (axes[1], lift, "c_L", "lift_coefficient")):
-        mean, noise = float(np.mean(values[window])), float(np.std(values[window]))
+    for ax, values, mean, noise, name, key in ((axes[0], drag, mean_d, noise_d, "c_D", "drag_coefficient"),
+                                               (axes[1], lift, mean_l, noise_l, "c_L", "lift_coefficient")):
         ax.plot(t, values, color="0.3", linewidth=0.6, label="forces.csv")
-        ax.axvspan(since, t[-1], color="C0", alpha=0.08)
+        ax.axvspan(start, t[-1], color="C0", alpha=0.08)
         drag_axis = key == "drag_coefficient"
         shown = f"{100 * noise / abs(mean):.2f} % of it" if drag_axis else f"{noise:.3g}"
-        ax.axhline(mean, color="C0", linewidth=1.2, label=f"mean from {since:g} s: {mean:.4g}, noise {shown}")
+        ax.axhline(mean, color="C0", linewidth=1.2, label=f"mean from {start:g} s: {mean:.4g}, noise {shown}")
         if drag_axis:
             ax.axhspan(0.99 * mean, 1.01 * mean, color="C0", alpha=0.2, label="mean +- 1 %")
         lo, hi = reference[key]
         ax.axhspan(lo, hi, color="C3", alpha=0.35, label=f"Schaefer & Turek [{lo:g}, {hi:g}]")
-        spread = np.percentile(values[window], [0.5, 99.5])
+        spread = np.percentile(values[rows], [0.5, 99.5])
         margin = 0.5 * (spread[1] - spread[0])
         ax.set_ylim(min(spread[0], lo) - margin, max(spread[1], hi) + margin)
         ax.set_ylabel(name)
@@ -330,9 +336,7 @@ def main(argv=None):
     if a.figure:
         figure(last, a.figure, last["attrs"]["smoothing_length"])  # 3D: the slice at mid-height
     if a.forces_figure:
-        t = force_rows(a.run_dir, float("inf"), a.body)[0]
-        forces_figure(a.run_dir, a.body, a.since if a.since is not None else t[-1] - a.window, reference,
-                      a.forces_figure)
+        forces_figure(a.run_dir, a.body, a.window, a.since, reference, a.forces_figure)
     return 0
 
 

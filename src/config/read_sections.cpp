@@ -216,7 +216,7 @@ void read_numerics(const Section& s, CaseConfig& c) {
   c.numerics.smoothing_coefficient = smoothing.number("coefficient");
   c.numerics.smoothing_period = smoothing.integer("period");
   c.numerics.density_diffusion = s.section("density_diffusion").number("coefficient");
-  c.numerics.bulk_viscosity = s.section("bulk_viscosity").number("coefficient");
+  c.numerics.bulk_viscosity_coefficient = s.section("bulk_viscosity").number("coefficient");
   c.numerics.shifting_coefficient = s.section("shifting").number("coefficient");
   c.fluid.renormalise_viscous_operator = s.boolean("viscous_renormalisation");
   c.neighbour_skin_ratio = s.number("neighbour_skin");

@@ -13,7 +13,7 @@ namespace coralsph {
 inline namespace CORALSPH_DIM_NAMESPACE {
 
 double bulk_viscosity(const SolverSettings& s) {
-  return s.numerics.bulk_viscosity * s.kernel.smoothing_length * s.fluid.sound_speed;
+  return s.numerics.bulk_viscosity_coefficient * s.kernel.smoothing_length * s.fluid.sound_speed;
 }
 
 double diffusion_limit_coefficient(const SolverSettings& s) {
@@ -107,13 +107,6 @@ void keep_own_slabs(SolverState& s, SolverState whole) {
 }
 
 namespace {
-// ParticleSet::density_rate: the fluid's d rho / dt of this pair loop, zero for any other particle.
-void keep_fluid_density_rate(ParticleSet& p, const std::vector<double>& density_rate) {
-  const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) p.density_rate[i] = is_fluid(p.kind[i]) ? density_rate[i] : 0.0;
-}
-
 // The time step of the state's settings and rates at this max |v|, m/s.
 double time_step_at(const SolverState& s, double max_speed) {
   if (s.settings.numerics.fixed_dt > 0.0) return s.settings.numerics.fixed_dt;
@@ -207,8 +200,8 @@ double compute_rates(SolverState& s, bool euler) {
     density_diffusion_rate(p, s.grid, cfg.kernel, cfg.fluid, delta, s.diffusion_rate, s.fluid_runs);
   // The next step's correction (pack_transport_fields); the rates' old array is overwritten next step.
   if (transport) p.background_acceleration.swap(s.rates.background_acceleration);
-  if (nu_b > 0.0) {  // the next step's bulk viscous pressure (update_pressure)
-    keep_fluid_density_rate(p, s.rates.density_rate);
+  if (nu_b > 0.0) {  // the next step's bulk viscous pressure (update_pressure reads the fluid's)
+    std::copy_n(s.rates.density_rate.begin(), p.size(), p.density_rate.begin());
     if (s.slabs.active()) refresh_halo(s.slabs, p.density_rate);
   }
   s.rates.max_acceleration = max_over_ranks(s.slabs.comm, s.rates.max_acceleration);

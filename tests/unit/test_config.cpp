@@ -425,7 +425,7 @@ const Fields<SolverNumerics> numerics_fields = {
     {"numerics.density_smoothing.coefficient", [](const SolverNumerics& n) { return num(n.smoothing_coefficient); }},
     {"numerics.density_smoothing.period", [](const SolverNumerics& n) { return num(n.smoothing_period); }},
     {"numerics.density_diffusion.coefficient", [](const SolverNumerics& n) { return num(n.density_diffusion); }},
-    {"numerics.bulk_viscosity.coefficient", [](const SolverNumerics& n) { return num(n.bulk_viscosity); }},
+    {"numerics.bulk_viscosity.coefficient", [](const SolverNumerics& n) { return num(n.bulk_viscosity_coefficient); }},
     {"numerics.shifting.coefficient", [](const SolverNumerics& n) { return num(n.shifting_coefficient); }},
     {"numerics.pair_precision",
      [](const SolverNumerics& n) { return std::string(n.mixed_precision_pairs ? "mixed" : "double"); }},

@@ -59,9 +59,9 @@ struct ParticleSet {
   // The transport velocity's a_b of the last pair loop (fluid/interactions.hpp): the
   // next step's correction dv = dt a_b (zero without the transport velocity).
   std::vector<Vec> background_acceleration;
-  // The continuity equation's d rho / dt of the last pair loop (Eq. 3), a
-  // fluid particle's, kg/m^3/s; zero for any other particle and without
-  // numerics.bulk_viscosity, whose pressure reads it (update_pressure).
+  // The continuity equation's d rho / dt of the last pair loop (Eq. 3),
+  // kg/m^3/s, kept with numerics.bulk_viscosity alone (zero without), whose
+  // pressure reads the fluid's (update_pressure).
   std::vector<double> density_rate;
   // A wall particle's way to its wall's face: the face's inward normal times
   // the particle's depth below it, m (build_particles), and a body's

@@ -33,7 +33,7 @@ struct SolverNumerics {
   double smoothing_coefficient = 0.05;  // epsilon of Eq. 5
   int smoothing_period = 20;            // steps between density smoothings
   double density_diffusion = 0.0;       // delta of the delta-SPH term (0: off)
-  double bulk_viscosity = 0.0;          // beta of the bulk viscosity nu_b = beta h c (0: off)
+  double bulk_viscosity_coefficient = 0.0;  // beta of the bulk viscosity nu_b = beta h c (0: off)
   double shifting_coefficient = 2.0;    // A of Eq. 9
   bool mixed_precision_pairs = true;    // numerics.pair_precision (compute_interactions)
   double fixed_dt = 0.0;                // s; 0: from the three limits
