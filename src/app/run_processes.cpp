@@ -37,6 +37,9 @@ std::string processes_text(const Run& r) {
   t << "; halo " << 100.0 * halo_total / owned_total << " % of the particles; most loaded rank "
     << 100.0 * (load_most * r.comm.size / load_total - 1.0) << " % over the mean; " << r.s.slabs.repartitions
     << " repartitions";
+  if (r.s.slabs.colony_gathered > 0)
+    t << "; the colony's last pass gathered " << r.s.slabs.colony_gathered << " of "
+      << static_cast<long long>(owned_total) << " particles";
   return t.str();
 }
 

@@ -66,13 +66,28 @@ CollapseRelease release_framework(SolverState& state, const CollapseSettings& k,
   return release_unsupported_framework(p, anchored, state.settings.domain, spacing, k, state.last_dt);
 }
 
-// What the live coral captured over the window, and how many were fed, before the growth step.
-void record_feeding(const ParticleSet& p, const GrowthRules& rules, const FoodLimit& food, GrowthEvent& event) {
-  auto live = [&](std::size_t i) { return p.kind[i] == Kind::live_coral; };
-  event.food_captured = deterministic_sum(p.size(), [&](std::size_t i) { return live(i) ? p.food_captured[i] : 0.0; });
-  event.fed = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (live(i) && captured_enough_food(p.food_captured[i], rules, food)) ++event.fed;
+// The runs of the particles a rank counts in colony-wide sums: its owned
+// ones, or all where it holds the whole set.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> counted_runs(const SolverState& s) {
+  if (!s.slabs.active() || s.slabs.holds_whole_set) return {{0u, static_cast<std::uint32_t>(s.particles.size())}};
+  return owned_runs(s.slabs, s.particles, s.grid);
+}
+
+// What the live coral captured over the window, and how many were fed, before
+// the growth step (sums over every rank, as one process sums them).
+void record_feeding(const SolverState& s, const GrowthRules& rules, const FoodLimit& food, GrowthEvent& event) {
+  const ParticleSet& p = s.particles;
+  std::vector<double> captured(p.size(), 0.0);
+  std::vector<std::uint64_t> fed{0};
+  for (const auto& [begin, end] : counted_runs(s))
+    for (std::size_t i = begin; i < end; ++i)
+      if (p.kind[i] == Kind::live_coral) {
+        captured[i] = p.food_captured[i];
+        if (captured_enough_food(p.food_captured[i], rules, food)) ++fed[0];
+      }
+  if (!s.slabs.holds_whole_set) sum_over_ranks(s.slabs.comm, fed);
+  event.food_captured = deterministic_sum_owned(s.slabs, p, s.grid, captured);
+  event.fed = fed[0];
 }
 
 // Sum of the coral particles' heights, m: what a break-down lowers.
@@ -93,12 +108,11 @@ CollapseEvent start_collapse(SolverState& state, GrowthLoopState& loop, const Co
   loop.collapse_height_mark = coral_height_sum(state.particles);
   e.release = release_framework(state, k, spacing, ctx);
   loop.collapse_released = e.release.released;
-  set_moving_walls(state.particles, ctx, 0.0);
   return e;
 }
 
 CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const CollapseSettings& k, double spacing,
-                            const CollapseContext& ctx, double driving) {
+                            const CollapseContext& ctx) {
   CollapseEvent e;
   ParticleSet& p = state.particles;
   const SettleStepResult r = settle_step(p, state.settings.domain, spacing, k, state.last_dt);
@@ -124,7 +138,6 @@ CollapseEvent collapse_step(SolverState& state, GrowthLoopState& loop, const Col
   }
   if (e.ended == CollapseEnd::none) return e;
   e.steps = loop.collapse_steps;
-  set_moving_walls(p, ctx, driving);
   loop.collapsing = false;
   loop.last_collapse = loop.growth_step;
   loop.collapse_steps = 0;
@@ -210,70 +223,94 @@ std::pair<Vec, Vec> colony_margin_box(Vec lo, Vec hi, double margin) {
   return {lo - Vec::Constant(margin), hi + Vec::Constant(margin)};
 }
 
-using IndexRuns = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
-
-// The mean |v| of the fluid in the box of the particles of runs of every
-// rank, summed in the order one process sums them (each run joined over the
-// ranks in rank order, the runs one after another, are its order: owned_runs).
-double mean_fluid_speed(const ParticleSet& p, const IndexRuns& runs, const Vec& lo, const Vec& hi,
-                        const Communicator& comm) {
-  std::vector<double> all;
-  std::vector<std::uint64_t> count{0};
-  for (const auto& [begin, end] : runs) {
-    std::vector<double> speed;
-    for (std::size_t i = begin; i < end; ++i) {
-      const bool in = fluid_in_box(p, i, lo, hi);
-      speed.push_back(in ? p.velocity[i].norm() : 0.0);
-      count[0] += in ? 1 : 0;
-    }
-    const std::vector<double> joined = all_doubles(comm, speed);
-    all.insert(all.end(), joined.begin(), joined.end());
-  }
-  sum_over_ranks(comm, count);
-  const double sum = deterministic_sum(all.size(), [&](std::size_t i) { return all[i]; });
-  return count[0] > 0 ? sum / static_cast<double>(count[0]) : 0.0;
+// The mean |v| of the fluid in the box, in the order one process sums it.
+double mean_fluid_speed_in(const ParticleSet& p, const Vec& lo, const Vec& hi) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) count += fluid_in_box(p, i, lo, hi) ? 1 : 0;
+  const double sum =
+      deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? p.velocity[i].norm() : 0.0; });
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
 }
 
-// colony_flow_speed of the particles of runs of every rank, the colony's box by exact reductions.
-double colony_flow_speed(const ParticleSet& p, const IndexRuns& runs, double margin, const Communicator& comm) {
-  auto [lo, hi] = coral_box(p, runs.front().first, runs.back().second);
+// The box of the coral of every rank's owned particles (exact reductions).
+std::pair<Vec, Vec> colony_box(const SolverState& s) {
+  const auto runs = owned_runs(s.slabs, s.particles, s.grid);
+  auto [lo, hi] = coral_box(s.particles, runs.front().first, runs.back().second);
   for (int d = 0; d < kDimension; ++d) {
-    lo[d] = -max_over_ranks(comm, -lo[d]);
-    hi[d] = max_over_ranks(comm, hi[d]);
+    lo[d] = -max_over_ranks(s.slabs.comm, -lo[d]);
+    hi[d] = max_over_ranks(s.slabs.comm, hi[d]);
   }
-  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
-  return mean_fluid_speed(p, runs, box_lo, box_hi, comm);
+  return {lo, hi};
 }
-
-IndexRuns all_particles(const ParticleSet& p) { return {{0u, static_cast<std::uint32_t>(p.size())}}; }
 }  // namespace
 
-double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
-  return mean_fluid_speed(p, all_particles(p), lo, hi, Communicator{});
-}
+double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) { return mean_fluid_speed_in(p, lo, hi); }
 
 double colony_flow_speed(const ParticleSet& p, double margin) {
-  return colony_flow_speed(p, all_particles(p), margin, Communicator{});
+  auto [lo, hi] = coral_box(p, 0, p.size());
+  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
+  return mean_fluid_speed_in(p, box_lo, box_hi);
 }
 
 namespace {
 
-// f(state) where state is one process's; a decomposed run's whole set, the
-// same on every rank, through whole_state and back (the colony-wide passes:
-// a growth step, a break-down's release and its steps).
-template <class F>
-auto on_whole_set(SolverState& state, F&& f) {
-  if (!state.slabs.active()) return f(state);
-  SolverState whole = whole_state(state);
-  auto result = f(whole);
-  keep_own_slabs(state, std::move(whole));
-  return result;
-}
-
-// colony_flow_speed over the whole set (of every rank of a decomposed run).
+// colony_flow_speed over the whole set (of every rank of a decomposed run):
+// the owned fluid's speeds in the box, summed as one process sums them.
 double flow_speed_near_colony(const SolverState& s, double margin) {
   if (!s.slabs.active() || s.slabs.holds_whole_set) return colony_flow_speed(s.particles, margin);
-  return colony_flow_speed(s.particles, owned_runs(s.slabs, s.particles, s.grid), margin, s.slabs.comm);
+  const auto [lo, hi] = colony_box(s);
+  const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
+  const ParticleSet& p = s.particles;
+  std::vector<double> speed(p.size(), 0.0);
+  std::vector<std::uint64_t> count{0};
+  for (const auto& [begin, end] : owned_runs(s.slabs, p, s.grid))
+    for (std::size_t i = begin; i < end; ++i)
+      if (fluid_in_box(p, i, box_lo, box_hi)) {
+        speed[i] = p.velocity[i].norm();
+        ++count[0];
+      }
+  sum_over_ranks(s.slabs.comm, count);
+  const double sum = deterministic_sum_owned(s.slabs, p, s.grid, speed);
+  return count[0] > 0 ? sum / static_cast<double>(count[0]) : 0.0;
+}
+
+// How far beyond the colony's box a growth step or a break-down reads and
+// changes particles, m: a growth step the new coral's reserve neighbours
+// (Algorithm 1 lines 7-18: both cut-offs), a settling step the water and
+// solids around the rubble (collapse_settle.cpp's rubble_grid: two contact
+// distances and its 1.25 dx reach), a release the bonds to the seabed.
+double colony_reach(const GrowthSettings& c, double spacing) {
+  double contact = 0.0;
+  for (const CollapseSettings& k : c.collapses) contact = std::max(contact, k.contact_ratio);
+  const double growth = c.rules.neighbour_radius_ratio + c.rules.reserve_radius_ratio;
+  return (std::max(growth, 2.0 * contact + 1.25) + 2.0) * spacing;
+}
+
+// f(state) on the particles within reach of the colony. One process: its
+// state. A decomposed run: the owned particles of every rank within reach
+// of the colony's box (the whole of a periodic axis that the grown box
+// crosses), gathered on every rank in one process's order, then their new
+// values taken back by their owners and their halo copies.
+template <class F>
+auto on_colony_region(SolverState& state, double reach, F&& f) {
+  if (!state.slabs.active() || state.slabs.holds_whole_set) return f(state);
+  const auto [colony_lo, colony_hi] = colony_box(state);
+  auto [lo, hi] = colony_margin_box(colony_lo, colony_hi, reach);
+  const Domain& domain = state.settings.domain;
+  for (int d = 0; d < kDimension; ++d)
+    if (domain.periodic[d] && (lo[d] < domain.min[d] || hi[d] > domain.max[d])) {
+      lo[d] = -std::numeric_limits<double>::infinity();
+      hi[d] = std::numeric_limits<double>::infinity();
+    }
+  const ParticleSet& p = state.particles;
+  std::vector<std::uint8_t> keep(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    keep[i] = (p.position[i].array() >= lo.array()).all() && (p.position[i].array() <= hi.array()).all();
+  SolverState region = gathered_state(state, &keep);
+  state.slabs.colony_gathered = region.particles.size();
+  auto result = f(region);
+  take_back_owned(state, region.particles);
+  return result;
 }
 
 // One step of the settling part of a flow phase: the steady-state test, and
@@ -302,11 +339,14 @@ void growth_step(SolverState& state, GrowthLoopState& loop, const GrowthSettings
   const FoodLimit limit = food_limit(state.settings.food, spacing, loop.window.duration);
   if (food) finish_food_average(state.particles, loop.window.duration);
   finish_speed_average(state.particles, loop.window);
-  if (food) record_feeding(state.particles, c.rules, limit, event);
+  if (food) record_feeding(state, c.rules, limit, event);
   else event.food_captured = std::numeric_limits<double>::quiet_NaN();
   refresh_grid(state);
-  event.result = apply_growth_step(state.particles, state.grid, spacing, state.settings.kernel, c.rules, limit);
-  event.metrics = colony_metrics(state.particles, c.rules.initial_reserves, spacing);
+  on_colony_region(state, colony_reach(c, spacing), [&](SolverState& s) {
+    event.result = apply_growth_step(s.particles, s.grid, spacing, s.settings.kernel, c.rules, limit);
+    event.metrics = colony_metrics(s.particles, c.rules.initial_reserves, spacing);
+    return 0;
+  });
   event.growth_step_done = true;
   event.forced = loop.forced;
   event.flow_steps = loop.phase_steps;
@@ -331,7 +371,9 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
     const CollapseSettings* k = collapse_after(c, loop.growth_step);
     if (k == nullptr) throw std::logic_error("collapse state without a break-down after this growth step");
     const double driving = driving_factor(c, loop.growth_step);
-    event.collapse = on_whole_set(state, [&](SolverState& s) { return collapse_step(s, loop, *k, spacing, ctx, driving); });
+    event.collapse = on_colony_region(state, colony_reach(c, spacing),
+                                      [&](SolverState& s) { return collapse_step(s, loop, *k, spacing, ctx); });
+    if (event.collapse.ended != CollapseEnd::none) set_moving_walls(state.particles, ctx, driving);
     return event;
   }
   ++loop.phase_steps;
@@ -349,17 +391,18 @@ GrowthEvent after_flow_step(SolverState& state, GrowthLoopState& loop, const Gro
   }
   if (!whole) accumulate_window(state, loop, food, false);
   if (++loop.averaging_done < static_cast<std::uint64_t>(c.averaging_steps)) return event;
-  return on_whole_set(state, [&](SolverState& s) {
-    growth_step(s, loop, c, spacing, ctx, event);
-    return event;
-  });
+  growth_step(state, loop, c, spacing, ctx, event);
+  return event;
 }
 
 CollapseEvent start_due_collapse(SolverState& state, GrowthLoopState& loop, const GrowthSettings& c, double spacing,
                                  const CollapseContext& ctx) {
   const CollapseSettings* k = collapse_after(c, loop.growth_step);
   if (loop.collapsing || k == nullptr || loop.last_collapse == loop.growth_step) return {};
-  return on_whole_set(state, [&](SolverState& s) { return start_collapse(s, loop, *k, spacing, ctx); });
+  const CollapseEvent e = on_colony_region(state, colony_reach(c, spacing),
+                                           [&](SolverState& s) { return start_collapse(s, loop, *k, spacing, ctx); });
+  set_moving_walls(state.particles, ctx, 0.0);
+  return e;
 }
 
 }  // namespace coralsph

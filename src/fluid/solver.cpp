@@ -75,7 +75,7 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles, c
   return s;
 }
 
-SolverState whole_state(const SolverState& s) {
+SolverState gathered_state(const SolverState& s, const std::vector<std::uint8_t>* keep) {
   SolverState w;
   w.settings = s.settings;
   w.time = s.time;
@@ -83,7 +83,7 @@ SolverState whole_state(const SolverState& s) {
   w.last_dt = s.last_dt;
   w.open_flux = s.open_flux;
   w.grid_sorts = s.grid_sorts;
-  w.particles = allgather_owned(s.slabs, s.particles, s.grid);
+  w.particles = allgather_owned(s.slabs, s.particles, s.grid, keep);
   w.grid = make_neighbour_grid(s.settings.domain, s.settings.kernel.support_radius(), s.settings.neighbour_skin);
   w.grid.slab = s.grid.slab;
   // After open faces changed the set, one process's is unsorted too (its grid outdated): left as gathered.
@@ -96,14 +96,19 @@ SolverState whole_state(const SolverState& s) {
   return w;
 }
 
-void keep_own_slabs(SolverState& s, SolverState whole) {
-  s.particles = std::move(whole.particles);
-  s.grid_sorts = whole.grid_sorts;
-  s.slabs.holds_whole_set = true;
-  bool sorted = s.grid.slack > 0.0;
-  for (const Vec& r : s.particles.grid_position) sorted = sorted && r.allFinite();
-  // Unsorted (no skin, or the set never sorted): the next step's sort keeps each rank's slab.
-  if (sorted) sort_decomposed(s.slabs, s.particles, s.grid, s.scratch, s.settings.domain, true);
+void take_back_owned(SolverState& s, const ParticleSet& gathered) {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_id(gathered.size());
+  for (std::size_t j = 0; j < gathered.size(); ++j) by_id[j] = {gathered.id[j], static_cast<std::uint32_t>(j)};
+  std::sort(by_id.begin(), by_id.end());
+  ParticleSet& p = s.particles;
+  for (const auto& [begin, end] : owned_runs(s.slabs, p, s.grid))
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(p.id[i], std::uint32_t{0}));
+      if (it == by_id.end() || it->first != p.id[i]) continue;
+      const std::size_t j = it->second;
+      for_each_field([&](const FieldInfo&, auto member) { (p.*member)[i] = (gathered.*member)[j]; });
+    }
+  refresh_halo_all(s.slabs, p);
 }
 
 namespace {

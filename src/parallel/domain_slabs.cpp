@@ -1,5 +1,7 @@
 #include "coralsph/parallel/domain_slabs.hpp"
 
+#include "coralsph/core/deterministic_sum.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <iterator>
@@ -357,13 +359,16 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> owned_runs(const SlabDecomp
 }
 
 namespace {
-// Every rank's owned particles at the root, as bytes: each run of owned_runs
-// in rank order, the runs one after another.
-std::vector<std::vector<char>> gathered_bytes(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+// Every rank's owned particles (those keep picks; null: all) at the root, as
+// bytes: each run of owned_runs in rank order, the runs one after another.
+std::vector<std::vector<char>> gathered_bytes(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
+                                              const std::vector<std::uint8_t>* keep = nullptr) {
   std::vector<std::vector<char>> all;
   for (const auto& [begin, end] : owned_runs(d, p, grid)) {
+    std::vector<std::uint32_t> index = range_index(begin, end);
+    if (keep != nullptr) index.erase(std::remove_if(index.begin(), index.end(), [&](std::uint32_t i) { return !(*keep)[i]; }), index.end());
     std::vector<char> bytes;
-    pack_particles(p, range_index(begin, end), std::vector<std::int8_t>(end - begin, 0), bytes);
+    pack_particles(p, index, std::vector<std::int8_t>(index.size(), 0), bytes);
     for (std::vector<char>& b : gather_bytes(d.comm, bytes)) all.push_back(std::move(b));
   }
   return all;
@@ -393,17 +398,67 @@ ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const
   return unpacked(gathered_bytes(d, p, grid));
 }
 
-ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
-  if (!d.active() || d.holds_whole_set) return p;
-  // One message of the whole set from the root: the ranks' parts one after another.
+ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
+                            const std::vector<std::uint8_t>* keep) {
+  if (!d.active() || d.holds_whole_set) {
+    if (keep == nullptr) return p;
+    std::vector<std::uint32_t> index;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if ((*keep)[i]) index.push_back(static_cast<std::uint32_t>(i));
+    ParticleSet picked = p, scratch;
+    permute(picked, index, scratch);
+    return picked;
+  }
+  // One message from the root: the ranks' parts one after another.
   std::vector<char> joined;
-  for (const std::vector<char>& b : gathered_bytes(d, p, grid)) joined.insert(joined.end(), b.begin(), b.end());
+  for (const std::vector<char>& b : gathered_bytes(d, p, grid, keep)) joined.insert(joined.end(), b.begin(), b.end());
   broadcast_bytes(d.comm, joined);
   ParticleSet whole;
   std::vector<std::int8_t> image;
   std::vector<int> source;
   for (const char* r = joined.data(); r < joined.data() + joined.size();) r = unpack_particles(r, 0, whole, image, source);
   return whole;
+}
+
+void refresh_halo_all(SlabDecomposition& d, ParticleSet& p) {
+  if (!d.active() || d.holds_whole_set || d.owned_only) return;
+  const int ranks = d.comm.size;
+  std::size_t record = 0;
+  for_each_field([&](const FieldInfo&, auto member) { record += sizeof((p.*member)[0]); });
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive(static_cast<std::size_t>(ranks));
+  for (int q = 0; q < ranks; ++q) {
+    for_each_field([&](const FieldInfo&, auto member) { append_values(send[q], p.*member, d.send[q]); });
+    receive[q].resize(d.receive[q].size() * record);
+  }
+  exchange_known_bytes(d.comm, send, receive);
+  for (int q = 0; q < ranks; ++q) {
+    const char* r = receive[q].data();
+    for_each_field([&](const FieldInfo&, auto member) { scatter_values(r, p.*member, d.receive[q]); });
+  }
+}
+
+double deterministic_sum_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
+                               const std::vector<double>& term) {
+  if (!d.active() || d.holds_whole_set) return deterministic_sum(p.size(), [&](std::size_t i) { return term[i]; });
+  // Each nonzero term with its index in one process's order (exact in a
+  // double below 2^53): the runs of owned_runs, each over the ranks in rank order.
+  std::vector<double> indexed;
+  double before = 0.0;
+  for (const auto& [begin, end] : owned_runs(d, p, grid)) {
+    const std::vector<int> counts = all_ints(d.comm, static_cast<int>(end - begin));
+    double first = before;
+    for (int q = 0; q < d.comm.size; ++q) {
+      if (q == d.comm.rank) first = before;
+      before += counts[q];
+    }
+    for (std::uint32_t i = begin; i < end; ++i)
+      if (term[i] != 0.0) indexed.insert(indexed.end(), {first + (i - begin), term[i]});
+  }
+  const std::vector<double> all = all_doubles(d.comm, indexed);
+  std::vector<std::pair<std::uint64_t, double>> terms(all.size() / 2);
+  for (std::size_t k = 0; k < terms.size(); ++k) terms[k] = {static_cast<std::uint64_t>(all[2 * k]), all[2 * k + 1]};
+  std::sort(terms.begin(), terms.end());
+  return deterministic_sum_sparse(terms);
 }
 
 SlabCounts slab_counts(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "coralsph/core/deterministic_sum.hpp"
 #include "coralsph/core/neighbours.hpp"
 #include "coralsph/parallel/domain_slabs.hpp"
 
@@ -124,4 +125,27 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
     compared += a.size();
   }
   CHECK(compared > 1000);
+}
+
+TEST_CASE("A sum over processes from its nonzero terms alone is the one process's sum to the bit", "[parallel]") {
+  // Speeds of a colony's box: most particles lie outside it (0), the rest
+  // span many of the sum's blocks, and some blocks hold none.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> speed(0.0, 0.3);
+  for (std::size_t n : {std::size_t{1}, std::size_t{4096}, std::size_t{50001}}) {
+    std::vector<double> term(n, 0.0);
+    std::vector<std::pair<std::uint64_t, double>> nonzero;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool in_box = (i / 3000) % 4 != 1 && rng() % 10 < 3;
+      if (in_box) term[i] = speed(rng);
+      if (term[i] != 0.0) nonzero.push_back({i, term[i]});
+    }
+    const double dense = deterministic_sum(n, [&](std::size_t i) { return term[i]; });
+    CHECK(deterministic_sum_sparse(nonzero) == dense);
+    // Summed as one sequence instead (no blocks), the round-off differs: the blocks matter.
+    double straight = 0.0;
+    for (double t : term) straight += t;
+    if (n > 4096) CHECK(straight != dense);
+  }
+  CHECK(deterministic_sum_sparse({}) == 0.0);
 }

@@ -99,14 +99,14 @@ struct StepFailure {
 // particle set on every rank: the first sort keeps each rank's slab.
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
 
-// A decomposed run's state as one process holds it, on every rank, with the
+// A decomposed run's owned particles that keep picks (a flag a local
+// particle; null: all), as one process holds them, on every rank, with the
 // grid sorted as the run's last sort: the growth loop's colony-wide passes
-// run on it. Needs state.slabs.active().
-SolverState whole_state(const SolverState& state);
-// Back to the slabs from whole (after whole_state): every rank keeps its
-// own, in the cells of whole's last sort, so that the run goes on as one
-// process would.
-void keep_own_slabs(SolverState& state, SolverState whole);
+// run on it (coral/growth_loop.cpp). Needs state.slabs.active().
+SolverState gathered_state(const SolverState& state, const std::vector<std::uint8_t>* keep = nullptr);
+// The owned particles' values from gathered (after gathered_state), by id,
+// and their halo copies refreshed: the run goes on as one process would.
+void take_back_owned(SolverState& state, const ParticleSet& gathered);
 
 // The time step the three limits allow now (or the fixed one).
 double next_time_step(const SolverState& state);

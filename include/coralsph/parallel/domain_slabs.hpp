@@ -43,6 +43,9 @@ struct SlabDecomposition {
   // ones, in rank order, then every rank's new ones).
   bool owned_only = false;
   std::size_t owned_kept = 0;
+  // The particles the growth loop's last colony-wide pass gathered on every
+  // rank (coral/growth_loop.cpp: the colony and what lies within its reach).
+  std::size_t colony_gathered = 0;
   bool active() const { return comm.parallel(); }
 };
 
@@ -98,7 +101,22 @@ ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& particle
 // The same on every rank: the whole set in the order one process holds it
 // after the same sort (the slabs' owned particles in rank order, each in
 // cell order), for the colony-wide parts of the growth loop.
-ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
+// With keep (a flag a local particle), only the owned particles it picks, in
+// the same order: the colony's region of the growth loop.
+ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid,
+                            const std::vector<std::uint8_t>* keep = nullptr);
+
+// Copies every field of the owned particles into their halo copies: after
+// the growth loop changed fields that refresh_halo_step does not carry (a
+// growth step's kinds and reserves, a break-down's rubble).
+void refresh_halo_all(SlabDecomposition& d, ParticleSet& particles);
+
+// deterministic_sum of term (a value a local particle, >= 0) over the owned
+// particles of every rank, in one process's order and blocks: the one
+// process's sum to the bit, on every rank. Only the nonzero terms travel,
+// with their index in one process's order.
+double deterministic_sum_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid,
+                               const std::vector<double>& term);
 
 // The particles a rank owns, [first, second): of the grid's owned layers,
 // or all of them when it holds its own alone (owned_only) or is one process.
