@@ -85,6 +85,11 @@ check_tables() {
   echo "$name: 1-4 ranks bitwise as one process, its tables too"
 }
 check_tables "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
+# A growth step gathers the colony and what lies within its reach, not the whole set.
+gathered=$(grep -o "gathered [0-9]* of [0-9]*" "$tmp/coral_quick.2/run.log" | tail -1)
+read -r _ part _ whole <<<"$gathered"
+if [ -n "$gathered" ] && [ $((part * 10)) -lt "$whole" ]; then echo "coral_quick on 2 ranks: the growth step $gathered particles"
+else say_fail "coral_quick on 2 ranks: the growth step should gather under a tenth of the set, got '$gathered'"; fi
 check_tables "$src/cases/coral_quick_3d.yaml" coral_quick_3d --set growth.steps=1
 check_tables "$src/cases/coral_quick_3d.yaml" coral_quick_3d_x --set growth.steps=1 --set numerics.slab_axis=x
 # The buoyancy of two bodies in a tank at rest (forces.csv) and the cavity's energy budget (energy.csv).
