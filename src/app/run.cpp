@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <new>
@@ -144,14 +145,47 @@ bool needs_wall_context(const Run& r) {
   return r.growing() && (!r.config.growth.collapses.empty() || driving_varies(r.config.growth));
 }
 
+// The break-down's context from the particle set as built, which the root
+// alone holds in a decomposed run: sent to every rank.
+CollapseContext shared_collapse_context(const Communicator& comm, const ParticleSet& built) {
+  CollapseContext c = make_collapse_context(built);
+  if (!comm.parallel()) return c;
+  std::vector<char> bytes;
+  if (comm.root()) {
+    bytes.resize(c.anchored_by_id.size() * (1 + sizeof(Vec)));
+    std::memcpy(bytes.data(), c.anchored_by_id.data(), c.anchored_by_id.size());
+    std::memcpy(bytes.data() + c.anchored_by_id.size(), c.wall_velocity_by_id.data(), c.anchored_by_id.size() * sizeof(Vec));
+  }
+  broadcast_bytes(comm, bytes);
+  const std::size_t n = bytes.size() / (1 + sizeof(Vec));
+  c.anchored_by_id.resize(n);
+  c.wall_velocity_by_id.resize(n);
+  std::memcpy(c.anchored_by_id.data(), bytes.data(), n);
+  std::memcpy(static_cast<void*>(c.wall_velocity_by_id.data()), bytes.data() + n, n * sizeof(Vec));
+  return c;
+}
+
+// The initial flow and the colony's seeds, on the set as built (the root's
+// alone in a decomposed run); a refusal reaches every rank.
+void prepare_initial(Run& r, const SolverSettings& settings, ParticleSet& initial) {
+  std::string refusal;
+  if (r.comm.root()) try {
+      if (!r.config.initial_flow.empty()) map_flow_from_snapshot(r, settings, initial);
+      if (r.growing()) place_colony_seeds(initial, r.config);
+    } catch (const CaseError& e) {
+      refusal = e.what();
+    }
+  if (r.comm.parallel()) refusal = broadcast_text(r.comm, refusal);
+  if (!refusal.empty()) throw CaseError(refusal);
+}
+
 void start_new(Run& r) {
   r.loop = make_growth_loop(r.config.growth);
   r.next_output = r.config.output_every;
   const SolverSettings settings = make_solver_settings(r.config);
-  if (needs_wall_context(r)) r.collapse = make_collapse_context(r.initial);  // as built, before the seeds
+  if (needs_wall_context(r)) r.collapse = shared_collapse_context(r.comm, r.initial);  // as built, before the seeds
   ParticleSet initial = std::move(r.initial);
-  if (!r.config.initial_flow.empty()) map_flow_from_snapshot(r, settings, initial);
-  if (r.growing()) place_colony_seeds(initial, r.config);
+  prepare_initial(r, settings, initial);
   r.s = make_solver(settings, std::move(initial), r.comm);
   if (r.growing()) apply_driving_factor(r.s, r.loop, r.config.growth, r.collapse, 1.0);
 }
@@ -199,8 +233,11 @@ int refuse_out_of_memory(Run& r) {
 }
 
 // A new run's particles, built and put through the geometry check before the
-// output directory is touched: a refused geometry creates nothing there.
+// output directory is touched: a refused geometry creates nothing there. A
+// decomposed run's root builds them, and sends each rank its slab at the
+// first sort.
 int build_initial(Run& r) {
+  if (!r.comm.root()) return exit_ok;
   try {
     std::vector<ParticleRegion> regions;
     r.initial = build_particles(r.config, regions);
@@ -242,7 +279,7 @@ int start_state(Run& r) {
   }
   // A restart has no particle set as built: it builds one for the anchors and the walls' velocity.
   if (r.restarting && needs_wall_context(r)) {
-    r.collapse = make_collapse_context(build_particles(r.config));
+    r.collapse = shared_collapse_context(r.comm, r.comm.root() ? build_particles(r.config) : ParticleSet{});
     apply_driving_factor(r.s, r.loop, r.config.growth, r.collapse, driving_factor(r.config.growth, r.loop.growth_step));
   }
   return exit_ok;

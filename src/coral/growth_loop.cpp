@@ -66,12 +66,6 @@ CollapseRelease release_framework(SolverState& state, const CollapseSettings& k,
   return release_unsupported_framework(p, anchored, state.settings.domain, spacing, k, state.last_dt);
 }
 
-// The runs of the particles a rank counts in colony-wide sums: its owned
-// ones, or all where it holds the whole set.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> counted_runs(const SolverState& s) {
-  if (!s.slabs.active() || s.slabs.holds_whole_set) return {{0u, static_cast<std::uint32_t>(s.particles.size())}};
-  return owned_runs(s.slabs, s.particles, s.grid);
-}
 
 // What the live coral captured over the window, and how many were fed, before
 // the growth step (sums over every rank, as one process sums them).
@@ -79,13 +73,13 @@ void record_feeding(const SolverState& s, const GrowthRules& rules, const FoodLi
   const ParticleSet& p = s.particles;
   std::vector<double> captured(p.size(), 0.0);
   std::vector<std::uint64_t> fed{0};
-  for (const auto& [begin, end] : counted_runs(s))
+  for (const auto& [begin, end] : owned_runs(s.slabs, p, s.grid))
     for (std::size_t i = begin; i < end; ++i)
       if (p.kind[i] == Kind::live_coral) {
         captured[i] = p.food_captured[i];
         if (captured_enough_food(p.food_captured[i], rules, food)) ++fed[0];
       }
-  if (!s.slabs.holds_whole_set) sum_over_ranks(s.slabs.comm, fed);
+  sum_over_ranks(s.slabs.comm, fed);
   event.food_captured = deterministic_sum_owned(s.slabs, p, s.grid, captured);
   event.fed = fed[0];
 }
@@ -257,7 +251,7 @@ namespace {
 // colony_flow_speed over the whole set (of every rank of a decomposed run):
 // the owned fluid's speeds in the box, summed as one process sums them.
 double flow_speed_near_colony(const SolverState& s, double margin) {
-  if (!s.slabs.active() || s.slabs.holds_whole_set) return colony_flow_speed(s.particles, margin);
+  if (!s.slabs.active()) return colony_flow_speed(s.particles, margin);
   const auto [lo, hi] = colony_box(s);
   const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
   const ParticleSet& p = s.particles;
@@ -293,7 +287,7 @@ double colony_reach(const GrowthSettings& c, double spacing) {
 // values taken back by their owners and their halo copies.
 template <class F>
 auto on_colony_region(SolverState& state, double reach, F&& f) {
-  if (!state.slabs.active() || state.slabs.holds_whole_set) return f(state);
+  if (!state.slabs.active()) return f(state);
   const auto [colony_lo, colony_hi] = colony_box(state);
   auto [lo, hi] = colony_margin_box(colony_lo, colony_hi, reach);
   const Domain& domain = state.settings.domain;

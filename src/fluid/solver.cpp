@@ -43,8 +43,9 @@ void sort_into_grid(SolverState& s) {
 void restore_grid_order(SolverState& s) {
   const ParticleSet& p = s.particles;
   if (!(s.grid.slack > 0.0)) return;
-  for (const Vec& r : p.grid_position)
-    if (!r.allFinite()) return;
+  bool unsorted = false;
+  for (const Vec& r : p.grid_position) unsorted = unsorted || !r.allFinite();
+  if (any_over_ranks(s.slabs.comm, unsorted)) return;  // the root holds the set: the same answer on every rank
   if (s.slabs.active()) {
     sort_decomposed(s.slabs, s.particles, s.grid, s.scratch, s.settings.domain, true);
     return;
@@ -65,13 +66,15 @@ SolverState make_solver(const SolverSettings& settings, ParticleSet particles, c
   if (s.settings.numerics.dt_floor <= 0.0) {
     // Default floor: a millionth of the time step the case starts with.
     const TimeStepLimits l = time_step_limits(settings.kernel.smoothing_length, settings.fluid.sound_speed,
-                                              max_speed(s.particles), diffusion_limit_coefficient(settings),
-                                              settings.fluid.body_force.norm());
+                                              max_over_ranks(comm, max_speed(s.particles)),
+                                              diffusion_limit_coefficient(settings), settings.fluid.body_force.norm());
     s.settings.numerics.dt_floor = 1e-6 * (settings.numerics.fixed_dt > 0 ? settings.numerics.fixed_dt : l.min());
   }
   update_pressure(s.particles, s.settings.fluid, bulk_viscosity(s.settings));
   restore_grid_order(s);
   for (std::uint64_t id : s.particles.id) s.open_flux.next_id = std::max(s.open_flux.next_id, id + 1);
+  s.open_flux.next_id = std::numeric_limits<std::uint64_t>::max() -
+                        min_over_ranks(comm, std::numeric_limits<std::uint64_t>::max() - s.open_flux.next_id);
   return s;
 }
 

@@ -339,13 +339,13 @@ void write_snapshot_collective(const std::string&, const ParticleSet&, const Sna
 }
 #endif
 
-ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info) {
+ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info, bool read_particles) {
   static H5Silence silence;
   File f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path);
   const hid_t id = f.id();
   ParticleSet p;
   std::size_t n = 0;  // the rows of the first field (position); every other field has as many
-  for_each_field([&](const FieldInfo& field, auto member) {
+  if (read_particles) for_each_field([&](const FieldInfo& field, auto member) {
     auto& out = p.*member;
     using T = FieldElement<decltype(member)>;
     constexpr int c = Stored<T>::columns;

@@ -148,8 +148,8 @@ std::pair<int, int> window_of(const std::vector<int>& first, int q, const CellGr
   return {begin, end};
 }
 
-// The particles that go to another rank (all of those of the whole set that
-// are not this rank's), each to the owner of its layer; the rank keeps its own.
+// The particles that go to another rank (at the first sort, the root's whole
+// set but its own), each to the owner of its layer; the rank keeps its own.
 void migrate(SlabDecomposition& d, ParticleSet& p, const std::vector<int>& layer, ParticleSet& scratch) {
   const int ranks = d.comm.size, me = d.comm.rank;
   std::vector<std::vector<std::uint32_t>> going(static_cast<std::size_t>(ranks));
@@ -160,11 +160,9 @@ void migrate(SlabDecomposition& d, ParticleSet& p, const std::vector<int>& layer
     else going[q].push_back(static_cast<std::uint32_t>(i));
   }
   std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive;
-  if (!d.holds_whole_set)
-    for (int q = 0; q < ranks; ++q)
-      if (q != me) pack_particles(p, going[q], std::vector<std::int8_t>(going[q].size(), 0), send[q]);
+  for (int q = 0; q < ranks; ++q)
+    if (q != me) pack_particles(p, going[q], std::vector<std::int8_t>(going[q].size(), 0), send[q]);
   permute(p, kept, scratch);
-  if (d.holds_whole_set) return;
   exchange_bytes(d.comm, send, receive);
   std::vector<std::int8_t> image;
   std::vector<int> source;
@@ -261,7 +259,7 @@ void sort_decomposed(SlabDecomposition& d, ParticleSet& p, CellGrid& grid, Parti
     layer[i] = slab_layer(grid, sort_position[i]);
     load[layer[i]] += particle_load(p.kind[i]);
   }
-  if (!d.holds_whole_set) sum_over_ranks(d.comm, load);
+  sum_over_ranks(d.comm, load);
   balance(d, load);
   migrate(d, p, layer, scratch);
   d.holds_whole_set = false;
@@ -337,7 +335,7 @@ template void refresh_halo<Vec, Vec, double, double, double>(SlabDecomposition&,
 
 std::pair<std::uint32_t, std::uint32_t> owned_range(const SlabDecomposition& d, const ParticleSet& p,
                                                     const CellGrid& grid) {
-  if (!d.active() || d.owned_only) return {0u, static_cast<std::uint32_t>(p.size())};
+  if (!d.active() || d.owned_only || d.holds_whole_set) return {0u, static_cast<std::uint32_t>(p.size())};
   return grid.owned_particles(p.size());
 }
 
@@ -394,13 +392,13 @@ template void refresh_halo<Vec, Vec, Vec, Vec, double, double>(SlabDecomposition
                                                                std::vector<double>&);
 
 ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
-  if (!d.active() || d.holds_whole_set) return d.comm.root() ? p : ParticleSet{};
+  if (!d.active()) return p;
   return unpacked(gathered_bytes(d, p, grid));
 }
 
 ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
                             const std::vector<std::uint8_t>* keep) {
-  if (!d.active() || d.holds_whole_set) {
+  if (!d.active()) {
     if (keep == nullptr) return p;
     std::vector<std::uint32_t> index;
     for (std::size_t i = 0; i < p.size(); ++i)
@@ -439,7 +437,7 @@ void refresh_halo_all(SlabDecomposition& d, ParticleSet& p) {
 
 double deterministic_sum_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
                                const std::vector<double>& term) {
-  if (!d.active() || d.holds_whole_set) return deterministic_sum(p.size(), [&](std::size_t i) { return term[i]; });
+  if (!d.active()) return deterministic_sum(p.size(), [&](std::size_t i) { return term[i]; });
   // Each nonzero term with its index in one process's order (exact in a
   // double below 2^53): the runs of owned_runs, each over the ranks in rank order.
   std::vector<double> indexed;

@@ -1,5 +1,6 @@
 #include "coralsph/setup/restart.hpp"
 
+#include "coralsph/parallel/communicator.hpp"
 #include "coralsph/setup/solver_setup.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iterator>
+#include <new>
 #include <type_traits>
 #include <utility>
 
@@ -246,14 +248,29 @@ ResumedRun resume_run(const Communicator& comm, const std::string& restart, cons
   SnapshotInfo info;
   ParticleSet particles;
   RunMarks marks;
+  // A decomposed run's root reads the particles (the first sort sends each
+  // rank its slab); every rank reads the info. A refusal reaches every rank.
+  std::string refusal;
+  bool out_of_memory = false;
   try {
-    particles = read_snapshot(run.snapshot, info);
+    particles = read_snapshot(run.snapshot, info, comm.root());
     run.loop.growth_step = info.growth_step;
     restore(kGrowthLoopValues, info, run.loop);
     restore(kRunValues, info, marks);
     check_may_continue(info, run.loop, config, run.snapshot, case_path);
   } catch (const IoError& e) {
-    throw CaseError(std::string("--restart: ") + e.what());
+    refusal = std::string("--restart: ") + e.what();
+  } catch (const CaseError& e) {
+    refusal = e.what();
+  } catch (const std::bad_alloc&) {
+    out_of_memory = true;
+  }
+  if (any_over_ranks(comm, out_of_memory)) throw std::bad_alloc();
+  if (any_over_ranks(comm, !refusal.empty())) {
+    const std::string root_refusal = comm.parallel() ? broadcast_text(comm, refusal) : refusal;
+    throw CaseError(!root_refusal.empty() ? root_refusal
+                    : !refusal.empty()    ? refusal
+                                          : "--restart: " + run.snapshot + " could not be read by every process");
   }
   SolverSettings settings = make_solver_settings(config);
   settings.numerics.dt_floor = marks.dt_floor;

@@ -96,7 +96,8 @@ struct StepFailure {
 };
 
 // A decomposed run (comm over several processes) starts from the whole
-// particle set on every rank: the first sort keeps each rank's slab.
+// particle set on the root (the other ranks pass none): the first sort
+// sends each rank its slab.
 SolverState make_solver(const SolverSettings& settings, ParticleSet particles, const Communicator& comm = {});
 
 // A decomposed run's owned particles that keep picks (a flag a local

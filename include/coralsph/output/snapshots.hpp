@@ -48,8 +48,10 @@ void write_snapshot_collective(const std::string& path, const ParticleSet& own, 
 // Whether this build writes snapshots collectively (MPI and parallel HDF5).
 bool collective_snapshots();
 
-// Reads a snapshot written by write_snapshot (particles in id order).
-ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info);
+// Reads a snapshot written by write_snapshot (particles in id order); its
+// info alone, no particles, without read_particles (a decomposed run's
+// ranks but the root, which sends them their slabs).
+ParticleSet read_snapshot(const std::string& path, SnapshotInfo& info, bool read_particles = true);
 
 // A snapshot's time and particle count alone, from one opening of the file
 // (for rebuilding the XDMF index on a restart; open boundaries change N).

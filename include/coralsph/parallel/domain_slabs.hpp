@@ -31,7 +31,8 @@ struct SlabDecomposition {
   // this fraction.
   double imbalance_limit = 0.1;
   std::uint64_t repartitions = 0;
-  // Every rank holds the whole particle set (before the first sort).
+  // Before the first sort: the root holds the whole particle set (as built
+  // or read), the other ranks none; every particle a rank holds is its own.
   bool holds_whole_set = true;
   // Since the last sort: the local indices of the owned particles whose
   // copies rank q holds, in q's order (send[q]), and of the copies this rank
