@@ -1,5 +1,7 @@
 #include "coralsph/setup/memory_estimate.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -51,14 +53,21 @@ std::string bytes_text(double bytes) {
   return buf;
 }
 
+double run_memory_bytes(const MemoryEstimate& e, int processes) {
+  const double p = std::max(1, processes);
+  return e.bytes * (1.0 + (p - 1.0) * std::min(1.0, 2.0 / p));
+}
+
 std::string memory_refusal(const CaseConfig& c, const MemoryEstimate& e, double available, int processes) {
-  if (e.bytes * processes <= available) return "";
+  const double need = run_memory_bytes(e, processes);
+  if (need <= available) return "";
   std::ostringstream m;
   m << c.source_path << ": the case needs about " << bytes_text(e.bytes) << " of memory (" << e.particles
     << " particles at particles.spacing = " << c.spacing << " m)";
   if (processes > 1)
-    m << " in each of the " << processes << " processes on this machine, which hold the whole set at the start ("
-      << bytes_text(e.bytes * processes) << " in all)";
+    m << " in the root of the " << processes << " processes on this machine, which builds the whole set, and up to "
+      << bytes_text(need - e.bytes) << " in the others, which hold a slab and its halo (" << bytes_text(need)
+      << " in all)";
   m << ", more than the " << bytes_text(available)
     << " available; coarsen particles.spacing, free memory, or run anyway with --ignore-memory-limit";
   return m.str();

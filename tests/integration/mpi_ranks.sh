@@ -10,7 +10,8 @@
 # a varying current, and with food (growth.csv); open boundaries: a channel,
 # the Schafer-Turek cylinder (forces.csv; with a non-reflecting inflow) and coral_current (growth.csv). A
 # flow run, a growth run and an open channel on 4 ranks restarted on 2
-# continue bitwise.
+# continue bitwise. A refusal on the root (geometry, initial flow, restart)
+# ends every rank with exit 2.
 #   mpi_ranks.sh CORALSPH SOURCE_DIR PYTHON
 set -u
 bin="$1"; src="$2"; python="$3"
@@ -150,6 +151,29 @@ mpi 2 "$bin" "$src/tests/data/open_channel.yaml" --output "$tmp/open_legs" --res
   --set time.end=0.4 || say_fail "the open channel's restart on 2 ranks failed"
 same "$tmp/open_channel.single" "$tmp/open_legs" "an open channel on 4 ranks restarted on 2 differs from one process"
 echo "open channel restart: 4 ranks, then 2, bitwise as one process"
+
+# The root alone builds the set, maps the initial flow and reads a restart's
+# particles: a refusal there ends every rank with exit 2 and its message, no hang.
+refused_on_ranks() {
+  local name="$1" want="$2"; shift 2
+  timeout 120 mpirun --oversubscribe -np 3 "$bin" "$@" --threads 1 --quiet >"$tmp/refused.out" 2>&1; local rc=$?
+  if [ "$rc" != 2 ] || ! grep -qF -- "$want" "$tmp/refused.out"; then
+    say_fail "$name on 3 ranks: exit $rc (want 2) with '$want'"; cat "$tmp/refused.out"
+  else echo "$name on 3 ranks: refused (exit 2)"; fi
+}
+refused_on_ranks "a geometry refused" "geometry.obstacles.1 (b): overlaps geometry.obstacles.0 (a)" \
+  "$src/cases/cylinder_re20.yaml" --output "$tmp/refused_geometry" \
+  --set 'geometry.obstacles=[{name: a, shape: circle, centre: [0.2, 0.2], diameter: 0.1}, {name: b, shape: circle, centre: [0.2, 0.2], diameter: 0.1}]'
+refused_on_ranks "an initial flow of another geometry" "geometry.initial_flow:" "$src/cases/coral_quick.yaml" \
+  --output "$tmp/refused_flow" --set "geometry.initial_flow=$(ls "$tmp"/poiseuille.single/snapshots/snapshot_*.h5 | tail -1)"
+refused_on_ranks "a restart of another case" "cannot continue this snapshot" "$src/cases/coral_quick.yaml" \
+  --output "$tmp/grow_legs" --restart latest --set growth.steps=4 --set fluid.viscosity=2e-3
+# A snapshot whose particles the root cannot read (the other ranks read its state alone).
+cp -r "$tmp/grow_legs" "$tmp/broken_legs"
+"$python" -c "import h5py, sys; h = h5py.File(sys.argv[1], 'a'); del h['velocity']; h.close()" \
+  "$(ls "$tmp"/broken_legs/snapshots/snapshot_*.h5 | tail -1)"
+refused_on_ranks "a restart snapshot without velocities" "snapshot has no dataset 'velocity'" \
+  "$src/cases/coral_quick.yaml" --output "$tmp/broken_legs" --restart latest --set growth.steps=5
 
 [ "$fail" -eq 0 ] && echo "mpi_ranks: all passed"
 exit "$fail"

@@ -55,10 +55,12 @@ TEST_CASE("the memory estimate of a 1e9-particle case comes at once", "[memory]"
   REQUIRE_THAT(why, Catch::Contains("--ignore-memory-limit") && Catch::Contains("1200240000 particles") &&
                         Catch::Contains("14.9 GiB available"));
   REQUIRE(memory_refusal(c, e, 2.0 * e.bytes).empty());
-  // Processes of one run on this machine each hold the whole set at the start.
+  // A run's root builds the whole set; each of the others holds a slab and its halo (2 / 3 of the set at most).
+  CHECK(run_memory_bytes(e, 3) == Approx(e.bytes * (1.0 + 2.0 * 2.0 / 3.0)));
+  CHECK(run_memory_bytes(e, 64) == Approx(e.bytes * (1.0 + 63.0 * 2.0 / 64.0)));
   const std::string shared = memory_refusal(c, e, 2.0 * e.bytes, 3);
-  CHECK(shared.find("in each of the 3 processes on this machine") != std::string::npos);
-  CHECK(memory_refusal(c, e, 3.0 * e.bytes, 3).empty());
+  CHECK(shared.find("in the root of the 3 processes on this machine") != std::string::npos);
+  CHECK(memory_refusal(c, e, 2.4 * e.bytes, 3).empty());
 }
 
 TEST_CASE("a run too large for the memory is refused with exit code 2 before any output", "[memory]") {
