@@ -44,6 +44,7 @@ using app_detail::growth_step_text;
 using app_detail::growth_step_years;
 using app_detail::growth_step_years_text;
 using app_detail::particle_counts_text;
+using app_detail::shared_collapse_context;
 using app_detail::print_error;
 using app_detail::progress_fraction;
 using app_detail::Run;
@@ -143,26 +144,6 @@ void map_flow_from_snapshot(Run& r, const SolverSettings& settings, ParticleSet&
 // particle set as built (the anchors, the walls' prescribed velocity).
 bool needs_wall_context(const Run& r) {
   return r.growing() && (!r.config.growth.collapses.empty() || driving_varies(r.config.growth));
-}
-
-// The break-down's context from the particle set as built, which the root
-// alone holds in a decomposed run: sent to every rank.
-CollapseContext shared_collapse_context(const Communicator& comm, const ParticleSet& built) {
-  CollapseContext c = make_collapse_context(built);
-  if (!comm.parallel()) return c;
-  std::vector<char> bytes;
-  if (comm.root()) {
-    bytes.resize(c.anchored_by_id.size() * (1 + sizeof(Vec)));
-    std::memcpy(bytes.data(), c.anchored_by_id.data(), c.anchored_by_id.size());
-    std::memcpy(bytes.data() + c.anchored_by_id.size(), c.wall_velocity_by_id.data(), c.anchored_by_id.size() * sizeof(Vec));
-  }
-  broadcast_bytes(comm, bytes);
-  const std::size_t n = bytes.size() / (1 + sizeof(Vec));
-  c.anchored_by_id.resize(n);
-  c.wall_velocity_by_id.resize(n);
-  std::memcpy(c.anchored_by_id.data(), bytes.data(), n);
-  std::memcpy(static_cast<void*>(c.wall_velocity_by_id.data()), bytes.data() + n, n * sizeof(Vec));
-  return c;
 }
 
 // The initial flow and the colony's seeds, on the set as built (the root's

@@ -4,8 +4,10 @@
 #include "run_state.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <sstream>
 
+#include "coralsph/coral/growth_loop.hpp"
 #include "coralsph/setup/solver_setup.hpp"
 
 namespace coralsph::app_detail {
@@ -41,6 +43,24 @@ std::string processes_text(const Run& r) {
     t << "; the colony's last pass gathered " << r.s.slabs.colony_gathered << " of "
       << static_cast<long long>(owned_total) << " particles";
   return t.str();
+}
+
+CollapseContext shared_collapse_context(const Communicator& comm, const ParticleSet& built) {
+  CollapseContext c = make_collapse_context(built);
+  if (!comm.parallel()) return c;
+  std::vector<char> bytes;
+  if (comm.root()) {
+    bytes.resize(c.anchored_by_id.size() * (1 + sizeof(Vec)));
+    std::memcpy(bytes.data(), c.anchored_by_id.data(), c.anchored_by_id.size());
+    std::memcpy(bytes.data() + c.anchored_by_id.size(), c.wall_velocity_by_id.data(), c.anchored_by_id.size() * sizeof(Vec));
+  }
+  broadcast_bytes(comm, bytes);
+  const std::size_t n = bytes.size() / (1 + sizeof(Vec));
+  c.anchored_by_id.resize(n);
+  c.wall_velocity_by_id.resize(n);
+  std::memcpy(c.anchored_by_id.data(), bytes.data(), n);
+  std::memcpy(static_cast<void*>(c.wall_velocity_by_id.data()), bytes.data() + n, n * sizeof(Vec));
+  return c;
 }
 
 }  // namespace coralsph::app_detail

@@ -79,6 +79,9 @@ void write_on_root(const Run& r, const std::function<void()>& f);
 void write_state_snapshot(const Run& r, const std::string& path, const SolverState& state, const SnapshotInfo& info);
 // A decomposed run's slabs for the end line: "; N processes: ..." ("" for one process).
 std::string processes_text(const Run& r);
+// The break-down's context from the particle set as built, which a
+// decomposed run's root alone holds: the same on every rank (run_processes.cpp).
+CollapseContext shared_collapse_context(const Communicator& comm, const ParticleSet& built);
 // The particles of the run, over all its processes.
 std::size_t particle_count(const Run& r);
 // The part of the run done (growth steps), or -1 for a flow run (measured by time).
