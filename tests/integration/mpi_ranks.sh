@@ -86,6 +86,9 @@ check_tables() {
   echo "$name: 1-4 ranks bitwise as one process, its tables too"
 }
 check_tables "$src/cases/coral_quick.yaml" coral_quick --set growth.steps=4
+# A colony on the periodic boundary, slabs across it: the growth step gathers the whole periodic axis.
+check_tables "$src/cases/coral_quick.yaml" coral_edge --set growth.steps=3 --set "growth.seed_points=[[0.0, 0.0]]" \
+  --set numerics.slab_axis=x
 # A growth step gathers the colony and what lies within its reach, not the whole set.
 gathered=$(grep -o "gathered [0-9]* of [0-9]*" "$tmp/coral_quick.2/run.log" | tail -1)
 read -r _ part _ whole <<<"$gathered"
