@@ -227,4 +227,52 @@ std::vector<int> all_ints(const Communicator&, int value) { return {value}; }
 void barrier(const Communicator&) {}
 #endif
 
+std::vector<std::uint64_t> places_in_id_order(const Communicator& comm, const std::vector<std::uint64_t>& ids,
+                                              bool& unique) {
+  // The id range cut into one bucket a rank; each bucket's ids go to its
+  // rank, which sorts them and sends each id's place back (its bucket's
+  // offset plus its place there).
+  const int ranks = comm.size;
+  const double largest = max_over_ranks(comm, ids.empty() ? 0.0 : static_cast<double>(ids.back()));
+  const std::uint64_t width = static_cast<std::uint64_t>(largest) / static_cast<std::uint64_t>(ranks) + 1;
+  std::vector<std::vector<char>> send(static_cast<std::size_t>(ranks)), receive;
+  for (std::uint64_t id : ids) {
+    std::vector<char>& to = send[static_cast<std::size_t>(id / width)];
+    to.insert(to.end(), reinterpret_cast<const char*>(&id), reinterpret_cast<const char*>(&id) + sizeof id);
+  }
+  exchange_bytes(comm, send, receive);
+  std::vector<std::uint64_t> bucket;
+  for (const std::vector<char>& r : receive)
+    for (std::size_t k = 0; k < r.size(); k += sizeof(std::uint64_t)) {
+      std::uint64_t id = 0;
+      std::memcpy(&id, r.data() + k, sizeof id);
+      bucket.push_back(id);
+    }
+  std::sort(bucket.begin(), bucket.end());
+  unique = !any_over_ranks(comm, std::adjacent_find(bucket.begin(), bucket.end()) != bucket.end());
+  std::vector<std::uint64_t> before(static_cast<std::size_t>(ranks), 0);  // the ids of the buckets before each
+  for (int q = comm.rank + 1; q < ranks; ++q) before[q] = bucket.size();
+  sum_over_ranks(comm, before);
+  // Each source's ids come back as rows, in the order it sent them.
+  std::vector<std::vector<char>> rows_out(static_cast<std::size_t>(ranks)), rows_in;
+  for (int q = 0; q < ranks; ++q)
+    for (std::size_t k = 0; k < receive[q].size(); k += sizeof(std::uint64_t)) {
+      std::uint64_t id = 0;
+      std::memcpy(&id, receive[q].data() + k, sizeof id);
+      const std::uint64_t row =
+          before[comm.rank] + static_cast<std::uint64_t>(std::lower_bound(bucket.begin(), bucket.end(), id) - bucket.begin());
+      rows_out[q].insert(rows_out[q].end(), reinterpret_cast<const char*>(&row),
+                         reinterpret_cast<const char*>(&row) + sizeof row);
+    }
+  exchange_bytes(comm, rows_out, rows_in);
+  std::vector<std::uint64_t> rows;
+  for (const std::vector<char>& r : rows_in)  // buckets in rank order: this rank's ids ascending
+    for (std::size_t k = 0; k < r.size(); k += sizeof(std::uint64_t)) {
+      std::uint64_t row = 0;
+      std::memcpy(&row, r.data() + k, sizeof row);
+      rows.push_back(row);
+    }
+  return rows;
+}
+
 }  // namespace coralsph

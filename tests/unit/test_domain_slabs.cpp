@@ -149,3 +149,12 @@ TEST_CASE("A sum over processes from its nonzero terms alone is the one process'
   }
   CHECK(deterministic_sum_sparse({}) == 0.0);
 }
+
+TEST_CASE("A snapshot's rows are the places of the ids in the order of all of them", "[parallel]") {
+  bool unique = false;
+  CHECK(places_in_id_order(Communicator{}, {3, 7, 10, 11}, unique) == std::vector<std::uint64_t>{0, 1, 2, 3});
+  CHECK(unique);
+  places_in_id_order(Communicator{}, {1, 1, 4}, unique);
+  CHECK_FALSE(unique);
+  CHECK(places_in_id_order(Communicator{}, {}, unique).empty());
+}

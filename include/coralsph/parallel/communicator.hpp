@@ -58,4 +58,11 @@ std::vector<double> all_doubles(const Communicator& c, const std::vector<double>
 std::vector<int> all_ints(const Communicator& c, int value);
 void barrier(const Communicator& c);
 
+// The place of each of this rank's ids (ascending) in the order of every
+// rank's ids together (a collective snapshot's rows), the same as sorting
+// them all, while no rank holds more than its own ids and those of its
+// bucket of the id range; unique is false when an id is on two ranks.
+std::vector<std::uint64_t> places_in_id_order(const Communicator& c, const std::vector<std::uint64_t>& ids,
+                                              bool& unique);
+
 }  // namespace coralsph
