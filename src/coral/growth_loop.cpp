@@ -66,7 +66,6 @@ CollapseRelease release_framework(SolverState& state, const CollapseSettings& k,
   return release_unsupported_framework(p, anchored, state.settings.domain, spacing, k, state.last_dt);
 }
 
-
 // What the live coral captured over the window, and how many were fed, before
 // the growth step (sums over every rank, as one process sums them).
 void record_feeding(const SolverState& s, const GrowthRules& rules, const FoodLimit& food, GrowthEvent& event) {
@@ -217,15 +216,6 @@ std::pair<Vec, Vec> colony_margin_box(Vec lo, Vec hi, double margin) {
   return {lo - Vec::Constant(margin), hi + Vec::Constant(margin)};
 }
 
-// The mean |v| of the fluid in the box, in the order one process sums it.
-double mean_fluid_speed_in(const ParticleSet& p, const Vec& lo, const Vec& hi) {
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) count += fluid_in_box(p, i, lo, hi) ? 1 : 0;
-  const double sum =
-      deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? p.velocity[i].norm() : 0.0; });
-  return count > 0 ? sum / static_cast<double>(count) : 0.0;
-}
-
 // The box of the coral of every rank's owned particles (exact reductions).
 std::pair<Vec, Vec> colony_box(const SolverState& s) {
   const auto runs = owned_runs(s.slabs, s.particles, s.grid);
@@ -238,12 +228,18 @@ std::pair<Vec, Vec> colony_box(const SolverState& s) {
 }
 }  // namespace
 
-double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) { return mean_fluid_speed_in(p, lo, hi); }
+double mean_fluid_speed(const ParticleSet& p, const Vec& lo, const Vec& hi) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) count += fluid_in_box(p, i, lo, hi) ? 1 : 0;
+  const double sum =
+      deterministic_sum(p.size(), [&](std::size_t i) { return fluid_in_box(p, i, lo, hi) ? p.velocity[i].norm() : 0.0; });
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
 
 double colony_flow_speed(const ParticleSet& p, double margin) {
   auto [lo, hi] = coral_box(p, 0, p.size());
   const auto [box_lo, box_hi] = colony_margin_box(lo, hi, margin);
-  return mean_fluid_speed_in(p, box_lo, box_hi);
+  return mean_fluid_speed(p, box_lo, box_hi);
 }
 
 namespace {

@@ -364,7 +364,8 @@ std::vector<std::vector<char>> gathered_bytes(const SlabDecomposition& d, const 
   std::vector<std::vector<char>> all;
   for (const auto& [begin, end] : owned_runs(d, p, grid)) {
     std::vector<std::uint32_t> index = range_index(begin, end);
-    if (keep != nullptr) index.erase(std::remove_if(index.begin(), index.end(), [&](std::uint32_t i) { return !(*keep)[i]; }), index.end());
+    if (keep != nullptr)
+      index.erase(std::remove_if(index.begin(), index.end(), [&](std::uint32_t i) { return !(*keep)[i]; }), index.end());
     std::vector<char> bytes;
     pack_particles(p, index, std::vector<std::int8_t>(index.size(), 0), bytes);
     for (std::vector<char>& b : gather_bytes(d.comm, bytes)) all.push_back(std::move(b));
