@@ -89,8 +89,12 @@ void write_state_snapshot(const Run& r, const std::string& path, const SolverSta
     write_agreed(r, true, [&] { write_snapshot_collective(path, own, info, r.comm); });
     return;
   }
+  if (!s.slabs.active() || s.slabs.holds_whole_set) {  // before the first sort the root holds the whole set
+    write_on_root(r, [&] { write_snapshot(path, s.particles, info); });
+    return;
+  }
   const ParticleSet whole = gather_owned(s.slabs, s.particles, s.grid);
-  write_on_root(r, [&] { write_snapshot(path, s.slabs.active() ? whole : s.particles, info); });
+  write_on_root(r, [&] { write_snapshot(path, whole, info); });
 }
 
 std::size_t particle_count(const Run& r) {
