@@ -146,7 +146,9 @@ std::string growth_progress(const Run& r) {
   if (!r.growing()) return std::string();
   // A decomposed run: the colony gathered at the root, which prints the line.
   const bool gather = r.s.slabs.active();
-  const ParticleSet gathered = gather ? gather_owned(r.s.slabs, r.s.particles, r.s.grid) : ParticleSet{};
+  std::vector<std::uint8_t> coral(gather ? r.s.particles.size() : 0);
+  for (std::size_t i = 0; i < coral.size(); ++i) coral[i] = is_coral(r.s.particles.kind[i]);
+  const ParticleSet gathered = gather ? gather_owned(r.s.slabs, r.s.particles, r.s.grid, &coral) : ParticleSet{};
   const ParticleSet& p = gather ? gathered : r.s.particles;
   char phase[64], buf[192];
   if (r.loop.collapsing)

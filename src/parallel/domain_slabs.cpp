@@ -392,9 +392,10 @@ template void refresh_halo<Vec, Vec, Vec, Vec, double, double>(SlabDecomposition
                                                                std::vector<Vec>&, std::vector<double>&,
                                                                std::vector<double>&);
 
-ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {
+ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
+                         const std::vector<std::uint8_t>* keep) {
   if (!d.active()) return p;
-  return unpacked(gathered_bytes(d, p, grid));
+  return unpacked(gathered_bytes(d, p, grid, keep));
 }
 
 ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,

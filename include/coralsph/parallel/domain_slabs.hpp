@@ -96,8 +96,10 @@ void refresh_halo(SlabDecomposition& d, std::vector<T>&... fields);
 void refresh_halo_step(SlabDecomposition& d, ParticleSet& particles);
 
 // The owned particles of every rank at the root (the other ranks: empty), in
-// rank order; write_snapshot writes them by id, as one process does.
-ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid);
+// rank order; write_snapshot writes them by id, as one process does. With
+// keep (a flag a local particle), only those it picks.
+ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid,
+                         const std::vector<std::uint8_t>* keep = nullptr);
 
 // The same on every rank: the whole set in the order one process holds it
 // after the same sort (the slabs' owned particles in rank order, each in
