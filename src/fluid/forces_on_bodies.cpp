@@ -127,7 +127,16 @@ std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, co
                             });
   std::size_t count = n;
   if (comm.parallel()) {
+    // Only the parts of the fluid near a body travel: the others are zero,
+    // and leaving a zero out of the sum below changes no bit of it.
+    auto zero = [&](std::size_t i) {
+      for (std::size_t b = 0; b < bodies; ++b)
+        for (int d = 0; d < kDimension; ++d)
+          if (part[i * bodies + b].pressure[d] != 0.0 || part[i * bodies + b].viscous[d] != 0.0) return false;
+      return true;
+    };
     const std::vector<double> all = parts_over_ranks(comm, grid, n, [&](std::size_t i, std::vector<double>& out) {
+      if (zero(i)) return;
       for (std::size_t b = 0; b < bodies; ++b)
         for (const Vec* v : {&part[i * bodies + b].pressure, &part[i * bodies + b].viscous})
           for (int d = 0; d < kDimension; ++d) out.push_back((*v)[d]);
