@@ -204,17 +204,20 @@ EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const Wend
         for (const BodySums& group : sums) e.transport_power += m * dot(v, group.transport);
         e.body_force_power = m * dot(v, gc);
       });
-  if (comm.parallel()) {
-    constexpr std::size_t columns = std::size(kEnergyColumns);
-    const std::vector<double> all = parts_over_ranks(comm, grid, f.size(), [&](std::size_t i, std::vector<double>& out) {
-      for (const EnergyColumn& c : kEnergyColumns) out.push_back(part[i].*c.value);
-    });
-    part.assign(all.size() / columns, EnergyBudget{});
-    for (std::size_t k = 0; k < part.size(); ++k)
-      for (std::size_t c = 0; c < columns; ++c) part[k].*kEnergyColumns[c].value = all[k * columns + c];
-  }
   EnergyBudget out;
-  for (const EnergyBudget& e : part) out += e;
+  if (!comm.parallel()) {
+    for (const EnergyBudget& e : part) out += e;
+    return out;
+  }
+  // The sum carried along the ranks, each adding its own particles in their
+  // order: one process's sum, to the bit.
+  const auto [begin, end] = grid.owned_particles(f.size());
+  const std::vector<double> sums =
+      pass_along_ranks(comm, std::vector<double>(std::size(kEnergyColumns), 0.0), [&](std::vector<double>& v) {
+        for (std::size_t i = begin; i < end; ++i)
+          for (std::size_t c = 0; c < v.size(); ++c) v[c] += part[i].*kEnergyColumns[c].value;
+      });
+  for (std::size_t c = 0; c < sums.size(); ++c) out.*kEnergyColumns[c].value = sums[c];
   return out;
 }
 

@@ -206,6 +206,16 @@ std::vector<int> all_ints(const Communicator& c, int value) {
 void barrier(const Communicator& c) {
   if (c.parallel()) MPI_Barrier(MPI_COMM_WORLD);
 }
+
+std::vector<double> pass_along_ranks(const Communicator& c, std::vector<double> values,
+                                     const std::function<void(std::vector<double>&)>& step) {
+  const int n = static_cast<int>(values.size());
+  if (c.rank > 0) MPI_Recv(values.data(), n, MPI_DOUBLE, c.rank - 1, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  step(values);
+  if (c.rank + 1 < c.size) MPI_Send(values.data(), n, MPI_DOUBLE, c.rank + 1, 0, MPI_COMM_WORLD);
+  if (c.parallel()) MPI_Bcast(values.data(), n, MPI_DOUBLE, c.size - 1, MPI_COMM_WORLD);
+  return values;
+}
 #else
 double max_over_ranks(const Communicator&, double value) { return value; }
 std::uint64_t min_over_ranks(const Communicator&, std::uint64_t value) { return value; }
@@ -225,6 +235,11 @@ std::string broadcast_text(const Communicator&, const std::string& text, int) { 
 std::vector<double> all_doubles(const Communicator&, const std::vector<double>& values) { return values; }
 std::vector<int> all_ints(const Communicator&, int value) { return {value}; }
 void barrier(const Communicator&) {}
+std::vector<double> pass_along_ranks(const Communicator&, std::vector<double> values,
+                                     const std::function<void(std::vector<double>&)>& step) {
+  step(values);
+  return values;
+}
 #endif
 
 std::vector<std::uint64_t> places_in_id_order(const Communicator& comm, const std::vector<std::uint64_t>& ids,

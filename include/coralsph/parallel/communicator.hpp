@@ -4,6 +4,7 @@
 // a run is one process: every operation is then the identity, and nothing
 // of MPI is touched. Only src/parallel/communicator.cpp includes mpi.h.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,12 @@ std::vector<double> all_doubles(const Communicator& c, const std::vector<double>
 // Every rank's int on every rank.
 std::vector<int> all_ints(const Communicator& c, int value);
 void barrier(const Communicator& c);
+// values carried along the ranks in rank order: rank q applies step to what
+// rank q - 1 passed on (rank 0 to values), and every rank gets the last
+// rank's. A sum in one process's order over the ranks' stretches of it, to
+// the bit, with a message of its own size a rank.
+std::vector<double> pass_along_ranks(const Communicator& c, std::vector<double> values,
+                                     const std::function<void(std::vector<double>&)>& step);
 
 // The place of each of this rank's ids (ascending) in the order of every
 // rank's ids together (a collective snapshot's rows), the same as sorting
