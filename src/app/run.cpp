@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
-#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <new>
@@ -156,7 +155,7 @@ void prepare_initial(Run& r, const SolverSettings& settings, ParticleSet& initia
     } catch (const CaseError& e) {
       refusal = e.what();
     }
-  if (r.comm.parallel()) refusal = broadcast_text(r.comm, refusal);
+  refusal = agreed_refusal(r.comm, refusal, "");
   if (!refusal.empty()) throw CaseError(refusal);
 }
 

@@ -98,16 +98,6 @@ void for_each_fluid_group_sums(const PairFields& f, const CellGrid& grid, const 
   }
 }
 
-// A decomposed run's parts (count doubles a particle, flatten(i, out) of the
-// own particles) joined over the ranks in rank order, which is the order of
-// one process's particles: its parts, unflatten(k, values) for the k-th.
-template <class Flatten>
-std::vector<double> parts_over_ranks(const Communicator& comm, const CellGrid& grid, std::size_t n, Flatten&& flatten) {
-  const auto [begin, end] = grid.owned_particles(n);
-  std::vector<double> own;
-  for (std::size_t i = begin; i < end; ++i) flatten(i, own);
-  return all_doubles(comm, own);
-}
 }  // namespace
 
 std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
@@ -125,35 +115,23 @@ std::vector<BodyForce> body_forces(const PairFields& f, const CellGrid& grid, co
                                 part[i * bodies + b].viscous = -f.mass[i] * scale * vec_of(sums[b].morris.sum);
                               }
                             });
-  std::size_t count = n;
-  if (comm.parallel()) {
-    // Only the parts of the fluid near a body travel: the others are zero,
-    // and leaving a zero out of the sum below changes no bit of it.
-    auto zero = [&](std::size_t i) {
-      for (std::size_t b = 0; b < bodies; ++b)
-        for (int d = 0; d < kDimension; ++d)
-          if (part[i * bodies + b].pressure[d] != 0.0 || part[i * bodies + b].viscous[d] != 0.0) return false;
-      return true;
-    };
-    const std::vector<double> all = parts_over_ranks(comm, grid, n, [&](std::size_t i, std::vector<double>& out) {
-      if (zero(i)) return;
-      for (std::size_t b = 0; b < bodies; ++b)
-        for (const Vec* v : {&part[i * bodies + b].pressure, &part[i * bodies + b].viscous})
-          for (int d = 0; d < kDimension; ++d) out.push_back((*v)[d]);
-    });
-    count = all.size() / (2 * kDimension * bodies);
-    part.assign(count * bodies, BodyForce{});
-    for (std::size_t k = 0; k < count * bodies; ++k)
-      for (int d = 0; d < kDimension; ++d) {
-        part[k].pressure[d] = all[2 * kDimension * k + d];
-        part[k].viscous[d] = all[2 * kDimension * k + kDimension + d];
-      }
-  }
+  // The sum over the particles in one process's order: in a decomposed run
+  // carried along the ranks, each adding its own particles.
+  const auto [begin, end] = grid.owned_particles(n);
+  const std::vector<double> sums =
+      pass_along_ranks(comm, std::vector<double>(2 * kDimension * bodies, 0.0), [&](std::vector<double>& v) {
+        for (std::size_t i = begin; i < end; ++i)
+          for (std::size_t b = 0; b < bodies; ++b)
+            for (int d = 0; d < kDimension; ++d) {
+              v[(2 * b) * kDimension + d] += part[i * bodies + b].pressure[d];
+              v[(2 * b + 1) * kDimension + d] += part[i * bodies + b].viscous[d];
+            }
+      });
   std::vector<BodyForce> out(bodies);
-  for (std::size_t i = 0; i < count; ++i)
-    for (std::size_t b = 0; b < bodies; ++b) {
-      out[b].pressure += part[i * bodies + b].pressure;
-      out[b].viscous += part[i * bodies + b].viscous;
+  for (std::size_t b = 0; b < bodies; ++b)
+    for (int d = 0; d < kDimension; ++d) {
+      out[b].pressure[d] = sums[(2 * b) * kDimension + d];
+      out[b].viscous[d] = sums[(2 * b + 1) * kDimension + d];
     }
   return out;
 }
@@ -171,11 +149,6 @@ std::vector<BodyForce> last_step_body_forces(const SolverState& s, const std::ve
   const SolverSettings& cfg = s.settings;
   return body_forces(s.pair_fields, s.grid, cfg.kernel, cfg.fluid, cfg.repulsion, body_of_ids(ids, bodies),
                      bodies.size(), s.slabs.comm);
-}
-
-EnergyBudget& EnergyBudget::operator+=(const EnergyBudget& e) {
-  for (const EnergyColumn& c : kEnergyColumns) this->*c.value += e.*c.value;
-  return *this;
 }
 
 EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const WendlandKernel& kernel,
@@ -204,13 +177,9 @@ EnergyBudget energy_budget(const PairFields& f, const CellGrid& grid, const Wend
         for (const BodySums& group : sums) e.transport_power += m * dot(v, group.transport);
         e.body_force_power = m * dot(v, gc);
       });
+  // The sum over the particles in one process's order: in a decomposed run
+  // carried along the ranks, each adding its own particles.
   EnergyBudget out;
-  if (!comm.parallel()) {
-    for (const EnergyBudget& e : part) out += e;
-    return out;
-  }
-  // The sum carried along the ranks, each adding its own particles in their
-  // order: one process's sum, to the bit.
   const auto [begin, end] = grid.owned_particles(f.size());
   const std::vector<double> sums =
       pass_along_ranks(comm, std::vector<double>(std::size(kEnergyColumns), 0.0), [&](std::vector<double>& v) {

@@ -242,6 +242,13 @@ std::vector<double> pass_along_ranks(const Communicator&, std::vector<double> va
 }
 #endif
 
+std::string agreed_refusal(const Communicator& c, const std::string& mine, const std::string& elsewhere) {
+  if (!c.parallel()) return mine;
+  if (!any_over_ranks(c, !mine.empty())) return "";
+  const std::string root = broadcast_text(c, mine);
+  return !root.empty() ? root : !mine.empty() ? mine : elsewhere;
+}
+
 std::vector<std::uint64_t> places_in_id_order(const Communicator& comm, const std::vector<std::uint64_t>& ids,
                                               bool& unique) {
   // The id range cut into one bucket a rank; each bucket's ids go to its

@@ -400,15 +400,7 @@ ParticleSet gather_owned(const SlabDecomposition& d, const ParticleSet& p, const
 
 ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
                             const std::vector<std::uint8_t>* keep) {
-  if (!d.active()) {
-    if (keep == nullptr) return p;
-    std::vector<std::uint32_t> index;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if ((*keep)[i]) index.push_back(static_cast<std::uint32_t>(i));
-    ParticleSet picked = p, scratch;
-    permute(picked, index, scratch);
-    return picked;
-  }
+  if (!d.active() && keep == nullptr) return p;
   // One message from the root: the ranks' parts one after another.
   std::vector<char> joined;
   for (const std::vector<char>& b : gathered_bytes(d, p, grid, keep)) joined.insert(joined.end(), b.begin(), b.end());
@@ -440,25 +432,19 @@ void refresh_halo_all(SlabDecomposition& d, ParticleSet& p) {
 double deterministic_sum_owned(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid,
                                const std::vector<double>& term) {
   if (!d.active()) return deterministic_sum(p.size(), [&](std::size_t i) { return term[i]; });
-  // Each nonzero term with its index in one process's order (exact in a
-  // double below 2^53): the runs of owned_runs, each over the ranks in rank order.
-  std::vector<double> indexed;
-  double before = 0.0;
+  // The sum carried along the ranks, each adding its owned terms in their
+  // order, run after run of owned_runs: one process's order and blocks.
+  BlockedSum sum;
   for (const auto& [begin, end] : owned_runs(d, p, grid)) {
-    const std::vector<int> counts = all_ints(d.comm, static_cast<int>(end - begin));
-    double first = before;
-    for (int q = 0; q < d.comm.size; ++q) {
-      if (q == d.comm.rank) first = before;
-      before += counts[q];
-    }
-    for (std::uint32_t i = begin; i < end; ++i)
-      if (term[i] != 0.0) indexed.insert(indexed.end(), {first + (i - begin), term[i]});
+    const std::vector<double> state = pass_along_ranks(
+        d.comm, {sum.total, sum.partial, static_cast<double>(sum.terms)}, [&](std::vector<double>& v) {
+          BlockedSum s{v[0], v[1], static_cast<std::uint64_t>(v[2])};
+          for (std::uint32_t i = begin; i < end; ++i) s.add(term[i]);
+          v = {s.total, s.partial, static_cast<double>(s.terms)};
+        });
+    sum = {state[0], state[1], static_cast<std::uint64_t>(state[2])};
   }
-  const std::vector<double> all = all_doubles(d.comm, indexed);
-  std::vector<std::pair<std::uint64_t, double>> terms(all.size() / 2);
-  for (std::size_t k = 0; k < terms.size(); ++k) terms[k] = {static_cast<std::uint64_t>(all[2 * k]), all[2 * k + 1]};
-  std::sort(terms.begin(), terms.end());
-  return deterministic_sum_sparse(terms);
+  return sum.result();
 }
 
 SlabCounts slab_counts(const SlabDecomposition& d, const ParticleSet& p, const CellGrid& grid) {

@@ -266,12 +266,8 @@ ResumedRun resume_run(const Communicator& comm, const std::string& restart, cons
     out_of_memory = true;
   }
   if (any_over_ranks(comm, out_of_memory)) throw std::bad_alloc();
-  if (any_over_ranks(comm, !refusal.empty())) {
-    const std::string root_refusal = comm.parallel() ? broadcast_text(comm, refusal) : refusal;
-    throw CaseError(!root_refusal.empty() ? root_refusal
-                    : !refusal.empty()    ? refusal
-                                          : "--restart: " + run.snapshot + " could not be read by every process");
-  }
+  refusal = agreed_refusal(comm, refusal, "--restart: " + run.snapshot + " could not be read by every process");
+  if (!refusal.empty()) throw CaseError(refusal);
   SolverSettings settings = make_solver_settings(config);
   settings.numerics.dt_floor = marks.dt_floor;
   run.solver = make_solver(settings, std::move(particles), comm);

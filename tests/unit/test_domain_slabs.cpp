@@ -127,27 +127,32 @@ TEST_CASE("A rank's window of layers finds each neighbour as the whole grid does
   CHECK(compared > 1000);
 }
 
-TEST_CASE("A sum over processes from its nonzero terms alone is the one process's sum to the bit", "[parallel]") {
-  // Speeds of a colony's box: most particles lie outside it (0), the rest
-  // span many of the sum's blocks, and some blocks hold none.
+TEST_CASE("A sum carried from stretch to stretch of its terms is the one process's sum to the bit", "[parallel]") {
+  // The ranks' stretches of one process's order, of any lengths, some
+  // empty, across the sum's blocks; terms of both signs, many zero.
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> speed(0.0, 0.3);
+  std::uniform_real_distribution<double> term_value(-0.1, 0.3);
   for (std::size_t n : {std::size_t{1}, std::size_t{4096}, std::size_t{50001}}) {
     std::vector<double> term(n, 0.0);
-    std::vector<std::pair<std::uint64_t, double>> nonzero;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool in_box = (i / 3000) % 4 != 1 && rng() % 10 < 3;
-      if (in_box) term[i] = speed(rng);
-      if (term[i] != 0.0) nonzero.push_back({i, term[i]});
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      if ((i / 3000) % 4 != 1 && rng() % 10 < 3) term[i] = term_value(rng);
     const double dense = deterministic_sum(n, [&](std::size_t i) { return term[i]; });
-    CHECK(deterministic_sum_sparse(nonzero) == dense);
+    for (std::size_t ranks : {std::size_t{1}, std::size_t{3}, std::size_t{7}}) {
+      BlockedSum carried;
+      for (std::size_t q = 0; q < ranks; ++q) {
+        BlockedSum stretch = carried;  // what the rank before passed on
+        for (std::size_t i = n * q / ranks; i < n * (q + 1) / ranks; ++i) stretch.add(term[i]);
+        carried = stretch;
+      }
+      CHECK(carried.terms == n);
+      CHECK(carried.result() == dense);
+    }
     // Summed as one sequence instead (no blocks), the round-off differs: the blocks matter.
     double straight = 0.0;
     for (double t : term) straight += t;
     if (n > 4096) CHECK(straight != dense);
   }
-  CHECK(deterministic_sum_sparse({}) == 0.0);
+  CHECK(BlockedSum{}.result() == 0.0);
 }
 
 TEST_CASE("A snapshot's rows are the places of the ids in the order of all of them", "[parallel]") {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <vector>
 #include "coralsph/core/vec.hpp"
 
@@ -31,23 +30,23 @@ double deterministic_sum(std::size_t n, F&& term) {
   return total;
 }
 
-// The same sum of a sequence given by its nonzero terms, (index, value) in
-// increasing index: deterministic_sum's result to the bit for terms >= 0,
-// since adding +0 changes no such sum. For sums over several processes,
-// where only the nonzero terms travel.
-inline double deterministic_sum_sparse(const std::vector<std::pair<std::uint64_t, double>>& terms) {
+// deterministic_sum taken one term at a time, in order: the same blocks and
+// the same result to the bit. Its state (total, the open block's partial,
+// the terms so far) can be carried from one stretch of the sequence to the
+// next, as from rank to rank (deterministic_sum_owned).
+struct BlockedSum {
   double total = 0.0, partial = 0.0;
-  std::uint64_t block = 0;
-  for (const auto& [index, value] : terms) {
-    if (index / kDeterministicSumBlock != block) {
+  std::uint64_t terms = 0;
+  void add(double term) {
+    if (terms > 0 && terms % kDeterministicSumBlock == 0) {
       total += partial;
       partial = 0.0;
-      block = index / kDeterministicSumBlock;
     }
-    partial += value;
+    partial += term;
+    ++terms;
   }
-  return total + partial;
-}
+  double result() const { return total + partial; }
+};
 
 }  // namespace CORALSPH_DIM_NAMESPACE
 }  // namespace coralsph

@@ -74,7 +74,6 @@ struct EnergyBudget {
   // no elastic energy of theirs pays for.
   double moving_wall_pressure_power = 0.0;
   double wall_pressure_power = 0.0;
-  EnergyBudget& operator+=(const EnergyBudget& other);  // every member of kEnergyColumns
 };
 
 // Every member of the budget with its name, in energy.csv's order after the

@@ -65,6 +65,11 @@ void barrier(const Communicator& c);
 std::vector<double> pass_along_ranks(const Communicator& c, std::vector<double> values,
                                      const std::function<void(std::vector<double>&)>& step);
 
+// A refusal that any rank may meet (mine: "" where this rank met none),
+// the same on every rank: the root's text where it has one, else this
+// rank's, else elsewhere; "" where no rank refused.
+std::string agreed_refusal(const Communicator& c, const std::string& mine, const std::string& elsewhere);
+
 // The place of each of this rank's ids (ascending) in the order of every
 // rank's ids together (a collective snapshot's rows), the same as sorting
 // them all, while no rank holds more than its own ids and those of its

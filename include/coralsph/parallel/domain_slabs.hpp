@@ -114,10 +114,10 @@ ParticleSet allgather_owned(const SlabDecomposition& d, const ParticleSet& parti
 // growth step's kinds and reserves, a break-down's rubble).
 void refresh_halo_all(SlabDecomposition& d, ParticleSet& particles);
 
-// deterministic_sum of term (a value a local particle, >= 0) over the owned
+// deterministic_sum of term (a value a local particle) over the owned
 // particles of every rank, in one process's order and blocks: the one
-// process's sum to the bit, on every rank. Only the nonzero terms travel,
-// with their index in one process's order.
+// process's sum to the bit, on every rank. The sum's state travels from
+// rank to rank (pass_along_ranks), not the terms.
 double deterministic_sum_owned(const SlabDecomposition& d, const ParticleSet& particles, const CellGrid& grid,
                                const std::vector<double>& term);
 

@@ -48,16 +48,16 @@ double available_memory_bytes();
 // MemAvailable from the text of /proc/meminfo, in bytes; negative when absent.
 double meminfo_available_bytes(const std::string& meminfo_text);
 
-// "" when the estimate fits in `available`, else why the run is refused
-// (the estimate, the memory available and the option that overrides it).
-// processes: those of a run over several (mpirun) on this machine, whose
-// root builds the whole set and the others hold a slab each (run_memory_bytes).
 // The bytes a run on this many processes of this machine needs: the root
 // the whole set's estimate (it builds or reads the set, then keeps its slab),
 // each other rank its slab and a halo as large (2 / processes of the set, at
 // most the whole).
 double run_memory_bytes(const MemoryEstimate& estimate, int processes);
 
+// "" when the estimate fits in `available`, else why the run is refused
+// (the estimate, the memory available and the option that overrides it).
+// processes: those of a run over several (mpirun) on this machine, whose
+// root builds the whole set and the others hold a slab each (run_memory_bytes).
 std::string memory_refusal(const CaseConfig& config, const MemoryEstimate& estimate, double available,
                            int processes = 1);
 
