@@ -26,6 +26,10 @@
 # - recovery_steps 83000 (82 s, two e-folding times H^2 / (pi^2 nu) = 41 s of
 #   the 4.5 m channel's Couette flow): the stopped lid lets the flow decay
 #   during the ~10 s fall.
+# - numerics.rubble_pressure dynamic: the falling rubble's density by
+#   continuity, the rule docs/breakdown.md's result for this case was
+#   measured with (a run of hours); the default, water, gives the rubble the
+#   pressure of the water around it.
 name: coral_gravity
 particles:
   spacing: 0.025           # m (paper)
@@ -45,6 +49,8 @@ fluid:
   viscosity: 51.25         # Pa s: eddy viscosity nu = 0.05 m^2/s
   reference_speed: 0.75    # m/s, the top layer
   sound_speed_factor: 10   # c = 7.5 m/s
+numerics:
+  rubble_pressure: dynamic
 time:
   end: 10000.0             # s, a cap; the run ends after growth.steps
 output:

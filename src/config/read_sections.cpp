@@ -222,6 +222,8 @@ void read_numerics(const Section& s, CaseConfig& c) {
   c.neighbour_skin_ratio = s.number("neighbour_skin");
   c.boundary_model.extrapolate_pressure = s.choice<bool>("wall_pressure", {{"dynamic", false}, {"extrapolated", true}});
   c.boundary_model.linear_ghost_velocity = s.choice<bool>("wall_velocity", {{"mirror", false}, {"linear", true}});
+  c.boundary_model.extrapolate_falling_rubble =
+      s.choice<bool>("rubble_pressure", {{"water", true}, {"dynamic", false}});
   c.numerics.mixed_precision_pairs = s.choice<bool>("pair_precision", {{"mixed", true}, {"double", false}});
   const Section transport = s.section("transport_velocity");
   c.transport_velocity = transport.boolean("enabled");

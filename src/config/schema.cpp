@@ -237,6 +237,10 @@ std::vector<KeySpec> wall_numerics_keys() {
      "Boundary particles' pressure: dynamic (continuity, the paper) or extrapolated from the fluid "
      "(Adami et al. 2012; docs/numerics.md)",
      "dynamic|extrapolated"},
+    {"numerics.rubble_pressure", K::choice, "", "water", 0, 0, false,
+     "Falling rubble's pressure in a break-down: water (extrapolated from the water around it, Adami et al. "
+     "2012, and kept when it lands) or dynamic (continuity, as a resting boundary particle; docs/breakdown.md)",
+     "water|dynamic"},
     {"numerics.wall_velocity", K::choice, "", "mirror", 0, 0, false,
      "Walls' ghost velocity in the viscous term: mirror (2 v_wall - the fluid's mean, Adami et al. 2012) or "
      "linear (the fluid's mean extrapolated along the wall's normal to each layer's depth; docs/numerics.md)",

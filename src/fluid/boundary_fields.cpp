@@ -9,7 +9,7 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 
 // Flattened: its walks of every cell numbering inlined, as the default's
 // alone would be (core/neighbours.hpp, for_each_block_range_across).
-__attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
+__attribute__((flatten)) std::size_t boundary_fields(ParticleSet& p, const std::vector<Vec>& level, const CellGrid& grid,
                                                const WendlandKernel& kernel, const FluidProperties& fluid,
                                                const BoundaryModel& model, std::vector<Vec>& viscous_velocity,
                                                const FluidRuns& fluid_runs, std::vector<double>* wall_density_rate) {
@@ -20,12 +20,13 @@ __attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<
   const double rho0 = fluid.reference_density;
   const double b = fluid.tait_pressure_constant();
   const Vec g = fluid.body_force;
-  const bool extrapolate = model.extrapolate_pressure;
+  const bool extrapolate_all = model.extrapolate_pressure;
   const bool linear = model.linear_ghost_velocity;
   // 0.1 h (0.13-0.18 dx at h = 1.3-1.8 dx): below the first fluid row's 0.5 dx,
   // so that it acts only where fluid has strayed to the face.
   const double min_height = 0.1 * kernel.smoothing_length;
-#pragma omp parallel for schedule(dynamic, 256)
+  std::size_t falling_rubble = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : falling_rubble)
   for (std::size_t i = 0; i < n; ++i) {
     // Fluid: level itself; buffers: pack_pair_fields, update_buffer_fields.
     if (is_fluid(p.kind[i]) || is_buffer(p.kind[i])) continue;
@@ -33,6 +34,15 @@ __attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<
     // way to their face; the others (coral, seabed, a wall's extended ends)
     // keep the mirror.
     const bool face = linear && p.wall_face[i] != Vec::Zero();
+    // Rubble falling through the water (a break-down, coral/collapse.hpp) is
+    // not at rest, as continuity takes a boundary particle (Eq. 3 below): its
+    // density would drift from that of the water around it (measured: -0.8
+    // to +0.9 B in a 3D break-down, pressures that pressed water through the
+    // seabed). It takes the pressure of the water around it (Eq. 27) and lands
+    // with it.
+    const bool rubble = model.extrapolate_falling_rubble && is_falling(p, i);
+    const bool extrapolate = extrapolate_all || rubble;
+    if (rubble) ++falling_rubble;
     WallFluidSums sums;
     double drho = 0.0;
     for_each_fluid_neighbour(grid, fluid_runs, p.position, i, support2, [&](std::uint32_t j, const Vec& rij, double r2) {
@@ -50,7 +60,7 @@ __attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<
       if (!extrapolate) return;
       add_wall_pressure_neighbour(sums, w, p.pressure[j], p.density[j], rij);
     });
-    if (wall_density_rate) (*wall_density_rate)[i] = drho;
+    if (wall_density_rate) (*wall_density_rate)[i] = extrapolate ? 0.0 : drho;
     viscous_velocity[i] = face ? linear_ghost_velocity(sums, p.velocity[i], p.wall_face[i], min_height)
                                : ghost_velocity(sums, p.velocity[i]);
     if (!extrapolate) continue;
@@ -59,6 +69,7 @@ __attribute__((flatten)) void boundary_fields(ParticleSet& p, const std::vector<
     p.density[i] = tait_density(pw, rho0, b);
     p.density_previous[i] = p.density[i];  // with a zero rate, the Verlet update then keeps it
   }
+  return falling_rubble;
 }
 
 }  // namespace CORALSPH_DIM_NAMESPACE

@@ -181,11 +181,13 @@ double compute_rates(SolverState& s, bool euler) {
   build_fluid_runs(p, s.fluid_runs);
   const bool wall_continuity = !cfg.boundary_model.extrapolate_pressure;
   if (!wall_continuity) s.pair_fields.wall_density_rate.clear();
-  boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity, s.fluid_runs,
-                  wall_continuity ? &s.pair_fields.wall_density_rate : nullptr);
+  const std::size_t rubble =
+      boundary_fields(p, level, s.grid, cfg.kernel, cfg.fluid, cfg.boundary_model, viscous_velocity, s.fluid_runs,
+                      wall_continuity ? &s.pair_fields.wall_density_rate : nullptr);
   if (s.slabs.active()) {  // the walls' fields, from the fluid of their owners
     refresh_halo(s.slabs, viscous_velocity);
-    if (cfg.boundary_model.extrapolate_pressure) refresh_halo(s.slabs, p.pressure, p.density, p.density_previous);
+    if (cfg.boundary_model.extrapolate_pressure || any_over_ranks(s.slabs.comm, rubble > 0))
+      refresh_halo(s.slabs, p.pressure, p.density, p.density_previous);
   }
   const bool open = cfg.open.any();
   if (open) update_buffers(s);

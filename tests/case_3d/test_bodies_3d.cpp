@@ -115,6 +115,40 @@ TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is the
   }
 }
 
+TEST_CASE("A 3D box at rest under gravity feels rho g V within 0.5 % once settled with delta-SPH and the extrapolated wall",
+          "[case3d][bodies][validation]") {
+  // The tank as a run starts it (the density rho0 everywhere), with the
+  // density diffusion and the wall pressure extrapolated from the fluid
+  // (Adami et al. 2012, Eq. 27): the start's waves have died out by 1 s
+  // (docs/input_output.md). The box lies on the fluid's lattice, its volume
+  // its particles' (216 dx^3), and stays within 0.4 % from 1 s to 8 s; the
+  // sphere passes through its volume here (its hole in the lattice is 4.5 %
+  // larger than it is, and the fluid overfills it later); the cylinder's
+  // hole is 13 % larger, and the fluid is still filling it.
+  // Measured over 1-1.5 s: box -0.27 %, sphere -0.20 %, cylinder +1.46 %.
+  const CaseConfig c = load_case(kTank, {{"numerics.density_diffusion.coefficient", "0.1"},
+                                         {"numerics.wall_pressure", "extrapolated"}});
+  SolverState s = make_solver(make_solver_settings(c), build_particles(c));
+  const std::vector<BodyIds> bodies = obstacle_ids(c);
+  double lift[3] = {0.0, 0.0, 0.0};
+  int samples = 0;
+  while (s.time < 1.5) {
+    REQUIRE_FALSE(advance_step(s, 1.0).failed);
+    if (s.time < 1.0) continue;
+    ++samples;
+    const std::vector<BodyForce> f = last_step_body_forces(s, bodies);
+    for (int b = 0; b < 3; ++b) lift[b] += f[b].total()[kUp];
+  }
+  REQUIRE(samples > 2000);
+  const double low[3] = {-0.005, -0.005, 0.0}, high[3] = {0.005, 0.005, 0.025};  // sphere, box, cylinder
+  for (int b = 0; b < 3; ++b) {
+    const double excess = lift[b] / samples / (c.fluid.reference_density * 9.81 * body_size(c.obstacles[b])) - 1.0;
+    INFO(bodies[b].name << ": F_z / (rho g V) - 1 = " << 100 * excess << " %");
+    CHECK(excess > low[b]);
+    CHECK(excess < high[b]);
+  }
+}
+
 TEST_CASE("3D bodies from STL surfaces: a box's is the box shape's, a ball's holds the lattice points of its volume",
           "[case3d][bodies]") {
   // tests/data/block.stl (ASCII, 12 triangles) is the tank's box; ball.stl

@@ -108,10 +108,6 @@ CollapseRelease release_unsupported_framework(ParticleSet& particles, const std:
                                               const Domain& domain, double spacing,
                                               const CollapseSettings& params, double dt);
 
-// True for coral particles that are falling.
-inline bool is_falling(const ParticleSet& p, std::size_t i) {
-  return is_coral(p.kind[i]) && (p.velocity[i].array() != 0.0).any();
-}
 std::size_t count_falling(const ParticleSet& particles);
 
 struct SettleStepResult {

@@ -83,6 +83,12 @@ struct ParticleSet {
   void push_back(const Vec& r, const Vec& v, double rho, double m, Kind k);
 };
 
+// True for coral that is falling (rubble in a break-down, coral/collapse.hpp):
+// coral is fixed with a zero velocity otherwise.
+inline bool is_falling(const ParticleSet& p, std::size_t i) {
+  return is_coral(p.kind[i]) && (p.velocity[i].array() != 0.0).any();
+}
+
 // What a field is, beyond its C++ type (which fixes its HDF5 type and width:
 // Vec = N x kDimension float64, double = float64, Kind = uint8, uint64).
 enum FieldFlags : unsigned {

@@ -26,7 +26,9 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 // also sums each boundary particle's continuity rate (Eq. 3, over its fluid
 // neighbours, the particle at rest: what the pair loop's
 // boundary_density_rate sums, to the bit), 0 on fluid and buffers.
-void boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
+// Falling rubble (coral with a velocity, a break-down) takes its pressure
+// from the fluid as under extrapolate_pressure; returns how many did.
+std::size_t boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
                      std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
                      std::vector<double>* wall_density_rate = nullptr);

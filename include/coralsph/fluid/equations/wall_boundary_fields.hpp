@@ -36,6 +36,10 @@ struct BoundaryModel {
   // to the surface (ParticleSet::wall_face), the mirror elsewhere (coral,
   // seabed, a wall's extended ends).
   bool linear_ghost_velocity = false;
+  // true: rubble falling in a break-down (is_falling) takes its pressure as
+  // under extrapolate_pressure, and lands with it; false: continuity, as
+  // the other boundary particles (numerics.rubble_pressure).
+  bool extrapolate_falling_rubble = true;
 };
 
 // The kernel-weighted sums over one boundary particle's fluid neighbours.
