@@ -2,6 +2,7 @@
 // where the case puts them with the mass of the water they displace, and
 // the fluid's force on each at rest under gravity is Archimedes' rho g V.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "coralsph/config/case_config.hpp"
@@ -28,6 +29,23 @@ ParticleSet hydrostatic_tank(const CaseConfig& c) {
     p.density[i] = p.density_previous[i] = tait_density(pressure, c.fluid.reference_density, b);
   }
   return p;
+}
+
+// Runs the solver to `to` (s) and returns each body's force averaged over
+// the steps after `from`, as the solver takes them; samples: their count.
+std::vector<Vec> mean_body_forces(SolverState& s, const std::vector<BodyIds>& bodies, double from, double to,
+                                  int& samples) {
+  std::vector<Vec> sum(bodies.size(), Vec::Zero());
+  samples = 0;
+  while (s.time < to) {
+    REQUIRE_FALSE(advance_step(s, 1.0).failed);
+    if (s.time < from) continue;
+    ++samples;
+    const std::vector<BodyForce> f = last_step_body_forces(s, bodies);
+    for (std::size_t b = 0; b < bodies.size(); ++b) sum[b] += f[b].total();
+  }
+  for (Vec& f : sum) f /= std::max(samples, 1);
+  return sum;
 }
 }  // namespace
 
@@ -90,22 +108,12 @@ TEST_CASE("The fluid's force on 3D bodies at rest in a tank under gravity is the
   // sphere +2.0 %, cylinder +8.0 %; |F_x, F_y| below 0.4 %.
   const double hole_excess[3] = {280.0 / 268.083 - 1.0, 0.0, 32.0 / 28.274 - 1.0};
   const double below = 0.02;  // the column's gradient error at h = 1.3 dx, with room
-  BodyForce sum[3];
   int samples = 0;
-  while (s.time < 0.25) {
-    REQUIRE_FALSE(advance_step(s, 1.0).failed);
-    if (s.time < 0.1) continue;
-    ++samples;
-    const std::vector<BodyForce> f = last_step_body_forces(s, bodies);
-    for (int b = 0; b < 3; ++b) {
-      sum[b].pressure += f[b].pressure;
-      sum[b].viscous += f[b].viscous;
-    }
-  }
+  const std::vector<Vec> mean = mean_body_forces(s, bodies, 0.1, 0.25, samples);
   REQUIRE(samples > 800);
   for (int b = 0; b < 3; ++b) {
     const double buoyancy = c.fluid.reference_density * g * body_size(c.obstacles[b]);  // N, upward
-    const Vec f = sum[b].total() / samples;
+    const Vec& f = mean[b];
     INFO(bodies[b].name << ": mean F = (" << f[0] << ", " << f[1] << ", " << f[2] << ") N, rho g V = " << buoyancy
                         << " N: F_z / (rho g V) - 1 = " << 100 * (f[2] / buoyancy - 1.0) << " %, |F_x, F_y| "
                         << 100 * std::hypot(f[0], f[1]) / buoyancy << " %");
@@ -130,19 +138,12 @@ TEST_CASE("A 3D box at rest under gravity feels rho g V within 0.5 % once settle
                                          {"numerics.wall_pressure", "extrapolated"}});
   SolverState s = make_solver(make_solver_settings(c), build_particles(c));
   const std::vector<BodyIds> bodies = obstacle_ids(c);
-  double lift[3] = {0.0, 0.0, 0.0};
   int samples = 0;
-  while (s.time < 1.5) {
-    REQUIRE_FALSE(advance_step(s, 1.0).failed);
-    if (s.time < 1.0) continue;
-    ++samples;
-    const std::vector<BodyForce> f = last_step_body_forces(s, bodies);
-    for (int b = 0; b < 3; ++b) lift[b] += f[b].total()[kUp];
-  }
+  const std::vector<Vec> mean = mean_body_forces(s, bodies, 1.0, 1.5, samples);
   REQUIRE(samples > 2000);
   const double low[3] = {-0.005, -0.005, 0.0}, high[3] = {0.005, 0.005, 0.025};  // sphere, box, cylinder
   for (int b = 0; b < 3; ++b) {
-    const double excess = lift[b] / samples / (c.fluid.reference_density * 9.81 * body_size(c.obstacles[b])) - 1.0;
+    const double excess = mean[b][kUp] / (c.fluid.reference_density * 9.81 * body_size(c.obstacles[b])) - 1.0;
     INFO(bodies[b].name << ": F_z / (rho g V) - 1 = " << 100 * excess << " %");
     CHECK(excess > low[b]);
     CHECK(excess < high[b]);

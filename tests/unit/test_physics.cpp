@@ -282,25 +282,46 @@ TEST_CASE("The transport-velocity correction vanishes on a uniform lattice and s
   for (std::size_t i = 0; i < p.size(); ++i) CHECK(fields.dv[0][i] == Approx(2.0 * once[i]).margin(1e-14 * scale));
 }
 
+namespace {
+// The hydrostatic column of the wall-pressure tests: 20 x 12 particles
+// (dx = 10 mm, rho0 = 1000) above a three-layer wall whose face is y = 0,
+// periodic along x; kind_of(i, j) the kind of the particle in column i, row j.
+struct ColumnGeometry {
+  Domain domain;
+  double dx;
+  int nx;
+  double height;  // m, the top of the column
+};
+ColumnGeometry column_geometry() {
+  ColumnGeometry c{Domain{}, 0.01, 20, 0.12};
+  c.domain.min = Vec(0, -4 * c.dx);
+  c.domain.max = Vec(c.nx * c.dx, c.height + 4 * c.dx);
+  c.domain.periodic = {true, false};
+  return c;
+}
+template <class KindOf>
+ParticleSet hydrostatic_column_particles(KindOf kind_of) {
+  const ColumnGeometry c = column_geometry();
+  const double rho0 = 1000.0, m = rho0 * c.dx * c.dx;
+  ParticleSet p;
+  for (int i = 0; i < c.nx; ++i) {
+    for (int j = 0; j < 12; ++j) p.push_back(Vec((i + 0.5) * c.dx, (j + 0.5) * c.dx), Vec::Zero(), rho0, m, kind_of(i, j));
+    for (int layer = 0; layer < 3; ++layer)
+      p.push_back(Vec((i + 0.5) * c.dx, -(layer + 0.5) * c.dx), Vec::Zero(), rho0, m, Kind::wall);
+  }
+  return p;
+}
+}  // namespace
+
 TEST_CASE("Extrapolated wall pressure reproduces a hydrostatic column (Adami et al. 2012, Eq. 27)",
           "[physics][boundaries]") {
   // Fluid above a three-layer wall (face at y = 0), periodic along x, gravity
   // down: p_f = p_top + rho0 g (H - y). The wall particles' extrapolated
   // pressure must continue the same line below the face.
-  Domain d;
-  const double dx = 0.01, g_acc = 9.81, p_top = 50.0, rho0 = 1000.0;
-  const int nx = 20, ny = 12;
-  const double height = ny * dx;
-  d.min = Vec(0, -4 * dx);
-  d.max = Vec(nx * dx, height + 4 * dx);
-  d.periodic = {true, false};
-  ParticleSet p;
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < ny; ++j)
-      p.push_back(Vec((i + 0.5) * dx, (j + 0.5) * dx), Vec::Zero(), rho0, rho0 * dx * dx, Kind::fluid);
-    for (int layer = 0; layer < 3; ++layer)
-      p.push_back(Vec((i + 0.5) * dx, -(layer + 0.5) * dx), Vec::Zero(), rho0, rho0 * dx * dx, Kind::wall);
-  }
+  const double p_top = 50.0;
+  const auto [d, dx, nx, height] = column_geometry();
+  const double g_acc = 9.81, rho0 = 1000.0;
+  ParticleSet p = hydrostatic_column_particles([](int, int) { return Kind::fluid; });
   const WendlandKernel k = make_wendland_kernel(1.3 * dx);
   FluidProperties f;
   f.sound_speed = 20.0;
@@ -416,4 +437,61 @@ TEST_CASE("The position update moves fluid with v + dv and keeps walls in place"
     CHECK(q.position[1] == Vec(0.3, 0.4));  // a wall does not move, whatever dv says
     CHECK(q.density[1] == Approx(1000.0 + dt * 2.0));
   }
+}
+
+TEST_CASE("Falling rubble takes the pressure of the water around it (Eq. 27) and resting coral keeps continuity",
+          "[physics][boundaries][collapse]") {
+  // The hydrostatic column of the test above with dynamic walls, and two
+  // coral particles in place of two fluid ones at mid-height: one falling
+  // (a velocity, coral/collapse.hpp), one at rest. The falling one's
+  // pressure continues the water's line exactly (Eq. 27 is exact for a
+  // linear field) and its continuity rate is zero: the Verlet update keeps
+  // what it was given. With numerics.rubble_pressure: dynamic, and for the
+  // resting one, the density follows continuity (the water converging on
+  // it) and the pressure is left.
+  const auto [d, dx, nx, height] = column_geometry();
+  const double g_acc = 9.81, rho0 = 1000.0;
+  ParticleSet p = hydrostatic_column_particles(
+      [](int i, int j) { return j == 6 && (i == 5 || i == 12) ? Kind::dead_coral : Kind::fluid; });
+  const WendlandKernel k = make_wendland_kernel(1.3 * dx);
+  FluidProperties f;
+  f.sound_speed = 20.0;
+  f.body_force = Vec(0.0, -g_acc);
+  CellGrid grid = coralsph_test::sorted_grid(p, d, k.support_radius());
+  std::size_t falling = p.size(), resting = p.size();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.pressure[i] = rho0 * g_acc * (height - p.position[i][1]);
+    if (!is_coral(p.kind[i])) continue;
+    p.pressure[i] = -123.0;  // what continuity left it with
+    (p.position[i][0] < 0.1 ? resting : falling) = i;
+  }
+  REQUIRE(falling < p.size());
+  REQUIRE(resting < p.size());
+  // The water compressed along y (continuity's rate nonzero), the rubble falling.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (is_fluid(p.kind[i])) p.velocity[i] = Vec(0.0, -0.5 * (p.position[i][1] - 0.5 * height));  // m/s
+  p.velocity[falling] = Vec(0.0, -0.1);  // m/s
+  FluidRuns runs;
+  build_fluid_runs(p, runs);
+  std::vector<Vec> viscous_velocity;
+  std::vector<double> rate;
+  const double expected = rho0 * g_acc * (height - p.position[falling][1]);
+  SECTION("water (the default)") {
+    const BoundaryModel model;
+    CHECK(boundary_fields(p, p.velocity, grid, k, f, model, viscous_velocity, runs, &rate) == 1);
+    CHECK(p.pressure[falling] == Approx(expected).epsilon(1e-10));
+    CHECK(tait_pressure(p.density[falling], rho0, f.tait_pressure_constant()) == Approx(expected).epsilon(1e-8));
+    CHECK(p.density_previous[falling] == p.density[falling]);
+    CHECK(rate[falling] == 0.0);
+  }
+  SECTION("dynamic") {
+    BoundaryModel model;
+    model.extrapolate_falling_rubble = false;
+    CHECK(boundary_fields(p, p.velocity, grid, k, f, model, viscous_velocity, runs, &rate) == 0);
+    CHECK(p.pressure[falling] == -123.0);
+    CHECK(rate[falling] > 0.0);  // the water converging on it
+  }
+  CHECK(rate[resting] > 0.0);
+  CHECK(p.pressure[resting] == -123.0);
+  CHECK(p.density[resting] == rho0);
 }
