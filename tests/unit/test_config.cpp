@@ -155,6 +155,8 @@ TEST_CASE("Every class of bad input is refused with the file, the key and what w
                   {"numerics.wall_pressure", "dynamic|extrapolated", "ghost"});
     require_error(error_of(couette_text(), {{"numerics.wall_velocity", "quadratic"}}),
                   {"numerics.wall_velocity", "mirror|linear", "quadratic"});
+    require_error(error_of(couette_text(), {{"numerics.rubble_pressure", "sand"}}),
+                  {"numerics.rubble_pressure", "water|dynamic", "sand"});
     require_error(error_of(couette_text(), {{"numerics.slab_axis", "z"}}),
                   {"numerics.slab_axis", "z is an axis of a 3D case"});
     require_error(error_of(couette_text(), {{"numerics.slab_axis", "w"}}),
@@ -307,6 +309,10 @@ const Fields<CaseConfig> case_fields = {
      }},
     {"numerics.wall_velocity",
      [](const CaseConfig& c) { return std::string(c.boundary_model.linear_ghost_velocity ? "linear" : "mirror"); }},
+    {"numerics.rubble_pressure",
+     [](const CaseConfig& c) {
+       return std::string(c.boundary_model.extrapolate_falling_rubble ? "water" : "dynamic");
+     }},
     {"numerics.transport_velocity.enabled", [](const CaseConfig& c) { return flag(c.transport_velocity); }},
     {"numerics.transport_velocity.background_pressure_ratio",
      [](const CaseConfig& c) { return num(c.background_pressure_ratio); }},
@@ -443,6 +449,10 @@ const Fields<SolverSettings> solver_fields = {
      }},
     {"numerics.wall_velocity",
      [](const SolverSettings& s) { return std::string(s.boundary_model.linear_ghost_velocity ? "linear" : "mirror"); }},
+    {"numerics.rubble_pressure",
+     [](const SolverSettings& s) {
+       return std::string(s.boundary_model.extrapolate_falling_rubble ? "water" : "dynamic");
+     }},
     {"numerics.wall_repulsion.enabled", [](const SolverSettings& s) { return flag(s.repulsion.enabled); }},
 };
 

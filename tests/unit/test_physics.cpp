@@ -305,7 +305,8 @@ ParticleSet hydrostatic_column_particles(KindOf kind_of) {
   const double rho0 = 1000.0, m = rho0 * c.dx * c.dx;
   ParticleSet p;
   for (int i = 0; i < c.nx; ++i) {
-    for (int j = 0; j < 12; ++j) p.push_back(Vec((i + 0.5) * c.dx, (j + 0.5) * c.dx), Vec::Zero(), rho0, m, kind_of(i, j));
+    for (int j = 0; j < 12; ++j)
+      p.push_back(Vec((i + 0.5) * c.dx, (j + 0.5) * c.dx), Vec::Zero(), rho0, m, kind_of(i, j));
     for (int layer = 0; layer < 3; ++layer)
       p.push_back(Vec((i + 0.5) * c.dx, -(layer + 0.5) * c.dx), Vec::Zero(), rho0, m, Kind::wall);
   }
