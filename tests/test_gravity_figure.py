@@ -143,6 +143,49 @@ class TestSelectionRules(unittest.TestCase):
             self.pick("5")
 
 
+class TestBreakdownCheck(unittest.TestCase):
+    """scripts/breakdown_check.py on synthetic snapshots of known values."""
+
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="breakdown_check_")
+        self.addCleanup(shutil.rmtree, self.dir, ignore_errors=True)
+
+    def write(self, rows):
+        """Snapshots of (phase, fluid heights, fluid densities, coral pressures); fluid.density 1000."""
+        os.makedirs(os.path.join(self.dir, "snapshots"))
+        for i, (phase, heights, densities, pressures) in enumerate(rows):
+            n_f, n_c = len(heights), len(pressures)
+            pos = np.array([[0.1 * k, h] for k, h in enumerate(heights)] + [[0.5, 0.05]] * n_c)
+            with h5py.File(os.path.join(self.dir, "snapshots", f"snapshot_{i:06d}.h5"), "w") as f:
+                f["position"] = pos
+                f["velocity"] = np.zeros_like(pos)
+                f["kind"] = np.array([0] * n_f + [4] * n_c, dtype=np.uint8)
+                f["density"] = np.array(list(densities) + [1000.0] * n_c)
+                f["pressure"] = np.array([0.0] * n_f + list(pressures))
+                f["id"] = np.arange(n_f + n_c, dtype=np.uint64)
+                f.attrs["growth_step"] = np.uint64(1)
+                f.attrs["time"] = float(i)
+                f.attrs["phase"] = np.bytes_(phase)
+                f.attrs["case_yaml"] = np.bytes_(CASE_YAML + "fluid:\n  density: 1000.0\n")
+
+    def test_from_the_first_break_down_snapshot_on(self):
+        # Before the break-down: water below the face and dense water, not counted.
+        self.write([("flow", [-0.5, 0.05], [1500.0, 1000.0], [1.0]),
+                    ("collapse", [0.05, -0.003], [1000.0, 1050.0], [9.0, -9.0]),
+                    ("collapse", [-0.001, -0.002], [1000.0, 1000.0], [-5.0, 7.0]),
+                    ("flow", [0.05, -0.004], [1100.0, 1000.0], [100.0, 100.0])])
+        p = script("breakdown_check.py", self.dir)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stdout.strip(), f"{self.dir}: fluid below the seabed face 2, the deepest 4.0 mm; "
+                                           "densest water +10.0 %; coral pressure when settled -5 to 7 Pa")
+
+    def test_a_run_without_a_break_down_is_refused(self):
+        self.write([("flow", [0.05], [1000.0], [0.0])])
+        p = script("breakdown_check.py", self.dir)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("no break-down snapshot (phase = collapse)", p.stderr)
+
+
 def setUpModule():
     global TMP
     binary = REAL_BINARY
