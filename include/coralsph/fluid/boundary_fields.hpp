@@ -27,7 +27,8 @@ inline namespace CORALSPH_DIM_NAMESPACE {
 // neighbours, the particle at rest: what the pair loop's
 // boundary_density_rate sums, to the bit), 0 on fluid and buffers.
 // Falling rubble (coral with a velocity, a break-down) takes its pressure
-// from the fluid as under extrapolate_pressure; returns how many did.
+// from the fluid as under extrapolate_pressure; returns how many coral
+// particles took their pressure from the fluid.
 std::size_t boundary_fields(ParticleSet& particles, const std::vector<Vec>& level, const CellGrid& grid,
                      const WendlandKernel& kernel, const FluidProperties& fluid, const BoundaryModel& model,
                      std::vector<Vec>& viscous_velocity, const FluidRuns& fluid_runs,
